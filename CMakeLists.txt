@@ -1,0 +1,33 @@
+# anxfsi: partitioned FSI for cerebral aneurysms on DOLFINx 0.5.
+cmake_minimum_required(VERSION 3.16)
+project(anxfsi LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(DOLFINX REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+
+# Warnings are errors for our own sources (not for FFCx-generated C).
+set(ANXFSI_WARNINGS -Wall -Wextra -Werror)
+
+# The Debian Python that has ufl/ffcx (the pyenv one on PATH does not).
+set(ANXFSI_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with FFCx and UFL")
+
+add_subdirectory(forms)
+add_subdirectory(meshing)
+add_subdirectory(cpp)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

@@ -1,0 +1,220 @@
+// Generating, caching and loading the domain of a case.
+#include "anxfsi/app/domain_source.h"
+#include "anxfsi/core/tags.h"
+#include "meshing/benchmark_family.h"
+#include "meshing/domes.h"
+#include "meshing/gmsh_model.h"
+#include <cstdlib>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+namespace anxfsi::app
+{
+namespace fs = std::filesystem;
+namespace
+{
+/// Bumped whenever the generators change their output for equal input, so
+/// stale cache entries are not reused.
+constexpr const char* generator_version = "anxfsi-meshing-1";
+
+/// FNV-1a: a hash that is the same in every build (std::hash is not).
+std::uint64_t fnv1a(const std::string& s)
+{
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s)
+  {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string cache_key(const config::MeshSection& m)
+{
+  std::ostringstream s;
+  s << std::setprecision(17) << generator_version << "|" << m.family << "|"
+    << m.level << "|" << m.dome << "|";
+  for (auto& [k, v] : m.geometry)
+    s << k << "=" << v << ";";
+  s << "|";
+  for (auto& [k, v] : m.sizes)
+    s << k << "=" << v << ";";
+  if (m.family == "file")
+    s << fs::absolute(m.file).string() << "|"
+      << fs::last_write_time(m.file).time_since_epoch().count();
+  if (!m.dome.empty() && fs::exists(m.dome))
+    s << "|" << fs::last_write_time(m.dome).time_since_epoch().count();
+  return s.str();
+}
+
+meshing::MeshSizes sizes_for(const config::MeshSection& m)
+{
+  meshing::MeshSizes s = m.family == "tube" ? meshing::tube_sizes(m.level)
+                                            : meshing::aneurysm_sizes(m.level);
+  auto set = [&](const char* key, auto& field)
+  {
+    if (auto it = m.sizes.find(key); it != m.sizes.end())
+      field = static_cast<std::remove_reference_t<decltype(field)>>(it->second);
+  };
+  set("core_size", s.core_size);
+  set("bl_first_layer", s.bl_first_layer);
+  set("bl_total", s.bl_total);
+  set("bl_growth", s.bl_growth);
+  set("solid_layers", s.solid_layers);
+  return s;
+}
+} // namespace
+
+fs::path default_mesh_cache()
+{
+  if (const char* env = std::getenv("ANXFSI_MESH_CACHE"); env && *env)
+    return env;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return fs::path(xdg) / "anxfsi" / "meshes";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".cache" / "anxfsi" / "meshes";
+  return fs::temp_directory_path() / "anxfsi-meshes";
+}
+
+DomainMeshes generate_domain(const config::MeshSection& m)
+{
+  TetMesh whole;
+  std::map<std::string, std::string> meta;
+  if (m.family == "file")
+  {
+    whole = meshing::read_gmsh(m.file);
+    meta["source"] = m.file.string();
+  }
+  else
+  {
+    const meshing::MeshSizes sizes = sizes_for(m);
+    auto set = [&](const char* key, double& field)
+    {
+      if (auto it = m.geometry.find(key); it != m.geometry.end())
+        field = it->second;
+    };
+    if (m.family == "tube")
+    {
+      meshing::TubeGeometry g;
+      set("radius", g.radius);
+      set("length", g.length);
+      set("wall_thickness", g.wall);
+      whole = meshing::mesh_tube(g, sizes);
+    }
+    else
+    {
+      meshing::AneurysmGeometry g;
+      set("torus_radius", g.torus_radius);
+      set("lumen_radius", g.lumen_radius);
+      set("wall_thickness", g.wall);
+      set("sphere_radius", g.sphere_radius);
+      set("sphere_height", g.sphere_height);
+      set("neck_fillet", g.neck_fillet);
+      set("aneurysm_wall_distance", g.aneurysm_wall_distance);
+      set("sac_distance", g.sac_distance);
+      if (!m.dome.empty())
+      {
+        g.dome_stl = m.dome;
+        for (auto shape : {meshing::DomeShape::ellipsoid,
+                           meshing::DomeShape::tilted, meshing::DomeShape::bleb})
+          if (m.dome == meshing::dome_name(shape))
+          {
+            fs::path dir = fs::temp_directory_path() / "anxfsi-domes";
+            fs::create_directories(dir);
+            g.dome_stl = (dir / (m.dome + ".stl")).string();
+            meshing::write_stl(meshing::synthetic_dome(shape), g.dome_stl,
+                               m.dome);
+          }
+      }
+      whole = meshing::mesh_aneurysm(g, sizes);
+    }
+    meta["family"] = m.family;
+    meta["level"] = m.level;
+    meta["core_size_mm"] = std::to_string(sizes.core_size);
+    meta["bl_first_layer_mm"] = std::to_string(sizes.bl_first_layer);
+    meta["bl_total_mm"] = std::to_string(sizes.bl_total);
+    meta["bl_growth"] = std::to_string(sizes.bl_growth);
+    meta["solid_layers"] = std::to_string(sizes.solid_layers);
+    if (!m.dome.empty())
+      meta["dome"] = m.dome;
+  }
+  DomainMeshes domain = split_fluid_solid(whole);
+  meta["length_unit"] = m.length_unit;
+  meta["generator"] = generator_version;
+  domain.metadata = meta;
+  return domain;
+}
+
+fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
+{
+  if (m.family == "file" && m.file.extension() == ".xdmf")
+    return m.file.parent_path() / m.file.stem();
+
+  const fs::path dir = m.cache_dir.empty() ? default_mesh_cache() : m.cache_dir;
+  std::ostringstream name;
+  name << (m.family == "file" ? m.file.stem().string() : m.family + "-" + m.level)
+       << "-" << std::hex << std::setw(16) << std::setfill('0')
+       << fnv1a(cache_key(m));
+  const fs::path stem = dir / name.str();
+
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  std::string error;
+  if (rank == 0 && !fs::exists(fs::path(stem.string() + ".mesh.toml")))
+  {
+    try
+    {
+      write_domain(stem, generate_domain(m));
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  }
+  // Every rank learns whether rank 0 succeeded.
+  int length = error.size();
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  error.resize(length);
+  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  if (!error.empty())
+    throw std::runtime_error("mesh generation failed: " + error);
+  return stem;
+}
+
+Domain load_domain(MPI_Comm comm, const config::Case& c)
+{
+  const fs::path stem = provide_domain_file(comm, c.mesh);
+  Domain d = read_domain(comm, stem, {c.physics.fluid, c.physics.solid},
+                         c.mesh.length_scale);
+
+  // The tags present anywhere (over all ranks), for the case's checks.
+  auto present = [&](const std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>>& t)
+  {
+    std::vector<std::int32_t> local(16, 0), global(16, 0);
+    for (std::int32_t v : t->values())
+      if (v >= 0 && v < 16)
+        local[v] = 1;
+    MPI_Allreduce(local.data(), global.data(), 16, MPI_INT32_T, MPI_MAX, comm);
+    std::vector<std::int32_t> out;
+    for (int v = 0; v < 16; ++v)
+      if (global[v])
+        out.push_back(v);
+    return out;
+  };
+  std::vector<std::int32_t> cells, fluid_facets, solid_facets;
+  if (d.fluid)
+  {
+    cells = present(d.fluid->cell_tags);
+    fluid_facets = present(d.fluid->facet_tags);
+  }
+  if (d.solid)
+  {
+    for (std::int32_t t : present(d.solid->cell_tags))
+      cells.push_back(t);
+    solid_facets = present(d.solid->facet_tags);
+  }
+  config::check_tags(c, cells, fluid_facets, solid_facets);
+  return d;
+}
+} // namespace anxfsi::app

@@ -1,0 +1,41 @@
+// Running a case from its file.
+#include "anxfsi/app/run_case.h"
+#include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/summary.h"
+#include <fstream>
+#include <iostream>
+
+namespace anxfsi::app
+{
+namespace fs = std::filesystem;
+
+int run_case(MPI_Comm comm, const RunOptions& options)
+{
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  config::Case c = config::parse_case(options.case_file, options.overrides);
+  if (!options.output.empty())
+    c.output.directory = options.output;
+
+  if (options.dry_run)
+  {
+    if (rank == 0)
+    {
+      print_case_plan(std::cout, c);
+      std::cout << "\n" << config::to_toml(c);
+    }
+    return 0;
+  }
+
+  if (rank == 0)
+  {
+    fs::create_directories(c.output.directory);
+    std::ofstream(c.output.directory / "effective_case.toml") << config::to_toml(c);
+    print_case_plan(std::cout, c);
+  }
+  Domain domain = load_domain(comm, c);
+  print_domain_summary(std::cout, domain);
+  throw NotAvailable("this build has no solver for the case's physics yet "
+                     "(fluid/solid/FSI solvers are being added)");
+}
+} // namespace anxfsi::app

@@ -1,0 +1,32 @@
+// Running a case: validate, write the effective configuration into the
+// output folder, load only the meshes the physics needs, run the solvers.
+#pragma once
+
+#include <filesystem>
+#include <mpi.h>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace anxfsi::app
+{
+/// A case asks for a capability this build does not have (exit code 3).
+class NotAvailable : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What `anxfsi run` was asked.
+struct RunOptions
+{
+  std::filesystem::path case_file;
+  std::filesystem::path output;        ///< "" = the case's output.directory
+  std::vector<std::string> overrides;  ///< --set section.key=value
+  bool dry_run = false;
+};
+
+/// Run (or with dry_run, only validate and describe) a case. Collective.
+/// @return the process exit code
+int run_case(MPI_Comm comm, const RunOptions& options);
+} // namespace anxfsi::app

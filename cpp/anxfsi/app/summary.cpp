@@ -1,0 +1,104 @@
+// Summaries of domains and cases.
+#include "anxfsi/app/summary.h"
+#include "anxfsi/core/tags.h"
+#include <iomanip>
+
+namespace anxfsi::app
+{
+namespace
+{
+bool is_root(MPI_Comm comm)
+{
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  return rank == 0;
+}
+} // namespace
+
+void print_mesh_summary(std::ostream& out, const std::string& part,
+                        const TaggedMesh& m)
+{
+  const MeshMeasures r = measure(m);
+  if (!is_root(m.mesh->comm()))
+    return;
+  int size;
+  MPI_Comm_size(m.mesh->comm(), &size);
+  const std::int64_t nv = r.num_vertices;
+  const bool fluid = part == "fluid";
+  out << std::fixed;
+  out << part << " mesh: " << r.num_cells << " tetrahedra, " << nv
+      << " vertices, on " << size << " rank(s)\n";
+  out << "  DOFs: " << (fluid ? "velocity" : "displacement") << " P1^3 "
+      << 3 * nv << ", pressure P1 " << nv << ", total " << 4 * nv;
+  if (fluid)
+    out << "; mesh displacement P1^3 " << 3 * nv;
+  out << "\n";
+  out << "  volume " << std::setprecision(4) << r.volume * 1e9 << " mm^3\n";
+  for (auto& [tag, n] : r.cells_per_tag)
+    out << "  cells  " << std::setw(12) << std::left
+        << tags::name_of(tags::cell_names, tag) << std::right << " ("
+        << tag << ") " << std::setw(9) << n << "  volume " << std::setw(10)
+        << std::setprecision(4) << r.volume_per_tag.at(tag) * 1e9
+        << " mm^3\n";
+  for (auto& [tag, n] : r.facets_per_tag)
+    out << "  facets " << std::setw(12) << std::left
+        << tags::name_of(tags::facet_names, tag) << std::right << " ("
+        << tag << ") " << std::setw(9) << n << "  area   " << std::setw(10)
+        << std::setprecision(4) << r.area_per_tag.at(tag) * 1e6 << " mm^2\n";
+  const ElementQuality& q = r.quality;
+  out << "  quality: dihedral angles " << std::setprecision(2)
+      << q.min_dihedral_deg << " - " << q.max_dihedral_deg
+      << " deg, mean-ratio min " << std::setprecision(3) << q.min_shape
+      << " mean " << q.mean_shape << ", inverted " << q.num_inverted << "\n";
+  out.unsetf(std::ios::floatfield);
+}
+
+void print_domain_summary(std::ostream& out, const Domain& d)
+{
+  MPI_Comm comm = d.fluid ? d.fluid->mesh->comm() : d.solid->mesh->comm();
+  if (is_root(comm))
+  {
+    for (auto& [k, v] : d.metadata)
+      out << "  " << k << " = " << v << "\n";
+    out << "interface (Γ_FSI) nodes: " << d.num_interface_nodes << "\n";
+  }
+  if (d.fluid)
+    print_mesh_summary(out, "fluid", *d.fluid);
+  if (d.solid)
+    print_mesh_summary(out, "solid", *d.solid);
+}
+
+void print_case_plan(std::ostream& out, const config::Case& c)
+{
+  const config::PhysicsSection& p = c.physics;
+  out << "case '" << c.name << "'";
+  if (!c.description.empty())
+    out << ": " << c.description;
+  out << "\nphysics blocks built:\n";
+  auto line = [&](const char* name, bool on, const std::string& what)
+  { out << "  " << std::setw(12) << std::left << name << (on ? "yes  " : "no   ") << (on ? what : "") << "\n"; };
+  line("fluid", p.fluid,
+       "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF"
+           + std::to_string(c.fluid.bdf_order));
+  line("solid", p.solid,
+       "mixed u-p Simo-Taylor/neo-Hookean, " + c.solid.analysis + ", BDF"
+           + std::to_string(c.solid.bdf_order));
+  line("mesh_motion", p.mesh_motion, "harmonic extension, gamma = 1/d^2");
+  line("coupling", p.coupling,
+       "Dirichlet-Neumann, " + c.coupling.method);
+  out << std::right;
+  out << "mesh: " << c.mesh.family;
+  if (c.mesh.family == "file")
+    out << " " << c.mesh.file.string();
+  else
+    out << " level " << c.mesh.level;
+  out << " (" << c.mesh.length_unit << ")\n";
+  out << "time: dt " << c.time.dt << " s to " << c.time.t_end << " s ("
+      << static_cast<long>(std::llround(c.time.t_end / c.time.dt))
+      << " steps)\n";
+  out << "boundaries:";
+  for (auto& b : c.boundaries)
+    out << " " << b.tag << "=" << b.type;
+  out << "\noutput: " << c.output.directory.string() << "\n";
+}
+} // namespace anxfsi::app

@@ -1,0 +1,22 @@
+// Human-readable summaries of domains and cases (what `anxfsi info` and
+// `anxfsi run --dry-run` print).
+#pragma once
+
+#include "anxfsi/config/case_config.h"
+#include "anxfsi/core/mesh_io.h"
+#include "anxfsi/core/mesh_measures.h"
+#include <ostream>
+
+namespace anxfsi::app
+{
+/// Counts, DOFs per space, tagged measures (mm^3, mm^2) and quality of one
+/// mesh ("fluid" or "solid"). Collective; prints on rank 0.
+void print_mesh_summary(std::ostream& out, const std::string& part,
+                        const TaggedMesh& mesh);
+
+/// Summary of every part of a domain. Collective; prints on rank 0.
+void print_domain_summary(std::ostream& out, const Domain& domain);
+
+/// The physics blocks a case builds and the solvers it would run.
+void print_case_plan(std::ostream& out, const config::Case& c);
+} // namespace anxfsi::app

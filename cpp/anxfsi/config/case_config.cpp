@@ -1,0 +1,584 @@
+// Parsing and validation of case files into the typed Case model.
+#include "anxfsi/config/case_config.h"
+#include "anxfsi/core/tags.h"
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace anxfsi::config
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+const std::vector<std::string> aneurysm_levels{"coarse", "medium", "fine",
+                                               "paper"};
+const std::vector<std::string> tube_levels{"tiny", "C", "M", "F"};
+const std::vector<std::string> aneurysm_geometry{
+    "torus_radius",  "lumen_radius", "wall_thickness",
+    "sphere_radius", "sphere_height", "neck_fillet",
+    "aneurysm_wall_distance", "sac_distance"};
+const std::vector<std::string> tube_geometry{"radius", "length",
+                                             "wall_thickness"};
+const std::vector<std::string> size_keys{"core_size", "bl_first_layer",
+                                         "bl_total", "bl_growth",
+                                         "solid_layers"};
+const std::vector<std::string> output_fields{
+    "velocity", "pressure",  "displacement", "mesh_displacement",
+    "wss",      "tawss",     "osi",          "solid_pressure"};
+
+/// Apply one "a.b.c=value" override to the parsed tree.
+void apply_override(toml::table& root, const std::string& text)
+{
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set " + text + ": expected section.key=value");
+  const std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+
+  // The value in TOML syntax (1e-3, true, [1, 2], "x"); a bare word that is
+  // not TOML is taken as a string, so --set mesh.level=medium works.
+  toml::table holder;
+  try
+  {
+    holder = toml::parse("v = " + value);
+  }
+  catch (const toml::parse_error&)
+  {
+    holder = toml::table{};
+    holder.insert("v", value);
+  }
+
+  toml::table* t = &root;
+  std::stringstream parts(path);
+  std::string part, done;
+  std::vector<std::string> keys;
+  while (std::getline(parts, part, '.'))
+  {
+    if (part.empty())
+      throw ConfigError("--set " + text + ": empty key in '" + path + "'");
+    keys.push_back(part);
+  }
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i)
+  {
+    done += (done.empty() ? "" : ".") + keys[i];
+    auto [it, inserted] = t->insert(keys[i], toml::table{});
+    t = it->second.as_table();
+    if (!t)
+      throw ConfigError("--set " + text + ": '" + done + "' is not a table");
+  }
+  t->insert_or_assign(keys.back(), std::move(*holder.get("v")));
+}
+
+/// A finite positive number from [mesh.geometry] or [mesh.sizes].
+std::map<std::string, double> named_numbers(TableReader r,
+                                            const std::vector<std::string>& allowed)
+{
+  std::map<std::string, double> out;
+  for (const std::string& k : r.keys())
+  {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+    {
+      std::string list;
+      for (auto& a : allowed)
+        list += (list.empty() ? "" : ", ") + a;
+      r.fail(k, "unknown key (known: " + list + ")");
+    }
+    out[k] = r.positive(k, r.number(k));
+  }
+  return out;
+}
+
+MeshSection read_mesh(TableReader r, const fs::path& base)
+{
+  MeshSection m;
+  m.family = r.choice("family", m.family, {"aneurysm", "tube", "file"});
+  if (m.family == "file")
+  {
+    std::string f = r.string("file");
+    m.file = fs::path(f).is_absolute() ? fs::path(f) : base / f;
+    std::string ext = m.file.extension().string();
+    if (ext != ".msh" && ext != ".xdmf")
+      r.fail("file", "expected a gmsh .msh or an .xdmf file, got '" + f + "'");
+    if (!fs::exists(m.file))
+      r.fail("file", "no such file: " + m.file.string());
+  }
+  else
+  {
+    m.level = r.choice("level", m.family == "tube" ? "C" : "coarse",
+                       m.family == "tube" ? tube_levels : aneurysm_levels);
+    m.geometry = named_numbers(r.table("geometry"), m.family == "tube"
+                                                        ? tube_geometry
+                                                        : aneurysm_geometry);
+    m.sizes = named_numbers(r.table("sizes"), size_keys);
+    if (m.sizes.count("bl_growth") && m.sizes["bl_growth"] < 1)
+      r.fail("sizes", "bl_growth must be >= 1");
+    if (m.sizes.count("solid_layers")
+        && m.sizes["solid_layers"] != std::floor(m.sizes["solid_layers"]))
+      r.fail("sizes", "solid_layers must be an integer");
+    if (m.family == "aneurysm")
+    {
+      m.dome = r.string("dome", "");
+      bool synthetic = m.dome.empty() || m.dome == "ellipsoid"
+                       || m.dome == "tilted" || m.dome == "bleb";
+      if (!synthetic)
+      {
+        fs::path p = fs::path(m.dome).is_absolute() ? fs::path(m.dome)
+                                                    : base / m.dome;
+        if (p.extension() != ".stl" || !fs::exists(p))
+          r.fail("dome", "expected \"ellipsoid\", \"tilted\", \"bleb\" or an "
+                         "existing .stl file, got \""
+                             + m.dome + "\"");
+        m.dome = p.string();
+      }
+    }
+  }
+  m.length_unit = r.choice("length_unit", "mm", {"m", "cm", "mm"});
+  m.length_scale = m.length_unit == "m" ? 1.0 : m.length_unit == "cm" ? 1e-2
+                                                                       : 1e-3;
+  m.cache_dir = r.string("cache_dir", "");
+  r.finish();
+  return m;
+}
+
+PhysicsSection read_physics(TableReader r)
+{
+  PhysicsSection p;
+  p.fluid = r.boolean("fluid", p.fluid);
+  p.solid = r.boolean("solid", p.solid);
+  p.coupling = r.boolean("coupling", p.fluid && p.solid);
+  p.mesh_motion = r.boolean("mesh_motion", p.coupling);
+  if (!p.fluid && !p.solid)
+    r.fail("fluid", "at least one of physics.fluid and physics.solid must be "
+                    "true");
+  if (p.coupling && !(p.fluid && p.solid))
+    r.fail("coupling", "coupling needs physics.fluid and physics.solid");
+  if (p.fluid && p.solid && !p.coupling)
+    r.fail("coupling", "fluid and solid without coupling: run them as two "
+                       "cases");
+  if (p.coupling && !p.mesh_motion)
+    r.fail("mesh_motion", "a coupled case needs mesh_motion = true (the "
+                          "fluid domain follows the wall)");
+  if (p.mesh_motion && !p.coupling)
+    r.fail("mesh_motion", "mesh motion is driven by the coupling; set "
+                          "physics.coupling = true or mesh_motion = false");
+  r.finish();
+  return p;
+}
+
+int bdf_order(TableReader& r, int fallback)
+{
+  std::int64_t k = r.integer("bdf_order", fallback);
+  if (k != 1 && k != 2)
+    r.fail("bdf_order", "must be 1 or 2 (got " + std::to_string(k) + ")");
+  return static_cast<int>(k);
+}
+
+FluidSection read_fluid(TableReader r)
+{
+  FluidSection f;
+  f.density = r.positive("density", r.number("density", f.density));
+  f.viscosity_model = r.choice("viscosity_model", f.viscosity_model,
+                               {"carreau_yasuda", "newtonian"});
+  f.viscosity = r.positive("viscosity", r.number("viscosity", f.viscosity));
+  TableReader cy = r.table("carreau_yasuda");
+  CarreauYasuda& c = f.carreau_yasuda;
+  c.mu_0 = cy.positive("mu_0", cy.number("mu_0", c.mu_0));
+  c.mu_inf = cy.positive("mu_inf", cy.number("mu_inf", c.mu_inf));
+  c.lambda = cy.positive("lambda", cy.number("lambda", c.lambda));
+  c.n = cy.positive("n", cy.number("n", c.n));
+  c.a = cy.positive("a", cy.number("a", c.a));
+  if (c.mu_inf > c.mu_0)
+    cy.fail("mu_inf", "must not exceed mu_0 (shear thinning)");
+  cy.finish();
+  f.bdf_order = bdf_order(r, f.bdf_order);
+  r.finish();
+  return f;
+}
+
+SolidSection read_solid(TableReader r)
+{
+  SolidSection s;
+  s.density = r.positive("density", r.number("density", s.density));
+  s.poisson_ratio = r.in_range(
+      "poisson_ratio", r.number("poisson_ratio", s.poisson_ratio), -1.0, 0.5);
+  TableReader e = r.table("youngs_modulus");
+  if (e.present())
+  {
+    s.youngs_modulus.clear();
+    for (const std::string& k : e.keys())
+    {
+      auto tag = tags::lookup(tags::cell_names, k);
+      if (!tag || tags::is_fluid_cell(*tag))
+        e.fail(k, "not a solid cell tag (known: artery, aneurysm)");
+      s.youngs_modulus[k] = e.positive(k, e.number(k));
+    }
+    if (s.youngs_modulus.empty())
+      e.fail("", "needs at least one modulus");
+  }
+  else
+    for (auto& [k, v] : s.youngs_modulus)
+      e.number(k, v); // record the defaults in the effective configuration
+  s.bdf_order = bdf_order(r, s.bdf_order);
+  s.analysis = r.choice("analysis", s.analysis, {"dynamic", "quasi_static"});
+  s.load_steps = static_cast<int>(r.integer("load_steps", s.load_steps));
+  if (s.load_steps < 1)
+    r.fail("load_steps", "must be >= 1");
+  r.finish();
+  return s;
+}
+
+Waveform read_waveform(TableReader r)
+{
+  Waveform w;
+  w.kind = r.choice("kind", w.kind, {"ica_fourier", "csv", "constant"});
+  if (w.kind == "csv")
+  {
+    w.csv = r.string("file");
+    if (!fs::exists(w.csv))
+      r.fail("file", "no such file: " + w.csv.string());
+  }
+  else if (w.kind == "constant")
+    w.flow_rate = r.number("flow_rate");
+  else
+  {
+    w.q_min = r.non_negative("q_min", r.number("q_min", w.q_min));
+    w.q_max = r.positive("q_max", r.number("q_max", w.q_max));
+    if (w.q_max <= w.q_min)
+      r.fail("q_max", "must exceed q_min");
+    w.period = r.positive("period", r.number("period", w.period));
+    w.peak_time = r.non_negative("peak_time", r.number("peak_time", w.peak_time));
+    w.cos_coefficients = r.numbers("cos_coefficients", {});
+    w.sin_coefficients = r.numbers("sin_coefficients", {});
+    if (w.cos_coefficients.size() != w.sin_coefficients.size())
+      r.fail("sin_coefficients", "needs as many entries as cos_coefficients");
+  }
+  w.ramp_time = r.non_negative("ramp_time", r.number("ramp_time", w.ramp_time));
+  r.finish();
+  return w;
+}
+
+std::vector<BoundaryCondition> read_boundaries(TableReader r,
+                                               const PhysicsSection& physics,
+                                               const fs::path& base)
+{
+  std::vector<BoundaryCondition> out;
+  for (const std::string& name : r.keys())
+  {
+    auto tag = tags::lookup(tags::facet_names, name);
+    if (!tag)
+      r.fail(name, "no facet tag of that name (known: inlet, outlet, fsi, "
+                   "exterior, clamp_inlet, clamp_outlet)");
+    TableReader b = r.table(name);
+    if (!b.present())
+      r.fail(name, "expected a table [boundary." + name + "]");
+    BoundaryCondition bc;
+    bc.tag = name;
+    bc.tag_value = *tag;
+    bc.where = b.file();
+
+    std::vector<std::string> types;
+    if (*tag == tags::fsi)
+      types = {"fsi", "no_slip", "pressure", "traction_free"};
+    else if (tags::is_fluid_facet(*tag))
+      types = {"parabolic_inflow", "pressure", "resistance", "no_slip"};
+    else
+      types = {"clamped", "traction_free", "pressure"};
+    bc.type = b.choice("type", "", types);
+
+    if (*tag == tags::fsi)
+    {
+      const bool coupled = bc.type == "fsi";
+      if (coupled != physics.coupling)
+        b.fail("type", physics.coupling
+                           ? "a coupled case needs type = \"fsi\" on Γ_FSI"
+                           : "type \"fsi\" needs physics.coupling = true");
+      if (bc.type == "no_slip" && !physics.fluid)
+        b.fail("type", "\"no_slip\" is a fluid condition but physics.fluid "
+                       "is false");
+      if ((bc.type == "pressure" || bc.type == "traction_free")
+          && !physics.solid)
+        b.fail("type", "\"" + bc.type
+                           + "\" on fsi is a solid load but physics.solid is "
+                             "false");
+      if (bc.type != "fsi" && physics.fluid && physics.solid)
+        b.fail("type", "unexpected for a coupled case");
+    }
+
+    if (bc.type == "parabolic_inflow")
+    {
+      TableReader w = b.table("waveform");
+      bc.waveform = read_waveform(w);
+      if (!bc.waveform.csv.empty() && bc.waveform.csv.is_relative())
+        bc.waveform.csv = base / bc.waveform.csv;
+    }
+    else if (bc.type == "resistance")
+    {
+      bc.p0 = b.number("p0", bc.p0);
+      bc.resistance = b.non_negative("resistance",
+                                     b.number("resistance", bc.resistance));
+    }
+    else if (bc.type == "pressure")
+    {
+      bc.pressure = b.number("pressure", 0.0);
+      bc.pressure_end_time = b.number("end_time", -1.0);
+    }
+    if (bc.type == "resistance"
+        || (bc.type == "pressure" && tags::is_fluid_facet(*tag)
+            && *tag != tags::fsi))
+    {
+      bc.backflow_stabilisation = b.non_negative(
+          "backflow_stabilisation",
+          b.number("backflow_stabilisation", bc.backflow_stabilisation));
+    }
+    b.finish();
+    out.push_back(bc);
+  }
+  return out;
+}
+
+CouplingSection read_coupling(TableReader r)
+{
+  CouplingSection c;
+  c.method = r.choice("method", c.method, {"aitken", "iqn_ils", "constant"});
+  c.omega = r.number("omega", c.omega);
+  if (!(c.omega > 0 && c.omega <= 1))
+    r.fail("omega", "must lie in (0, 1]");
+  c.tolerance = r.positive("tolerance", r.number("tolerance", c.tolerance));
+  c.max_iterations
+      = static_cast<int>(r.integer("max_iterations", c.max_iterations));
+  if (c.max_iterations < 1)
+    r.fail("max_iterations", "must be >= 1");
+  c.iqn_reuse = static_cast<int>(r.integer("iqn_reuse", c.iqn_reuse));
+  if (c.iqn_reuse < 0)
+    r.fail("iqn_reuse", "must be >= 0");
+  c.iqn_filter = r.non_negative("iqn_filter", r.number("iqn_filter", c.iqn_filter));
+  c.predictor = r.choice("predictor", c.predictor, {"linear", "constant"});
+  r.finish();
+  return c;
+}
+
+std::array<double, 3> point(TableReader& r, const std::string& key)
+{
+  if (!r.has(key))
+    r.fail(key, "required point [x, y, z] is missing");
+  auto v = r.numbers(key, {}, 3);
+  return {v[0], v[1], v[2]};
+}
+
+QoiSection read_qoi(TableReader r, const PhysicsSection& physics)
+{
+  QoiSection q;
+  q.wss = r.boolean("wss", q.wss);
+  q.tawss_osi = r.boolean("tawss_osi", q.tawss_osi);
+  auto w = r.numbers("window", {q.window[0], q.window[1]}, 2);
+  if (!(w[0] >= 0 && w[1] > w[0]))
+    r.fail("window", "needs 0 <= start < end");
+  q.window = {w[0], w[1]};
+  q.snapshot_times = r.numbers("snapshot_times", q.snapshot_times);
+  q.time_series = r.boolean("time_series", q.time_series);
+  q.sac_volume = r.boolean("sac_volume", q.sac_volume);
+  q.wall_displacement = r.boolean("wall_displacement", q.wall_displacement);
+  if ((q.wss || q.tawss_osi) && !physics.fluid)
+    r.fail(q.wss ? "wss" : "tawss_osi", "needs physics.fluid = true");
+  if ((q.sac_volume || q.wall_displacement) && !physics.solid)
+    r.fail(q.sac_volume ? "sac_volume" : "wall_displacement",
+           "needs physics.solid = true");
+  for (TableReader p : r.tables("line_probe"))
+  {
+    LineProbe l;
+    l.name = p.string("name");
+    l.start = point(p, "start");
+    l.end = point(p, "end");
+    l.points = static_cast<int>(p.integer("points", l.points));
+    if (l.points < 2)
+      p.fail("points", "must be >= 2");
+    l.times = p.numbers("times", {});
+    p.finish();
+    q.line_probes.push_back(l);
+  }
+  for (TableReader p : r.tables("point_probe"))
+  {
+    PointProbe pp;
+    pp.name = p.string("name");
+    pp.x = point(p, "x");
+    p.finish();
+    q.point_probes.push_back(pp);
+  }
+  r.finish();
+  return q;
+}
+
+Case parse_tree(toml::table& root, const std::string& name,
+                const std::vector<std::string>& overrides, const fs::path& base)
+{
+  for (const std::string& o : overrides)
+    apply_override(root, o);
+
+  Case c;
+  TableReader r(&root, "", name, &c.effective);
+  TableReader head = r.table("case");
+  c.name = head.string("name", fs::path(name).stem().string());
+  c.description = head.string("description", "");
+  head.finish();
+
+  c.physics = read_physics(r.table("physics"));
+  c.mesh = read_mesh(r.table("mesh"), base);
+  c.fluid = read_fluid(r.table("fluid"));
+  c.solid = read_solid(r.table("solid"));
+  c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
+
+  TableReader t = r.table("time");
+  c.time.dt = t.positive("dt", t.number("dt", c.time.dt));
+  c.time.t_end = t.positive("t_end", t.number("t_end", c.time.t_end));
+  if (c.time.dt > c.time.t_end)
+    t.fail("dt", "is larger than time.t_end");
+  t.finish();
+
+  c.coupling = read_coupling(r.table("coupling"));
+  TableReader mm = r.table("mesh_motion");
+  c.mesh_motion.distance_regularisation = mm.positive(
+      "distance_regularisation",
+      mm.number("distance_regularisation",
+                c.mesh_motion.distance_regularisation));
+  mm.finish();
+
+  TableReader o = r.table("output");
+  c.output.directory = o.string("directory", "results/" + c.name);
+  c.output.interval = static_cast<int>(o.integer("interval", c.output.interval));
+  if (c.output.interval < 1)
+    o.fail("interval", "must be >= 1");
+  c.output.fields = o.strings("fields", c.output.fields);
+  for (const std::string& f : c.output.fields)
+    if (std::find(output_fields.begin(), output_fields.end(), f)
+        == output_fields.end())
+      o.fail("fields", "unknown field \"" + f + "\"");
+  o.finish();
+
+  c.qoi = read_qoi(r.table("qoi"), c.physics);
+
+  TableReader petsc = r.table("petsc");
+  for (const std::string& prefix : petsc.keys())
+  {
+    TableReader p = petsc.table(prefix);
+    if (!p.present())
+      petsc.fail(prefix, "expected a table of options for prefix '" + prefix
+                             + "'");
+    for (const std::string& k : p.keys())
+      c.petsc[prefix][k] = p.has(k) ? p.string(k) : "";
+    p.finish();
+  }
+
+  // Every boundary the enabled physics needs must be given.
+  auto need = [&](const char* tag, const char* why)
+  {
+    if (!c.boundary(tag))
+      r.fail("boundary", std::string("missing [boundary.") + tag + "] (" + why
+                             + ")");
+  };
+  if (c.physics.fluid)
+  {
+    need("inlet", "the fluid needs an inflow");
+    need("outlet", "the fluid needs an outflow");
+    need("fsi", "the fluid needs a wall condition");
+  }
+  if (c.physics.solid)
+    need("fsi", "the solid needs a load on Γ_FSI");
+  r.finish();
+  return c;
+}
+} // namespace
+
+const BoundaryCondition* Case::boundary(const std::string& tag) const
+{
+  for (auto& b : boundaries)
+    if (b.tag == tag)
+      return &b;
+  return nullptr;
+}
+
+Case parse_case_text(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides,
+                     const fs::path& base_dir)
+{
+  toml::table root;
+  try
+  {
+    root = toml::parse(text, name);
+  }
+  catch (const toml::parse_error& e)
+  {
+    std::ostringstream s;
+    s << name << ":" << e.source().begin.line << ":" << e.source().begin.column
+      << ": TOML syntax error: " << e.description();
+    throw ConfigError(s.str());
+  }
+  return parse_tree(root, name, overrides, base_dir);
+}
+
+Case parse_case(const fs::path& file, const std::vector<std::string>& overrides)
+{
+  std::ifstream in(file);
+  if (!in)
+    throw ConfigError(file.string() + ": cannot open the case file");
+  std::stringstream text;
+  text << in.rdbuf();
+  Case c = parse_case_text(text.str(), file.string(), overrides,
+                           file.has_parent_path() ? file.parent_path()
+                                                  : fs::path("."));
+  c.file = file;
+  return c;
+}
+
+void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
+                const std::vector<std::int32_t>& fluid_facet_tags,
+                const std::vector<std::int32_t>& solid_facet_tags)
+{
+  auto has = [](const std::vector<std::int32_t>& v, std::int32_t t)
+  { return std::find(v.begin(), v.end(), t) != v.end(); };
+  const std::string file = c.file.empty() ? c.name : c.file.string();
+  for (const BoundaryCondition& bc : c.boundaries)
+  {
+    const bool fluid_side = tags::is_fluid_facet(bc.tag_value) && c.physics.fluid;
+    const bool solid_side = tags::is_solid_facet(bc.tag_value) && c.physics.solid;
+    if ((fluid_side && !has(fluid_facet_tags, bc.tag_value))
+        || (solid_side && !has(solid_facet_tags, bc.tag_value)))
+    {
+      throw ConfigError(file + ": boundary." + bc.tag
+                        + ": the mesh has no facets tagged '" + bc.tag + "'");
+    }
+  }
+  if (c.physics.fluid)
+    for (std::int32_t t : fluid_facet_tags)
+      if (!c.boundary(std::string(tags::name_of(tags::facet_names, t))))
+        throw ConfigError(file + ": boundary: the mesh's fluid facets tagged '"
+                          + std::string(tags::name_of(tags::facet_names, t))
+                          + "' have no [boundary." + std::string(tags::name_of(tags::facet_names, t)) + "]");
+  if (c.physics.solid)
+  {
+    for (std::int32_t t : cell_tags)
+    {
+      if (tags::is_fluid_cell(t))
+        continue;
+      std::string name(tags::name_of(tags::cell_names, t));
+      if (!c.solid.youngs_modulus.count(name))
+        throw ConfigError(file + ": solid.youngs_modulus: no modulus for the "
+                          "mesh's '" + name + "' cells");
+    }
+    if (!has(cell_tags, tags::artery) && !has(cell_tags, tags::aneurysm))
+      throw ConfigError(file + ": physics.solid: the mesh has no solid cells");
+  }
+  if (c.physics.fluid && !has(cell_tags, tags::fluid) && !has(cell_tags, tags::sac))
+    throw ConfigError(file + ": physics.fluid: the mesh has no fluid cells");
+}
+
+std::string to_toml(const Case& c)
+{
+  std::ostringstream s;
+  s << "# Effective configuration of case '" << c.name
+    << "' (every value used, defaults included)\n"
+    << c.effective << "\n";
+  return s.str();
+}
+} // namespace anxfsi::config

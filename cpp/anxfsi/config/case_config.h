@@ -1,0 +1,221 @@
+// The one configuration model: a case file (TOML) parsed into typed,
+// validated sections. Physical values are SI; generator geometry is in the
+// mesh's length unit (mm by default). docs/case-files.md lists every key.
+#pragma once
+
+#include "anxfsi/config/table_reader.h"
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace anxfsi::config
+{
+/// [mesh]: a generated member of the benchmark family or a user file.
+struct MeshSection
+{
+  std::string family = "aneurysm"; ///< "aneurysm", "tube" or "file"
+  std::string level = "coarse";    ///< generator level (family-specific)
+  std::filesystem::path file;      ///< family "file": a .msh or a .xdmf
+  std::string length_unit = "mm";  ///< "m", "cm" or "mm"
+  double length_scale = 1e-3;      ///< metres per length unit
+  /// Generator geometry overrides ([mesh.geometry]), in the length unit.
+  std::map<std::string, double> geometry;
+  /// Generator size overrides ([mesh.sizes]): core_size, bl_first_layer,
+  /// bl_total, bl_growth (the last without unit), solid_layers.
+  std::map<std::string, double> sizes;
+  /// Dome substituted for the sphere: "" (sphere), a synthetic dome name
+  /// ("ellipsoid", "tilted", "bleb") or the path of a closed STL surface.
+  std::string dome;
+  /// Where generated meshes are cached ("" = $ANXFSI_MESH_CACHE or
+  /// ~/.cache/anxfsi/meshes).
+  std::filesystem::path cache_dir;
+};
+
+/// [physics]: which blocks are built. A rigid case builds only the fluid.
+struct PhysicsSection
+{
+  bool fluid = true;
+  bool solid = false;
+  bool mesh_motion = false;
+  bool coupling = false;
+};
+
+/// [fluid.carreau_yasuda]: mu(g) = mu_inf + (mu_0 - mu_inf)(1+(lambda g)^a)^((n-1)/a)
+struct CarreauYasuda
+{
+  double mu_0 = 0.056;     ///< Pa s
+  double mu_inf = 0.00345; ///< Pa s
+  double lambda = 1.902;   ///< s
+  double n = 0.22;
+  double a = 1.25;
+};
+
+/// [fluid]
+struct FluidSection
+{
+  double density = 1000.0;                    ///< kg/m3
+  std::string viscosity_model = "carreau_yasuda"; ///< or "newtonian"
+  double viscosity = 0.00345;                 ///< Pa s, Newtonian model
+  CarreauYasuda carreau_yasuda;
+  int bdf_order = 2; ///< 1 or 2
+};
+
+/// [solid]
+struct SolidSection
+{
+  double density = 1200.0;     ///< kg/m3 (reference configuration)
+  double poisson_ratio = 0.45; ///< in (-1, 0.5)
+  /// Young's modulus [Pa] per cell tag name ([solid.youngs_modulus]).
+  std::map<std::string, double> youngs_modulus{{"artery", 6.9e6},
+                                               {"aneurysm", 0.69e6}};
+  int bdf_order = 2;                ///< 1 or 2
+  std::string analysis = "dynamic"; ///< or "quasi_static" (solid-only runs)
+  int load_steps = 10;              ///< quasi-static load increments
+};
+
+/// A flow-rate waveform Q(t) [m3/s].
+struct Waveform
+{
+  std::string kind = "ica_fourier"; ///< "ica_fourier", "csv" or "constant"
+  std::filesystem::path csv;        ///< kind "csv": columns t [s], Q [m3/s]
+  double flow_rate = 0;             ///< kind "constant" [m3/s]
+  double q_min = 1.6398e-6;         ///< kind "ica_fourier": range [m3/s]
+  double q_max = 4.0142e-6;
+  double period = 0.8;     ///< s
+  double peak_time = 1.08; ///< s, time of the maximum
+  double ramp_time = 0.2;  ///< s, linear ramp from 0
+  /// Fourier coefficients of the normalised shape (a_k, b_k, k = 1..); the
+  /// default is the ICA shape of the spec.
+  std::vector<double> cos_coefficients;
+  std::vector<double> sin_coefficients;
+};
+
+/// [boundary.<facet tag name>]
+struct BoundaryCondition
+{
+  std::string tag;        ///< facet tag name
+  std::int32_t tag_value; ///< its number (tags::Facet)
+  /// Fluid: "parabolic_inflow", "pressure", "resistance", "no_slip", "fsi".
+  /// Solid: "clamped", "traction_free", "pressure", "fsi".
+  std::string type;
+  Waveform waveform;               ///< parabolic_inflow
+  double p0 = -3683.0;             ///< resistance: Pa
+  double resistance = 2.246e9;     ///< resistance: Pa s/m3
+  double backflow_stabilisation = 1.0; ///< resistance/pressure outlets
+  double pressure = 0;             ///< pressure: Pa
+  double pressure_end_time = -1;   ///< pressure: s, < 0 = for all time
+  std::string where;               ///< file:line of the section
+};
+
+/// [time]
+struct TimeSection
+{
+  double dt = 5e-3;   ///< s
+  double t_end = 1.8; ///< s
+};
+
+/// [coupling]: partitioned Dirichlet–Neumann fixed point.
+struct CouplingSection
+{
+  std::string method = "aitken"; ///< "aitken", "iqn_ils" or "constant"
+  double omega = 0.1;             ///< first (or constant) relaxation
+  double tolerance = 1e-7;        ///< m, RMS interface residual
+  int max_iterations = 50;
+  int iqn_reuse = 0;              ///< past steps kept by IQN-ILS
+  double iqn_filter = 1e-8;       ///< QR filtering threshold
+  std::string predictor = "linear"; ///< or "constant"
+};
+
+/// [mesh_motion]
+struct MeshMotionSection
+{
+  /// d is replaced by d + distance_regularisation [m] in gamma = 1/d^2.
+  double distance_regularisation = 1e-5;
+};
+
+/// [output]
+struct OutputSection
+{
+  std::filesystem::path directory; ///< "" = results/<case name>
+  int interval = 1;                ///< steps between field outputs
+  std::vector<std::string> fields{"velocity", "pressure"};
+};
+
+/// [[qoi.line_probe]]: field values along a segment at given times.
+struct LineProbe
+{
+  std::string name;
+  std::array<double, 3> start{}; ///< m
+  std::array<double, 3> end{};   ///< m
+  int points = 101;
+  std::vector<double> times; ///< s
+};
+
+/// [[qoi.point_probe]]: a point's displacement/velocity at every step.
+struct PointProbe
+{
+  std::string name;
+  std::array<double, 3> x{}; ///< m
+};
+
+/// [qoi]: computed only when asked.
+struct QoiSection
+{
+  bool wss = false;       ///< wall shear stress field
+  bool tawss_osi = false; ///< time averages over `window`
+  std::array<double, 2> window{1.0, 1.8};
+  std::vector<double> snapshot_times{1.08}; ///< WSS snapshots (systole)
+  bool time_series = true; ///< t, Q_in, Q_out, P_out, ... CSV
+  bool sac_volume = false;
+  bool wall_displacement = false;
+  std::vector<LineProbe> line_probes;
+  std::vector<PointProbe> point_probes;
+};
+
+/// A whole case.
+struct Case
+{
+  std::filesystem::path file; ///< the case file ("" for a string)
+  std::string name;
+  std::string description;
+  MeshSection mesh;
+  PhysicsSection physics;
+  FluidSection fluid;
+  SolidSection solid;
+  std::vector<BoundaryCondition> boundaries;
+  TimeSection time;
+  CouplingSection coupling;
+  MeshMotionSection mesh_motion;
+  OutputSection output;
+  QoiSection qoi;
+  /// [petsc.<prefix>] options, e.g. petsc.fluid_.ksp_type = "gmres".
+  std::map<std::string, std::map<std::string, std::string>> petsc;
+  /// Every value used, defaults included, as TOML (written to the output).
+  toml::table effective;
+
+  /// The boundary condition of a facet tag, or nullptr.
+  const BoundaryCondition* boundary(const std::string& tag) const;
+};
+
+/// Parse and validate a case file. `overrides` are "section.key=value"
+/// strings (value in TOML syntax; bare words are strings) applied first.
+/// @throws ConfigError naming the file, line and key
+Case parse_case(const std::filesystem::path& file,
+                const std::vector<std::string>& overrides = {});
+
+/// Same, from text (`name` stands for the file in messages).
+Case parse_case_text(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides = {},
+                     const std::filesystem::path& base_dir = ".");
+
+/// Check the case against the tags a mesh actually has.
+/// @throws ConfigError naming the boundary or material whose tag is missing
+void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
+                const std::vector<std::int32_t>& fluid_facet_tags,
+                const std::vector<std::int32_t>& solid_facet_tags);
+
+/// The effective configuration as TOML text.
+std::string to_toml(const Case& c);
+} // namespace anxfsi::config

@@ -1,0 +1,93 @@
+// Typed, validated access to one TOML table of a case file: every error
+// names the file, line and full key; keys nobody read are reported unknown.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace anxfsi::config
+{
+/// A case-file error. what() is "FILE:LINE:COL: KEY: problem".
+class ConfigError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads values from a toml::table under a dotted key prefix, checking type
+/// and range, and remembering which keys were read so that `finish()` can
+/// reject the rest as unknown (the usual cause: a typo).
+class TableReader
+{
+public:
+  /// @param[in] table the table (may be null: an absent section)
+  /// @param[in] prefix dotted path of the table ("fluid.carreau_yasuda")
+  /// @param[in] file the case file's name, for messages
+  /// @param[in] effective where the values read (defaults included) are
+  /// recorded: the effective configuration (may be null)
+  TableReader(const toml::table* table, std::string prefix, std::string file,
+              toml::table* effective = nullptr);
+
+  /// True if the table was present in the file.
+  bool present() const { return _table != nullptr; }
+  /// True if `key` is set.
+  bool has(const std::string& key) const;
+
+  double number(const std::string& key, double fallback);
+  double number(const std::string& key); ///< required
+  std::int64_t integer(const std::string& key, std::int64_t fallback);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key, const std::string& fallback);
+  std::string string(const std::string& key); ///< required
+  /// A string that must be one of `choices`.
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices);
+  /// An array of numbers of the given length (any length if 0).
+  std::vector<double> numbers(const std::string& key,
+                              const std::vector<double>& fallback,
+                              std::size_t length = 0);
+  std::vector<std::string> strings(const std::string& key,
+                                   const std::vector<std::string>& fallback);
+
+  /// A sub-table (absent sub-tables give a reader with present() false).
+  TableReader table(const std::string& key);
+  /// An array of tables ([[key]]), one reader each.
+  std::vector<TableReader> tables(const std::string& key);
+  /// The keys of this table, in file order (marks none as read).
+  std::vector<std::string> keys() const;
+
+  /// Range checks on a value already read; they fail naming `key`.
+  double positive(const std::string& key, double value) const;
+  double non_negative(const std::string& key, double value) const;
+  double in_range(const std::string& key, double value, double lo,
+                  double hi) const; ///< open interval (lo, hi)
+
+  /// Fail with a message about `key` (at its line if it is set).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  /// Reject every key that was not read.
+  void finish() const;
+
+  const std::string& prefix() const { return _prefix; }
+  const std::string& file() const { return _file; }
+
+private:
+  const toml::node* node(const std::string& key) const;
+  std::string where(const toml::node* n) const;
+  std::string full(const std::string& key) const;
+  [[noreturn]] void wrong_type(const std::string& key, const std::string& expected) const;
+
+  template <typename T>
+  void record(const std::string& key, const T& value) const;
+
+  const toml::table* _table;
+  toml::table* _effective;
+  std::string _prefix;
+  std::string _file;
+  mutable std::set<std::string> _read;
+};
+} // namespace anxfsi::config

@@ -1,0 +1,199 @@
+// Counts, tagged measures and element quality of tetrahedral meshes.
+#include "anxfsi/core/mesh_measures.h"
+#include <array>
+#include <cmath>
+#include <dolfinx/common/IndexMap.h>
+#include <numbers>
+
+namespace anxfsi
+{
+namespace
+{
+using Vec = std::array<double, 3>;
+Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec cross(const Vec& a, const Vec& b)
+{
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+          a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec& a) { return std::sqrt(dot(a, a)); }
+
+/// Coordinates of the nodes of cell c.
+std::array<Vec, 4> cell_points(const dolfinx::mesh::Mesh& mesh, std::int32_t c)
+{
+  const auto& dofmap = mesh.geometry().dofmap();
+  std::span<const double> x = mesh.geometry().x();
+  auto nodes = dofmap.links(c);
+  std::array<Vec, 4> p;
+  for (int i = 0; i < 4; ++i)
+    p[i] = {x[3 * nodes[i]], x[3 * nodes[i] + 1], x[3 * nodes[i] + 2]};
+  return p;
+}
+
+double signed_volume(const std::array<Vec, 4>& p)
+{
+  return dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0;
+}
+
+template <typename T>
+void sum_maps(MPI_Comm comm, std::map<std::int32_t, T>& m, MPI_Datatype type)
+{
+  // Tags are few: gather all keys, then reduce a dense vector.
+  std::vector<std::int32_t> keys;
+  for (auto& [k, v] : m)
+    keys.push_back(k);
+  int n = keys.size(), size;
+  MPI_Comm_size(comm, &size);
+  std::vector<int> counts(size), displs(size + 1, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 0; r < size; ++r)
+    displs[r + 1] = displs[r] + counts[r];
+  std::vector<std::int32_t> all(displs[size]);
+  MPI_Allgatherv(keys.data(), n, MPI_INT32_T, all.data(), counts.data(),
+                 displs.data(), MPI_INT32_T, comm);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  std::vector<T> local(all.size(), T(0)), global(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (auto it = m.find(all[i]); it != m.end())
+      local[i] = it->second;
+  MPI_Allreduce(local.data(), global.data(), all.size(), type, MPI_SUM, comm);
+  m.clear();
+  for (std::size_t i = 0; i < all.size(); ++i)
+    m[all[i]] = global[i];
+}
+} // namespace
+
+std::vector<double> signed_cell_volumes(const dolfinx::mesh::Mesh& mesh)
+{
+  const int tdim = mesh.topology().dim();
+  auto map = mesh.topology().index_map(tdim);
+  const std::int32_t n = map->size_local() + map->num_ghosts();
+  std::vector<double> v(n);
+  for (std::int32_t c = 0; c < n; ++c)
+    v[c] = signed_volume(cell_points(mesh, c));
+  return v;
+}
+
+ElementQuality element_quality(const dolfinx::mesh::Mesh& mesh)
+{
+  MPI_Comm comm = mesh.comm();
+  auto map = mesh.topology().index_map(3);
+  const std::int32_t n = map->size_local();
+  ElementQuality q;
+  q.min_volume = std::numeric_limits<double>::max();
+  std::int64_t positive = 0, negative = 0;
+  double shape_sum = 0;
+  // The two faces meeting at edge (i, j) are those not containing k and l.
+  constexpr std::array<std::array<int, 4>, 6> edges{
+      {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2},
+       {2, 3, 0, 1}}};
+  for (std::int32_t c = 0; c < n; ++c)
+  {
+    auto p = cell_points(mesh, c);
+    double v = signed_volume(p);
+    (v > 0 ? positive : negative) += 1;
+    q.min_volume = std::min(q.min_volume, std::abs(v));
+    double l2 = 0;
+    for (auto [i, j, k, l] : edges)
+    {
+      Vec e = sub(p[j], p[i]);
+      l2 += dot(e, e);
+      // Dihedral angle at edge ij between faces (i, j, k) and (i, j, l).
+      Vec nk = cross(e, sub(p[k], p[i])), nl = cross(e, sub(p[l], p[i]));
+      double cosine = dot(nk, nl) / (norm(nk) * norm(nl));
+      double angle = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180
+                     / std::numbers::pi;
+      q.min_dihedral_deg = std::min(q.min_dihedral_deg, angle);
+      q.max_dihedral_deg = std::max(q.max_dihedral_deg, angle);
+    }
+    double shape = 12 * std::pow(3 * std::abs(v), 2.0 / 3.0) / l2;
+    q.min_shape = std::min(q.min_shape, shape);
+    shape_sum += shape;
+  }
+  std::int64_t counts[2] = {positive, negative}, total[2];
+  MPI_Allreduce(counts, total, 2, MPI_INT64_T, MPI_SUM, comm);
+  q.num_inverted = std::min(total[0], total[1]);
+  double mins[3] = {q.min_dihedral_deg, q.min_shape, q.min_volume}, gmins[3];
+  MPI_Allreduce(mins, gmins, 3, MPI_DOUBLE, MPI_MIN, comm);
+  q.min_dihedral_deg = gmins[0];
+  q.min_shape = gmins[1];
+  q.min_volume = gmins[2];
+  MPI_Allreduce(MPI_IN_PLACE, &q.max_dihedral_deg, 1, MPI_DOUBLE, MPI_MAX, comm);
+  double sum = 0;
+  MPI_Allreduce(&shape_sum, &sum, 1, MPI_DOUBLE, MPI_SUM, comm);
+  q.mean_shape = sum / (total[0] + total[1]);
+  return q;
+}
+
+MeshMeasures measure(const TaggedMesh& m)
+{
+  m.mesh->topology_mutable().create_entities(2);
+  m.mesh->topology_mutable().create_connectivity(2, 0);
+  m.mesh->topology_mutable().create_connectivity(2, 3);
+  const dolfinx::mesh::Mesh& mesh = *m.mesh;
+  MPI_Comm comm = mesh.comm();
+  MeshMeasures r;
+  auto cmap = mesh.topology().index_map(3);
+  r.num_cells = cmap->size_global();
+  r.num_vertices = mesh.topology().index_map(0)->size_global();
+
+  std::vector<double> volume = signed_cell_volumes(mesh);
+  const std::int32_t num_owned = cmap->size_local();
+  double total = 0;
+  for (std::int32_t c = 0; c < num_owned; ++c)
+    total += std::abs(volume[c]);
+  MPI_Allreduce(&total, &r.volume, 1, MPI_DOUBLE, MPI_SUM, comm);
+
+  if (m.cell_tags)
+  {
+    auto cells = m.cell_tags->indices();
+    auto values = m.cell_tags->values();
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (cells[i] < num_owned)
+      {
+        r.cells_per_tag[values[i]] += 1;
+        r.volume_per_tag[values[i]] += std::abs(volume[cells[i]]);
+      }
+  }
+  if (m.facet_tags)
+  {
+    auto fmap = mesh.topology().index_map(2);
+    auto f2v = mesh.topology().connectivity(2, 0);
+    auto c2v = mesh.topology().connectivity(3, 0);
+    auto f2c = mesh.topology().connectivity(2, 3);
+    std::span<const double> x = mesh.geometry().x();
+    const auto& dofmap = mesh.geometry().dofmap();
+    auto facets = m.facet_tags->indices();
+    auto values = m.facet_tags->values();
+    for (std::size_t i = 0; i < facets.size(); ++i)
+    {
+      const std::int32_t f = facets[i];
+      if (f >= fmap->size_local())
+        continue;
+      // Vertex -> geometry node through an attached cell (P1: same order).
+      const std::int32_t c = f2c->links(f)[0];
+      auto cv = c2v->links(c);
+      auto nodes = dofmap.links(c);
+      std::array<Vec, 3> p;
+      auto fv = f2v->links(f);
+      for (int j = 0; j < 3; ++j)
+      {
+        auto pos = std::find(cv.begin(), cv.end(), fv[j]) - cv.begin();
+        std::int32_t node = nodes[pos];
+        p[j] = {x[3 * node], x[3 * node + 1], x[3 * node + 2]};
+      }
+      r.facets_per_tag[values[i]] += 1;
+      r.area_per_tag[values[i]]
+          += 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+    }
+  }
+  sum_maps(comm, r.cells_per_tag, MPI_INT64_T);
+  sum_maps(comm, r.volume_per_tag, MPI_DOUBLE);
+  sum_maps(comm, r.facets_per_tag, MPI_INT64_T);
+  sum_maps(comm, r.area_per_tag, MPI_DOUBLE);
+  r.quality = element_quality(mesh);
+  return r;
+}
+} // namespace anxfsi

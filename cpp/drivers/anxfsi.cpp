@@ -1,0 +1,219 @@
+// anxfsi: the command-line front end. Subcommands:
+//   anxfsi mesh   generate a member of the benchmark family (or convert a .msh)
+//   anxfsi info   counts, DOFs, tagged measures and quality of a domain
+//   anxfsi run    run a case file
+// Run any of them with --help. Exit codes: 0 success, 1 run failure,
+// 2 bad input (case file, options, mesh), 3 capability not built yet.
+#include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/run_case.h"
+#include "anxfsi/app/summary.h"
+#include <CLI/CLI.hpp>
+#include <dolfinx/common/log.h>
+#include <iostream>
+#include <petscsys.h>
+
+namespace
+{
+using namespace anxfsi;
+namespace fs = std::filesystem;
+
+bool is_root()
+{
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+}
+
+/// The [mesh] section of a case file, or one made from command-line flags
+/// (validated by the same code as a case file).
+config::MeshSection mesh_section(const std::string& case_file,
+                                 const std::string& family,
+                                 const std::string& level,
+                                 const std::string& dome,
+                                 const std::string& from,
+                                 const std::vector<std::string>& sets)
+{
+  if (!case_file.empty())
+    return config::parse_case(case_file, sets).mesh;
+  std::string text = "[physics]\nfluid = true\n[boundary.inlet]\n"
+                     "type = \"parabolic_inflow\"\n[boundary.outlet]\n"
+                     "type = \"resistance\"\n[boundary.fsi]\n"
+                     "type = \"no_slip\"\n[mesh]\n";
+  if (!from.empty())
+    text += "family = \"file\"\nfile = \"" + fs::absolute(from).string() + "\"\n";
+  else
+  {
+    text += "family = \"" + family + "\"\n";
+    if (!level.empty())
+      text += "level = \"" + level + "\"\n";
+    if (!dome.empty())
+      text += "dome = \"" + dome + "\"\n";
+  }
+  std::vector<std::string> mesh_sets;
+  for (auto& s : sets)
+    mesh_sets.push_back(s.rfind("mesh.", 0) == 0 ? s : "mesh." + s);
+  return config::parse_case_text(text, "command line", mesh_sets,
+                                 fs::current_path())
+      .mesh;
+}
+
+int mesh_command(const std::string& case_file, const std::string& family,
+                 const std::string& level, const std::string& dome,
+                 const std::string& from, const std::vector<std::string>& sets,
+                 const std::string& output)
+{
+  config::MeshSection m = mesh_section(case_file, family, level, dome, from, sets);
+  fs::path stem = output;
+  if (stem.empty())
+    stem = app::provide_domain_file(MPI_COMM_WORLD, m);
+  else
+  {
+    if (stem.extension() == ".xdmf")
+      stem.replace_extension();
+    std::string error;
+    if (is_root())
+    {
+      try
+      {
+        write_domain(stem, app::generate_domain(m));
+      }
+      catch (const std::exception& e)
+      {
+        error = e.what();
+      }
+    }
+    int n = error.size();
+    MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    error.resize(n);
+    MPI_Bcast(error.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
+    if (!error.empty())
+      throw std::runtime_error(error);
+  }
+  Domain d = read_domain(MPI_COMM_WORLD, stem, {}, m.length_scale);
+  if (is_root())
+    std::cout << "wrote " << stem.string() << ".xdmf (+ .h5, .mesh.toml)\n";
+  app::print_domain_summary(std::cout, d);
+  return 0;
+}
+
+int info_command(const std::string& target, const std::vector<std::string>& sets)
+{
+  fs::path p(target);
+  fs::path stem;
+  double scale = 1e-3;
+  if (p.extension() == ".toml")
+  {
+    config::Case c = config::parse_case(p, sets);
+    stem = app::provide_domain_file(MPI_COMM_WORLD, c.mesh);
+    scale = c.mesh.length_scale;
+  }
+  else if (p.extension() == ".msh")
+  {
+    config::MeshSection m = mesh_section("", "", "", "", target, sets);
+    stem = app::provide_domain_file(MPI_COMM_WORLD, m);
+  }
+  else
+    stem = p.extension() == ".xdmf" ? p.parent_path() / p.stem() : p;
+  Domain d = read_domain(MPI_COMM_WORLD, stem, {}, scale);
+  if (is_root())
+    std::cout << "domain " << stem.string() << ".xdmf\n";
+  app::print_domain_summary(std::cout, d);
+  return 0;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App cli{"anxfsi: fluid-structure interaction in cerebral aneurysms "
+               "(AnXplore benchmark)"};
+  cli.require_subcommand(1);
+  cli.set_help_all_flag("--help-all", "help for every subcommand");
+  bool verbose = false;
+  cli.add_flag("-v,--verbose", verbose, "DOLFINx's own INFO log on stderr");
+
+  std::string case_file, family = "aneurysm", level, dome, from, output;
+  std::vector<std::string> sets;
+  CLI::App* mesh = cli.add_subcommand(
+      "mesh", "generate a benchmark-family mesh (or convert a gmsh .msh) to "
+              "XDMF with cell and facet tags");
+  mesh->add_option("case", case_file, "take the [mesh] section of this case file");
+  mesh->add_option("--family", family, "aneurysm or tube")->capture_default_str();
+  mesh->add_option("--level", level,
+                   "aneurysm: coarse, medium, fine, paper; tube: tiny, C, M, F");
+  mesh->add_option("--dome", dome, "ellipsoid, tilted, bleb or a closed STL");
+  mesh->add_option("--from", from, "convert this gmsh .msh (physical names = "
+                                   "tag names) instead of generating");
+  mesh->add_option("--set", sets, "mesh.key=value override, e.g. "
+                                  "mesh.geometry.neck_fillet=0.4");
+  mesh->add_option("-o,--output", output,
+                   "output stem (default: the mesh cache)");
+
+  std::string target;
+  CLI::App* info = cli.add_subcommand(
+      "info", "cells, vertices, DOFs per space, tags with their measures and "
+              "element quality of a domain");
+  info->add_option("target", target,
+                   "a domain (.xdmf), a gmsh .msh or a case file (.toml)")
+      ->required();
+  info->add_option("--set", sets, "section.key=value override (case files)");
+
+  app::RunOptions run_options;
+  CLI::App* run = cli.add_subcommand("run", "run a case file");
+  run->add_option("case", run_options.case_file, "the case file (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("-o,--output", run_options.output,
+                  "output folder (default: output.directory of the case)");
+  run->add_option("--set", run_options.overrides,
+                  "section.key=value override (repeatable), e.g. "
+                  "--set time.t_end=0.1");
+  run->add_flag("-d,--dry-run", run_options.dry_run,
+                "validate the case, print the effective configuration and "
+                "the physics blocks, run nothing");
+
+  try
+  {
+    cli.parse(argc, argv);
+  }
+  catch (const CLI::ParseError& e)
+  {
+    return cli.exit(e);
+  }
+
+  // PETSc after CLI11, so --help needs no MPI; PETSc options come from the
+  // case file, not the command line.
+  int petsc_argc = 1;
+  PetscInitialize(&petsc_argc, &argv, nullptr, nullptr);
+  loguru::g_stderr_verbosity
+      = verbose ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
+  int code = 0;
+  try
+  {
+    if (*mesh)
+      code = mesh_command(case_file, family, level, dome, from, sets, output);
+    else if (*info)
+      code = info_command(target, sets);
+    else if (*run)
+      code = app::run_case(MPI_COMM_WORLD, run_options);
+  }
+  catch (const config::ConfigError& e)
+  {
+    if (is_root())
+      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    code = 2;
+  }
+  catch (const app::NotAvailable& e)
+  {
+    if (is_root())
+      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    code = 3;
+  }
+  catch (const std::exception& e)
+  {
+    if (is_root())
+      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    code = 1;
+  }
+  PetscFinalize();
+  return code;
+}

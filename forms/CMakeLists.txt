@@ -1,0 +1,25 @@
+# Every forms/<name>.py is a UFL file compiled by FFCx into C kernels at build
+# time, into its own static library anxfsi_form_<name> (so one component's
+# forms never block another's build). Files starting with "_" are shared
+# UFL helpers imported by the forms.
+file(GLOB helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/_*.py)
+file(GLOB forms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.py)
+foreach(form ${forms})
+  get_filename_component(name ${form} NAME_WE)
+  if(name MATCHES "^_")
+    continue()
+  endif()
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_custom_command(
+    OUTPUT ${out}/${name}.c ${out}/${name}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}
+            ${ANXFSI_PYTHON} -m ffcx ${form} -o ${out}
+    DEPENDS ${form} ${helpers}
+    COMMENT "FFCx: forms/${name}.py"
+    VERBATIM)
+  add_library(anxfsi_form_${name} STATIC ${out}/${name}.c)
+  target_include_directories(anxfsi_form_${name} PUBLIC ${out})
+  target_link_libraries(anxfsi_form_${name} PUBLIC dolfinx)
+  target_compile_options(anxfsi_form_${name} PRIVATE -O2 -w)
+endforeach()

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# One entry point from a fresh Debian bookworm machine to results:
+#   scripts/bootstrap.sh main      install, build, run the default case
+#   scripts/bootstrap.sh test      install, build, run the test suite
+#   scripts/bootstrap.sh validate  install, build, run the long validation runs
+#   scripts/bootstrap.sh bench     install, build, run the benchmarks
+#   scripts/bootstrap.sh build     install and build only
+# Installing is idempotent: packages already present are not touched.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${ANXFSI_BUILD_DIR:-$here/build}
+jobs=${ANXFSI_JOBS:-$(nproc)}
+
+# Debian packages the project needs (and nothing from any other registry).
+packages=(
+  build-essential cmake pkg-config git
+  fenicsx libdolfinx-dev python3-ffcx python3-ufl python3-basix python3-numpy
+  gmsh libgmsh-dev
+  libtomlplusplus-dev libcli11-dev libgtest-dev
+  openmpi-bin python3-matplotlib python3-h5py
+)
+
+install_packages() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" ||
+      missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "anxfsi: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo=sudo
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q \
+      --no-install-recommends "${missing[@]}"
+  fi
+}
+
+# Open MPI refuses root without these; harmless otherwise.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+# One thread per rank: the two cores belong to the MPI ranks.
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+
+configure_and_build() {
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j "$jobs"
+}
+
+cmd=${1:-main}
+shift || true
+install_packages
+configure_and_build
+case "$cmd" in
+  build) ;;
+  main)
+    exec "$here/scripts/run-main.sh" "$@" ;;
+  test)
+    cd "$build" && ctest --output-on-failure -LE long -j "$jobs" "$@" ;;
+  validate)
+    cd "$build" && ctest --output-on-failure -L long "$@" ;;
+  bench)
+    exec "$here/scripts/run-bench.sh" "$@" ;;
+  *)
+    echo "usage: scripts/bootstrap.sh main|test|validate|bench|build" >&2
+    exit 2 ;;
+esac
