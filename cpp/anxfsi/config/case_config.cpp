@@ -42,12 +42,12 @@ void apply_override(toml::table& root, const std::string& text)
   toml::table holder;
   try
   {
-    holder = toml::parse("v = " + value);
+    holder = toml::parse("v = " + value, "--set " + text);
   }
   catch (const toml::parse_error&)
   {
-    holder = toml::table{};
-    holder.insert("v", value);
+    holder = toml::parse("v = \"\"", "--set " + text);
+    holder.insert_or_assign("v", value);
   }
 
   toml::table* t = &root;
@@ -498,14 +498,13 @@ const BoundaryCondition* Case::boundary(const std::string& tag) const
   return nullptr;
 }
 
-Case parse_case_text(const std::string& text, const std::string& name,
-                     const std::vector<std::string>& overrides,
-                     const fs::path& base_dir)
+namespace
 {
-  toml::table root;
+toml::table parse_toml(const std::string& text, const std::string& name)
+{
   try
   {
-    root = toml::parse(text, name);
+    return toml::parse(text, name);
   }
   catch (const toml::parse_error& e)
   {
@@ -514,6 +513,64 @@ Case parse_case_text(const std::string& text, const std::string& name,
       << ": TOML syntax error: " << e.description();
     throw ConfigError(s.str());
   }
+}
+
+/// Copy `child` over `base`: tables merge key by key, anything else
+/// replaces.
+void merge_into(toml::table& base, const toml::table& child)
+{
+  for (auto& [key, value] : child)
+  {
+    toml::node* existing = base.get(key);
+    if (existing && existing->is_table() && value.is_table())
+      merge_into(*existing->as_table(), *value.as_table());
+    else
+      base.insert_or_assign(key, value);
+  }
+}
+
+/// Resolve `[case] extends = "base.toml"` chains (relative to the file that
+/// names them): the base is read first and the file's own values win.
+toml::table resolve_extends(toml::table root, const fs::path& base_dir,
+                            std::vector<fs::path>& chain)
+{
+  toml::node* ext = root.at_path("case.extends").node();
+  if (!ext)
+    return root;
+  auto name = ext->value_exact<std::string>();
+  const auto& src = ext->source();
+  std::string where = (src.path ? *src.path : std::string("case")) + ":"
+                      + std::to_string(src.begin.line) + ":"
+                      + std::to_string(src.begin.column) + ": case.extends: ";
+  if (!name)
+    throw ConfigError(where + "expected a file name");
+  fs::path file = fs::path(*name).is_absolute() ? fs::path(*name)
+                                                : base_dir / *name;
+  for (auto& seen : chain)
+    if (fs::exists(file) && fs::equivalent(seen, file))
+      throw ConfigError(where + "circular extends through " + file.string());
+  std::ifstream in(file);
+  if (!in)
+    throw ConfigError(where + "cannot open " + file.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  chain.push_back(file);
+  toml::table base = resolve_extends(parse_toml(text.str(), file.string()),
+                                     file.parent_path(), chain);
+  root["case"].as_table()->erase("extends");
+  merge_into(base, root);
+  return base;
+}
+} // namespace
+
+Case parse_case_text(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides,
+                     const fs::path& base_dir)
+{
+  std::vector<fs::path> chain;
+  if (fs::exists(name))
+    chain.push_back(name);
+  toml::table root = resolve_extends(parse_toml(text, name), base_dir, chain);
   return parse_tree(root, name, overrides, base_dir);
 }
 
@@ -578,7 +635,10 @@ std::string to_toml(const Case& c)
   std::ostringstream s;
   s << "# Effective configuration of case '" << c.name
     << "' (every value used, defaults included)\n"
-    << c.effective << "\n";
+    << toml::toml_formatter(c.effective,
+                            toml::toml_formatter::default_flags
+                                | toml::format_flags::relaxed_float_precision)
+    << "\n";
   return s.str();
 }
 } // namespace anxfsi::config

@@ -51,8 +51,13 @@ std::string TableReader::where(const toml::node* n) const
   const toml::node* at = n ? n : _table;
   if (at && at->source().begin.line > 0)
   {
-    s << _file << ":" << at->source().begin.line << ":"
-      << at->source().begin.column;
+    // Values inherited through [case] extends name their own file.
+    const auto& path = at->source().path;
+    if (path && path->rfind("--set", 0) == 0)
+      s << *path; // a command-line override: its text is the location
+    else
+      s << (path && !path->empty() ? *path : _file) << ":"
+        << at->source().begin.line << ":" << at->source().begin.column;
   }
   else if (at)
     s << "--set"; // values given on the command line have no source line
@@ -304,8 +309,16 @@ void TableReader::finish() const
   for (auto& [key, value] : *_table)
   {
     std::string k(key.str());
-    if (!_read.count(k))
-      throw ConfigError(where(&value) + ": " + full(k) + ": unknown key");
+    if (_read.count(k))
+      continue;
+    // Point at the key itself, not at its value.
+    std::string at = where(&value);
+    const auto& src = key.source();
+    if (src.begin.line > 0 && !(src.path && src.path->rfind("--set", 0) == 0))
+      at = (src.path && !src.path->empty() ? *src.path : _file) + ":"
+           + std::to_string(src.begin.line) + ":"
+           + std::to_string(src.begin.column);
+    throw ConfigError(at + ": " + full(k) + ": unknown key");
   }
 }
 } // namespace anxfsi::config

@@ -1,0 +1,241 @@
+// ctest-libs: anxfsi_config
+// Case files: every shipped case validates, overrides and inheritance work,
+// the effective configuration reparses to itself, and malformed input is
+// rejected with a message naming the file, line and key.
+#include "anxfsi/config/case_config.h"
+#include "anxfsi/core/tags.h"
+#include <filesystem>
+#include <gtest/gtest.h>
+
+using namespace anxfsi;
+using config::ConfigError;
+namespace fs = std::filesystem;
+
+namespace
+{
+// The smallest valid case: a rigid run on the default mesh.
+const std::string rigid = R"(
+[physics]
+fluid = true
+
+[boundary.inlet]
+type = "parabolic_inflow"
+
+[boundary.outlet]
+type = "resistance"
+
+[boundary.fsi]
+type = "no_slip"
+)";
+
+std::string error_of(const std::string& text,
+                     const std::vector<std::string>& sets = {})
+{
+  try
+  {
+    config::parse_case_text(text, "case.toml", sets);
+  }
+  catch (const ConfigError& e)
+  {
+    return e.what();
+  }
+  return "(accepted)";
+}
+} // namespace
+
+TEST(Config, ShippedCasesValidate)
+{
+  int n = 0;
+  for (auto& entry : fs::directory_iterator(ANXFSI_SOURCE_DIR "/cases"))
+  {
+    if (entry.path().extension() != ".toml")
+      continue;
+    SCOPED_TRACE(entry.path().string());
+    config::Case c = config::parse_case(entry.path());
+    EXPECT_EQ(c.name, entry.path().stem().string());
+    ++n;
+  }
+  EXPECT_GE(n, 15);
+}
+
+TEST(Config, InheritanceAndDefaults)
+{
+  config::Case r2 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml");
+  EXPECT_TRUE(r2.physics.coupling && r2.physics.solid && r2.physics.mesh_motion);
+  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("aneurysm"), 0.69e6);
+  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("artery"), 6.9e6);
+  EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
+  EXPECT_DOUBLE_EQ(r2.coupling.tolerance, 1e-7);
+  EXPECT_EQ(r2.boundary("inlet")->waveform.kind, "ica_fourier");
+  EXPECT_EQ(r2.boundary("outlet")->resistance, 2.246e9);
+
+  config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
+  EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at("aneurysm"), 0.345e6);
+
+  config::Case rigid_twin
+      = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml");
+  EXPECT_TRUE(rigid_twin.physics.fluid);
+  EXPECT_FALSE(rigid_twin.physics.solid || rigid_twin.physics.mesh_motion
+               || rigid_twin.physics.coupling);
+
+  config::Case pw
+      = config::parse_case(ANXFSI_SOURCE_DIR "/cases/pressure_wave_M.toml");
+  EXPECT_EQ(pw.mesh.family, "tube");
+  EXPECT_EQ(pw.mesh.level, "M");
+  EXPECT_EQ(pw.fluid.bdf_order, 1);
+  EXPECT_DOUBLE_EQ(pw.boundary("inlet")->pressure_end_time, 3e-3);
+  ASSERT_EQ(pw.qoi.point_probes.size(), 1u);
+  EXPECT_DOUBLE_EQ(pw.qoi.point_probes[0].x[2], 25e-3);
+}
+
+TEST(Config, OverridesApplyBeforeValidation)
+{
+  config::Case c = config::parse_case(
+      ANXFSI_SOURCE_DIR "/cases/R2.toml",
+      {"time.t_end=0.1", "mesh.level=medium", "solid.youngs_modulus.aneurysm=1e6",
+       "coupling.method=\"iqn_ils\"", "qoi.window=[0.0, 0.1]"});
+  EXPECT_DOUBLE_EQ(c.time.t_end, 0.1);
+  EXPECT_EQ(c.mesh.level, "medium");
+  EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at("aneurysm"), 1e6);
+  EXPECT_EQ(c.coupling.method, "iqn_ils");
+  EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
+  // An override is validated like the file and named as coming from --set.
+  std::string e = error_of(rigid, {"fluid.density=-3"});
+  EXPECT_NE(e.find("--set fluid.density=-3: fluid.density: must be > 0"),
+            std::string::npos)
+      << e;
+}
+
+TEST(Config, EffectiveConfigurationReparsesToItself)
+{
+  config::Case c = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml");
+  const std::string effective = config::to_toml(c);
+  config::Case again = config::parse_case_text(effective, "effective.toml");
+  EXPECT_EQ(config::to_toml(again).substr(effective.find('\n')),
+            effective.substr(effective.find('\n')));
+  EXPECT_DOUBLE_EQ(again.fluid.carreau_yasuda.lambda, 1.902);
+  EXPECT_EQ(again.boundaries.size(), c.boundaries.size());
+}
+
+// Each malformed case and the message it must produce.
+struct Malformed
+{
+  const char* what;
+  std::string text;
+  std::vector<std::string> sets;
+  const char* message;
+};
+
+class MalformedCase : public ::testing::TestWithParam<Malformed>
+{
+};
+
+TEST_P(MalformedCase, IsRejectedNamingTheCause)
+{
+  const Malformed& m = GetParam();
+  std::string e = error_of(m.text, m.sets);
+  EXPECT_NE(e.find(m.message), std::string::npos)
+      << m.what << "\n  expected: " << m.message << "\n  got:      " << e;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Config, MalformedCase,
+    ::testing::Values(
+        Malformed{"syntax", "[fluid\ndensity = 1\n", {}, "case.toml:1:7: TOML syntax error"},
+        Malformed{"typo in a key", rigid + "[fluid]\ndensty = 1000.0\n", {},
+                  "case.toml:14:1: fluid.densty: unknown key"},
+        Malformed{"unknown section", rigid + "[fluids]\n", {}, "fluids: unknown key"},
+        Malformed{"wrong type", rigid + "[fluid]\ndensity = \"heavy\"\n", {},
+                  "case.toml:14:11: fluid.density: expected a number, got string"},
+        Malformed{"negative density", rigid + "[fluid]\ndensity = -1.0\n", {},
+                  "fluid.density: must be > 0"},
+        Malformed{"negative modulus", rigid, {"physics.solid=true", "physics.fluid=false",
+                  "boundary={fsi={type=\"pressure\"}}", "solid.youngs_modulus.aneurysm=-1.0"},
+                  "solid.youngs_modulus.aneurysm: must be > 0"},
+        Malformed{"incompressible Poisson ratio", rigid + "[solid]\npoisson_ratio = 0.5\n", {},
+                  "solid.poisson_ratio: must lie in (-1, 0.5)"},
+        Malformed{"modulus on a fluid tag", rigid + "[solid.youngs_modulus]\nsac = 1e6\n", {},
+                  "solid.youngs_modulus.sac: not a solid cell tag"},
+        Malformed{"unknown boundary tag", rigid + "[boundary.inlett]\ntype = \"no_slip\"\n", {},
+                  "boundary.inlett: no facet tag of that name"},
+        Malformed{"bad boundary type", rigid, {"boundary.inlet.type=\"wall\""},
+                  "boundary.inlet.type: \"wall\" is not one of"},
+        Malformed{"missing outlet", "[boundary.inlet]\ntype = \"parabolic_inflow\"\n"
+                  "[boundary.fsi]\ntype = \"no_slip\"\n", {}, "missing [boundary.outlet]"},
+        Malformed{"coupling without solid", rigid, {"physics.coupling=true"},
+                  "physics.coupling: coupling needs physics.fluid and physics.solid"},
+        Malformed{"rigid wall in a coupled case", rigid,
+                  {"physics.solid=true", "physics.coupling=false"},
+                  "physics.coupling: fluid and solid without coupling"},
+        Malformed{"fsi wall without coupling", rigid, {"boundary.fsi.type=\"fsi\""},
+                  "boundary.fsi.type: type \"fsi\" needs physics.coupling = true"},
+        Malformed{"time step beyond the end", rigid + "[time]\ndt = 2.0\nt_end = 1.0\n", {},
+                  "time.dt: is larger than time.t_end"},
+        Malformed{"BDF order 3", rigid + "[fluid]\nbdf_order = 3\n", {},
+                  "fluid.bdf_order: must be 1 or 2 (got 3)"},
+        Malformed{"unknown mesh level", rigid + "[mesh]\nlevel = \"huge\"\n", {},
+                  "mesh.level: \"huge\" is not one of"},
+        Malformed{"missing mesh file", rigid + "[mesh]\nfamily = \"file\"\nfile = \"nope.msh\"\n", {},
+                  "mesh.file: no such file"},
+        Malformed{"unknown geometry parameter", rigid + "[mesh.geometry]\nneck_radius = 0.3\n", {},
+                  "mesh.geometry.neck_radius: unknown key (known:"},
+        Malformed{"reversed QoI window", rigid + "[qoi]\nwindow = [1.8, 1.0]\n", {},
+                  "qoi.window: needs 0 <= start < end"},
+        Malformed{"unknown output field", rigid + "[output]\nfields = [\"vorticity\"]\n", {},
+                  "output.fields: unknown field \"vorticity\""},
+        Malformed{"override without a value", rigid, {"fluid.density"},
+                  "--set fluid.density: expected section.key=value"},
+        Malformed{"Carreau-Yasuda thickening", rigid + "[fluid.carreau_yasuda]\nmu_inf = 0.1\n", {},
+                  "fluid.carreau_yasuda.mu_inf: must not exceed mu_0"},
+        Malformed{"inverted flow range", rigid, {"boundary.inlet.waveform.q_max=1e-7"},
+                  "boundary.inlet.waveform.q_max: must exceed q_min"},
+        Malformed{"relaxation above 1", rigid + "[coupling]\nomega = 1.5\n", {},
+                  "coupling.omega: must lie in (0, 1]"},
+        Malformed{"probe with a 2D point", rigid + "[[qoi.line_probe]]\nname = \"y\"\n"
+                  "start = [0.0, 0.0]\nend = [0.0, 1.0, 0.0]\n", {},
+                  "qoi.line_probe[0].start: expected 3 numbers, got 2"},
+        Malformed{"missing base file", "[case]\nextends = \"no_such_base.toml\"\n", {},
+                  "case.extends: cannot open"},
+        Malformed{"WSS without fluid", rigid, {"physics.fluid=false", "physics.solid=true",
+                  "boundary={fsi={type=\"pressure\"}}", "qoi.wss=true"},
+                  "qoi.wss: needs physics.fluid = true"}));
+
+TEST(Config, TagsMissingFromTheMeshAreNamed)
+{
+  config::Case c = config::parse_case_text(rigid, "case.toml");
+  using namespace anxfsi::tags;
+  EXPECT_NO_THROW(config::check_tags(c, {fluid, sac}, {inlet, outlet, fsi}, {}));
+  try
+  {
+    config::check_tags(c, {fluid}, {inlet, fsi}, {});
+    FAIL() << "a mesh without an outlet was accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(
+                  "boundary.outlet: the mesh has no facets tagged 'outlet'"),
+              std::string::npos)
+        << e.what();
+  }
+  config::Case r2 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml",
+                                       {"solid.youngs_modulus={artery=1e6}"});
+  EXPECT_THROW(
+      {
+        try
+        {
+          config::check_tags(r2, {fluid, sac, artery, aneurysm},
+                             {inlet, outlet, fsi},
+                             {fsi, exterior, clamp_inlet, clamp_outlet});
+        }
+        catch (const ConfigError& e)
+        {
+          EXPECT_NE(std::string(e.what()).find(
+                        "solid.youngs_modulus: no modulus for the mesh's "
+                        "'aneurysm' cells"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      ConfigError);
+}
