@@ -1,0 +1,575 @@
+// Boundary-layer extrusion of a lumen wall with gmsh, and the conversion of
+// the result into a tagged TetMesh.
+#include "meshing/layered_mesh.h"
+#include "anxfsi/core/tags.h"
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <deque>
+#include <gmsh.h>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace anxfsi::meshing
+{
+namespace
+{
+Point sub(const Point& a, const Point& b)
+{
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+double dot(const Point& a, const Point& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Point cross(const Point& a, const Point& b)
+{
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+          a[0] * b[1] - a[1] * b[0]};
+}
+Point node(const std::vector<double>& x, std::int64_t i)
+{
+  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+}
+double signed_volume(const std::vector<double>& x, const std::int64_t* c)
+{
+  const Point a = node(x, c[0]);
+  return dot(sub(node(x, c[1]), a),
+             cross(sub(node(x, c[2]), a), sub(node(x, c[3]), a))) /
+         6.0;
+}
+
+// A tetrahedron face as its sorted nodes, with the cell it bounds.
+struct Face
+{
+  std::array<std::int32_t, 3> nodes;
+  std::int32_t cell;
+};
+} // namespace
+
+std::vector<double> equal_layers(double total, int n)
+{
+  std::vector<double> heights;
+  for (int i = 1; i <= n; ++i)
+    heights.push_back(total * i / n);
+  return heights;
+}
+
+std::vector<double> geometric_layers(double first, double total, double growth)
+{
+  if (!(first > 0) || !(total >= first) || !(growth >= 1))
+  {
+    throw std::runtime_error("boundary layer: need 0 < first layer <= total"
+                             " and growth >= 1");
+  }
+  // Growth ratio g with first (1 + g + ... + g^(n-1)) = total.
+  auto ratio = [&](int n)
+  {
+    double lo = 1e-3, hi = 10;
+    for (int it = 0; it < 200; ++it)
+    {
+      const double g = 0.5 * (lo + hi);
+      double sum = 0, term = 1;
+      for (int i = 0; i < n; ++i, term *= g)
+        sum += term;
+      (sum * first < total ? lo : hi) = g;
+    }
+    return 0.5 * (lo + hi);
+  };
+  int best_n = 1;
+  double best_g = ratio(1);
+  for (int n = 2; n <= 60; ++n)
+  {
+    const double g = ratio(n);
+    if (std::abs(g - growth) < std::abs(best_g - growth))
+    {
+      best_n = n;
+      best_g = g;
+    }
+  }
+  std::vector<double> heights;
+  double h = first, sum = 0;
+  for (int i = 0; i < best_n; ++i, h *= best_g)
+    heights.push_back(sum += h);
+  heights.back() = total; // remove the bisection's last rounding
+  return heights;
+}
+
+LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags)
+{
+  LumenSurface wall;
+  std::unordered_map<std::size_t, std::int64_t> index;
+  for (int s : surface_tags)
+  {
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords, parametric;
+    gmsh::model::mesh::getNodes(node_tags, coords, parametric, 2, s, true,
+                                false);
+    for (std::size_t i = 0; i < node_tags.size(); ++i)
+    {
+      if (index.emplace(node_tags[i], wall.x.size() / 3).second)
+        wall.x.insert(wall.x.end(), coords.begin() + 3 * i,
+                      coords.begin() + 3 * i + 3);
+    }
+    std::vector<std::size_t> element_tags, element_nodes;
+    gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, s);
+    for (std::size_t t : element_nodes)
+      wall.triangles.push_back(index.at(t));
+  }
+  return wall;
+}
+
+void orient_outward(LumenSurface& wall, const Point& cut_axis)
+{
+  auto& tri = wall.triangles;
+  const std::size_t num_triangles = tri.size() / 3;
+  // Edge -> the triangles that use it.
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>>
+      edges;
+  for (std::size_t t = 0; t < num_triangles; ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      auto a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+      edges[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  }
+  auto has_directed_edge = [&](std::size_t t, std::int64_t a, std::int64_t b)
+  {
+    for (int k = 0; k < 3; ++k)
+      if (tri[3 * t + k] == a && tri[3 * t + (k + 1) % 3] == b)
+        return true;
+    return false;
+  };
+  // Make neighbours traverse each shared edge in opposite directions.
+  std::vector<int> state(num_triangles, 0); // 0 unseen, 1 seen
+  std::vector<std::size_t> component(num_triangles);
+  std::size_t num_components = 0;
+  for (std::size_t seed = 0; seed < num_triangles; ++seed)
+  {
+    if (state[seed])
+      continue;
+    std::deque<std::size_t> queue{seed};
+    state[seed] = 1;
+    component[seed] = num_components;
+    while (!queue.empty())
+    {
+      const std::size_t t = queue.front();
+      queue.pop_front();
+      for (int k = 0; k < 3; ++k)
+      {
+        auto a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+        auto& users = edges[{std::min(a, b), std::max(a, b)}];
+        if (users.size() > 2)
+          throw std::runtime_error("lumen surface: non-manifold edge");
+        for (std::size_t u : users)
+        {
+          if (u == t)
+            continue;
+          const bool same_direction = has_directed_edge(u, a, b);
+          if (state[u])
+          {
+            if (same_direction)
+              throw std::runtime_error("lumen surface is not orientable");
+            continue;
+          }
+          if (same_direction)
+            std::swap(tri[3 * u + 1], tri[3 * u + 2]);
+          state[u] = 1;
+          component[u] = num_components;
+          queue.push_back(u);
+        }
+      }
+    }
+    ++num_components;
+  }
+  // Enclosed volume by the divergence theorem with F = (x - (x.a) a) / 2,
+  // which has div F = 1 and no flux through planes normal to a: positive
+  // when the normals point out of the lumen.
+  std::vector<double> volume(num_components, 0.0);
+  for (std::size_t t = 0; t < num_triangles; ++t)
+  {
+    const Point p0 = node(wall.x, tri[3 * t]),
+                p1 = node(wall.x, tri[3 * t + 1]),
+                p2 = node(wall.x, tri[3 * t + 2]);
+    Point c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = (p0[k] + p1[k] + p2[k]) / 3;
+    const double ca = dot(c, cut_axis);
+    Point f;
+    for (int k = 0; k < 3; ++k)
+      f[k] = 0.5 * (c[k] - ca * cut_axis[k]);
+    volume[component[t]] += 0.5 * dot(f, cross(sub(p1, p0), sub(p2, p0)));
+  }
+  for (std::size_t t = 0; t < num_triangles; ++t)
+    if (volume[component[t]] < 0)
+      std::swap(tri[3 * t + 1], tri[3 * t + 2]);
+}
+
+namespace
+{
+// Make `surface` discrete surface 1 of the current model (node tags 1..n).
+void add_discrete_surface(const LumenSurface& surface)
+{
+  gmsh::model::addDiscreteEntity(2, 1);
+  const std::size_t n = surface.x.size() / 3;
+  std::vector<std::size_t> tags(n);
+  for (std::size_t i = 0; i < n; ++i)
+    tags[i] = i + 1;
+  gmsh::model::mesh::addNodes(2, 1, tags, surface.x);
+  std::vector<std::size_t> nodes(surface.triangles.begin(),
+                                 surface.triangles.end());
+  for (auto& v : nodes)
+    ++v;
+  gmsh::model::mesh::addElementsByType(1, 2, {}, nodes);
+}
+} // namespace
+
+LumenSurface remesh_surface(const LumenSurface& surface, double h,
+                            double feature_angle_deg)
+{
+  gmsh::model::add("anxfsi_remesh");
+  add_discrete_surface(surface);
+  gmsh::model::mesh::classifySurfaces(feature_angle_deg * M_PI / 180, true,
+                                      true, M_PI, true);
+  gmsh::model::mesh::createGeometry();
+  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::model::mesh::generate(2);
+  gmsh::vectorpair surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  std::vector<int> tags;
+  for (auto [d, s] : surfaces)
+    tags.push_back(s);
+  LumenSurface remeshed = lumen_surface_from_model(tags);
+  gmsh::model::remove();
+  return remeshed;
+}
+
+std::int64_t round_sharp_edges(LumenSurface& surface, double feature_angle_deg,
+                               double radius)
+{
+  auto& x = surface.x;
+  const auto& tri = surface.triangles;
+  const std::size_t num_nodes = x.size() / 3, num_triangles = tri.size() / 3;
+  std::vector<Point> normal(num_triangles);
+  for (std::size_t t = 0; t < num_triangles; ++t)
+  {
+    const Point p0 = node(x, tri[3 * t]);
+    Point n = cross(sub(node(x, tri[3 * t + 1]), p0),
+                    sub(node(x, tri[3 * t + 2]), p0));
+    const double l = std::sqrt(dot(n, n));
+    normal[t] = {n[0] / l, n[1] / l, n[2] / l};
+  }
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>>
+      edges;
+  for (std::size_t t = 0; t < num_triangles; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      auto a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+      edges[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  // Sharp edges by the angle between the normals of their two triangles
+  // (orientation-free: the surface need not be oriented yet).
+  const double cos_feature = std::cos(feature_angle_deg * M_PI / 180);
+  std::vector<char> fixed(num_nodes, 0), sharp(num_nodes, 0);
+  std::vector<std::vector<std::int64_t>> neighbours(num_nodes);
+  double edge_length = 0;
+  for (auto& [e, users] : edges)
+  {
+    neighbours[e.first].push_back(e.second);
+    neighbours[e.second].push_back(e.first);
+    const Point d = sub(node(x, e.first), node(x, e.second));
+    edge_length += std::sqrt(dot(d, d)) / edges.size();
+    if (users.size() != 2)
+      fixed[e.first] = fixed[e.second] = 1;
+    else if (std::abs(dot(normal[users[0]], normal[users[1]])) < cos_feature)
+      sharp[e.first] = sharp[e.second] = 1;
+  }
+  std::vector<std::int64_t> sharp_nodes, band;
+  for (std::size_t v = 0; v < num_nodes; ++v)
+    if (sharp[v])
+      sharp_nodes.push_back(v);
+  for (std::size_t v = 0; v < num_nodes && !sharp_nodes.empty(); ++v)
+  {
+    if (fixed[v])
+      continue;
+    const Point p = node(x, v);
+    for (auto w : sharp_nodes)
+    {
+      const Point d = sub(p, node(x, w));
+      if (dot(d, d) < radius * radius)
+      {
+        band.push_back(v);
+        break;
+      }
+    }
+  }
+  // Diffusion over the band needs about (width / edge)^2 sweeps.
+  const int sweeps =
+      std::max(10, static_cast<int>(std::pow(radius / edge_length, 2) * 4));
+  std::vector<double> next(x);
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+  {
+    for (auto v : band)
+    {
+      Point mean{0, 0, 0};
+      for (auto w : neighbours[v])
+        for (int k = 0; k < 3; ++k)
+          mean[k] += x[3 * w + k] / neighbours[v].size();
+      for (int k = 0; k < 3; ++k)
+        next[3 * v + k] = 0.5 * (x[3 * v + k] + mean[k]);
+    }
+    for (auto v : band)
+      for (int k = 0; k < 3; ++k)
+        x[3 * v + k] = next[3 * v + k];
+  }
+  return sharp_nodes.size();
+}
+
+TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
+                     const std::vector<CutPlane>& planes,
+                     const CellTagger& tag_cell)
+{
+  if (!(layers.core_size > 0))
+    throw std::runtime_error("layered_mesh: core size must be positive");
+  gmsh::model::add("anxfsi_layered");
+  // The wall as a discrete surface; classifySurfaces exports it to the
+  // built-in kernel, which is where extrudeBoundaryLayer works.
+  add_discrete_surface(wall);
+  gmsh::model::mesh::classifySurfaces(M_PI, true, false, M_PI, true);
+  gmsh::option::setNumber("Geometry.ExtrudeReturnLateralEntities", 0);
+  gmsh::vectorpair source;
+  gmsh::model::getEntities(source, 2);
+
+  gmsh::vectorpair solid_out, fluid_out;
+  if (!layers.wall_heights.empty())
+  {
+    std::vector<int> ones(layers.wall_heights.size(), 1);
+    gmsh::model::geo::extrudeBoundaryLayer(source, solid_out, ones,
+                                           layers.wall_heights, false, false);
+  }
+  gmsh::vectorpair core_boundary = source;
+  if (!layers.boundary_layer_heights.empty())
+  {
+    std::vector<int> ones(layers.boundary_layer_heights.size(), 1);
+    std::vector<double> inwards;
+    for (double h : layers.boundary_layer_heights)
+      inwards.push_back(-h);
+    gmsh::model::geo::extrudeBoundaryLayer(source, fluid_out, ones, inwards,
+                                           false, !layers.wall_heights.empty());
+    core_boundary.clear();
+    for (auto dt : fluid_out)
+      if (dt.first == 2)
+        core_boundary.push_back(dt);
+  }
+  gmsh::model::geo::synchronize();
+  // Close the sections of the core with plane surfaces.
+  gmsh::vectorpair rims;
+  gmsh::model::getBoundary(core_boundary, rims, true, false, false);
+  std::vector<int> rim_curves;
+  for (auto [d, c] : rims)
+    rim_curves.push_back(c);
+  std::vector<int> loops;
+  gmsh::model::geo::addCurveLoops(rim_curves, loops);
+  std::vector<int> core_surfaces;
+  for (auto [d, s] : core_boundary)
+    core_surfaces.push_back(s);
+  for (int loop : loops)
+    core_surfaces.push_back(gmsh::model::geo::addPlaneSurface({loop}));
+  const int core = gmsh::model::geo::addVolume(
+      {gmsh::model::geo::addSurfaceLoop(core_surfaces)});
+  gmsh::model::geo::synchronize();
+
+  gmsh::option::setNumber("Mesh.MeshSizeMax", layers.core_size);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+  gmsh::model::mesh::generate(3);
+
+  // Nodes and cells; solid cells first.
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false,
+                              false);
+  const std::size_t max_tag =
+      *std::max_element(node_tags.begin(), node_tags.end());
+  std::vector<std::int64_t> position(max_tag + 1, -1);
+  for (std::size_t i = 0; i < node_tags.size(); ++i)
+    position[node_tags[i]] = i;
+
+  TetMesh mesh;
+  std::vector<std::int64_t> index(max_tag + 1, -1);
+  std::vector<char> solid;
+  auto add_volume = [&](int volume, bool is_solid)
+  {
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> element_tags, element_nodes;
+    gmsh::model::mesh::getElements(types, element_tags, element_nodes, 3,
+                                   volume);
+    for (std::size_t i = 0; i < types.size(); ++i)
+    {
+      if (types[i] != 4)
+      {
+        throw std::runtime_error("layered_mesh: gmsh produced cells of type " +
+                                 std::to_string(types[i]) + " in volume " +
+                                 std::to_string(volume));
+      }
+      for (std::size_t t : element_nodes[i])
+      {
+        if (index[t] < 0)
+        {
+          index[t] = mesh.num_nodes();
+          for (int k = 0; k < 3; ++k)
+            mesh.x.push_back(coords[3 * position[t] + k]);
+        }
+        mesh.cells.push_back(index[t]);
+      }
+      solid.insert(solid.end(), element_nodes[i].size() / 4, is_solid);
+    }
+  };
+  for (auto [d, v] : solid_out)
+    if (d == 3)
+      add_volume(v, true);
+  for (auto [d, v] : fluid_out)
+    if (d == 3)
+      add_volume(v, false);
+  add_volume(core, false);
+  gmsh::model::remove();
+
+  const std::int64_t num_cells = mesh.num_cells();
+  if (mesh.num_nodes() >= std::numeric_limits<std::int32_t>::max() ||
+      4 * num_cells >= std::numeric_limits<std::int32_t>::max())
+  {
+    throw std::runtime_error("layered_mesh: mesh too large for 32-bit faces");
+  }
+  std::vector<double> volume_before(num_cells);
+  for (std::int64_t c = 0; c < num_cells; ++c)
+    volume_before[c] = signed_volume(mesh.x, &mesh.cells[4 * c]);
+
+  // Boundary faces (one cell) and fluid-solid faces (two cells of both
+  // kinds), from all cell faces sorted by their nodes.
+  std::vector<Face> faces;
+  faces.reserve(4 * num_cells);
+  for (std::int64_t c = 0; c < num_cells; ++c)
+  {
+    for (int skip = 0; skip < 4; ++skip)
+    {
+      Face f{{}, static_cast<std::int32_t>(c)};
+      int k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != skip)
+          f.nodes[k++] = static_cast<std::int32_t>(mesh.cells[4 * c + j]);
+      std::sort(f.nodes.begin(), f.nodes.end());
+      faces.push_back(f);
+    }
+  }
+  std::sort(faces.begin(), faces.end(),
+            [](const Face& a, const Face& b) { return a.nodes < b.nodes; });
+  std::vector<Face> boundary, interface;
+  for (std::size_t i = 0; i < faces.size();)
+  {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j].nodes == faces[i].nodes)
+      ++j;
+    if (j - i == 1)
+      boundary.push_back(faces[i]);
+    else if (j - i == 2)
+    {
+      if (solid[faces[i].cell] != solid[faces[i + 1].cell])
+        interface.push_back(faces[i]);
+    }
+    else
+      throw std::runtime_error("layered_mesh: a face bounds more than two"
+                               " cells (non-conforming mesh)");
+    i = j;
+  }
+  faces = {};
+
+  // Faces on a section plane: all nodes close to it, normal along it, inside
+  // its radius. The rims deviate from the plane by far less than the
+  // distance of the first interior node row (about the core size).
+  const double plane_tolerance = 0.25 * layers.core_size;
+  std::vector<int> face_plane(boundary.size(), -1);
+  std::vector<int> node_plane(mesh.num_nodes(), -1);
+  for (std::size_t f = 0; f < boundary.size(); ++f)
+  {
+    const auto& n = boundary[f].nodes;
+    const Point p0 = node(mesh.x, n[0]), p1 = node(mesh.x, n[1]),
+                p2 = node(mesh.x, n[2]);
+    Point normal = cross(sub(p1, p0), sub(p2, p0));
+    const double area2 = std::sqrt(dot(normal, normal));
+    for (std::size_t p = 0; p < planes.size(); ++p)
+    {
+      const auto& plane = planes[p];
+      bool on_plane = std::abs(dot(normal, plane.normal)) > 0.9 * area2;
+      for (const Point* q : {&p0, &p1, &p2})
+      {
+        const Point d = sub(*q, plane.centre);
+        on_plane = on_plane &&
+                   std::abs(dot(d, plane.normal)) < plane_tolerance &&
+                   dot(d, d) < plane.radius * plane.radius;
+      }
+      if (on_plane)
+      {
+        face_plane[f] = p;
+        for (auto v : n)
+          node_plane[v] = p;
+        break;
+      }
+    }
+  }
+  for (std::int64_t v = 0; v < mesh.num_nodes(); ++v)
+  {
+    if (node_plane[v] < 0)
+      continue;
+    const auto& plane = planes[node_plane[v]];
+    const double d = dot(sub(node(mesh.x, v), plane.centre), plane.normal);
+    for (int k = 0; k < 3; ++k)
+      mesh.x[3 * v + k] -= d * plane.normal[k];
+  }
+  for (std::int64_t c = 0; c < num_cells; ++c)
+  {
+    const double after = signed_volume(mesh.x, &mesh.cells[4 * c]);
+    if (after * volume_before[c] <= 0)
+    {
+      throw std::runtime_error("layered_mesh: projecting the section nodes"
+                               " onto their planes inverts cell " +
+                               std::to_string(c));
+    }
+    // Positive orientation for every cell (gmsh's extruded cells may differ).
+    if (after < 0)
+      std::swap(mesh.cells[4 * c + 2], mesh.cells[4 * c + 3]);
+  }
+
+  mesh.cell_tags.resize(num_cells);
+  for (std::int64_t c = 0; c < num_cells; ++c)
+  {
+    Point centroid{0, 0, 0};
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 3; ++k)
+        centroid[k] += 0.25 * mesh.x[3 * mesh.cells[4 * c + j] + k];
+    mesh.cell_tags[c] = tag_cell(centroid, solid[c]);
+  }
+  auto add_facet = [&](const Face& f, std::int32_t tag)
+  {
+    mesh.facets.insert(mesh.facets.end(), f.nodes.begin(), f.nodes.end());
+    mesh.facet_tags.push_back(tag);
+  };
+  for (const Face& f : interface)
+    add_facet(f, tags::fsi);
+  for (std::size_t f = 0; f < boundary.size(); ++f)
+  {
+    const bool s = solid[boundary[f].cell];
+    if (face_plane[f] >= 0)
+    {
+      const auto& plane = planes[face_plane[f]];
+      add_facet(boundary[f], s ? plane.solid_tag : plane.fluid_tag);
+    }
+    else
+      add_facet(boundary[f], s ? tags::exterior : tags::fsi);
+  }
+  return mesh;
+}
+} // namespace anxfsi::meshing

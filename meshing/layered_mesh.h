@@ -1,0 +1,101 @@
+// The layered-wall meshing method shared by every benchmark geometry: from a
+// triangulated lumen wall to one tetrahedral mesh of lumen and wall whose
+// fluid and solid cells share the lumen-wall nodes.
+#pragma once
+
+#include "anxfsi/core/tet_mesh.h"
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace anxfsi::meshing
+{
+using Point = std::array<double, 3>;
+
+/// A triangulated lumen wall (the future Γ_FSI), open where the vessel is
+/// cut by its inlet and outlet planes.
+struct LumenSurface
+{
+  std::vector<double> x;               ///< 3 coordinates per node
+  std::vector<std::int64_t> triangles; ///< 3 node indices per triangle
+};
+
+/// A plane section of the vessel: a disc of the lumen (tagged `fluid_tag`)
+/// surrounded by an annulus of the wall (tagged `solid_tag`).
+struct CutPlane
+{
+  Point centre;  ///< centre of the section, on the plane
+  Point normal;  ///< unit normal pointing out of the domain
+  double radius; ///< every face of the section lies within this of `centre`
+  std::int32_t fluid_tag;
+  std::int32_t solid_tag;
+};
+
+/// The layers extruded from the lumen wall and the size of the core mesh.
+struct LayerSpec
+{
+  /// Cumulative heights of the solid layers, outwards (empty: no wall).
+  std::vector<double> wall_heights;
+  /// Cumulative heights of the fluid boundary layers, inwards (empty: none).
+  std::vector<double> boundary_layer_heights;
+  /// Target edge length of the isotropic fluid core and of the section discs.
+  double core_size = 0;
+};
+
+/// Tag of a cell from its centroid and whether it is a wall (solid) cell.
+using CellTagger =
+    std::function<std::int32_t(const Point& centroid, bool solid)>;
+
+/// Cumulative heights of `n` equal layers of total thickness `total`.
+std::vector<double> equal_layers(double total, int n);
+
+/// Cumulative heights of a geometric boundary layer whose first layer is
+/// `first` thick and whose total is `total`. The number of layers is the one
+/// whose exact growth ratio is closest to `growth`; that ratio is then used,
+/// so both the first layer and the total are met exactly.
+std::vector<double> geometric_layers(double first, double total, double growth);
+
+/// Collect the triangles of surfaces `surface_tags` of the current gmsh
+/// model (already meshed in 2D), with shared nodes merged.
+LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags);
+
+/// Remesh a triangulated surface with triangles of size `h`, keeping its
+/// open boundaries and its feature edges (dihedral angle above
+/// `feature_angle_deg`) as curves. Used for faceted input (STL domes) whose
+/// facet edges would otherwise constrain the mesh. Needs an initialised
+/// gmsh; leaves no model behind.
+LumenSurface remesh_surface(const LumenSurface& surface, double h,
+                            double feature_angle_deg);
+
+/// Round the sharp edges of a triangulated surface (dihedral angle above
+/// `feature_angle_deg`): nodes closer than `radius` to a sharp edge are
+/// moved by Laplacian smoothing, which rounds the edge over about that
+/// width. Open boundaries stay fixed. Used as the neck "fillet" of STL
+/// domes, where OpenCASCADE cannot fillet.
+/// @return the number of sharp-edge nodes found
+std::int64_t round_sharp_edges(LumenSurface& surface, double feature_angle_deg,
+                               double radius);
+
+/// Orient all triangles consistently with normals pointing out of the
+/// lumen. `cut_axis` is the normal direction (up to sign) shared by all cut
+/// planes; it makes the enclosed-volume test independent of the open ends.
+/// @throws std::runtime_error if the surface is not orientable or an edge
+/// is shared by more than two triangles.
+void orient_outward(LumenSurface& wall, const Point& cut_axis);
+
+/// Mesh lumen and wall: extrude `layers.wall_heights` outwards (solid),
+/// `layers.boundary_layer_heights` inwards (fluid boundary layer, prisms
+/// split into tetrahedra), close the sections with plane surfaces and fill
+/// the core with isotropic tetrahedra. Nodes on the section planes are then
+/// projected onto them exactly (vertex normals at the rims are not exactly
+/// in-plane). Triangles are tagged: sections by `planes`, lumen wall fsi
+/// (fluid/solid interface, or fluid boundary without a wall), outer wall
+/// exterior. Needs an initialised gmsh; leaves a model named
+/// "anxfsi_layered" as the current one.
+/// @throws std::runtime_error if gmsh creates non-tetrahedral cells or the
+/// projection onto the planes inverts a cell.
+TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
+                     const std::vector<CutPlane>& planes,
+                     const CellTagger& tag_cell);
+} // namespace anxfsi::meshing

@@ -1,0 +1,549 @@
+// ctest-ranks: 1
+// ctest-libs: anxfsi_meshing
+// Meshing library: the benchmark geometries against their analytic
+// measures, tags, boundary closure and element shape; .msh round trip;
+// STL dome substitution.
+#include "anxfsi/core/tags.h"
+#include "meshing/benchmark_family.h"
+#include "meshing/domes.h"
+#include "meshing/gmsh_model.h"
+#include "meshing/mesh_quality.h"
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+
+using namespace anxfsi;
+using namespace anxfsi::meshing;
+
+namespace
+{
+// ---- Analytic measures of the unfilleted aneurysm lumen ----------------
+
+// Gauss-Legendre nodes and weights on [a, b].
+std::vector<std::array<double, 2>> gauss(int n, double a, double b)
+{
+  std::vector<std::array<double, 2>> rule;
+  for (int i = 1; i <= n; ++i)
+  {
+    double x = std::cos(M_PI * (i - 0.25) / (n + 0.5)), dp = 0;
+    for (int it = 0; it < 100; ++it)
+    {
+      double p0 = 1, p1 = x;
+      for (int k = 2; k <= n; ++k)
+      {
+        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-15)
+        break;
+    }
+    const double w = 2 / ((1 - x * x) * dp * dp);
+    rule.push_back({0.5 * (a + b) + 0.5 * (b - a) * x, 0.5 * (b - a) * w});
+  }
+  return rule;
+}
+
+// Volume of the half torus (tube radius rt) united with the sphere (radius
+// rs): the half torus exactly, plus the sphere's part outside it. Along a
+// line of fixed (x, z) the torus is the y-interval [a, b] (y > 0) and the
+// sphere the chord [c - s, c + s]: integrate chord minus overlap over the
+// sphere's shadow disc. The integrand has kinks where the chord ends cross
+// the torus; many Gauss points keep the error near 1e-6.
+double union_volume(const AneurysmGeometry& g, double rt, double rs)
+{
+  const double R = g.torus_radius, H = g.sphere_height;
+  double outside = 0;
+  for (auto [rho, wr] : gauss(600, 0, rs))
+    for (auto [phi, wp] : gauss(200, 0, 2 * M_PI))
+    {
+      const double x = rho * std::cos(phi), z = rho * std::sin(phi);
+      const double s = std::sqrt(rs * rs - rho * rho);
+      double chord = 2 * s;
+      if (std::abs(z) < rt)
+      {
+        const double w = std::sqrt(rt * rt - z * z);
+        const double hi2 = (R + w) * (R + w) - x * x;
+        if (hi2 > 0)
+        {
+          const double lo2 = (R - w) * (R - w) - x * x;
+          const double a = std::sqrt(std::max(lo2, 0.0)), b = std::sqrt(hi2);
+          chord -= std::max(0.0, std::min(b, H + s) - std::max(a, H - s));
+        }
+      }
+      outside += wr * wp * rho * chord;
+    }
+  return M_PI * M_PI * rt * rt * R + outside;
+}
+
+double centre_distance(const AneurysmGeometry& g, double x, double y, double z)
+{
+  return std::hypot(std::hypot(x, y) - g.torus_radius, z);
+}
+
+// Area of the union's surface: the half torus outside the sphere plus the
+// sphere outside the torus, by midpoint sums on their parametrisations.
+double union_area(const AneurysmGeometry& g, double rt, double rs)
+{
+  const double R = g.torus_radius, H = g.sphere_height;
+  const int n = 3000;
+  double area = 0;
+  for (int i = 0; i < n; ++i) // torus: u along the centreline (y > 0)
+  {
+    const double u = M_PI * (i + 0.5) / n;
+    for (int j = 0; j < n; ++j)
+    {
+      const double v = 2 * M_PI * (j + 0.5) / n;
+      const double rad = R + rt * std::cos(v);
+      const double x = rad * std::cos(u), y = rad * std::sin(u),
+                   z = rt * std::sin(v);
+      if (x * x + (y - H) * (y - H) + z * z > rs * rs)
+        area += rt * rad * (M_PI / n) * (2 * M_PI / n);
+    }
+  }
+  for (int i = 0; i < n; ++i) // sphere: polar angle from +y
+  {
+    const double t = M_PI * (i + 0.5) / n;
+    for (int j = 0; j < n; ++j)
+    {
+      const double p = 2 * M_PI * (j + 0.5) / n;
+      const double x = rs * std::sin(t) * std::cos(p), y = H + rs * std::cos(t),
+                   z = rs * std::sin(t) * std::sin(p);
+      if (y < 0 || centre_distance(g, x, y, z) > rt)
+        area += rs * rs * std::sin(t) * (M_PI / n) * (2 * M_PI / n);
+    }
+  }
+  return area;
+}
+
+// ---- Mesh checks ----------------------------------------------------------
+
+using Face = std::array<std::int64_t, 3>;
+Face sorted(const std::int64_t* n)
+{
+  Face f{n[0], n[1], n[2]};
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+// The boundary faces of the cells selected by `keep`.
+std::set<Face> boundary_of(const TetMesh& m, bool (*keep)(std::int32_t))
+{
+  std::map<Face, int> count;
+  for (std::int64_t c = 0; c < m.num_cells(); ++c)
+  {
+    if (!keep(m.cell_tags[c]))
+      continue;
+    for (int skip = 0; skip < 4; ++skip)
+    {
+      std::int64_t n[3];
+      for (int j = 0, k = 0; j < 4; ++j)
+        if (j != skip)
+          n[k++] = m.cells[4 * c + j];
+      ++count[sorted(n)];
+    }
+  }
+  std::set<Face> faces;
+  for (auto& [f, k] : count)
+    if (k == 1)
+      faces.insert(f);
+  return faces;
+}
+
+bool fluid_cell(std::int32_t t) { return tags::is_fluid_cell(t); }
+bool solid_cell(std::int32_t t) { return !tags::is_fluid_cell(t); }
+
+// The tagged facets bound exactly the fluid and the solid sub-meshes: each
+// boundary face of a sub-mesh carries one tag of that sub-mesh, each tagged
+// facet is such a boundary face.
+void expect_closed_boundaries(const TetMesh& m)
+{
+  const std::set<Face> fluid = boundary_of(m, fluid_cell);
+  const std::set<Face> solid = boundary_of(m, solid_cell);
+  std::set<Face> fluid_tagged, solid_tagged;
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+  {
+    const Face face = sorted(&m.facets[3 * f]);
+    const auto tag = m.facet_tags[f];
+    if (tags::is_fluid_facet(tag))
+    {
+      EXPECT_TRUE(fluid_tagged.insert(face).second) << "facet tagged twice";
+    }
+    // A fluid-only mesh's fsi facets bound no solid.
+    if (tags::is_solid_facet(tag) && (!solid.empty() || tag != tags::fsi))
+    {
+      EXPECT_TRUE(solid_tagged.insert(face).second) << "facet tagged twice";
+    }
+  }
+  EXPECT_EQ(fluid_tagged, fluid);
+  EXPECT_EQ(solid_tagged, solid);
+}
+
+// Nodes of facets with tag `tag` all on the plane x[axis] = value exactly;
+// the facets' area equals the area enclosed by their boundary polygon.
+void expect_flat_section(const TetMesh& m, std::int32_t tag, int axis,
+                         double value, double& area, double& polygon_area)
+{
+  area = 0;
+  std::map<std::pair<std::int64_t, std::int64_t>, int> edges;
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  double max_offset = 0;
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+  {
+    if (m.facet_tags[f] != tag)
+      continue;
+    const auto* n = &m.facets[3 * f];
+    for (int k = 0; k < 3; ++k)
+    {
+      max_offset = std::max(max_offset, std::abs(m.x[3 * n[k] + axis] - value));
+      auto a = n[k], b = n[(k + 1) % 3];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+    auto p = [&](int k, int c) { return m.x[3 * n[k] + c]; };
+    area += 0.5 * std::abs((p(1, a1) - p(0, a1)) * (p(2, a2) - p(0, a2)) -
+                           (p(2, a1) - p(0, a1)) * (p(1, a2) - p(0, a2)));
+  }
+  EXPECT_EQ(max_offset, 0.0) << "section " << tag << " not snapped";
+  // The area enclosed by the section's boundary edges (shoelace formula,
+  // each edge oriented by its triangle, so an annulus's inner loop counts
+  // negative): equal to the facets' area iff they tile the section.
+  polygon_area = 0;
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+  {
+    if (m.facet_tags[f] != tag)
+      continue;
+    const auto* n = &m.facets[3 * f];
+    auto p = [&](std::int64_t v, int c) { return m.x[3 * v + c]; };
+    const double orient =
+        (p(n[1], a1) - p(n[0], a1)) * (p(n[2], a2) - p(n[0], a2)) -
+        (p(n[2], a1) - p(n[0], a1)) * (p(n[1], a2) - p(n[0], a2));
+    for (int k = 0; k < 3; ++k)
+    {
+      auto a = n[k], b = n[(k + 1) % 3];
+      if (edges[{std::min(a, b), std::max(a, b)}] != 1)
+        continue;
+      const double cross = p(a, a1) * p(b, a2) - p(b, a1) * p(a, a2);
+      polygon_area += 0.5 * (orient > 0 ? cross : -cross);
+    }
+  }
+}
+
+void expect_valid_cells(const MeshStatistics& s, double min_dihedral_deg)
+{
+  for (auto& [tag, q] : s.quality)
+  {
+    EXPECT_GT(q.min_volume, 0) << tags::name_of(tags::cell_names, tag);
+    EXPECT_GT(q.min_dihedral_deg, min_dihedral_deg)
+        << tags::name_of(tags::cell_names, tag);
+  }
+}
+
+double tag_volume(const MeshStatistics& s, std::int32_t tag)
+{
+  return s.volume.count(tag) ? s.volume.at(tag) : 0.0;
+}
+
+void print_row(const std::string& what, double mesh, double exact)
+{
+  std::cout << "  " << std::left << std::setw(30) << what << std::right
+            << std::setw(14) << std::setprecision(7) << mesh << std::setw(14)
+            << exact << std::setw(12) << std::setprecision(3)
+            << 100 * (mesh - exact) / exact << " %\n";
+}
+} // namespace
+
+TEST(Meshing, GeometricLayersMeetFirstLayerAndTotal)
+{
+  const auto h = geometric_layers(0.010, 0.3, 1.2);
+  ASSERT_GE(h.size(), 2u);
+  EXPECT_NEAR(h.front(), 0.010, 1e-12);
+  EXPECT_NEAR(h.back(), 0.3, 1e-12);
+  const double g = (h[1] - h[0]) / h[0];
+  std::cout << "  paper boundary layer: " << h.size() << " layers, growth " << g
+            << "\n";
+  EXPECT_NEAR(g, 1.2, 0.03);
+  EXPECT_THROW(aneurysm_sizes("huge"), std::runtime_error);
+  EXPECT_THROW(tube_sizes("X"), std::runtime_error);
+}
+
+TEST(Meshing, AneurysmCoarseMatchesAnalyticShape)
+{
+  const AneurysmGeometry g;
+  const MeshSizes sizes = aneurysm_sizes("coarse");
+  const TetMesh m = mesh_aneurysm(g, sizes);
+  const MeshStatistics s = mesh_statistics(m);
+  std::cout << "R, level coarse:\n";
+  print_statistics(std::cout, s);
+
+  // Every tag present.
+  for (auto t : {tags::fluid, tags::sac, tags::artery, tags::aneurysm})
+    EXPECT_GT(s.cells.count(t) ? s.cells.at(t) : 0, 0)
+        << tags::name_of(tags::cell_names, t);
+  for (auto& [name, t] : tags::facet_names)
+    EXPECT_GT(s.facets.count(t) ? s.facets.at(t) : 0, 0) << name;
+  expect_closed_boundaries(m);
+  // The split prisms of the thin boundary layer are flat by design; the
+  // bound guards against slivers and inversions.
+  expect_valid_cells(s, 2.0);
+  for (auto& [tag, q] : s.quality)
+    EXPECT_GT(q.min_mean_ratio, 0.1) << tags::name_of(tags::cell_names, tag);
+
+  // Analytic measures of the sharp-necked shape, the CAD measures of the
+  // filleted one: the fillet fills the concave neck, adding volume and
+  // removing wall area.
+  const double rt = g.lumen_radius, rs = g.sphere_radius, e = g.wall;
+  const double v_sharp = union_volume(g, rt, rs);
+  const double a_sharp = union_area(g, rt, rs);
+  const double v_outer = union_volume(g, rt + e, rs + e);
+  AneurysmGeometry sharp = g;
+  sharp.neck_fillet = 0;
+  const CadMeasures cad_sharp = aneurysm_cad_measures(sharp);
+  const CadMeasures cad = aneurysm_cad_measures(g);
+  const double fluid = tag_volume(s, tags::fluid) + tag_volume(s, tags::sac);
+  const double solid =
+      tag_volume(s, tags::artery) + tag_volume(s, tags::aneurysm);
+  std::cout << "  " << std::left << std::setw(30) << "quantity" << std::right
+            << std::setw(14) << "measured" << std::setw(14) << "reference"
+            << std::setw(14) << "difference\n";
+  print_row("CAD sharp volume / analytic", cad_sharp.lumen_volume, v_sharp);
+  print_row("CAD sharp area / analytic", cad_sharp.wall_area, a_sharp);
+  print_row("fillet: CAD volume / sharp", cad.lumen_volume, v_sharp);
+  print_row("fillet: CAD area / sharp", cad.wall_area, a_sharp);
+  print_row("mesh lumen volume / CAD", fluid, cad.lumen_volume);
+  print_row("mesh fsi area / CAD", s.area.at(tags::fsi), cad.wall_area);
+  print_row("mesh solid volume / sharp", solid, v_outer - v_sharp);
+  // The quadratures are exact enough to check OpenCASCADE.
+  EXPECT_NEAR(cad_sharp.lumen_volume / v_sharp, 1, 1e-5);
+  EXPECT_NEAR(cad_sharp.wall_area / a_sharp, 1, 1e-3);
+  // The 0.5 mm fillet changes the lumen by well under 1 %.
+  EXPECT_GT(cad.lumen_volume, v_sharp);
+  EXPECT_LT(cad.lumen_volume, 1.01 * v_sharp);
+  EXPECT_LT(cad.wall_area, a_sharp);
+  EXPECT_GT(cad.wall_area, 0.98 * a_sharp);
+  // Mesh vs CAD: inscribed polygons lose O(h^2/r) (about 1 % at h = 0.45).
+  EXPECT_NEAR(fluid / cad.lumen_volume, 1, 0.02);
+  EXPECT_NEAR(s.area.at(tags::fsi) / cad.wall_area, 1, 0.02);
+  // The wall: 0.2 thick around the lumen; the filleted neck's outer wall
+  // differs from the sharp union by about the fillet's effect.
+  EXPECT_NEAR(solid / (v_outer - v_sharp), 1, 0.03);
+
+  // Inlet and outlet: flat discs of area pi r^2, annuli of the wall.
+  for (auto [tag, exact] :
+       {std::pair{tags::inlet, M_PI * rt * rt},
+        std::pair{tags::outlet, M_PI * rt * rt},
+        std::pair{tags::clamp_inlet, M_PI * ((rt + e) * (rt + e) - rt * rt)},
+        std::pair{tags::clamp_outlet, M_PI * ((rt + e) * (rt + e) - rt * rt)}})
+  {
+    double area, polygon;
+    expect_flat_section(m, tag, 1, 0.0, area, polygon);
+    print_row(std::string(tags::name_of(tags::facet_names, tag)) + " area",
+              area, exact);
+    EXPECT_NEAR(area, polygon, 1e-12 * exact);
+    EXPECT_NEAR(area / exact, 1, 0.025);
+  }
+  // The inlet is the disc at x = -4.3.
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+  {
+    if (m.facet_tags[f] == tags::inlet)
+    {
+      EXPECT_LT(m.x[3 * m.facets[3 * f]], 0);
+    }
+    if (m.facet_tags[f] == tags::outlet)
+    {
+      EXPECT_GT(m.x[3 * m.facets[3 * f]], 0);
+    }
+  }
+
+  // Sac and aneurysm-wall rule: distance of the centroid to the centreline.
+  for (std::int64_t c = 0; c < m.num_cells(); ++c)
+  {
+    double p[3] = {0, 0, 0};
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 3; ++k)
+        p[k] += 0.25 * m.x[3 * m.cells[4 * c + j] + k];
+    const double d = centreline_distance(g, p);
+    const auto t = m.cell_tags[c];
+    if (tags::is_fluid_cell(t))
+      ASSERT_EQ(t, d > rt ? tags::sac : tags::fluid) << "cell " << c;
+    else
+      ASSERT_EQ(t, d > rt + e ? tags::aneurysm : tags::artery) << "cell " << c;
+  }
+  // The sac is the sphere's part outside the tube, less its wall layer.
+  std::cout << "  sac volume " << tag_volume(s, tags::sac)
+            << ", sphere outside the tube "
+            << v_sharp - M_PI * M_PI * rt * rt * g.torus_radius << "\n";
+}
+
+TEST(Meshing, TubeTinyMatchesAnalyticShape)
+{
+  const TubeGeometry g;
+  const TetMesh m = mesh_tube(g, tube_sizes("tiny"));
+  const MeshStatistics s = mesh_statistics(m);
+  std::cout << "tube, level tiny:\n";
+  print_statistics(std::cout, s);
+  EXPECT_EQ(s.cells.size(), 2u); // fluid and artery only
+  for (auto& [name, t] : tags::facet_names)
+    EXPECT_GT(s.facets.count(t) ? s.facets.at(t) : 0, 0) << name;
+  expect_closed_boundaries(m);
+  expect_valid_cells(s, 2.0);
+  const double r = g.radius, e = g.wall, L = g.length;
+  // Inscribed polygons of the rims: n sides of the circle of radius r.
+  std::cout << "  " << std::left << std::setw(30) << "quantity" << std::right
+            << std::setw(14) << "measured" << std::setw(14) << "exact"
+            << std::setw(14) << "difference\n";
+  print_row("fluid volume", tag_volume(s, tags::fluid), M_PI * r * r * L);
+  print_row("solid volume", tag_volume(s, tags::artery),
+            M_PI * ((r + e) * (r + e) - r * r) * L);
+  print_row("fsi area", s.area.at(tags::fsi), 2 * M_PI * r * L);
+  print_row("exterior area", s.area.at(tags::exterior), 2 * M_PI * (r + e) * L);
+  EXPECT_NEAR(tag_volume(s, tags::fluid) / (M_PI * r * r * L), 1, 0.05);
+  EXPECT_NEAR(tag_volume(s, tags::artery) /
+                  (M_PI * ((r + e) * (r + e) - r * r) * L),
+              1, 0.05);
+  for (auto [tag, z] :
+       {std::pair{tags::inlet, 0.0}, std::pair{tags::outlet, L},
+        std::pair{tags::clamp_inlet, 0.0}, std::pair{tags::clamp_outlet, L}})
+  {
+    double area, polygon;
+    expect_flat_section(m, tag, 2, z, area, polygon);
+    EXPECT_NEAR(area, polygon, 1e-10 * area);
+  }
+  double area, polygon;
+  expect_flat_section(m, tags::inlet, 2, 0, area, polygon);
+  print_row("inlet area", area, M_PI * r * r);
+  EXPECT_NEAR(area / (M_PI * r * r), 1, 0.05);
+}
+
+TEST(Meshing, FluidTubeRefinesCleanly)
+{
+  TubeGeometry g;
+  g.radius = 1;
+  g.length = 4;
+  g.wall = 0;
+  const double exact = M_PI * g.radius * g.radius * g.length;
+  std::vector<double> errors;
+  std::cout << "  fluid-only tube r = 1, L = 4\n       h     cells     volume "
+               "error     rate\n";
+  for (double h : {0.4, 0.2, 0.1})
+  {
+    const TetMesh m = mesh_tube(g, fluid_tube_sizes(h));
+    const MeshStatistics s = mesh_statistics(m);
+    EXPECT_EQ(s.cells.size(), 1u);
+    EXPECT_EQ(s.facets.size(), 3u); // inlet, outlet, fsi
+    expect_closed_boundaries(m);
+    expect_valid_cells(s, 5.0);
+    errors.push_back(std::abs(tag_volume(s, tags::fluid) - exact) / exact);
+    std::cout << std::setw(8) << h << std::setw(10) << m.num_cells()
+              << std::setw(14) << errors.back() << std::setw(9)
+              << (errors.size() > 1
+                      ? std::log2(errors[errors.size() - 2] / errors.back())
+                      : 0.0)
+              << "\n";
+  }
+  // Volume error of inscribed polygons: second order.
+  EXPECT_GT(std::log2(errors[0] / errors[1]), 1.6);
+  EXPECT_GT(std::log2(errors[1] / errors[2]), 1.6);
+}
+
+TEST(Meshing, GmshFileRoundTripAndMissingGroup)
+{
+  const TetMesh m = mesh_tube({}, tube_sizes("tiny"));
+  const auto dir = std::filesystem::temp_directory_path() / "anxfsi_meshing";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "tube_tiny.msh";
+  write_gmsh(m, file);
+  const TetMesh r = read_gmsh(file);
+  EXPECT_EQ(r.num_nodes(), m.num_nodes());
+  EXPECT_EQ(r.num_cells(), m.num_cells());
+  EXPECT_EQ(r.num_facets(), m.num_facets());
+  const auto sm = mesh_statistics(m), sr = mesh_statistics(r);
+  for (auto& [tag, v] : sm.volume)
+    EXPECT_NEAR(sr.volume.at(tag), v, 1e-9 * v);
+  for (auto& [tag, a] : sm.area)
+    EXPECT_NEAR(sr.area.at(tag), a, 1e-9 * a);
+
+  TetMesh broken = m;
+  broken.facets.clear();
+  broken.facet_tags.clear();
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+    if (m.facet_tags[f] != tags::outlet)
+    {
+      broken.facets.insert(broken.facets.end(), &m.facets[3 * f],
+                           &m.facets[3 * f] + 3);
+      broken.facet_tags.push_back(m.facet_tags[f]);
+    }
+  const auto broken_file = dir / "no_outlet.msh";
+  write_gmsh(broken, broken_file);
+  try
+  {
+    read_gmsh(broken_file);
+    ADD_FAILURE() << "a mesh without outlet was accepted";
+  }
+  catch (const std::runtime_error& e)
+  {
+    const std::string what = e.what();
+    std::cout << "  expected error: " << what << "\n";
+    EXPECT_NE(what.find("no_outlet.msh"), std::string::npos);
+    EXPECT_NE(what.find("\"outlet\""), std::string::npos);
+  }
+  EXPECT_THROW(read_gmsh(dir / "absent.msh"), std::runtime_error);
+}
+
+TEST(Meshing, StlDomeSubstitution)
+{
+  // The shipped domes are the generator's output: regenerate and compare.
+  const auto dir = std::filesystem::temp_directory_path() / "anxfsi_domes";
+  const auto files = write_synthetic_domes(dir);
+  ASSERT_EQ(files.size(), 3u);
+  const std::filesystem::path shipped =
+      std::filesystem::path(ANXFSI_SOURCE_DIR) / "meshing" / "domes";
+  for (auto& f : files)
+  {
+    const LumenSurface a = read_stl(f), b = read_stl(shipped / f.filename());
+    EXPECT_EQ(a.triangles, b.triangles) << f.filename();
+    ASSERT_EQ(a.x.size(), b.x.size());
+    for (std::size_t i = 0; i < a.x.size(); ++i)
+      ASSERT_NEAR(a.x[i], b.x[i], 1e-6) << f.filename();
+  }
+  // An open STL is refused.
+  LumenSurface open = synthetic_dome(DomeShape::ellipsoid, 1);
+  open.triangles.resize(open.triangles.size() - 3);
+  write_stl(open, dir / "open.stl");
+  AneurysmGeometry bad;
+  bad.dome_stl = (dir / "open.stl").string();
+  EXPECT_THROW(mesh_aneurysm(bad, aneurysm_sizes("coarse")),
+               std::runtime_error);
+
+  AneurysmGeometry g;
+  g.dome_stl = (shipped / "ellipsoid.stl").string();
+  const TetMesh m = mesh_aneurysm(g, aneurysm_sizes("coarse"));
+  const MeshStatistics s = mesh_statistics(m);
+  std::cout << "S (ellipsoid dome), level coarse:\n";
+  print_statistics(std::cout, s);
+  for (auto t : {tags::fluid, tags::sac, tags::artery, tags::aneurysm})
+    EXPECT_GT(s.cells.count(t) ? s.cells.at(t) : 0, 0);
+  for (auto& [name, t] : tags::facet_names)
+    EXPECT_GT(s.facets.count(t) ? s.facets.at(t) : 0, 0) << name;
+  expect_closed_boundaries(m);
+  // The neck of an STL dome is rounded on the mesh, not by OCC: its wall
+  // cells are worse than the filleted sphere's.
+  expect_valid_cells(s, 0.5);
+  double area, polygon;
+  expect_flat_section(m, tags::inlet, 1, 0, area, polygon);
+  EXPECT_NEAR(area / (M_PI * 1.4 * 1.4), 1, 0.025);
+  // The dome's lumen: the half torus plus about the ellipsoid's volume
+  // outside it (4/3 pi 1.9^2 2.6 = 39.3 minus the part in the tube).
+  const double fluid = tag_volume(s, tags::fluid) + tag_volume(s, tags::sac);
+  std::cout << "  ellipsoid-dome lumen volume " << fluid << "\n";
+  EXPECT_GT(fluid, M_PI * M_PI * 1.96 * 4.3 + 25);
+  EXPECT_LT(fluid, M_PI * M_PI * 1.96 * 4.3 + 4.0 / 3 * M_PI * 1.9 * 1.9 * 2.6);
+}
