@@ -7,6 +7,7 @@
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
 #include "meshing/benchmark_family.h"
+#include "meshing/mesh_quality.h"
 #include <array>
 #include <cmath>
 #include <gtest/gtest.h>
@@ -17,54 +18,6 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// Measures of a serial TetMesh computed straight from its arrays [mm].
-struct Reference
-{
-  std::map<std::int32_t, double> volume, area;
-  std::map<std::int32_t, std::int64_t> cells, facets;
-};
-
-Reference reference_measures(const TetMesh& m)
-{
-  Reference r;
-  auto p = [&](std::int64_t n)
-  { return std::array<double, 3>{m.x[3 * n], m.x[3 * n + 1], m.x[3 * n + 2]}; };
-  for (std::int64_t c = 0; c < m.num_cells(); ++c)
-  {
-    auto a = p(m.cells[4 * c]), b = p(m.cells[4 * c + 1]),
-         d = p(m.cells[4 * c + 2]), e = p(m.cells[4 * c + 3]);
-    double u[3], v[3], w[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      u[i] = b[i] - a[i];
-      v[i] = d[i] - a[i];
-      w[i] = e[i] - a[i];
-    }
-    double det = u[0] * (v[1] * w[2] - v[2] * w[1])
-                 - u[1] * (v[0] * w[2] - v[2] * w[0])
-                 + u[2] * (v[0] * w[1] - v[1] * w[0]);
-    r.volume[m.cell_tags[c]] += std::abs(det) / 6;
-    r.cells[m.cell_tags[c]] += 1;
-  }
-  for (std::int64_t f = 0; f < m.num_facets(); ++f)
-  {
-    auto a = p(m.facets[3 * f]), b = p(m.facets[3 * f + 1]),
-         d = p(m.facets[3 * f + 2]);
-    double u[3], v[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      u[i] = b[i] - a[i];
-      v[i] = d[i] - a[i];
-    }
-    double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                   u[0] * v[1] - u[1] * v[0]};
-    r.area[m.facet_tags[f]]
-        += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    r.facets[m.facet_tags[f]] += 1;
-  }
-  return r;
-}
-
 /// (input index, x, y, z) of the local interface nodes, gathered on all ranks.
 std::map<std::int64_t, std::array<double, 3>>
 interface_nodes(const dolfinx::mesh::Mesh& mesh, std::int64_t num_interface)
@@ -108,14 +61,17 @@ void check_domain(const std::string& name, const TetMesh& whole)
   for (auto [part, ref_mesh] :
        {std::pair{&*d.fluid, &serial.fluid}, std::pair{&*d.solid, &serial.solid}})
   {
-    const Reference ref = reference_measures(*ref_mesh);
+    // The serial reference, from the TetMesh arrays (no DOLFINx involved).
+    const meshing::MeshStatistics ref = meshing::mesh_statistics(*ref_mesh);
     const MeshMeasures got = measure(*part);
     EXPECT_EQ(got.num_cells, ref_mesh->num_cells());
     EXPECT_EQ(got.num_vertices, ref_mesh->num_nodes());
     EXPECT_EQ(got.cells_per_tag, ref.cells);
+    EXPECT_EQ(got.num_vertices, ref.nodes);
     EXPECT_EQ(got.facets_per_tag, ref.facets);
     for (auto& [tag, v] : ref.volume)
-      EXPECT_NEAR(got.volume_per_tag.at(tag), v, 1e-12 * v) << "cell tag " << tag;
+      EXPECT_NEAR(got.volume_per_tag.at(tag), std::abs(v), 1e-12 * std::abs(v))
+          << "cell tag " << tag;
     for (auto& [tag, a] : ref.area)
       EXPECT_NEAR(got.area_per_tag.at(tag), a, 1e-12 * a) << "facet tag " << tag;
     EXPECT_EQ(got.quality.num_inverted, 0);

@@ -1,5 +1,6 @@
 // Counts, tagged measures and element quality of tetrahedral meshes.
 #include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/tet_geometry.h"
 #include <array>
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
@@ -9,31 +10,18 @@ namespace anxfsi
 {
 namespace
 {
-using Vec = std::array<double, 3>;
-Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec cross(const Vec& a, const Vec& b)
-{
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-          a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec& a) { return std::sqrt(dot(a, a)); }
+using geometry::Point;
 
 /// Coordinates of the nodes of cell c.
-std::array<Vec, 4> cell_points(const dolfinx::mesh::Mesh& mesh, std::int32_t c)
+std::array<Point, 4> cell_points(const dolfinx::mesh::Mesh& mesh, std::int32_t c)
 {
   const auto& dofmap = mesh.geometry().dofmap();
   std::span<const double> x = mesh.geometry().x();
   auto nodes = dofmap.links(c);
-  std::array<Vec, 4> p;
+  std::array<Point, 4> p;
   for (int i = 0; i < 4; ++i)
     p[i] = {x[3 * nodes[i]], x[3 * nodes[i] + 1], x[3 * nodes[i] + 2]};
   return p;
-}
-
-double signed_volume(const std::array<Vec, 4>& p)
-{
-  return dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0;
 }
 
 template <typename T>
@@ -72,7 +60,7 @@ std::vector<double> signed_cell_volumes(const dolfinx::mesh::Mesh& mesh)
   const std::int32_t n = map->size_local() + map->num_ghosts();
   std::vector<double> v(n);
   for (std::int32_t c = 0; c < n; ++c)
-    v[c] = signed_volume(cell_points(mesh, c));
+    v[c] = geometry::signed_volume(cell_points(mesh, c));
   return v;
 }
 
@@ -85,32 +73,15 @@ ElementQuality element_quality(const dolfinx::mesh::Mesh& mesh)
   q.min_volume = std::numeric_limits<double>::max();
   std::int64_t positive = 0, negative = 0;
   double shape_sum = 0;
-  // The two faces meeting at edge (i, j) are those not containing k and l.
-  constexpr std::array<std::array<int, 4>, 6> edges{
-      {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2},
-       {2, 3, 0, 1}}};
   for (std::int32_t c = 0; c < n; ++c)
   {
-    auto p = cell_points(mesh, c);
-    double v = signed_volume(p);
-    (v > 0 ? positive : negative) += 1;
-    q.min_volume = std::min(q.min_volume, std::abs(v));
-    double l2 = 0;
-    for (auto [i, j, k, l] : edges)
-    {
-      Vec e = sub(p[j], p[i]);
-      l2 += dot(e, e);
-      // Dihedral angle at edge ij between faces (i, j, k) and (i, j, l).
-      Vec nk = cross(e, sub(p[k], p[i])), nl = cross(e, sub(p[l], p[i]));
-      double cosine = dot(nk, nl) / (norm(nk) * norm(nl));
-      double angle = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180
-                     / std::numbers::pi;
-      q.min_dihedral_deg = std::min(q.min_dihedral_deg, angle);
-      q.max_dihedral_deg = std::max(q.max_dihedral_deg, angle);
-    }
-    double shape = 12 * std::pow(3 * std::abs(v), 2.0 / 3.0) / l2;
-    q.min_shape = std::min(q.min_shape, shape);
-    shape_sum += shape;
+    const geometry::TetShape shape = geometry::tet_shape(cell_points(mesh, c));
+    (shape.volume > 0 ? positive : negative) += 1;
+    q.min_volume = std::min(q.min_volume, std::abs(shape.volume));
+    q.min_dihedral_deg = std::min(q.min_dihedral_deg, shape.min_dihedral_deg);
+    q.max_dihedral_deg = std::max(q.max_dihedral_deg, shape.max_dihedral_deg);
+    q.min_shape = std::min(q.min_shape, shape.mean_ratio);
+    shape_sum += shape.mean_ratio;
   }
   std::int64_t counts[2] = {positive, negative}, total[2];
   MPI_Allreduce(counts, total, 2, MPI_INT64_T, MPI_SUM, comm);
@@ -176,7 +147,7 @@ MeshMeasures measure(const TaggedMesh& m)
       const std::int32_t c = f2c->links(f)[0];
       auto cv = c2v->links(c);
       auto nodes = dofmap.links(c);
-      std::array<Vec, 3> p;
+      std::array<Point, 3> p;
       auto fv = f2v->links(f);
       for (int j = 0; j < 3; ++j)
       {
@@ -185,8 +156,7 @@ MeshMeasures measure(const TaggedMesh& m)
         p[j] = {x[3 * node], x[3 * node + 1], x[3 * node + 2]};
       }
       r.facets_per_tag[values[i]] += 1;
-      r.area_per_tag[values[i]]
-          += 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+      r.area_per_tag[values[i]] += geometry::triangle_area(p[0], p[1], p[2]);
     }
   }
   sum_maps(comm, r.cells_per_tag, MPI_INT64_T);
