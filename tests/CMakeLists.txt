@@ -52,3 +52,30 @@ foreach(source ${tests})
                          PROCESSORS ${n} LABELS "${labels};np${n}")
   endforeach()
 endforeach()
+
+# The command line: help, dry runs of the shipped cases, and bad input
+# rejected with exit code 2 and a message naming the cause.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(cli $<TARGET_FILE:anxfsi_cli>)
+set(cases ${CMAKE_SOURCE_DIR}/cases)
+add_test(NAME cli_help COMMAND ${expect} 0 "mesh.*info.*run|run.*" ${cli} --help)
+add_test(NAME cli_dry_run_R2 COMMAND ${expect} 0 "coupling +yes.*aitken"
+         ${cli} run ${cases}/R2.toml --dry-run --set time.t_end=0.1)
+add_test(NAME cli_dry_run_rigid COMMAND ${expect} 0 "solid +no"
+         ${cli} run ${cases}/R2_rigid.toml --dry-run)
+add_test(NAME cli_negative_modulus COMMAND ${expect} 2
+         "negative_modulus.toml:8:12: solid.youngs_modulus.aneurysm: must be > 0"
+         ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/negative_modulus.toml --dry-run)
+add_test(NAME cli_bad_override COMMAND ${expect} 2 "--set: time.dt: must be > 0|time.dt: must be > 0"
+         ${cli} run ${cases}/R2.toml --dry-run --set time.dt=-1)
+add_test(NAME cli_garbage_msh COMMAND ${expect} 2 "garbage.msh: gmsh cannot read it"
+         ${cli} info ${CMAKE_CURRENT_SOURCE_DIR}/data/garbage.msh)
+add_test(NAME cli_missing_domain COMMAND ${expect} 2 "nowhere.xdmf does not exist"
+         ${cli} info ${CMAKE_CURRENT_BINARY_DIR}/nowhere.xdmf)
+add_test(NAME cli_mesh_tube_np2 COMMAND ${expect} 0 "solid mesh: 3696 tetrahedra.*on 2 rank"
+         ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2 ${cli} mesh --family tube
+         --level tiny -o ${CMAKE_CURRENT_BINARY_DIR}/cli/tube_tiny)
+set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
+set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
+  cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2
+  PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")

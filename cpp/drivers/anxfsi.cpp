@@ -9,6 +9,7 @@
 #include "anxfsi/app/summary.h"
 #include <CLI/CLI.hpp>
 #include <dolfinx/common/log.h>
+#include <hdf5.h>
 #include <iostream>
 #include <petscsys.h>
 
@@ -87,7 +88,7 @@ int mesh_command(const std::string& case_file, const std::string& family,
     error.resize(n);
     MPI_Bcast(error.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD);
     if (!error.empty())
-      throw std::runtime_error(error);
+      throw InputError(error);
   }
   Domain d = read_domain(MPI_COMM_WORLD, stem, {}, m.length_scale);
   if (is_root())
@@ -186,6 +187,9 @@ int main(int argc, char** argv)
   PetscInitialize(&petsc_argc, &argv, nullptr, nullptr);
   loguru::g_stderr_verbosity
       = verbose ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
+  if (!verbose)
+    H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
+
   int code = 0;
   try
   {
@@ -196,7 +200,7 @@ int main(int argc, char** argv)
     else if (*run)
       code = app::run_case(MPI_COMM_WORLD, run_options);
   }
-  catch (const config::ConfigError& e)
+  catch (const InputError& e)
   {
     if (is_root())
       std::cerr << "anxfsi: error: " << e.what() << "\n";

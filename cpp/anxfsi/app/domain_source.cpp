@@ -1,6 +1,8 @@
 // Generating, caching and loading the domain of a case.
 #include "anxfsi/app/domain_source.h"
+#include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
+#include <cmath>
 #include "meshing/benchmark_family.h"
 #include "meshing/domes.h"
 #include "meshing/gmsh_model.h"
@@ -178,7 +180,7 @@ fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
   error.resize(length);
   MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
   if (!error.empty())
-    throw std::runtime_error("mesh generation failed: " + error);
+    throw InputError("cannot provide the mesh: " + error);
   return stem;
 }
 
@@ -215,6 +217,21 @@ Domain load_domain(MPI_Comm comm, const config::Case& c)
     solid_facets = present(d.solid->facet_tags);
   }
   config::check_tags(c, cells, fluid_facets, solid_facets);
+
+  // Degenerate cells make every solver fail obscurely: refuse them here.
+  for (auto [part, name] : {std::pair{&d.fluid, "fluid"}, std::pair{&d.solid, "solid"}})
+  {
+    if (!*part)
+      continue;
+    const ElementQuality q = element_quality(*(*part)->mesh);
+    const double scale = std::pow(c.mesh.length_scale, 3);
+    if (q.min_volume <= 1e-15 * scale || q.min_shape < 1e-6)
+      throw InputError(
+          std::string("the ") + name + " mesh of " + stem.string()
+          + ".xdmf has degenerate cells (min volume "
+          + std::to_string(q.min_volume / scale) + " " + c.mesh.length_unit
+          + "^3, min mean-ratio " + std::to_string(q.min_shape) + ")");
+  }
   return d;
 }
 } // namespace anxfsi::app

@@ -1,6 +1,7 @@
 // Running a case from its file.
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/petsc_options.h"
 #include "anxfsi/app/summary.h"
 #include <fstream>
 #include <iostream>
@@ -33,6 +34,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     std::ofstream(c.output.directory / "effective_case.toml") << config::to_toml(c);
     print_case_plan(std::cout, c);
   }
+  apply_petsc_options(c);
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain);
   throw NotAvailable("this build has no solver for the case's physics yet "

@@ -2,6 +2,7 @@
 // names the file, line and full key; keys nobody read are reported unknown.
 #pragma once
 
+#include "anxfsi/core/errors.h"
 #include <functional>
 #include <optional>
 #include <set>
@@ -13,10 +14,10 @@
 namespace anxfsi::config
 {
 /// A case-file error. what() is "FILE:LINE:COL: KEY: problem".
-class ConfigError : public std::runtime_error
+class ConfigError : public InputError
 {
 public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// Reads values from a toml::table under a dotted key prefix, checking type

@@ -2,6 +2,7 @@
 // tag set (read in parallel by DOLFINx, opened by ParaView), plus a TOML
 // sidecar with the interface size and the generation metadata.
 #include "anxfsi/core/mesh_io.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/core/tags.h"
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/io/XDMFFile.h>
@@ -159,7 +160,7 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   const fs::path side = with_suffix(stem, ".mesh.toml");
   for (const fs::path& p : {xdmf, with_suffix(stem, ".h5"), side})
     if (!fs::exists(p))
-      throw std::runtime_error("mesh file " + p.string() + " does not exist");
+      throw InputError("mesh file " + p.string() + " does not exist");
 
   Domain domain;
   try
@@ -175,10 +176,20 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   }
   catch (const std::exception& e)
   {
-    throw std::runtime_error(side.string() + ": " + e.what());
+    throw InputError(side.string() + ": " + e.what());
   }
 
-  dolfinx::io::XDMFFile file(comm, xdmf, "r");
+  std::unique_ptr<dolfinx::io::XDMFFile> opened;
+  try
+  {
+    opened = std::make_unique<dolfinx::io::XDMFFile>(comm, xdmf, "r");
+  }
+  catch (const std::exception& e)
+  {
+    throw InputError(xdmf.string() + ": not a readable XDMF file (" + e.what()
+                     + ")");
+  }
+  dolfinx::io::XDMFFile& file = *opened;
   dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron,
                                        1);
   auto read_part = [&](const std::string& name)
@@ -198,8 +209,8 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
     }
     catch (const std::exception& e)
     {
-      throw std::runtime_error(xdmf.string() + ": cannot read the '" + name
-                               + "' mesh (" + e.what() + ")");
+      throw InputError(xdmf.string() + ": cannot read the '" + name
+                       + "' mesh (" + e.what() + ")");
     }
     for (double& x : part.mesh->geometry().x())
       x *= length_scale;
@@ -210,7 +221,7 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   if (parts.solid)
   {
     if (domain.num_interface_nodes == 0)
-      throw std::runtime_error(xdmf.string() + " has no solid mesh");
+      throw InputError(xdmf.string() + " has no solid mesh");
     domain.solid = read_part("solid");
   }
   return domain;
