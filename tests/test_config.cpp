@@ -61,7 +61,8 @@ TEST(Config, ShippedCasesValidate)
 TEST(Config, InheritanceAndDefaults)
 {
   config::Case r2 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml");
-  EXPECT_TRUE(r2.physics.coupling && r2.physics.solid && r2.physics.mesh_motion);
+  EXPECT_TRUE(r2.physics.coupling && r2.physics.solid &&
+              r2.physics.mesh_motion);
   EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("aneurysm"), 0.69e6);
   EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("artery"), 6.9e6);
   EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
@@ -72,14 +73,14 @@ TEST(Config, InheritanceAndDefaults)
   config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
   EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at("aneurysm"), 0.345e6);
 
-  config::Case rigid_twin
-      = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml");
+  config::Case rigid_twin =
+      config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml");
   EXPECT_TRUE(rigid_twin.physics.fluid);
-  EXPECT_FALSE(rigid_twin.physics.solid || rigid_twin.physics.mesh_motion
-               || rigid_twin.physics.coupling);
+  EXPECT_FALSE(rigid_twin.physics.solid || rigid_twin.physics.mesh_motion ||
+               rigid_twin.physics.coupling);
 
-  config::Case pw
-      = config::parse_case(ANXFSI_SOURCE_DIR "/cases/pressure_wave_M.toml");
+  config::Case pw =
+      config::parse_case(ANXFSI_SOURCE_DIR "/cases/pressure_wave_M.toml");
   EXPECT_EQ(pw.mesh.family, "tube");
   EXPECT_EQ(pw.mesh.level, "M");
   EXPECT_EQ(pw.fluid.bdf_order, 1);
@@ -90,10 +91,11 @@ TEST(Config, InheritanceAndDefaults)
 
 TEST(Config, OverridesApplyBeforeValidation)
 {
-  config::Case c = config::parse_case(
-      ANXFSI_SOURCE_DIR "/cases/R2.toml",
-      {"time.t_end=0.1", "mesh.level=medium", "solid.youngs_modulus.aneurysm=1e6",
-       "coupling.method=\"iqn_ils\"", "qoi.window=[0.0, 0.1]"});
+  config::Case c = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml",
+                                      {"time.t_end=0.1", "mesh.level=medium",
+                                       "solid.youngs_modulus.aneurysm=1e6",
+                                       "coupling.method=\"iqn_ils\"",
+                                       "qoi.window=[0.0, 0.1]"});
   EXPECT_DOUBLE_EQ(c.time.t_end, 0.1);
   EXPECT_EQ(c.mesh.level, "medium");
   EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at("aneurysm"), 1e6);
@@ -141,70 +143,131 @@ TEST_P(MalformedCase, IsRejectedNamingTheCause)
 INSTANTIATE_TEST_SUITE_P(
     Config, MalformedCase,
     ::testing::Values(
-        Malformed{"syntax", "[fluid\ndensity = 1\n", {}, "case.toml:1:7: TOML syntax error"},
-        Malformed{"typo in a key", rigid + "[fluid]\ndensty = 1000.0\n", {},
+        Malformed{"syntax",
+                  "[fluid\ndensity = 1\n",
+                  {},
+                  "case.toml:1:7: TOML syntax error"},
+        Malformed{"typo in a key",
+                  rigid + "[fluid]\ndensty = 1000.0\n",
+                  {},
                   "case.toml:14:1: fluid.densty: unknown key"},
-        Malformed{"unknown section", rigid + "[fluids]\n", {}, "fluids: unknown key"},
-        Malformed{"wrong type", rigid + "[fluid]\ndensity = \"heavy\"\n", {},
-                  "case.toml:14:11: fluid.density: expected a number, got string"},
-        Malformed{"negative density", rigid + "[fluid]\ndensity = -1.0\n", {},
+        Malformed{
+            "unknown section", rigid + "[fluids]\n", {}, "fluids: unknown key"},
+        Malformed{
+            "wrong type",
+            rigid + "[fluid]\ndensity = \"heavy\"\n",
+            {},
+            "case.toml:14:11: fluid.density: expected a number, got string"},
+        Malformed{"negative density",
+                  rigid + "[fluid]\ndensity = -1.0\n",
+                  {},
                   "fluid.density: must be > 0"},
-        Malformed{"negative modulus", rigid, {"physics.solid=true", "physics.fluid=false",
-                  "boundary={fsi={type=\"pressure\"}}", "solid.youngs_modulus.aneurysm=-1.0"},
+        Malformed{"negative modulus",
+                  rigid,
+                  {"physics.solid=true", "physics.fluid=false",
+                   "boundary={fsi={type=\"pressure\"}}",
+                   "solid.youngs_modulus.aneurysm=-1.0"},
                   "solid.youngs_modulus.aneurysm: must be > 0"},
-        Malformed{"incompressible Poisson ratio", rigid + "[solid]\npoisson_ratio = 0.5\n", {},
+        Malformed{"incompressible Poisson ratio",
+                  rigid + "[solid]\npoisson_ratio = 0.5\n",
+                  {},
                   "solid.poisson_ratio: must lie in (-1, 0.5)"},
-        Malformed{"modulus on a fluid tag", rigid + "[solid.youngs_modulus]\nsac = 1e6\n", {},
+        Malformed{"modulus on a fluid tag",
+                  rigid + "[solid.youngs_modulus]\nsac = 1e6\n",
+                  {},
                   "solid.youngs_modulus.sac: not a solid cell tag"},
-        Malformed{"unknown boundary tag", rigid + "[boundary.inlett]\ntype = \"no_slip\"\n", {},
+        Malformed{"unknown boundary tag",
+                  rigid + "[boundary.inlett]\ntype = \"no_slip\"\n",
+                  {},
                   "boundary.inlett: no facet tag of that name"},
-        Malformed{"bad boundary type", rigid, {"boundary.inlet.type=\"wall\""},
+        Malformed{"bad boundary type",
+                  rigid,
+                  {"boundary.inlet.type=\"wall\""},
                   "boundary.inlet.type: \"wall\" is not one of"},
-        Malformed{"missing outlet", "[boundary.inlet]\ntype = \"parabolic_inflow\"\n"
-                  "[boundary.fsi]\ntype = \"no_slip\"\n", {}, "missing [boundary.outlet]"},
-        Malformed{"coupling without solid", rigid, {"physics.coupling=true"},
-                  "physics.coupling: coupling needs physics.fluid and physics.solid"},
-        Malformed{"rigid wall in a coupled case", rigid,
+        Malformed{"missing outlet",
+                  "[boundary.inlet]\ntype = \"parabolic_inflow\"\n"
+                  "[boundary.fsi]\ntype = \"no_slip\"\n",
+                  {},
+                  "missing [boundary.outlet]"},
+        Malformed{
+            "coupling without solid",
+            rigid,
+            {"physics.coupling=true"},
+            "physics.coupling: coupling needs physics.fluid and physics.solid"},
+        Malformed{"rigid wall in a coupled case",
+                  rigid,
                   {"physics.solid=true", "physics.coupling=false"},
                   "physics.coupling: fluid and solid without coupling"},
-        Malformed{"fsi wall without coupling", rigid, {"boundary.fsi.type=\"fsi\""},
-                  "boundary.fsi.type: type \"fsi\" needs physics.coupling = true"},
-        Malformed{"time step beyond the end", rigid + "[time]\ndt = 2.0\nt_end = 1.0\n", {},
+        Malformed{
+            "fsi wall without coupling",
+            rigid,
+            {"boundary.fsi.type=\"fsi\""},
+            "boundary.fsi.type: type \"fsi\" needs physics.coupling = true"},
+        Malformed{"time step beyond the end",
+                  rigid + "[time]\ndt = 2.0\nt_end = 1.0\n",
+                  {},
                   "time.dt: is larger than time.t_end"},
-        Malformed{"BDF order 3", rigid + "[fluid]\nbdf_order = 3\n", {},
+        Malformed{"BDF order 3",
+                  rigid + "[fluid]\nbdf_order = 3\n",
+                  {},
                   "fluid.bdf_order: must be 1 or 2 (got 3)"},
-        Malformed{"unknown mesh level", rigid + "[mesh]\nlevel = \"huge\"\n", {},
+        Malformed{"unknown mesh level",
+                  rigid + "[mesh]\nlevel = \"huge\"\n",
+                  {},
                   "mesh.level: \"huge\" is not one of"},
-        Malformed{"missing mesh file", rigid + "[mesh]\nfamily = \"file\"\nfile = \"nope.msh\"\n", {},
+        Malformed{"missing mesh file",
+                  rigid + "[mesh]\nfamily = \"file\"\nfile = \"nope.msh\"\n",
+                  {},
                   "mesh.file: no such file"},
-        Malformed{"unknown geometry parameter", rigid + "[mesh.geometry]\nneck_radius = 0.3\n", {},
+        Malformed{"unknown geometry parameter",
+                  rigid + "[mesh.geometry]\nneck_radius = 0.3\n",
+                  {},
                   "mesh.geometry.neck_radius: unknown key (known:"},
-        Malformed{"reversed QoI window", rigid + "[qoi]\nwindow = [1.8, 1.0]\n", {},
+        Malformed{"reversed QoI window",
+                  rigid + "[qoi]\nwindow = [1.8, 1.0]\n",
+                  {},
                   "qoi.window: needs 0 <= start < end"},
-        Malformed{"unknown output field", rigid + "[output]\nfields = [\"vorticity\"]\n", {},
+        Malformed{"unknown output field",
+                  rigid + "[output]\nfields = [\"vorticity\"]\n",
+                  {},
                   "output.fields: unknown field \"vorticity\""},
-        Malformed{"override without a value", rigid, {"fluid.density"},
+        Malformed{"override without a value",
+                  rigid,
+                  {"fluid.density"},
                   "--set fluid.density: expected section.key=value"},
-        Malformed{"Carreau-Yasuda thickening", rigid + "[fluid.carreau_yasuda]\nmu_inf = 0.1\n", {},
+        Malformed{"Carreau-Yasuda thickening",
+                  rigid + "[fluid.carreau_yasuda]\nmu_inf = 0.1\n",
+                  {},
                   "fluid.carreau_yasuda.mu_inf: must not exceed mu_0"},
-        Malformed{"inverted flow range", rigid, {"boundary.inlet.waveform.q_max=1e-7"},
+        Malformed{"inverted flow range",
+                  rigid,
+                  {"boundary.inlet.waveform.q_max=1e-7"},
                   "boundary.inlet.waveform.q_max: must exceed q_min"},
-        Malformed{"relaxation above 1", rigid + "[coupling]\nomega = 1.5\n", {},
+        Malformed{"relaxation above 1",
+                  rigid + "[coupling]\nomega = 1.5\n",
+                  {},
                   "coupling.omega: must lie in (0, 1]"},
-        Malformed{"probe with a 2D point", rigid + "[[qoi.line_probe]]\nname = \"y\"\n"
-                  "start = [0.0, 0.0]\nend = [0.0, 1.0, 0.0]\n", {},
+        Malformed{"probe with a 2D point",
+                  rigid + "[[qoi.line_probe]]\nname = \"y\"\n"
+                          "start = [0.0, 0.0]\nend = [0.0, 1.0, 0.0]\n",
+                  {},
                   "qoi.line_probe[0].start: expected 3 numbers, got 2"},
-        Malformed{"missing base file", "[case]\nextends = \"no_such_base.toml\"\n", {},
+        Malformed{"missing base file",
+                  "[case]\nextends = \"no_such_base.toml\"\n",
+                  {},
                   "case.extends: cannot open"},
-        Malformed{"WSS without fluid", rigid, {"physics.fluid=false", "physics.solid=true",
-                  "boundary={fsi={type=\"pressure\"}}", "qoi.wss=true"},
+        Malformed{"WSS without fluid",
+                  rigid,
+                  {"physics.fluid=false", "physics.solid=true",
+                   "boundary={fsi={type=\"pressure\"}}", "qoi.wss=true"},
                   "qoi.wss: needs physics.fluid = true"}));
 
 TEST(Config, TagsMissingFromTheMeshAreNamed)
 {
   config::Case c = config::parse_case_text(rigid, "case.toml");
   using namespace anxfsi::tags;
-  EXPECT_NO_THROW(config::check_tags(c, {fluid, sac}, {inlet, outlet, fsi}, {}));
+  EXPECT_NO_THROW(
+      config::check_tags(c, {fluid, sac}, {inlet, outlet, fsi}, {}));
   try
   {
     config::check_tags(c, {fluid}, {inlet, fsi}, {});

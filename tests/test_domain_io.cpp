@@ -27,8 +27,8 @@ interface_nodes(const dolfinx::mesh::Mesh& mesh, std::int64_t num_interface)
   std::vector<double> local;
   for (std::size_t i = 0; i < input.size(); ++i)
     if (input[i] < num_interface)
-      local.insert(local.end(), {double(input[i]), x[3 * i], x[3 * i + 1],
-                                 x[3 * i + 2]});
+      local.insert(local.end(),
+                   {double(input[i]), x[3 * i], x[3 * i + 1], x[3 * i + 2]});
   int n = local.size(), size;
   MPI_Comm_size(mesh.comm(), &size);
   std::vector<int> counts(size), displs(size + 1, 0);
@@ -40,7 +40,8 @@ interface_nodes(const dolfinx::mesh::Mesh& mesh, std::int64_t num_interface)
                  displs.data(), MPI_DOUBLE, mesh.comm());
   std::map<std::int64_t, std::array<double, 3>> nodes;
   for (std::size_t i = 0; i < all.size(); i += 4)
-    nodes[static_cast<std::int64_t>(all[i])] = {all[i + 1], all[i + 2], all[i + 3]};
+    nodes[static_cast<std::int64_t>(all[i])] = {all[i + 1], all[i + 2],
+                                                all[i + 3]};
   return nodes;
 }
 
@@ -49,8 +50,8 @@ void check_domain(const std::string& name, const TetMesh& whole)
   int rank, size;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const fs::path stem = fs::path(ANXFSI_BINARY_DIR) / "tests" / "domains"
-                        / (name + "_np" + std::to_string(size));
+  const fs::path stem = fs::path(ANXFSI_BINARY_DIR) / "tests" / "domains" /
+                        (name + "_np" + std::to_string(size));
   DomainMeshes serial = split_fluid_solid(whole);
   if (rank == 0)
     write_domain(stem, serial);
@@ -58,8 +59,8 @@ void check_domain(const std::string& name, const TetMesh& whole)
 
   Domain d = read_domain(MPI_COMM_WORLD, stem, {}, 1.0);
   ASSERT_EQ(d.num_interface_nodes, serial.num_interface_nodes);
-  for (auto [part, ref_mesh] :
-       {std::pair{&*d.fluid, &serial.fluid}, std::pair{&*d.solid, &serial.solid}})
+  for (auto [part, ref_mesh] : {std::pair{&*d.fluid, &serial.fluid},
+                                std::pair{&*d.solid, &serial.solid}})
   {
     // The serial reference, from the TetMesh arrays (no DOLFINx involved).
     const meshing::MeshStatistics ref = meshing::mesh_statistics(*ref_mesh);
@@ -73,7 +74,8 @@ void check_domain(const std::string& name, const TetMesh& whole)
       EXPECT_NEAR(got.volume_per_tag.at(tag), std::abs(v), 1e-12 * std::abs(v))
           << "cell tag " << tag;
     for (auto& [tag, a] : ref.area)
-      EXPECT_NEAR(got.area_per_tag.at(tag), a, 1e-12 * a) << "facet tag " << tag;
+      EXPECT_NEAR(got.area_per_tag.at(tag), a, 1e-12 * a)
+          << "facet tag " << tag;
     EXPECT_EQ(got.quality.num_inverted, 0);
     EXPECT_GT(got.quality.min_dihedral_deg, 3.0);
     if (rank == 0)
@@ -90,7 +92,8 @@ void check_domain(const std::string& name, const TetMesh& whole)
   for (auto& [i, xf] : fluid)
   {
     auto& xs = solid.at(i);
-    worst = std::max(worst, std::hypot(xf[0] - xs[0], xf[1] - xs[1], xf[2] - xs[2]));
+    worst = std::max(worst,
+                     std::hypot(xf[0] - xs[0], xf[1] - xs[1], xf[2] - xs[2]));
   }
   if (rank == 0)
     std::cout << name << ": " << fluid.size()
@@ -112,15 +115,17 @@ TetMesh on_root(const std::function<TetMesh()>& make)
 
 TEST(DomainIO, AneurysmCoarseLoadsTheSameEverywhere)
 {
-  TetMesh whole = on_root([]
-                          { return meshing::mesh_aneurysm({}, meshing::aneurysm_sizes("coarse")); });
+  TetMesh whole = on_root(
+      [] {
+        return meshing::mesh_aneurysm({}, meshing::aneurysm_sizes("coarse"));
+      });
   check_domain("aneurysm_coarse", whole);
 }
 
 TEST(DomainIO, PressureWaveTubeLoadsTheSameEverywhere)
 {
-  TetMesh whole = on_root([]
-                          { return meshing::mesh_tube({}, meshing::tube_sizes("tiny")); });
+  TetMesh whole = on_root(
+      [] { return meshing::mesh_tube({}, meshing::tube_sizes("tiny")); });
   check_domain("tube_tiny", whole);
 }
 
@@ -133,8 +138,9 @@ TEST(DomainIO, MissingFilesAreNamed)
   }
   catch (const std::runtime_error& e)
   {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/domain.xdmf does not exist"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("/nonexistent/domain.xdmf does not exist"),
+        std::string::npos)
         << e.what();
   }
 }

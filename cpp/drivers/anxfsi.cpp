@@ -27,12 +27,10 @@ bool is_root()
 
 /// The [mesh] section of a case file, or one made from command-line flags
 /// (validated by the same code as a case file).
-config::MeshSection mesh_section(const std::string& case_file,
-                                 const std::string& family,
-                                 const std::string& level,
-                                 const std::string& dome,
-                                 const std::string& from,
-                                 const std::vector<std::string>& sets)
+config::MeshSection
+mesh_section(const std::string& case_file, const std::string& family,
+             const std::string& level, const std::string& dome,
+             const std::string& from, const std::vector<std::string>& sets)
 {
   if (!case_file.empty())
     return config::parse_case(case_file, sets).mesh;
@@ -41,7 +39,8 @@ config::MeshSection mesh_section(const std::string& case_file,
                      "type = \"resistance\"\n[boundary.fsi]\n"
                      "type = \"no_slip\"\n[mesh]\n";
   if (!from.empty())
-    text += "family = \"file\"\nfile = \"" + fs::absolute(from).string() + "\"\n";
+    text +=
+        "family = \"file\"\nfile = \"" + fs::absolute(from).string() + "\"\n";
   else
   {
     text += "family = \"" + family + "\"\n";
@@ -63,7 +62,8 @@ int mesh_command(const std::string& case_file, const std::string& family,
                  const std::string& from, const std::vector<std::string>& sets,
                  const std::string& output)
 {
-  config::MeshSection m = mesh_section(case_file, family, level, dome, from, sets);
+  config::MeshSection m =
+      mesh_section(case_file, family, level, dome, from, sets);
   fs::path stem = output;
   if (stem.empty())
     stem = app::provide_domain_file(MPI_COMM_WORLD, m);
@@ -97,7 +97,8 @@ int mesh_command(const std::string& case_file, const std::string& family,
   return 0;
 }
 
-int info_command(const std::string& target, const std::vector<std::string>& sets)
+int info_command(const std::string& target,
+                 const std::vector<std::string>& sets)
 {
   fs::path p(target);
   fs::path stem;
@@ -137,15 +138,20 @@ int main(int argc, char** argv)
   CLI::App* mesh = cli.add_subcommand(
       "mesh", "generate a benchmark-family mesh (or convert a gmsh .msh) to "
               "XDMF with cell and facet tags");
-  mesh->add_option("case", case_file, "take the [mesh] section of this case file");
-  mesh->add_option("--family", family, "aneurysm or tube")->capture_default_str();
-  mesh->add_option("--level", level,
-                   "aneurysm: coarse, medium, fine, paper; tube: tiny, C, M, F");
+  mesh->add_option("case", case_file,
+                   "take the [mesh] section of this case file");
+  mesh->add_option("--family", family, "aneurysm or tube")
+      ->capture_default_str();
+  mesh->add_option(
+      "--level", level,
+      "aneurysm: coarse, medium, fine, paper; tube: tiny, C, M, F");
   mesh->add_option("--dome", dome, "ellipsoid, tilted, bleb or a closed STL");
-  mesh->add_option("--from", from, "convert this gmsh .msh (physical names = "
-                                   "tag names) instead of generating");
-  mesh->add_option("--set", sets, "mesh.key=value override, e.g. "
-                                  "mesh.geometry.neck_fillet=0.4");
+  mesh->add_option("--from", from,
+                   "convert this gmsh .msh (physical names = "
+                   "tag names) instead of generating");
+  mesh->add_option("--set", sets,
+                   "mesh.key=value override, e.g. "
+                   "mesh.geometry.neck_fillet=0.4");
   mesh->add_option("-o,--output", output,
                    "output stem (default: the mesh cache)");
 
@@ -185,8 +191,8 @@ int main(int argc, char** argv)
   // case file, not the command line.
   int petsc_argc = 1;
   PetscInitialize(&petsc_argc, &argv, nullptr, nullptr);
-  loguru::g_stderr_verbosity
-      = verbose ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
+  loguru::g_stderr_verbosity =
+      verbose ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
   if (!verbose)
     H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
 

@@ -2,10 +2,10 @@
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
-#include <cmath>
 #include "meshing/benchmark_family.h"
 #include "meshing/domes.h"
 #include "meshing/gmsh_model.h"
+#include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <set>
@@ -118,8 +118,9 @@ DomainMeshes generate_domain(const config::MeshSection& m)
       if (!m.dome.empty())
       {
         g.dome_stl = m.dome;
-        for (auto shape : {meshing::DomeShape::ellipsoid,
-                           meshing::DomeShape::tilted, meshing::DomeShape::bleb})
+        for (auto shape :
+             {meshing::DomeShape::ellipsoid, meshing::DomeShape::tilted,
+              meshing::DomeShape::bleb})
           if (m.dome == meshing::dome_name(shape))
           {
             fs::path dir = fs::temp_directory_path() / "anxfsi-domes";
@@ -155,7 +156,8 @@ fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
 
   const fs::path dir = m.cache_dir.empty() ? default_mesh_cache() : m.cache_dir;
   std::ostringstream name;
-  name << (m.family == "file" ? m.file.stem().string() : m.family + "-" + m.level)
+  name << (m.family == "file" ? m.file.stem().string()
+                              : m.family + "-" + m.level)
        << "-" << std::hex << std::setw(16) << std::setfill('0')
        << fnv1a(cache_key(m));
   const fs::path stem = dir / name.str();
@@ -191,7 +193,8 @@ Domain load_domain(MPI_Comm comm, const config::Case& c)
                          c.mesh.length_scale);
 
   // The tags present anywhere (over all ranks), for the case's checks.
-  auto present = [&](const std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>>& t)
+  auto present =
+      [&](const std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>>& t)
   {
     std::vector<std::int32_t> local(16, 0), global(16, 0);
     for (std::int32_t v : t->values())
@@ -219,7 +222,8 @@ Domain load_domain(MPI_Comm comm, const config::Case& c)
   config::check_tags(c, cells, fluid_facets, solid_facets);
 
   // Degenerate cells make every solver fail obscurely: refuse them here.
-  for (auto [part, name] : {std::pair{&d.fluid, "fluid"}, std::pair{&d.solid, "solid"}})
+  for (auto [part, name] :
+       {std::pair{&d.fluid, "fluid"}, std::pair{&d.solid, "solid"}})
   {
     if (!*part)
       continue;
@@ -227,10 +231,10 @@ Domain load_domain(MPI_Comm comm, const config::Case& c)
     const double scale = std::pow(c.mesh.length_scale, 3);
     if (q.min_volume <= 1e-15 * scale || q.min_shape < 1e-6)
       throw InputError(
-          std::string("the ") + name + " mesh of " + stem.string()
-          + ".xdmf has degenerate cells (min volume "
-          + std::to_string(q.min_volume / scale) + " " + c.mesh.length_unit
-          + "^3, min mean-ratio " + std::to_string(q.min_shape) + ")");
+          std::string("the ") + name + " mesh of " + stem.string() +
+          ".xdmf has degenerate cells (min volume " +
+          std::to_string(q.min_volume / scale) + " " + c.mesh.length_unit +
+          "^3, min mean-ratio " + std::to_string(q.min_shape) + ")");
   }
   return d;
 }

@@ -12,10 +12,9 @@ void apply_petsc_options(const config::Case& c)
     {
       const std::string name = "-" + prefix + key;
       if (PetscOptionsSetValue(nullptr, name.c_str(),
-                               value.empty() ? nullptr : value.c_str())
-          != 0)
-        throw std::runtime_error("PETSc refused the option " + name + " "
-                                 + value + " (from [petsc." + prefix + "])");
+                               value.empty() ? nullptr : value.c_str()) != 0)
+        throw std::runtime_error("PETSc refused the option " + name + " " +
+                                 value + " (from [petsc." + prefix + "])");
     }
 }
 } // namespace anxfsi::app

@@ -31,7 +31,8 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (rank == 0)
   {
     fs::create_directories(c.output.directory);
-    std::ofstream(c.output.directory / "effective_case.toml") << config::to_toml(c);
+    std::ofstream(c.output.directory / "effective_case.toml")
+        << config::to_toml(c);
     print_case_plan(std::cout, c);
   }
   apply_petsc_options(c);

@@ -21,8 +21,8 @@ public:
 struct RunOptions
 {
   std::filesystem::path case_file;
-  std::filesystem::path output;        ///< "" = the case's output.directory
-  std::vector<std::string> overrides;  ///< --set section.key=value
+  std::filesystem::path output;       ///< "" = the case's output.directory
+  std::vector<std::string> overrides; ///< --set section.key=value
   bool dry_run = false;
 };
 

@@ -36,14 +36,13 @@ void print_mesh_summary(std::ostream& out, const std::string& part,
   out << "  volume " << std::setprecision(4) << r.volume * 1e9 << " mm^3\n";
   for (auto& [tag, n] : r.cells_per_tag)
     out << "  cells  " << std::setw(12) << std::left
-        << tags::name_of(tags::cell_names, tag) << std::right << " ("
-        << tag << ") " << std::setw(9) << n << "  volume " << std::setw(10)
-        << std::setprecision(4) << r.volume_per_tag.at(tag) * 1e9
-        << " mm^3\n";
+        << tags::name_of(tags::cell_names, tag) << std::right << " (" << tag
+        << ") " << std::setw(9) << n << "  volume " << std::setw(10)
+        << std::setprecision(4) << r.volume_per_tag.at(tag) * 1e9 << " mm^3\n";
   for (auto& [tag, n] : r.facets_per_tag)
     out << "  facets " << std::setw(12) << std::left
-        << tags::name_of(tags::facet_names, tag) << std::right << " ("
-        << tag << ") " << std::setw(9) << n << "  area   " << std::setw(10)
+        << tags::name_of(tags::facet_names, tag) << std::right << " (" << tag
+        << ") " << std::setw(9) << n << "  area   " << std::setw(10)
         << std::setprecision(4) << r.area_per_tag.at(tag) * 1e6 << " mm^2\n";
   const ElementQuality& q = r.quality;
   out << "  quality: dihedral angles " << std::setprecision(2)
@@ -76,16 +75,18 @@ void print_case_plan(std::ostream& out, const config::Case& c)
     out << ": " << c.description;
   out << "\nphysics blocks built:\n";
   auto line = [&](const char* name, bool on, const std::string& what)
-  { out << "  " << std::setw(12) << std::left << name << (on ? "yes  " : "no   ") << (on ? what : "") << "\n"; };
+  {
+    out << "  " << std::setw(12) << std::left << name
+        << (on ? "yes  " : "no   ") << (on ? what : "") << "\n";
+  };
   line("fluid", p.fluid,
-       "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF"
-           + std::to_string(c.fluid.bdf_order));
+       "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF" +
+           std::to_string(c.fluid.bdf_order));
   line("solid", p.solid,
-       "mixed u-p Simo-Taylor/neo-Hookean, " + c.solid.analysis + ", BDF"
-           + std::to_string(c.solid.bdf_order));
+       "mixed u-p Simo-Taylor/neo-Hookean, " + c.solid.analysis + ", BDF" +
+           std::to_string(c.solid.bdf_order));
   line("mesh_motion", p.mesh_motion, "harmonic extension, gamma = 1/d^2");
-  line("coupling", p.coupling,
-       "Dirichlet-Neumann, " + c.coupling.method);
+  line("coupling", p.coupling, "Dirichlet-Neumann, " + c.coupling.method);
   out << std::right;
   out << "mesh: " << c.mesh.family;
   if (c.mesh.family == "file")

@@ -16,17 +16,15 @@ const std::vector<std::string> aneurysm_levels{"coarse", "medium", "fine",
                                                "paper"};
 const std::vector<std::string> tube_levels{"tiny", "C", "M", "F"};
 const std::vector<std::string> aneurysm_geometry{
-    "torus_radius",  "lumen_radius", "wall_thickness",
-    "sphere_radius", "sphere_height", "neck_fillet",
-    "aneurysm_wall_distance", "sac_distance"};
+    "torus_radius",  "lumen_radius", "wall_thickness",         "sphere_radius",
+    "sphere_height", "neck_fillet",  "aneurysm_wall_distance", "sac_distance"};
 const std::vector<std::string> tube_geometry{"radius", "length",
                                              "wall_thickness"};
-const std::vector<std::string> size_keys{"core_size", "bl_first_layer",
-                                         "bl_total", "bl_growth",
-                                         "solid_layers"};
+const std::vector<std::string> size_keys{
+    "core_size", "bl_first_layer", "bl_total", "bl_growth", "solid_layers"};
 const std::vector<std::string> output_fields{
-    "velocity", "pressure",  "displacement", "mesh_displacement",
-    "wss",      "tawss",     "osi",          "solid_pressure"};
+    "velocity", "pressure", "displacement", "mesh_displacement",
+    "wss",      "tawss",    "osi",          "solid_pressure"};
 
 /// Apply one "a.b.c=value" override to the parsed tree.
 void apply_override(toml::table& root, const std::string& text)
@@ -72,8 +70,8 @@ void apply_override(toml::table& root, const std::string& text)
 }
 
 /// A finite positive number from [mesh.geometry] or [mesh.sizes].
-std::map<std::string, double> named_numbers(TableReader r,
-                                            const std::vector<std::string>& allowed)
+std::map<std::string, double>
+named_numbers(TableReader r, const std::vector<std::string>& allowed)
 {
   std::map<std::string, double> out;
   for (const std::string& k : r.keys())
@@ -108,35 +106,36 @@ MeshSection read_mesh(TableReader r, const fs::path& base)
   {
     m.level = r.choice("level", m.family == "tube" ? "C" : "coarse",
                        m.family == "tube" ? tube_levels : aneurysm_levels);
-    m.geometry = named_numbers(r.table("geometry"), m.family == "tube"
-                                                        ? tube_geometry
-                                                        : aneurysm_geometry);
+    m.geometry =
+        named_numbers(r.table("geometry"),
+                      m.family == "tube" ? tube_geometry : aneurysm_geometry);
     m.sizes = named_numbers(r.table("sizes"), size_keys);
     if (m.sizes.count("bl_growth") && m.sizes["bl_growth"] < 1)
       r.fail("sizes", "bl_growth must be >= 1");
-    if (m.sizes.count("solid_layers")
-        && m.sizes["solid_layers"] != std::floor(m.sizes["solid_layers"]))
+    if (m.sizes.count("solid_layers") &&
+        m.sizes["solid_layers"] != std::floor(m.sizes["solid_layers"]))
       r.fail("sizes", "solid_layers must be an integer");
     if (m.family == "aneurysm")
     {
       m.dome = r.string("dome", "");
-      bool synthetic = m.dome.empty() || m.dome == "ellipsoid"
-                       || m.dome == "tilted" || m.dome == "bleb";
+      bool synthetic = m.dome.empty() || m.dome == "ellipsoid" ||
+                       m.dome == "tilted" || m.dome == "bleb";
       if (!synthetic)
       {
-        fs::path p = fs::path(m.dome).is_absolute() ? fs::path(m.dome)
-                                                    : base / m.dome;
+        fs::path p =
+            fs::path(m.dome).is_absolute() ? fs::path(m.dome) : base / m.dome;
         if (p.extension() != ".stl" || !fs::exists(p))
           r.fail("dome", "expected \"ellipsoid\", \"tilted\", \"bleb\" or an "
-                         "existing .stl file, got \""
-                             + m.dome + "\"");
+                         "existing .stl file, got \"" +
+                             m.dome + "\"");
         m.dome = p.string();
       }
     }
   }
   m.length_unit = r.choice("length_unit", "mm", {"m", "cm", "mm"});
-  m.length_scale = m.length_unit == "m" ? 1.0 : m.length_unit == "cm" ? 1e-2
-                                                                       : 1e-3;
+  m.length_scale = m.length_unit == "m"    ? 1.0
+                   : m.length_unit == "cm" ? 1e-2
+                                           : 1e-3;
   m.cache_dir = r.string("cache_dir", "");
   r.finish();
   return m;
@@ -248,7 +247,8 @@ Waveform read_waveform(TableReader r)
     if (w.q_max <= w.q_min)
       r.fail("q_max", "must exceed q_min");
     w.period = r.positive("period", r.number("period", w.period));
-    w.peak_time = r.non_negative("peak_time", r.number("peak_time", w.peak_time));
+    w.peak_time =
+        r.non_negative("peak_time", r.number("peak_time", w.peak_time));
     w.cos_coefficients = r.numbers("cos_coefficients", {});
     w.sin_coefficients = r.numbers("sin_coefficients", {});
     if (w.cos_coefficients.size() != w.sin_coefficients.size())
@@ -297,11 +297,11 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
       if (bc.type == "no_slip" && !physics.fluid)
         b.fail("type", "\"no_slip\" is a fluid condition but physics.fluid "
                        "is false");
-      if ((bc.type == "pressure" || bc.type == "traction_free")
-          && !physics.solid)
-        b.fail("type", "\"" + bc.type
-                           + "\" on fsi is a solid load but physics.solid is "
-                             "false");
+      if ((bc.type == "pressure" || bc.type == "traction_free") &&
+          !physics.solid)
+        b.fail("type", "\"" + bc.type +
+                           "\" on fsi is a solid load but physics.solid is "
+                           "false");
       if (bc.type != "fsi" && physics.fluid && physics.solid)
         b.fail("type", "unexpected for a coupled case");
     }
@@ -316,17 +316,17 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     else if (bc.type == "resistance")
     {
       bc.p0 = b.number("p0", bc.p0);
-      bc.resistance = b.non_negative("resistance",
-                                     b.number("resistance", bc.resistance));
+      bc.resistance =
+          b.non_negative("resistance", b.number("resistance", bc.resistance));
     }
     else if (bc.type == "pressure")
     {
       bc.pressure = b.number("pressure", 0.0);
       bc.pressure_end_time = b.number("end_time", -1.0);
     }
-    if (bc.type == "resistance"
-        || (bc.type == "pressure" && tags::is_fluid_facet(*tag)
-            && *tag != tags::fsi))
+    if (bc.type == "resistance" ||
+        (bc.type == "pressure" && tags::is_fluid_facet(*tag) &&
+         *tag != tags::fsi))
     {
       bc.backflow_stabilisation = b.non_negative(
           "backflow_stabilisation",
@@ -346,14 +346,15 @@ CouplingSection read_coupling(TableReader r)
   if (!(c.omega > 0 && c.omega <= 1))
     r.fail("omega", "must lie in (0, 1]");
   c.tolerance = r.positive("tolerance", r.number("tolerance", c.tolerance));
-  c.max_iterations
-      = static_cast<int>(r.integer("max_iterations", c.max_iterations));
+  c.max_iterations =
+      static_cast<int>(r.integer("max_iterations", c.max_iterations));
   if (c.max_iterations < 1)
     r.fail("max_iterations", "must be >= 1");
   c.iqn_reuse = static_cast<int>(r.integer("iqn_reuse", c.iqn_reuse));
   if (c.iqn_reuse < 0)
     r.fail("iqn_reuse", "must be >= 0");
-  c.iqn_filter = r.non_negative("iqn_filter", r.number("iqn_filter", c.iqn_filter));
+  c.iqn_filter =
+      r.non_negative("iqn_filter", r.number("iqn_filter", c.iqn_filter));
   c.predictor = r.choice("predictor", c.predictor, {"linear", "constant"});
   r.finish();
   return c;
@@ -438,21 +439,22 @@ Case parse_tree(toml::table& root, const std::string& name,
 
   c.coupling = read_coupling(r.table("coupling"));
   TableReader mm = r.table("mesh_motion");
-  c.mesh_motion.distance_regularisation = mm.positive(
-      "distance_regularisation",
-      mm.number("distance_regularisation",
-                c.mesh_motion.distance_regularisation));
+  c.mesh_motion.distance_regularisation =
+      mm.positive("distance_regularisation",
+                  mm.number("distance_regularisation",
+                            c.mesh_motion.distance_regularisation));
   mm.finish();
 
   TableReader o = r.table("output");
   c.output.directory = o.string("directory", "results/" + c.name);
-  c.output.interval = static_cast<int>(o.integer("interval", c.output.interval));
+  c.output.interval =
+      static_cast<int>(o.integer("interval", c.output.interval));
   if (c.output.interval < 1)
     o.fail("interval", "must be >= 1");
   c.output.fields = o.strings("fields", c.output.fields);
   for (const std::string& f : c.output.fields)
-    if (std::find(output_fields.begin(), output_fields.end(), f)
-        == output_fields.end())
+    if (std::find(output_fields.begin(), output_fields.end(), f) ==
+        output_fields.end())
       o.fail("fields", "unknown field \"" + f + "\"");
   o.finish();
 
@@ -463,8 +465,8 @@ Case parse_tree(toml::table& root, const std::string& name,
   {
     TableReader p = petsc.table(prefix);
     if (!p.present())
-      petsc.fail(prefix, "expected a table of options for prefix '" + prefix
-                             + "'");
+      petsc.fail(prefix,
+                 "expected a table of options for prefix '" + prefix + "'");
     for (const std::string& k : p.keys())
       c.petsc[prefix][k] = p.has(k) ? p.string(k) : "";
     p.finish();
@@ -474,8 +476,8 @@ Case parse_tree(toml::table& root, const std::string& name,
   auto need = [&](const char* tag, const char* why)
   {
     if (!c.boundary(tag))
-      r.fail("boundary", std::string("missing [boundary.") + tag + "] (" + why
-                             + ")");
+      r.fail("boundary",
+             std::string("missing [boundary.") + tag + "] (" + why + ")");
   };
   if (c.physics.fluid)
   {
@@ -539,13 +541,13 @@ toml::table resolve_extends(toml::table root, const fs::path& base_dir,
     return root;
   auto name = ext->value_exact<std::string>();
   const auto& src = ext->source();
-  std::string where = (src.path ? *src.path : std::string("case")) + ":"
-                      + std::to_string(src.begin.line) + ":"
-                      + std::to_string(src.begin.column) + ": case.extends: ";
+  std::string where = (src.path ? *src.path : std::string("case")) + ":" +
+                      std::to_string(src.begin.line) + ":" +
+                      std::to_string(src.begin.column) + ": case.extends: ";
   if (!name)
     throw ConfigError(where + "expected a file name");
-  fs::path file = fs::path(*name).is_absolute() ? fs::path(*name)
-                                                : base_dir / *name;
+  fs::path file =
+      fs::path(*name).is_absolute() ? fs::path(*name) : base_dir / *name;
   for (auto& seen : chain)
     if (fs::exists(file) && fs::equivalent(seen, file))
       throw ConfigError(where + "circular extends through " + file.string());
@@ -597,21 +599,25 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
   const std::string file = c.file.empty() ? c.name : c.file.string();
   for (const BoundaryCondition& bc : c.boundaries)
   {
-    const bool fluid_side = tags::is_fluid_facet(bc.tag_value) && c.physics.fluid;
-    const bool solid_side = tags::is_solid_facet(bc.tag_value) && c.physics.solid;
-    if ((fluid_side && !has(fluid_facet_tags, bc.tag_value))
-        || (solid_side && !has(solid_facet_tags, bc.tag_value)))
+    const bool fluid_side =
+        tags::is_fluid_facet(bc.tag_value) && c.physics.fluid;
+    const bool solid_side =
+        tags::is_solid_facet(bc.tag_value) && c.physics.solid;
+    if ((fluid_side && !has(fluid_facet_tags, bc.tag_value)) ||
+        (solid_side && !has(solid_facet_tags, bc.tag_value)))
     {
-      throw ConfigError(file + ": boundary." + bc.tag
-                        + ": the mesh has no facets tagged '" + bc.tag + "'");
+      throw ConfigError(file + ": boundary." + bc.tag +
+                        ": the mesh has no facets tagged '" + bc.tag + "'");
     }
   }
   if (c.physics.fluid)
     for (std::int32_t t : fluid_facet_tags)
       if (!c.boundary(std::string(tags::name_of(tags::facet_names, t))))
-        throw ConfigError(file + ": boundary: the mesh's fluid facets tagged '"
-                          + std::string(tags::name_of(tags::facet_names, t))
-                          + "' have no [boundary." + std::string(tags::name_of(tags::facet_names, t)) + "]");
+        throw ConfigError(
+            file + ": boundary: the mesh's fluid facets tagged '" +
+            std::string(tags::name_of(tags::facet_names, t)) +
+            "' have no [boundary." +
+            std::string(tags::name_of(tags::facet_names, t)) + "]");
   if (c.physics.solid)
   {
     for (std::int32_t t : cell_tags)
@@ -620,13 +626,16 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
         continue;
       std::string name(tags::name_of(tags::cell_names, t));
       if (!c.solid.youngs_modulus.count(name))
-        throw ConfigError(file + ": solid.youngs_modulus: no modulus for the "
-                          "mesh's '" + name + "' cells");
+        throw ConfigError(file +
+                          ": solid.youngs_modulus: no modulus for the "
+                          "mesh's '" +
+                          name + "' cells");
     }
     if (!has(cell_tags, tags::artery) && !has(cell_tags, tags::aneurysm))
       throw ConfigError(file + ": physics.solid: the mesh has no solid cells");
   }
-  if (c.physics.fluid && !has(cell_tags, tags::fluid) && !has(cell_tags, tags::sac))
+  if (c.physics.fluid && !has(cell_tags, tags::fluid) &&
+      !has(cell_tags, tags::sac))
     throw ConfigError(file + ": physics.fluid: the mesh has no fluid cells");
 }
 
@@ -636,8 +645,8 @@ std::string to_toml(const Case& c)
   s << "# Effective configuration of case '" << c.name
     << "' (every value used, defaults included)\n"
     << toml::toml_formatter(c.effective,
-                            toml::toml_formatter::default_flags
-                                | toml::format_flags::relaxed_float_precision)
+                            toml::toml_formatter::default_flags |
+                                toml::format_flags::relaxed_float_precision)
     << "\n";
   return s.str();
 }

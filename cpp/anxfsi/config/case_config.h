@@ -42,7 +42,8 @@ struct PhysicsSection
   bool coupling = false;
 };
 
-/// [fluid.carreau_yasuda]: mu(g) = mu_inf + (mu_0 - mu_inf)(1+(lambda g)^a)^((n-1)/a)
+/// [fluid.carreau_yasuda]: mu(g) = mu_inf + (mu_0 - mu_inf)(1+(lambda
+/// g)^a)^((n-1)/a)
 struct CarreauYasuda
 {
   double mu_0 = 0.056;     ///< Pa s
@@ -55,9 +56,9 @@ struct CarreauYasuda
 /// [fluid]
 struct FluidSection
 {
-  double density = 1000.0;                    ///< kg/m3
+  double density = 1000.0;                        ///< kg/m3
   std::string viscosity_model = "carreau_yasuda"; ///< or "newtonian"
-  double viscosity = 0.00345;                 ///< Pa s, Newtonian model
+  double viscosity = 0.00345;                     ///< Pa s, Newtonian model
   CarreauYasuda carreau_yasuda;
   int bdf_order = 2; ///< 1 or 2
 };
@@ -100,13 +101,13 @@ struct BoundaryCondition
   /// Fluid: "parabolic_inflow", "pressure", "resistance", "no_slip", "fsi".
   /// Solid: "clamped", "traction_free", "pressure", "fsi".
   std::string type;
-  Waveform waveform;               ///< parabolic_inflow
-  double p0 = -3683.0;             ///< resistance: Pa
-  double resistance = 2.246e9;     ///< resistance: Pa s/m3
+  Waveform waveform;                   ///< parabolic_inflow
+  double p0 = -3683.0;                 ///< resistance: Pa
+  double resistance = 2.246e9;         ///< resistance: Pa s/m3
   double backflow_stabilisation = 1.0; ///< resistance/pressure outlets
-  double pressure = 0;             ///< pressure: Pa
-  double pressure_end_time = -1;   ///< pressure: s, < 0 = for all time
-  std::string where;               ///< file:line of the section
+  double pressure = 0;                 ///< pressure: Pa
+  double pressure_end_time = -1;       ///< pressure: s, < 0 = for all time
+  std::string where;                   ///< file:line of the section
 };
 
 /// [time]
@@ -120,11 +121,11 @@ struct TimeSection
 struct CouplingSection
 {
   std::string method = "aitken"; ///< "aitken", "iqn_ils" or "constant"
-  double omega = 0.1;             ///< first (or constant) relaxation
-  double tolerance = 1e-7;        ///< m, RMS interface residual
+  double omega = 0.1;            ///< first (or constant) relaxation
+  double tolerance = 1e-7;       ///< m, RMS interface residual
   int max_iterations = 50;
-  int iqn_reuse = 0;              ///< past steps kept by IQN-ILS
-  double iqn_filter = 1e-8;       ///< QR filtering threshold
+  int iqn_reuse = 0;                ///< past steps kept by IQN-ILS
+  double iqn_filter = 1e-8;         ///< QR filtering threshold
   std::string predictor = "linear"; ///< or "constant"
 };
 
@@ -167,7 +168,7 @@ struct QoiSection
   bool tawss_osi = false; ///< time averages over `window`
   std::array<double, 2> window{1.0, 1.8};
   std::vector<double> snapshot_times{1.08}; ///< WSS snapshots (systole)
-  bool time_series = true; ///< t, Q_in, Q_out, P_out, ... CSV
+  bool time_series = true;                  ///< t, Q_in, Q_out, P_out, ... CSV
   bool sac_volume = false;
   bool wall_displacement = false;
   std::vector<LineProbe> line_probes;

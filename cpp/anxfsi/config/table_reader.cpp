@@ -17,8 +17,8 @@ void TableReader::record(const std::string& key, const T& value) const
 {
   if (!_effective)
     return;
-  if constexpr (std::is_same_v<T, std::vector<double>>
-                || std::is_same_v<T, std::vector<std::string>>)
+  if constexpr (std::is_same_v<T, std::vector<double>> ||
+                std::is_same_v<T, std::vector<std::string>>)
   {
     toml::array a;
     for (auto& v : value)
@@ -198,8 +198,8 @@ std::vector<double> TableReader::numbers(const std::string& key,
       fail(key, "every entry must be finite");
   }
   if (length > 0 && v.size() != length)
-    fail(key, "expected " + std::to_string(length) + " numbers, got "
-                  + std::to_string(v.size()));
+    fail(key, "expected " + std::to_string(length) + " numbers, got " +
+                  std::to_string(v.size()));
   record(key, v);
   return v;
 }
@@ -315,9 +315,9 @@ void TableReader::finish() const
     std::string at = where(&value);
     const auto& src = key.source();
     if (src.begin.line > 0 && !(src.path && src.path->rfind("--set", 0) == 0))
-      at = (src.path && !src.path->empty() ? *src.path : _file) + ":"
-           + std::to_string(src.begin.line) + ":"
-           + std::to_string(src.begin.column);
+      at = (src.path && !src.path->empty() ? *src.path : _file) + ":" +
+           std::to_string(src.begin.line) + ":" +
+           std::to_string(src.begin.column);
     throw ConfigError(at + ": " + full(k) + ": unknown key");
   }
 }

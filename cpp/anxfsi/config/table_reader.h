@@ -80,7 +80,8 @@ private:
   const toml::node* node(const std::string& key) const;
   std::string where(const toml::node* n) const;
   std::string full(const std::string& key) const;
-  [[noreturn]] void wrong_type(const std::string& key, const std::string& expected) const;
+  [[noreturn]] void wrong_type(const std::string& key,
+                               const std::string& expected) const;
 
   template <typename T>
   void record(const std::string& key, const T& value) const;

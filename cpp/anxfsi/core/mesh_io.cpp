@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 /// Write a row-major 2D dataset, creating parent groups as needed.
 template <typename T>
-void write_dataset(hid_t file, const std::string& path, const std::vector<T>& data,
-                   hsize_t cols)
+void write_dataset(hid_t file, const std::string& path,
+                   const std::vector<T>& data, hsize_t cols)
 {
   hid_t type;
   if constexpr (std::is_same_v<T, double>)
@@ -57,8 +57,8 @@ std::string data_item(const std::string& h5, const std::string& path,
 }
 
 /// XDMF grids for one mesh ("fluid" or "solid") and its two tag sets.
-std::string write_part(hid_t file, const std::string& h5, const std::string& name,
-                       const TetMesh& m)
+std::string write_part(hid_t file, const std::string& h5,
+                       const std::string& name, const TetMesh& m)
 {
   const std::string g = "/Mesh/" + name, t = "/MeshTags/" + name;
   write_dataset(file, g + "/geometry", m.x, 3);
@@ -68,9 +68,9 @@ std::string write_part(hid_t file, const std::string& h5, const std::string& nam
   write_dataset(file, t + "_facets/values", m.facet_tags, 1);
 
   const std::size_t nc = m.num_cells(), nf = m.num_facets();
-  const std::string geometry_ref
-      = "<xi:include xpointer=\"xpointer(/Xdmf/Domain/Grid[@Name='" + name
-        + "']/Geometry)\"/>";
+  const std::string geometry_ref =
+      "<xi:include xpointer=\"xpointer(/Xdmf/Domain/Grid[@Name='" + name +
+      "']/Geometry)\"/>";
   std::ostringstream s;
   s << "<Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
     << "<Topology TopologyType=\"Tetrahedron\" NumberOfElements=\"" << nc
@@ -91,8 +91,7 @@ std::string write_part(hid_t file, const std::string& h5, const std::string& nam
   s << "<Grid Name=\"" << name << "_facets\" GridType=\"Uniform\">\n"
     << geometry_ref << "\n<Topology TopologyType=\"Triangle\" "
     << "NumberOfElements=\"" << nf << "\" NodesPerElement=\"3\">"
-    << data_item(h5, t + "_facets/topology", nf, 3, "Int", 8)
-    << "</Topology>\n"
+    << data_item(h5, t + "_facets/topology", nf, 3, "Int", 8) << "</Topology>\n"
     << "<Attribute Name=\"" << name
     << "_facets\" AttributeType=\"Scalar\" Center=\"Cell\">"
     << data_item(h5, t + "_facets/values", nf, 1, "Int", 4)
@@ -113,8 +112,8 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
   const fs::path h5_path = with_suffix(stem, ".h5");
   // Write to temporaries and rename, so a reader never sees half a mesh.
   const fs::path h5_tmp = with_suffix(stem, ".h5.tmp");
-  hid_t file = H5Fcreate(h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
-                         H5P_DEFAULT);
+  hid_t file =
+      H5Fcreate(h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0)
     throw std::runtime_error("cannot create " + h5_tmp.string());
   const std::string h5 = h5_path.filename().string();
@@ -150,7 +149,8 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
   }
   fs::rename(h5_tmp, h5_path);
   fs::rename(with_suffix(stem, ".xdmf.tmp"), with_suffix(stem, ".xdmf"));
-  fs::rename(with_suffix(stem, ".mesh.toml.tmp"), with_suffix(stem, ".mesh.toml"));
+  fs::rename(with_suffix(stem, ".mesh.toml.tmp"),
+             with_suffix(stem, ".mesh.toml"));
 }
 
 Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
@@ -186,31 +186,29 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   }
   catch (const std::exception& e)
   {
-    throw InputError(xdmf.string() + ": not a readable XDMF file (" + e.what()
-                     + ")");
+    throw InputError(xdmf.string() + ": not a readable XDMF file (" + e.what() +
+                     ")");
   }
   dolfinx::io::XDMFFile& file = *opened;
-  dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron,
-                                       1);
+  dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron, 1);
   auto read_part = [&](const std::string& name)
   {
     TaggedMesh part;
     try
     {
-      part.mesh = std::make_shared<dolfinx::mesh::Mesh>(file.read_mesh(
-          cmap, dolfinx::mesh::GhostMode::shared_facet, name));
+      part.mesh = std::make_shared<dolfinx::mesh::Mesh>(
+          file.read_mesh(cmap, dolfinx::mesh::GhostMode::shared_facet, name));
       part.mesh->topology_mutable().create_entities(2);
       part.mesh->topology_mutable().create_connectivity(2, 3);
       part.cell_tags = std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
           file.read_meshtags(part.mesh, name + "_cells"));
-      part.facet_tags
-          = std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
-              file.read_meshtags(part.mesh, name + "_facets"));
+      part.facet_tags = std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
+          file.read_meshtags(part.mesh, name + "_facets"));
     }
     catch (const std::exception& e)
     {
-      throw InputError(xdmf.string() + ": cannot read the '" + name
-                       + "' mesh (" + e.what() + ")");
+      throw InputError(xdmf.string() + ": cannot read the '" + name +
+                       "' mesh (" + e.what() + ")");
     }
     for (double& x : part.mesh->geometry().x())
       x *= length_scale;

@@ -29,7 +29,8 @@ struct DomainParts
 /// Write `domain` as <stem>.xdmf + <stem>.h5 (grids "fluid", "fluid_cells",
 /// "fluid_facets", "solid", ...; opens in ParaView) and <stem>.mesh.toml
 /// (interface size, tag names, metadata). Serial: call on one rank.
-void write_domain(const std::filesystem::path& stem, const DomainMeshes& domain);
+void write_domain(const std::filesystem::path& stem,
+                  const DomainMeshes& domain);
 
 /// Read a domain written by write_domain, in parallel over `comm`.
 /// @throws std::runtime_error naming the file if it is missing or malformed

@@ -13,7 +13,8 @@ namespace
 using geometry::Point;
 
 /// Coordinates of the nodes of cell c.
-std::array<Point, 4> cell_points(const dolfinx::mesh::Mesh& mesh, std::int32_t c)
+std::array<Point, 4> cell_points(const dolfinx::mesh::Mesh& mesh,
+                                 std::int32_t c)
 {
   const auto& dofmap = mesh.geometry().dofmap();
   std::span<const double> x = mesh.geometry().x();
@@ -91,7 +92,8 @@ ElementQuality element_quality(const dolfinx::mesh::Mesh& mesh)
   q.min_dihedral_deg = gmins[0];
   q.min_shape = gmins[1];
   q.min_volume = gmins[2];
-  MPI_Allreduce(MPI_IN_PLACE, &q.max_dihedral_deg, 1, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &q.max_dihedral_deg, 1, MPI_DOUBLE, MPI_MAX,
+                comm);
   double sum = 0;
   MPI_Allreduce(&shape_sum, &sum, 1, MPI_DOUBLE, MPI_SUM, comm);
   q.mean_shape = sum / (total[0] + total[1]);

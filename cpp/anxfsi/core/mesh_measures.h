@@ -29,10 +29,10 @@ struct MeshMeasures
   std::int64_t num_cells = 0;
   std::int64_t num_vertices = 0;
   std::map<std::int32_t, std::int64_t> cells_per_tag;
-  std::map<std::int32_t, double> volume_per_tag;  ///< m^3
+  std::map<std::int32_t, double> volume_per_tag; ///< m^3
   std::map<std::int32_t, std::int64_t> facets_per_tag;
-  std::map<std::int32_t, double> area_per_tag;    ///< m^2
-  double volume = 0;                               ///< m^3
+  std::map<std::int32_t, double> area_per_tag; ///< m^2
+  double volume = 0;                           ///< m^3
   ElementQuality quality;
 };
 

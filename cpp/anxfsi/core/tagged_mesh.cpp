@@ -27,12 +27,12 @@ make_tags(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int dim,
 {
   mesh->topology_mutable().create_entities(dim);
   mesh->topology_mutable().create_connectivity(dim, 0);
-  auto [local_entities, local_values]
-      = dolfinx::io::xdmf_utils::distribute_entity_data(*mesh, dim, entities,
-                                                        values);
-  const int width = dolfinx::mesh::num_cell_vertices(
-      dolfinx::mesh::cell_entity_type(dolfinx::mesh::CellType::tetrahedron,
-                                      dim, 0));
+  auto [local_entities, local_values] =
+      dolfinx::io::xdmf_utils::distribute_entity_data(*mesh, dim, entities,
+                                                      values);
+  const int width =
+      dolfinx::mesh::num_cell_vertices(dolfinx::mesh::cell_entity_type(
+          dolfinx::mesh::CellType::tetrahedron, dim, 0));
   return std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
       dolfinx::mesh::create_meshtags(
           mesh, dim, rows_of(std::move(local_entities), width),
@@ -42,8 +42,7 @@ make_tags(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int dim,
 TaggedMesh distribute(MPI_Comm comm, const TetMesh& on_root,
                       double length_scale)
 {
-  dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron,
-                                       1);
+  dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron, 1);
   std::vector<double> x(on_root.x);
   for (double& xi : x)
     xi *= length_scale;

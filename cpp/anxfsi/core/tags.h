@@ -38,17 +38,23 @@ struct Named
   std::int32_t value;
 };
 
-inline constexpr std::array<Named, 4> cell_names{
-    {{"fluid", fluid}, {"sac", sac}, {"artery", artery}, {"aneurysm", aneurysm}}};
-inline constexpr std::array<Named, 6> facet_names{{{"inlet", inlet},
-                                                   {"outlet", outlet},
-                                                   {"fsi", fsi},
-                                                   {"exterior", exterior},
-                                                   {"clamp_inlet", clamp_inlet},
-                                                   {"clamp_outlet", clamp_outlet}}};
+inline constexpr std::array<Named, 4> cell_names{{{"fluid", fluid},
+                                                  {"sac", sac},
+                                                  {"artery", artery},
+                                                  {"aneurysm", aneurysm}}};
+inline constexpr std::array<Named, 6> facet_names{
+    {{"inlet", inlet},
+     {"outlet", outlet},
+     {"fsi", fsi},
+     {"exterior", exterior},
+     {"clamp_inlet", clamp_inlet},
+     {"clamp_outlet", clamp_outlet}}};
 
 /// True for cell tags of the fluid domain.
-constexpr bool is_fluid_cell(std::int32_t tag) { return tag == fluid || tag == sac; }
+constexpr bool is_fluid_cell(std::int32_t tag)
+{
+  return tag == fluid || tag == sac;
+}
 
 /// True for facet tags that bound the fluid mesh.
 constexpr bool is_fluid_facet(std::int32_t tag)
@@ -59,7 +65,8 @@ constexpr bool is_fluid_facet(std::int32_t tag)
 /// True for facet tags that bound the solid mesh.
 constexpr bool is_solid_facet(std::int32_t tag)
 {
-  return tag == fsi || tag == exterior || tag == clamp_inlet || tag == clamp_outlet;
+  return tag == fsi || tag == exterior || tag == clamp_inlet ||
+         tag == clamp_outlet;
 }
 
 /// The tag of a name, or nothing.

@@ -54,9 +54,12 @@ inline TetShape tet_shape(const std::array<Point, 4>& p)
   TetShape s{signed_volume(p), 180, 0, 0};
   // The edge (i, j) is shared by the faces opposite k and l; the dihedral
   // angle there is the angle between the two faces' planes along the edge.
-  constexpr std::array<std::array<int, 4>, 6> edges{
-      {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2},
-       {2, 3, 0, 1}}};
+  constexpr std::array<std::array<int, 4>, 6> edges{{{0, 1, 2, 3},
+                                                     {0, 2, 1, 3},
+                                                     {0, 3, 1, 2},
+                                                     {1, 2, 0, 3},
+                                                     {1, 3, 0, 2},
+                                                     {2, 3, 0, 1}}};
   double edges2 = 0;
   for (auto [i, j, k, l] : edges)
   {
@@ -64,8 +67,8 @@ inline TetShape tet_shape(const std::array<Point, 4>& p)
     edges2 += dot(e, e);
     const Point nk = cross(e, sub(p[k], p[i])), nl = cross(e, sub(p[l], p[i]));
     const double cosine = dot(nk, nl) / (norm(nk) * norm(nl));
-    const double angle
-        = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi;
+    const double angle =
+        std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi;
     s.min_dihedral_deg = std::min(s.min_dihedral_deg, angle);
     s.max_dihedral_deg = std::max(s.max_dihedral_deg, angle);
   }

@@ -31,7 +31,8 @@ void extract(const TetMesh& whole, bool (*keep)(std::int32_t),
   part.x.resize(3 * next);
   for (std::int64_t n = 0; n < whole.num_nodes(); ++n)
     if (new_index[n] >= 0)
-      std::copy_n(whole.x.begin() + 3 * n, 3, part.x.begin() + 3 * new_index[n]);
+      std::copy_n(whole.x.begin() + 3 * n, 3,
+                  part.x.begin() + 3 * new_index[n]);
 }
 
 void add_facets(const TetMesh& whole, bool (*belongs)(std::int32_t),
@@ -49,9 +50,9 @@ void add_facets(const TetMesh& whole, bool (*belongs)(std::int32_t),
       if (node < 0)
       {
         throw std::runtime_error(
-            "facet " + std::to_string(f) + " tagged '"
-            + std::string(tags::name_of(tags::facet_names, tag))
-            + "' has a node that no " + part_name + " cell uses");
+            "facet " + std::to_string(f) + " tagged '" +
+            std::string(tags::name_of(tags::facet_names, tag)) +
+            "' has a node that no " + part_name + " cell uses");
       }
       part.facets.push_back(node);
     }
@@ -65,17 +66,17 @@ bool is_solid_cell(std::int32_t tag) { return !tags::is_fluid_cell(tag); }
 DomainMeshes split_fluid_solid(const TetMesh& whole)
 {
   const std::int64_t num_nodes = whole.num_nodes();
-  if (whole.cell_tags.size() != static_cast<std::size_t>(whole.num_cells())
-      || whole.facet_tags.size() != static_cast<std::size_t>(whole.num_facets()))
+  if (whole.cell_tags.size() != static_cast<std::size_t>(whole.num_cells()) ||
+      whole.facet_tags.size() != static_cast<std::size_t>(whole.num_facets()))
   {
     throw std::runtime_error("mesh has a tag count that differs from its "
                              "cell or facet count");
   }
   for (std::int64_t node : whole.cells)
     if (node < 0 || node >= num_nodes)
-      throw std::runtime_error("mesh cell refers to node "
-                               + std::to_string(node) + " of "
-                               + std::to_string(num_nodes));
+      throw std::runtime_error("mesh cell refers to node " +
+                               std::to_string(node) + " of " +
+                               std::to_string(num_nodes));
 
   const bool has_solid = std::any_of(whole.cell_tags.begin(),
                                      whole.cell_tags.end(), is_solid_cell);
