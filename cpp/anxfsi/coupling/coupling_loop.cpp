@@ -1,0 +1,104 @@
+// The interface fixed-point driver.
+#include "anxfsi/coupling/coupling_loop.h"
+#include "anxfsi/coupling/coupling_errors.h"
+#include "anxfsi/coupling/utils.h"
+#include <cmath>
+#include <dolfinx/common/log.h>
+#include <sstream>
+
+namespace anxfsi::coupling
+{
+std::vector<double> CouplingSummary::residuals() const
+{
+  std::vector<double> out;
+  for (const IterationRecord& record : history)
+    out.push_back(record.residual);
+  return out;
+}
+
+CouplingLoop::CouplingLoop(MPI_Comm comm, const CouplingParameters& parameters,
+                           std::int64_t num_interface_nodes)
+    : _comm(comm), _parameters(parameters),
+      _num_interface_nodes(num_interface_nodes),
+      _accelerator(create_accelerator(comm, parameters))
+{
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const std::string method = parameters.method;
+  _monitor = [rank, method](int step, const IterationRecord& record)
+  {
+    if (rank != 0)
+      return;
+    std::ostringstream line;
+    line << "coupling step " << step << " k " << record.iteration << " |r| "
+         << record.residual;
+    if (record.columns >= 0)
+      line << " columns " << record.columns;
+    else if (!std::isnan(record.omega))
+      line << " omega " << record.omega;
+    LOG(INFO) << line.str();
+  };
+}
+
+std::vector<double> CouplingLoop::predict(std::span<const double> d_n,
+                                          std::span<const double> d_nm1) const
+{
+  return predict_displacement(_parameters.predictor, d_n, d_nm1);
+}
+
+CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
+                                    const Operator& fluid_then_solid)
+{
+  CouplingSummary summary;
+  summary.step = step;
+  _accelerator->start_step();
+  std::vector<double> y(x.size()), r(x.size());
+  for (int k = 1; k <= _parameters.max_iterations; ++k)
+  {
+    fluid_then_solid(x, y);
+    for (std::size_t j = 0; j < x.size(); ++j)
+      r[j] = y[j] - x[j];
+    IterationRecord record;
+    record.iteration = k;
+    // Reduced over all ranks, so every rank sees the same value and takes
+    // the same branch below.
+    record.residual = interface_rms_norm(_comm, r, _num_interface_nodes);
+    summary.history.push_back(record);
+    summary.iterations = k;
+    summary.residual = record.residual;
+    if (!std::isfinite(record.residual))
+    {
+      std::ostringstream message;
+      message << "coupling step " << step << ", sub-iteration " << k
+              << ": interface residual |r|/sqrt(N) is "
+              << (std::isnan(record.residual) ? "nan" : "inf")
+              << " (S(F(x)) returned non-finite values)";
+      throw CouplingResidualNotFinite(message.str(), step, summary.residuals());
+    }
+    if (record.residual < _parameters.tolerance)
+    {
+      summary.history.back().omega = std::nan("");
+      _monitor(step, summary.history.back());
+      x = y;
+      return summary;
+    }
+    if (k == _parameters.max_iterations)
+    {
+      _monitor(step, summary.history.back());
+      break;
+    }
+    x = _accelerator->next(x, r);
+    const AcceleratorInfo info = _accelerator->info();
+    summary.history.back().omega = info.omega;
+    summary.history.back().columns = info.columns;
+    _monitor(step, summary.history.back());
+  }
+  std::ostringstream message;
+  message << "coupling step " << step << ": not converged in "
+          << _parameters.max_iterations
+          << " sub-iterations, |r|/sqrt(N) = " << summary.residual
+          << " > tolerance " << _parameters.tolerance << " (first "
+          << summary.history.front().residual << ")";
+  throw CouplingNotConverged(message.str(), step, summary.residuals());
+}
+} // namespace anxfsi::coupling

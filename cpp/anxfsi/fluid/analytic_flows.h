@@ -1,0 +1,76 @@
+// Exact and reference solutions of fully developed flow in a straight tube
+// of radius R along z, used by the fluid verification tests and benchmark.
+#pragma once
+
+#include "anxfsi/fluid/fluid_parameters.h"
+#include <vector>
+
+namespace anxfsi::fluid
+{
+/// Steady Newtonian Poiseuille flow carrying flow rate Q [m^3/s].
+struct PoiseuilleFlow
+{
+  double radius;    ///< R [m]
+  double mu;        ///< viscosity [Pa s]
+  double flow_rate; ///< Q [m^3/s]
+
+  /// Axial velocity [m/s] at distance r from the axis.
+  double velocity(double r) const;
+  /// |WSS| = 4 mu Q / (pi R^3) [Pa].
+  double wall_shear_stress() const;
+  /// Pressure drop over a length L [Pa]: 8 mu L Q / (pi R^4).
+  double pressure_drop(double length) const;
+};
+
+/// Womersley flow driven by the axial pressure gradient
+/// -dp/dz = A cos(omega t) (fluid started infinitely long ago).
+class WomersleyFlow
+{
+public:
+  /// @param[in] radius R [m]
+  /// @param[in] rho density [kg/m^3]
+  /// @param[in] mu viscosity [Pa s]
+  /// @param[in] period T = 2 pi / omega [s]
+  /// @param[in] amplitude A [Pa/m]
+  WomersleyFlow(double radius, double rho, double mu, double period,
+                double amplitude);
+  /// Axial velocity [m/s] at distance r from the axis and time t.
+  double velocity(double r, double t) const;
+  /// Flow rate [m^3/s] at time t.
+  double flow_rate(double t) const;
+  /// Womersley number alpha = R sqrt(omega rho / mu).
+  double womersley_number() const { return _alpha; }
+  /// -dp/dz [Pa/m] at time t.
+  double pressure_gradient(double t) const;
+
+private:
+  double _radius, _rho, _omega, _amplitude, _alpha;
+};
+
+/// Fully developed Carreau-Yasuda tube flow carrying flow rate Q, solved in
+/// 1D to high accuracy: mu(g) g = G r / 2 gives the shear rate g(r) for the
+/// pressure gradient G, u(r) integrates g from the wall, and G is found by
+/// bisection on Q(G). The regularised shear rate sqrt(g^2 + floor^2) is
+/// used as in the finite element forms.
+class CarreauTubeFlow
+{
+public:
+  /// @param[in] law Carreau-Yasuda parameters
+  /// @param[in] radius R [m]
+  /// @param[in] flow_rate Q [m^3/s]
+  /// @param[in] num_points radial resolution of the reference
+  CarreauTubeFlow(const CarreauYasuda& law, double radius, double flow_rate,
+                  int num_points = 20001);
+  /// Axial velocity [m/s] at distance r from the axis.
+  double velocity(double r) const;
+  double centreline_velocity() const { return _u.front(); }
+  /// |WSS| = G R / 2 [Pa].
+  double wall_shear_stress() const { return 0.5 * _gradient * _radius; }
+  /// G = -dp/dz [Pa/m].
+  double pressure_gradient() const { return _gradient; }
+
+private:
+  double _radius, _gradient = 0;
+  std::vector<double> _u; // on the uniform radial grid
+};
+} // namespace anxfsi::fluid

@@ -1,0 +1,72 @@
+// Physical and numerical parameters of the incompressible fluid solver.
+#pragma once
+
+#include <string>
+
+namespace anxfsi::fluid
+{
+/// Constitutive law of the fluid.
+enum class ViscosityModel
+{
+  newtonian,     ///< constant `mu`
+  carreau_yasuda ///< shear thinning, see CarreauYasuda
+};
+
+/// mu(g) = mu_inf + (mu_0 - mu_inf) (1 + (lambda g)^a)^((n - 1)/a), with the
+/// regularised shear rate g = sqrt(2 D:D + shear_rate_floor^2). Defaults are
+/// the benchmark's blood values (spec §3).
+struct CarreauYasuda
+{
+  double mu_0 = 0.056;     ///< zero-shear viscosity [Pa s]
+  double mu_inf = 0.00345; ///< infinite-shear viscosity [Pa s]
+  double lambda = 1.902;   ///< relaxation time [s]
+  double n = 0.22;         ///< power-law index [-]
+  double a = 1.25;         ///< Yasuda exponent [-]
+  /// Regularisation of g at rest [1/s]: keeps the viscosity differentiable
+  /// where D = 0 (centreline, fluid at rest); far below physiological rates.
+  double shear_rate_floor = 1e-3;
+};
+
+/// Linear solver defaults for the Newton systems; any `fluid_` PETSc option
+/// given by the user overrides them.
+enum class LinearSolver
+{
+  /// GMRES + Schur-complement fieldsplit (velocity | pressure), BoomerAMG
+  /// on the velocity block and on the selfp Schur approximation.
+  fieldsplit_amg,
+  /// MUMPS LU: robust reference for small problems.
+  direct,
+};
+
+/// Parameters of NavierStokes. All SI.
+struct FluidParameters
+{
+  double rho = 1000.0; ///< density [kg/m^3]
+  ViscosityModel viscosity_model = ViscosityModel::carreau_yasuda;
+  double mu = 0.00345;          ///< Newtonian viscosity [Pa s]
+  CarreauYasuda carreau_yasuda; ///< used by ViscosityModel::carreau_yasuda
+
+  int bdf_order = 1; ///< 1 or 2 (BDF2 starts with one BDF1 step)
+  /// Time scale in the transient part of tau_M, (2/dt_stab)^2 [s]; 0 means
+  /// the current dt. A fixed value makes the discrete space problem
+  /// independent of dt (time-order studies).
+  double stabilisation_dt = 0.0;
+
+  double backflow_beta = 1.0;     ///< outlet backflow stabilisation [-]
+  double outlet_p0 = 0.0;         ///< resistance outlet P = p0 + R Q_out [Pa]
+  double outlet_resistance = 0.0; ///< R [Pa s/m^3]
+
+  /// Newton: converged when |F| <= max(atol, rtol |F_0|) (F_0: residual of
+  /// the step's first iterate, Dirichlet values imposed) or when the update
+  /// |dx| <= stol |x|.
+  double newton_rtol = 1e-8;
+  double newton_atol = 1e-14;
+  double newton_stol = 1e-12;
+  int newton_max_iterations = 20;
+
+  LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
+  double krylov_rtol = 1e-8;             ///< default -fluid_ksp_rtol
+  std::string options_prefix = "fluid_"; ///< PETSc options prefix
+  bool verbose = false; ///< log every Newton iteration on rank 0
+};
+} // namespace anxfsi::fluid

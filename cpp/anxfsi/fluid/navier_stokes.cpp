@@ -1,0 +1,564 @@
+// NavierStokes: forms, boundary conditions and the Newton loop.
+#include "anxfsi/fluid/navier_stokes.h"
+#include "anxfsi/core/tags.h"
+#include "anxfsi/fluid/parabolic_inlet.h"
+#include "fluid.h"
+#include "fluid_carreau.h"
+#include <cmath>
+#include <dolfinx/common/Timer.h>
+#include <dolfinx/common/log.h>
+#include <dolfinx/fem/assembler.h>
+#include <dolfinx/fem/petsc.h>
+#include <dolfinx/fem/utils.h>
+#include <dolfinx/la/petsc.h>
+#include <dolfinx/mesh/Mesh.h>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace anxfsi::fluid
+{
+namespace
+{
+using T = PetscScalar;
+
+/// The compiled forms of one viscosity model (the two form files define
+/// the same forms with the same coefficient names).
+struct CompiledForms
+{
+  ufcx_form *F, *J, *L_wss, *M_wall, *Q_in, *Q_out, *p_in, *area_in, *p_outlet,
+      *area_out, *Q_in_data;
+  ufcx_function_space* (*space)(const char*);
+};
+
+CompiledForms compiled_forms(ViscosityModel model)
+{
+  if (model == ViscosityModel::newtonian)
+    return {
+        form_fluid_F,        form_fluid_J,         form_fluid_L_wss,
+        form_fluid_M_wall,   form_fluid_Q_in,      form_fluid_Q_out,
+        form_fluid_p_in,     form_fluid_area_in,   form_fluid_p_outlet,
+        form_fluid_area_out, form_fluid_Q_in_data, functionspace_form_fluid_F};
+  return {form_fluid_carreau_F,         form_fluid_carreau_J,
+          form_fluid_carreau_L_wss,     form_fluid_carreau_M_wall,
+          form_fluid_carreau_Q_in,      form_fluid_carreau_Q_out,
+          form_fluid_carreau_p_in,      form_fluid_carreau_area_in,
+          form_fluid_carreau_p_outlet,  form_fluid_carreau_area_out,
+          form_fluid_carreau_Q_in_data, functionspace_form_fluid_carreau_F};
+}
+
+/// Tell PETSc that a wrapped array was written directly (PETSc caches norms
+/// per object state; get/restore bumps the state).
+void mark_modified(Vec v)
+{
+  PetscScalar* a = nullptr;
+  VecGetArray(v, &a);
+  VecRestoreArray(v, &a);
+}
+} // namespace
+
+NavierStokes::NavierStokes(const TaggedMesh& domain,
+                           const FluidParameters& parameters)
+    : _domain(domain), _parameters(parameters)
+{
+  if (!domain.mesh || !domain.facet_tags)
+    throw std::runtime_error("NavierStokes: mesh and facet tags required");
+  if (parameters.bdf_order != 1 && parameters.bdf_order != 2)
+    throw std::runtime_error("NavierStokes: bdf_order must be 1 or 2");
+  if (parameters.rho <= 0)
+    throw std::runtime_error("NavierStokes: rho must be positive");
+  auto mesh = domain.mesh;
+  mesh->topology_mutable().create_entities(mesh->topology().dim() - 1);
+  mesh->topology_mutable().create_connectivity(mesh->topology().dim() - 1,
+                                               mesh->topology().dim());
+
+  const CompiledForms compiled = compiled_forms(parameters.viscosity_model);
+  _W = std::make_shared<dolfinx::fem::FunctionSpace>(
+      dolfinx::fem::create_functionspace(compiled.space, "up", mesh));
+  {
+    auto [V, velocity_dofs] = _W->sub({0})->collapse();
+    _V = std::make_shared<dolfinx::fem::FunctionSpace>(std::move(V));
+    _velocity_dofs = std::move(velocity_dofs);
+    auto [Q, pressure_dofs] = _W->sub({1})->collapse();
+    _Q = std::make_shared<dolfinx::fem::FunctionSpace>(std::move(Q));
+    _pressure_dofs = std::move(pressure_dofs);
+  }
+
+  _up = std::make_shared<Function>(_W);
+  _up_n = std::make_shared<Function>(_W);
+  _up_nm1 = std::make_shared<Function>(_W);
+  _w = std::make_shared<Function>(_V);
+  _u = std::make_shared<Function>(_V);
+  _p = std::make_shared<Function>(_Q);
+  _g_inlet = std::make_shared<Function>(_V);
+  _g_wall = std::make_shared<Function>(_V);
+  _up->name = "velocity_pressure";
+  _u->name = "velocity";
+  _p->name = "pressure";
+  _w->name = "mesh_velocity";
+  _history_levels = 1; // the initial condition (rest unless set)
+
+  create_forms();
+  create_boundary_conditions();
+  create_linear_solver();
+}
+
+NavierStokes::~NavierStokes()
+{
+  if (_ksp)
+    KSPDestroy(&_ksp);
+  if (_A)
+    MatDestroy(&_A);
+  for (Vec* v : {&_b_petsc, &_x_petsc, &_dx_petsc})
+    if (*v)
+      VecDestroy(v);
+}
+
+void NavierStokes::create_forms()
+{
+  using dolfinx::fem::Constant;
+  const FluidParameters& par = _parameters;
+  _rho = std::make_shared<Constant<T>>(par.rho);
+  _mu = std::make_shared<Constant<T>>(par.mu);
+  _bdf = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
+  _tau_dt = std::make_shared<Constant<T>>(0.0);
+  _p_out = std::make_shared<Constant<T>>(par.outlet_p0);
+  _beta = std::make_shared<Constant<T>>(par.backflow_beta);
+  const CarreauYasuda& cy = par.carreau_yasuda;
+  for (double value :
+       {cy.mu_0, cy.mu_inf, cy.lambda, cy.n, cy.a, cy.shear_rate_floor})
+    _carreau.push_back(std::make_shared<Constant<T>>(value));
+
+  const std::map<std::string, std::shared_ptr<const Function>> coefficients = {
+      {"up", _up},
+      {"up_n", _up_n},
+      {"up_nm1", _up_nm1},
+      {"w", _w},
+      {"g_in", _g_inlet}};
+  const std::map<std::string, std::shared_ptr<const Constant<T>>> constants = {
+      {"rho", _rho},
+      {"mu", _mu},
+      {"bdf", _bdf},
+      {"tau_dt", _tau_dt},
+      {"p_out", _p_out},
+      {"beta", _beta},
+      {"mu_0", _carreau[0]},
+      {"mu_inf", _carreau[1]},
+      {"cy_lambda", _carreau[2]},
+      {"cy_n", _carreau[3]},
+      {"cy_a", _carreau[4]},
+      {"shear_floor", _carreau[5]}};
+  const std::map<dolfinx::fem::IntegralType,
+                 const dolfinx::mesh::MeshTags<int>*>
+      subdomains = {{dolfinx::fem::IntegralType::exterior_facet,
+                     _domain.facet_tags.get()}};
+
+  const CompiledForms compiled = compiled_forms(_parameters.viscosity_model);
+  auto make =
+      [&](ufcx_form* form,
+          std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>
+              spaces)
+  {
+    return std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
+        *form, spaces, coefficients, constants, subdomains, _domain.mesh));
+  };
+  _F = make(compiled.F, {_W});
+  _J = make(compiled.J, {_W, _W});
+  _L_wss = make(compiled.L_wss, {_V});
+  _M_wall = make(compiled.M_wall, {_V});
+  _Q_in = make(compiled.Q_in, {});
+  _Q_out = make(compiled.Q_out, {});
+  _p_in = make(compiled.p_in, {});
+  _area_in = make(compiled.area_in, {});
+  _p_outlet = make(compiled.p_outlet, {});
+  _area_out = make(compiled.area_out, {});
+  _Q_in_data = make(compiled.Q_in_data, {});
+}
+
+void NavierStokes::create_boundary_conditions()
+{
+  const int fdim = _domain.mesh->topology().dim() - 1;
+  auto W0 = _W->sub({0});
+  auto make_bc = [&](std::int32_t tag, std::shared_ptr<const Function> g)
+  {
+    const std::vector<std::int32_t> facets = _domain.facet_tags->find(tag);
+    auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
+    _bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
+        g, std::move(dofs), W0));
+  };
+  // Wall first, inlet last: on the inlet rim the inlet data wins (both are
+  // zero there for a rigid wall).
+  make_bc(tags::fsi, _g_wall);
+  make_bc(tags::inlet, _g_inlet);
+}
+
+void NavierStokes::create_linear_solver()
+{
+  const MPI_Comm comm = _domain.mesh->comm();
+  auto map = _W->dofmap()->index_map;
+  const int bs = _W->dofmap()->index_map_bs();
+  _b = std::make_unique<dolfinx::la::Vector<T>>(map, bs);
+  _b_petsc = dolfinx::la::petsc::create_vector_wrap(*_b);
+  _x_petsc = dolfinx::la::petsc::create_vector_wrap(*_up->x());
+  _dx_petsc = dolfinx::la::petsc::create_vector(*map, bs);
+  _A = dolfinx::fem::petsc::create_matrix(*_J, "aij");
+
+  KSPCreate(comm, &_ksp);
+  KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str());
+  KSPSetOperators(_ksp, _A, _A);
+
+  // Defaults are set on the objects, then the options database (user
+  // options under the prefix) overrides them; the database itself is left
+  // alone, as several instances may share a prefix.
+  KSPSetTolerances(_ksp, _parameters.krylov_rtol, PETSC_DEFAULT, PETSC_DEFAULT,
+                   2000);
+  PC pc;
+  KSPGetPC(_ksp, &pc);
+  if (_parameters.linear_solver == LinearSolver::direct)
+  {
+    KSPSetType(_ksp, KSPPREONLY);
+    PCSetType(pc, PCLU);
+    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+  }
+  else
+  {
+    KSPSetType(_ksp, KSPGMRES);
+    KSPGMRESSetRestart(_ksp, 200);
+    // Right preconditioning: the test is on the true residual, which the
+    // badly scaled (velocity, pressure) preconditioned norm is not.
+    KSPSetPCSide(_ksp, PC_RIGHT);
+    PCSetType(pc, PCFIELDSPLIT);
+    PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
+    PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER);
+    PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_SELFP, nullptr);
+  }
+  KSPSetFromOptions(_ksp);
+
+  PCType pc_type;
+  PCGetType(pc, &pc_type);
+  if (std::string(pc_type) == PCFIELDSPLIT)
+  {
+    // Owned dofs of each field, in global numbering of the mixed space.
+    const std::int64_t offset = map->local_range()[0];
+    const std::int32_t size_local = map->size_local() * bs;
+    auto make_is = [&](const std::vector<std::int32_t>& dofs)
+    {
+      std::vector<PetscInt> global;
+      for (std::int32_t d : dofs)
+        if (d < size_local)
+          global.push_back(offset + d);
+      std::sort(global.begin(), global.end());
+      IS is;
+      ISCreateGeneral(comm, global.size(), global.data(), PETSC_COPY_VALUES,
+                      &is);
+      return is;
+    };
+    IS is_u = make_is(_velocity_dofs), is_p = make_is(_pressure_dofs);
+    PCFieldSplitSetIS(pc, "u", is_u);
+    PCFieldSplitSetIS(pc, "p", is_p);
+    ISDestroy(&is_u);
+    ISDestroy(&is_p);
+  }
+}
+
+void NavierStokes::set_up_linear_solver()
+{
+  // Field-split sub-solvers exist only after the first set-up: give them
+  // their defaults (one AMG V-cycle each), then let user options override.
+  KSPSetUp(_ksp);
+  PC pc;
+  KSPGetPC(_ksp, &pc);
+  PCType pc_type;
+  PCGetType(pc, &pc_type);
+  if (std::string(pc_type) == PCFIELDSPLIT)
+  {
+    PetscInt n = 0;
+    KSP* sub = nullptr;
+    PCFieldSplitGetSubKSP(pc, &n, &sub);
+    for (PetscInt i = 0; i < n; ++i)
+    {
+      KSPSetType(sub[i], KSPPREONLY);
+      PC sub_pc;
+      KSPGetPC(sub[i], &sub_pc);
+      PCSetType(sub_pc, PCHYPRE);
+      KSPSetFromOptions(sub[i]);
+    }
+    PetscFree(sub);
+  }
+  _ksp_ready = true;
+}
+
+void NavierStokes::set_inflow_rate(std::function<double(double)> flow_rate)
+{
+  _parabolic_inlet =
+      std::make_shared<ParabolicInlet>(*_V, *_domain.facet_tags, tags::inlet);
+  // Scale the interpolated profile so that the discrete inlet flux is
+  // exactly Q (P1 interpolation on the polygonal disc carries O(h^2) less).
+  _parabolic_inlet->fill(1.0, *_g_inlet);
+  _g_inlet->x()->scatter_fwd();
+  const double scale = 1.0 / functional(*_Q_in_data);
+  auto inlet = _parabolic_inlet;
+  _inlet_fill = [inlet, flow_rate, scale](double t, Function& g)
+  { inlet->fill(scale * flow_rate(t), g); };
+}
+
+void NavierStokes::set_inlet_velocity(
+    std::function<void(double, Function&)> fill)
+{
+  _parabolic_inlet.reset();
+  _inlet_fill = std::move(fill);
+}
+
+void NavierStokes::assume_history(double dt_prev)
+{
+  _history_levels = 2;
+  _dt_prev = dt_prev;
+}
+
+void NavierStokes::set_time_discretisation(double dt, bool steady)
+{
+  const double stab_dt =
+      _parameters.stabilisation_dt > 0 ? _parameters.stabilisation_dt : dt;
+  if (steady)
+  {
+    _bdf->value = {0.0, 0.0, 0.0};
+    _tau_dt->value[0] =
+        _parameters.stabilisation_dt > 0 ? std::pow(2.0 / stab_dt, 2) : 0.0;
+    return;
+  }
+  if (!(dt > 0))
+    throw std::runtime_error("NavierStokes::step: dt must be positive");
+  if (_parameters.bdf_order == 2 && _history_levels >= 2)
+  {
+    // Variable-step BDF2 with ratio w = dt / dt_prev.
+    const double w = dt / _dt_prev;
+    _bdf->value = {(1 + 2 * w) / (1 + w) / dt, -(1 + w) / dt,
+                   w * w / (1 + w) / dt};
+  }
+  else
+    _bdf->value = {1.0 / dt, -1.0 / dt, 0.0};
+  _tau_dt->value[0] = std::pow(2.0 / stab_dt, 2);
+}
+
+void NavierStokes::apply_inlet(double t)
+{
+  if (_inlet_fill)
+  {
+    _inlet_fill(t, *_g_inlet);
+    _g_inlet->x()->scatter_fwd();
+  }
+}
+
+StepReport NavierStokes::step(double t, double dt)
+{
+  set_time_discretisation(dt, false);
+  // The previous level is the first iterate.
+  std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
+            _up->x()->mutable_array().begin());
+  StepReport report = solve_newton(t);
+  // Shift the BDF history.
+  std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
+            _up_nm1->x()->mutable_array().begin());
+  std::copy(_up->x()->array().begin(), _up->x()->array().end(),
+            _up_n->x()->mutable_array().begin());
+  _history_levels = std::min(_history_levels + 1, 2);
+  _dt_prev = dt;
+  return report;
+}
+
+StepReport NavierStokes::solve_steady(double t)
+{
+  set_time_discretisation(0.0, true);
+  StepReport report = solve_newton(t);
+  std::copy(_up->x()->array().begin(), _up->x()->array().end(),
+            _up_n->x()->mutable_array().begin());
+  _history_levels = 1;
+  return report;
+}
+
+double NavierStokes::functional(const dolfinx::fem::Form<T>& form) const
+{
+  double local = dolfinx::fem::assemble_scalar(form);
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, _domain.mesh->comm());
+  return global;
+}
+
+double NavierStokes::assemble_residual()
+{
+  // Resistance law from the current iterate, so that at convergence P and
+  // Q_out belong to the same solution.
+  _p_out->value[0] = _parameters.outlet_p0 +
+                     _parameters.outlet_resistance * functional(*_Q_out);
+  std::span<T> b = _b->mutable_array();
+  std::fill(b.begin(), b.end(), 0.0);
+  dolfinx::fem::assemble_vector(b, *_F);
+  _b->scatter_rev(std::plus<T>());
+  // Dirichlet rows: x - g. The iterate satisfies the Dirichlet values from
+  // the first iteration on (see solve_newton), so no lifting is needed.
+  dolfinx::fem::set_bc(b, _bcs, std::span<const T>(_up->x()->array()), -1.0);
+  // The array was written behind PETSc's back: drop its cached norms.
+  mark_modified(_b_petsc);
+  PetscReal norm = 0;
+  VecNorm(_b_petsc, NORM_2, &norm);
+  return norm;
+}
+
+void NavierStokes::assemble_jacobian()
+{
+  MatZeroEntries(_A);
+  dolfinx::fem::assemble_matrix(
+      dolfinx::la::petsc::Matrix::set_block_fn(_A, ADD_VALUES), *_J, _bcs);
+  MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY);
+  MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY);
+  dolfinx::fem::set_diagonal(
+      dolfinx::la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_W, _bcs);
+  MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
+}
+
+StepReport NavierStokes::solve_newton(double t)
+{
+  dolfinx::common::Timer total_timer("fluid: step");
+  StepReport report;
+  report.t = t;
+  apply_inlet(t);
+  // Impose the Dirichlet values on the first iterate.
+  dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
+  _up->x()->scatter_fwd();
+
+  auto timed = [](const std::string& name, auto&& f, double& sum)
+  {
+    dolfinx::common::Timer timer(name);
+    f();
+    sum += timer.stop();
+  };
+  double r = 0;
+  timed(
+      "fluid: assemble residual", [&] { r = assemble_residual(); },
+      report.time_assemble);
+  report.residual_initial = r;
+  const double r_tol =
+      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+  int rank = 0;
+  MPI_Comm_rank(_domain.mesh->comm(), &rank);
+
+  bool converged = r <= r_tol;
+  while (!converged &&
+         report.newton_iterations < _parameters.newton_max_iterations)
+  {
+    timed(
+        "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
+        report.time_assemble);
+    timed(
+        "fluid: linear solve",
+        [&]
+        {
+          if (!_ksp_ready)
+            set_up_linear_solver();
+          KSPSolve(_ksp, _b_petsc, _dx_petsc);
+        },
+        report.time_solve);
+    PetscInt its = 0;
+    KSPGetIterationNumber(_ksp, &its);
+    KSPConvergedReason reason;
+    KSPGetConvergedReason(_ksp, &reason);
+    if (reason < 0)
+      throw std::runtime_error("NavierStokes: linear solver diverged (reason " +
+                               std::to_string(reason) +
+                               ") at t = " + std::to_string(t));
+    report.krylov_iterations += its;
+    ++report.newton_iterations;
+
+    // x was written outside PETSc since the last norm (set_bc, copies).
+    mark_modified(_x_petsc);
+    VecAXPY(_x_petsc, -1.0, _dx_petsc);
+    _up->x()->scatter_fwd();
+    PetscReal dx_norm = 0, x_norm = 0;
+    VecNorm(_dx_petsc, NORM_2, &dx_norm);
+    VecNorm(_x_petsc, NORM_2, &x_norm);
+    timed(
+        "fluid: assemble residual", [&] { r = assemble_residual(); },
+        report.time_assemble);
+    if (!std::isfinite(r))
+      throw std::runtime_error("NavierStokes: residual is not finite at t = " +
+                               std::to_string(t));
+    if (_parameters.verbose && rank == 0)
+      std::cout << "  fluid Newton " << report.newton_iterations
+                << ": |F| = " << r << ", |dx| = " << dx_norm
+                << ", krylov = " << its << std::endl;
+    converged = r <= r_tol || dx_norm <= _parameters.newton_stol * x_norm;
+  }
+  report.residual_final = r;
+  report.converged = converged;
+  if (!converged)
+    throw std::runtime_error(
+        "NavierStokes: Newton did not converge at t = " + std::to_string(t) +
+        " (|F| = " + std::to_string(r) +
+        ", |F_0| = " + std::to_string(report.residual_initial) + ")");
+  update_fields();
+  report.q_in = inlet_flow_rate();
+  report.q_out = outlet_flow_rate();
+  report.p_out = outlet_pressure();
+  report.time_total = total_timer.stop();
+  return report;
+}
+
+void NavierStokes::update_fields()
+{
+  std::span<const T> up = _up->x()->array();
+  std::span<T> u = _u->x()->mutable_array(), p = _p->x()->mutable_array();
+  for (std::size_t i = 0; i < _velocity_dofs.size(); ++i)
+    u[i] = up[_velocity_dofs[i]];
+  for (std::size_t i = 0; i < _pressure_dofs.size(); ++i)
+    p[i] = up[_pressure_dofs[i]];
+}
+
+void NavierStokes::set_velocity(const Function& u)
+{
+  std::span<const T> values = u.x()->array();
+  for (auto& f : {_up, _up_n})
+  {
+    std::span<T> up = f->x()->mutable_array();
+    for (std::size_t i = 0; i < _velocity_dofs.size(); ++i)
+      up[_velocity_dofs[i]] = values[i];
+  }
+  update_fields();
+}
+
+double NavierStokes::inlet_flow_rate() const { return functional(*_Q_in); }
+double NavierStokes::outlet_flow_rate() const { return functional(*_Q_out); }
+double NavierStokes::mean_inlet_pressure() const
+{
+  return functional(*_p_in) / functional(*_area_in);
+}
+double NavierStokes::mean_outlet_pressure() const
+{
+  return functional(*_p_outlet) / functional(*_area_out);
+}
+
+void NavierStokes::compute_wall_shear_stress(Function& wss) const
+{
+  dolfinx::common::Timer timer("fluid: wall shear stress");
+  // Lumped facet mass: recomputed because the wall may move (ALE).
+  dolfinx::la::Vector<T> mass(_V->dofmap()->index_map,
+                              _V->dofmap()->index_map_bs());
+  dolfinx::fem::assemble_vector(mass.mutable_array(), *_M_wall);
+  mass.scatter_rev(std::plus<T>());
+  std::span<T> w = wss.x()->mutable_array();
+  std::fill(w.begin(), w.end(), 0.0);
+  dolfinx::fem::assemble_vector(w, *_L_wss);
+  wss.x()->scatter_rev(std::plus<T>());
+  std::span<const T> m = mass.array();
+  const std::size_t owned =
+      _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
+  for (std::size_t i = 0; i < owned; ++i)
+    w[i] = m[i] > 0 ? w[i] / m[i] : 0.0;
+  wss.x()->scatter_fwd();
+}
+
+std::int64_t NavierStokes::num_dofs() const
+{
+  return _W->dofmap()->index_map->size_global() * _W->dofmap()->index_map_bs();
+}
+} // namespace anxfsi::fluid

@@ -1,0 +1,184 @@
+// Rigid- or moving-wall incompressible Navier-Stokes (P1-P1, VMS, ALE) on a
+// tagged fluid mesh: one Newton solve per time step.
+#pragma once
+
+#include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/fluid/fluid_parameters.h"
+#include <dolfinx/fem/Constant.h>
+#include <dolfinx/fem/DirichletBC.h>
+#include <dolfinx/fem/Form.h>
+#include <dolfinx/fem/Function.h>
+#include <dolfinx/fem/FunctionSpace.h>
+#include <dolfinx/la/Vector.h>
+#include <functional>
+#include <memory>
+#include <petscksp.h>
+#include <string>
+#include <vector>
+
+namespace anxfsi::fluid
+{
+/// What one step (or steady solve) did, for logs and benchmarks.
+struct StepReport
+{
+  double t = 0;                ///< time level solved for [s]
+  int newton_iterations = 0;   ///< Jacobian solves
+  int krylov_iterations = 0;   ///< summed over the Newton iterations
+  double residual_initial = 0; ///< |F| at the first iterate
+  double residual_final = 0;   ///< |F| at the accepted iterate
+  bool converged = false;
+  double q_in = 0;          ///< inlet flow rate [m^3/s], positive inwards
+  double q_out = 0;         ///< outlet flow rate [m^3/s], positive outwards
+  double p_out = 0;         ///< outlet pressure P [Pa] used in the traction
+  double time_assemble = 0; ///< wall time [s] in assembly
+  double time_solve = 0;    ///< wall time [s] in the linear solver
+  double time_total = 0;    ///< wall time [s] of the whole step
+};
+
+/// Incompressible Navier-Stokes on a fluid mesh with facet tags
+/// tags::inlet, tags::outlet and tags::fsi (the wall), in ALE form with the
+/// convective velocity u - w (w: mesh_velocity()).
+///
+/// Boundary conditions: Dirichlet velocity inlet_velocity() on the inlet
+/// (filled each step by the inflow set with set_inflow_rate() or
+/// set_inlet_velocity()), Dirichlet wall_velocity() on Γ_FSI (zero: no-slip),
+/// and on the outlet the traction -P n with P = p0 + R Q_out plus backflow
+/// stabilisation. P is re-evaluated from the current iterate before every
+/// residual, so at convergence it satisfies the resistance law with the
+/// step's own Q_out (implicit, not lagged).
+///
+/// The unknown is the mixed (velocity, pressure) function solution(); the
+/// collapsed velocity() and pressure() are refreshed after every solve.
+class NavierStokes
+{
+public:
+  using T = PetscScalar;
+  using Function = dolfinx::fem::Function<T>;
+
+  /// @param[in] domain fluid mesh (cells tags::fluid/sac) with facet tags
+  /// @param[in] parameters physics and solver settings
+  /// @throws std::runtime_error if the inlet or outlet tag is missing
+  NavierStokes(const TaggedMesh& domain, const FluidParameters& parameters);
+  ~NavierStokes();
+  NavierStokes(const NavierStokes&) = delete;
+  NavierStokes& operator=(const NavierStokes&) = delete;
+
+  /// Parabolic inlet carrying the flow rate Q(t) [m^3/s] (see
+  /// ParabolicInlet), scaled so that the discrete inlet flux is exactly Q.
+  void set_inflow_rate(std::function<double(double)> flow_rate);
+
+  /// General inlet data: `fill(t, g)` writes the inlet velocity at time t
+  /// into g (a P1 vector field; only its inlet values are used).
+  void set_inlet_velocity(std::function<void(double, Function&)> fill);
+
+  /// Advance from the current time level by dt to time t (the last one
+  /// becomes the previous level). BDF2 is used once two levels exist.
+  /// @throws std::runtime_error if Newton does not converge
+  StepReport step(double t, double dt);
+
+  /// Solve the steady problem (no time derivative), inlet data at time t.
+  StepReport solve_steady(double t = 0.0);
+
+  /// Set the velocity (a field of velocity_space()) of the current and the
+  /// previous level, e.g. an initial condition; pressure is left unchanged.
+  void set_velocity(const Function& u);
+
+  /// Declare that solution_n() and solution_nm1() hold valid levels dt_prev
+  /// apart (e.g. set from an exact solution), so the next step may be BDF2.
+  void assume_history(double dt_prev);
+
+  /// (velocity, pressure) at the current level.
+  std::shared_ptr<Function> solution() const { return _up; }
+  /// Previous and second previous levels (the BDF history).
+  std::shared_ptr<Function> solution_n() const { return _up_n; }
+  std::shared_ptr<Function> solution_nm1() const { return _up_nm1; }
+  /// Velocity [m/s] and pressure [Pa] of solution(), as separate P1 fields.
+  std::shared_ptr<Function> velocity() const { return _u; }
+  std::shared_ptr<Function> pressure() const { return _p; }
+  /// Mesh velocity w [m/s] of the ALE formulation (zero for rigid walls).
+  std::shared_ptr<Function> mesh_velocity() const { return _w; }
+  /// Dirichlet velocity [m/s] on Γ_FSI (zero = no-slip); FSI writes du/dt.
+  std::shared_ptr<Function> wall_velocity() const { return _g_wall; }
+  /// Dirichlet velocity [m/s] on the inlet.
+  std::shared_ptr<Function> inlet_velocity() const { return _g_inlet; }
+
+  /// Copy solution() into velocity()/pressure() (after editing solution()).
+  void update_fields();
+
+  /// Flow rates [m^3/s] of solution(): into the inlet, out of the outlet.
+  double inlet_flow_rate() const;
+  double outlet_flow_rate() const;
+  /// Area-averaged pressure [Pa] on the inlet and on the outlet.
+  double mean_inlet_pressure() const;
+  double mean_outlet_pressure() const;
+  /// The outlet pressure P [Pa] of the last solve.
+  double outlet_pressure() const { return _p_out->value[0]; }
+
+  /// Wall shear stress [Pa] of solution() on Γ_FSI, into a P1 vector field
+  /// (lumped boundary L2 projection of sigma n - (sigma n . n) n; zero off
+  /// the wall).
+  void compute_wall_shear_stress(Function& wss) const;
+
+  /// Spaces: mixed, velocity (P1 vector), pressure (P1 scalar).
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> mixed_space() const
+  {
+    return _W;
+  }
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> velocity_space() const
+  {
+    return _V;
+  }
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> pressure_space() const
+  {
+    return _Q;
+  }
+  const TaggedMesh& domain() const { return _domain; }
+  const FluidParameters& parameters() const { return _parameters; }
+  /// Global number of unknowns (velocity and pressure).
+  std::int64_t num_dofs() const;
+
+private:
+  void create_forms();
+  void create_boundary_conditions();
+  void create_linear_solver();
+  void set_up_linear_solver();
+  void set_time_discretisation(double dt, bool steady);
+  void apply_inlet(double t);
+  StepReport solve_newton(double t);
+  double assemble_residual();
+  void assemble_jacobian();
+  double functional(const dolfinx::fem::Form<T>& form) const;
+
+  TaggedMesh _domain;
+  FluidParameters _parameters;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _Q;
+  // Parent (mixed-space) indices of the collapsed velocity/pressure dofs.
+  std::vector<std::int32_t> _velocity_dofs, _pressure_dofs;
+
+  std::shared_ptr<Function> _up, _up_n, _up_nm1, _w, _u, _p;
+  std::shared_ptr<Function> _g_inlet, _g_wall;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _mu, _bdf, _tau_dt, _p_out,
+      _beta;
+  std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
+
+  std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
+      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data;
+  std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
+
+  std::function<void(double, Function&)> _inlet_fill;
+  std::vector<T> _unit_profile; // inlet velocity for Q = 1 m^3/s
+
+  std::shared_ptr<class ParabolicInlet> _parabolic_inlet;
+
+  // Newton system: residual b (wrapping _b), Jacobian A, update dx, and
+  // PETSc views of the solution vector.
+  std::unique_ptr<dolfinx::la::Vector<T>> _b;
+  Vec _b_petsc = nullptr, _x_petsc = nullptr, _dx_petsc = nullptr;
+  Mat _A = nullptr;
+  KSP _ksp = nullptr;
+
+  bool _ksp_ready = false; // sub-solvers configured (first Jacobian)
+  int _history_levels = 0; // valid levels in _up_n, _up_nm1
+  double _dt_prev = 0;     // spacing of _up_n and _up_nm1
+};
+} // namespace anxfsi::fluid

@@ -1,0 +1,83 @@
+// WallShearStressStatistics: nodal TAWSS/OSI accumulation.
+#include "anxfsi/fluid/wall_shear_stress_statistics.h"
+#include <algorithm>
+#include <cmath>
+
+namespace anxfsi::fluid
+{
+WallShearStressStatistics::WallShearStressStatistics(
+    std::shared_ptr<const dolfinx::fem::FunctionSpace> V,
+    std::shared_ptr<const dolfinx::fem::FunctionSpace> Q, double t_begin,
+    double t_end)
+    : _V(V), _Q(Q), _t_begin(t_begin), _t_end(t_end)
+{
+  const std::size_t num_nodes = V->dofmap()->index_map->size_local() +
+                                V->dofmap()->index_map->num_ghosts();
+  _magnitude.assign(num_nodes, 0.0);
+  _vector.assign(3 * num_nodes, 0.0);
+  // Both spaces are P1 on one mesh but number their dofs independently:
+  // match them cell by cell.
+  const std::size_t num_scalar = Q->dofmap()->index_map->size_local() +
+                                 Q->dofmap()->index_map->num_ghosts();
+  _scalar_to_node.assign(num_scalar, -1);
+  const int tdim = V->mesh()->topology().dim();
+  const std::int32_t num_cells =
+      V->mesh()->topology().index_map(tdim)->size_local() +
+      V->mesh()->topology().index_map(tdim)->num_ghosts();
+  for (std::int32_t c = 0; c < num_cells; ++c)
+  {
+    auto v = V->dofmap()->cell_dofs(c);
+    auto q = Q->dofmap()->cell_dofs(c);
+    for (std::size_t i = 0; i < q.size(); ++i)
+      _scalar_to_node[q[i]] = v[i];
+  }
+}
+
+void WallShearStressStatistics::accumulate(
+    const dolfinx::fem::Function<PetscScalar>& wss, double t, double dt)
+{
+  const double weight =
+      std::max(0.0, std::min(t, _t_end) - std::max(t - dt, _t_begin));
+  if (weight <= 0)
+    return;
+  _time += weight;
+  std::span<const PetscScalar> w = wss.x()->array();
+  for (std::size_t i = 0; i < _magnitude.size(); ++i)
+  {
+    _magnitude[i] +=
+        weight * std::sqrt(w[3 * i] * w[3 * i] + w[3 * i + 1] * w[3 * i + 1] +
+                           w[3 * i + 2] * w[3 * i + 2]);
+    for (int c = 0; c < 3; ++c)
+      _vector[3 * i + c] += weight * w[3 * i + c];
+  }
+}
+
+std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
+WallShearStressStatistics::tawss() const
+{
+  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
+  f->name = "TAWSS";
+  std::span<PetscScalar> a = f->x()->mutable_array();
+  for (std::size_t q = 0; q < a.size(); ++q)
+    a[q] = _time > 0 ? _magnitude[_scalar_to_node[q]] / _time : 0.0;
+  return f;
+}
+
+std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
+WallShearStressStatistics::osi() const
+{
+  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
+  f->name = "OSI";
+  std::span<PetscScalar> a = f->x()->mutable_array();
+  for (std::size_t q = 0; q < a.size(); ++q)
+  {
+    const std::int32_t i = _scalar_to_node[q];
+    const double m = _magnitude[i];
+    const double v = std::sqrt(_vector[3 * i] * _vector[3 * i] +
+                               _vector[3 * i + 1] * _vector[3 * i + 1] +
+                               _vector[3 * i + 2] * _vector[3 * i + 2]);
+    a[q] = m > 0 ? 0.5 * (1 - v / m) : 0.0;
+  }
+  return f;
+}
+} // namespace anxfsi::fluid

@@ -1,0 +1,39 @@
+// Time statistics of the wall shear stress: TAWSS and OSI over a window.
+#pragma once
+
+#include <dolfinx/fem/Function.h>
+#include <memory>
+#include <petscsystypes.h>
+
+namespace anxfsi::fluid
+{
+/// Accumulates int |tau| dt and int tau dt per wall node over [t_begin,
+/// t_end] (rectangle rule on each step's overlap with the window), giving
+/// TAWSS = int |tau| dt / T and OSI = (1 - |int tau dt| / int |tau| dt) / 2.
+class WallShearStressStatistics
+{
+public:
+  /// @param[in] V the P1 vector space of the WSS field
+  /// @param[in] Q a P1 scalar space on the same mesh (for TAWSS/OSI)
+  WallShearStressStatistics(
+      std::shared_ptr<const dolfinx::fem::FunctionSpace> V,
+      std::shared_ptr<const dolfinx::fem::FunctionSpace> Q, double t_begin,
+      double t_end);
+
+  /// Add the WSS [Pa] of the step (t - dt, t].
+  void accumulate(const dolfinx::fem::Function<PetscScalar>& wss, double t,
+                  double dt);
+
+  /// TAWSS [Pa] and OSI [-] of what was accumulated (zero off the wall).
+  std::shared_ptr<dolfinx::fem::Function<PetscScalar>> tawss() const;
+  std::shared_ptr<dolfinx::fem::Function<PetscScalar>> osi() const;
+  /// Window time accumulated so far [s].
+  double accumulated_time() const { return _time; }
+
+private:
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> _V, _Q;
+  double _t_begin, _t_end, _time = 0;
+  std::vector<double> _magnitude, _vector;   // per node, per node x 3
+  std::vector<std::int32_t> _scalar_to_node; // Q dof -> V node
+};
+} // namespace anxfsi::fluid

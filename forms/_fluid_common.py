@@ -1,0 +1,126 @@
+# Shared UFL for the fluid forms: P1-P1 incompressible Navier-Stokes in ALE
+# form with residual-based VMS stabilisation, BDF1/BDF2 in time, resistance
+# outlet with backflow stabilisation, and the wall-shear-stress and flux
+# functionals. fluid.py (Newtonian) and fluid_carreau.py (Carreau-Yasuda)
+# only differ in the viscosity they pass to navier_stokes_forms().
+import ufl
+from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
+                 FunctionSpace, JacobianInverse, Measure, Mesh, MixedElement,
+                 SpatialCoordinate, TestFunction, TestFunctions, TrialFunction,
+                 VectorElement, as_vector, derivative, div, dot, grad, inner,
+                 split, sqrt, sym, tr)
+
+# Facet tags (cpp/anxfsi/core/tags.h).
+INLET, OUTLET, FSI = 1, 2, 3
+
+# P1 fields make D(u) and mu cellwise constant, so degree 2 integrates the
+# Galerkin terms exactly; without it UFL estimates absurd degrees for the
+# Carreau-Yasuda powers.
+QUADRATURE_DEGREE = 2
+
+# Inverse-estimate constant of the viscous part of tau_M for linear
+# tetrahedra with G = J^-T J^-1 (Bazilevs et al. 2007 use 36).
+C_INVERSE = 36.0
+
+cell = ufl.tetrahedron
+P1v = VectorElement("Lagrange", cell, 1)
+P1 = FiniteElement("Lagrange", cell, 1)
+mesh = Mesh(VectorElement("Lagrange", cell, 1))
+W = FunctionSpace(mesh, MixedElement([P1v, P1]))
+V = FunctionSpace(mesh, P1v)
+
+md = {"quadrature_degree": QUADRATURE_DEGREE}
+dx = Measure("dx", domain=mesh, metadata=md)
+ds = Measure("ds", domain=mesh, metadata=md)
+
+
+def shear_rate(u, floor):
+    """Regularised shear rate sqrt(2 D:D + floor^2) [1/s]: smooth at rest so
+    Newton can differentiate the viscosity."""
+    D = sym(grad(u))
+    return sqrt(2 * inner(D, D) + floor**2)
+
+
+def navier_stokes_forms(viscosity):
+    """All fluid forms for a viscosity law mu = viscosity(u) [Pa s].
+
+    Returns a dict of names -> UFL objects; the form files put them in their
+    namespace so FFCx names the kernels and coefficients after them."""
+    up = Coefficient(W)          # (velocity [m/s], pressure [Pa]) at t^{n+1}
+    up_n = Coefficient(W)        # at t^n
+    up_nm1 = Coefficient(W)      # at t^{n-1} (BDF2 only)
+    w = Coefficient(V)           # mesh velocity [m/s] (zero for rigid walls)
+    g_in = Coefficient(V)        # inlet Dirichlet data [m/s]
+    rho = Constant(mesh)         # density [kg/m^3]
+    bdf = Constant(mesh, shape=(3,))  # BDF weights / dt [1/s]
+    tau_dt = Constant(mesh)      # transient part of tau_M^-2 [1/s^2]
+    p_out = Constant(mesh)       # outlet pressure [Pa]
+    beta = Constant(mesh)        # backflow stabilisation coefficient [-]
+
+    u, p = split(up)
+    u_n, u_nm1 = split(up_n)[0], split(up_nm1)[0]
+    v, q = TestFunctions(W)
+    n = FacetNormal(mesh)
+
+    mu = viscosity(u)
+    a = u - w  # ALE convective velocity
+    dudt = bdf[0] * u + bdf[1] * u_n + bdf[2] * u_nm1
+
+    # Strong momentum residual; the viscous term vanishes for P1 (D(u) and
+    # mu are cellwise constant).
+    r_m = rho * (dudt + grad(u) * a) + grad(p)
+    r_c = div(u)
+
+    # Metric-tensor stabilisation parameters (Hachem et al. 2010, Bazilevs
+    # et al. 2007): tau_M [s], tau_C [m^2/s].
+    K = JacobianInverse(mesh)
+    G = K.T * K
+    nu = mu / rho
+    tau_m = 1 / sqrt(tau_dt + dot(a, G * a) + C_INVERSE * nu**2 * inner(G, G))
+    tau_c = 1 / (tau_m * tr(G))
+
+    # Velocity subscale u' = -tau_M r_m / rho, pressure subscale
+    # p' = -rho tau_C div u.
+    un = dot(u, n)
+    F = (rho * inner(dudt + grad(u) * a, v) * dx
+         + inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
+         - p * div(v) * dx + q * r_c * dx
+         + tau_m * inner(grad(v) * a + grad(q) / rho, r_m) * dx
+         + rho * tau_c * r_c * div(v) * dx
+         # Outlet: (mu grad(u) - p I) n = -P n (the "do-nothing" form, which
+         # fully developed flow satisfies; the symmetric traction would
+         # force zero tangential traction on the outlet section).
+         + p_out * inner(n, v) * ds(OUTLET)
+         - mu * inner(grad(u).T * n, v) * ds(OUTLET)
+         # backflow: removes the kinetic energy that inflow brings in
+         - 0.5 * beta * rho * 0.5 * (un - abs(un)) * inner(u, v) * ds(OUTLET))
+    J = derivative(F, up, TrialFunction(W))
+
+    # Wall shear stress, projected onto P1 on the wall with the lumped facet
+    # mass (M_wall). Pressure has no tangential part, so only the viscous
+    # traction enters.
+    vw = TestFunction(V)
+    traction = 2 * mu * sym(grad(u)) * n
+    # Sign: the shear force of the fluid on the wall (points downstream).
+    wss = -(traction - dot(traction, n) * n)
+    L_wss = inner(wss, vw) * ds(FSI)
+    M_wall = inner(as_vector((1.0, 1.0, 1.0)), vw) * ds(FSI)
+
+    # Functionals: flow rates [m^3/s] (positive into / out of the domain),
+    # integrated inlet pressure [Pa m^2] and inlet area [m^2].
+    x = SpatialCoordinate(mesh)
+    Q_in = -un * ds(INLET)
+    Q_out = un * ds(OUTLET)
+    p_in = p * ds(INLET)
+    area_in = (1.0 + 0 * x[0]) * ds(INLET)
+    Q_in_data = -dot(g_in, n) * ds(INLET)  # flow rate the inlet data carries
+    p_outlet = p * ds(OUTLET)
+    area_out = (1.0 + 0 * x[0]) * ds(OUTLET)
+
+    forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
+             area_out, Q_in_data]
+    return dict(forms=forms, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
+                tau_dt=tau_dt, p_out=p_out, beta=beta, F=F, J=J,
+                L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
+                p_in=p_in, area_in=area_in, p_outlet=p_outlet,
+                area_out=area_out, g_in=g_in, Q_in_data=Q_in_data)

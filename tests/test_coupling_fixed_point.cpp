@@ -1,0 +1,353 @@
+// ctest-ranks: 1 2
+// ctest-libs: anxfsi_coupling
+// ctest-timeout: 120
+// The interface fixed-point machinery on model maps with a chosen spectrum
+// (ModelFixedPoint), the vector split over the ranks: all accelerators find
+// the same fixed point; IQN-ILS needs at most n + 1 updates on an
+// n-dimensional affine map; Aitken converges where plain iteration
+// diverges; failures throw with the documented messages; a restored state
+// continues exactly.
+#include "anxfsi/coupling/coupling_errors.h"
+#include "anxfsi/coupling/coupling_loop.h"
+#include "anxfsi/coupling/model_fixed_point.h"
+#include "anxfsi/coupling/utils.h"
+#include <cmath>
+#include <gtest/gtest.h>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+
+using namespace anxfsi::coupling;
+
+namespace
+{
+int rank()
+{
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+CouplingParameters parameters(const std::string& method, double omega = 0.1)
+{
+  CouplingParameters p;
+  p.method = method;
+  p.omega = omega;
+  p.tolerance = 1e-10;
+  p.max_iterations = 400;
+  p.iqn_filter = 1e-10;
+  return p;
+}
+
+struct Outcome
+{
+  int iterations = 0;
+  std::vector<double> x;
+};
+
+/// One step of the fixed point of `model` from x = 0.
+Outcome solve(const ModelFixedPoint& model, const CouplingParameters& p)
+{
+  CouplingLoop loop(MPI_COMM_WORLD, p, model.num_nodes());
+  Outcome run;
+  run.x.assign(model.local_size(), 0.0);
+  const CouplingSummary s =
+      loop.solve(1, run.x, [&model](auto x, auto y) { model.apply(x, y); });
+  run.iterations = s.iterations;
+  return run;
+}
+
+double rms_difference(const std::vector<double>& a,
+                      const std::vector<double>& b, std::int64_t n)
+{
+  std::vector<double> d(a.size());
+  for (std::size_t j = 0; j < a.size(); ++j)
+    d[j] = a[j] - b[j];
+  return interface_rms_norm(MPI_COMM_WORLD, d, n);
+}
+} // namespace
+
+TEST(CouplingFixedPoint, RmsNormCountsNodesNotComponents)
+{
+  // Every node carries the vector (1, 2, 2) of length 3: RMS = 3 on any
+  // partition.
+  const ModelFixedPoint model(MPI_COMM_WORLD, std::vector<double>(30, 0.0));
+  std::vector<double> r(model.local_size());
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::int64_t begin = 30 * rank() / size;
+  for (std::size_t j = 0; j < r.size(); ++j)
+    r[j] = (begin + j) % 3 == 0 ? 1.0 : 2.0;
+  EXPECT_NEAR(interface_rms_norm(MPI_COMM_WORLD, r, model.num_nodes()), 3.0,
+              1e-14);
+}
+
+TEST(CouplingFixedPoint, AllMethodsReachTheSameFixedPoint)
+{
+  struct Case
+  {
+    std::string name;
+    std::vector<double> lambda;
+    double beta;
+  };
+  const std::vector<Case> cases{{"affine, lambda in [-0.95, 0.3]",
+                                 ModelFixedPoint::spread(30, -0.95, 0.3), 0},
+                                {"nonlinear, + 0.05 tanh(x)",
+                                 ModelFixedPoint::spread(30, -0.9, 0.3), 0.05}};
+  if (rank() == 0)
+    std::cout << std::left << std::setw(34) << "problem (n = 30)"
+              << std::setw(18) << "constant 0.5" << std::setw(10) << "aitken"
+              << "iqn_ils\n";
+  for (const Case& c : cases)
+  {
+    const ModelFixedPoint model(MPI_COMM_WORLD, c.lambda, c.beta);
+    const Outcome constant = solve(model, parameters("constant", 0.5));
+    const Outcome aitken = solve(model, parameters("aitken"));
+    const Outcome iqn = solve(model, parameters("iqn_ils"));
+    if (rank() == 0)
+      std::cout << std::setw(34) << c.name << std::setw(18)
+                << constant.iterations << std::setw(10) << aitken.iterations
+                << iqn.iterations << "\n";
+    // |x - x*| <= |(I - J)^-1| |r| with |(I - J)^-1| < 1 / (1 - 0.35).
+    const std::int64_t n = model.num_nodes();
+    const std::vector<double> reference =
+        c.beta == 0 ? model.affine_fixed_point() : iqn.x;
+    EXPECT_LT(rms_difference(constant.x, reference, n), 2e-10) << c.name;
+    EXPECT_LT(rms_difference(aitken.x, reference, n), 2e-10) << c.name;
+    EXPECT_LT(rms_difference(iqn.x, reference, n), 2e-10) << c.name;
+    EXPECT_LT(iqn.iterations, aitken.iterations) << c.name;
+    EXPECT_LT(aitken.iterations, constant.iterations) << c.name;
+  }
+}
+
+TEST(CouplingFixedPoint, IqnIlsNeedsAtMostNPlusOneUpdatesOnAnAffineMap)
+{
+  for (int n : {6, 12, 24})
+  {
+    // Distinct eigenvalues: the Krylov space fills all n dimensions.
+    const ModelFixedPoint model(MPI_COMM_WORLD,
+                                ModelFixedPoint::spread(n, -0.95, 0.5));
+    CouplingParameters p = parameters("iqn_ils");
+    p.tolerance = 1e-9;
+    const Outcome run = solve(model, p);
+    if (rank() == 0)
+      std::cout << "IQN-ILS, n = " << n << ": " << run.iterations - 1
+                << " updates (" << run.iterations << " evaluations)\n";
+    EXPECT_LE(run.iterations - 1, n + 1) << "n = " << n;
+    EXPECT_LT(
+        rms_difference(run.x, model.affine_fixed_point(), model.num_nodes()),
+        1e-8);
+  }
+}
+
+TEST(CouplingFixedPoint, AitkenConvergesWherePlainIterationDiverges)
+{
+  // Added mass beyond 1: x <- S(F(x)) amplifies the lowest mode by 1.4.
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 1.4));
+  CouplingParameters plain = parameters("constant", 1.0);
+  plain.max_iterations = 60;
+  std::vector<double> x(model.local_size(), 0.0);
+  CouplingLoop loop(MPI_COMM_WORLD, plain, model.num_nodes());
+  try
+  {
+    loop.solve(1, x, [&model](auto x, auto y) { model.apply(x, y); });
+    FAIL() << "plain iteration converged";
+  }
+  catch (const CouplingNotConverged& e)
+  {
+    EXPECT_GT(e.residuals().back(), 1e3 * e.residuals().front());
+  }
+  const Outcome aitken = solve(model, parameters("aitken"));
+  const Outcome iqn = solve(model, parameters("iqn_ils"));
+  if (rank() == 0)
+    std::cout << "rho = 1.4: plain diverges, aitken " << aitken.iterations
+              << ", iqn_ils " << iqn.iterations << " iterations\n";
+  EXPECT_LT(
+      rms_difference(aitken.x, model.affine_fixed_point(), model.num_nodes()),
+      1e-9);
+  EXPECT_LT(
+      rms_difference(iqn.x, model.affine_fixed_point(), model.num_nodes()),
+      1e-9);
+}
+
+TEST(CouplingFixedPoint, MaxIterationsThrowsWithStepAndHistory)
+{
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 0.9));
+  CouplingParameters p = parameters("aitken");
+  p.max_iterations = 3;
+  CouplingLoop loop(MPI_COMM_WORLD, p, model.num_nodes());
+  std::vector<double> x(model.local_size(), 0.0);
+  try
+  {
+    loop.solve(7, x, [&model](auto x, auto y) { model.apply(x, y); });
+    FAIL() << "no exception";
+  }
+  catch (const CouplingNotConverged& e)
+  {
+    EXPECT_EQ(e.step(), 7);
+    EXPECT_EQ(e.residuals().size(), 3u);
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "coupling step 7: not converged in 3 sub-iterations, "
+                  "|r|/sqrt(N) = ",
+                  0),
+              0u)
+        << e.what();
+  }
+}
+
+TEST(CouplingFixedPoint, NonFiniteResidualThrowsAtOnceOnEveryRank)
+{
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 0.9));
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()})
+  {
+    CouplingLoop loop(MPI_COMM_WORLD, parameters("iqn_ils"), model.num_nodes());
+    std::vector<double> x(model.local_size(), 0.0);
+    int calls = 0;
+    // Only rank 0 blows up: the others must still throw, not hang.
+    auto blow_up = [&](auto x, auto y)
+    {
+      model.apply(x, y);
+      if (++calls == 2 && rank() == 0 && !y.empty())
+        y[0] = bad;
+    };
+    try
+    {
+      loop.solve(4, x, blow_up);
+      FAIL() << "no exception";
+    }
+    catch (const CouplingResidualNotFinite& e)
+    {
+      EXPECT_EQ(calls, 2);
+      EXPECT_EQ(e.residuals().size(), 2u);
+      const std::string expected =
+          std::string("coupling step 4, sub-iteration 2: interface residual "
+                      "|r|/sqrt(N) is ") +
+          (std::isnan(bad) ? "nan" : "inf") +
+          " (S(F(x)) returned non-finite values)";
+      EXPECT_EQ(e.what(), expected);
+    }
+  }
+}
+
+TEST(CouplingFixedPoint, IqnIlsReuseAndExactRestart)
+{
+  // Five "time steps" with a new load each: reusing past columns pays off,
+  // and a loop restored from a checkpoint after step 2 continues exactly.
+  ModelFixedPoint model(MPI_COMM_WORLD, ModelFixedPoint::added_mass(30, 0.95));
+  auto apply = [&model](auto x, auto y) { model.apply(x, y); };
+  std::map<int, std::vector<int>> iterations;
+  std::vector<double> final_x;
+  for (int reuse : {0, 2})
+  {
+    CouplingParameters p = parameters("iqn_ils");
+    p.iqn_reuse = reuse;
+    CouplingLoop loop(MPI_COMM_WORLD, p, model.num_nodes());
+    std::vector<double> x(model.local_size(), 0.0);
+    AcceleratorState checkpoint;
+    std::vector<double> x_checkpoint;
+    for (int step = 1; step <= 5; ++step)
+    {
+      model.set_load(step);
+      iterations[reuse].push_back(loop.solve(step, x, apply).iterations);
+      if (step == 2)
+      {
+        checkpoint = loop.accelerator().state();
+        x_checkpoint = x;
+      }
+    }
+    if (reuse == 2)
+    {
+      CouplingLoop restarted(MPI_COMM_WORLD, p, model.num_nodes());
+      restarted.accelerator().restore(checkpoint);
+      for (int step = 3; step <= 5; ++step)
+      {
+        model.set_load(step);
+        EXPECT_EQ(restarted.solve(step, x_checkpoint, apply).iterations,
+                  iterations[reuse][step - 1]);
+      }
+      EXPECT_EQ(x_checkpoint, x) << "restart is not exact";
+    }
+  }
+  if (rank() == 0)
+  {
+    std::cout << "IQN-ILS iterations per step, reuse 0 / 2:";
+    for (int s = 0; s < 5; ++s)
+      std::cout << " " << iterations[0][s] << "/" << iterations[2][s];
+    std::cout << "\n";
+  }
+  EXPECT_LT(iterations[2][4], iterations[0][4]);
+}
+
+TEST(CouplingFixedPoint, PredictorsAndParameterChecks)
+{
+  const std::vector<double> d_n{1, 2, 3}, d_nm1{0, 1, 5};
+  EXPECT_EQ(predict_displacement("linear", d_n, d_nm1),
+            (std::vector<double>{2, 3, 1}));
+  EXPECT_EQ(predict_displacement("constant", d_n, d_nm1), d_n);
+  EXPECT_EQ(predict_displacement("linear", d_n, {}), d_n);
+  CouplingParameters p;
+  EXPECT_NO_THROW(p.validate());
+  p.method = "newton";
+  EXPECT_THROW(
+      {
+        try
+        {
+          p.validate();
+        }
+        catch (const std::runtime_error& e)
+        {
+          EXPECT_EQ(std::string(e.what()).rfind("[coupling] method:", 0), 0u);
+          throw;
+        }
+      },
+      std::runtime_error);
+  p = {};
+  p.omega = 1.5;
+  EXPECT_THROW(p.validate(), std::runtime_error);
+}
+
+TEST(CouplingFixedPoint, RanksWithoutInterfaceDofsTakePart)
+{
+  // The whole interface vector on rank 0, none elsewhere (as for ranks
+  // whose part of the solid does not touch Γ_FSI): every method must still
+  // converge on every rank, to the same answer as in serial.
+  std::optional<ModelFixedPoint> model;
+  if (rank() == 0)
+    model.emplace(MPI_COMM_SELF, ModelFixedPoint::added_mass(30, 0.95));
+  auto apply = [&model](auto x, auto y)
+  {
+    if (model)
+      model->apply(x, y);
+  };
+  for (const std::string method : {"constant", "aitken", "iqn_ils"})
+  {
+    CouplingParameters p = parameters(method, 0.5);
+    p.iqn_reuse = 1;
+    CouplingLoop loop(MPI_COMM_WORLD, p, 10);
+    std::vector<double> x(model ? model->local_size() : 0, 0.0);
+    for (int step = 1; step <= 2; ++step)
+    {
+      // Every rank must have seen the same residuals (a skipped reduction
+      // on the empty rank pairs collectives wrongly without hanging).
+      const CouplingSummary s = loop.solve(step, x, apply);
+      double mine[2] = {double(s.iterations), s.residual}, lo[2], hi[2];
+      MPI_Allreduce(mine, lo, 2, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+      MPI_Allreduce(mine, hi, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+      EXPECT_EQ(lo[0], hi[0]) << method << " step " << step;
+      EXPECT_EQ(lo[1], hi[1]) << method << " step " << step;
+    }
+    if (model)
+    {
+      const std::vector<double> exact = model->affine_fixed_point();
+      double worst = 0;
+      for (std::size_t j = 0; j < x.size(); ++j)
+        worst = std::max(worst, std::abs(x[j] - exact[j]));
+      EXPECT_LT(worst, 1e-9) << method;
+    }
+  }
+}

@@ -1,0 +1,29 @@
+// Shared by the fluid tests: straight fluid-only tubes from the meshing
+// component (gmsh on rank 0, distributed over MPI_COMM_WORLD).
+#pragma once
+
+#include "anxfsi/core/tagged_mesh.h"
+#include "meshing/benchmark_family.h"
+#include <mpi.h>
+
+namespace anxfsi::fluid
+{
+/// True on rank 0 of MPI_COMM_WORLD (which prints the tables).
+inline bool root()
+{
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+}
+
+/// Tube along z of radius and length [m] with isotropic size h [m], no
+/// boundary layer; tags inlet (z = 0), outlet (z = length), fsi (wall).
+inline TaggedMesh fluid_tube(double radius, double length, double h)
+{
+  TetMesh on_root;
+  if (root())
+    on_root = meshing::mesh_tube({radius * 1e3, length * 1e3, 0.0},
+                                 meshing::fluid_tube_sizes(h * 1e3));
+  return distribute(MPI_COMM_WORLD, on_root, 1e-3);
+}
+} // namespace anxfsi::fluid
