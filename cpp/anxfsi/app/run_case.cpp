@@ -2,6 +2,7 @@
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/petsc_options.h"
+#include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
 #include <fstream>
 #include <iostream>
@@ -38,7 +39,22 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   apply_petsc_options(c);
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain);
-  throw NotAvailable("this build has no solver for the case's physics yet "
-                     "(fluid/solid/FSI solvers are being added)");
+
+  const config::PhysicsSection& p = c.physics;
+  if (p.fluid && !p.solid)
+  {
+    const config::BoundaryCondition* inlet = c.boundary("inlet");
+    if (inlet->type != "parabolic_inflow")
+      throw NotAvailable("rigid runs support a parabolic_inflow inlet only "
+                         "(boundary.inlet.type = \"" + inlet->type + "\")");
+    fluid::RigidFlowRun run(*domain.fluid, fluid_parameters(c),
+                            rigid_run_settings(c), inflow_rate(*inlet));
+    run.run();
+    if (rank == 0)
+      std::cout << "anxfsi: results in " << c.output.directory.string()
+                << " (fluid.xdmf, wall.xdmf, time_series.csv)\n";
+    return 0;
+  }
+  throw NotAvailable("this build cannot run solid-only or coupled cases yet");
 }
 } // namespace anxfsi::app

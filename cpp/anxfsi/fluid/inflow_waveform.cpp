@@ -20,20 +20,46 @@ constexpr std::array<double, 10> b_k{0.575545,  0.250484,  0.042697,  0.035309,
                                      0.025986,  -0.079936, -0.040216, -0.033353,
                                      -0.012144, 0.014434};
 
-double shape(double s)
+/// The normalised shape q(s) = 1 + sum_k a_k cos(2 pi k s) + b_k sin(...),
+/// with the user's coefficients or, when there are none, Hoi et al.'s.
+class Shape
 {
-  double q = 1.0;
-  for (int k = 0; k < 10; ++k)
+public:
+  explicit Shape(const InflowWaveform::Fourier& p)
+      : _a(p.cos_coefficients), _b(p.sin_coefficients)
   {
-    const double arg = 2 * std::numbers::pi * (k + 1) * s;
-    q += a_k[k] * std::cos(arg) + b_k[k] * std::sin(arg);
+    if (_a.empty())
+    {
+      _a.assign(a_k.begin(), a_k.end());
+      _b.assign(b_k.begin(), b_k.end());
+    }
   }
-  return q;
-}
+  double operator()(double s) const
+  {
+    double q = 1.0;
+    for (std::size_t k = 0; k < _a.size(); ++k)
+    {
+      const double arg = 2 * std::numbers::pi * double(k + 1) * s;
+      q += _a[k] * std::cos(arg) + _b[k] * std::sin(arg);
+    }
+    return q;
+  }
+
+private:
+  std::vector<double> _a, _b;
+};
 } // namespace
 
 std::pair<double, double> InflowWaveform::fourier_shape_extremes(double* s_peak)
 {
+  return fourier_shape_extremes(Fourier{}, s_peak);
+}
+
+std::pair<double, double>
+InflowWaveform::fourier_shape_extremes(const Fourier& parameters,
+                                       double* s_peak)
+{
+  const Shape shape(parameters);
   // Dense sampling, then golden-section refinement of both extremes.
   constexpr int n = 20000;
   int i_min = 0, i_max = 0;
@@ -45,7 +71,7 @@ std::pair<double, double> InflowWaveform::fourier_shape_extremes(double* s_peak)
     if (q > shape(double(i_max) / n))
       i_max = i;
   }
-  auto refine = [](double centre, double sign)
+  auto refine = [&shape](double centre, double sign)
   {
     double a = centre - 1.0 / n, b = centre + 1.0 / n;
     const double g = (std::sqrt(5.0) - 1) / 2;
@@ -72,10 +98,15 @@ InflowWaveform InflowWaveform::benchmark(const Fourier& parameters)
       !(parameters.q_max > parameters.q_min))
     throw std::runtime_error("InflowWaveform: need period > 0, ramp >= 0 "
                              "and q_max > q_min");
+  if (parameters.cos_coefficients.size() != parameters.sin_coefficients.size())
+    throw std::runtime_error("InflowWaveform: as many sine as cosine "
+                             "coefficients are needed");
   InflowWaveform w;
   w._fourier = true;
   w._parameters = parameters;
-  std::tie(w._q_lo, w._q_hi) = fourier_shape_extremes(&w._s_peak);
+  std::tie(w._q_lo, w._q_hi) = fourier_shape_extremes(parameters, &w._s_peak);
+  if (!(w._q_hi > w._q_lo))
+    throw std::runtime_error("InflowWaveform: the Fourier shape is constant");
   return w;
 }
 
@@ -84,7 +115,8 @@ double InflowWaveform::fourier_value(double t) const
   const Fourier& p = _parameters;
   double s = _s_peak + (t - p.t_peak) / p.period;
   s -= std::floor(s);
-  return p.q_min + (shape(s) - _q_lo) / (_q_hi - _q_lo) * (p.q_max - p.q_min);
+  const double q = Shape(p)(s);
+  return p.q_min + (q - _q_lo) / (_q_hi - _q_lo) * (p.q_max - p.q_min);
 }
 
 double InflowWaveform::operator()(double t) const

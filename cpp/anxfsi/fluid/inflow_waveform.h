@@ -24,6 +24,9 @@ public:
     double period = 0.8;      ///< [s]
     double t_peak = 1.08;     ///< time of the peak (systole) [s]
     double ramp = 0.2;        ///< linear ramp duration [s]
+    /// Shape coefficients a_k, b_k (k = 1..n) of q(s) = 1 + sum a_k
+    /// cos(2 pi k s) + b_k sin(2 pi k s); empty: Hoi et al.'s ICA shape.
+    std::vector<double> cos_coefficients, sin_coefficients;
   };
 
   /// The benchmark default.
@@ -44,6 +47,8 @@ public:
 
   /// Extremes of the normalised Fourier shape (for reports and tests).
   static std::pair<double, double> fourier_shape_extremes(double* s_peak);
+  static std::pair<double, double>
+  fourier_shape_extremes(const Fourier& parameters, double* s_peak);
 
 private:
   InflowWaveform() = default;

@@ -1,0 +1,108 @@
+// Case model -> solver parameters.
+#include "anxfsi/app/solver_settings.h"
+#include "anxfsi/core/errors.h"
+#include "anxfsi/fluid/inflow_waveform.h"
+#include <algorithm>
+
+namespace anxfsi::app
+{
+fluid::FluidParameters fluid_parameters(const config::Case& c)
+{
+  fluid::FluidParameters p;
+  const config::FluidSection& f = c.fluid;
+  p.rho = f.density;
+  p.mu = f.viscosity;
+  p.viscosity_model = f.viscosity_model == "newtonian"
+                          ? fluid::ViscosityModel::newtonian
+                          : fluid::ViscosityModel::carreau_yasuda;
+  p.carreau_yasuda.mu_0 = f.carreau_yasuda.mu_0;
+  p.carreau_yasuda.mu_inf = f.carreau_yasuda.mu_inf;
+  p.carreau_yasuda.lambda = f.carreau_yasuda.lambda;
+  p.carreau_yasuda.n = f.carreau_yasuda.n;
+  p.carreau_yasuda.a = f.carreau_yasuda.a;
+  p.bdf_order = f.bdf_order;
+  if (const config::BoundaryCondition* out = c.boundary("outlet"))
+  {
+    p.backflow_beta = out->backflow_stabilisation;
+    if (out->type == "resistance")
+    {
+      p.outlet_p0 = out->p0;
+      p.outlet_resistance = out->resistance;
+    }
+    else if (out->type == "pressure")
+      p.outlet_p0 = out->pressure;
+  }
+  return p;
+}
+
+std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
+{
+  const config::Waveform& w = bc.waveform;
+  if (w.kind == "constant")
+  {
+    const double q = w.flow_rate, ramp = w.ramp_time;
+    return [q, ramp](double t)
+    { return ramp > 0 && t < ramp ? q * std::max(t, 0.0) / ramp : q; };
+  }
+  if (w.kind == "csv")
+  {
+    try
+    {
+      auto table = fluid::InflowWaveform::from_csv(w.csv, 1.0, true);
+      return [table](double t) { return table(t); };
+    }
+    catch (const std::exception& e)
+    {
+      throw InputError(bc.where + ": boundary." + bc.tag
+                       + ".waveform.file: " + e.what());
+    }
+  }
+  fluid::InflowWaveform::Fourier f;
+  f.q_min = w.q_min;
+  f.q_max = w.q_max;
+  f.period = w.period;
+  f.t_peak = w.peak_time;
+  f.ramp = w.ramp_time;
+  f.cos_coefficients = w.cos_coefficients;
+  f.sin_coefficients = w.sin_coefficients;
+  try
+  {
+    auto fourier = fluid::InflowWaveform::benchmark(f);
+    return [fourier](double t) { return fourier(t); };
+  }
+  catch (const std::exception& e)
+  {
+    throw InputError(bc.where + ": boundary." + bc.tag + ".waveform: "
+                     + e.what());
+  }
+}
+
+fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
+{
+  fluid::FluidRunSettings s;
+  s.t_end = c.time.t_end;
+  s.dt = c.time.dt;
+  s.output_folder = c.output.directory;
+  const auto& fields = c.output.fields;
+  const bool any_field
+      = std::find(fields.begin(), fields.end(), "velocity") != fields.end()
+        || std::find(fields.begin(), fields.end(), "pressure") != fields.end();
+  s.output_interval = any_field ? c.output.interval : 0;
+  s.qoi_begin = c.qoi.window[0];
+  s.qoi_end = c.qoi.window[1];
+  s.systole = c.qoi.snapshot_times.empty() ? c.qoi.window[0]
+                                           : c.qoi.snapshot_times.front();
+  s.write_wss = c.qoi.wss || c.qoi.tawss_osi;
+  s.write_time_series = c.qoi.time_series;
+  s.probe_times.clear();
+  if (!c.qoi.line_probes.empty())
+  {
+    const config::LineProbe& probe = c.qoi.line_probes.front();
+    s.probe_start = probe.start;
+    s.probe_end = probe.end;
+    s.probe_points = probe.points;
+    s.probe_times = probe.times;
+  }
+  return s;
+}
+} // namespace anxfsi::app
