@@ -55,6 +55,7 @@ def navier_stokes_forms(viscosity):
     bdf = Constant(mesh, shape=(3,))  # BDF weights / dt [1/s]
     tau_dt = Constant(mesh)      # transient part of tau_M^-2 [1/s^2]
     p_out = Constant(mesh)       # outlet pressure [Pa]
+    p_inlet = Constant(mesh)     # inlet pressure [Pa] (pressure-driven inflow)
     beta = Constant(mesh)        # backflow stabilisation coefficient [-]
 
     u, p = split(up)
@@ -92,6 +93,10 @@ def navier_stokes_forms(viscosity):
          # force zero tangential traction on the outlet section).
          + p_out * inner(n, v) * ds(OUTLET)
          - mu * inner(grad(u).T * n, v) * ds(OUTLET)
+         # Pressure-driven inlet, the same condition with P_in. With a
+         # velocity inlet these rows are Dirichlet rows and drop out.
+         + p_inlet * inner(n, v) * ds(INLET)
+         - mu * inner(grad(u).T * n, v) * ds(INLET)
          # backflow: removes the kinetic energy that inflow brings in
          - 0.5 * beta * rho * 0.5 * (un - abs(un)) * inner(u, v) * ds(OUTLET))
     J = derivative(F, up, TrialFunction(W))
@@ -120,7 +125,7 @@ def navier_stokes_forms(viscosity):
     forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
              area_out, Q_in_data]
     return dict(forms=forms, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
-                tau_dt=tau_dt, p_out=p_out, beta=beta, F=F, J=J,
+                tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
                 L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
                 p_in=p_in, area_in=area_in, p_outlet=p_outlet,
                 area_out=area_out, g_in=g_in, Q_in_data=Q_in_data)

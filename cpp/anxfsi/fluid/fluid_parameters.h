@@ -55,6 +55,9 @@ struct FluidParameters
   double backflow_beta = 1.0;     ///< outlet backflow stabilisation [-]
   double outlet_p0 = 0.0;         ///< resistance outlet P = p0 + R Q_out [Pa]
   double outlet_resistance = 0.0; ///< R [Pa s/m^3]
+  /// Inflow driven by a pressure (set_inlet_pressure) instead of a
+  /// Dirichlet velocity: the inlet gets (mu grad u - p I) n = -P_in n.
+  bool pressure_inlet = false;
 
   /// Newton: converged when |F| <= max(atol, rtol |F_0|) (F_0: residual of
   /// the step's first iterate, Dirichlet values imposed) or when the update

@@ -124,6 +124,7 @@ void NavierStokes::create_forms()
   _tau_dt = std::make_shared<Constant<T>>(0.0);
   _p_out = std::make_shared<Constant<T>>(par.outlet_p0);
   _beta = std::make_shared<Constant<T>>(par.backflow_beta);
+  _p_inlet = std::make_shared<Constant<T>>(0.0);
   const CarreauYasuda& cy = par.carreau_yasuda;
   for (double value :
        {cy.mu_0, cy.mu_inf, cy.lambda, cy.n, cy.a, cy.shear_rate_floor})
@@ -141,6 +142,7 @@ void NavierStokes::create_forms()
       {"bdf", _bdf},
       {"tau_dt", _tau_dt},
       {"p_out", _p_out},
+      {"p_inlet", _p_inlet},
       {"beta", _beta},
       {"mu_0", _carreau[0]},
       {"mu_inf", _carreau[1]},
@@ -189,7 +191,14 @@ void NavierStokes::create_boundary_conditions()
   // Wall first, inlet last: on the inlet rim the inlet data wins (both are
   // zero there for a rigid wall).
   make_bc(tags::fsi, _g_wall);
-  make_bc(tags::inlet, _g_inlet);
+  {
+    const std::vector<std::int32_t> facets = _domain.facet_tags->find(tags::fsi);
+    auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
+    _wall_dofs_W = std::move(dofs[0]);
+    _wall_dofs_V = std::move(dofs[1]);
+  }
+  if (!_parameters.pressure_inlet)
+    make_bc(tags::inlet, _g_inlet);
 }
 
 void NavierStokes::create_linear_solver()
@@ -340,8 +349,18 @@ void NavierStokes::set_time_discretisation(double dt, bool steady)
   _tau_dt->value[0] = std::pow(2.0 / stab_dt, 2);
 }
 
+void NavierStokes::set_inlet_pressure(std::function<double(double)> pressure)
+{
+  if (!_parameters.pressure_inlet)
+    throw std::runtime_error("NavierStokes: set_inlet_pressure needs "
+                             "FluidParameters::pressure_inlet");
+  _inlet_pressure = std::move(pressure);
+}
+
 void NavierStokes::apply_inlet(double t)
 {
+  if (_inlet_pressure)
+    _p_inlet->value[0] = _inlet_pressure(t);
   if (_inlet_fill)
   {
     _inlet_fill(t, *_g_inlet);
@@ -351,11 +370,23 @@ void NavierStokes::apply_inlet(double t)
 
 StepReport NavierStokes::step(double t, double dt)
 {
+  StepReport report = solve_step(t, dt);
+  advance(dt);
+  return report;
+}
+
+StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
+{
   set_time_discretisation(dt, false);
-  // The previous level is the first iterate.
-  std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
-            _up->x()->mutable_array().begin());
-  StepReport report = solve_newton(t);
+  // The previous level (or the last sub-iterate) is the first iterate.
+  if (!warm_start)
+    std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
+              _up->x()->mutable_array().begin());
+  return solve_newton(t);
+}
+
+void NavierStokes::advance(double dt)
+{
   // Shift the BDF history.
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up_nm1->x()->mutable_array().begin());
@@ -363,7 +394,24 @@ StepReport NavierStokes::step(double t, double dt)
             _up_n->x()->mutable_array().begin());
   _history_levels = std::min(_history_levels + 1, 2);
   _dt_prev = dt;
-  return report;
+}
+
+void NavierStokes::wall_force(Function& force) const
+{
+  // The residual with no Dirichlet rows: at the wall dofs it is the
+  // integral of sigma n against the nodal basis function, i.e. the force
+  // of the wall on the fluid; the fluid pushes the wall with its opposite.
+  dolfinx::la::Vector<T> r(_b->map(), _b->bs());
+  dolfinx::fem::assemble_vector(r.mutable_array(), *_F);
+  r.scatter_rev(std::plus<T>());
+  std::span<T> f = force.x()->mutable_array();
+  std::fill(f.begin(), f.end(), 0.0);
+  std::span<const T> values = r.array();
+  const std::int32_t num_owned = r.map()->size_local() * r.bs();
+  for (std::size_t i = 0; i < _wall_dofs_W.size(); ++i)
+    if (_wall_dofs_W[i] < num_owned)
+      f[_wall_dofs_V[i]] = -values[_wall_dofs_W[i]];
+  force.x()->scatter_fwd();
 }
 
 StepReport NavierStokes::solve_steady(double t)

@@ -71,10 +71,29 @@ public:
   /// into g (a P1 vector field; only its inlet values are used).
   void set_inlet_velocity(std::function<void(double, Function&)> fill);
 
+  /// Inlet pressure P_in(t) [Pa] (needs parameters().pressure_inlet).
+  void set_inlet_pressure(std::function<double(double)> pressure);
+
   /// Advance from the current time level by dt to time t (the last one
-  /// becomes the previous level). BDF2 is used once two levels exist.
+  /// becomes the previous level): solve_step() then advance().
+  /// BDF2 is used once two levels exist.
   /// @throws std::runtime_error if Newton does not converge
   StepReport step(double t, double dt);
+
+  /// Solve for the level at time t = t_n + dt without committing it, so a
+  /// coupling loop can solve the same step again with new wall data.
+  /// @param[in] warm_start start Newton from the last solution() instead of
+  /// the previous level (the last sub-iterate is the better guess)
+  StepReport solve_step(double t, double dt, bool warm_start = false);
+
+  /// Commit solution() as the new current level (shift the BDF history).
+  void advance(double dt);
+
+  /// The consistent force [N] the fluid exerts on the wall at each Γ_FSI
+  /// node: minus the momentum residual of solution() at the wall dofs
+  /// (stabilisation included), into a P1 vector field of velocity_space()
+  /// (zero off the wall; owned and ghost values set).
+  void wall_force(Function& force) const;
 
   /// Solve the steady problem (no time derivative), inlet data at time t.
   StepReport solve_steady(double t = 0.0);
@@ -163,6 +182,10 @@ private:
 
   std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
       _p_in, _area_in, _p_outlet, _area_out, _Q_in_data;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _p_inlet;
+  std::function<double(double)> _inlet_pressure;
+  // Γ_FSI velocity dofs: in the mixed space and in velocity_space().
+  std::vector<std::int32_t> _wall_dofs_W, _wall_dofs_V;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
 
   std::function<void(double, Function&)> _inlet_fill;

@@ -1,0 +1,533 @@
+// Assembly, boundary conditions and the backtracking Newton method of the
+// wall solver. The physics is in forms/solid.py.
+#include "anxfsi/solid/hyperelasticity.h"
+#include "solid.h"
+#include <algorithm>
+#include <cmath>
+#include <dolfinx/fem/assembler.h>
+#include <dolfinx/fem/petsc.h>
+#include <dolfinx/fem/utils.h>
+#include <dolfinx/la/petsc.h>
+#include <dolfinx/mesh/Mesh.h>
+#include <iomanip>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <xtensor/xview.hpp>
+
+namespace anxfsi::solid
+{
+namespace fem = dolfinx::fem;
+namespace la = dolfinx::la;
+
+namespace
+{
+int rank_of(MPI_Comm comm)
+{
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank;
+}
+
+std::string scientific(double value)
+{
+  std::ostringstream s;
+  s << std::scientific << std::setprecision(3) << value;
+  return s.str();
+}
+
+/// The facets of `tags` carrying `value` (local indices).
+std::vector<std::int32_t>
+facets_tagged(const dolfinx::mesh::MeshTags<std::int32_t>& tags,
+              std::int32_t value)
+{
+  std::vector<std::int32_t> facets;
+  for (std::size_t k = 0; k < tags.values().size(); ++k)
+    if (tags.values()[k] == value)
+      facets.push_back(tags.indices()[k]);
+  return facets;
+}
+} // namespace
+
+Hyperelasticity::Hyperelasticity(const TaggedMesh& mesh,
+                                 const SolidParameters& parameters)
+    : _mesh(mesh), _parameters(parameters)
+{
+  _parameters.validate();
+  if (!_mesh.mesh || !_mesh.cell_tags || !_mesh.facet_tags)
+    throw std::runtime_error("Hyperelasticity: the solid mesh needs cell "
+                             "and facet tags");
+  make_spaces();
+  set_material();
+  make_forms();
+  make_linear_solver();
+  _mesh.mesh->topology_mutable().create_connectivity(2, 3);
+  for (std::int32_t tag : _parameters.clamped_facets)
+  {
+    std::vector<std::int32_t> facets = facets_tagged(*_mesh.facet_tags, tag);
+    auto sub = _W->sub({0});
+    auto dofs = fem::locate_dofs_topological({*sub, *_V}, 2, facets);
+    add_bc(sub, std::move(dofs), nullptr);
+  }
+}
+
+Hyperelasticity::~Hyperelasticity()
+{
+  if (_ksp)
+    KSPDestroy(&_ksp);
+  if (_A)
+    MatDestroy(&_A);
+  if (_b_petsc)
+    VecDestroy(&_b_petsc);
+  if (_dw_petsc)
+    VecDestroy(&_dw_petsc);
+}
+
+void Hyperelasticity::make_spaces()
+{
+  _W = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
+      functionspace_form_solid_residual, "w", _mesh.mesh));
+  _Q0 = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
+      functionspace_form_solid_residual, "E", _mesh.mesh));
+  auto [V, u_map] = _W->sub({0})->collapse();
+  _V = std::make_shared<fem::FunctionSpace>(std::move(V));
+  _u_dofs_in_W = std::move(u_map);
+  auto [P, p_map] = _W->sub({1})->collapse();
+  _P = std::make_shared<fem::FunctionSpace>(std::move(P));
+  _p_dofs_in_W = std::move(p_map);
+
+  _w = std::make_shared<fem::Function<T>>(_W);
+  _E = std::make_shared<fem::Function<T>>(_Q0);
+  _p = std::make_shared<fem::Function<T>>(_P);
+  for (auto* f :
+       {&_u, &_u_n, &_u_nm1, &_v_n, &_v_nm1, &_traction, &_nodal_force})
+    *f = std::make_shared<fem::Function<T>>(_V);
+  _w->name = "w";
+  _u->name = "displacement";
+  _p->name = "pressure";
+  _v_n->name = "velocity";
+}
+
+void Hyperelasticity::set_material()
+{
+  const auto& tags = *_mesh.cell_tags;
+  const std::int32_t num_owned =
+      _mesh.mesh->topology().index_map(3)->size_local();
+  std::vector<std::int8_t> has_modulus(num_owned, 0);
+  std::span<T> E = _E->x()->mutable_array();
+  std::int32_t missing_tag = -1;
+  for (std::size_t k = 0; k < tags.indices().size(); ++k)
+  {
+    const std::int32_t cell = tags.indices()[k];
+    if (cell >= num_owned)
+      continue;
+    auto it = _parameters.youngs_modulus.find(tags.values()[k]);
+    if (it == _parameters.youngs_modulus.end())
+    {
+      missing_tag = tags.values()[k];
+      continue;
+    }
+    E[_Q0->dofmap()->cell_dofs(cell)[0]] = it->second;
+    has_modulus[cell] = 1;
+  }
+  const bool untagged =
+      std::find(has_modulus.begin(), has_modulus.end(), 0) != has_modulus.end();
+  // Decide together: a throw on one rank alone would hang the others.
+  std::int32_t flags[2] = {missing_tag, untagged ? 1 : 0};
+  std::int32_t global[2];
+  MPI_Allreduce(flags, global, 2, MPI_INT32_T, MPI_MAX, _mesh.mesh->comm());
+  if (global[0] >= 0)
+    throw std::runtime_error(
+        "Hyperelasticity: cell tag " + std::to_string(global[0]) + " (" +
+        std::string(tags::name_of(tags::cell_names, global[0])) +
+        ") has no Young's modulus in SolidParameters::youngs_modulus");
+  if (global[1])
+    throw std::runtime_error("Hyperelasticity: some solid cells carry no "
+                             "cell tag, so they have no Young's modulus");
+  _E->x()->scatter_fwd();
+}
+
+void Hyperelasticity::make_forms()
+{
+  auto constant = [](double value)
+  { return std::make_shared<fem::Constant<T>>(value); };
+  _nu = constant(_parameters.poisson_ratio);
+  _rho = constant(_parameters.density);
+  _b0 = constant(1.0);
+  _b1 = constant(-1.0);
+  _b2 = constant(0.0);
+  // dt divides the acceleration even when inertia is off: never 0.
+  _dt = constant(1.0);
+  _inertia = constant(0.0);
+  _pressure = constant(0.0);
+  _load_factor = constant(1.0);
+  _alpha = constant(_parameters.stabilisation_alpha);
+  // Pressure unknown scale mu / h (see forms/solid.py): makes the pressure
+  // rows and unknowns commensurate with the displacement ones.
+  double mu_max = 0;
+  for (auto [tag, E] : _parameters.youngs_modulus)
+    mu_max = std::max(mu_max, _parameters.shear_modulus(tag));
+  _pressure_scale = constant(mu_max / characteristic_cell_size());
+
+  const std::map<std::string, std::shared_ptr<const fem::Function<T>>>
+      coefficients{{"w", _w},
+                   {"E", _E},
+                   {"u_n", _u_n},
+                   {"u_nm1", _u_nm1},
+                   {"v_n", _v_n},
+                   {"v_nm1", _v_nm1},
+                   {"traction", _traction}};
+  const std::map<std::string, std::shared_ptr<const fem::Constant<T>>>
+      constants{{"nu", _nu},
+                {"rho_s", _rho},
+                {"b0", _b0},
+                {"b1", _b1},
+                {"b2", _b2},
+                {"dt", _dt},
+                {"inertia", _inertia},
+                {"pressure", _pressure},
+                {"load_factor", _load_factor},
+                {"alpha", _alpha},
+                {"pressure_scale", _pressure_scale}};
+  const std::map<fem::IntegralType, const dolfinx::mesh::MeshTags<int>*>
+      subdomains{{fem::IntegralType::exterior_facet, _mesh.facet_tags.get()}};
+  _residual = std::make_shared<fem::Form<T>>(fem::create_form<T>(
+      *form_solid_residual, {_W}, coefficients, constants, subdomains));
+  _jacobian = std::make_shared<fem::Form<T>>(fem::create_form<T>(
+      *form_solid_jacobian, {_W, _W}, coefficients, constants, subdomains));
+  _det_F = std::make_shared<fem::Expression<T>>(fem::create_expression<T>(
+      *expression_solid_detF, {{"w", _w}}, {}, _mesh.mesh));
+}
+
+void Hyperelasticity::make_linear_solver()
+{
+  const auto& map = _W->dofmap()->index_map;
+  const int bs = _W->dofmap()->index_map_bs();
+  _b = std::make_unique<la::Vector<T>>(map, bs);
+  _dw = std::make_unique<la::Vector<T>>(map, bs);
+  _b_petsc = la::petsc::create_vector_wrap(*_b);
+  _dw_petsc = la::petsc::create_vector_wrap(*_dw);
+  _A = fem::petsc::create_matrix(*_jacobian);
+
+  KSPCreate(_mesh.mesh->comm(), &_ksp);
+  KSPSetOptionsPrefix(_ksp, _parameters.petsc_prefix.c_str());
+  // Defaults first, so that options of the prefix override them.
+  KSPSetType(_ksp, KSPPREONLY);
+  PC pc;
+  KSPGetPC(_ksp, &pc);
+  PCSetType(pc, PCLU);
+  PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+  KSPSetFromOptions(_ksp);
+}
+
+void Hyperelasticity::add_bc(std::shared_ptr<fem::FunctionSpace> subspace,
+                             std::array<std::vector<std::int32_t>, 2> dofs,
+                             const VectorField* value)
+{
+  // The value lives on the collapsed subspace: DOLFINx rejects Constant
+  // values on block-size-1 subspaces of a mixed space.
+  auto [collapsed, map] = subspace->collapse();
+  auto g = std::make_shared<fem::Function<T>>(
+      std::make_shared<fem::FunctionSpace>(std::move(collapsed)));
+  if (value)
+    g->interpolate(*value);
+  _bc_values.push_back(g);
+  _bcs.push_back(std::make_shared<fem::DirichletBC<T>>(
+      std::shared_ptr<const fem::Function<T>>(g), std::move(dofs), subspace));
+}
+
+void Hyperelasticity::prescribe_displacement(std::int32_t facet_tag,
+                                             const VectorField& value)
+{
+  _mesh.mesh->topology_mutable().create_connectivity(2, 3);
+  std::vector<std::int32_t> facets =
+      facets_tagged(*_mesh.facet_tags, facet_tag);
+  auto sub = _W->sub({0});
+  auto dofs = fem::locate_dofs_topological({*sub, *_V}, 2, facets);
+  add_bc(sub, std::move(dofs), &value);
+}
+
+void Hyperelasticity::add_symmetry_plane(int axis)
+{
+  if (axis < 0 || axis > 2)
+    throw std::runtime_error("add_symmetry_plane: axis must be 0, 1 or 2");
+  // Nodes on the plane up to round-off of the mesh coordinates.
+  std::span<const double> x = _mesh.mesh->geometry().x();
+  double extent = 0;
+  for (double xi : x)
+    extent = std::max(extent, std::abs(xi));
+  MPI_Allreduce(MPI_IN_PLACE, &extent, 1, MPI_DOUBLE, MPI_MAX,
+                _mesh.mesh->comm());
+  const double tolerance = 1e-10 * extent;
+  auto sub = _W->sub({0})->sub({axis});
+  auto [component, map] = sub->collapse();
+  auto dofs = fem::locate_dofs_geometrical(
+      {*sub, component},
+      [axis, tolerance](const xt::xtensor<double, 2>& X)
+      {
+        xt::xtensor<bool, 1> on_plane = xt::abs(xt::row(X, axis)) < tolerance;
+        return on_plane;
+      });
+  auto scalar_space =
+      std::make_shared<fem::FunctionSpace>(std::move(component));
+  auto g = std::make_shared<fem::Function<T>>(scalar_space);
+  _bc_values.push_back(g);
+  _bcs.push_back(std::make_shared<fem::DirichletBC<T>>(
+      std::shared_ptr<const fem::Function<T>>(g), std::move(dofs), sub));
+}
+
+void Hyperelasticity::set_pressure(double pressure)
+{
+  _pressure->value = {pressure};
+}
+
+double Hyperelasticity::characteristic_cell_size() const
+{
+  // (mean cell volume)^(1/3) over the whole mesh.
+  const auto& x_dofmap = _mesh.mesh->geometry().dofmap();
+  std::span<const double> x = _mesh.mesh->geometry().x();
+  const std::int32_t num_owned =
+      _mesh.mesh->topology().index_map(3)->size_local();
+  double local[2] = {0, double(num_owned)};
+  for (std::int32_t c = 0; c < num_owned; ++c)
+  {
+    auto n = x_dofmap.links(c);
+    double e[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        e[i][j] = x[3 * n[i + 1] + j] - x[3 * n[0] + j];
+    local[0] += std::abs(e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                         e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                         e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+                6;
+  }
+  double global[2];
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, _mesh.mesh->comm());
+  return std::cbrt(global[0] / global[1]);
+}
+
+std::int64_t Hyperelasticity::num_dofs() const
+{
+  return _W->dofmap()->index_map->size_global() * _W->dofmap()->index_map_bs();
+}
+
+double Hyperelasticity::min_det_F() const
+{
+  const std::int32_t num_cells =
+      _mesh.mesh->topology().index_map(3)->size_local();
+  std::vector<std::int32_t> cells(num_cells);
+  std::iota(cells.begin(), cells.end(), 0);
+  xt::xtensor<T, 2> values({cells.size(), 1});
+  _det_F->eval(std::span<const std::int32_t>(cells), values);
+  double local = values.size() ? xt::amin(values)() : 1.0;
+  // NaN (log of a negative J upstream) counts as inverted.
+  if (std::isnan(local))
+    local = -1;
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MIN, _mesh.mesh->comm());
+  return global;
+}
+
+void Hyperelasticity::impose_bc_values()
+{
+  std::span<T> w = _w->x()->mutable_array();
+  for (auto& bc : _bcs)
+    bc->set(w);
+  _w->x()->scatter_fwd();
+}
+
+void Hyperelasticity::assemble_residual()
+{
+  std::span<T> b = _b->mutable_array();
+  std::fill(b.begin(), b.end(), 0.0);
+  fem::assemble_vector<T>(b, *_residual);
+  _b->scatter_rev(std::plus<T>());
+  const double factor = _load_factor->value[0];
+  std::span<const T> f = _nodal_force->x()->array();
+  const std::int32_t num_owned =
+      _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
+  for (std::int32_t i = 0; i < num_owned; ++i)
+    b[_u_dofs_in_W[i]] -= factor * f[i];
+  // The iterate satisfies the Dirichlet values (impose_bc_values), so the
+  // constrained rows get 0 and no lifting is needed: the Newton increment
+  // is zero there.
+  fem::set_bc<T>(b, _bcs, _w->x()->array(), -1.0);
+}
+
+void Hyperelasticity::assemble_jacobian()
+{
+  MatZeroEntries(_A);
+  fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A, ADD_VALUES),
+                       *_jacobian, _bcs);
+  MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY);
+  MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY);
+  fem::set_diagonal<T>(la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_W, _bcs);
+  MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
+}
+
+NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
+{
+  MPI_Comm comm = _mesh.mesh->comm();
+  const bool print = _parameters.newton_monitor && rank_of(comm) == 0;
+  NewtonReport report;
+
+  impose_bc_values();
+  const double det0 = min_det_F();
+  if (!(det0 > 0))
+    throw std::runtime_error(label +
+                             ": inverted element (det F = " + scientific(det0) +
+                             " <= 0) in the initial iterate");
+  assemble_residual();
+  double r = la::norm(*_b);
+  report.residual0 = r;
+  if (print)
+    std::cout << label << ": Newton 0 |R| = " << scientific(r) << "\n";
+  const double target =
+      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+
+  std::span<T> w = _w->x()->mutable_array();
+  std::vector<T> w0(w.size());
+  bool converged = !(r > target);
+  while (!converged)
+  {
+    if (report.iterations == _parameters.newton_max_iterations)
+      throw std::runtime_error(label + ": Newton did not converge in " +
+                               std::to_string(report.iterations) +
+                               " iterations (|R| = " + scientific(r) +
+                               ", target " + scientific(target) + ")");
+    if (!std::isfinite(r))
+      throw std::runtime_error(label + ": residual is not finite");
+    ++report.iterations;
+    assemble_jacobian();
+    KSPSetOperators(_ksp, _A, _A);
+    KSPSolve(_ksp, _b_petsc, _dw_petsc);
+    KSPConvergedReason reason;
+    KSPGetConvergedReason(_ksp, &reason);
+    if (reason < 0)
+      throw std::runtime_error(label + ": linear solve failed (KSP reason " +
+                               std::to_string(reason) + ")");
+    _dw->scatter_fwd();
+
+    // Backtracking: halve the step until no cell inverts and |R| drops
+    // (Armijo constant 1e-4). If |R| never drops the last admissible
+    // trial is kept, since near round-off |R| stagnates.
+    std::copy(w.begin(), w.end(), w0.begin());
+    std::span<const T> dw = _dw->array();
+    double lambda = 1;
+    double r_trial = r;
+    double det = -1;
+    for (int k = 0;; ++k)
+    {
+      for (std::size_t i = 0; i < w.size(); ++i)
+        w[i] = w0[i] - lambda * dw[i];
+      det = min_det_F();
+      if (det > 0)
+      {
+        assemble_residual();
+        r_trial = la::norm(*_b);
+        if (r_trial <= (1 - 1e-4 * lambda) * r)
+          break;
+      }
+      if (k == _parameters.newton_max_backtracks)
+      {
+        if (det > 0)
+          break;
+        throw std::runtime_error(
+            label + ": inverted element (det F = " + scientific(det) +
+            " <= 0) at Newton iteration " + std::to_string(report.iterations) +
+            " that backtracking down to step " + scientific(lambda) +
+            " could not avoid");
+      }
+      lambda /= 2;
+      ++report.backtracks;
+    }
+    const double step = lambda * la::norm(*_dw);
+    const double size = la::norm(*_w->x());
+    r = r_trial;
+    report.min_det_F = det;
+    if (print)
+      std::cout << label << ": Newton " << report.iterations
+                << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
+                << " lambda = " << lambda << "\n";
+    converged = !(r > target) || step <= _parameters.newton_stol * size;
+  }
+  report.residual = r;
+  report.min_det_F = min_det_F();
+  extract_fields();
+  return report;
+}
+
+void Hyperelasticity::extract_fields()
+{
+  std::span<const T> w = _w->x()->array();
+  std::span<T> u = _u->x()->mutable_array();
+  for (std::size_t i = 0; i < u.size(); ++i)
+    u[i] = w[_u_dofs_in_W[i]];
+  std::span<T> p = _p->x()->mutable_array();
+  const double scale = _pressure_scale->value[0];
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p[i] = scale * w[_p_dofs_in_W[i]];
+}
+
+NewtonReport Hyperelasticity::solve_static(double load_factor)
+{
+  _inertia->value = {0.0};
+  _load_factor->value = {load_factor};
+  NewtonReport report = solve_nonlinear("solid static solve (load factor " +
+                                        std::to_string(load_factor) + ")");
+  // At rest at the solution, so that dynamics may start from here.
+  std::span<const T> u = _u->x()->array();
+  for (auto& f : {_u_n, _u_nm1})
+    std::copy(u.begin(), u.end(), f->x()->mutable_array().begin());
+  for (auto& f : {_v_n, _v_nm1})
+    std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
+              0.0);
+  _dt_previous = 0;
+  return report;
+}
+
+NewtonReport Hyperelasticity::step(double t, double dt)
+{
+  if (_parameters.quasi_static)
+    return solve_static(1.0);
+  if (!(dt > 0))
+    throw std::runtime_error("Hyperelasticity::step: dt must be positive");
+  // BDF2 with a constant step needs one earlier step of the same size.
+  const bool restart =
+      _dt_previous == 0 || std::abs(dt - _dt_previous) > 1e-12 * dt;
+  const int order = restart ? 1 : _parameters.bdf_order;
+  const std::array<double, 3> b = order == 1
+                                      ? std::array<double, 3>{1.0, -1.0, 0.0}
+                                      : std::array<double, 3>{1.5, -2.0, 0.5};
+  _b0->value = {b[0]};
+  _b1->value = {b[1]};
+  _b2->value = {b[2]};
+  _dt->value = {dt};
+  _inertia->value = {1.0};
+  _load_factor->value = {1.0};
+
+  std::ostringstream label;
+  label << "solid step " << _steps_taken + 1 << " (t = " << t + dt << " s, BDF"
+        << order << ")";
+  NewtonReport report = solve_nonlinear(label.str());
+
+  std::span<T> u = _u->x()->mutable_array();
+  std::span<T> u_n = _u_n->x()->mutable_array();
+  std::span<T> u_nm1 = _u_nm1->x()->mutable_array();
+  std::span<T> v_n = _v_n->x()->mutable_array();
+  std::span<T> v_nm1 = _v_nm1->x()->mutable_array();
+  for (std::size_t i = 0; i < u.size(); ++i)
+  {
+    const double v = (b[0] * u[i] + b[1] * u_n[i] + b[2] * u_nm1[i]) / dt;
+    u_nm1[i] = u_n[i];
+    u_n[i] = u[i];
+    v_nm1[i] = v_n[i];
+    v_n[i] = v;
+  }
+  _dt_previous = dt;
+  ++_steps_taken;
+  return report;
+}
+} // namespace anxfsi::solid

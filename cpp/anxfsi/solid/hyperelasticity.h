@@ -1,0 +1,173 @@
+// The arterial wall solver: nearly incompressible hyperelasticity (forms/
+// solid.py) with a backtracking Newton method and PETSc linear solvers.
+#pragma once
+
+#include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/solid/solid_parameters.h"
+#include <dolfinx/fem/Constant.h>
+#include <dolfinx/fem/DirichletBC.h>
+#include <dolfinx/fem/Expression.h>
+#include <dolfinx/fem/Form.h>
+#include <dolfinx/fem/Function.h>
+#include <dolfinx/fem/FunctionSpace.h>
+#include <dolfinx/la/Vector.h>
+#include <functional>
+#include <memory>
+#include <petscksp.h>
+#include <string>
+#include <vector>
+#include <xtensor/xarray.hpp>
+#include <xtensor/xtensor.hpp>
+
+namespace anxfsi::solid
+{
+/// What one nonlinear solve did.
+struct NewtonReport
+{
+  int iterations = 0;   ///< Newton iterations (linear solves)
+  int backtracks = 0;   ///< step halvings over all iterations
+  double residual0 = 0; ///< |R| of the initial iterate
+  double residual = 0;  ///< |R| at convergence
+  double min_det_F = 1; ///< smallest cell det F of the solution
+};
+
+/// Finite-strain wall: Psi = U(J) + W(Cbar) (Simo-Taylor + neo-Hookean),
+/// total Lagrangian, mixed P1 displacement / P1 pressure with residual-based
+/// pressure stabilisation, BDF1/BDF2 inertia. Loads act on Γ_FSI
+/// (tags::fsi): a follower pressure, an interface traction (a P1 vector
+/// Function, force per current area) and a nodal force vector (the
+/// assembled fluid reaction). Displacements are measured from the mesh as
+/// given (the unloaded reference configuration); the state starts at rest.
+///
+/// The residual is R(u, p) = F_int + M a - f_ext; Newton solves
+/// J dw = R and updates w -= lambda dw, halving lambda until |R| decreases
+/// and no cell is inverted.
+class Hyperelasticity
+{
+public:
+  using T = PetscScalar;
+  /// Displacement values at points x (3 x n) -> (3 x n).
+  using VectorField =
+      std::function<xt::xarray<T>(const xt::xtensor<double, 2>&)>;
+
+  /// @param[in] mesh solid mesh in metres; every cell tag must have a
+  /// Young's modulus in `parameters`
+  /// @throws std::runtime_error on invalid parameters (naming them) or a
+  /// cell without a modulus
+  Hyperelasticity(const TaggedMesh& mesh, const SolidParameters& parameters);
+  ~Hyperelasticity();
+  Hyperelasticity(const Hyperelasticity&) = delete;
+  Hyperelasticity& operator=(const Hyperelasticity&) = delete;
+
+  /// Prescribe u = `value`(X) on the facets tagged `facet_tag` (in addition
+  /// to the clamped facets of the parameters).
+  void prescribe_displacement(std::int32_t facet_tag, const VectorField& value);
+
+  /// Symmetry plane X_axis = 0 (through the origin): u_axis = 0 there, the
+  /// other components free. For sector meshes of symmetric problems.
+  void add_symmetry_plane(int axis);
+
+  /// Follower pressure on Γ_FSI [Pa], pushing the wall away from the lumen.
+  void set_pressure(double pressure);
+
+  /// Interface traction on Γ_FSI [Pa = N per m^2 of *current* area], a P1
+  /// vector field on displacement_space(); zero until the caller fills it.
+  /// The caller must keep its ghost values up to date (scatter_fwd).
+  std::shared_ptr<dolfinx::fem::Function<T>> interface_traction()
+  {
+    return _traction;
+  }
+
+  /// Nodal forces on the solid [N per node and component], e.g. the
+  /// assembled fluid reaction, in displacement_space() layout; added to
+  /// f_ext. Only owned entries are read. Zero until the caller fills it.
+  std::shared_ptr<dolfinx::fem::Function<T>> nodal_force()
+  {
+    return _nodal_force;
+  }
+
+  /// Quasi-static equilibrium with all loads multiplied by `load_factor`
+  /// (inertia dropped). Afterwards the state is at rest at the solution.
+  /// @throws std::runtime_error naming the solve if Newton fails or an
+  /// element inverts (det F <= 0)
+  NewtonReport solve_static(double load_factor = 1.0);
+
+  /// One implicit step from t to t + dt (BDF1 on the first step or after a
+  /// change of dt, else the BDF order of the parameters). With
+  /// quasi_static set this is solve_static(1).
+  /// @throws std::runtime_error naming the step on failure or inversion
+  NewtonReport step(double t, double dt);
+
+  /// Displacement u [m] (collapsed P1 vector Function, updated by each
+  /// solve).
+  std::shared_ptr<const dolfinx::fem::Function<T>> displacement() const
+  {
+    return _u;
+  }
+  /// Velocity du/dt [m/s] of the last step (zero after a static solve).
+  std::shared_ptr<const dolfinx::fem::Function<T>> velocity() const
+  {
+    return _v_n;
+  }
+  /// Pressure p = U'(J) [Pa] (collapsed P1 Function).
+  std::shared_ptr<const dolfinx::fem::Function<T>> pressure_field() const
+  {
+    return _p;
+  }
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> displacement_space() const
+  {
+    return _V;
+  }
+  /// Young's modulus per cell (DG0).
+  std::shared_ptr<const dolfinx::fem::Function<T>> youngs_modulus() const
+  {
+    return _E;
+  }
+  const TaggedMesh& mesh() const { return _mesh; }
+  const SolidParameters& parameters() const { return _parameters; }
+  /// Global number of unknowns (displacement and pressure).
+  std::int64_t num_dofs() const;
+  /// Smallest det F over all cells of the current state (collective).
+  double min_det_F() const;
+  /// Number of dynamic steps taken.
+  int steps_taken() const { return _steps_taken; }
+
+private:
+  void make_spaces();
+  void set_material();
+  void make_forms();
+  void make_linear_solver();
+  void add_bc(std::shared_ptr<dolfinx::fem::FunctionSpace> subspace,
+              std::array<std::vector<std::int32_t>, 2> dofs,
+              const VectorField* value);
+  NewtonReport solve_nonlinear(const std::string& label);
+  void assemble_residual();
+  void assemble_jacobian();
+  void impose_bc_values();
+  void extract_fields();
+  double characteristic_cell_size() const;
+
+  TaggedMesh _mesh;
+  SolidParameters _parameters;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _P, _Q0;
+  std::vector<std::int32_t> _u_dofs_in_W, _p_dofs_in_W;
+
+  std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
+      _v_nm1, _traction, _nodal_force;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,
+      _inertia, _pressure, _load_factor, _alpha, _pressure_scale;
+  std::shared_ptr<dolfinx::fem::Form<T>> _residual, _jacobian;
+  std::shared_ptr<dolfinx::fem::Expression<T>> _det_F;
+  std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
+  std::vector<std::shared_ptr<dolfinx::fem::Function<T>>> _bc_values;
+
+  // Residual and Newton increment; PETSc Vecs wrap their arrays.
+  std::unique_ptr<dolfinx::la::Vector<T>> _b, _dw;
+  Vec _b_petsc = nullptr, _dw_petsc = nullptr;
+  Mat _A = nullptr;
+  KSP _ksp = nullptr;
+
+  double _dt_previous = 0;
+  int _steps_taken = 0;
+};
+} // namespace anxfsi::solid

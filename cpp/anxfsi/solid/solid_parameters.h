@@ -1,0 +1,50 @@
+// Material, time-integration and nonlinear-solver settings of the arterial
+// wall solver, with the range checks that reject bad input early.
+#pragma once
+
+#include "anxfsi/core/tags.h"
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace anxfsi::solid
+{
+/// Settings of one Hyperelasticity solver. SI units throughout.
+struct SolidParameters
+{
+  /// Young's modulus [Pa] per solid cell tag (tags::Cell). Every solid cell
+  /// of the mesh must carry a tag listed here.
+  std::map<std::int32_t, double> youngs_modulus{{tags::artery, 6.9e6},
+                                                {tags::aneurysm, 0.69e6}};
+  double poisson_ratio = 0.45; ///< nu, in (-1, 0.5)
+  double density = 1200.0;     ///< reference density rho_s0 [kg/m^3]
+  int bdf_order = 2;           ///< 1 or 2 (the first step is always BDF1)
+  bool quasi_static = false;   ///< drop inertia: step() = solve_static(1)
+  /// Pressure stabilisation: tau = alpha h^2 / (2 mu), h = cell diameter.
+  double stabilisation_alpha = 1.0;
+  /// Facet tags (tags::Facet) where the displacement is zero.
+  std::vector<std::int32_t> clamped_facets{tags::clamp_inlet,
+                                           tags::clamp_outlet};
+
+  double newton_rtol = 1e-9;  ///< on |R| relative to the step's first |R|
+  double newton_atol = 1e-15; ///< on |R| [N] (all rows are forces)
+  double newton_stol = 1e-14; ///< on |dw| relative to |w| (all lengths)
+  int newton_max_iterations = 25;
+  int newton_max_backtracks = 10; ///< halvings of the Newton step
+  bool newton_monitor = true;     ///< print |R| per iteration on rank 0
+
+  /// PETSc options prefix of the linear solver. Defaults to MUMPS LU
+  /// (-solid_ksp_type preonly -solid_pc_type lu
+  /// -solid_pc_factor_mat_solver_type mumps); any option given for the
+  /// prefix overrides them, e.g. "-solid_ksp_type gmres -solid_pc_type asm".
+  std::string petsc_prefix = "solid_";
+
+  /// Shear modulus mu = E / (2 (1 + nu)) of a tag's material.
+  double shear_modulus(std::int32_t tag) const;
+
+  /// Throw std::runtime_error naming the parameter if a value is out of
+  /// range (E <= 0, nu outside (-1, 0.5), rho < 0, BDF order not 1/2, ...).
+  void validate() const;
+};
+} // namespace anxfsi::solid

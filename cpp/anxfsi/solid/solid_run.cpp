@@ -1,0 +1,134 @@
+// The loop of a solid-only run and its output.
+#include "anxfsi/solid/solid_run.h"
+#include "anxfsi/solid/hyperelasticity.h"
+#include "anxfsi/solid/wall_quantities.h"
+#include <chrono>
+#include <cmath>
+#include <dolfinx/io/XDMFFile.h>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace anxfsi::solid
+{
+namespace
+{
+[[noreturn]] void reject(const std::string& name, const std::string& rule)
+{
+  throw std::runtime_error("solid run setting " + name + ": " + rule);
+}
+} // namespace
+
+void SolidRunSettings::validate() const
+{
+  solid.validate();
+  if (analysis != "quasi_static" && analysis != "dynamic")
+    reject("analysis",
+           "must be \"quasi_static\" or \"dynamic\", not \"" + analysis + "\"");
+  if (load_steps < 1)
+    reject("load_steps", "must be >= 1");
+  if (analysis == "dynamic" && !(dt > 0 && t_end >= dt))
+    reject("dt/t_end", "need 0 < dt <= t_end");
+  if (!std::isfinite(pressure))
+    reject("pressure", "must be finite");
+  if (pressure_ramp_time < 0)
+    reject("pressure_ramp_time", "must be >= 0");
+  for (int axis : symmetry_planes)
+    if (axis < 0 || axis > 2)
+      reject("symmetry_planes", "axes are 0, 1 or 2");
+  if (output_interval < 0)
+    reject("output_interval", "must be >= 0");
+}
+
+SolidRun::SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings)
+    : _mesh(mesh), _settings(settings)
+{
+  _settings.validate();
+}
+
+std::vector<SolidRunRecord> SolidRun::run()
+{
+  MPI_Comm comm = _mesh.mesh->comm();
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const bool dynamic = _settings.analysis == "dynamic";
+  SolidParameters parameters = _settings.solid;
+  parameters.quasi_static = !dynamic;
+  Hyperelasticity wall(_mesh, parameters);
+  for (int axis : _settings.symmetry_planes)
+    wall.add_symmetry_plane(axis);
+  WallQuantities quantities(wall);
+
+  const std::filesystem::path& out = _settings.output_directory;
+  if (rank == 0)
+    std::filesystem::create_directories(out);
+  MPI_Barrier(comm);
+  std::unique_ptr<dolfinx::io::XDMFFile> xdmf;
+  if (_settings.output_interval > 0)
+  {
+    xdmf = std::make_unique<dolfinx::io::XDMFFile>(
+        comm, out / "displacement.xdmf", "w");
+    xdmf->write_mesh(*_mesh.mesh);
+    xdmf->write_function(*wall.displacement(), 0.0);
+    xdmf->write_function(*wall.velocity(), 0.0);
+  }
+  std::ofstream csv;
+  if (rank == 0)
+  {
+    csv.open(out / "history.csv");
+    csv << (dynamic ? "step,time_s" : "step,load_factor")
+        << ",pressure_Pa,newton_iterations,max_displacement_m,"
+           "lumen_volume_m3,seconds\n";
+  }
+
+  std::vector<SolidRunRecord> history;
+  const int steps =
+      dynamic ? static_cast<int>(std::lround(_settings.t_end / _settings.dt))
+              : _settings.load_steps;
+  for (int n = 1; n <= steps; ++n)
+  {
+    SolidRunRecord record;
+    record.step = n;
+    const auto start = std::chrono::steady_clock::now();
+    if (dynamic)
+    {
+      record.time = n * _settings.dt;
+      const double ramp =
+          _settings.pressure_ramp_time > 0
+              ? std::min(1.0, record.time / _settings.pressure_ramp_time)
+              : 1.0;
+      record.pressure = ramp * _settings.pressure;
+      wall.set_pressure(record.pressure);
+      record.newton_iterations =
+          wall.step(record.time - _settings.dt, _settings.dt).iterations;
+    }
+    else
+    {
+      record.time = double(n) / steps;
+      record.pressure = record.time * _settings.pressure;
+      wall.set_pressure(_settings.pressure);
+      record.newton_iterations = wall.solve_static(record.time).iterations;
+    }
+    record.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    record.max_displacement = quantities.max_displacement();
+    record.lumen_volume = quantities.lumen_volume();
+    history.push_back(record);
+    if (rank == 0)
+      csv << record.step << "," << std::setprecision(10) << record.time << ","
+          << record.pressure << "," << record.newton_iterations << ","
+          << record.max_displacement << "," << record.lumen_volume << ","
+          << record.seconds << std::endl;
+    if (xdmf && (n % _settings.output_interval == 0 || n == steps))
+    {
+      xdmf->write_function(*wall.displacement(), record.time);
+      xdmf->write_function(*wall.velocity(), record.time);
+    }
+  }
+  if (xdmf)
+    xdmf->close();
+  return history;
+}
+} // namespace anxfsi::solid
