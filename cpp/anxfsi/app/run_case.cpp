@@ -55,6 +55,23 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                 << " (fluid.xdmf, wall.xdmf, time_series.csv)\n";
     return 0;
   }
-  throw NotAvailable("this build cannot run solid-only or coupled cases yet");
+  if (p.solid && !p.fluid)
+  {
+    solid::SolidRun run(*domain.solid, solid_run_settings(c));
+    run.run();
+    if (rank == 0)
+      std::cout << "anxfsi: results in " << c.output.directory.string()
+                << " (displacement.xdmf, history.csv)\n";
+    return 0;
+  }
+  fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
+                  fluid_parameters(c), solid_parameters(c),
+                  mesh_motion_parameters(c), coupling_parameters(c),
+                  fsi_settings(c));
+  run.run();
+  if (rank == 0)
+    std::cout << "anxfsi: results in " << c.output.directory.string()
+              << " (fluid.xdmf, solid.xdmf, time_series.csv)\n";
+  return 0;
 }
 } // namespace anxfsi::app

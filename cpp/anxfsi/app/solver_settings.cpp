@@ -1,6 +1,7 @@
 // Case model -> solver parameters.
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/inflow_waveform.h"
 #include <algorithm>
 
@@ -32,6 +33,8 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
     else if (out->type == "pressure")
       p.outlet_p0 = out->pressure;
   }
+  if (const config::BoundaryCondition* in = c.boundary("inlet"))
+    p.pressure_inlet = in->type == "pressure";
   return p;
 }
 
@@ -103,6 +106,80 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
     s.probe_points = probe.points;
     s.probe_times = probe.times;
   }
+  return s;
+}
+
+solid::SolidParameters solid_parameters(const config::Case& c)
+{
+  solid::SolidParameters p;
+  p.youngs_modulus.clear();
+  for (auto& [name, e] : c.solid.youngs_modulus)
+    p.youngs_modulus[*tags::lookup(tags::cell_names, name)] = e;
+  p.poisson_ratio = c.solid.poisson_ratio;
+  p.density = c.solid.density;
+  p.bdf_order = c.solid.bdf_order;
+  p.quasi_static = c.solid.analysis == "quasi_static" && !c.physics.coupling;
+  p.clamped_facets.clear();
+  for (const config::BoundaryCondition& bc : c.boundaries)
+    if (bc.type == "clamped")
+      p.clamped_facets.push_back(bc.tag_value);
+  return p;
+}
+
+solid::SolidRunSettings solid_run_settings(const config::Case& c)
+{
+  solid::SolidRunSettings s;
+  s.solid = solid_parameters(c);
+  s.analysis = c.solid.analysis;
+  s.load_steps = c.solid.load_steps;
+  s.dt = c.time.dt;
+  s.t_end = c.time.t_end;
+  const config::BoundaryCondition* fsi = c.boundary("fsi");
+  s.pressure = fsi && fsi->type == "pressure" ? fsi->pressure : 0.0;
+  s.output_directory = c.output.directory;
+  s.output_interval = c.output.fields.empty() ? 0 : c.output.interval;
+  return s;
+}
+
+motion::MeshMotionParameters mesh_motion_parameters(const config::Case& c)
+{
+  motion::MeshMotionParameters p;
+  p.distance_regularisation = c.mesh_motion.distance_regularisation;
+  return p;
+}
+
+coupling::CouplingParameters coupling_parameters(const config::Case& c)
+{
+  coupling::CouplingParameters p;
+  p.method = c.coupling.method;
+  p.omega = c.coupling.omega;
+  p.tolerance = c.coupling.tolerance;
+  p.max_iterations = c.coupling.max_iterations;
+  p.iqn_reuse = c.coupling.iqn_reuse;
+  p.iqn_filter = c.coupling.iqn_filter;
+  p.predictor = c.coupling.predictor;
+  return p;
+}
+
+fsi::FsiSettings fsi_settings(const config::Case& c)
+{
+  fsi::FsiSettings s;
+  s.dt = c.time.dt;
+  s.t_end = c.time.t_end;
+  s.output_folder = c.output.directory;
+  s.output_interval = c.output.interval;
+  s.write_fields = !c.output.fields.empty();
+  for (const config::PointProbe& p : c.qoi.point_probes)
+    s.probes.push_back({p.name, p.x});
+  const config::BoundaryCondition* inlet = c.boundary("inlet");
+  if (inlet->type == "pressure")
+  {
+    const double value = inlet->pressure, end = inlet->pressure_end_time;
+    s.inlet_pressure = [value, end](double t)
+    { return end < 0 || t <= end ? value : 0.0; };
+  }
+  else
+    s.inflow_rate = inflow_rate(*inlet);
   return s;
 }
 } // namespace anxfsi::app

@@ -4,7 +4,12 @@
 
 #include "anxfsi/config/case_config.h"
 #include "anxfsi/fluid/fluid_parameters.h"
+#include "anxfsi/coupling/coupling_parameters.h"
 #include "anxfsi/fluid/rigid_flow_run.h"
+#include "anxfsi/fsi/fsi_run.h"
+#include "anxfsi/motion/mesh_motion_parameters.h"
+#include "anxfsi/solid/solid_parameters.h"
+#include "anxfsi/solid/solid_run.h"
 #include <functional>
 
 namespace anxfsi::app
@@ -18,4 +23,16 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc);
 
 /// Time loop, outputs and QoIs of a rigid run.
 fluid::FluidRunSettings rigid_run_settings(const config::Case& c);
+
+/// Wall material, time scheme and clamped facets of a case.
+solid::SolidParameters solid_parameters(const config::Case& c);
+
+/// A solid-only run (load on Γ_FSI from [boundary.fsi]).
+solid::SolidRunSettings solid_run_settings(const config::Case& c);
+
+motion::MeshMotionParameters mesh_motion_parameters(const config::Case& c);
+coupling::CouplingParameters coupling_parameters(const config::Case& c);
+
+/// Time loop, inflow and outputs of a coupled run.
+fsi::FsiSettings fsi_settings(const config::Case& c);
 } // namespace anxfsi::app

@@ -490,6 +490,14 @@ NewtonReport Hyperelasticity::solve_static(double load_factor)
 
 NewtonReport Hyperelasticity::step(double t, double dt)
 {
+  NewtonReport report = solve_step(t, dt);
+  if (!_parameters.quasi_static)
+    advance();
+  return report;
+}
+
+NewtonReport Hyperelasticity::solve_step(double t, double dt)
+{
   if (_parameters.quasi_static)
     return solve_static(1.0);
   if (!(dt > 0))
@@ -498,9 +506,10 @@ NewtonReport Hyperelasticity::step(double t, double dt)
   const bool restart =
       _dt_previous == 0 || std::abs(dt - _dt_previous) > 1e-12 * dt;
   const int order = restart ? 1 : _parameters.bdf_order;
-  const std::array<double, 3> b = order == 1
-                                      ? std::array<double, 3>{1.0, -1.0, 0.0}
-                                      : std::array<double, 3>{1.5, -2.0, 0.5};
+  _pending_bdf = order == 1 ? std::array<double, 3>{1.0, -1.0, 0.0}
+                            : std::array<double, 3>{1.5, -2.0, 0.5};
+  _pending_dt = dt;
+  const std::array<double, 3>& b = _pending_bdf;
   _b0->value = {b[0]};
   _b1->value = {b[1]};
   _b2->value = {b[2]};
@@ -511,8 +520,15 @@ NewtonReport Hyperelasticity::step(double t, double dt)
   std::ostringstream label;
   label << "solid step " << _steps_taken + 1 << " (t = " << t + dt << " s, BDF"
         << order << ")";
-  NewtonReport report = solve_nonlinear(label.str());
+  return solve_nonlinear(label.str());
+}
 
+void Hyperelasticity::advance()
+{
+  if (!(_pending_dt > 0))
+    throw std::runtime_error("Hyperelasticity::advance: no step solved");
+  const std::array<double, 3>& b = _pending_bdf;
+  const double dt = _pending_dt;
   std::span<T> u = _u->x()->mutable_array();
   std::span<T> u_n = _u_n->x()->mutable_array();
   std::span<T> u_nm1 = _u_nm1->x()->mutable_array();
@@ -527,7 +543,7 @@ NewtonReport Hyperelasticity::step(double t, double dt)
     v_n[i] = v;
   }
   _dt_previous = dt;
+  _pending_dt = 0;
   ++_steps_taken;
-  return report;
 }
 } // namespace anxfsi::solid

@@ -98,6 +98,12 @@ public:
   /// @throws std::runtime_error naming the step on failure or inversion
   NewtonReport step(double t, double dt);
 
+  /// Solve the step from t to t + dt without committing it (a coupling
+  /// loop solves the same step again with new loads; Newton starts from the
+  /// last solution, the best guess), then advance() commits it.
+  NewtonReport solve_step(double t, double dt);
+  void advance();
+
   /// Displacement u [m] (collapsed P1 vector Function, updated by each
   /// solve).
   std::shared_ptr<const dolfinx::fem::Function<T>> displacement() const
@@ -152,6 +158,8 @@ private:
   std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _P, _Q0;
   std::vector<std::int32_t> _u_dofs_in_W, _p_dofs_in_W;
 
+  std::array<double, 3> _pending_bdf{0, 0, 0}; // BDF weights of solve_step
+  double _pending_dt = 0;                     // its dt (0: nothing pending)
   std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
       _v_nm1, _traction, _nodal_force;
   std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,

@@ -1,0 +1,325 @@
+// The partitioned FSI time loop.
+#include "anxfsi/fsi/fsi_run.h"
+#include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/tags.h"
+#include "anxfsi/coupling/coupling_loop.h"
+#include "anxfsi/coupling/interface_map.h"
+#include "anxfsi/fluid/navier_stokes.h"
+#include "anxfsi/fluid/point_probe.h"
+#include "anxfsi/motion/mesh_motion.h"
+#include "anxfsi/solid/hyperelasticity.h"
+#include <chrono>
+#include <cmath>
+#include <dolfinx/io/XDMFFile.h>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+namespace anxfsi::fsi
+{
+namespace
+{
+using Function = dolfinx::fem::Function<double>;
+namespace fs = std::filesystem;
+
+double seconds_since(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                       - start)
+      .count();
+}
+
+/// Block-dof map from space a to space b on the same mesh and element (two
+/// collapsed P1 vector spaces number their dofs differently).
+std::vector<std::int32_t> block_dof_map(const dolfinx::fem::FunctionSpace& a,
+                                        const dolfinx::fem::FunctionSpace& b)
+{
+  const auto& da = *a.dofmap();
+  const auto& db = *b.dofmap();
+  auto map = da.index_map;
+  std::vector<std::int32_t> to_b(map->size_local() + map->num_ghosts(), -1);
+  const std::int32_t num_cells = da.list().num_nodes();
+  for (std::int32_t c = 0; c < num_cells; ++c)
+  {
+    auto ca = da.cell_dofs(c);
+    auto cb = db.cell_dofs(c);
+    for (std::size_t j = 0; j < ca.size(); ++j)
+      to_b[ca[j]] = cb[j];
+  }
+  return to_b;
+}
+
+void copy_blocks(const Function& from, Function& to,
+                 const std::vector<std::int32_t>& map, int bs)
+{
+  std::span<const double> a = from.x()->array();
+  std::span<double> b = to.x()->mutable_array();
+  for (std::size_t i = 0; i < map.size(); ++i)
+    for (int k = 0; k < bs; ++k)
+      b[bs * map[i] + k] = a[bs * i + k];
+}
+} // namespace
+
+struct FsiRun::Impl
+{
+  TaggedMesh fluid_mesh, solid_mesh;
+  std::int64_t num_interface_nodes;
+  FsiSettings settings;
+  int bdf_order;
+  MPI_Comm comm;
+  int rank = 0;
+
+  std::unique_ptr<fluid::NavierStokes> fluid;
+  std::unique_ptr<solid::Hyperelasticity> solid;
+  std::unique_ptr<motion::MeshMotion> motion;
+  std::unique_ptr<coupling::InterfaceMap> motion_map, velocity_map;
+  std::unique_ptr<coupling::CouplingLoop> loop;
+  std::unique_ptr<fluid::PointProbe> probe;
+  std::vector<std::int32_t> motion_to_velocity;
+  std::shared_ptr<Function> interface_displacement, wall_force;
+
+  std::vector<double> d_n, d_nm1; // converged interface displacements
+  std::vector<std::int32_t> sac_cells;
+  double sac_volume_reference = 0;
+
+  std::ofstream series;
+  std::unique_ptr<dolfinx::io::XDMFFile> fluid_file, solid_file;
+
+  double sac_volume() const
+  {
+    std::vector<double> v = signed_cell_volumes(*fluid_mesh.mesh);
+    double local = 0, global = 0;
+    for (std::int32_t c : sac_cells)
+      local += std::abs(v[c]);
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, comm);
+    return global;
+  }
+
+  void write_fields(double t)
+  {
+    if (!fluid_file)
+      return;
+    fluid_file->write_function(*fluid->velocity(), t);
+    fluid_file->write_function(*fluid->pressure(), t);
+    fluid_file->write_function(*motion->displacement(), t);
+    solid_file->write_function(*solid->displacement(), t);
+  }
+};
+
+FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
+               std::int64_t num_interface_nodes,
+               const fluid::FluidParameters& fluid_parameters,
+               const solid::SolidParameters& solid_parameters,
+               const motion::MeshMotionParameters& motion_parameters,
+               const coupling::CouplingParameters& coupling_parameters,
+               const FsiSettings& settings)
+    : _impl(std::make_unique<Impl>())
+{
+  Impl& m = *_impl;
+  m.fluid_mesh = fluid_mesh;
+  m.solid_mesh = solid_mesh;
+  m.num_interface_nodes = num_interface_nodes;
+  m.settings = settings;
+  m.bdf_order = fluid_parameters.bdf_order;
+  m.comm = fluid_mesh.mesh->comm();
+  MPI_Comm_rank(m.comm, &m.rank);
+
+  m.fluid = std::make_unique<fluid::NavierStokes>(fluid_mesh, fluid_parameters);
+  if (settings.inlet_pressure)
+    m.fluid->set_inlet_pressure(settings.inlet_pressure);
+  else if (settings.inflow_rate)
+    m.fluid->set_inflow_rate(settings.inflow_rate);
+  else
+    throw std::runtime_error("FsiRun: neither an inflow rate nor an inlet "
+                             "pressure was given");
+  m.solid = std::make_unique<solid::Hyperelasticity>(solid_mesh,
+                                                     solid_parameters);
+  m.motion = std::make_unique<motion::MeshMotion>(fluid_mesh, motion_parameters);
+
+  m.motion_map = std::make_unique<coupling::InterfaceMap>(
+      *m.motion->space(), *m.solid->displacement_space(), num_interface_nodes);
+  m.velocity_map = std::make_unique<coupling::InterfaceMap>(
+      *m.fluid->velocity_space(), *m.solid->displacement_space(),
+      num_interface_nodes);
+  m.loop = std::make_unique<coupling::CouplingLoop>(
+      m.comm, coupling_parameters, num_interface_nodes);
+  m.motion_to_velocity
+      = block_dof_map(*m.motion->space(), *m.fluid->velocity_space());
+  m.interface_displacement = std::make_shared<Function>(m.motion->space());
+  m.wall_force = std::make_shared<Function>(m.fluid->velocity_space());
+
+  const std::size_t n = 3 * m.velocity_map->owned_solid_dofs().size();
+  m.d_n.assign(n, 0.0);
+
+  const auto cells = fluid_mesh.cell_tags->indices();
+  const auto values = fluid_mesh.cell_tags->values();
+  const std::int32_t owned = fluid_mesh.mesh->topology().index_map(3)->size_local();
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (values[i] == tags::sac && cells[i] < owned)
+      m.sac_cells.push_back(cells[i]);
+  m.sac_volume_reference = m.sac_volume();
+
+  if (!settings.probes.empty())
+  {
+    std::vector<std::array<double, 3>> points;
+    for (auto& p : settings.probes)
+      points.push_back(p.x);
+    m.probe = std::make_unique<fluid::PointProbe>(solid_mesh.mesh, points);
+  }
+
+  if (m.rank == 0)
+  {
+    fs::create_directories(settings.output_folder);
+    m.series.open(settings.output_folder / "time_series.csv");
+    m.series << "step,t,sub_iterations,residual,max_displacement,"
+                "sac_volume_change,Q_in,Q_out,P_out,min_volume_ratio,"
+                "time_fluid,time_solid,time_motion";
+    for (auto& p : settings.probes)
+      m.series << "," << p.name << "_ux," << p.name << "_uy," << p.name
+               << "_uz";
+    m.series << "\n";
+  }
+  MPI_Barrier(m.comm);
+  if (settings.write_fields && settings.output_interval > 0)
+  {
+    m.fluid_file = std::make_unique<dolfinx::io::XDMFFile>(
+        m.comm, settings.output_folder / "fluid.xdmf", "w");
+    m.fluid_file->write_mesh(*fluid_mesh.mesh); // the reference geometry
+    m.solid_file = std::make_unique<dolfinx::io::XDMFFile>(
+        m.comm, settings.output_folder / "solid.xdmf", "w");
+    m.solid_file->write_mesh(*solid_mesh.mesh);
+  }
+}
+
+FsiRun::~FsiRun() = default;
+
+FsiStepRecord FsiRun::step(int n, double t)
+{
+  Impl& m = *_impl;
+  const double dt = m.settings.dt, t1 = t + dt;
+  FsiStepRecord record;
+  record.step = n;
+  record.t = t1;
+  double t_fluid = 0, t_solid = 0, t_motion = 0;
+  motion::MotionQuality quality;
+
+  std::vector<double> x = m.loop->predict(m.d_n, m.d_nm1);
+  int k = 0;
+  auto fluid_then_solid = [&](std::span<const double> xk, std::span<double> y)
+  {
+    // Γ_FSI displacement -> mesh motion -> mesh velocity; the wall moves
+    // with the mesh, so the fluid's wall velocity is the mesh velocity.
+    auto start = std::chrono::steady_clock::now();
+    std::span<double> d = m.interface_displacement->x()->mutable_array();
+    std::fill(d.begin(), d.end(), 0.0);
+    m.motion_map->interface_to_fluid(xk, d, 3);
+    m.motion->set_interface_displacement(*m.interface_displacement);
+    m.motion->solve();
+    quality = m.motion->update_geometry();
+    auto w = m.motion->compute_mesh_velocity(dt, m.bdf_order);
+    copy_blocks(*w, *m.fluid->mesh_velocity(), m.motion_to_velocity, 3);
+    copy_blocks(*w, *m.fluid->wall_velocity(), m.motion_to_velocity, 3);
+    m.fluid->mesh_velocity()->x()->scatter_fwd();
+    m.fluid->wall_velocity()->x()->scatter_fwd();
+    t_motion += seconds_since(start);
+
+    start = std::chrono::steady_clock::now();
+    const fluid::StepReport fr = m.fluid->solve_step(t1, dt, k > 0);
+    if (!fr.converged)
+      throw std::runtime_error("fluid Newton did not converge in coupling "
+                               "step " + std::to_string(n));
+    record.q_in = fr.q_in;
+    record.q_out = fr.q_out;
+    record.p_out = fr.p_out;
+    m.fluid->wall_force(*m.wall_force);
+    t_fluid += seconds_since(start);
+
+    start = std::chrono::steady_clock::now();
+    auto f = m.solid->nodal_force();
+    std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
+              0.0);
+    m.velocity_map->fluid_to_solid(*m.wall_force, *f);
+    m.solid->solve_step(t, dt);
+    m.velocity_map->solid_to_interface(m.solid->displacement()->x()->array(),
+                                       y, 3);
+    t_solid += seconds_since(start);
+    ++k;
+  };
+  const coupling::CouplingSummary summary = m.loop->solve(n, x, fluid_then_solid);
+
+  m.fluid->advance(dt);
+  m.solid->advance();
+  m.motion->advance();
+  m.d_nm1 = std::move(m.d_n);
+  m.d_n = x;
+
+  record.sub_iterations = summary.iterations;
+  record.residual = summary.residual;
+  double local = 0;
+  for (std::size_t i = 0; i < x.size(); i += 3)
+    local = std::max(local, std::hypot(x[i], x[i + 1], x[i + 2]));
+  MPI_Allreduce(&local, &record.max_displacement, 1, MPI_DOUBLE, MPI_MAX,
+                m.comm);
+  if (m.sac_volume_reference > 0)
+    record.sac_volume_change = m.sac_volume() / m.sac_volume_reference - 1;
+  record.min_volume_ratio = quality.min_volume_ratio;
+  record.time_fluid = t_fluid;
+  record.time_solid = t_solid;
+  record.time_motion = t_motion;
+  if (m.probe)
+    record.probe_values = m.probe->evaluate(*m.solid->displacement());
+  return record;
+}
+
+std::vector<FsiStepRecord> FsiRun::run()
+{
+  Impl& m = *_impl;
+  const int steps = static_cast<int>(std::llround(m.settings.t_end / m.settings.dt));
+  std::vector<FsiStepRecord> records;
+  m.write_fields(0.0);
+  for (int n = 1; n <= steps; ++n)
+  {
+    const double t = (n - 1) * m.settings.dt;
+    FsiStepRecord r;
+    try
+    {
+      r = step(n, t);
+    }
+    catch (...)
+    {
+      // Keep what was written readable, then report the failure.
+      if (m.rank == 0)
+        m.series.flush();
+      if (m.fluid_file)
+      {
+        m.fluid_file->close();
+        m.solid_file->close();
+      }
+      throw;
+    }
+    records.push_back(r);
+    if (m.rank == 0)
+    {
+      m.series << std::setprecision(10) << r.step << "," << r.t << ","
+               << r.sub_iterations << "," << r.residual << ","
+               << r.max_displacement << "," << r.sac_volume_change << ","
+               << r.q_in << "," << r.q_out << "," << r.p_out << ","
+               << r.min_volume_ratio << "," << r.time_fluid << ","
+               << r.time_solid << "," << r.time_motion;
+      for (double v : r.probe_values)
+        m.series << "," << v;
+      m.series << std::endl; // flushed: the file survives a killed run
+      std::cout << std::setprecision(4) << "step " << r.step << "  t = " << r.t
+                << " s  sub-iterations " << r.sub_iterations << "  |r| "
+                << r.residual << " m  max |u| " << r.max_displacement * 1e3
+                << " mm  dV_sac " << 100 * r.sac_volume_change
+                << " %  Q_in " << r.q_in << "  P_out " << r.p_out
+                << " Pa  fluid/solid/motion " << r.time_fluid << "/"
+                << r.time_solid << "/" << r.time_motion << " s\n";
+    }
+    if (m.settings.output_interval > 0 && n % m.settings.output_interval == 0)
+      m.write_fields(r.t);
+  }
+  return records;
+}
+} // namespace anxfsi::fsi

@@ -1,0 +1,88 @@
+// The partitioned FSI time loop: ALE fluid, hyperelastic wall and mesh
+// motion coupled Dirichlet–Neumann on Γ_FSI through a fixed point on the
+// interface displacement (Aitken, IQN-ILS or constant relaxation).
+#pragma once
+
+#include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/coupling/coupling_parameters.h"
+#include "anxfsi/fluid/fluid_parameters.h"
+#include "anxfsi/motion/mesh_motion_parameters.h"
+#include "anxfsi/solid/solid_parameters.h"
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace anxfsi::fsi
+{
+/// A named point whose solid displacement is recorded every step [m].
+struct DisplacementProbe
+{
+  std::string name;
+  std::array<double, 3> x;
+};
+
+/// Time loop and outputs of a coupled run. Times in s, lengths in m.
+struct FsiSettings
+{
+  double dt = 5e-3;
+  double t_end = 1.8;
+  std::filesystem::path output_folder = "results/fsi";
+  int output_interval = 1;  ///< steps between XDMF writes; 0: none
+  bool write_fields = true; ///< fluid.xdmf and solid.xdmf
+  std::vector<DisplacementProbe> probes;
+  /// The inflow: a flow rate Q(t) [m^3/s] (parabolic inlet) or, if set,
+  /// an inlet pressure P(t) [Pa] (fluid::FluidParameters::pressure_inlet).
+  std::function<double(double)> inflow_rate;
+  std::function<double(double)> inlet_pressure;
+};
+
+/// What one coupled step did.
+struct FsiStepRecord
+{
+  int step = 0;
+  double t = 0;
+  int sub_iterations = 0;
+  double residual = 0;          ///< final |r| / sqrt(N) [m]
+  double max_displacement = 0;  ///< max |u| on Γ_FSI [m]
+  double sac_volume_change = 0; ///< (V - V0) / V0 of the sac cells
+  double q_in = 0, q_out = 0, p_out = 0;
+  double min_volume_ratio = 1; ///< fluid cells, current over reference
+  double time_fluid = 0, time_solid = 0, time_motion = 0; ///< wall time [s]
+  std::vector<double> probe_values; ///< 3 per probe
+};
+
+/// Couples the three solvers. Construction builds them, the interface maps
+/// and the coupling loop; run() steps to t_end writing time_series.csv
+/// (one FsiStepRecord per line), fluid.xdmf (velocity, pressure, mesh
+/// displacement on the reference fluid mesh: warp by the mesh displacement
+/// in ParaView) and solid.xdmf (displacement).
+class FsiRun
+{
+public:
+  /// @param[in] num_interface_nodes the domain's interface size (the fluid
+  /// and solid meshes number their Γ_FSI nodes identically)
+  FsiRun(const TaggedMesh& fluid, const TaggedMesh& solid,
+         std::int64_t num_interface_nodes,
+         const fluid::FluidParameters& fluid_parameters,
+         const solid::SolidParameters& solid_parameters,
+         const motion::MeshMotionParameters& motion_parameters,
+         const coupling::CouplingParameters& coupling_parameters,
+         const FsiSettings& settings);
+  ~FsiRun();
+
+  /// Run to t_end (collective). A coupling failure (no convergence, NaN)
+  /// or an inverting mesh writes the last converged state and rethrows.
+  /// @return one record per step
+  std::vector<FsiStepRecord> run();
+
+  /// One coupled step from t to t + dt (collective).
+  FsiStepRecord step(int n, double t);
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> _impl;
+};
+} // namespace anxfsi::fsi
