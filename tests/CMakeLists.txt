@@ -79,3 +79,14 @@ set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
   cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
+# Whole runs from case files, kept short: a rigid and a solid-only case.
+add_test(NAME cli_run_rigid_R2 COMMAND ${expect} 0 "results in .*fluid.xdmf"
+         ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2 ${cli} run ${cases}/R2_rigid.toml
+         -o ${CMAKE_CURRENT_BINARY_DIR}/cli/R2_rigid --set time.t_end=0.01)
+add_test(NAME cli_run_solid_R2_wall COMMAND ${expect} 0 "results in .*displacement.xdmf"
+         ${cli} run ${cases}/R2_wall_inflation.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli/R2_wall
+         --set solid.load_steps=2)
+set_tests_properties(cli_run_rigid_R2 PROPERTIES PROCESSORS 2)
+set_tests_properties(cli_run_rigid_R2 cli_run_solid_R2_wall PROPERTIES TIMEOUT 300
+  ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")

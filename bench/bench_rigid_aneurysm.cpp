@@ -1,0 +1,89 @@
+// Rigid R2 cost per level: the coarse/medium/... benchmark fluid mesh with
+// Carreau-Yasuda blood, the ICA inflow and the resistance outlet, stepped
+// with dt = 5 ms. Prints DOFs, ranks, Newton and Krylov iterations per step,
+// time per step by phase and peak memory.
+// Usage: [mpirun -n P] bench_rigid_aneurysm [steps] [level ...]
+//        (default: 10 steps, levels coarse medium)
+#include "anxfsi/fluid/inflow_waveform.h"
+#include "anxfsi/fluid/navier_stokes.h"
+#include "meshing/benchmark_family.h"
+#include <chrono>
+#include <cstdio>
+#include <dolfinx/common/log.h>
+#include <petscsys.h>
+#include <string>
+#include <sys/resource.h>
+#include <vector>
+
+using namespace anxfsi;
+using namespace anxfsi::fluid;
+
+int main(int argc, char** argv)
+{
+  PetscInitialize(&argc, &argv, nullptr, nullptr);
+  loguru::g_stderr_verbosity = loguru::Verbosity_WARNING;
+  {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    int steps = 10;
+    std::vector<std::string> levels;
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      if (a.find_first_not_of("0123456789") == std::string::npos)
+        steps = std::stoi(a);
+      else if (a[0] != '-')
+        levels.push_back(a);
+    }
+    if (levels.empty())
+      levels = {"coarse", "medium"};
+    if (rank == 0)
+      std::printf("rigid R2, Carreau-Yasuda, BDF2, dt = 5 ms, %d steps from "
+                  "rest, GMRES + fieldsplit(Schur, BoomerAMG)\n"
+                  "%-7s %5s %9s %9s %8s %8s %10s %10s %10s %9s\n",
+                  steps, "level", "ranks", "cells", "dofs", "Newton",
+                  "Krylov", "asm s/st", "solve s/st", "total s/st", "peak MB");
+    for (const std::string& level : levels)
+    {
+      TetMesh whole;
+      if (rank == 0)
+        whole = meshing::mesh_aneurysm({}, meshing::aneurysm_sizes(level));
+      DomainMeshes parts = split_fluid_solid(whole);
+      TaggedMesh fluid = distribute(MPI_COMM_WORLD, parts.fluid, 1e-3);
+      std::int64_t cells = parts.fluid.num_cells();
+      MPI_Bcast(&cells, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+
+      FluidParameters p;
+      p.bdf_order = 2;
+      p.outlet_p0 = -3683.0;
+      p.outlet_resistance = 2.246e9;
+      NavierStokes solver(fluid, p);
+      const InflowWaveform inflow = InflowWaveform::benchmark();
+      solver.set_inflow_rate([&](double t) { return inflow(t); });
+      double newton = 0, krylov = 0, assemble = 0, solve = 0, total = 0;
+      for (int n = 1; n <= steps; ++n)
+      {
+        const StepReport r = solver.step(n * 5e-3, 5e-3);
+        newton += r.newton_iterations;
+        krylov += r.krylov_iterations;
+        assemble += r.time_assemble;
+        solve += r.time_solve;
+        total += r.time_total;
+      }
+      rusage usage;
+      getrusage(RUSAGE_SELF, &usage);
+      double peak = usage.ru_maxrss / 1024.0, peak_max = 0;
+      MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+      if (rank == 0)
+        std::printf("%-7s %5d %9ld %9ld %8.2f %8.1f %10.3f %10.3f %10.3f "
+                    "%9.0f\n",
+                    level.c_str(), size, static_cast<long>(cells),
+                    static_cast<long>(solver.num_dofs()), newton / steps,
+                    krylov / steps, assemble / steps, solve / steps,
+                    total / steps, peak_max);
+    }
+  }
+  PetscFinalize();
+  return 0;
+}
