@@ -42,8 +42,8 @@ int main(int argc, char** argv)
       std::printf("rigid R2, Carreau-Yasuda, BDF2, dt = 5 ms, %d steps from "
                   "rest, GMRES + fieldsplit(Schur, BoomerAMG)\n"
                   "%-7s %5s %9s %9s %8s %8s %10s %10s %10s %9s\n",
-                  steps, "level", "ranks", "cells", "dofs", "Newton",
-                  "Krylov", "asm s/st", "solve s/st", "total s/st", "peak MB");
+                  steps, "level", "ranks", "cells", "dofs", "Newton", "Krylov",
+                  "asm s/st", "solve s/st", "total s/st", "peak MB");
     for (const std::string& level : levels)
     {
       TetMesh whole;

@@ -2,6 +2,7 @@
 // the result into a tagged TetMesh.
 #include "meshing/layered_mesh.h"
 #include "anxfsi/core/tags.h"
+#include "anxfsi/core/tet_geometry.h"
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -17,19 +18,9 @@ namespace anxfsi::meshing
 {
 namespace
 {
-Point sub(const Point& a, const Point& b)
-{
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Point& a, const Point& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Point cross(const Point& a, const Point& b)
-{
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-          a[0] * b[1] - a[1] * b[0]};
-}
+using geometry::cross;
+using geometry::dot;
+using geometry::sub;
 Point node(const std::vector<double>& x, std::int64_t i)
 {
   return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};

@@ -46,7 +46,8 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     const config::BoundaryCondition* inlet = c.boundary("inlet");
     if (inlet->type != "parabolic_inflow")
       throw NotAvailable("rigid runs support a parabolic_inflow inlet only "
-                         "(boundary.inlet.type = \"" + inlet->type + "\")");
+                         "(boundary.inlet.type = \"" +
+                         inlet->type + "\")");
     fluid::RigidFlowRun run(*domain.fluid, fluid_parameters(c),
                             rigid_run_settings(c), inflow_rate(*inlet));
     run.run();

@@ -56,8 +56,8 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
     }
     catch (const std::exception& e)
     {
-      throw InputError(bc.where + ": boundary." + bc.tag
-                       + ".waveform.file: " + e.what());
+      throw InputError(bc.where + ": boundary." + bc.tag +
+                       ".waveform.file: " + e.what());
     }
   }
   fluid::InflowWaveform::Fourier f;
@@ -75,8 +75,8 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
   }
   catch (const std::exception& e)
   {
-    throw InputError(bc.where + ": boundary." + bc.tag + ".waveform: "
-                     + e.what());
+    throw InputError(bc.where + ": boundary." + bc.tag +
+                     ".waveform: " + e.what());
   }
 }
 
@@ -87,9 +87,9 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
   s.dt = c.time.dt;
   s.output_folder = c.output.directory;
   const auto& fields = c.output.fields;
-  const bool any_field
-      = std::find(fields.begin(), fields.end(), "velocity") != fields.end()
-        || std::find(fields.begin(), fields.end(), "pressure") != fields.end();
+  const bool any_field =
+      std::find(fields.begin(), fields.end(), "velocity") != fields.end() ||
+      std::find(fields.begin(), fields.end(), "pressure") != fields.end();
   s.output_interval = any_field ? c.output.interval : 0;
   s.qoi_begin = c.qoi.window[0];
   s.qoi_end = c.qoi.window[1];

@@ -3,8 +3,8 @@
 #pragma once
 
 #include "anxfsi/config/case_config.h"
-#include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/coupling/coupling_parameters.h"
+#include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/fluid/rigid_flow_run.h"
 #include "anxfsi/fsi/fsi_run.h"
 #include "anxfsi/motion/mesh_motion_parameters.h"

@@ -192,7 +192,8 @@ void NavierStokes::create_boundary_conditions()
   // zero there for a rigid wall).
   make_bc(tags::fsi, _g_wall);
   {
-    const std::vector<std::int32_t> facets = _domain.facet_tags->find(tags::fsi);
+    const std::vector<std::int32_t> facets =
+        _domain.facet_tags->find(tags::fsi);
     auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
     _wall_dofs_W = std::move(dofs[0]);
     _wall_dofs_V = std::move(dofs[1]);

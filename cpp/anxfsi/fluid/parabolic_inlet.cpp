@@ -1,5 +1,6 @@
 // Measuring tagged facet discs and filling the parabolic inlet profile.
 #include "anxfsi/fluid/parabolic_inlet.h"
+#include "anxfsi/core/tet_geometry.h"
 #include <cmath>
 #include <dolfinx/fem/FunctionSpace.h>
 #include <dolfinx/mesh/Mesh.h>
@@ -12,20 +13,10 @@ namespace anxfsi::fluid
 {
 namespace
 {
-using Vec3 = std::array<double, 3>;
-Vec3 sub(const Vec3& a, const Vec3& b)
-{
-  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-}
-double dot(const Vec3& a, const Vec3& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Vec3 cross(const Vec3& a, const Vec3& b)
-{
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-          a[0] * b[1] - a[1] * b[0]};
-}
+using Vec3 = geometry::Point;
+using geometry::cross;
+using geometry::dot;
+using geometry::sub;
 } // namespace
 
 FacetDisc

@@ -24,8 +24,7 @@ namespace fs = std::filesystem;
 
 double seconds_since(std::chrono::steady_clock::time_point start)
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                       - start)
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
       .count();
 }
 
@@ -132,19 +131,20 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   else
     throw std::runtime_error("FsiRun: neither an inflow rate nor an inlet "
                              "pressure was given");
-  m.solid = std::make_unique<solid::Hyperelasticity>(solid_mesh,
-                                                     solid_parameters);
-  m.motion = std::make_unique<motion::MeshMotion>(fluid_mesh, motion_parameters);
+  m.solid =
+      std::make_unique<solid::Hyperelasticity>(solid_mesh, solid_parameters);
+  m.motion =
+      std::make_unique<motion::MeshMotion>(fluid_mesh, motion_parameters);
 
   m.motion_map = std::make_unique<coupling::InterfaceMap>(
       *m.motion->space(), *m.solid->displacement_space(), num_interface_nodes);
   m.velocity_map = std::make_unique<coupling::InterfaceMap>(
       *m.fluid->velocity_space(), *m.solid->displacement_space(),
       num_interface_nodes);
-  m.loop = std::make_unique<coupling::CouplingLoop>(
-      m.comm, coupling_parameters, num_interface_nodes);
-  m.motion_to_velocity
-      = block_dof_map(*m.motion->space(), *m.fluid->velocity_space());
+  m.loop = std::make_unique<coupling::CouplingLoop>(m.comm, coupling_parameters,
+                                                    num_interface_nodes);
+  m.motion_to_velocity =
+      block_dof_map(*m.motion->space(), *m.fluid->velocity_space());
   m.interface_displacement = std::make_shared<Function>(m.motion->space());
   m.wall_force = std::make_shared<Function>(m.fluid->velocity_space());
 
@@ -153,7 +153,8 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
 
   const auto cells = fluid_mesh.cell_tags->indices();
   const auto values = fluid_mesh.cell_tags->values();
-  const std::int32_t owned = fluid_mesh.mesh->topology().index_map(3)->size_local();
+  const std::int32_t owned =
+      fluid_mesh.mesh->topology().index_map(3)->size_local();
   for (std::size_t i = 0; i < cells.size(); ++i)
     if (values[i] == tags::sac && cells[i] < owned)
       m.sac_cells.push_back(cells[i]);
@@ -227,7 +228,8 @@ FsiStepRecord FsiRun::step(int n, double t)
     const fluid::StepReport fr = m.fluid->solve_step(t1, dt, k > 0);
     if (!fr.converged)
       throw std::runtime_error("fluid Newton did not converge in coupling "
-                               "step " + std::to_string(n));
+                               "step " +
+                               std::to_string(n));
     record.q_in = fr.q_in;
     record.q_out = fr.q_out;
     record.p_out = fr.p_out;
@@ -240,12 +242,13 @@ FsiStepRecord FsiRun::step(int n, double t)
               0.0);
     m.velocity_map->fluid_to_solid(*m.wall_force, *f);
     m.solid->solve_step(t, dt);
-    m.velocity_map->solid_to_interface(m.solid->displacement()->x()->array(),
-                                       y, 3);
+    m.velocity_map->solid_to_interface(m.solid->displacement()->x()->array(), y,
+                                       3);
     t_solid += seconds_since(start);
     ++k;
   };
-  const coupling::CouplingSummary summary = m.loop->solve(n, x, fluid_then_solid);
+  const coupling::CouplingSummary summary =
+      m.loop->solve(n, x, fluid_then_solid);
 
   m.fluid->advance(dt);
   m.solid->advance();
@@ -274,7 +277,8 @@ FsiStepRecord FsiRun::step(int n, double t)
 std::vector<FsiStepRecord> FsiRun::run()
 {
   Impl& m = *_impl;
-  const int steps = static_cast<int>(std::llround(m.settings.t_end / m.settings.dt));
+  const int steps =
+      static_cast<int>(std::llround(m.settings.t_end / m.settings.dt));
   std::vector<FsiStepRecord> records;
   m.write_fields(0.0);
   for (int n = 1; n <= steps; ++n)
@@ -312,10 +316,10 @@ std::vector<FsiStepRecord> FsiRun::run()
       std::cout << std::setprecision(4) << "step " << r.step << "  t = " << r.t
                 << " s  sub-iterations " << r.sub_iterations << "  |r| "
                 << r.residual << " m  max |u| " << r.max_displacement * 1e3
-                << " mm  dV_sac " << 100 * r.sac_volume_change
-                << " %  Q_in " << r.q_in << "  P_out " << r.p_out
-                << " Pa  fluid/solid/motion " << r.time_fluid << "/"
-                << r.time_solid << "/" << r.time_motion << " s\n";
+                << " mm  dV_sac " << 100 * r.sac_volume_change << " %  Q_in "
+                << r.q_in << "  P_out " << r.p_out << " Pa  fluid/solid/motion "
+                << r.time_fluid << "/" << r.time_solid << "/" << r.time_motion
+                << " s\n";
     }
     if (m.settings.output_interval > 0 && n % m.settings.output_interval == 0)
       m.write_fields(r.t);

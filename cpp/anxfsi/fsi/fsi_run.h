@@ -51,7 +51,7 @@ struct FsiStepRecord
   double q_in = 0, q_out = 0, p_out = 0;
   double min_volume_ratio = 1; ///< fluid cells, current over reference
   double time_fluid = 0, time_solid = 0, time_motion = 0; ///< wall time [s]
-  std::vector<double> probe_values; ///< 3 per probe
+  std::vector<double> probe_values;                       ///< 3 per probe
 };
 
 /// Couples the three solvers. Construction builds them, the interface maps

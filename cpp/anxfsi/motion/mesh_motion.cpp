@@ -1,6 +1,7 @@
 // Assemble-once harmonic extension, geometry update with inversion guard and
 // BDF mesh velocity. The operator is in forms/mesh_motion.py.
 #include "anxfsi/motion/mesh_motion.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
 #include "anxfsi/motion/interface_distance.h"
@@ -29,12 +30,6 @@ namespace la = dolfinx::la;
 
 namespace
 {
-int rank_of(MPI_Comm comm)
-{
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank;
-}
 
 std::vector<std::int32_t> sorted_union(std::vector<std::int32_t> a,
                                        const std::vector<std::int32_t>& b)
@@ -342,7 +337,7 @@ MotionSolveReport MeshMotion::solve()
   LOG(INFO) << "mesh motion: " << report.iterations << " Krylov iterations, "
             << report.seconds << " s, min volume ratio "
             << report.quality.min_volume_ratio;
-  if (_parameters.monitor && rank_of(comm) == 0)
+  if (_parameters.monitor && mpi_rank(comm) == 0)
   {
     std::ostringstream s;
     s.precision(4);

@@ -1,6 +1,7 @@
 // Assembly, boundary conditions and the backtracking Newton method of the
 // wall solver. The physics is in forms/solid.py.
 #include "anxfsi/solid/hyperelasticity.h"
+#include "anxfsi/core/mpi.h"
 #include "solid.h"
 #include <algorithm>
 #include <cmath>
@@ -23,12 +24,6 @@ namespace la = dolfinx::la;
 
 namespace
 {
-int rank_of(MPI_Comm comm)
-{
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank;
-}
 
 std::string scientific(double value)
 {
@@ -370,7 +365,7 @@ void Hyperelasticity::assemble_jacobian()
 NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
 {
   MPI_Comm comm = _mesh.mesh->comm();
-  const bool print = _parameters.newton_monitor && rank_of(comm) == 0;
+  const bool print = _parameters.newton_monitor && mpi_rank(comm) == 0;
   NewtonReport report;
 
   impose_bc_values();

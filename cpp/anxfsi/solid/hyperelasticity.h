@@ -159,7 +159,7 @@ private:
   std::vector<std::int32_t> _u_dofs_in_W, _p_dofs_in_W;
 
   std::array<double, 3> _pending_bdf{0, 0, 0}; // BDF weights of solve_step
-  double _pending_dt = 0;                     // its dt (0: nothing pending)
+  double _pending_dt = 0;                      // its dt (0: nothing pending)
   std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
       _v_nm1, _traction, _nodal_force;
   std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,
