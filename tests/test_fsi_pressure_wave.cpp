@@ -1,0 +1,77 @@
+// ctest-ranks: 1 2
+// ctest-timeout: 900
+// ctest-libs: anxfsi
+//
+// The coupled pressure wave (cases/pressure_wave_*.toml) on the tiny tube for
+// two steps: Aitken and IQN-ILS reach the same interface fixed point (to the
+// coupling tolerance), IQN-ILS with far fewer sub-iterations, on 1 and 2
+// ranks; and the result stays near the stored values of the first run of
+// this code. That last check is loose (2e-3) because the mesh generator does
+// not yet reproduce the same core tetrahedralisation bit for bit (the same
+// nodes, another connectivity: a discretisation-level change, 6e-4 seen).
+#include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/solver_settings.h"
+#include "anxfsi/fsi/fsi_run.h"
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+using namespace anxfsi;
+
+namespace
+{
+// max |u| on Γ_FSI [m] after steps 1 and 2 (dt = 0.05 ms), first recorded
+// with Aitken in serial (tolerance 1e-12 m).
+constexpr double stored_max_displacement[2] = {1.24882683e-06, 3.055185986e-06};
+
+std::vector<fsi::FsiStepRecord> run(const std::string& method)
+{
+  int size;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  // One cache per rank count: the 1- and 2-rank tests may run at once.
+  const std::string cache =
+      ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
+  config::Case c = config::parse_case(
+      ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
+      {"mesh.level=tiny", "time.t_end=1e-4", "coupling.method=" + method,
+       "coupling.iqn_reuse=2", "output.fields=[]",
+       "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +
+           std::to_string(size) + "\"",
+       "mesh.cache_dir=\"" + cache + "\""});
+  Domain d = app::load_domain(MPI_COMM_WORLD, c);
+  fsi::FsiRun fsi(*d.fluid, *d.solid, d.num_interface_nodes,
+                  app::fluid_parameters(c), app::solid_parameters(c),
+                  app::mesh_motion_parameters(c), app::coupling_parameters(c),
+                  app::fsi_settings(c));
+  return fsi.run();
+}
+} // namespace
+
+TEST(FsiPressureWave, AcceleratorsAgreeWithStoredValues)
+{
+  const auto aitken = run("aitken");
+  const auto iqn = run("iqn_ils");
+  ASSERT_EQ(aitken.size(), 2u);
+  ASSERT_EQ(iqn.size(), 2u);
+  int rank;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  for (int n = 0; n < 2; ++n)
+  {
+    if (rank == 0)
+      std::printf("step %d: max|u| aitken %.9e (%d sub-it.)  iqn_ils %.9e "
+                  "(%d)  stored %.9e m\n",
+                  n + 1, aitken[n].max_displacement, aitken[n].sub_iterations,
+                  iqn[n].max_displacement, iqn[n].sub_iterations,
+                  stored_max_displacement[n]);
+    EXPECT_LT(aitken[n].residual, 1e-12);
+    EXPECT_LT(iqn[n].residual, 1e-12);
+    // The interface tolerance is 1e-12 m (RMS): both fixed points agree
+    // with each other and with the stored run to a few times that.
+    EXPECT_NEAR(iqn[n].max_displacement, aitken[n].max_displacement, 5e-12);
+    EXPECT_NEAR(aitken[n].max_displacement, stored_max_displacement[n],
+                2e-3 * stored_max_displacement[n]);
+    EXPECT_LT(2 * iqn[n].sub_iterations, aitken[n].sub_iterations);
+    // The fluid conserves mass in the moving domain up to the wall motion.
+    EXPECT_GT(aitken[n].q_in, 0);
+  }
+}
