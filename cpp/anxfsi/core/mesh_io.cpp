@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 namespace anxfsi
 {
@@ -111,7 +112,10 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
     fs::create_directories(stem.parent_path());
   const fs::path h5_path = with_suffix(stem, ".h5");
   // Write to temporaries and rename, so a reader never sees half a mesh.
-  const fs::path h5_tmp = with_suffix(stem, ".h5.tmp");
+  // Temporaries unique to this process: several runs may fill the same
+  // cache entry at once, and the last rename simply wins.
+  const std::string tmp = ".tmp" + std::to_string(::getpid());
+  const fs::path h5_tmp = with_suffix(stem, ".h5" + tmp);
   hid_t file =
       H5Fcreate(h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0)
@@ -123,7 +127,7 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
   H5Fclose(file);
 
   {
-    std::ofstream xdmf(with_suffix(stem, ".xdmf.tmp"));
+    std::ofstream xdmf(with_suffix(stem, ".xdmf" + tmp));
     xdmf << "<?xml version=\"1.0\"?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
          << "<Xdmf Version=\"3.0\" "
             "xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n<Domain>\n"
@@ -140,7 +144,7 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
     for (auto& [k, v] : domain.metadata)
       m.insert(k, v);
     meta.insert("metadata", m);
-    std::ofstream side(with_suffix(stem, ".mesh.toml.tmp"));
+    std::ofstream side(with_suffix(stem, ".mesh.toml" + tmp));
     side << "# anxfsi domain: " << stem.filename().string()
          << ".xdmf (lengths in the generator's unit)\n"
          << meta << "\n";
@@ -148,8 +152,8 @@ void write_domain(const fs::path& stem, const DomainMeshes& domain)
       throw std::runtime_error("cannot write " + stem.string() + ".xdmf");
   }
   fs::rename(h5_tmp, h5_path);
-  fs::rename(with_suffix(stem, ".xdmf.tmp"), with_suffix(stem, ".xdmf"));
-  fs::rename(with_suffix(stem, ".mesh.toml.tmp"),
+  fs::rename(with_suffix(stem, ".xdmf" + tmp), with_suffix(stem, ".xdmf"));
+  fs::rename(with_suffix(stem, ".mesh.toml" + tmp),
              with_suffix(stem, ".mesh.toml"));
 }
 
