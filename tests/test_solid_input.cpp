@@ -4,6 +4,7 @@
 // ctest-libs: anxfsi_solid
 #include "anxfsi/core/tags.h"
 #include "anxfsi/solid/hyperelasticity.h"
+#include "test_solid_box.h"
 #include <dolfinx/mesh/generation.h>
 #include <dolfinx/mesh/utils.h>
 #include <gtest/gtest.h>
@@ -15,28 +16,6 @@ using namespace anxfsi;
 
 namespace
 {
-TaggedMesh box(MPI_Comm comm, std::size_t n)
-{
-  auto mesh = std::make_shared<dolfinx::mesh::Mesh>(
-      dolfinx::mesh::create_box(comm, {{{0.0, 0.0, 0.0}, {1e-3, 1e-3, 1e-3}}},
-                                {n, n, n}, dolfinx::mesh::CellType::tetrahedron,
-                                dolfinx::mesh::GhostMode::shared_facet));
-  const int num_cells = mesh->topology().index_map(3)->size_local() +
-                        mesh->topology().index_map(3)->num_ghosts();
-  std::vector<std::int32_t> cells(num_cells);
-  std::iota(cells.begin(), cells.end(), 0);
-  std::vector<std::int32_t> cell_values(num_cells, tags::artery);
-  mesh->topology_mutable().create_connectivity(2, 3);
-  std::vector<std::int32_t> facets =
-      dolfinx::mesh::exterior_facet_indices(mesh->topology());
-  std::vector<std::int32_t> facet_values(facets.size(), tags::exterior);
-  return {mesh,
-          std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
-              mesh, 3, cells, cell_values),
-          std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
-              mesh, 2, facets, facet_values)};
-}
-
 /// The message of the std::runtime_error `f` throws ("" if none).
 template <typename F>
 std::string error_of(F&& f)
@@ -86,14 +65,18 @@ TEST(SolidInput, ConstructorValidatesAndNeedsModulusPerTag)
 {
   solid::SolidParameters p;
   p.poisson_ratio = 0.5;
-  EXPECT_NE(error_of([&] { solid::Hyperelasticity(box(MPI_COMM_WORLD, 2), p); })
-                .find("poisson_ratio"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&]
+               { solid::Hyperelasticity(artery_box(MPI_COMM_WORLD, 2), p); })
+          .find("poisson_ratio"),
+      std::string::npos);
   p.poisson_ratio = 0.45;
   p.youngs_modulus = {{tags::aneurysm, 1e6}}; // the box cells are `artery`
-  EXPECT_NE(error_of([&] { solid::Hyperelasticity(box(MPI_COMM_WORLD, 2), p); })
-                .find("cell tag 3 (artery)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&]
+               { solid::Hyperelasticity(artery_box(MPI_COMM_WORLD, 2), p); })
+          .find("cell tag 3 (artery)"),
+      std::string::npos);
 }
 
 TEST(SolidInput, InvertedElementStopsTheStep)
@@ -102,7 +85,7 @@ TEST(SolidInput, InvertedElementStopsTheStep)
   p.youngs_modulus = {{tags::artery, 1e6}};
   p.clamped_facets = {};
   p.newton_monitor = false;
-  solid::Hyperelasticity wall(box(MPI_COMM_WORLD, 3), p);
+  solid::Hyperelasticity wall(artery_box(MPI_COMM_WORLD, 3), p);
   // u_x = -2 X turns x into -x on the boundary: the boundary cells invert.
   wall.prescribe_displacement(
       tags::exterior,

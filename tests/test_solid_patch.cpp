@@ -6,6 +6,7 @@
 // ctest-libs: anxfsi_solid
 #include "anxfsi/core/tags.h"
 #include "anxfsi/solid/hyperelasticity.h"
+#include "test_solid_box.h"
 #include <cmath>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/mesh/generation.h>
@@ -21,28 +22,6 @@ namespace
 {
 /// A 1 mm box (metres) of tetrahedra: cells `artery`, all boundary facets
 /// tagged `exterior`.
-TaggedMesh box(MPI_Comm comm, std::size_t n)
-{
-  auto mesh = std::make_shared<dolfinx::mesh::Mesh>(
-      dolfinx::mesh::create_box(comm, {{{0.0, 0.0, 0.0}, {1e-3, 1e-3, 1e-3}}},
-                                {n, n, n}, dolfinx::mesh::CellType::tetrahedron,
-                                dolfinx::mesh::GhostMode::shared_facet));
-  const int num_cells = mesh->topology().index_map(3)->size_local() +
-                        mesh->topology().index_map(3)->num_ghosts();
-  std::vector<std::int32_t> cells(num_cells);
-  std::iota(cells.begin(), cells.end(), 0);
-  std::vector<std::int32_t> cell_values(num_cells, tags::artery);
-  mesh->topology_mutable().create_connectivity(2, 3);
-  std::vector<std::int32_t> facets =
-      dolfinx::mesh::exterior_facet_indices(mesh->topology());
-  std::vector<std::int32_t> facet_values(facets.size(), tags::exterior);
-  auto cell_tags = std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
-      mesh, 3, cells, cell_values);
-  auto facet_tags = std::make_shared<dolfinx::mesh::MeshTags<std::int32_t>>(
-      mesh, 2, facets, facet_values);
-  return {mesh, cell_tags, facet_tags};
-}
-
 constexpr double G[3][3] = {
     {0.10, 0.05, 0.00}, {0.02, -0.05, 0.03}, {0.00, 0.04, 0.08}};
 constexpr double c[3] = {1e-5, -2e-5, 3e-5};
@@ -75,7 +54,7 @@ TEST(SolidPatch, AffineDisplacementIsReproduced)
   parameters.poisson_ratio = 0.45;
   parameters.clamped_facets = {};
   parameters.newton_monitor = false;
-  solid::Hyperelasticity wall(box(MPI_COMM_WORLD, 4), parameters);
+  solid::Hyperelasticity wall(artery_box(MPI_COMM_WORLD, 4), parameters);
   wall.prescribe_displacement(tags::exterior, affine);
   const solid::NewtonReport report = wall.solve_static();
 
@@ -135,7 +114,7 @@ TEST(SolidPatch, IterativeLinearSolverThroughOptions)
   parameters.clamped_facets = {};
   parameters.newton_monitor = false;
   parameters.petsc_prefix = "solid_gmres_";
-  solid::Hyperelasticity wall(box(MPI_COMM_WORLD, 4), parameters);
+  solid::Hyperelasticity wall(artery_box(MPI_COMM_WORLD, 4), parameters);
   wall.prescribe_displacement(tags::exterior, affine);
   const solid::NewtonReport report = wall.solve_static();
   auto exact = dolfinx::fem::Function<double>(wall.displacement_space());
