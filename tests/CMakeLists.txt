@@ -90,3 +90,22 @@ add_test(NAME cli_run_solid_R2_wall COMMAND ${expect} 0 "results in .*displaceme
 set_tests_properties(cli_run_rigid_R2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_run_rigid_R2 cli_run_solid_R2_wall PROPERTIES TIMEOUT 300
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
+# `anxfsi study` on real short runs: runs, resumes, reruns, lists, --emit slurm.
+add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh ${cli}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/study)
+set_tests_properties(cli_study PROPERTIES PROCESSORS 2 TIMEOUT 600
+  ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
+# Postprocessing (Debian /usr/bin/python3): the report from the stored run
+# folders of data/runs; ParaView views of every stored XDMF (skipped, exit
+# 77, without pvpython).
+set(ANXFSI_PYTHON /usr/bin/python3)
+add_test(NAME postprocess_report
+         COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_report.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/postprocess)
+add_test(NAME postprocess_pvpython
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_pvpython.sh
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
+set_tests_properties(postprocess_report postprocess_pvpython PROPERTIES TIMEOUT 300)
+set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)

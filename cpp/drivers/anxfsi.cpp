@@ -2,11 +2,13 @@
 //   anxfsi mesh   generate a member of the benchmark family (or convert a .msh)
 //   anxfsi info   counts, DOFs, tagged measures and quality of a domain
 //   anxfsi run    run a case file
+//   anxfsi study  run a list or grid of cases (or write Slurm scripts)
 // Run any of them with --help. Exit codes: 0 success, 1 run failure,
 // 2 bad input (case file, options, mesh), 3 capability not built yet.
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
+#include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
 #include <dolfinx/common/log.h>
 #include <hdf5.h>
@@ -178,6 +180,32 @@ int main(int argc, char** argv)
                 "validate the case, print the effective configuration and "
                 "the physics blocks, run nothing");
 
+  study::StudyOptions study_options;
+  CLI::App* study_cli = cli.add_subcommand(
+      "study", "run a study file (a list or grid of cases) N at a time, "
+               "skipping complete cases, or write Slurm job scripts");
+  study_cli->add_option("study", study_options.file, "the study file (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  study_cli->add_option("-j,--parallel", study_options.parallel,
+                        "cases at a time (default: [study] parallel)");
+  study_cli->add_option("--ranks", study_options.ranks,
+                        "MPI ranks of every case (default: the study's)");
+  study_cli->add_option("--set", study_options.overrides,
+                        "section.key=value override for every case");
+  study_cli->add_option("--only", study_options.only,
+                        "run only this case (repeatable)");
+  study_cli->add_flag("-d,--dry-run", study_options.dry_run,
+                      "list the cases, their state and their commands");
+  study_cli
+      ->add_option("--emit", study_options.emit,
+                   "write job scripts instead of running")
+      ->check(CLI::IsMember({"slurm"}));
+  study_cli
+      ->add_option("--progress-interval", study_options.progress_interval,
+                   "seconds between progress reports")
+      ->capture_default_str();
+
   try
   {
     cli.parse(argc, argv);
@@ -186,6 +214,9 @@ int main(int argc, char** argv)
   {
     return cli.exit(e);
   }
+  // A study starts its runs as processes of their own: it needs no MPI.
+  if (*study_cli)
+    return study::study_main(study_options);
 
   // PETSc after CLI11, so --help needs no MPI; PETSc options come from the
   // case file, not the command line.

@@ -4,12 +4,63 @@
 #include "anxfsi/app/petsc_options.h"
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
+#include <chrono>
+#include <ctime>
+#include <exception>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 
 namespace anxfsi::app
 {
 namespace fs = std::filesystem;
+
+namespace
+{
+/// Removes a previous run's completion marker and, when the run returns
+/// normally, writes a new one once every output object declared after it
+/// has been destroyed (files closed): a folder holding the marker is a
+/// complete run.
+class CompletionMarker
+{
+public:
+  CompletionMarker(MPI_Comm comm, const config::Case& c)
+      : _comm(comm), _case(c.name), _folder(c.output.directory),
+        _start(std::chrono::steady_clock::now()),
+        _exceptions(std::uncaught_exceptions())
+  {
+    MPI_Comm_rank(comm, &_rank);
+    MPI_Comm_size(comm, &_size);
+    if (_rank == 0)
+      fs::remove(_folder / completion_marker);
+  }
+
+  ~CompletionMarker()
+  {
+    if (std::uncaught_exceptions() > _exceptions)
+      return; // a failed run
+    MPI_Barrier(_comm);
+    if (_rank != 0)
+      return;
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - _start)
+            .count();
+    const std::time_t now = std::time(nullptr);
+    std::ofstream out(_folder / completion_marker);
+    out << "# written last by a successful anxfsi run\ncase = \"" << _case
+        << "\"\nranks = " << _size << "\nwall_time = " << seconds
+        << " # s\nfinished = "
+        << std::put_time(std::gmtime(&now), "%Y-%m-%dT%H:%M:%SZ") << "\n";
+  }
+
+private:
+  MPI_Comm _comm;
+  std::string _case;
+  fs::path _folder;
+  std::chrono::steady_clock::time_point _start;
+  int _exceptions, _rank = 0, _size = 1;
+};
+} // namespace
 
 int run_case(MPI_Comm comm, const RunOptions& options)
 {
@@ -29,6 +80,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     return 0;
   }
 
+  const CompletionMarker marker(comm, c);
   if (rank == 0)
   {
     fs::create_directories(c.output.directory);

@@ -17,6 +17,10 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The file a successful run writes into its output folder after all its
+/// other outputs are closed; `anxfsi study` skips folders that hold it.
+inline constexpr const char* completion_marker = "run_complete";
+
 /// What `anxfsi run` was asked.
 struct RunOptions
 {

@@ -1,0 +1,105 @@
+// `anxfsi study`.
+#include "anxfsi/study/study_command.h"
+#include "anxfsi/core/errors.h"
+#include "anxfsi/study/slurm_scripts.h"
+#include "anxfsi/study/study_runner.h"
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+
+namespace anxfsi::study
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+/// The cases named by --only (all if none), in study order.
+Study select(Study s, const std::vector<std::string>& only)
+{
+  if (only.empty())
+    return s;
+  for (const std::string& name : only)
+    if (std::none_of(s.cases.begin(), s.cases.end(),
+                     [&](const StudyCase& c) { return c.name == name; }))
+      throw InputError("--only " + name + ": no such case in " +
+                       s.file.string());
+  std::erase_if(
+      s.cases, [&](const StudyCase& c)
+      { return std::find(only.begin(), only.end(), c.name) == only.end(); });
+  return s;
+}
+
+void list(const Study& s, const fs::path& anxfsi)
+{
+  std::cout << "study " << s.name << " (" << s.file.string()
+            << "): " << s.cases.size() << " cases into " << s.output.string()
+            << ", " << s.parallel << " at a time\n";
+  for (const StudyCase& c : s.cases)
+  {
+    std::cout << "  " << c.name << ": " << to_string(case_state(c)) << ", "
+              << c.steps() << " steps, " << c.ranks << " rank"
+              << (c.ranks > 1 ? "s" : "") << "\n   ";
+    for (const std::string& w : run_command(s, c, anxfsi))
+      std::cout << " " << w;
+    std::cout << "\n";
+  }
+}
+} // namespace
+
+int study_main(const StudyOptions& options)
+{
+  try
+  {
+    Study s = select(read_study(options.file, options.overrides), options.only);
+    if (options.parallel > 0)
+      s.parallel = options.parallel;
+    if (options.ranks > 0)
+      for (StudyCase& c : s.cases)
+        c.ranks = options.ranks;
+    const fs::path anxfsi = fs::read_symlink("/proc/self/exe");
+
+    if (options.dry_run)
+    {
+      list(s, anxfsi);
+      return 0;
+    }
+    if (options.emit == "slurm")
+    {
+      std::vector<fs::path> written = write_slurm_scripts(s, anxfsi);
+      std::cout << "study " << s.name << ": wrote " << written.size() - 1
+                << " job scripts; submit them with " << written.back().string()
+                << "\n";
+      return 0;
+    }
+
+    RunnerOptions run;
+    run.parallel = s.parallel;
+    run.progress_interval = options.progress_interval;
+    run.command = [&](const StudyCase& c) { return run_command(s, c, anxfsi); };
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<CaseOutcome> outcomes = run_study(s, run, std::cout);
+    print_summary(
+        std::cout, s, outcomes,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count());
+    const bool all_done =
+        std::all_of(outcomes.begin(), outcomes.end(),
+                    [](const CaseOutcome& o)
+                    {
+                      return o.status == CaseOutcome::Status::succeeded ||
+                             o.status == CaseOutcome::Status::skipped;
+                    });
+    return all_done ? 0 : 1;
+  }
+  catch (const InputError& e)
+  {
+    std::cerr << "anxfsi: error: " << e.what() << "\n";
+    return 2;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "anxfsi: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+} // namespace anxfsi::study

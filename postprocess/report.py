@@ -1,0 +1,344 @@
+#!/usr/bin/python3
+"""Benchmark report from run folders: Table 2 of the paper (Markdown and CSV,
+the paper's values beside ours) and the figures as PNG.
+
+Usage: postprocess/report.py RUN_OR_STUDY_FOLDER... -o REPORT_DIR
+                             [--twin FSI=RIGID ...]
+A folder without effective_case.toml (a study folder) stands for its run
+sub-folders. Writes REPORT_DIR/table2.md, table2.csv, report.md (table,
+figures and what was skipped) and the PNGs. Missing parts (no wall.h5, no
+probes, no pressure-wave run) skip their figure or column with a message.
+
+Table 2, per compliant aneurysm run (benchmark spec §7), over the QoI window
+of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
+  sac volume variation [%]   max |V/V0 - 1| (time_series sac_volume_change)
+  max Γ_FSI displacement     max of time_series max_displacement [mm]
+  systolic WSS drop [%]      (rigid - fsi) / fsi at the impingement spot:
+                             the bulge wall node of highest systolic WSS of
+                             the rigid twin
+  fundus TAWSS increase [%]  (fsi - rigid) / fsi at the fundus: the bulge
+                             wall node of lowest TAWSS of the rigid twin
+Rigid twin of run N: the run named N_rigid, else a rigid run on the same
+mesh, else --twin N=RIGID_NAME. Wall nodes of the twins are matched by their
+reference coordinates.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_folder import find_runs, match_nodes  # noqa: E402
+
+MMHG = 133.322
+# Paper Table 2: sac volume variation [%], max displacement [mm], systolic
+# WSS drop [%], fundus TAWSS increase [%].
+PAPER = {
+    "R1": (6.8, 0.20, 4.1, 8.9),
+    "R2": (11.5, 0.26, 9.8, 15.7),
+    "R3": (20.9, 0.33, 22.7, 22.7),
+    "S1": (12.4, 0.23, 2.5, 22.8),
+    "S2": (16.7, 0.45, 16.3, 79.0),
+    "S3": (12.4, 0.21, -0.8, 47.6),
+}
+COLUMNS = ("sac_volume_variation_pct", "max_displacement_mm", "wss_drop_pct",
+           "tawss_increase_pct")
+HEADINGS = ("max sac volume variation [%]", "max Γ_FSI displacement [mm]",
+            "systolic WSS drop at impingement [%]", "fundus TAWSS increase [%]")
+
+
+def say(messages, text):
+    print("report: " + text)
+    messages.append(text)
+
+
+def rigid_twin(fsi, rigid_runs, explicit):
+    if fsi.name in explicit:
+        for r in rigid_runs:
+            if r.name == explicit[fsi.name]:
+                return r
+    for r in rigid_runs:
+        if r.name == fsi.name + "_rigid":
+            return r
+    for r in rigid_runs:
+        if r.mesh_key() == fsi.mesh_key():
+            return r
+    return None
+
+
+def table_row(fsi, rigid, messages):
+    """Our Table 2 values of one compliant run (NaN where data is missing)."""
+    row = {"case": fsi.name, "rigid_twin": rigid.name if rigid else "",
+           "window_begin": fsi.window[0], "window_end": fsi.window[1]}
+    row.update({c: math.nan for c in COLUMNS})
+    s, mask = fsi.series(), fsi.in_window()
+    if s is None:
+        say(messages, f"{fsi.name}: no time_series.csv, no volume or displacement")
+    elif not mask.any():
+        say(messages, f"{fsi.name}: no step in the QoI window {fsi.window}")
+    else:
+        if "sac_volume_change" in s:
+            row[COLUMNS[0]] = 100 * np.max(np.abs(s["sac_volume_change"][mask]))
+        if "max_displacement" in s:
+            row[COLUMNS[1]] = 1e3 * np.max(s["max_displacement"][mask])
+    if rigid is None:
+        say(messages, f"{fsi.name}: no rigid twin, no WSS/TAWSS columns")
+        return row
+    wr, wf = rigid.wall(), fsi.wall()
+    if wr is None or wf is None:
+        say(messages, f"{fsi.name}: wall.h5 missing in "
+            f"{rigid.name if wr is None else fsi.name}, no WSS/TAWSS columns")
+        return row
+    size = np.linalg.norm(wr.x.max(axis=0) - wr.x.min(axis=0))
+    j = match_nodes(wr.x, wf.x, 1e-6 * size)
+    if np.any(j[wr.bulge] < 0):
+        say(messages, f"{fsi.name}: {np.sum(j[wr.bulge] < 0)} bulge nodes of "
+            f"{rigid.name} have no twin node; they are left out")
+    usable = wr.bulge & (j >= 0)
+
+    def spot(field, pick):
+        if field not in wr.fields or field not in wf.fields:
+            say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
+            return None
+        v = np.where(usable, wr.fields[field], np.nan)
+        i = int(pick(v))
+        return i, wr.fields[field][i], wf.fields[field][j[i]]
+
+    hit = spot("WSS_systole", np.nanargmax)
+    if hit:
+        i, r, f = hit
+        row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
+                   impingement_x=wr.x[i, 0], impingement_y=wr.x[i, 1],
+                   impingement_z=wr.x[i, 2])
+    hit = spot("TAWSS", np.nanargmin)
+    if hit:
+        i, r, f = hit
+        row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
+                   fundus_x=wr.x[i, 0], fundus_y=wr.x[i, 1], fundus_z=wr.x[i, 2])
+    return row
+
+
+def label(name):
+    """The paper's row of a run (R2, S1, ...), or the run's own name."""
+    return name[:-len("_rigid")] if name.endswith("_rigid") else name
+
+
+def write_table(rows, out_dir):
+    ours = {label(r["case"]): r for r in rows}
+    order = list(PAPER) + [k for k in ours if k not in PAPER]
+    extra = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
+             "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
+             "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
+    fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
+        else f"{v:.{d}f}"
+    with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["case", *[h for c in COLUMNS for h in (c, "paper_" + c)], *extra])
+        for k in order:
+            r, p = ours.get(k, {}), PAPER.get(k, (None,) * 4)
+            w.writerow([k, *[x for c, pv in zip(COLUMNS, p)
+                             for x in (r.get(c, ""), "" if pv is None else pv)],
+                        *[r.get(e, "") for e in extra]])
+    lines = ["| case | " + " | ".join(f"{h} ours | paper" for h in HEADINGS)
+             + " | rigid twin |",
+             "|---" * (2 + 2 * len(COLUMNS)) + "|"]
+    for k in order:
+        r, p = ours.get(k, {}), PAPER.get(k, (None,) * 4)
+        cells = []
+        for c, pv, d in zip(COLUMNS, p, (1, 2, 1, 1)):
+            cells += [fmt(r.get(c), d + 1), fmt(pv, d)]
+        lines.append(f"| {k} | " + " | ".join(cells) + f" | {r.get('rigid_twin') or '—'} |")
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(out_dir, "table2.md"), "w") as f:
+        f.write(text)
+    return text
+
+
+# --- figures -----------------------------------------------------------------
+
+def figure(n_panels=1, width=6.4):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, n_panels, figsize=(width * n_panels, 4.2), squeeze=False)
+    return fig, axes[0]
+
+
+def save(fig, out_dir, name, written):
+    import matplotlib.pyplot as plt
+
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    written.append(name)
+
+
+def plot_inflow_pressure(runs, out_dir, written, messages):
+    runs = [r for r in runs if r.family == "aneurysm" and r.series() is not None
+            and {"t", "Q_in", "P_out"} <= set(r.series())]
+    if not runs:
+        return say(messages, "inflow/outlet pressure: no aneurysm run with a time series")
+    fig, (a, b) = figure(2)
+    for r in runs:
+        s = r.series()
+        a.plot(s["t"], s["Q_in"] * 1e6, label=r.name)
+        b.plot(s["t"], s["P_out"] / MMHG, label=r.name)
+    a.set(xlabel="t [s]", ylabel="Q_in [mL/s]", title="inflow waveform")
+    b.set(xlabel="t [s]", ylabel="P_out [mmHg]", title="outlet pressure")
+    a.legend(fontsize=7)
+    save(fig, out_dir, "inflow_outlet_pressure.png", written)
+
+
+def plot_pressure_wave(runs, out_dir, written, messages):
+    tube = []
+    for r in runs:
+        s = r.series()
+        if r.family == "tube" and s is not None:
+            probes = [k[:-3] for k in s if k.endswith("_ux") and k[:-3] + "_uz" in s]
+            if probes:
+                tube.append((r, "A" if "A" in probes else probes[0]))
+    if not tube:
+        return say(messages, "pressure wave: no tube run with a point probe")
+    fig, (a, b) = figure(2)
+    for r, p in tube:
+        s = r.series()
+        name = f"{r.name} (level {r.level})"
+        a.plot(s["t"] * 1e3, s[p + "_ux"] * 1e3, label=name)
+        b.plot(s["t"] * 1e3, s[p + "_uz"] * 1e3, label=name)
+    a.set(xlabel="t [ms]", ylabel=f"u_x({tube[0][1]}) [mm]", title="radial displacement")
+    b.set(xlabel="t [ms]", ylabel=f"u_z({tube[0][1]}) [mm]", title="axial displacement")
+    a.legend(fontsize=7)
+    save(fig, out_dir, "pressure_wave_A.png", written)
+
+
+def plot_velocity_profiles(runs, twins, out_dir, written, messages):
+    pairs = [(r, "rigid") for r in runs if r.kind == "rigid" and r.probes()]
+    pairs += [(f, "FSI") for f in runs if f.kind == "fsi" and f.family == "aneurysm"
+              and f.probes()]
+    if not pairs:
+        return say(messages, "velocity profiles: no probe_t*.csv in any run")
+    if not any(kind == "FSI" for _, kind in pairs):
+        say(messages, "velocity profiles: no FSI run has probes, rigid only")
+    fig, (a, b) = figure(2)
+    for r, kind in pairs:
+        probes = r.probes()
+        t = min(probes, key=lambda t: abs(t - r.systole))
+        p = probes[t]
+        style = "-" if kind == "rigid" else "--"
+        a.plot(p["y"] * 1e3, p["v_x"], style, label=f"{r.name} ({kind}, t = {t:.3f} s)")
+        b.plot(p["y"] * 1e3, p["v_y"], style, label=f"{r.name} ({kind})")
+    a.set(xlabel="y [mm]", ylabel="v_x [m/s]", title="v_x along the y axis")
+    b.set(xlabel="y [mm]", ylabel="v_y [m/s]", title="v_y along the y axis")
+    a.legend(fontsize=7)
+    save(fig, out_dir, "velocity_profiles.png", written)
+
+
+def plot_fsi_series(runs, out_dir, written, messages, column, ylabel, scale, name, title,
+                    families=("aneurysm",)):
+    runs = [r for r in runs if r.kind == "fsi" and r.family in families
+            and r.series() is not None and column in r.series()]
+    if not runs:
+        return say(messages, f"{name}: no FSI run with {column}")
+    fig, (a,) = figure()
+    for r in runs:
+        s = r.series()
+        a.plot(s["t"], s[column] * scale, marker="." if len(s["t"]) < 50 else None,
+               label=r.name)
+    a.set(xlabel="t [s]", ylabel=ylabel, title=title)
+    a.legend(fontsize=7)
+    save(fig, out_dir, name, written)
+
+
+def plot_difference_maps(fsi, rigid, out_dir, written, messages):
+    import matplotlib.colors as colors
+
+    wr, wf = rigid.wall(), fsi.wall()
+    if wr is None or wf is None:
+        return say(messages, f"difference maps of {fsi.name}: wall.h5 missing")
+    size = np.linalg.norm(wr.x.max(axis=0) - wr.x.min(axis=0))
+    j = match_nodes(wr.x, wf.x, 1e-6 * size)
+    keep = wr.bulge & (j >= 0)
+    x = wr.x[keep] * 1e3
+    for field, unit in (("TAWSS", "Pa"), ("OSI", "")):
+        if field not in wr.fields or field not in wf.fields:
+            say(messages, f"{field} difference map of {fsi.name}: no {field}")
+            continue
+        d = wr.fields[field][keep] - wf.fields[field][j[keep]]
+        lim = max(np.max(np.abs(d)), 1e-30)
+        fig, axes = figure(2, 5.2)
+        for a, (i, k, view) in zip(axes, ((0, 1, "side view (x, y)"),
+                                          (0, 2, "from the dome (x, z)"))):
+            order = np.argsort(x[:, 3 - i - k])  # far nodes first
+            sc = a.scatter(x[order, i], x[order, k], c=d[order], s=8, cmap="RdBu_r",
+                           norm=colors.Normalize(-lim, lim))
+            a.set(xlabel="xyz"[i] + " [mm]", ylabel="xyz"[k] + " [mm]", title=view,
+                  aspect="equal")
+        fig.colorbar(sc, ax=axes, label=f"{field} rigid − FSI" + (f" [{unit}]" if unit else ""))
+        fig.suptitle(f"{fsi.name}: {field} difference on the bulge ({keep.sum()} nodes)")
+        path = f"{field.lower()}_difference_{fsi.name}.png"
+        import matplotlib.pyplot as plt
+
+        fig.savefig(os.path.join(out_dir, path), dpi=110)
+        plt.close(fig)
+        written.append(path)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="+", help="run folders or study folders")
+    parser.add_argument("-o", "--output", required=True, help="report folder")
+    parser.add_argument("--twin", action="append", default=[],
+                        help="FSI=RIGID: the rigid twin of an FSI run")
+    a = parser.parse_args(argv)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    runs = find_runs(a.runs)
+    if not runs:
+        print(f"report: no run folder (with effective_case.toml) in {a.runs}")
+        return 2
+    os.makedirs(a.output, exist_ok=True)
+    explicit = dict(t.split("=", 1) for t in a.twin)
+    messages, written = [], []
+    print(f"report: {len(runs)} runs: " + ", ".join(f"{r.name} ({r.kind})" for r in runs))
+    for r in runs:
+        if not r.complete:
+            say(messages, f"{r.name}: no run_complete marker (unfinished run?)")
+
+    rigid = [r for r in runs if r.kind == "rigid"]
+    fsi = [r for r in runs if r.kind == "fsi" and r.family == "aneurysm"]
+    twins = {f.name: rigid_twin(f, rigid, explicit) for f in fsi}
+    rows = [table_row(f, twins[f.name], messages) for f in fsi]
+    table = write_table(rows, a.output)
+
+    plot_inflow_pressure(runs, a.output, written, messages)
+    plot_pressure_wave(runs, a.output, written, messages)
+    plot_velocity_profiles(runs, twins, a.output, written, messages)
+    plot_fsi_series(runs, a.output, written, messages, "sac_volume_change",
+                    "V_sac / V_sac,0 − 1 [%]", 100, "sac_volume.png", "sac volume")
+    plot_fsi_series(runs, a.output, written, messages, "sub_iterations",
+                    "coupling sub-iterations", 1, "coupling_iterations.png",
+                    "coupling sub-iterations per step", families=("aneurysm", "tube"))
+    for f in fsi:
+        if twins[f.name]:
+            plot_difference_maps(f, twins[f.name], a.output, written, messages)
+
+    with open(os.path.join(a.output, "report.md"), "w") as out:
+        out.write("# Benchmark report\n\nRuns: " + ", ".join(
+            f"`{r.name}` ({r.kind}, {r.path})" for r in runs) + "\n\n## Table 2\n\n")
+        out.write(table + "\n(data: table2.csv)\n\n## Figures\n\n")
+        out.writelines(f"![{p}]({p})\n\n" for p in written)
+        if messages:
+            out.write("## Skipped or incomplete\n\n")
+            out.writelines(f"- {m}\n" for m in messages)
+    print(f"report: wrote {a.output}/report.md, table2.md, table2.csv and "
+          f"{len(written)} figures")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

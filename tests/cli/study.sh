@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# `anxfsi study` end to end on real runs: a tiny study (two rigid R2 cases of
+# one and two steps, and a case whose mesh file is garbage) runs two at a
+# time, reports the failure with its exit code, resumes (complete cases are
+# skipped), reruns a case whose completion marker is gone, lists the states
+# (--dry-run) and writes Slurm scripts (--emit slurm).
+# Usage: study.sh ANXFSI SOURCE_DIR WORK_DIR
+set -u
+anxfsi=$1 src=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"
+out=$work/out
+cat >"$work/tiny.toml" <<EOF
+[study]
+name = "tiny"
+output = "$out"
+parallel = 2
+set = ["output.fields=[]", "qoi.wss=false", "qoi.tawss_osi=false"]
+
+[[grid]]
+files = ["$src/cases/R2_rigid.toml"]
+[grid.vary]
+"time.t_end" = [0.005, 0.01]
+
+[[case]]
+file = "$src/cases/R2_rigid.toml"
+name = "garbage_mesh"
+set = ["mesh.family=file", "mesh.file=\"$src/tests/data/garbage.msh\"",
+       "time.t_end=0.005"]
+
+[slurm]
+partition = "short"
+time = "00:10:00"
+EOF
+
+fail() {
+  echo "FAIL: $*"
+  exit 1
+}
+expect() { # expect CODE LOG command...
+  local want=$1 log=$2
+  shift 2
+  "$@" >"$log" 2>&1
+  local code=$?
+  [ "$code" = "$want" ] || { cat "$log"; fail "exit code $code (expected $want) from: $*"; }
+}
+has() { # has REGEX FILE
+  grep -Eq -- "$1" "$2" || { cat "$2"; fail "no /$1/ in $2"; }
+}
+
+one=R2_rigid_t_end-0.005 two=R2_rigid_t_end-0.01
+expect 1 "$work/first.log" "$anxfsi" study "$work/tiny.toml" --progress-interval 5
+has "\[done\] $one" "$work/first.log"
+has "\[done\] $two" "$work/first.log"
+has "\[FAIL\] garbage_mesh: exit code 2 .*garbage.msh" "$work/first.log"
+has "3 cases, 2 succeeded, 0 skipped \(complete\), 1 failed" "$work/first.log"
+has "garbage_mesh +FAILED +2 " "$work/first.log"
+has '^case = "R2_rigid"$' "$out/$two/run_complete"
+[ "$(tail -n +2 "$out/$two/time_series.csv" | wc -l)" = 2 ] || fail "$two: not 2 steps"
+
+expect 1 "$work/second.log" "$anxfsi" study "$work/tiny.toml"
+has "\[skip\] $one: complete" "$work/second.log"
+has "\[skip\] $two: complete" "$work/second.log"
+has "1 of 3 cases to run" "$work/second.log"
+has "\[FAIL\] garbage_mesh: exit code 2" "$work/second.log"
+
+rm "$out/$two/run_complete"
+expect 0 "$work/third.log" "$anxfsi" study "$work/tiny.toml" --only "$two" -j 1
+has "\[rerun\] $two: incomplete" "$work/third.log"
+has "1 cases, 1 succeeded" "$work/third.log"
+
+expect 0 "$work/list.log" "$anxfsi" study "$work/tiny.toml" --dry-run
+has "$one: complete, 1 steps, 1 rank" "$work/list.log"
+has "garbage_mesh: incomplete" "$work/list.log"
+
+expect 0 "$work/slurm.log" "$anxfsi" study "$work/tiny.toml" --emit slurm --ranks 4
+has "wrote 3 job scripts" "$work/slurm.log"
+for c in "$one" "$two" garbage_mesh; do
+  job=$out/slurm/$c.sbatch
+  has "^#SBATCH --ntasks=4$" "$job"
+  has "^#SBATCH --partition=short$" "$job"
+  has "^'srun' '[^']*anxfsi' 'run' '$src/cases/R2_rigid.toml' '-o' '$out/$c'" "$job"
+  bash -n "$job" || fail "$job: shell syntax"
+done
+[ "$(grep -c sbatch "$out/slurm/submit_all.sh")" = 3 ] || fail "submit_all.sh: not 3 jobs"
+bash -n "$out/slurm/submit_all.sh" || fail "submit_all.sh: shell syntax"
+
+expect 2 "$work/bad.log" "$anxfsi" study "$work/tiny.toml" --set time.dt=-1
+has "time.dt: must be > 0" "$work/bad.log"
+echo "ok: study ran, resumed, reran, listed and wrote Slurm scripts"

@@ -1,0 +1,282 @@
+// ctest-libs: anxfsi_study
+// Study files and the study runner: a grid expands into every combination
+// with the overrides in order, bad study files fail at FILE:LINE:COL, the
+// runner keeps `parallel` processes busy, reports exit codes, skips complete
+// cases and reruns stale ones, and Slurm scripts carry the case's command.
+// (tests/cli/study.sh runs real `anxfsi run` cases through `anxfsi study`.)
+#include "anxfsi/app/run_case.h"
+#include "anxfsi/config/table_reader.h"
+#include "anxfsi/study/slurm_scripts.h"
+#include "anxfsi/study/study_file.h"
+#include "anxfsi/study/study_runner.h"
+#include <algorithm>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+
+using namespace anxfsi;
+using namespace anxfsi::study;
+namespace fs = std::filesystem;
+
+namespace
+{
+const fs::path cases = fs::path(ANXFSI_SOURCE_DIR) / "cases";
+
+/// A study file in a fresh folder (the study's output goes there too).
+fs::path write_study(const std::string& name, const std::string& text)
+{
+  const fs::path dir = fs::path(ANXFSI_BINARY_DIR) / "tests" / "study" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "study.toml")
+      << "[study]\noutput = \"" << (dir / "out").string() << "\"\n"
+      << text;
+  return dir / "study.toml";
+}
+
+std::string read(const fs::path& p)
+{
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const fs::path& study)
+{
+  try
+  {
+    read_study(study);
+  }
+  catch (const config::ConfigError& e)
+  {
+    return e.what();
+  }
+  return "(no error)";
+}
+} // namespace
+
+TEST(StudyFile, GridExpandsEveryCombinationInOrder)
+{
+  const fs::path f =
+      write_study("grid", "ranks = 2\nset = [\"time.t_end=0.1\"]\n"
+                          "[[grid]]\nfiles = [\"" +
+                              (cases / "R2.toml").string() + "\", \"" +
+                              (cases / "R3.toml").string() +
+                              "\"]\n"
+                              "[grid.vary]\n"
+                              "\"solid.youngs_modulus.aneurysm\""
+                              " = [0.35e6, 1.38e6]\n"
+                              "mesh.level = [\"coarse\", "
+                              "\"medium\", \"fine\"]\n");
+  const Study s = read_study(f, {"time.dt=0.01"});
+  ASSERT_EQ(s.cases.size(), 12u);
+  EXPECT_EQ(s.cases[0].name, "R2_aneurysm-350000_level-coarse");
+  EXPECT_EQ(s.cases[1].name, "R2_aneurysm-350000_level-medium");
+  EXPECT_EQ(s.cases[3].name, "R2_aneurysm-1380000_level-coarse");
+  EXPECT_EQ(s.cases[6].name, "R3_aneurysm-350000_level-coarse");
+  // Study-wide overrides first, then --set, then the grid's values.
+  const std::vector<std::string> want{"time.t_end=0.1", "time.dt=0.01",
+                                      "solid.youngs_modulus.aneurysm=350000",
+                                      "mesh.level=\"medium\""};
+  EXPECT_EQ(s.cases[1].overrides, want);
+  EXPECT_EQ(s.cases[1].ranks, 2);
+  EXPECT_EQ(s.cases[1].steps(), 10);
+  EXPECT_EQ(s.cases[1].output, s.output / s.cases[1].name);
+  // The effective configuration has the overrides applied.
+  EXPECT_NE(s.cases[1].effective_toml.find("aneurysm = 350000"),
+            std::string::npos)
+      << s.cases[1].effective_toml;
+  EXPECT_NE(s.cases[1].effective_toml.find("level = 'medium'"),
+            std::string::npos);
+}
+
+TEST(StudyFile, CasesTakeNamesRanksAndOverrides)
+{
+  const fs::path f = write_study(
+      "list", "[[case]]\nfile = \"" + (cases / "R2_rigid.toml").string() +
+                  "\"\n[[case]]\nfile = \"" +
+                  (cases / "R2_rigid.toml").string() +
+                  "\"\nname = \"short\"\nranks = 3\nset = "
+                  "[\"time.t_end=0.02\"]\n"
+                  "[slurm]\npartition = \"cpu\"\ntime = \"02:00:00\"\n");
+  const Study s = read_study(f);
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].name, "R2_rigid");
+  EXPECT_EQ(s.cases[0].steps(), 360);
+  EXPECT_EQ(s.cases[1].name, "short");
+  EXPECT_EQ(s.cases[1].ranks, 3);
+  EXPECT_EQ(s.cases[1].steps(), 4);
+  EXPECT_EQ(s.slurm.partition, "cpu");
+  const std::vector<std::string> mpirun = launcher_command(s, s.cases[1]);
+  ASSERT_GE(mpirun.size(), 3u);
+  EXPECT_EQ(mpirun.front(), "mpirun");
+  EXPECT_EQ(mpirun.back(), "3");
+  EXPECT_TRUE(launcher_command(s, s.cases[0]).empty()); // 1 rank: no mpirun
+}
+
+TEST(StudyFile, BadInputNamesFileLineAndKey)
+{
+  const std::string r2 = (cases / "R2_rigid.toml").string();
+  auto study = [&](const std::string& name, const std::string& text)
+  { return error_of(write_study(name, text)); };
+
+  EXPECT_NE(study("unknown", "paralel = 2\n[[case]]\nfile = \"" + r2 + "\"\n")
+                .find("study.toml:3:1: study.paralel: unknown key"),
+            std::string::npos);
+  EXPECT_NE(
+      study("type", "parallel = \"two\"\n[[case]]\nfile = \"" + r2 + "\"\n")
+          .find("study.toml:3:12: study.parallel: expected an integer"),
+      std::string::npos);
+  EXPECT_NE(study("ranks", "[[case]]\nfile = \"" + r2 + "\"\nranks = 0\n")
+                .find("study.toml:5:9: case[0].ranks: must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(study("missing", "[[case]]\nfile = \"nowhere.toml\"\n")
+                .find("study.toml:4:8: case[0].file: case file"),
+            std::string::npos);
+  EXPECT_NE(study("twice", "[[case]]\nfile = \"" + r2 +
+                               "\"\n[[case]]\nfile = \"" + r2 + "\"\n")
+                .find("case[1].file: case name \"R2_rigid\" is used twice"),
+            std::string::npos);
+  EXPECT_NE(study("vary", "[[grid]]\nfiles = [\"" + r2 +
+                              "\"]\n[grid.vary]\n\"time.dt\" = 0.1\n")
+                .find("study.toml:6:13: time.dt: expected a non-empty array"),
+            std::string::npos);
+  // A bad override fails in the case's own terms, naming the study entry.
+  const std::string bad = study("override", "[[case]]\nfile = \"" + r2 +
+                                                "\"\nset = [\"time.dt=-1\"]\n");
+  EXPECT_NE(bad.find("time.dt: must be > 0"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("study entry"), std::string::npos) << bad;
+  EXPECT_NE(study("empty", "name = \"x\"\n").find("names no case"),
+            std::string::npos);
+}
+
+/// The runner on stand-in commands (sh): each "case" records when it ran,
+/// writes the files a run writes and exits with the code in its name.
+TEST(StudyRunner, ParallelExitCodesAndResume)
+{
+  const fs::path f = write_study(
+      "runner", "[[grid]]\nfiles = [\"" + (cases / "R2_rigid.toml").string() +
+                    "\"]\n[grid.vary]\n\"time.t_end\" = [0.01, 0.02, 0.03, "
+                    "0.04]\n");
+  Study s = read_study(f);
+  ASSERT_EQ(s.cases.size(), 4u);
+  const fs::path timeline = f.parent_path() / "timeline.txt";
+  auto command = [&](const StudyCase& c)
+  {
+    const int code = c.name.find("0.03") != std::string::npos ? 3 : 0;
+    std::ostringstream sh;
+    sh << "echo start $(date +%s.%N) >> " << timeline << "; sleep 0.4; "
+       << "cat > effective_case.toml <<'EOF'\n"
+       << c.effective_toml << "EOF\n"
+       << "printf 't,Q_in\\n0.01,1\\n' > time_series.csv; echo end $(date "
+          "+%s.%N) >> "
+       << timeline << "; ";
+    if (code == 0)
+      sh << "touch " << app::completion_marker << "; exit 0";
+    else
+      sh << "echo 'anxfsi: error: stand-in failure'; exit " << code;
+    const std::string dir = c.output.string();
+    return std::vector<std::string>{"/bin/sh", "-c",
+                                    "cd '" + dir + "' && " + sh.str()};
+  };
+  RunnerOptions options;
+  options.parallel = 2;
+  options.progress_interval = 0.1;
+  options.command = command;
+  std::ostringstream log;
+  std::vector<CaseOutcome> o = run_study(s, options, log);
+  using Status = CaseOutcome::Status;
+  ASSERT_EQ(o.size(), 4u);
+  EXPECT_EQ(o[0].status, Status::succeeded);
+  EXPECT_EQ(o[2].status, Status::failed);
+  EXPECT_EQ(o[2].exit_code, 3);
+  EXPECT_EQ(o[2].message, "anxfsi: error: stand-in failure");
+  EXPECT_EQ(o[3].exit_code, 0);
+  EXPECT_NE(log.str().find("ETA"), std::string::npos) << log.str();
+
+  // At most, and at some point exactly, two ran at the same time.
+  std::ifstream in(timeline);
+  std::vector<std::pair<double, int>> events;
+  std::string what;
+  double t;
+  while (in >> what >> t)
+    events.emplace_back(t, what == "start" ? 1 : -1);
+  ASSERT_EQ(events.size(), 8u);
+  std::sort(events.begin(), events.end());
+  int now = 0, most = 0;
+  for (auto& [time, delta] : events)
+    most = std::max(most, now += delta);
+  EXPECT_EQ(most, 2);
+
+  std::ostringstream summary;
+  print_summary(summary, s, o, 1.0);
+  EXPECT_NE(summary.str().find("3 succeeded, 0 skipped (complete), 1 failed"),
+            std::string::npos)
+      << summary.str();
+
+  // Resume: complete cases are skipped, the failed one reruns; a case whose
+  // configuration changed since it completed is stale and reruns too.
+  EXPECT_EQ(case_state(s.cases[0]), CaseState::complete);
+  EXPECT_EQ(case_state(s.cases[2]), CaseState::incomplete);
+  s.cases[1].effective_toml += "# changed\n";
+  EXPECT_EQ(case_state(s.cases[1]), CaseState::stale);
+  fs::remove(timeline);
+  std::ostringstream again;
+  o = run_study(s, options, again);
+  EXPECT_EQ(o[0].status, Status::skipped);
+  EXPECT_EQ(o[3].status, Status::skipped);
+  EXPECT_EQ(o[1].status, Status::succeeded);
+  EXPECT_EQ(o[2].status, Status::failed);
+  EXPECT_NE(again.str().find("[rerun] " + s.cases[1].name + ": stale"),
+            std::string::npos)
+      << again.str();
+  std::ifstream second(timeline);
+  int starts = 0;
+  while (second >> what >> t)
+    starts += what == "start";
+  EXPECT_EQ(starts, 2);
+}
+
+TEST(StudyRunner, ProgressReadsTheTimeSeries)
+{
+  const fs::path dir = fs::path(ANXFSI_BINARY_DIR) / "tests" / "study" / "t";
+  fs::create_directories(dir);
+  std::ofstream(dir / "time_series.csv")
+      << "step,t,sub_iterations\n1,0.005,7\n2,0.01,6\n";
+  EXPECT_DOUBLE_EQ(simulated_time(dir), 0.01);
+  fs::remove(dir / "time_series.csv");
+  EXPECT_EQ(simulated_time(dir), -1);
+  EXPECT_EQ(format_duration(45), "45s");
+  EXPECT_EQ(format_duration(192), "3m12s");
+  EXPECT_EQ(format_duration(3720), "1h02m");
+}
+
+TEST(SlurmScripts, OneScriptPerCaseAndASubmitScript)
+{
+  const fs::path f = write_study(
+      "slurm", "[[case]]\nfile = \"" + (cases / "R2.toml").string() +
+                   "\"\nranks = 8\nset = [\"time.t_end=0.1\"]\n"
+                   "[slurm]\npartition = \"long\"\ntime = \"12:00:00\"\n"
+                   "directives = [\"--mem-per-cpu=2G\"]\n"
+                   "setup = [\"module load anxfsi\"]\n");
+  const Study s = read_study(f);
+  const std::vector<fs::path> written =
+      write_slurm_scripts(s, "/opt/anxfsi/bin/anxfsi");
+  ASSERT_EQ(written.size(), 2u);
+  const std::string job = read(written[0]);
+  for (const std::string& want : std::vector<std::string>{
+           "#SBATCH --ntasks=8\n", "#SBATCH --time=12:00:00\n",
+           "#SBATCH --partition=long\n", "#SBATCH --mem-per-cpu=2G\n",
+           "module load anxfsi\n",
+           "'srun' '/opt/anxfsi/bin/anxfsi' 'run' '" +
+               (cases / "R2.toml").string() + "' '-o' '" +
+               (s.output / "R2").string() + "' '--set' 'time.t_end=0.1'\n",
+           "/R2/run_complete' ]; then"})
+    EXPECT_NE(job.find(want), std::string::npos) << want << " in\n" << job;
+  EXPECT_TRUE(fs::is_directory(s.output / "R2")); // Slurm writes its log there
+  const std::string submit = read(written[1]);
+  EXPECT_NE(submit.find("] || sbatch '" + written[0].string() + "'"),
+            std::string::npos)
+      << submit;
+}
