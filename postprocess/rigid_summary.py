@@ -29,7 +29,8 @@ def series(folder, t0, t1):
 
 def last_function(h5, name):
     group = h5["Function"][name]
-    key = sorted(group.keys(), key=float)[-1]
+    # DOLFINx names datasets by time with "_" for "." ("1_08" is t = 1.08)
+    key = max(group.keys(), key=lambda k: float(k.replace("_", ".")))
     return np.asarray(group[key])
 
 

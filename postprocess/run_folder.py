@@ -107,6 +107,11 @@ def read_csv(path):
             if all(i < len(r) for r in body)}
 
 
+def h5_time(key):
+    """The time of a DOLFINx XDMF dataset name ("1_08" is t = 1.08)."""
+    return float(key.replace("_", "."))
+
+
 class WallData:
     """Point data of wall.h5 restricted to the wall nodes: x (N, 3) [m] and
     named nodal fields, |vector| for vector fields (WSS, WSS_systole)."""
@@ -121,8 +126,7 @@ class WallData:
             functions = {}
             for name in h5.get("Function", {}):
                 group = h5["Function"][name]
-                times = sorted(group.keys(), key=float)
-                functions[name] = {float(k): np.asarray(group[k]) for k in times}
+                functions[name] = {h5_time(k): np.asarray(group[k]) for k in group}
         self.times = {n: sorted(v) for n, v in functions.items()}
         fields = {}
         for name, by_time in functions.items():

@@ -245,7 +245,15 @@ TEST(StudyRunner, ProgressReadsTheTimeSeries)
   std::ofstream(dir / "time_series.csv")
       << "step,t,sub_iterations\n1,0.005,7\n2,0.01,6\n";
   EXPECT_DOUBLE_EQ(simulated_time(dir), 0.01);
+  // The log is ahead when the CSV is still in the run's buffer.
+  std::ofstream(dir / "run.log")
+      << "time: dt 0.005 s to 1.8 s (360 steps)\nt = 0.0050 s  Newton 5\n"
+         "t = 0.0100 s  Newton 4\nstep 3  t = 0.015 s  sub-iterations 4\n"
+         "solid step 4 (t = 0.015 s, BDF2): Newton 0\n";
+  EXPECT_DOUBLE_EQ(simulated_time(dir), 0.015);
   fs::remove(dir / "time_series.csv");
+  EXPECT_DOUBLE_EQ(simulated_time(dir), 0.015);
+  fs::remove(dir / "run.log");
   EXPECT_EQ(simulated_time(dir), -1);
   EXPECT_EQ(format_duration(45), "45s");
   EXPECT_EQ(format_duration(192), "3m12s");

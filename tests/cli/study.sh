@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `anxfsi study` end to end on real runs: a tiny study (two rigid R2 cases of
-# one and two steps, and a case whose mesh file is garbage) runs two at a
+# one and three steps on a very coarse mesh, and a case whose mesh file is
+# garbage) runs two at a
 # time, reports the failure with its exit code, resumes (complete cases are
 # skipped), reruns a case whose completion marker is gone, lists the states
 # (--dry-run) and writes Slurm scripts (--emit slurm).
@@ -19,14 +20,13 @@ set = ["output.fields=[]", "qoi.wss=false", "qoi.tawss_osi=false"]
 
 [[grid]]
 files = ["$src/cases/R2_rigid.toml"]
+set = ["mesh.sizes.core_size=1.0", "mesh.sizes.bl_first_layer=0.1",
+       "mesh.sizes.bl_total=0.2", "mesh.sizes.solid_layers=1"]
 [grid.vary]
-"time.t_end" = [0.005, 0.01]
+"time.t_end" = [0.005, 0.015]
 
 [[case]]
-file = "$src/cases/R2_rigid.toml"
-name = "garbage_mesh"
-set = ["mesh.family=file", "mesh.file=\"$src/tests/data/garbage.msh\"",
-       "time.t_end=0.005"]
+file = "$src/tests/cli/garbage_mesh.toml"
 
 [slurm]
 partition = "short"
@@ -48,15 +48,16 @@ has() { # has REGEX FILE
   grep -Eq -- "$1" "$2" || { cat "$2"; fail "no /$1/ in $2"; }
 }
 
-one=R2_rigid_t_end-0.005 two=R2_rigid_t_end-0.01
-expect 1 "$work/first.log" "$anxfsi" study "$work/tiny.toml" --progress-interval 5
+one=R2_rigid_t_end-0.005 two=R2_rigid_t_end-0.015
+expect 1 "$work/first.log" "$anxfsi" study "$work/tiny.toml" --progress-interval 0.5
 has "\[done\] $one" "$work/first.log"
 has "\[done\] $two" "$work/first.log"
+has "$two +t = 0.0(05|10) / 0.015 s \((33|67) %\)" "$work/first.log" # progress
 has "\[FAIL\] garbage_mesh: exit code 2 .*garbage.msh" "$work/first.log"
 has "3 cases, 2 succeeded, 0 skipped \(complete\), 1 failed" "$work/first.log"
 has "garbage_mesh +FAILED +2 " "$work/first.log"
 has '^case = "R2_rigid"$' "$out/$two/run_complete"
-[ "$(tail -n +2 "$out/$two/time_series.csv" | wc -l)" = 2 ] || fail "$two: not 2 steps"
+[ "$(tail -n +2 "$out/$two/time_series.csv" | wc -l)" = 3 ] || fail "$two: not 3 steps"
 
 expect 1 "$work/second.log" "$anxfsi" study "$work/tiny.toml"
 has "\[skip\] $one: complete" "$work/second.log"
@@ -79,7 +80,7 @@ for c in "$one" "$two" garbage_mesh; do
   job=$out/slurm/$c.sbatch
   has "^#SBATCH --ntasks=4$" "$job"
   has "^#SBATCH --partition=short$" "$job"
-  has "^'srun' '[^']*anxfsi' 'run' '$src/cases/R2_rigid.toml' '-o' '$out/$c'" "$job"
+  has "^'srun' '[^']*anxfsi' 'run' '$src/(cases|tests/cli)/[a-zA-Z_0-9]+.toml' '-o' '$out/$c'" "$job"
   bash -n "$job" || fail "$job: shell syntax"
 done
 [ "$(grep -c sbatch "$out/slurm/submit_all.sh")" = 3 ] || fail "submit_all.sh: not 3 jobs"

@@ -52,7 +52,10 @@ def wall_nodes(path):
     with h5py.File(path, "r") as h5:
         mesh = list(h5["Mesh"].values())[0]
         x = mesh["geometry"][()]
-        last = lambda name: h5["Function"][name][max(h5["Function"][name], key=float)][()]
+        group = lambda name: h5["Function"][name]
+        # dataset names are times with "_" for "."
+        last = lambda name: group(name)[max(group(name),
+                                            key=lambda k: float(k.replace("_", ".")))][()]
         wss = np.sqrt((last("WSS_systole") ** 2).sum(axis=1))
         tawss, osi = last("TAWSS").ravel(), last("OSI").ravel()
     nodes = {}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <unistd.h>
 
 namespace anxfsi::study
 {
@@ -75,7 +76,18 @@ int study_main(const StudyOptions& options)
     RunnerOptions run;
     run.parallel = s.parallel;
     run.progress_interval = options.progress_interval;
-    run.command = [&](const StudyCase& c) { return run_command(s, c, anxfsi); };
+    // Line-buffered output (coreutils stdbuf, inherited by the MPI ranks),
+    // so that the progress read from run.log is current.
+    const bool stdbuf = access("/usr/bin/stdbuf", X_OK) == 0;
+    run.command = [&](const StudyCase& c)
+    {
+      std::vector<std::string> line;
+      if (stdbuf)
+        line = {"/usr/bin/stdbuf", "-oL", "-eL"};
+      for (std::string& w : run_command(s, c, anxfsi))
+        line.push_back(std::move(w));
+      return line;
+    };
     const auto start = std::chrono::steady_clock::now();
     const std::vector<CaseOutcome> outcomes = run_study(s, run, std::cout);
     print_summary(

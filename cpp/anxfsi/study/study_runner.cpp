@@ -122,22 +122,59 @@ std::string to_string(CaseState s)
   return "?";
 }
 
-double simulated_time(const fs::path& folder)
+namespace
 {
-  std::ifstream in(folder / "time_series.csv");
+/// The last t of time_series.csv (rigid runs start with t, FSI runs with
+/// step,t), or -1.
+double time_series_time(const fs::path& file)
+{
+  std::ifstream in(file);
   std::string header, line, last;
   if (!std::getline(in, header))
     return -1;
   while (std::getline(in, line))
     if (!line.empty())
       last = line;
-  // Rigid runs start with t, FSI runs with step,t.
   std::stringstream names(header), values(last);
   std::string name, value;
   while (std::getline(names, name, ',') && std::getline(values, value, ','))
-    if (name == "t")
+    if (name == "t" && !value.empty())
       return std::strtod(value.c_str(), nullptr);
   return -1;
+}
+
+/// The last "t = <number>" in the tail of a run's log (both runs log one
+/// per step), or -1.
+double log_time(const fs::path& file)
+{
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in)
+    return -1;
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail = std::min<std::streamoff>(size, 16384);
+  std::string text(tail, '\0');
+  in.seekg(size - tail);
+  in.read(text.data(), tail);
+  for (auto at = text.rfind("t = "); at != std::string::npos;
+       at = at > 0 ? text.rfind("t = ", at - 1) : std::string::npos)
+  {
+    char* end = nullptr;
+    const double t = std::strtod(text.c_str() + at + 4, &end);
+    if (end != text.c_str() + at + 4)
+      return t;
+    if (at == 0)
+      break;
+  }
+  return -1;
+}
+} // namespace
+
+double simulated_time(const fs::path& folder)
+{
+  // time_series.csv may be buffered by the run; its log is line-buffered
+  // when the study starts it through stdbuf.
+  return std::max(time_series_time(folder / "time_series.csv"),
+                  log_time(folder / "run.log"));
 }
 
 std::vector<std::string> run_arguments(const StudyCase& c,

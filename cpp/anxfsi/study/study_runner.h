@@ -21,7 +21,8 @@ enum class CaseState
 CaseState case_state(const StudyCase& c);
 std::string to_string(CaseState s);
 
-/// The last time t [s] of <folder>/time_series.csv, or -1 if there is none.
+/// How far the run in `folder` got [s]: the later of the last t of its
+/// time_series.csv and the last "t = ..." of its run.log; -1 if neither.
 double simulated_time(const std::filesystem::path& folder);
 
 /// What happened to one case.

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# How the stored run folders of tests/data/runs were made (rerun it to
+# regenerate them; about a minute on 2 cores plus the FSI steps).
+#   R2_rigid/           a real rigid run: cases/R2_rigid.toml, 3 steps
+#   R2/                 a real FSI run: cases/R2.toml, 3 steps (time_series.csv,
+#                       effective_case.toml, run_complete), plus a SYNTHETIC
+#                       wall.h5/wall.xdmf written by make_fsi_wall.py, because
+#                       the FSI run of this code version writes no wall
+#                       quantities yet (see that script)
+#   pressure_wave_tiny/ a real FSI run: cases/pressure_wave_C.toml on the tiny
+#                       tube, 2 steps with IQN-ILS, time series only
+# Both aneurysm runs use one very coarse mesh (core 1.0 mm, 2-layer 0.2 mm
+# boundary layer, 1 wall layer: 3690 fluid and 1440 solid tetrahedra) and a
+# QoI window shortened to the 3 steps, so Table 2 can be computed from them.
+# Usage: tests/data/runs/make_runs.sh [BUILD_DIR]
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+src=$(cd "$here/../../.." && pwd)
+anxfsi=${1:-$src/build}/bin/anxfsi
+mpirun="mpirun --allow-run-as-root --oversubscribe --bind-to none -n 2"
+export ANXFSI_MESH_CACHE=${ANXFSI_MESH_CACHE:-$src/build/tests/mesh-cache}
+tiny=(--set mesh.sizes.core_size=1.0 --set mesh.sizes.bl_first_layer=0.1
+      --set mesh.sizes.bl_total=0.2 --set mesh.sizes.solid_layers=1)
+short=(--set time.t_end=0.015 --set "qoi.window=[0.0,0.015]"
+       --set "qoi.snapshot_times=[0.01]" --set output.interval=3
+       --set 'qoi.line_probe=[{name="y_axis",start=[0.0,0.0,0.0],end=[0.0,9.6e-3,0.0],points=49,times=[0.01]}]')
+
+rm -rf "$here/R2_rigid" "$here/R2" "$here/pressure_wave_tiny"
+$mpirun "$anxfsi" run "$src/cases/R2_rigid.toml" -o "$here/R2_rigid" "${tiny[@]}" "${short[@]}"
+$mpirun "$anxfsi" run "$src/cases/R2.toml" -o "$here/R2" "${tiny[@]}" "${short[@]}" \
+  --set "output.fields=[]"
+/usr/bin/python3 "$here/make_fsi_wall.py" "$here/R2_rigid" "$here/R2"
+$mpirun "$anxfsi" run "$src/cases/pressure_wave_C.toml" -o "$here/pressure_wave_tiny" \
+  --set mesh.level=tiny --set time.t_end=1e-4 --set coupling.method=iqn_ils \
+  --set "output.fields=[]"
+du -sh "$here"
