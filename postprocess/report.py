@@ -238,17 +238,22 @@ def plot_velocity_profiles(runs, twins, out_dir, written, messages):
 
 def plot_fsi_series(runs, out_dir, written, messages, column, ylabel, scale, name, title,
                     families=("aneurysm",)):
+    """One panel per mesh family (the tube's milliseconds apart from the
+    aneurysm's seconds)."""
     runs = [r for r in runs if r.kind == "fsi" and r.family in families
             and r.series() is not None and column in r.series()]
     if not runs:
         return say(messages, f"{name}: no FSI run with {column}")
-    fig, (a,) = figure()
-    for r in runs:
-        s = r.series()
-        a.plot(s["t"], s[column] * scale, marker="." if len(s["t"]) < 50 else None,
-               label=r.name)
-    a.set(xlabel="t [s]", ylabel=ylabel, title=title)
-    a.legend(fontsize=7)
+    present = [f for f in families if any(r.family == f for r in runs)]
+    fig, axes = figure(len(present))
+    for a, family in zip(axes, present):
+        for r in runs:
+            if r.family == family:
+                s = r.series()
+                a.plot(s["t"], s[column] * scale, marker="." if len(s["t"]) < 50 else None,
+                       label=r.name)
+        a.set(xlabel="t [s]", ylabel=ylabel, title=f"{title} ({family})")
+        a.legend(fontsize=7)
     save(fig, out_dir, name, written)
 
 

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # `anxfsi study` end to end on real runs: a tiny study (two rigid R2 cases of
 # one and three steps on a very coarse mesh, and a case whose mesh file is
-# garbage) runs two at a
-# time, reports the failure with its exit code, resumes (complete cases are
-# skipped), reruns a case whose completion marker is gone, lists the states
-# (--dry-run) and writes Slurm scripts (--emit slurm).
+# garbage) runs two at a time, reports the failure with its exit code and
+# the progress of the running cases, resumes (complete cases are skipped),
+# reruns a case whose completion marker is gone on 2 MPI ranks (the default
+# mpirun launcher), lists the states (--dry-run) and writes Slurm scripts.
 # Usage: study.sh ANXFSI SOURCE_DIR WORK_DIR
 set -u
 anxfsi=$1 src=$2 work=$3
@@ -66,8 +66,10 @@ has "1 of 3 cases to run" "$work/second.log"
 has "\[FAIL\] garbage_mesh: exit code 2" "$work/second.log"
 
 rm "$out/$two/run_complete"
-expect 0 "$work/third.log" "$anxfsi" study "$work/tiny.toml" --only "$two" -j 1
+expect 0 "$work/third.log" "$anxfsi" study "$work/tiny.toml" --only "$two" -j 1 --ranks 2
 has "\[rerun\] $two: incomplete" "$work/third.log"
+has "\[start\] $two \(2 ranks, 3 steps\)" "$work/third.log"
+has '^ranks = 2$' "$out/$two/run_complete" # run through the default mpirun
 has "1 cases, 1 succeeded" "$work/third.log"
 
 expect 0 "$work/list.log" "$anxfsi" study "$work/tiny.toml" --dry-run
