@@ -142,6 +142,26 @@ class Report(unittest.TestCase):
         self.assertIn("| R2 | ", text)
         self.assertIn("| 11.5 |", text)
 
+    def test_a_rigid_run_on_the_same_mesh_is_the_twin(self):
+        # R1-R3 share one rigid run: R1 (here R2's data renamed) pairs with
+        # R2_rigid through their identical [mesh] sections.
+        folder = os.path.join(WORK, "renamed", "R1")
+        shutil.rmtree(folder, ignore_errors=True)
+        shutil.copytree(os.path.join(RUNS, "R2"), folder)
+        path = os.path.join(folder, "effective_case.toml")
+        with open(path) as f:
+            text = f.read()
+        self.assertIn("name = 'R2'", text)
+        with open(path, "w") as f:
+            f.write(text.replace("name = 'R2'", "name = 'R1'"))
+        out = os.path.join(WORK, "renamed_report")
+        code, log = run_report(out, folder, os.path.join(RUNS, "R2_rigid"))
+        self.assertEqual(code, 0, log)
+        r1, r2 = table(out)["R1"], table(self.out)["R2"]
+        self.assertEqual(r1["rigid_twin"], "R2_rigid")
+        self.assertEqual(r1["wss_drop_pct"], r2["wss_drop_pct"])
+        self.assertEqual(r1["paper_wss_drop_pct"], "4.1")
+
     def test_missing_parts_skip_with_a_message(self):
         partial = os.path.join(WORK, "partial")
         shutil.rmtree(partial, ignore_errors=True)

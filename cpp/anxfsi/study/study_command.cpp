@@ -5,6 +5,7 @@
 #include "anxfsi/study/study_runner.h"
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <unistd.h>
 
@@ -49,6 +50,15 @@ void list(const Study& s, const fs::path& anxfsi)
 
 int study_main(const StudyOptions& options)
 {
+  // Under mpirun every rank would run the whole study.
+  for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* n = std::getenv(size); n && std::atoi(n) > 1)
+    {
+      std::cerr << "anxfsi: error: anxfsi study starts its runs as processes "
+                   "of their own: start it without mpirun (ranks per case: "
+                   "[study] ranks or --ranks)\n";
+      return 2;
+    }
   try
   {
     Study s = select(read_study(options.file, options.overrides), options.only);
