@@ -59,7 +59,7 @@ std::vector<fs::path> write_slurm_scripts(const Study& study,
     out << "#SBATCH --output=" << (c.output / "slurm-%j.log").string() << "\n";
     for (const std::string& d : s.directives)
       out << "#SBATCH " << d << "\n";
-    out << "set -euo pipefail\n";
+    out << "set -eo pipefail\n"; // no -u: module scripts use unset names
     for (const std::string& line : s.setup)
       out << line << "\n";
     out << "cd " << quote(fs::current_path().string()) << "\n"
