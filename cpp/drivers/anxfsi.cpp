@@ -2,16 +2,22 @@
 //   anxfsi mesh   generate a member of the benchmark family (or convert a .msh)
 //   anxfsi info   counts, DOFs, tagged measures and quality of a domain
 //   anxfsi run    run a case file
-// Run any of them with --help. Exit codes: 0 success, 1 run failure,
-// 2 bad input (case file, options, mesh), 3 capability not built yet.
+// Run any of them with --help. Exit codes (docs/exit-codes.md): 0 success,
+// 1 run failure, 2 bad input (options, case file, mesh, checkpoint, output
+// folder), 3 capability not built yet, 4 coupling not converged, 5 coupling
+// residual not finite (NaN/Inf).
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
+#include "anxfsi/coupling/coupling_errors.h"
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <dolfinx/common/log.h>
 #include <hdf5.h>
 #include <iostream>
+#include <new>
 #include <petscsys.h>
+#include <thread>
 
 namespace
 {
@@ -122,6 +128,28 @@ int info_command(const std::string& target,
   app::print_domain_summary(std::cout, d);
   return 0;
 }
+/// After a failure: true if every rank failed too (a collective error,
+/// reported once by rank 0), false if the others did not arrive within
+/// 30 s (they wait in some collective call for this rank).
+bool all_ranks_failed()
+{
+  int size;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size == 1)
+    return true;
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  int done = 0;
+  while (!done && std::chrono::steady_clock::now() < deadline)
+  {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (!done)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done;
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -184,7 +212,8 @@ int main(int argc, char** argv)
   }
   catch (const CLI::ParseError& e)
   {
-    return cli.exit(e);
+    // --help is a "parse error" with code 0; every real one is bad input.
+    return cli.exit(e) == 0 ? 0 : 2;
   }
 
   // PETSc after CLI11, so --help needs no MPI; PETSc options come from the
@@ -197,6 +226,7 @@ int main(int argc, char** argv)
     H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
 
   int code = 0;
+  std::string error;
   try
   {
     if (*mesh)
@@ -206,24 +236,49 @@ int main(int argc, char** argv)
     else if (*run)
       code = app::run_case(MPI_COMM_WORLD, run_options);
   }
-  catch (const InputError& e)
+  catch (const InputError& e) // includes config and checkpoint errors
   {
-    if (is_root())
-      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    error = e.what();
     code = 2;
   }
   catch (const app::NotAvailable& e)
   {
-    if (is_root())
-      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    error = e.what();
     code = 3;
+  }
+  catch (const coupling::CouplingNotConverged& e)
+  {
+    error = e.what();
+    code = 4;
+  }
+  catch (const coupling::CouplingResidualNotFinite& e)
+  {
+    error = e.what();
+    code = 5;
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "out of memory";
+    code = 1;
   }
   catch (const std::exception& e)
   {
-    if (is_root())
-      std::cerr << "anxfsi: error: " << e.what() << "\n";
+    error = e.what();
     code = 1;
   }
+  if (code != 0 && !all_ranks_failed())
+  {
+    // The other ranks are stuck in a collective call: report from here and
+    // take them down.
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    std::cerr << "anxfsi: error (rank " << rank << " only): " << error
+              << std::endl;
+    MPI_Abort(MPI_COMM_WORLD, code);
+  }
+  if (code != 0 && is_root())
+    std::cerr << "anxfsi: error: " << (error.empty() ? "unknown" : error)
+              << "\n";
   PetscFinalize();
   return code;
 }

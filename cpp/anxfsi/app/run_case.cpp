@@ -1,6 +1,7 @@
 // Running a case from its file.
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/output_folder.h"
 #include "anxfsi/app/petsc_options.h"
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
@@ -21,6 +22,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
 
   if (options.dry_run)
   {
+    check_output_path(c.output.directory);
     if (rank == 0)
     {
       print_case_plan(std::cout, c);
@@ -29,13 +31,12 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     return 0;
   }
 
+  // Before any mesh is read or solve starts: can the results be written?
+  prepare_output_folder(comm, c.output.directory);
+  write_text_file(comm, c.output.directory / "effective_case.toml",
+                  config::to_toml(c));
   if (rank == 0)
-  {
-    fs::create_directories(c.output.directory);
-    std::ofstream(c.output.directory / "effective_case.toml")
-        << config::to_toml(c);
     print_case_plan(std::cout, c);
-  }
   apply_petsc_options(c);
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain);

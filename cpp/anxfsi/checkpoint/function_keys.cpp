@@ -1,0 +1,143 @@
+// Partition-independent dof names and mesh fingerprints.
+#include "anxfsi/checkpoint/function_keys.h"
+#include "anxfsi/checkpoint/errors.h"
+#include <algorithm>
+#include <array>
+#include <dolfinx/common/IndexMap.h>
+#include <dolfinx/fem/CoordinateElement.h>
+#include <dolfinx/fem/DofMap.h>
+#include <dolfinx/fem/ElementDofLayout.h>
+#include <dolfinx/fem/FiniteElement.h>
+
+namespace anxfsi::checkpoint
+{
+namespace
+{
+/// The local geometry node at each vertex of the reference cell.
+std::vector<int> vertex_nodes(const dolfinx::mesh::Mesh& mesh, int vertices)
+{
+  const dolfinx::fem::ElementDofLayout layout =
+      mesh.geometry().cmap().create_dof_layout();
+  std::vector<int> nodes(vertices);
+  for (int v = 0; v < vertices; ++v)
+    nodes[v] = layout.entity_dofs(0, v).at(0);
+  return nodes;
+}
+} // namespace
+
+FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
+                           bool owned_only)
+{
+  if (!V.component().empty())
+    throw CheckpointError("cannot checkpoint a subspace view: collapse it or "
+                          "store the whole Function");
+  const dolfinx::mesh::Mesh& mesh = *V.mesh();
+  const dolfinx::fem::DofMap& dofmap = *V.dofmap();
+  const dolfinx::fem::ElementDofLayout& layout = dofmap.element_dof_layout();
+  const int tdim = mesh.topology().dim();
+  for (int d = 1; d < tdim; ++d)
+    if (layout.num_entity_dofs(d) > 0)
+      throw CheckpointError("cannot checkpoint element " +
+                            V.element()->signature() +
+                            ": it has dofs on edges or faces (only vertex "
+                            "and cell dofs are supported: P1, DG, mixed)");
+
+  const int bs = dofmap.bs();
+  const std::int32_t owned_blocks = dofmap.index_map->size_local();
+  const int num_vertices =
+      dolfinx::mesh::cell_num_entities(mesh.topology().cell_type(), 0);
+  const std::vector<int> node_at = vertex_nodes(mesh, num_vertices);
+  const auto& x_dofmap = mesh.geometry().dofmap();
+  const std::vector<std::int64_t>& input_index =
+      mesh.geometry().input_global_indices();
+  const std::vector<std::int64_t>& original_cell =
+      mesh.topology().original_cell_index;
+  auto cell_map = mesh.topology().index_map(tdim);
+  const std::int32_t num_cells =
+      cell_map->size_local() + cell_map->num_ghosts();
+
+  FunctionKeys keys;
+  keys.vertices.width = layout.num_entity_dofs(0) * bs;
+  keys.cells.width = layout.num_entity_dofs(tdim) * bs;
+  std::vector<char> seen(
+      dofmap.index_map->size_local() + dofmap.index_map->num_ghosts(), 0);
+  // One row per entity: its dofs must be all owned or all ghosts here.
+  auto add_row = [&](DofRows& rows, std::int64_t key,
+                     std::span<const std::int32_t> cell_dofs,
+                     const std::vector<int>& entity_dofs)
+  {
+    const std::int32_t first = cell_dofs[entity_dofs.front()];
+    if (seen[first] || (owned_only && first >= owned_blocks))
+      return;
+    seen[first] = 1;
+    rows.keys.push_back(key);
+    for (int j : entity_dofs)
+    {
+      const std::int32_t block = cell_dofs[j];
+      if ((block < owned_blocks) != (first < owned_blocks))
+        throw CheckpointError("dofs of one entity have different owners");
+      for (int k = 0; k < bs; ++k)
+        rows.positions.push_back(block * bs + k);
+    }
+  };
+  for (std::int32_t c = 0; c < num_cells; ++c)
+  {
+    auto cell_dofs = dofmap.cell_dofs(c);
+    if (keys.vertices.width > 0)
+    {
+      auto nodes = x_dofmap.links(c);
+      for (int v = 0; v < num_vertices; ++v)
+        add_row(keys.vertices, input_index[nodes[node_at[v]]], cell_dofs,
+                layout.entity_dofs(0, v));
+    }
+    // Ghost cells may lack an original index; their dofs are ghosts, filled
+    // by a forward scatter after reading.
+    if (keys.cells.width > 0 &&
+        c < static_cast<std::int32_t>(original_cell.size()))
+      add_row(keys.cells, original_cell[c], cell_dofs,
+              layout.entity_dofs(tdim, 0));
+  }
+  return keys;
+}
+
+MeshFingerprint mesh_fingerprint(const dolfinx::mesh::Mesh& mesh)
+{
+  const int tdim = mesh.topology().dim();
+  auto cell_map = mesh.topology().index_map(tdim);
+  const std::vector<std::int64_t>& input_index =
+      mesh.geometry().input_global_indices();
+  const std::vector<std::int64_t>& original_cell =
+      mesh.topology().original_cell_index;
+  const auto& x_dofmap = mesh.geometry().dofmap();
+  if (original_cell.size() < static_cast<std::size_t>(cell_map->size_local()))
+    throw CheckpointError("the mesh has no original cell indices");
+
+  std::uint64_t local = 0;
+  std::vector<std::int64_t> nodes;
+  for (std::int32_t c = 0; c < cell_map->size_local(); ++c)
+  {
+    nodes.clear();
+    for (std::int32_t n : x_dofmap.links(c))
+      nodes.push_back(input_index[n]);
+    std::sort(nodes.begin(), nodes.end());
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](std::uint64_t v)
+    {
+      for (int b = 0; b < 8; ++b)
+      {
+        h ^= (v >> (8 * b)) & 0xff;
+        h *= 1099511628211ull;
+      }
+    };
+    mix(original_cell[c]);
+    for (std::int64_t n : nodes)
+      mix(n);
+    local += h;
+  }
+  MeshFingerprint f;
+  MPI_Allreduce(&local, &f.hash, 1, MPI_UINT64_T, MPI_SUM, mesh.comm());
+  f.nodes = mesh.geometry().index_map()->size_global();
+  f.cells = cell_map->size_global();
+  return f;
+}
+} // namespace anxfsi::checkpoint
