@@ -4,6 +4,7 @@
 #   // ctest-labels: long    labels (the default suite excludes "long")
 #   // ctest-timeout: 600    seconds (default 300)
 #   // ctest-libs: anxfsi_fluid   libraries to link (default: anxfsi, all)
+#   // ctest-processors: 2  cores the test keeps busy (default: its ranks)
 find_package(GTest REQUIRED)
 find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
 set(ANXFSI_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe --bind-to none)
@@ -23,6 +24,7 @@ foreach(source ${tests})
   set(labels "")
   set(timeout 300)
   set(libs anxfsi)
+  set(processors 0)
   file(STRINGS ${source} header REGEX "^// ctest-")
   foreach(line ${header})
     if(line MATCHES "^// ctest-ranks:(.*)$")
@@ -31,6 +33,8 @@ foreach(source ${tests})
       separate_arguments(labels UNIX_COMMAND "${CMAKE_MATCH_1}")
     elseif(line MATCHES "^// ctest-timeout: *([0-9]+)")
       set(timeout ${CMAKE_MATCH_1})
+    elseif(line MATCHES "^// ctest-processors: *([0-9]+)")
+      set(processors ${CMAKE_MATCH_1})
     elseif(line MATCHES "^// ctest-libs:(.*)$")
       separate_arguments(libs UNIX_COMMAND "${CMAKE_MATCH_1}")
     endif()
@@ -48,8 +52,12 @@ foreach(source ${tests})
                        $<TARGET_FILE:${name}>
                WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     endif()
+    set(cores ${n})
+    if(processors GREATER n)
+      set(cores ${processors})
+    endif()
     set_tests_properties(${test_name} PROPERTIES TIMEOUT ${timeout}
-                         PROCESSORS ${n} LABELS "${labels};np${n}")
+                         PROCESSORS ${cores} LABELS "${labels};np${n}")
   endforeach()
 endforeach()
 
@@ -78,6 +86,35 @@ add_test(NAME cli_mesh_tube_np2 COMMAND ${expect} 0 "solid mesh: 3696 tetrahedra
 set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
   cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2
+  PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
+# Output folders that cannot take the results are refused before any mesh
+# is read, naming the path: a file, a path under a file, a folder that
+# cannot be created and one that cannot be written (in /proc, since root
+# ignores permission bits), on 1 and 2 ranks.
+set(not_a_folder ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+add_test(NAME cli_output_is_a_file COMMAND ${expect} 2
+         "output folder ${not_a_folder}: exists and is not a folder"
+         ${cli} run ${cases}/R2_rigid.toml -o ${not_a_folder})
+add_test(NAME cli_output_under_a_file_dry_run COMMAND ${expect} 2
+         "output folder ${not_a_folder}/out: ${not_a_folder} is not a folder"
+         ${cli} run ${cases}/R2_rigid.toml --dry-run -o ${not_a_folder}/out)
+add_test(NAME cli_output_not_creatable_np2 COMMAND ${expect} 2
+         "^anxfsi: error: cannot create output folder /proc/anxfsi-out"
+         ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2 ${cli} run
+         ${cases}/R2_rigid.toml -o /proc/anxfsi-out)
+add_test(NAME cli_output_not_writable COMMAND ${expect} 2
+         "cannot write into output folder /proc/self "
+         ${cli} run ${cases}/R2_rigid.toml -o /proc/self)
+add_test(NAME cli_output_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_full.sh
+         ${cli} ${cases}/R2_rigid.toml)
+add_test(NAME cli_unknown_option COMMAND ${expect} 2 "--frobnicate"
+         ${cli} run ${cases}/R2_rigid.toml --frobnicate)
+set_tests_properties(cli_output_not_creatable_np2 PROPERTIES PROCESSORS 2)
+set_tests_properties(cli_output_disk_full PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(cli_output_is_a_file cli_output_under_a_file_dry_run
+  cli_output_not_creatable_np2 cli_output_not_writable cli_output_disk_full
+  cli_unknown_option
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Whole runs from case files, kept short: a rigid and a solid-only case.

@@ -7,8 +7,10 @@
 // folder), 3 capability not built yet, 4 coupling not converged, 5 coupling
 // residual not finite (NaN/Inf).
 #include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/output_folder.h"
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
+#include "anxfsi/checkpoint/hdf5_file.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -122,7 +124,18 @@ int info_command(const std::string& target,
   }
   else
     stem = p.extension() == ".xdmf" ? p.parent_path() / p.stem() : p;
-  Domain d = read_domain(MPI_COMM_WORLD, stem, {}, scale);
+  Domain d;
+  try
+  {
+    d = read_domain(MPI_COMM_WORLD, stem, {}, scale);
+  }
+  catch (const InputError& e)
+  {
+    // A converted or generated domain: the cause is in the source file.
+    if (stem.string() != (p.parent_path() / p.stem()).string() && stem != p)
+      throw InputError(target + ": its mesh is unusable: " + e.what());
+    throw;
+  }
   if (is_root())
     std::cout << "domain " << stem.string() << ".xdmf\n";
   app::print_domain_summary(std::cout, d);
@@ -263,7 +276,12 @@ int main(int argc, char** argv)
   }
   catch (const std::exception& e)
   {
-    error = e.what();
+    // HDF5 writers report only "failed to write"; the reason (e.g. "No
+    // space left on device") is on HDF5's error stack.
+    const std::string reason = checkpoint::hdf5_error_stack();
+    const std::string disk = app::full_output_folder_note();
+    error = e.what() + (reason.empty() ? "" : " (HDF5: " + reason + ")") +
+            (disk.empty() ? "" : ": " + disk);
     code = 1;
   }
   if (code != 0 && !all_ranks_failed())

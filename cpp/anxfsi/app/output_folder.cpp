@@ -67,8 +67,33 @@ void on_root(MPI_Comm comm, F step)
 }
 } // namespace
 
+namespace
+{
+/// The folder of the run in this process, for full_output_folder_note().
+fs::path& prepared_folder()
+{
+  static fs::path folder;
+  return folder;
+}
+
+bool file_system_full(const fs::path& folder)
+{
+  struct statvfs space;
+  return ::statvfs(folder.c_str(), &space) == 0 && space.f_bavail == 0;
+}
+} // namespace
+
+std::string full_output_folder_note()
+{
+  const fs::path& folder = prepared_folder();
+  if (folder.empty() || !file_system_full(folder))
+    return "";
+  return "the file system of output folder " + folder.string() + " is full";
+}
+
 void prepare_output_folder(MPI_Comm comm, const fs::path& folder)
 {
+  prepared_folder() = folder;
   on_root(comm,
           [&]
           {

@@ -19,6 +19,11 @@ void check_output_path(const std::filesystem::path& folder);
 /// every rank throws the same InputError, naming the path and the reason.
 void prepare_output_folder(MPI_Comm comm, const std::filesystem::path& folder);
 
+/// If the file system of the folder last prepared by prepare_output_folder
+/// in this process is full: a sentence saying so (for the message of a run
+/// whose writer failed), else "". Local.
+std::string full_output_folder_note();
+
 /// Write a small text file from rank 0 (the effective configuration).
 /// Collective: every rank throws the same InputError if it fails.
 void write_text_file(MPI_Comm comm, const std::filesystem::path& file,

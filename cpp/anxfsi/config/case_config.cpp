@@ -26,6 +26,89 @@ const std::vector<std::string> output_fields{
     "velocity", "pressure", "displacement", "mesh_displacement",
     "wss",      "tawss",    "osi",          "solid_pressure"};
 
+/// Keys deeper than this are refused before toml++ sees them: it builds
+/// and destroys nested tables recursively, and a header like [x.x.x...]
+/// with some 50,000 parts overflows the stack. Our deepest key has 4.
+constexpr int max_key_parts = 64;
+
+/// The line of the first key (dotted key or table header) with more than
+/// max_key_parts parts, or 0. A small scanner of TOML's lexical structure:
+/// strings and comments are skipped, values are told from keys by '=' and
+/// by bracket depth, so dots in numbers are not counted.
+int line_of_deep_key(const std::string& text)
+{
+  int line = 1, parts = 1;
+  bool key = true;           // in a key (or a table header)
+  std::vector<char> nesting; // open '[' / '{' of values
+  for (std::size_t i = 0; i < text.size(); ++i)
+  {
+    const char c = text[i];
+    if (c == '\n')
+    {
+      ++line;
+      if (nesting.empty())
+      {
+        key = true;
+        parts = 1;
+      }
+      continue;
+    }
+    if (c == '#')
+    {
+      while (i + 1 < text.size() && text[i + 1] != '\n')
+        ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'')
+    {
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      std::size_t j = i + close.size();
+      while (j < text.size() && text.compare(j, close.size(), close) != 0)
+      {
+        if (c == '"' && text[j] == '\\')
+          ++j; // an escape in a basic string
+        else if (text[j] == '\n')
+        {
+          if (!multi)
+            break; // unterminated: toml++ reports it
+          ++line;
+        }
+        ++j;
+      }
+      i = std::min(j + close.size(), text.size()) - 1;
+      continue;
+    }
+    if (key)
+    {
+      if (c == '.' && ++parts > max_key_parts)
+        return line;
+      if (c == '=')
+        key = false;
+      else if (c == ']' && nesting.empty())
+        parts = 1; // end of a table header
+      continue;
+    }
+    if (c == '[' || c == '{')
+    {
+      nesting.push_back(c);
+      if (c == '{')
+      {
+        key = true; // an inline table starts with a key
+        parts = 1;
+      }
+    }
+    else if ((c == ']' || c == '}') && !nesting.empty())
+      nesting.pop_back();
+    else if (c == ',' && !nesting.empty() && nesting.back() == '{')
+    {
+      key = true;
+      parts = 1;
+    }
+  }
+  return 0;
+}
+
 /// Apply one "a.b.c=value" override to the parsed tree.
 void apply_override(toml::table& root, const std::string& text)
 {
@@ -38,6 +121,9 @@ void apply_override(toml::table& root, const std::string& text)
   // The value in TOML syntax (1e-3, true, [1, 2], "x"); a bare word that is
   // not TOML is taken as a string, so --set mesh.level=medium works.
   toml::table holder;
+  if (line_of_deep_key("v = " + value))
+    throw ConfigError("--set " + path + ": a value with keys of more than " +
+                      std::to_string(max_key_parts) + " parts");
   try
   {
     holder = toml::parse("v = " + value, "--set " + text);
@@ -58,6 +144,11 @@ void apply_override(toml::table& root, const std::string& text)
       throw ConfigError("--set " + text + ": empty key in '" + path + "'");
     keys.push_back(part);
   }
+  if (keys.size() > static_cast<std::size_t>(max_key_parts))
+    throw ConfigError("--set " + path.substr(0, 40) +
+                      "...: a key with more "
+                      "than " +
+                      std::to_string(max_key_parts) + " parts");
   for (std::size_t i = 0; i + 1 < keys.size(); ++i)
   {
     done += (done.empty() ? "" : ".") + keys[i];
@@ -504,6 +595,10 @@ namespace
 {
 toml::table parse_toml(const std::string& text, const std::string& name)
 {
+  if (int line = line_of_deep_key(text))
+    throw ConfigError(name + ":" + std::to_string(line) +
+                      ": a key with more than " +
+                      std::to_string(max_key_parts) + " parts");
   try
   {
     return toml::parse(text, name);
@@ -531,6 +626,34 @@ void merge_into(toml::table& base, const toml::table& child)
   }
 }
 
+/// Longest [case] extends chain accepted (ours have 3 files).
+constexpr std::size_t max_extends_depth = 32;
+
+/// The text of a case file. Only regular files of sane size: a device such
+/// as /dev/zero would be read forever. `where` prefixes the messages.
+std::string read_case_text(const fs::path& file, const std::string& where)
+{
+  std::error_code error;
+  const fs::file_status status = fs::status(file, error);
+  if (status.type() == fs::file_type::not_found)
+    throw ConfigError(where + "cannot open " + file.string() +
+                      " (no such file)");
+  if (status.type() == fs::file_type::directory)
+    throw ConfigError(where + file.string() + " is a folder, not a file");
+  if (status.type() != fs::file_type::regular)
+    throw ConfigError(where + file.string() + " is not a regular file");
+  constexpr std::uintmax_t max_bytes = 16 << 20;
+  if (fs::file_size(file, error) > max_bytes)
+    throw ConfigError(where + file.string() +
+                      " is larger than 16 MB: not a case file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw ConfigError(where + "cannot open " + file.string());
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 /// Resolve `[case] extends = "base.toml"` chains (relative to the file that
 /// names them): the base is read first and the file's own values win.
 toml::table resolve_extends(toml::table root, const fs::path& base_dir,
@@ -551,14 +674,13 @@ toml::table resolve_extends(toml::table root, const fs::path& base_dir,
   for (auto& seen : chain)
     if (fs::exists(file) && fs::equivalent(seen, file))
       throw ConfigError(where + "circular extends through " + file.string());
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError(where + "cannot open " + file.string());
-  std::stringstream text;
-  text << in.rdbuf();
+  if (chain.size() >= max_extends_depth)
+    throw ConfigError(where + "more than " + std::to_string(max_extends_depth) +
+                      " files in the extends chain");
   chain.push_back(file);
-  toml::table base = resolve_extends(parse_toml(text.str(), file.string()),
-                                     file.parent_path(), chain);
+  toml::table base =
+      resolve_extends(parse_toml(read_case_text(file, where), file.string()),
+                      file.parent_path(), chain);
   root["case"].as_table()->erase("extends");
   merge_into(base, root);
   return base;
@@ -578,12 +700,8 @@ Case parse_case_text(const std::string& text, const std::string& name,
 
 Case parse_case(const fs::path& file, const std::vector<std::string>& overrides)
 {
-  std::ifstream in(file);
-  if (!in)
-    throw ConfigError(file.string() + ": cannot open the case file");
-  std::stringstream text;
-  text << in.rdbuf();
-  Case c = parse_case_text(text.str(), file.string(), overrides,
+  const std::string text = read_case_text(file, file.string() + ": ");
+  Case c = parse_case_text(text, file.string(), overrides,
                            file.has_parent_path() ? file.parent_path()
                                                   : fs::path("."));
   c.file = file;

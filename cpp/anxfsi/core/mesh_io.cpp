@@ -4,10 +4,15 @@
 #include "anxfsi/core/mesh_io.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/tags.h"
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/io/XDMFFile.h>
 #include <fstream>
 #include <hdf5.h>
+#include <memory>
+#include <pugixml.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
@@ -104,6 +109,267 @@ fs::path with_suffix(const fs::path& stem, const std::string& suffix)
 {
   return fs::path(stem.string() + suffix);
 }
+
+//-----------------------------------------------------------------------------
+// Checking a domain file before DOLFINx reads it. DOLFINx trusts the file:
+// node indices out of range, garbage from a damaged HDF5 file or a grid
+// without cells make it hang, crash or corrupt memory. So rank 0 first reads
+// what the XDMF grids point to and checks shapes, types and values.
+
+/// An HDF5 handle closed on scope exit.
+struct H5Closer
+{
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5Closer()
+  {
+    if (id >= 0)
+      close(id);
+  }
+};
+
+/// One <DataItem>: its stated dimensions and the HDF5 dataset it names.
+struct DataItem
+{
+  std::vector<std::int64_t> dims;
+  fs::path h5;
+  std::string dataset;
+};
+
+class DomainChecker
+{
+public:
+  explicit DomainChecker(const fs::path& xdmf) : _xdmf(xdmf)
+  {
+    const pugi::xml_parse_result r = _doc.load_file(xdmf.c_str());
+    if (!r)
+      fail("not a readable XDMF file (" + std::string(r.description()) + ")");
+  }
+
+  /// The number of geometry nodes of grid `name`, after checking its
+  /// tetrahedra, coordinates and its cell and facet tag grids.
+  std::int64_t check_part(const std::string& name)
+  {
+    pugi::xml_node grid = find_grid(name);
+    const std::string where = "grid '" + name + "'";
+    const DataItem x = item(grid.child("Geometry"), where + " geometry");
+    if (x.dims.size() != 2 || x.dims[1] != 3)
+      fail(where + ": geometry must have 3 columns");
+    const std::vector<double> coordinates = read<double>(x, where);
+    for (std::size_t i = 0; i < coordinates.size(); ++i)
+      if (!std::isfinite(coordinates[i]))
+        fail(where + ": node " + std::to_string(i / 3) +
+             " has a non-finite coordinate");
+    const std::int64_t nodes = x.dims[0];
+    const std::int64_t cells =
+        check_topology(grid, where, "Tetrahedron", 4, nodes);
+    if (cells == 0)
+      fail(where + " has no cells");
+    for (auto [suffix, type, columns] : {std::tuple{"_cells", "Tetrahedron", 4},
+                                         std::tuple{"_facets", "Triangle", 3}})
+    {
+      const std::string tags = name + suffix;
+      pugi::xml_node g = find_grid(tags);
+      const std::int64_t n =
+          check_topology(g, "grid '" + tags + "'", type, columns, nodes);
+      const DataItem values =
+          item(g.child("Attribute"), "grid '" + tags + "' values");
+      if (values.dims.empty() || values.dims[0] != n ||
+          (values.dims.size() == 2 && values.dims[1] != 1) ||
+          values.dims.size() > 2)
+        fail("grid '" + tags + "': needs one tag value per entity");
+      read<std::int64_t>(values, "grid '" + tags + "'");
+    }
+    return nodes;
+  }
+
+private:
+  [[noreturn]] void fail(const std::string& what) const
+  {
+    throw InputError(_xdmf.string() + ": " + what);
+  }
+
+  pugi::xml_node find_grid(const std::string& name) const
+  {
+    for (pugi::xml_node g : _doc.child("Xdmf").child("Domain").children("Grid"))
+      if (name == g.attribute("Name").value())
+        return g;
+    fail("no grid '" + name + "'");
+  }
+
+  /// Rows of the topology of `grid` (checked: type, shape, node indices).
+  std::int64_t check_topology(pugi::xml_node grid, const std::string& where,
+                              const std::string& type, std::int64_t columns,
+                              std::int64_t nodes)
+  {
+    pugi::xml_node t = grid.child("Topology");
+    if (type != t.attribute("TopologyType").value())
+      fail(where + ": expected TopologyType \"" + type + "\"");
+    const DataItem d = item(t, where + " topology");
+    if (d.dims.size() != 2 || d.dims[1] != columns)
+      fail(where + ": topology must have " + std::to_string(columns) +
+           " columns");
+    const std::vector<std::int64_t> v = read<std::int64_t>(d, where);
+    for (std::size_t i = 0; i < v.size(); ++i)
+    {
+      const std::string entity =
+          where + ": entity " + std::to_string(i / columns);
+      if (v[i] < 0 || v[i] >= nodes)
+        fail(entity + " references node " + std::to_string(v[i]) +
+             ", the mesh has " + std::to_string(nodes) + " nodes");
+      // A repeated node (e.g. a zeroed block) breaks DOLFINx's topology.
+      for (std::size_t j = i - i % columns; j < i; ++j)
+        if (v[j] == v[i])
+          fail(entity + " uses node " + std::to_string(v[i]) + " twice");
+    }
+    if (type == "Tetrahedron")
+    {
+      // DOLFINx refuses duplicate cells deep inside; name them here.
+      std::vector<std::array<std::int64_t, 4>> cells(d.dims[0]);
+      for (std::size_t c = 0; c < cells.size(); ++c)
+      {
+        std::copy_n(v.begin() + 4 * c, 4, cells[c].begin());
+        std::sort(cells[c].begin(), cells[c].end());
+      }
+      std::sort(cells.begin(), cells.end());
+      if (std::adjacent_find(cells.begin(), cells.end()) != cells.end())
+        fail(where + ": two cells have the same nodes");
+    }
+    return d.dims[0];
+  }
+
+  DataItem item(pugi::xml_node parent, const std::string& where) const
+  {
+    pugi::xml_node d = parent.child("DataItem");
+    if (!d)
+      fail(where + ": missing");
+    if (std::string(d.attribute("Format").value()) != "HDF")
+      fail(where + ": only HDF data items are supported");
+    DataItem out;
+    std::istringstream dims(d.attribute("Dimensions").value());
+    for (std::string word; dims >> word;)
+    {
+      char* end = nullptr;
+      const long long n = std::strtoll(word.c_str(), &end, 10);
+      if (*end != '\0' || n < 0)
+        fail(where + ": bad Dimensions \"" + d.attribute("Dimensions").value() +
+             "\"");
+      out.dims.push_back(n);
+    }
+    std::string text = d.text().get();
+    text.erase(0, text.find_first_not_of(" \t\r\n"));
+    text.erase(text.find_last_not_of(" \t\r\n") + 1);
+    const auto colon = text.rfind(':');
+    if (colon == std::string::npos || colon == 0)
+      fail(where + ": expected FILE.h5:/dataset, got \"" + text + "\"");
+    out.h5 = text.substr(0, colon);
+    if (out.h5.is_relative())
+      out.h5 = _xdmf.parent_path() / out.h5;
+    out.dataset = text.substr(colon + 1);
+    return out;
+  }
+
+  /// The whole dataset, after checking it exists with the stated shape and
+  /// a matching element class.
+  template <typename T>
+  std::vector<T> read(const DataItem& d, const std::string& where)
+  {
+    hid_t file = open(d.h5, where);
+    // H5Dopen needs every parent group to exist.
+    for (std::size_t at = d.dataset.find('/', 1);;
+         at = d.dataset.find('/', at + 1))
+    {
+      const std::string prefix = d.dataset.substr(0, at);
+      if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0)
+        fail(where + ": " + d.h5.filename().string() + " has no dataset " +
+             d.dataset);
+      if (at == std::string::npos)
+        break;
+    }
+    H5Closer set{H5Dopen2(file, d.dataset.c_str(), H5P_DEFAULT), H5Dclose};
+    H5Closer space{set.id < 0 ? -1 : H5Dget_space(set.id), H5Sclose};
+    H5Closer type{set.id < 0 ? -1 : H5Dget_type(set.id), H5Tclose};
+    if (set.id < 0 || space.id < 0 || type.id < 0)
+      fail(where + ": cannot open dataset " + d.dataset + " of " +
+           d.h5.filename().string());
+    const int rank = H5Sget_simple_extent_ndims(space.id);
+    std::vector<hsize_t> dims(std::max(rank, 0));
+    H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+    bool same = rank >= 1 && static_cast<std::size_t>(rank) == d.dims.size();
+    for (std::size_t i = 0; same && i < dims.size(); ++i)
+      same = static_cast<std::int64_t>(dims[i]) == d.dims[i];
+    if (!same)
+      fail(where + ": dataset " + d.dataset +
+           " does not have the shape the XDMF file states");
+    const H5T_class_t cls = H5Tget_class(type.id);
+    if (cls != (std::is_same_v<T, double> ? H5T_FLOAT : H5T_INTEGER))
+      fail(where + ": dataset " + d.dataset + " has the wrong element type");
+    std::size_t count = 1;
+    for (hsize_t n : dims)
+      count *= n;
+    std::vector<T> values(count);
+    if (count > 0 && H5Dread(set.id,
+                             std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE
+                                                       : H5T_NATIVE_INT64,
+                             H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+      fail(where + ": cannot read dataset " + d.dataset + " of " +
+           d.h5.filename().string() + " (truncated or corrupt)");
+    return values;
+  }
+
+  hid_t open(const fs::path& h5, const std::string& where)
+  {
+    const std::string key = fs::absolute(h5).lexically_normal().string();
+    auto it = _files.find(key);
+    if (it != _files.end())
+      return it->second->id;
+    if (!fs::is_regular_file(h5))
+      fail(where + ": HDF5 file " + h5.string() + " does not exist");
+    const hid_t id = H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0)
+      fail(where + ": " + h5.string() +
+           " is not a readable HDF5 file (truncated or corrupt)");
+    _files[key].reset(new H5Closer{id, H5Fclose});
+    return id;
+  }
+
+  fs::path _xdmf;
+  pugi::xml_document _doc;
+  std::map<std::string, std::unique_ptr<H5Closer>> _files;
+};
+
+/// Check the parts of a domain on rank 0; every rank throws the same
+/// InputError if the file is unfit.
+void check_domain_file(MPI_Comm comm, const fs::path& xdmf,
+                       std::int64_t interface_nodes, DomainParts parts)
+{
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  std::string error;
+  if (rank == 0)
+  {
+    try
+    {
+      DomainChecker checker(xdmf);
+      for (auto [wanted, name] :
+           {std::pair{parts.fluid, "fluid"}, std::pair{parts.solid, "solid"}})
+        if (wanted && checker.check_part(name) < interface_nodes)
+          throw InputError(xdmf.string() + ": the " + name + " mesh has " +
+                           "fewer nodes than the interface (" +
+                           std::to_string(interface_nodes) + ")");
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  }
+  int length = error.size();
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  error.resize(length);
+  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  if (!error.empty())
+    throw InputError(error);
+}
 } // namespace
 
 void write_domain(const fs::path& stem, const DomainMeshes& domain)
@@ -182,6 +448,10 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   {
     throw InputError(side.string() + ": " + e.what());
   }
+
+  if (parts.solid && domain.num_interface_nodes == 0)
+    throw InputError(xdmf.string() + " has no solid mesh");
+  check_domain_file(comm, xdmf, domain.num_interface_nodes, parts);
 
   std::unique_ptr<dolfinx::io::XDMFFile> opened;
   try
