@@ -6,8 +6,12 @@ if(NOT sources)
   add_library(anxfsi_meshing INTERFACE)
   return()
 endif()
+# TetGen fills the cores of the layered meshes (meshing/core_fill.h); it is
+# loaded at run time (dlopen), so only its header is needed here.
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 add_library(anxfsi_meshing STATIC ${sources})
 target_include_directories(anxfsi_meshing PUBLIC ${CMAKE_SOURCE_DIR}
-                                                 ${CMAKE_SOURCE_DIR}/cpp ${GMSH_INCLUDE_DIR})
-target_link_libraries(anxfsi_meshing PUBLIC ${GMSH_LIBRARY})
+                                                 ${CMAKE_SOURCE_DIR}/cpp ${GMSH_INCLUDE_DIR}
+                                                 ${TETGEN_INCLUDE_DIR})
+target_link_libraries(anxfsi_meshing PUBLIC ${GMSH_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_options(anxfsi_meshing PRIVATE ${ANXFSI_WARNINGS})

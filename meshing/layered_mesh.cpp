@@ -3,6 +3,7 @@
 #include "meshing/layered_mesh.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
+#include "meshing/core_fill.h"
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -371,10 +372,11 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     core_surfaces.push_back(s);
   for (int loop : loops)
     core_surfaces.push_back(gmsh::model::geo::addPlaneSurface({loop}));
-  const int core = gmsh::model::geo::addVolume(
-      {gmsh::model::geo::addSurfaceLoop(core_surfaces)});
   gmsh::model::geo::synchronize();
 
+  // gmsh meshes the layers (extrusion) and the core's boundary; the core
+  // itself is filled by fill_closed_surface, whose result, unlike that of
+  // gmsh's 3D mesher, does not depend on heap addresses.
   gmsh::option::setNumber("Mesh.MeshSizeMax", layers.core_size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
   gmsh::model::mesh::generate(3);
@@ -392,6 +394,16 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
 
   TetMesh mesh;
   std::vector<std::int64_t> index(max_tag + 1, -1);
+  auto mesh_node = [&](std::size_t tag)
+  {
+    if (index[tag] < 0)
+    {
+      index[tag] = mesh.num_nodes();
+      for (int k = 0; k < 3; ++k)
+        mesh.x.push_back(coords[3 * position[tag] + k]);
+    }
+    return index[tag];
+  };
   std::vector<char> solid;
   auto add_volume = [&](int volume, bool is_solid)
   {
@@ -408,15 +420,7 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
                                  std::to_string(volume));
       }
       for (std::size_t t : element_nodes[i])
-      {
-        if (index[t] < 0)
-        {
-          index[t] = mesh.num_nodes();
-          for (int k = 0; k < 3; ++k)
-            mesh.x.push_back(coords[3 * position[t] + k]);
-        }
-        mesh.cells.push_back(index[t]);
-      }
+        mesh.cells.push_back(mesh_node(t));
       solid.insert(solid.end(), element_nodes[i].size() / 4, is_solid);
     }
   };
@@ -426,8 +430,45 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   for (auto [d, v] : fluid_out)
     if (d == 3)
       add_volume(v, false);
-  add_volume(core, false);
+
+  // The core: its boundary triangles, with the nodes numbered in order of
+  // first use, and TetGen's fill.
+  std::vector<std::size_t> core_tags;
+  std::vector<std::int64_t> core_triangles;
+  {
+    std::vector<std::int64_t> local(max_tag + 1, -1);
+    for (int s : core_surfaces)
+    {
+      std::vector<std::size_t> element_tags, element_nodes;
+      gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, s);
+      for (std::size_t t : element_nodes)
+      {
+        if (local[t] < 0)
+        {
+          local[t] = core_tags.size();
+          core_tags.push_back(t);
+        }
+        core_triangles.push_back(local[t]);
+      }
+    }
+  }
   gmsh::model::remove();
+  std::vector<double> core_x;
+  for (std::size_t t : core_tags)
+    for (int k = 0; k < 3; ++k)
+      core_x.push_back(coords[3 * position[t] + k]);
+  const CoreFill fill =
+      fill_closed_surface(core_x, core_triangles, layers.core_size);
+  for (std::size_t t : core_tags)
+    mesh_node(t);
+  const std::int64_t first_interior = mesh.num_nodes();
+  mesh.x.insert(mesh.x.end(), fill.interior_x.begin(), fill.interior_x.end());
+  const auto num_core_nodes = static_cast<std::int64_t>(core_tags.size());
+  for (std::int64_t v : fill.cells)
+    mesh.cells.push_back(v < num_core_nodes
+                             ? mesh_node(core_tags[v])
+                             : first_interior + v - num_core_nodes);
+  solid.insert(solid.end(), fill.cells.size() / 4, false);
 
   const std::int64_t num_cells = mesh.num_cells();
   if (mesh.num_nodes() >= std::numeric_limits<std::int32_t>::max() ||

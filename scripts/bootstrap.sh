@@ -15,7 +15,7 @@ jobs=${ANXFSI_JOBS:-$(nproc)}
 packages=(
   build-essential cmake pkg-config git
   fenicsx libdolfinx-dev python3-ffcx python3-ufl python3-basix python3-numpy
-  gmsh libgmsh-dev
+  gmsh libgmsh-dev libtet1.5-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev
   openmpi-bin python3-matplotlib python3-h5py
 )
