@@ -76,8 +76,11 @@ add_test(NAME cli_mesh_tube_np2 COMMAND ${expect} 0 "solid mesh: 3696 tetrahedra
          ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2 ${cli} mesh --family tube
          --level tiny -o ${CMAKE_CURRENT_BINARY_DIR}/cli/tube_tiny)
 set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
+# Two processes generate bit-identical meshes (restarts, stored values).
+add_test(NAME cli_mesh_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
+         ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible --family tube --level tiny)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
-  cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2
+  cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Whole runs from case files, kept short: a rigid and a solid-only case.

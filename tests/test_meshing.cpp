@@ -1,8 +1,8 @@
 // ctest-ranks: 1
 // ctest-libs: anxfsi_meshing
 // Meshing library: the benchmark geometries against their analytic
-// measures, tags, boundary closure and element shape; .msh round trip;
-// STL dome substitution.
+// measures, tags, boundary closure and element shape; bit-identical
+// regeneration; .msh round trip; STL dome substitution.
 #include "anxfsi/core/tags.h"
 #include "meshing/benchmark_family.h"
 #include "meshing/domes.h"
@@ -452,6 +452,44 @@ TEST(Meshing, FluidTubeRefinesCleanly)
   // Volume error of inscribed polygons: second order.
   EXPECT_GT(std::log2(errors[0] / errors[1]), 1.6);
   EXPECT_GT(std::log2(errors[1] / errors[2]), 1.6);
+}
+
+// The first index where two arrays differ, or -1 (gtest would print whole
+// meshes).
+template <class T>
+std::int64_t first_difference(const std::vector<T>& a, const std::vector<T>& b)
+{
+  if (a.size() != b.size())
+    return std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i])
+      return i;
+  return -1;
+}
+
+void expect_identical(const TetMesh& a, const TetMesh& b)
+{
+  EXPECT_EQ(first_difference(a.x, b.x), -1) << "coordinates";
+  EXPECT_EQ(first_difference(a.cells, b.cells), -1) << "cells";
+  EXPECT_EQ(first_difference(a.cell_tags, b.cell_tags), -1) << "cell tags";
+  EXPECT_EQ(first_difference(a.facets, b.facets), -1) << "facets";
+  EXPECT_EQ(first_difference(a.facet_tags, b.facet_tags), -1) << "facet tags";
+}
+
+// Restarts and stored-value regression tests need the same mesh for the same
+// parameters. gmsh 4.8's 3D mesher failed this (its result depended on heap
+// addresses: the second generation in a process differed from the first),
+// hence the TetGen core; every other stage must stay reproducible too.
+TEST(Meshing, RegenerationIsBitIdentical)
+{
+  const TetMesh tube = mesh_tube({}, tube_sizes("tiny"));
+  expect_identical(tube, mesh_tube({}, tube_sizes("tiny")));
+  const TetMesh aneurysm = mesh_aneurysm({}, aneurysm_sizes("coarse"));
+  expect_identical(aneurysm, mesh_aneurysm({}, aneurysm_sizes("coarse")));
+  std::cout << "  tube tiny: " << tube.num_nodes() << " nodes, "
+            << tube.num_cells()
+            << " cells; aneurysm coarse: " << aneurysm.num_nodes() << " nodes, "
+            << aneurysm.num_cells() << " cells, each generated twice\n";
 }
 
 TEST(Meshing, GmshFileRoundTripAndMissingGroup)
