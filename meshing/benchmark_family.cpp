@@ -140,6 +140,7 @@ TetMesh tube(const TubeGeometry& geometry, const MeshSizes& sizes,
   LumenSurface wall =
       lumen_surface_from_model(wall_surfaces(2, {0, geometry.length}));
   gmsh::model::remove();
+  canonical_order(wall);
   orient_outward(wall, {0, 0, 1});
 
   const double section = 1.5 * (geometry.radius + geometry.wall);
@@ -246,12 +247,18 @@ TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
   gmsh::model::mesh::generate(2);
   LumenSurface wall = lumen_surface_from_model(wall_surfaces(1, {0}));
   gmsh::model::remove();
+  canonical_order(wall);
   // The facet edges of an STL dome constrain the OCC surface mesh (slivers
   // along the neck polyline): remesh, keeping only the sharp neck (the
   // facets of a reasonable STL meet at far less than 30 degrees).
   if (stl_dome)
   {
     wall = remesh_surface(wall, sizes.core_size, 30);
+    // Not reproducible: gmsh returns the remeshed nodes in an order that
+    // changes from run to run (and a second remeshing in one process moves
+    // some by ~1e-12); putting them in canonical_order makes the boundary
+    // layer extrusion fail at the section rims, so STL-dome meshes still
+    // vary between runs.
     if (g.neck_fillet > 0)
       round_sharp_edges(wall, 30, g.neck_fillet);
   }

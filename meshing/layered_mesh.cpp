@@ -114,6 +114,43 @@ LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags)
   return wall;
 }
 
+void canonical_order(LumenSurface& surface)
+{
+  const std::size_t num_nodes = surface.x.size() / 3;
+  for (double& c : surface.x)
+    c += 0.0; // -0 -> +0, so that equal coordinates compare and hash equal
+  std::vector<std::int64_t> order(num_nodes);
+  for (std::size_t i = 0; i < num_nodes; ++i)
+    order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::int64_t a, std::int64_t b)
+            { return node(surface.x, a) < node(surface.x, b); });
+  std::vector<std::int64_t> new_index(num_nodes);
+  std::vector<double> x(surface.x.size());
+  for (std::size_t i = 0; i < num_nodes; ++i)
+  {
+    if (i > 0 && node(surface.x, order[i]) == node(surface.x, order[i - 1]))
+      throw std::runtime_error("surface has two nodes at one point");
+    new_index[order[i]] = i;
+    std::copy_n(surface.x.begin() + 3 * order[i], 3, x.begin() + 3 * i);
+  }
+  std::vector<std::array<std::int64_t, 3>> triangles(surface.triangles.size() /
+                                                     3);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    auto& tri = triangles[t];
+    for (int k = 0; k < 3; ++k)
+      tri[k] = new_index[surface.triangles[3 * t + k]];
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()),
+                tri.end());
+  }
+  std::sort(triangles.begin(), triangles.end());
+  surface.x = std::move(x);
+  surface.triangles.clear();
+  for (auto& tri : triangles)
+    surface.triangles.insert(surface.triangles.end(), tri.begin(), tri.end());
+}
+
 void orient_outward(LumenSurface& wall, const Point& cut_axis)
 {
   auto& tri = wall.triangles;

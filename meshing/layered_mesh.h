@@ -60,6 +60,15 @@ std::vector<double> geometric_layers(double first, double total, double growth);
 /// model (already meshed in 2D), with shared nodes merged.
 LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags);
 
+/// Renumber the nodes of `surface` in lexicographic order of their
+/// coordinates and its triangles in order of their nodes (each rotated to
+/// start at its smallest node, so orientations are kept); -0 becomes +0.
+/// The result depends only on the set of triangles, not on their order:
+/// OpenCASCADE numbers the faces of a boolean result in an order that can
+/// change from run to run, and with them gmsh's surface nodes.
+/// @throws std::runtime_error if two nodes have the same coordinates
+void canonical_order(LumenSurface& surface);
+
 /// Remesh a triangulated surface with triangles of size `h`, keeping its
 /// open boundaries and its feature edges (dihedral angle above
 /// `feature_angle_deg`) as curves. Used for faceted input (STL domes) whose
