@@ -140,7 +140,6 @@ TetMesh tube(const TubeGeometry& geometry, const MeshSizes& sizes,
   LumenSurface wall =
       lumen_surface_from_model(wall_surfaces(2, {0, geometry.length}));
   gmsh::model::remove();
-  canonical_order(wall);
   orient_outward(wall, {0, 0, 1});
 
   const double section = 1.5 * (geometry.radius + geometry.wall);
@@ -247,7 +246,12 @@ TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
   gmsh::model::mesh::generate(2);
   LumenSurface wall = lumen_surface_from_model(wall_surfaces(1, {0}));
   gmsh::model::remove();
-  canonical_order(wall);
+  // OpenCASCADE numbers the faces of a fused faceted dome differently from
+  // run to run (not those of the sphere). The extrusion below depends on
+  // the node order (reordering the tube's surface makes its section rims
+  // fail), so only this case is reordered.
+  if (stl_dome)
+    canonical_order(wall);
   // The facet edges of an STL dome constrain the OCC surface mesh (slivers
   // along the neck polyline): remesh, keeping only the sharp neck (the
   // facets of a reasonable STL meet at far less than 30 degrees).

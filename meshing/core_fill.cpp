@@ -70,11 +70,13 @@ CoreFill fill_closed_surface(const std::vector<double>& x,
   // p: the input is a surface; Y: add no nodes on it; q: radius-edge ratio
   // <= 1.4 and dihedral angles >= 12 degrees; o/150: optimise towards
   // dihedral angles <= 150 degrees; a: volume bound, see below; z: 0-based
-  // numbering; Q: quiet. The bound is 4 volumes of the regular tetrahedron
-  // of edge `size`: TetGen's cells stay well below the bound, and this
-  // factor gives the tube level C core the cell count of gmsh's Delaunay
-  // mesh of the same size (fluid 178.6k vs 178.0k cells; paper ~176k).
-  const double max_volume = 4 * size * size * size / (6 * std::sqrt(2.0));
+  // numbering; Q: quiet. The bound is 2 volumes of the regular tetrahedron
+  // of edge `size` (edge 1.26 size); TetGen's cells stay well below it. With
+  // 4 the tube level C fluid mesh had gmsh's cell count (178.6k vs 178.0k)
+  // but the fluid-only tubes of the Poiseuille and Womersley tests were
+  // coarser than gmsh's and missed their bounds; 2 passes them and gives
+  // tube C 209.6k fluid cells (paper ~176k).
+  const double max_volume = 2 * size * size * size / (6 * std::sqrt(2.0));
   char switches[64];
   std::snprintf(switches, sizeof switches, "pYq1.4/12o/150a%.17gzQ",
                 max_volume);
