@@ -1,10 +1,12 @@
 // Wall-solver benchmark: Newton iterations and time per step against the
 // number of unknowns, on the spherical-shell octant and on the benchmark's
 // R wall (coarse, medium), and the R2 wall inflated statically to 40 mmHg
-// (max displacement, sac volume change).
+// (max displacement, sac volume change); and the cost of the repeated
+// solves of one step that a coupling loop makes, with and without reuse of
+// the factorised Jacobian ("coupled").
 //
-// Run: bench_solid [shell|alpha|r|all] [R levels...]   (default: all coarse
-// medium) e.g. mpirun -n 2 bench_solid r coarse
+// Run: bench_solid [shell|alpha|r|coupled|all] [R levels...]   (default:
+// all coarse medium) e.g. mpirun -n 2 bench_solid coupled coarse
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/core/tet_mesh.h"
 #include "anxfsi/solid/hyperelasticity.h"
@@ -261,6 +263,73 @@ void r_walls(const std::vector<std::string>& levels)
                  "surface's own motion is not counted)\n";
   }
 }
+
+/// A coupling loop's use of the wall: each of 3 BDF steps of 5 ms is
+/// solved 8 times with a load that converges like a fixed point (pressure
+/// 44 mmHg x (1 + 0.05 (-1/2)^k)), each solve starting from the last,
+/// then committed. Full Newton against reuse_jacobian (modified Newton).
+void coupled_solves(const std::vector<std::string>& levels)
+{
+  const meshing::AneurysmGeometry geometry;
+  if (rank == 0)
+    std::cout << "\nR2 wall, 3 steps of 5 ms after 40 mmHg, 8 solves per "
+                 "step (coupling-like loads): per solve\n"
+              << std::setw(10) << "level" << std::setw(8) << "dofs"
+              << std::setw(8) << "reuse" << std::setw(10) << "Newton"
+              << std::setw(10) << "factor." << std::setw(10) << "s/solve"
+              << std::setw(10) << "s J" << std::setw(10) << "s linear"
+              << std::setw(10) << "s resid." << std::setw(16) << "max |u| [m]"
+              << "\n";
+  for (const std::string& level : levels)
+  {
+    TetMesh solid_mesh;
+    if (rank == 0)
+      solid_mesh =
+          split_fluid_solid(
+              meshing::mesh_aneurysm(geometry, meshing::aneurysm_sizes(level)))
+              .solid;
+    const TaggedMesh mesh = distribute(MPI_COMM_WORLD, solid_mesh, 1e-3);
+    for (bool reuse : {false, true})
+    {
+      solid::SolidParameters p;
+      p.reuse_jacobian = reuse;
+      solid::Hyperelasticity wall(mesh, quiet(p));
+      wall.set_pressure(pressure_40mmHg);
+      wall.solve_static(0.5);
+      wall.solve_static(1.0);
+      const int steps = 3, solves = 8;
+      solid::NewtonReport sum;
+      auto start = std::chrono::steady_clock::now();
+      for (int n = 0; n < steps; ++n)
+      {
+        for (int k = 0; k < solves; ++k)
+        {
+          wall.set_pressure(1.1 * pressure_40mmHg *
+                            (1 + 0.05 * std::pow(-0.5, k)));
+          const solid::NewtonReport r = wall.solve_step(n * 5e-3, 5e-3);
+          sum.iterations += r.iterations;
+          sum.factorisations += r.factorisations;
+          sum.time_jacobian += r.time_jacobian;
+          sum.time_linear_solve += r.time_linear_solve;
+          sum.time_residual += r.time_residual;
+        }
+        wall.advance();
+      }
+      const double per = 1.0 / (steps * solves);
+      const double seconds = seconds_since(start) * per;
+      const double u_max = solid::WallQuantities(wall).max_displacement();
+      if (rank == 0)
+        std::cout << std::setw(10) << level << std::setw(8) << wall.num_dofs()
+                  << std::setw(8) << (reuse ? "yes" : "no") << std::setw(10)
+                  << std::setprecision(3) << sum.iterations * per
+                  << std::setw(10) << sum.factorisations * per << std::setw(10)
+                  << seconds << std::setw(10) << sum.time_jacobian * per
+                  << std::setw(10) << sum.time_linear_solve * per
+                  << std::setw(10) << sum.time_residual * per << std::setw(16)
+                  << std::setprecision(10) << u_max << std::endl;
+    }
+  }
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -280,6 +349,8 @@ int main(int argc, char** argv)
       stabilisation();
     if (what == "r" || what == "all")
       r_walls(levels);
+    if (what == "coupled" || what == "all")
+      coupled_solves(levels);
   }
   PetscFinalize();
   return 0;

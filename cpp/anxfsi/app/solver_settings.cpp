@@ -80,6 +80,29 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
   }
 }
 
+namespace
+{
+/// The wall and line-probe QoIs of [qoi], the same for rigid and coupled
+/// runs.
+void set_flow_qoi(const config::Case& c, fluid::FlowQoiSettings& s)
+{
+  s.qoi_begin = c.qoi.window[0];
+  s.qoi_end = c.qoi.window[1];
+  s.systole = c.qoi.snapshot_times.empty() ? c.qoi.window[0]
+                                           : c.qoi.snapshot_times.front();
+  s.write_wss = c.qoi.wss || c.qoi.tawss_osi;
+  s.probe_times.clear();
+  if (!c.qoi.line_probes.empty())
+  {
+    const config::LineProbe& probe = c.qoi.line_probes.front();
+    s.probe_start = probe.start;
+    s.probe_end = probe.end;
+    s.probe_points = probe.points;
+    s.probe_times = probe.times;
+  }
+}
+} // namespace
+
 fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
 {
   fluid::FluidRunSettings s;
@@ -91,21 +114,8 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
       std::find(fields.begin(), fields.end(), "velocity") != fields.end() ||
       std::find(fields.begin(), fields.end(), "pressure") != fields.end();
   s.output_interval = any_field ? c.output.interval : 0;
-  s.qoi_begin = c.qoi.window[0];
-  s.qoi_end = c.qoi.window[1];
-  s.systole = c.qoi.snapshot_times.empty() ? c.qoi.window[0]
-                                           : c.qoi.snapshot_times.front();
-  s.write_wss = c.qoi.wss || c.qoi.tawss_osi;
+  set_flow_qoi(c, s);
   s.write_time_series = c.qoi.time_series;
-  s.probe_times.clear();
-  if (!c.qoi.line_probes.empty())
-  {
-    const config::LineProbe& probe = c.qoi.line_probes.front();
-    s.probe_start = probe.start;
-    s.probe_end = probe.end;
-    s.probe_points = probe.points;
-    s.probe_times = probe.times;
-  }
   return s;
 }
 
@@ -119,6 +129,9 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   p.density = c.solid.density;
   p.bdf_order = c.solid.bdf_order;
   p.quasi_static = c.solid.analysis == "quasi_static" && !c.physics.coupling;
+  // A coupling loop re-solves each step with slightly changed loads: the
+  // factorised Jacobian of the last solve serves them (modified Newton).
+  p.reuse_jacobian = c.physics.coupling;
   p.clamped_facets.clear();
   for (const config::BoundaryCondition& bc : c.boundaries)
     if (bc.type == "clamped")
@@ -169,6 +182,7 @@ fsi::FsiSettings fsi_settings(const config::Case& c)
   s.output_folder = c.output.directory;
   s.output_interval = c.output.interval;
   s.write_fields = !c.output.fields.empty();
+  set_flow_qoi(c, s);
   for (const config::PointProbe& p : c.qoi.point_probes)
     s.probes.push_back({p.name, p.x});
   const config::BoundaryCondition* inlet = c.boundary("inlet");

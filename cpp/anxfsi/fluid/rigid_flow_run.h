@@ -3,9 +3,9 @@
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/fluid/navier_stokes.h"
-#include <array>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -13,8 +13,9 @@
 
 namespace anxfsi::fluid
 {
-/// What a rigid run does besides stepping. Times in s, lengths in m.
-struct FluidRunSettings
+/// What a rigid run does besides stepping (the QoIs: FlowQoiSettings).
+/// Times in s, lengths in m.
+struct FluidRunSettings : FlowQoiSettings
 {
   double t_end = 1.8; ///< final time [s] (spec §6: 360 steps of 5 ms)
   double dt = 5e-3;   ///< time step [s]
@@ -22,17 +23,6 @@ struct FluidRunSettings
   /// Steps between XDMF writes of velocity/pressure (and WSS if
   /// write_wss); 0 writes no fields.
   int output_interval = 10;
-  double qoi_begin = 1.0; ///< TAWSS/OSI window start [s] (second cycle)
-  double qoi_end = 1.8;   ///< TAWSS/OSI window end [s]
-  double systole = 1.08;  ///< time of the systolic WSS snapshot [s]
-  /// Times [s] at which the line probe is written (the step nearest each).
-  std::vector<double> probe_times = {1.08};
-  /// Line probe end points [m] (default: the y axis x = z = 0 through the
-  /// R geometry's tube and bulge, 0 to 9.4 mm).
-  std::array<double, 3> probe_start = {0.0, 0.0, 0.0};
-  std::array<double, 3> probe_end = {0.0, 9.4e-3, 0.0};
-  int probe_points = 189;        ///< points along the probe line
-  bool write_wss = true;         ///< WSS snapshots, systolic WSS, TAWSS and OSI
   bool write_time_series = true; ///< time_series.csv
   bool log_steps = true;         ///< one line per step on rank 0
 };
@@ -41,7 +31,8 @@ struct FluidRunSettings
 /// writes, into output_folder: fluid.xdmf (velocity, pressure), wall.xdmf
 /// (WSS snapshots, WSS at systole, TAWSS, OSI), time_series.csv (t, Q_in,
 /// Q_out, P_out, mean inlet pressure, iterations, timings) and
-/// probe_t<time>.csv (v along the probe line).
+/// probe_t<time>.csv (v along the probe line); the last two through
+/// FlowQoiRecorder, as the coupled run does.
 class RigidFlowRun
 {
 public:
@@ -60,8 +51,6 @@ public:
   NavierStokes& solver() { return *_solver; }
 
 private:
-  void write_probe(double t) const;
-
   FluidRunSettings _settings;
   std::unique_ptr<NavierStokes> _solver;
 };

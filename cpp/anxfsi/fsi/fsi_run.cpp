@@ -2,8 +2,10 @@
 #include "anxfsi/fsi/fsi_run.h"
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
+#include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
 #include "anxfsi/coupling/interface_map.h"
+#include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/point_probe.h"
 #include "anxfsi/motion/mesh_motion.h"
@@ -83,6 +85,12 @@ struct FsiRun::Impl
 
   std::ofstream series;
   std::unique_ptr<dolfinx::io::XDMFFile> fluid_file, solid_file;
+  std::unique_ptr<fluid::FlowQoiRecorder> qoi;
+
+  // The last converged state, for the XDMF files after a failed step
+  // (the failed sub-iterations have overwritten the solvers' fields).
+  std::vector<std::shared_ptr<Function>> saved;
+  double t_saved = 0, t_written = -1;
 
   double sac_volume() const
   {
@@ -94,14 +102,58 @@ struct FsiRun::Impl
     return global;
   }
 
+  /// The fields written to fluid.xdmf (3) and solid.xdmf (1).
+  std::vector<std::shared_ptr<const Function>> fields() const
+  {
+    return {fluid->velocity(), fluid->pressure(), motion->displacement(),
+            solid->displacement()};
+  }
+
   void write_fields(double t)
   {
     if (!fluid_file)
       return;
-    fluid_file->write_function(*fluid->velocity(), t);
-    fluid_file->write_function(*fluid->pressure(), t);
-    fluid_file->write_function(*motion->displacement(), t);
-    solid_file->write_function(*solid->displacement(), t);
+    auto f = fields();
+    for (int i = 0; i < 3; ++i)
+      fluid_file->write_function(*f[i], t);
+    solid_file->write_function(*f[3], t);
+    t_written = t;
+  }
+
+  void save_state(double t)
+  {
+    if (!fluid_file)
+      return;
+    auto f = fields();
+    if (saved.empty())
+      for (auto& g : f)
+      {
+        saved.push_back(std::make_shared<Function>(g->function_space()));
+        saved.back()->name = g->name;
+      }
+    for (std::size_t i = 0; i < f.size(); ++i)
+    {
+      std::span<const double> from = f[i]->x()->array();
+      std::copy(from.begin(), from.end(),
+                saved[i]->x()->mutable_array().begin());
+    }
+    t_saved = t;
+  }
+
+  /// After a failed step: the last converged state into the XDMF files
+  /// (unless written already), then close them so they stay readable.
+  void write_last_state()
+  {
+    if (!fluid_file)
+      return;
+    if (!saved.empty() && t_saved != t_written)
+    {
+      for (int i = 0; i < 3; ++i)
+        fluid_file->write_function(*saved[i], t_saved);
+      solid_file->write_function(*saved[3], t_saved);
+    }
+    fluid_file->close();
+    solid_file->close();
   }
 };
 
@@ -178,9 +230,11 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
     for (auto& p : settings.probes)
       m.series << "," << p.name << "_ux," << p.name << "_uy," << p.name
                << "_uz";
-    m.series << "\n";
+    m.series << ",min_shape,fluid_newton,solid_newton,solid_factorisations\n";
   }
   MPI_Barrier(m.comm);
+  m.qoi = std::make_unique<fluid::FlowQoiRecorder>(*m.fluid, settings,
+                                                   settings.output_folder);
   if (settings.write_fields && settings.output_interval > 0)
   {
     m.fluid_file = std::make_unique<dolfinx::io::XDMFFile>(
@@ -230,6 +284,7 @@ FsiStepRecord FsiRun::step(int n, double t)
       throw std::runtime_error("fluid Newton did not converge in coupling "
                                "step " +
                                std::to_string(n));
+    record.fluid_newton += fr.newton_iterations;
     record.q_in = fr.q_in;
     record.q_out = fr.q_out;
     record.p_out = fr.p_out;
@@ -241,7 +296,12 @@ FsiStepRecord FsiRun::step(int n, double t)
     std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
               0.0);
     m.velocity_map->fluid_to_solid(*m.wall_force, *f);
-    m.solid->solve_step(t, dt);
+    const solid::NewtonReport sr = m.solid->solve_step(t, dt);
+    record.solid_newton += sr.iterations;
+    record.solid_factorisations += sr.factorisations;
+    record.time_solid_jacobian += sr.time_jacobian;
+    record.time_solid_linear += sr.time_linear_solve;
+    record.time_solid_residual += sr.time_residual;
     m.velocity_map->solid_to_interface(m.solid->displacement()->x()->array(), y,
                                        3);
     t_solid += seconds_since(start);
@@ -266,6 +326,7 @@ FsiStepRecord FsiRun::step(int n, double t)
   if (m.sac_volume_reference > 0)
     record.sac_volume_change = m.sac_volume() / m.sac_volume_reference - 1;
   record.min_volume_ratio = quality.min_volume_ratio;
+  record.min_shape = quality.min_shape;
   record.time_fluid = t_fluid;
   record.time_solid = t_solid;
   record.time_motion = t_motion;
@@ -277,31 +338,43 @@ FsiStepRecord FsiRun::step(int n, double t)
 std::vector<FsiStepRecord> FsiRun::run()
 {
   Impl& m = *_impl;
-  const int steps =
-      static_cast<int>(std::llround(m.settings.t_end / m.settings.dt));
+  const auto& s = m.settings;
+  const int steps = static_cast<int>(std::llround(s.t_end / s.dt));
   std::vector<FsiStepRecord> records;
   m.write_fields(0.0);
+  m.save_state(0.0);
   for (int n = 1; n <= steps; ++n)
   {
-    const double t = (n - 1) * m.settings.dt;
+    const double t = (n - 1) * s.dt;
     FsiStepRecord r;
     try
     {
       r = step(n, t);
     }
-    catch (...)
+    catch (const std::exception& e)
     {
-      // Keep what was written readable, then report the failure.
+      m.write_last_state();
       if (m.rank == 0)
-        m.series.flush();
-      if (m.fluid_file)
       {
-        m.fluid_file->close();
-        m.solid_file->close();
+        m.series.flush();
+        std::cerr << "anxfsi: coupled step " << n << " (t = " << t << " -> "
+                  << t + s.dt << " s) failed: " << e.what() << "\n";
+        if (auto* c = dynamic_cast<const coupling::CouplingError*>(&e))
+        {
+          std::cerr << "anxfsi: interface residuals |r|/sqrt(N) [m] of step "
+                    << c->step() << ":";
+          for (double v : c->residuals())
+            std::cerr << " " << std::setprecision(4) << v;
+          std::cerr << "\n";
+        }
+        std::cerr << "anxfsi: last converged state t = " << m.t_saved
+                  << " s is in " << s.output_folder.string() << "\n";
       }
       throw;
     }
     records.push_back(r);
+    const bool output = s.output_interval > 0 && n % s.output_interval == 0;
+    m.qoi->record(r.t, s.dt, output);
     if (m.rank == 0)
     {
       m.series << std::setprecision(10) << r.step << "," << r.t << ","
@@ -312,18 +385,28 @@ std::vector<FsiStepRecord> FsiRun::run()
                << r.time_solid << "," << r.time_motion;
       for (double v : r.probe_values)
         m.series << "," << v;
+      m.series << "," << r.min_shape << "," << r.fluid_newton << ","
+               << r.solid_newton << "," << r.solid_factorisations;
       m.series << std::endl; // flushed: the file survives a killed run
       std::cout << std::setprecision(4) << "step " << r.step << "  t = " << r.t
                 << " s  sub-iterations " << r.sub_iterations << "  |r| "
                 << r.residual << " m  max |u| " << r.max_displacement * 1e3
                 << " mm  dV_sac " << 100 * r.sac_volume_change << " %  Q_in "
-                << r.q_in << "  P_out " << r.p_out << " Pa  fluid/solid/motion "
-                << r.time_fluid << "/" << r.time_solid << "/" << r.time_motion
-                << " s\n";
+                << r.q_in << "  P_out " << r.p_out << " Pa  min det J ratio "
+                << r.min_volume_ratio << "  min shape " << r.min_shape
+                << "  fluid/solid/motion " << r.time_fluid << "/"
+                << r.time_solid << "/" << r.time_motion << " s  (solid: J "
+                << r.time_solid_jacobian << " s, solves " << r.time_solid_linear
+                << " s, residuals " << r.time_solid_residual
+                << " s; Newton fluid " << r.fluid_newton << ", solid "
+                << r.solid_newton << ", " << r.solid_factorisations
+                << " factorisations)\n";
     }
-    if (m.settings.output_interval > 0 && n % m.settings.output_interval == 0)
+    if (output)
       m.write_fields(r.t);
+    m.save_state(r.t);
   }
+  m.qoi->finish();
   return records;
 }
 } // namespace anxfsi::fsi

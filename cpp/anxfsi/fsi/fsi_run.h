@@ -5,6 +5,7 @@
 
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/coupling/coupling_parameters.h"
+#include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/motion/mesh_motion_parameters.h"
 #include "anxfsi/solid/solid_parameters.h"
@@ -24,8 +25,9 @@ struct DisplacementProbe
   std::array<double, 3> x;
 };
 
-/// Time loop and outputs of a coupled run. Times in s, lengths in m.
-struct FsiSettings
+/// Time loop and outputs of a coupled run. Times in s, lengths in m. The
+/// wall and line-probe QoIs (FlowQoiSettings) are those of the rigid run.
+struct FsiSettings : fluid::FlowQoiSettings
 {
   double dt = 5e-3;
   double t_end = 1.8;
@@ -50,15 +52,28 @@ struct FsiStepRecord
   double sac_volume_change = 0; ///< (V - V0) / V0 of the sac cells
   double q_in = 0, q_out = 0, p_out = 0;
   double min_volume_ratio = 1; ///< fluid cells, current over reference
+  double min_shape = 1;        ///< fluid cells, min mean-ratio shape measure
   double time_fluid = 0, time_solid = 0, time_motion = 0; ///< wall time [s]
   std::vector<double> probe_values;                       ///< 3 per probe
+  int fluid_newton = 0;         ///< fluid Newton iterations, all sub-its.
+  int solid_newton = 0;         ///< solid Newton iterations, all sub-its.
+  int solid_factorisations = 0; ///< solid Jacobians factorised
+  /// Solid time split [s]: Jacobian assembly, linear solves, residuals.
+  double time_solid_jacobian = 0, time_solid_linear = 0,
+         time_solid_residual = 0;
 };
 
 /// Couples the three solvers. Construction builds them, the interface maps
 /// and the coupling loop; run() steps to t_end writing time_series.csv
-/// (one FsiStepRecord per line), fluid.xdmf (velocity, pressure, mesh
+/// (one FsiStepRecord per line: step, t, sub_iterations, residual,
+/// max_displacement, sac_volume_change, Q_in, Q_out, P_out,
+/// min_volume_ratio, time_fluid, time_solid, time_motion, the probes'
+/// components, then min_shape, fluid_newton, solid_newton,
+/// solid_factorisations), fluid.xdmf (velocity, pressure, mesh
 /// displacement on the reference fluid mesh: warp by the mesh displacement
-/// in ParaView) and solid.xdmf (displacement).
+/// in ParaView), solid.xdmf (displacement) and, as the rigid run does,
+/// wall.xdmf and probe_t<time>.csv (fluid::FlowQoiRecorder: WSS on the
+/// current wall, written on the reference mesh).
 class FsiRun
 {
 public:
@@ -74,7 +89,9 @@ public:
   ~FsiRun();
 
   /// Run to t_end (collective). A coupling failure (no convergence, NaN)
-  /// or an inverting mesh writes the last converged state and rethrows.
+  /// or an inverting mesh writes the last converged state into the XDMF
+  /// files, reports the step and its residual history on rank 0 (stderr)
+  /// and rethrows.
   /// @return one record per step
   std::vector<FsiStepRecord> run();
 

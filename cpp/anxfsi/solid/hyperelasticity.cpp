@@ -4,6 +4,7 @@
 #include "anxfsi/core/mpi.h"
 #include "solid.h"
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
@@ -362,12 +363,17 @@ void Hyperelasticity::assemble_jacobian()
   MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
 }
 
-NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
+NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
+                                              double reference_residual)
 {
+  using clock = std::chrono::steady_clock;
+  auto seconds_since = [](clock::time_point start)
+  { return std::chrono::duration<double>(clock::now() - start).count(); };
   MPI_Comm comm = _mesh.mesh->comm();
   const bool print = _parameters.newton_monitor && mpi_rank(comm) == 0;
   NewtonReport report;
 
+  auto start = clock::now();
   impose_bc_values();
   const double det0 = min_det_F();
   if (!(det0 > 0))
@@ -376,11 +382,19 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
                              " <= 0) in the initial iterate");
   assemble_residual();
   double r = la::norm(*_b);
+  report.time_residual += seconds_since(start);
   report.residual0 = r;
   if (print)
     std::cout << label << ": Newton 0 |R| = " << scientific(r) << "\n";
   const double target =
-      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+      std::max(_parameters.newton_atol,
+               _parameters.newton_rtol * std::max(r, reference_residual));
+
+  // A factorised Jacobian of another inertia coefficient is stale.
+  const double mass =
+      _inertia->value[0] * _b0->value[0] / (_dt->value[0] * _dt->value[0]);
+  if (!(std::abs(mass - _factorised_mass) <= 1e-12 * std::abs(mass)))
+    _factorised_mass = std::numeric_limits<double>::quiet_NaN();
 
   std::span<T> w = _w->x()->mutable_array();
   std::vector<T> w0(w.size());
@@ -395,8 +409,20 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
     if (!std::isfinite(r))
       throw std::runtime_error(label + ": residual is not finite");
     ++report.iterations;
-    assemble_jacobian();
-    KSPSetOperators(_ksp, _A, _A);
+    const bool fresh =
+        !_parameters.reuse_jacobian || std::isnan(_factorised_mass);
+    if (fresh)
+    {
+      start = clock::now();
+      assemble_jacobian();
+      // The sparsity never changes: PETSc keeps the symbolic factorisation
+      // and only refactorises numerically.
+      KSPSetOperators(_ksp, _A, _A);
+      _factorised_mass = mass;
+      ++report.factorisations;
+      report.time_jacobian += seconds_since(start);
+    }
+    start = clock::now();
     KSPSolve(_ksp, _b_petsc, _dw_petsc);
     KSPConvergedReason reason;
     KSPGetConvergedReason(_ksp, &reason);
@@ -404,15 +430,22 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
       throw std::runtime_error(label + ": linear solve failed (KSP reason " +
                                std::to_string(reason) + ")");
     _dw->scatter_fwd();
+    report.time_linear_solve += seconds_since(start);
 
     // Backtracking: halve the step until no cell inverts and |R| drops
     // (Armijo constant 1e-4). If |R| never drops the last admissible
-    // trial is kept, since near round-off |R| stagnates.
+    // trial is kept, since near round-off |R| stagnates. A step of a
+    // reused Jacobian is tried at full length only: if it does not
+    // decrease |R| it is undone and the iteration is redone with a fresh
+    // Jacobian; if it decreases |R| by less than reuse_contraction the
+    // next iteration refreshes the Jacobian.
+    start = clock::now();
     std::copy(w.begin(), w.end(), w0.begin());
     std::span<const T> dw = _dw->array();
     double lambda = 1;
     double r_trial = r;
     double det = -1;
+    bool undone = false;
     for (int k = 0;; ++k)
     {
       for (std::size_t i = 0; i < w.size(); ++i)
@@ -424,6 +457,13 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
         r_trial = la::norm(*_b);
         if (r_trial <= (1 - 1e-4 * lambda) * r)
           break;
+      }
+      if (!fresh)
+      {
+        std::copy(w0.begin(), w0.end(), w.begin());
+        _w->x()->scatter_fwd();
+        undone = true;
+        break;
       }
       if (k == _parameters.newton_max_backtracks)
       {
@@ -438,6 +478,23 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
       lambda /= 2;
       ++report.backtracks;
     }
+    if (undone)
+    {
+      // The residual vector holds the trial's: restore the iterate's.
+      assemble_residual();
+      report.time_residual += seconds_since(start);
+      _factorised_mass = std::numeric_limits<double>::quiet_NaN();
+      if (print)
+        std::cout << label << ": Newton " << report.iterations
+                  << " reused Jacobian rejected (|R| " << scientific(r_trial)
+                  << ")\n";
+      continue;
+    }
+    // Far from the solution (backtracking, or a weak contraction) the
+    // Jacobian is refreshed at every iteration: full Newton.
+    if (lambda < 1 || (!fresh && r_trial > _parameters.reuse_contraction * r))
+      _factorised_mass = std::numeric_limits<double>::quiet_NaN();
+    report.time_residual += seconds_since(start);
     const double step = lambda * la::norm(*_dw);
     const double size = la::norm(*_w->x());
     r = r_trial;
@@ -445,7 +502,8 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label)
     if (print)
       std::cout << label << ": Newton " << report.iterations
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
-                << " lambda = " << lambda << "\n";
+                << " lambda = " << lambda << (fresh ? "" : " (reused J)")
+                << "\n";
     converged = !(r > target) || step <= _parameters.newton_stol * size;
   }
   report.residual = r;
@@ -512,10 +570,14 @@ NewtonReport Hyperelasticity::solve_step(double t, double dt)
   _inertia->value = {1.0};
   _load_factor->value = {1.0};
 
+  const bool first_solve = _pending_residual0 == 0;
   std::ostringstream label;
   label << "solid step " << _steps_taken + 1 << " (t = " << t + dt << " s, BDF"
         << order << ")";
-  return solve_nonlinear(label.str());
+  NewtonReport report = solve_nonlinear(label.str(), _pending_residual0);
+  if (first_solve)
+    _pending_residual0 = report.residual0;
+  return report;
 }
 
 void Hyperelasticity::advance()
@@ -539,6 +601,7 @@ void Hyperelasticity::advance()
   }
   _dt_previous = dt;
   _pending_dt = 0;
+  _pending_residual0 = 0;
   ++_steps_taken;
 }
 } // namespace anxfsi::solid

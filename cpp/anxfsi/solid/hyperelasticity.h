@@ -12,6 +12,7 @@
 #include <dolfinx/fem/FunctionSpace.h>
 #include <dolfinx/la/Vector.h>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <petscksp.h>
 #include <string>
@@ -24,11 +25,15 @@ namespace anxfsi::solid
 /// What one nonlinear solve did.
 struct NewtonReport
 {
-  int iterations = 0;   ///< Newton iterations (linear solves)
-  int backtracks = 0;   ///< step halvings over all iterations
-  double residual0 = 0; ///< |R| of the initial iterate
-  double residual = 0;  ///< |R| at convergence
-  double min_det_F = 1; ///< smallest cell det F of the solution
+  int iterations = 0;     ///< Newton iterations (linear solves)
+  int backtracks = 0;     ///< step halvings over all iterations
+  double residual0 = 0;   ///< |R| of the initial iterate
+  double residual = 0;    ///< |R| at convergence
+  double min_det_F = 1;   ///< smallest cell det F of the solution
+  int factorisations = 0; ///< Jacobians assembled and factorised
+  /// Wall time [s] of Jacobian assembly, of the linear solves
+  /// (factorisation included) and of residual and det F evaluations.
+  double time_jacobian = 0, time_linear_solve = 0, time_residual = 0;
 };
 
 /// Finite-strain wall: Psi = U(J) + W(Cbar) (Simo-Taylor + neo-Hookean),
@@ -41,7 +46,10 @@ struct NewtonReport
 ///
 /// The residual is R(u, p) = F_int + M a - f_ext; Newton solves
 /// J dw = R and updates w -= lambda dw, halving lambda until |R| decreases
-/// and no cell is inverted.
+/// and no cell is inverted. With SolidParameters::reuse_jacobian the
+/// factorised J is kept while it contracts |R| fast enough (modified
+/// Newton), which suits a coupling loop: its sub-iterations change the
+/// wall strains only slightly.
 class Hyperelasticity
 {
 public:
@@ -146,7 +154,8 @@ private:
   void add_bc(std::shared_ptr<dolfinx::fem::FunctionSpace> subspace,
               std::array<std::vector<std::int32_t>, 2> dofs,
               const VectorField* value);
-  NewtonReport solve_nonlinear(const std::string& label);
+  NewtonReport solve_nonlinear(const std::string& label,
+                               double reference_residual = 0);
   void assemble_residual();
   void assemble_jacobian();
   void impose_bc_values();
@@ -160,6 +169,7 @@ private:
 
   std::array<double, 3> _pending_bdf{0, 0, 0}; // BDF weights of solve_step
   double _pending_dt = 0;                      // its dt (0: nothing pending)
+  double _pending_residual0 = 0; // |R| of the pending step's first solve
   std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
       _v_nm1, _traction, _nodal_force;
   std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,
@@ -174,6 +184,9 @@ private:
   Vec _b_petsc = nullptr, _dw_petsc = nullptr;
   Mat _A = nullptr;
   KSP _ksp = nullptr;
+  // The factorised Jacobian's inertia coefficient b0 / dt^2 (NaN: none):
+  // a change of BDF order or dt makes it stale at once.
+  double _factorised_mass = std::numeric_limits<double>::quiet_NaN();
 
   double _dt_previous = 0;
   int _steps_taken = 0;

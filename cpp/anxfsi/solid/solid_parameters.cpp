@@ -56,6 +56,8 @@ void SolidParameters::validate() const
            "tolerances must be positive (rtol) or non-negative");
   if (newton_max_iterations < 1)
     reject("newton_max_iterations", newton_max_iterations, "must be >= 1");
+  if (!(reuse_contraction > 0 && reuse_contraction < 1))
+    reject("reuse_contraction", reuse_contraction, "must lie in (0, 1)");
   if (newton_max_backtracks < 0)
     reject("newton_max_backtracks", newton_max_backtracks, "must be >= 0");
 }

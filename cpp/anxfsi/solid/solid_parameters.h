@@ -27,12 +27,21 @@ struct SolidParameters
   std::vector<std::int32_t> clamped_facets{tags::clamp_inlet,
                                            tags::clamp_outlet};
 
-  double newton_rtol = 1e-9;  ///< on |R| relative to the step's first |R|
+  /// On |R| relative to the step's first |R|: that of the first solve of a
+  /// time step, kept while a coupling loop re-solves the same step (a
+  /// sub-iteration's own first |R| shrinks as the coupling converges).
+  double newton_rtol = 1e-9;
   double newton_atol = 1e-15; ///< on |R| [N] (all rows are forces)
   double newton_stol = 1e-14; ///< on |dw| relative to |w| (all lengths)
   int newton_max_iterations = 25;
   int newton_max_backtracks = 10; ///< halvings of the Newton step
   bool newton_monitor = true;     ///< print |R| per iteration on rank 0
+  /// Modified Newton: keep the factorised Jacobian across iterations,
+  /// solves and steps while it contracts |R| by at least
+  /// reuse_contraction per iteration; a weaker step is undone and redone
+  /// with a fresh Jacobian, so the tolerances are met as in full Newton.
+  bool reuse_jacobian = false;
+  double reuse_contraction = 0.1;
 
   /// PETSc options prefix of the linear solver. Defaults to MUMPS LU
   /// (-solid_ksp_type preonly -solid_pc_type lu
