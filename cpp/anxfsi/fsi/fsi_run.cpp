@@ -122,6 +122,7 @@ struct FsiRun::Impl
 
   void save_state(double t)
   {
+    t_saved = t;
     if (!fluid_file)
       return;
     auto f = fields();
@@ -137,7 +138,6 @@ struct FsiRun::Impl
       std::copy(from.begin(), from.end(),
                 saved[i]->x()->mutable_array().begin());
     }
-    t_saved = t;
   }
 
   /// After a failed step: the last converged state into the XDMF files
@@ -367,8 +367,11 @@ std::vector<FsiStepRecord> FsiRun::run()
             std::cerr << " " << std::setprecision(4) << v;
           std::cerr << "\n";
         }
-        std::cerr << "anxfsi: last converged state t = " << m.t_saved
-                  << " s is in " << s.output_folder.string() << "\n";
+        std::cerr << "anxfsi: last converged step t = " << m.t_saved << " s; "
+                  << (m.fluid_file ? "its fields are in "
+                                   : "no fields were asked for; the time "
+                                     "series is in ")
+                  << s.output_folder.string() << "\n";
       }
       throw;
     }
