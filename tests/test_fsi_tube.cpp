@@ -3,16 +3,15 @@
 // ctest-libs: anxfsi
 //
 // The coupled tube of the pressure wave (cases/pressure_wave_C.toml at the
-// tiny mesh level) for one step of 0.05 ms:
+// tiny mesh level), one step each:
 // - the same run on 2 ranks and on one rank alone (MPI_COMM_SELF, the same
 //   cached mesh file) gives the same step records;
 // - with a 100x stiffer wall and one step of 1 ms (the wall stiffness
-//   times dt^2 then outweighs the fluid's added mass: with the benchmark's
-//   wall constant relaxation diverges at omega = 0.7, even with a 100x
-//   heavier wall, and crawls at any safe omega), Aitken and IQN-ILS reach
-//   the fixed point of a tightly converged constant relaxation (16
-//   sub-iterations at omega = 0.7 to 1e-14 m), each with its residual
-//   below its tolerance;
+//   times dt^2 then outweighs the fluid's added mass; with the benchmark's
+//   wall and 0.05 ms, constant relaxation at omega = 0.7 diverged, also
+//   with a 100x heavier wall), Aitken and IQN-ILS reach the fixed point of
+//   a tightly converged constant relaxation (16 sub-iterations at omega =
+//   0.7 to 1e-14 m), each with its residual below its tolerance;
 // - a run out of sub-iterations throws CouplingNotConverged with the step
 //   and its residual history and leaves closed, readable files.
 #include "anxfsi/app/domain_source.h"
