@@ -2,13 +2,18 @@
 // Carreau-Yasuda blood, the ICA inflow and the resistance outlet, stepped
 // with dt = 5 ms. Prints DOFs, ranks, Newton and Krylov iterations per step,
 // time per step by phase and peak memory.
-// Usage: [mpirun -n P] bench_rigid_aneurysm [steps] [level ...]
-//        (default: 10 steps, levels coarse medium)
+// Usage: [mpirun -n P] bench_rigid_aneurysm [steps] [level ...] [--selfp]
+//        [--direct] [PETSc options]
+//        (default: 10 steps, levels coarse medium, the default solver:
+//        fieldsplit with the Cahouet-Chabard Schur preconditioner; --selfp
+//        the old selfp one, --direct MUMPS). The machine may be shared: CPU
+//        seconds (max over ranks) are printed next to wall seconds.
 #include "anxfsi/fluid/inflow_waveform.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "meshing/benchmark_family.h"
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <dolfinx/common/log.h>
 #include <petscsys.h>
 #include <string>
@@ -17,6 +22,18 @@
 
 using namespace anxfsi;
 using namespace anxfsi::fluid;
+
+namespace
+{
+/// CPU time of this process [s] (wall time is unreliable on a shared
+/// machine).
+double cpu_seconds()
+{
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+} // namespace
 
 int main(int argc, char** argv)
 {
@@ -28,22 +45,39 @@ int main(int argc, char** argv)
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     int steps = 10;
     std::vector<std::string> levels;
+    FluidParameters p;
+    p.bdf_order = 2;
+    p.outlet_p0 = -3683.0;
+    p.outlet_resistance = 2.246e9;
+    std::string solver_name = "GMRES + fieldsplit(Schur Cahouet-Chabard, "
+                              "BoomerAMG)";
     for (int i = 1; i < argc; ++i)
     {
       const std::string a = argv[i];
       if (a.find_first_not_of("0123456789") == std::string::npos)
         steps = std::stoi(a);
-      else if (a[0] != '-')
-        levels.push_back(a);
+      else if (a == "--selfp")
+      {
+        p.schur_preconditioner = SchurPreconditioner::selfp;
+        solver_name = "GMRES + fieldsplit(Schur selfp, BoomerAMG)";
+      }
+      else if (a == "--direct")
+      {
+        p.linear_solver = LinearSolver::direct;
+        solver_name = "MUMPS";
+      }
+      else if (a == "coarse" || a == "medium" || a == "fine" || a == "paper")
+        levels.push_back(a); // anything else: PETSc options
     }
     if (levels.empty())
       levels = {"coarse", "medium"};
     if (rank == 0)
       std::printf("rigid R2, Carreau-Yasuda, BDF2, dt = 5 ms, %d steps from "
-                  "rest, GMRES + fieldsplit(Schur, BoomerAMG)\n"
-                  "%-7s %5s %9s %9s %8s %8s %10s %10s %10s %9s\n",
-                  steps, "level", "ranks", "cells", "dofs", "Newton", "Krylov",
-                  "asm s/st", "solve s/st", "total s/st", "peak MB");
+                  "rest, %s\n"
+                  "%-7s %5s %9s %9s %8s %8s %9s %9s %9s %9s %8s\n",
+                  steps, solver_name.c_str(), "level", "ranks", "cells", "dofs",
+                  "Newton/st", "Krylov/N", "asm s/st", "solve s/st",
+                  "total s/st", "cpu s/st", "peak MB");
     for (const std::string& level : levels)
     {
       TetMesh whole;
@@ -54,14 +88,11 @@ int main(int argc, char** argv)
       std::int64_t cells = parts.fluid.num_cells();
       MPI_Bcast(&cells, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
 
-      FluidParameters p;
-      p.bdf_order = 2;
-      p.outlet_p0 = -3683.0;
-      p.outlet_resistance = 2.246e9;
       NavierStokes solver(fluid, p);
       const InflowWaveform inflow = InflowWaveform::benchmark();
       solver.set_inflow_rate([&](double t) { return inflow(t); });
       double newton = 0, krylov = 0, assemble = 0, solve = 0, total = 0;
+      const double cpu_start = cpu_seconds();
       for (int n = 1; n <= steps; ++n)
       {
         const StepReport r = solver.step(n * 5e-3, 5e-3);
@@ -71,17 +102,19 @@ int main(int argc, char** argv)
         solve += r.time_solve;
         total += r.time_total;
       }
+      double cpu = cpu_seconds() - cpu_start;
+      MPI_Allreduce(MPI_IN_PLACE, &cpu, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
       rusage usage;
       getrusage(RUSAGE_SELF, &usage);
       double peak = usage.ru_maxrss / 1024.0, peak_max = 0;
       MPI_Reduce(&peak, &peak_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
       if (rank == 0)
-        std::printf("%-7s %5d %9ld %9ld %8.2f %8.1f %10.3f %10.3f %10.3f "
-                    "%9.0f\n",
+        std::printf("%-7s %5d %9ld %9ld %9.2f %8.1f %9.3f %9.3f %9.3f "
+                    "%9.3f %8.0f\n",
                     level.c_str(), size, static_cast<long>(cells),
                     static_cast<long>(solver.num_dofs()), newton / steps,
-                    krylov / steps, assemble / steps, solve / steps,
-                    total / steps, peak_max);
+                    krylov / newton, assemble / steps, solve / steps,
+                    total / steps, cpu / steps, peak_max);
     }
   }
   PetscFinalize();

@@ -28,6 +28,7 @@ P1 = FiniteElement("Lagrange", cell, 1)
 mesh = Mesh(VectorElement("Lagrange", cell, 1))
 W = FunctionSpace(mesh, MixedElement([P1v, P1]))
 V = FunctionSpace(mesh, P1v)
+Q = FunctionSpace(mesh, P1)
 
 md = {"quadrature_degree": QUADRATURE_DEGREE}
 dx = Measure("dx", domain=mesh, metadata=md)
@@ -122,10 +123,18 @@ def navier_stokes_forms(viscosity):
     p_outlet = p * ds(OUTLET)
     area_out = (1.0 + 0 * x[0]) * ds(OUTLET)
 
+    # Pressure operators of the Cahouet-Chabard approximation of the Schur
+    # complement (schur_preconditioner.h): S^-1 ~ rho bdf0 K_p^-1 + M_p^-1,
+    # K_p the pressure Laplacian [m], M_p the pressure mass weighted by
+    # 1/mu [m^3/(Pa s)], lumped (its row sums).
+    K_p = inner(grad(TrialFunction(Q)), grad(TestFunction(Q))) * dx
+    m_p = TestFunction(Q) / mu * dx
+
     forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
-             area_out, Q_in_data]
+             area_out, Q_in_data, K_p, m_p]
     return dict(forms=forms, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
                 tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
                 L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
                 p_in=p_in, area_in=area_in, p_outlet=p_outlet,
-                area_out=area_out, g_in=g_in, Q_in_data=Q_in_data)
+                area_out=area_out, g_in=g_in, Q_in_data=Q_in_data, K_p=K_p,
+                m_p=m_p)

@@ -2,6 +2,7 @@
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
+#include "anxfsi/fluid/schur_preconditioner.h"
 #include "fluid.h"
 #include "fluid_carreau.h"
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/Mesh.h>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -27,24 +29,27 @@ using T = PetscScalar;
 struct CompiledForms
 {
   ufcx_form *F, *J, *L_wss, *M_wall, *Q_in, *Q_out, *p_in, *area_in, *p_outlet,
-      *area_out, *Q_in_data;
+      *area_out, *Q_in_data, *K_p, *m_p;
   ufcx_function_space* (*space)(const char*);
 };
 
 CompiledForms compiled_forms(ViscosityModel model)
 {
   if (model == ViscosityModel::newtonian)
-    return {
-        form_fluid_F,        form_fluid_J,         form_fluid_L_wss,
-        form_fluid_M_wall,   form_fluid_Q_in,      form_fluid_Q_out,
-        form_fluid_p_in,     form_fluid_area_in,   form_fluid_p_outlet,
-        form_fluid_area_out, form_fluid_Q_in_data, functionspace_form_fluid_F};
+    return {form_fluid_F,         form_fluid_J,
+            form_fluid_L_wss,     form_fluid_M_wall,
+            form_fluid_Q_in,      form_fluid_Q_out,
+            form_fluid_p_in,      form_fluid_area_in,
+            form_fluid_p_outlet,  form_fluid_area_out,
+            form_fluid_Q_in_data, form_fluid_K_p,
+            form_fluid_m_p,       functionspace_form_fluid_F};
   return {form_fluid_carreau_F,         form_fluid_carreau_J,
           form_fluid_carreau_L_wss,     form_fluid_carreau_M_wall,
           form_fluid_carreau_Q_in,      form_fluid_carreau_Q_out,
           form_fluid_carreau_p_in,      form_fluid_carreau_area_in,
           form_fluid_carreau_p_outlet,  form_fluid_carreau_area_out,
-          form_fluid_carreau_Q_in_data, functionspace_form_fluid_carreau_F};
+          form_fluid_carreau_Q_in_data, form_fluid_carreau_K_p,
+          form_fluid_carreau_m_p,       functionspace_form_fluid_carreau_F};
 }
 
 /// Tell PETSc that a wrapped array was written directly (PETSc caches norms
@@ -175,6 +180,8 @@ void NavierStokes::create_forms()
   _p_outlet = make(compiled.p_outlet, {});
   _area_out = make(compiled.area_out, {});
   _Q_in_data = make(compiled.Q_in_data, {});
+  _K_p = make(compiled.K_p, {_Q, _Q});
+  _m_p = make(compiled.m_p, {_Q});
 }
 
 void NavierStokes::create_boundary_conditions()
@@ -240,7 +247,14 @@ void NavierStokes::create_linear_solver()
     PCSetType(pc, PCFIELDSPLIT);
     PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
     PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER);
-    PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_SELFP, nullptr);
+    // Cahouet-Chabard builds its own pressure operators: A11 (unused) saves
+    // the B diag(A)^-1 B^T product.
+    PCFieldSplitSetSchurPre(pc,
+                            _parameters.schur_preconditioner ==
+                                    SchurPreconditioner::selfp
+                                ? PC_FIELDSPLIT_SCHUR_PRE_SELFP
+                                : PC_FIELDSPLIT_SCHUR_PRE_A11,
+                            nullptr);
   }
   KSPSetFromOptions(_ksp);
 
@@ -268,6 +282,35 @@ void NavierStokes::create_linear_solver()
     PCFieldSplitSetIS(pc, "p", is_p);
     ISDestroy(&is_u);
     ISDestroy(&is_p);
+
+    if (_parameters.schur_preconditioner ==
+        SchurPreconditioner::cahouet_chabard)
+    {
+      // The Schur vector holds the owned pressure dofs in increasing mixed
+      // index: map each entry to its dof of the collapsed pressure space.
+      const std::int32_t owned_q = _Q->dofmap()->index_map->size_local();
+      std::vector<std::int32_t> schur_to_q(owned_q);
+      std::iota(schur_to_q.begin(), schur_to_q.end(), 0);
+      std::sort(schur_to_q.begin(), schur_to_q.end(),
+                [&](std::int32_t a, std::int32_t b)
+                { return _pressure_dofs[a] < _pressure_dofs[b]; });
+      // The traction sets the pressure on the outlet (and on a pressure
+      // inlet): Dirichlet boundary of the pressure Laplacian.
+      const int fdim = _domain.mesh->topology().dim() - 1;
+      auto zero = std::make_shared<Function>(_Q);
+      std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> bcs;
+      for (std::int32_t tag : {tags::outlet, tags::inlet})
+      {
+        if (tag == tags::inlet && !_parameters.pressure_inlet)
+          continue;
+        auto dofs = dolfinx::fem::locate_dofs_topological(
+            *_Q, fdim, _domain.facet_tags->find(tag));
+        bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
+            zero, std::move(dofs)));
+      }
+      _schur_pc = std::make_unique<CahouetChabardPreconditioner>(
+          _Q, _K_p, _m_p, std::move(bcs), std::move(schur_to_q));
+    }
   }
 }
 
@@ -290,7 +333,10 @@ void NavierStokes::set_up_linear_solver()
       KSPSetType(sub[i], KSPPREONLY);
       PC sub_pc;
       KSPGetPC(sub[i], &sub_pc);
-      PCSetType(sub_pc, PCHYPRE);
+      if (i == 1 && _schur_pc)
+        _schur_pc->attach(sub_pc);
+      else
+        PCSetType(sub_pc, PCHYPRE);
       KSPSetFromOptions(sub[i]);
     }
     PetscFree(sub);
@@ -492,10 +538,29 @@ StepReport NavierStokes::solve_newton(double t)
   int rank = 0;
   MPI_Comm_rank(_domain.mesh->comm(), &rank);
 
+  const bool inexact = _parameters.eisenstat_walker &&
+                       _parameters.linear_solver != LinearSolver::direct;
+  double eta = _parameters.eisenstat_walker_max, r_previous = r;
   bool converged = r <= r_tol;
   while (!converged &&
          report.newton_iterations < _parameters.newton_max_iterations)
   {
+    if (inexact)
+    {
+      // Eisenstat-Walker choice 2 with its safeguard; the floor stops the
+      // last solve from going much below what |F| <= r_tol needs.
+      if (report.newton_iterations > 0)
+      {
+        const double eta_previous = eta;
+        eta = 0.9 * std::pow(r / r_previous, 2);
+        if (0.9 * eta_previous * eta_previous > 0.1)
+          eta = std::max(eta, 0.9 * eta_previous * eta_previous);
+      }
+      eta = std::min(eta, _parameters.eisenstat_walker_max);
+      eta = std::max({eta, 0.5 * r_tol / r, _parameters.krylov_rtol});
+      KSPSetTolerances(_ksp, eta, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT);
+      r_previous = r;
+    }
     timed(
         "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
         report.time_assemble);
@@ -505,6 +570,8 @@ StepReport NavierStokes::solve_newton(double t)
         {
           if (!_ksp_ready)
             set_up_linear_solver();
+          if (_schur_pc)
+            _schur_pc->update(_parameters.rho * _bdf->value[0]);
           KSPSolve(_ksp, _b_petsc, _dx_petsc);
         },
         report.time_solve);

@@ -181,7 +181,7 @@ private:
   std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
 
   std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
-      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data;
+      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data, _K_p, _m_p;
   std::shared_ptr<dolfinx::fem::Constant<T>> _p_inlet;
   std::function<double(double)> _inlet_pressure;
   // Γ_FSI velocity dofs: in the mixed space and in velocity_space().
@@ -199,6 +199,8 @@ private:
   Vec _b_petsc = nullptr, _x_petsc = nullptr, _dx_petsc = nullptr;
   Mat _A = nullptr;
   KSP _ksp = nullptr;
+  // Schur-block preconditioner (SchurPreconditioner::cahouet_chabard).
+  std::unique_ptr<class CahouetChabardPreconditioner> _schur_pc;
 
   bool _ksp_ready = false; // sub-solvers configured (first Jacobian)
   int _history_levels = 0; // valid levels in _up_n, _up_nm1
