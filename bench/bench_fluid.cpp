@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <dolfinx/common/log.h>
 #include <petscsys.h>
 #include <string>
 #include <vector>
@@ -90,6 +91,7 @@ void womersley_table(int rank);
 int main(int argc, char** argv)
 {
   PetscInitialize(&argc, &argv, nullptr, nullptr);
+  loguru::g_stderr_verbosity = loguru::Verbosity_WARNING;
   {
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);

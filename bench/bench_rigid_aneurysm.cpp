@@ -2,12 +2,12 @@
 // Carreau-Yasuda blood, the ICA inflow and the resistance outlet, stepped
 // with dt = 5 ms. Prints DOFs, ranks, Newton and Krylov iterations per step,
 // time per step by phase and peak memory.
-// Usage: [mpirun -n P] bench_rigid_aneurysm [steps] [level ...] [--selfp]
-//        [--direct] [PETSc options]
+// Usage: [mpirun -n P] bench_rigid_aneurysm [steps] [level ...]
+//        [--cahouet-chabard] [--direct] [PETSc options]
 //        (default: 10 steps, levels coarse medium, the default solver:
-//        fieldsplit with the Cahouet-Chabard Schur preconditioner; --selfp
-//        the old selfp one, --direct MUMPS). The machine may be shared: CPU
-//        seconds (max over ranks) are printed next to wall seconds.
+//        fieldsplit with the selfp Schur preconditioner; --cahouet-chabard
+//        the Cahouet-Chabard one, --direct MUMPS). The machine may be shared:
+//        CPU seconds (max over ranks) are printed next to wall seconds.
 #include "anxfsi/fluid/inflow_waveform.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "meshing/benchmark_family.h"
@@ -49,17 +49,16 @@ int main(int argc, char** argv)
     p.bdf_order = 2;
     p.outlet_p0 = -3683.0;
     p.outlet_resistance = 2.246e9;
-    std::string solver_name = "GMRES + fieldsplit(Schur Cahouet-Chabard, "
-                              "BoomerAMG)";
+    std::string solver_name = "GMRES + fieldsplit(Schur selfp, BoomerAMG)";
     for (int i = 1; i < argc; ++i)
     {
       const std::string a = argv[i];
       if (a.find_first_not_of("0123456789") == std::string::npos)
         steps = std::stoi(a);
-      else if (a == "--selfp")
+      else if (a == "--cahouet-chabard")
       {
-        p.schur_preconditioner = SchurPreconditioner::selfp;
-        solver_name = "GMRES + fieldsplit(Schur selfp, BoomerAMG)";
+        p.schur_preconditioner = SchurPreconditioner::cahouet_chabard;
+        solver_name = "GMRES + fieldsplit(Schur Cahouet-Chabard, BoomerAMG)";
       }
       else if (a == "--direct")
       {

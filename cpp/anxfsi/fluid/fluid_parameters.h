@@ -41,12 +41,14 @@ enum class LinearSolver
 /// Approximation of the pressure Schur complement in fieldsplit_amg.
 enum class SchurPreconditioner
 {
-  /// rho bdf0 AMG(K_p)^-1 + (M_p / mu)^-1 (CahouetChabardPreconditioner):
-  /// iterations stay bounded under refinement.
-  cahouet_chabard,
-  /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"): cheap, but its
-  /// iterations double per refinement once viscosity dominates.
+  /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"). Fewest
+  /// iterations on the benchmark's coarse and medium meshes, but they about
+  /// double per refinement (rigid R2: 23 -> 49 per Newton iteration).
   selfp,
+  /// rho bdf0 AMG(K_p)^-1 + (M_p / mu)^-1 (CahouetChabardPreconditioner):
+  /// iterations grow more slowly (rigid R2: 36 -> 48, steady tube
+  /// 38 -> 44 -> 50), but it only overtakes selfp beyond the medium mesh.
+  cahouet_chabard,
 };
 
 /// Parameters of NavierStokes. All SI.
@@ -79,16 +81,8 @@ struct FluidParameters
   int newton_max_iterations = 20;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
-  SchurPreconditioner schur_preconditioner =
-      SchurPreconditioner::cahouet_chabard;
-  double krylov_rtol = 1e-8; ///< default -fluid_ksp_rtol
-  /// Inexact Newton (iterative solvers only): the Krylov tolerance of each
-  /// Newton iteration follows Eisenstat-Walker (choice 2, gamma 0.9,
-  /// alpha 2), at most eisenstat_walker_max and at least krylov_rtol, and no
-  /// tighter than the Newton tolerance needs. The converged solution still
-  /// satisfies the Newton criterion above.
-  bool eisenstat_walker = true;
-  double eisenstat_walker_max = 1e-2;
+  SchurPreconditioner schur_preconditioner = SchurPreconditioner::selfp;
+  double krylov_rtol = 1e-8;             ///< default -fluid_ksp_rtol
   std::string options_prefix = "fluid_"; ///< PETSc options prefix
   bool verbose = false; ///< log every Newton iteration on rank 0
 };

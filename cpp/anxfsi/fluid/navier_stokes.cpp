@@ -538,29 +538,10 @@ StepReport NavierStokes::solve_newton(double t)
   int rank = 0;
   MPI_Comm_rank(_domain.mesh->comm(), &rank);
 
-  const bool inexact = _parameters.eisenstat_walker &&
-                       _parameters.linear_solver != LinearSolver::direct;
-  double eta = _parameters.eisenstat_walker_max, r_previous = r;
   bool converged = r <= r_tol;
   while (!converged &&
          report.newton_iterations < _parameters.newton_max_iterations)
   {
-    if (inexact)
-    {
-      // Eisenstat-Walker choice 2 with its safeguard; the floor stops the
-      // last solve from going much below what |F| <= r_tol needs.
-      if (report.newton_iterations > 0)
-      {
-        const double eta_previous = eta;
-        eta = 0.9 * std::pow(r / r_previous, 2);
-        if (0.9 * eta_previous * eta_previous > 0.1)
-          eta = std::max(eta, 0.9 * eta_previous * eta_previous);
-      }
-      eta = std::min(eta, _parameters.eisenstat_walker_max);
-      eta = std::max({eta, 0.5 * r_tol / r, _parameters.krylov_rtol});
-      KSPSetTolerances(_ksp, eta, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT);
-      r_previous = r;
-    }
     timed(
         "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
         report.time_assemble);

@@ -25,7 +25,7 @@ namespace anxfsi::fluid
 /// and M_p the lumped pressure mass weighted by 1/mu (Carreau viscosity of
 /// the current iterate). Unlike "selfp" (B diag(A)^-1 B^T), whose
 /// low-frequency spectrum is off by (k h)^2 in the viscous regime, this
-/// keeps the Krylov iterations bounded under refinement.
+/// keeps the growth of the Krylov iterations under refinement small.
 class CahouetChabardPreconditioner
 {
 public:
