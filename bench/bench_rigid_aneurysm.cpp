@@ -73,10 +73,10 @@ int main(int argc, char** argv)
     if (rank == 0)
       std::printf("rigid R2, Carreau-Yasuda, BDF2, dt = 5 ms, %d steps from "
                   "rest, %s\n"
-                  "%-7s %5s %9s %9s %8s %8s %9s %9s %9s %9s %8s\n",
+                  "%-7s %5s %9s %9s %9s %8s %9s %9s %9s %9s %8s\n",
                   steps, solver_name.c_str(), "level", "ranks", "cells", "dofs",
-                  "Newton/st", "Krylov/N", "asm s/st", "solve s/st",
-                  "total s/st", "cpu s/st", "peak MB");
+                  "Newton/st", "Krylov/N", "asm s/st", "slv s/st", "tot s/st",
+                  "cpu s/st", "peak MB");
     for (const std::string& level : levels)
     {
       TetMesh whole;
