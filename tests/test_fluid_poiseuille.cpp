@@ -85,9 +85,11 @@ TEST(FluidPoiseuille, ConvergenceOfVelocityAndWallShearStress)
   const double rate_wss_coarse = std::log(e_wss[0] / e_wss[1]) / std::log(2.0);
   const double rate_wss = std::log(e_wss[1] / e_wss[2]) / std::log(2.0);
   EXPECT_GT(rate_u, 1.8);
-  // The recovered WSS is first order (cellwise-constant gradients); on these
-  // meshes it is still pre-asymptotic (0.77 then 0.88 when measured), so we
-  // require the rate to approach 1 from below and to exceed 0.85.
+  // The recovered WSS is first order (cellwise-constant gradients) and
+  // approaches its rate from below: 0.77, 0.88 on these pairs and 0.93 on
+  // the next one (n = 16 -> 32, 169k dofs, run by hand with
+  // `bench_fluid poiseuille 32`; velocity rate 1.93 there). So the finest
+  // fast pair must exceed 0.85 and the rate must rise.
   EXPECT_GT(rate_wss, 0.85);
   EXPECT_GT(rate_wss, rate_wss_coarse);
   EXPECT_LT(e_u[2], 0.01);
