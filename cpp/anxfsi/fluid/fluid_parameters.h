@@ -32,10 +32,23 @@ struct CarreauYasuda
 enum class LinearSolver
 {
   /// GMRES + Schur-complement fieldsplit (velocity | pressure), BoomerAMG
-  /// on the velocity block and on the selfp Schur approximation.
+  /// on the velocity block, the Schur block as SchurPreconditioner says.
   fieldsplit_amg,
   /// MUMPS LU: robust reference for small problems.
   direct,
+};
+
+/// Approximation of the pressure Schur complement in fieldsplit_amg.
+enum class SchurPreconditioner
+{
+  /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"). Fewest
+  /// iterations on the benchmark's coarse and medium meshes, but they about
+  /// double per refinement (rigid R2: 23 -> 49 per Newton iteration).
+  selfp,
+  /// rho bdf0 AMG(K_p)^-1 + (M_p / mu)^-1 (CahouetChabardPreconditioner):
+  /// iterations grow more slowly (rigid R2: 36 -> 48, steady tube
+  /// 38 -> 44 -> 50), but it only overtakes selfp beyond the medium mesh.
+  cahouet_chabard,
 };
 
 /// Parameters of NavierStokes. All SI.
@@ -68,6 +81,7 @@ struct FluidParameters
   int newton_max_iterations = 20;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
+  SchurPreconditioner schur_preconditioner = SchurPreconditioner::selfp;
   double krylov_rtol = 1e-8;             ///< default -fluid_ksp_rtol
   std::string options_prefix = "fluid_"; ///< PETSc options prefix
   bool verbose = false; ///< log every Newton iteration on rank 0
