@@ -29,6 +29,7 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
     {
       p.outlet_p0 = out->p0;
       p.outlet_resistance = out->resistance;
+      p.outlet_p0_ramp = out->p0_ramp_time;
     }
     else if (out->type == "pressure")
       p.outlet_p0 = out->pressure;

@@ -409,6 +409,8 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
       bc.p0 = b.number("p0", bc.p0);
       bc.resistance =
           b.non_negative("resistance", b.number("resistance", bc.resistance));
+      bc.p0_ramp_time = b.non_negative(
+          "p0_ramp_time", b.number("p0_ramp_time", bc.p0_ramp_time));
     }
     else if (bc.type == "pressure")
     {

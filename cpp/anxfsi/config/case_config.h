@@ -104,6 +104,7 @@ struct BoundaryCondition
   Waveform waveform;                   ///< parabolic_inflow
   double p0 = -3683.0;                 ///< resistance: Pa
   double resistance = 2.246e9;         ///< resistance: Pa s/m3
+  double p0_ramp_time = 0;             ///< resistance: s, p0 ramped from 0
   double backflow_stabilisation = 1.0; ///< resistance/pressure outlets
   double pressure = 0;                 ///< pressure: Pa
   double pressure_end_time = -1;       ///< pressure: s, < 0 = for all time

@@ -68,13 +68,16 @@ struct FluidParameters
   double backflow_beta = 1.0;     ///< outlet backflow stabilisation [-]
   double outlet_p0 = 0.0;         ///< resistance outlet P = p0 + R Q_out [Pa]
   double outlet_resistance = 0.0; ///< R [Pa s/m^3]
+  /// p0 ramped linearly from 0 over [0, outlet_p0_ramp] s (0: no ramp).
+  double outlet_p0_ramp = 0.0;
   /// Inflow driven by a pressure (set_inlet_pressure) instead of a
   /// Dirichlet velocity: the inlet gets (mu grad u - p I) n = -P_in n.
   bool pressure_inlet = false;
 
   /// Newton: converged when |F| <= max(atol, rtol |F_0|) (F_0: residual of
-  /// the step's first iterate, Dirichlet values imposed) or when the update
-  /// |dx| <= stol |x|.
+  /// the step's first iterate from the previous level, Dirichlet values
+  /// imposed; a warm-started re-solve of the same step keeps that F_0) or
+  /// when the update |dx| <= stol |x|.
   double newton_rtol = 1e-8;
   double newton_atol = 1e-14;
   double newton_stol = 1e-12;

@@ -429,7 +429,10 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
   if (!warm_start)
     std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
               _up->x()->mutable_array().begin());
-  return solve_newton(t);
+  // A re-solve of the same step (coupling sub-iteration) converges to the
+  // step's tolerance: its own first residual is already small, and a
+  // tolerance relative to it would over-solve every sub-iteration.
+  return solve_newton(t, warm_start && _step_residual > 0);
 }
 
 void NavierStokes::advance(double dt)
@@ -464,7 +467,7 @@ void NavierStokes::wall_force(Function& force) const
 StepReport NavierStokes::solve_steady(double t)
 {
   set_time_discretisation(0.0, true);
-  StepReport report = solve_newton(t);
+  StepReport report = solve_newton(t, false);
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
   _history_levels = 1;
@@ -483,7 +486,10 @@ double NavierStokes::assemble_residual()
 {
   // Resistance law from the current iterate, so that at convergence P and
   // Q_out belong to the same solution.
-  _p_out->value[0] = _parameters.outlet_p0 +
+  const double ramp = _parameters.outlet_p0_ramp > 0
+                          ? std::min(_t / _parameters.outlet_p0_ramp, 1.0)
+                          : 1.0;
+  _p_out->value[0] = ramp * _parameters.outlet_p0 +
                      _parameters.outlet_resistance * functional(*_Q_out);
   std::span<T> b = _b->mutable_array();
   std::fill(b.begin(), b.end(), 0.0);
@@ -512,8 +518,9 @@ void NavierStokes::assemble_jacobian()
   MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
 }
 
-StepReport NavierStokes::solve_newton(double t)
+StepReport NavierStokes::solve_newton(double t, bool keep_reference)
 {
+  _t = t;
   dolfinx::common::Timer total_timer("fluid: step");
   StepReport report;
   report.t = t;
@@ -533,8 +540,10 @@ StepReport NavierStokes::solve_newton(double t)
       "fluid: assemble residual", [&] { r = assemble_residual(); },
       report.time_assemble);
   report.residual_initial = r;
-  const double r_tol =
-      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+  if (!keep_reference)
+    _step_residual = r;
+  const double r_tol = std::max(_parameters.newton_atol,
+                                _parameters.newton_rtol * _step_residual);
   int rank = 0;
   MPI_Comm_rank(_domain.mesh->comm(), &rank);
 

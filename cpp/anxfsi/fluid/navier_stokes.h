@@ -163,7 +163,7 @@ private:
   void set_up_linear_solver();
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
-  StepReport solve_newton(double t);
+  StepReport solve_newton(double t, bool keep_reference);
   double assemble_residual();
   void assemble_jacobian();
   double functional(const dolfinx::fem::Form<T>& form) const;
@@ -202,8 +202,10 @@ private:
   // Schur-block preconditioner (SchurPreconditioner::cahouet_chabard).
   std::unique_ptr<class CahouetChabardPreconditioner> _schur_pc;
 
-  bool _ksp_ready = false; // sub-solvers configured (first Jacobian)
-  int _history_levels = 0; // valid levels in _up_n, _up_nm1
-  double _dt_prev = 0;     // spacing of _up_n and _up_nm1
+  bool _ksp_ready = false;   // sub-solvers configured (first Jacobian)
+  int _history_levels = 0;   // valid levels in _up_n, _up_nm1
+  double _dt_prev = 0;       // spacing of _up_n and _up_nm1
+  double _t = 0;             // time of the level being solved
+  double _step_residual = 0; // |F_0| of the step's cold start
 };
 } // namespace anxfsi::fluid
