@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # How the stored run folders of tests/data/runs were made (rerun it to
-# regenerate them; about a minute on 2 cores plus the FSI steps).
+# regenerate them; about 10 s on 2 cores).
 #   R2_rigid/           a real rigid run: cases/R2_rigid.toml, 3 steps
 #   R2/                 a real FSI run: cases/R2.toml, 3 steps (time_series.csv,
 #                       effective_case.toml, run_complete), plus a SYNTHETIC
-#                       wall.h5/wall.xdmf written by make_fsi_wall.py, because
 #                       the FSI run of this code version writes no wall
 #                       quantities yet (see that script)
 #   pressure_wave_tiny/ a real FSI run: cases/pressure_wave_C.toml on the tiny
@@ -29,7 +28,6 @@ rm -rf "$here/R2_rigid" "$here/R2" "$here/pressure_wave_tiny"
 $mpirun "$anxfsi" run "$src/cases/R2_rigid.toml" -o "$here/R2_rigid" "${tiny[@]}" "${short[@]}"
 $mpirun "$anxfsi" run "$src/cases/R2.toml" -o "$here/R2" "${tiny[@]}" "${short[@]}" \
   --set "output.fields=[]"
-/usr/bin/python3 "$here/make_fsi_wall.py" "$here/R2_rigid" "$here/R2"
 $mpirun "$anxfsi" run "$src/cases/pressure_wave_C.toml" -o "$here/pressure_wave_tiny" \
   --set mesh.level=tiny --set time.t_end=1e-4 --set coupling.method=iqn_ils \
   --set "output.fields=[]"
