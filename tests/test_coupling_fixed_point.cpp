@@ -199,6 +199,69 @@ TEST(CouplingFixedPoint, MaxIterationsThrowsWithStepAndHistory)
   }
 }
 
+TEST(CouplingFixedPoint, SolverFailureAfterGrowingResidualIsDivergence)
+{
+  // Plain iteration on an added-mass ratio of 1.4 grows the residual; the
+  // "solid" then fails on the wild iterate, as a real Newton would.
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 1.4));
+  int calls = 0;
+  auto failing_at = [&](int failing_call)
+  {
+    return [&, failing_call](auto x, auto y)
+    {
+      if (++calls == failing_call)
+        throw std::runtime_error("solid step 1: Newton did not converge");
+      model.apply(x, y);
+    };
+  };
+  {
+    CouplingLoop loop(MPI_COMM_WORLD, parameters("constant", 1.0),
+                      model.num_nodes());
+    std::vector<double> x(model.local_size(), 0.0);
+    calls = 0;
+    try
+    {
+      loop.solve(3, x, failing_at(6));
+      FAIL() << "no exception";
+    }
+    catch (const CouplingNotConverged& e)
+    {
+      EXPECT_EQ(e.step(), 3);
+      ASSERT_EQ(e.residuals().size(), 5u);
+      EXPECT_GT(e.residuals().back(), e.residuals().front());
+      const std::string what = e.what();
+      EXPECT_EQ(
+          what.rfind("coupling step 3 diverged: the interface residual", 0), 0u)
+          << what;
+      EXPECT_NE(what.find("sub-iteration 6 failed: solid step 1: Newton did "
+                          "not converge"),
+                std::string::npos)
+          << what;
+    }
+  }
+  {
+    // A failure in the first sub-iteration is the solver's own: it passes
+    // through unchanged.
+    CouplingLoop loop(MPI_COMM_WORLD, parameters("constant", 1.0),
+                      model.num_nodes());
+    std::vector<double> x(model.local_size(), 0.0);
+    calls = 0;
+    EXPECT_THROW(
+        {
+          try
+          {
+            loop.solve(3, x, failing_at(1));
+          }
+          catch (const CouplingNotConverged&)
+          {
+            FAIL() << "reported as coupling divergence";
+          }
+        },
+        std::runtime_error);
+  }
+}
+
 TEST(CouplingFixedPoint, NonFiniteResidualThrowsAtOnceOnEveryRank)
 {
   const ModelFixedPoint model(MPI_COMM_WORLD,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <dolfinx/common/log.h>
 #include <sstream>
+#include <stdexcept>
 
 namespace anxfsi::coupling
 {
@@ -55,7 +56,25 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
   std::vector<double> y(x.size()), r(x.size());
   for (int k = 1; k <= _parameters.max_iterations; ++k)
   {
-    fluid_then_solid(x, y);
+    try
+    {
+      fluid_then_solid(x, y);
+    }
+    catch (const std::runtime_error& e)
+    {
+      // A solver failing on an iterate the loop drove away from the
+      // solution is the coupling's divergence, not the solver's fault.
+      const std::vector<double> residuals = summary.residuals();
+      if (residuals.size() < 2 || !(residuals.back() > residuals.front()))
+        throw;
+      std::ostringstream message;
+      message << "coupling step " << step << " diverged: the interface "
+              << "residual |r|/sqrt(N) grew from " << residuals.front()
+              << " to " << residuals.back() << " in " << residuals.size()
+              << " sub-iterations, then sub-iteration " << k
+              << " failed: " << e.what();
+      throw CouplingNotConverged(message.str(), step, residuals);
+    }
     for (std::size_t j = 0; j < x.size(); ++j)
       r[j] = y[j] - x[j];
     IterationRecord record;
