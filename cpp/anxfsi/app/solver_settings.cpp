@@ -133,6 +133,9 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   // A coupling loop re-solves each step with slightly changed loads: the
   // factorised Jacobian of the last solve serves them (modified Newton).
   p.reuse_jacobian = c.physics.coupling;
+  // The coupled step line already reports the solid's Newton counts; one
+  // line per solid iteration of every sub-iteration would bury it.
+  p.newton_monitor = !c.physics.coupling;
   p.clamped_facets.clear();
   for (const config::BoundaryCondition& bc : c.boundaries)
     if (bc.type == "clamped")
