@@ -1,6 +1,7 @@
 // Generating, caching and loading the domain of a case.
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "meshing/benchmark_family.h"
 #include "meshing/domes.h"
@@ -162,25 +163,13 @@ fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
        << fnv1a(cache_key(m));
   const fs::path stem = dir / name.str();
 
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  std::string error;
-  if (rank == 0 && !fs::exists(fs::path(stem.string() + ".mesh.toml")))
-  {
-    try
-    {
-      write_domain(stem, generate_domain(m));
-    }
-    catch (const std::exception& e)
-    {
-      error = e.what();
-    }
-  }
-  // Every rank learns whether rank 0 succeeded.
-  int length = error.size();
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  error.resize(length);
-  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  const std::string error =
+      failure_on_root(comm,
+                      [&]
+                      {
+                        if (!fs::exists(fs::path(stem.string() + ".mesh.toml")))
+                          write_domain(stem, generate_domain(m));
+                      });
   if (!error.empty())
     throw InputError("cannot provide the mesh: " + error);
   return stem;

@@ -1,6 +1,7 @@
 // Checks of the output folder before a run.
 #include "anxfsi/app/output_folder.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/mpi.h"
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -44,24 +45,7 @@ namespace
 template <typename F>
 void on_root(MPI_Comm comm, F step)
 {
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  std::string error;
-  if (rank == 0)
-  {
-    try
-    {
-      step();
-    }
-    catch (const std::exception& e)
-    {
-      error = e.what();
-    }
-  }
-  int length = error.size();
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  error.resize(length);
-  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  const std::string error = failure_on_root(comm, step);
   if (!error.empty())
     throw InputError(error);
 }

@@ -3,6 +3,7 @@
 #include "anxfsi/checkpoint/collective.h"
 #include "anxfsi/checkpoint/function_keys.h"
 #include "anxfsi/checkpoint/keyed_rows.h"
+#include "anxfsi/core/mpi.h"
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -539,11 +540,6 @@ fs::path latest(MPI_Comm comm, const fs::path& directory)
         }
         throw CheckpointError(directory.string() + ": no readable checkpoint");
       });
-  std::string name = found.string();
-  int length = name.size();
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  name.resize(length);
-  MPI_Bcast(name.data(), length, MPI_CHAR, 0, comm);
-  return name;
+  return broadcast_string(comm, found.string());
 }
 } // namespace anxfsi::checkpoint

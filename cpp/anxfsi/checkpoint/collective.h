@@ -3,6 +3,7 @@
 #pragma once
 
 #include "anxfsi/checkpoint/errors.h"
+#include "anxfsi/core/mpi.h"
 #include <functional>
 #include <mpi.h>
 #include <string>
@@ -32,10 +33,6 @@ inline void together(MPI_Comm comm, const std::function<void()>& step)
   MPI_Allreduce(&failed, &first, 1, MPI_INT, MPI_MIN, comm);
   if (first == size)
     return;
-  int length = error.size();
-  MPI_Bcast(&length, 1, MPI_INT, first, comm);
-  error.resize(length);
-  MPI_Bcast(error.data(), length, MPI_CHAR, first, comm);
-  throw CheckpointError(error);
+  throw CheckpointError(broadcast_string(comm, std::move(error), first));
 }
 } // namespace anxfsi::checkpoint

@@ -3,6 +3,7 @@
 // sidecar with the interface size and the generation metadata.
 #include "anxfsi/core/mesh_io.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include <algorithm>
 #include <array>
@@ -343,30 +344,18 @@ private:
 void check_domain_file(MPI_Comm comm, const fs::path& xdmf,
                        std::int64_t interface_nodes, DomainParts parts)
 {
-  int rank;
-  MPI_Comm_rank(comm, &rank);
-  std::string error;
-  if (rank == 0)
-  {
-    try
-    {
-      DomainChecker checker(xdmf);
-      for (auto [wanted, name] :
-           {std::pair{parts.fluid, "fluid"}, std::pair{parts.solid, "solid"}})
-        if (wanted && checker.check_part(name) < interface_nodes)
-          throw InputError(xdmf.string() + ": the " + name + " mesh has " +
-                           "fewer nodes than the interface (" +
-                           std::to_string(interface_nodes) + ")");
-    }
-    catch (const std::exception& e)
-    {
-      error = e.what();
-    }
-  }
-  int length = error.size();
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  error.resize(length);
-  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  const std::string error = failure_on_root(
+      comm,
+      [&]
+      {
+        DomainChecker checker(xdmf);
+        for (auto [wanted, name] :
+             {std::pair{parts.fluid, "fluid"}, std::pair{parts.solid, "solid"}})
+          if (wanted && checker.check_part(name) < interface_nodes)
+            throw InputError(xdmf.string() + ": the " + name + " mesh has " +
+                             "fewer nodes than the interface (" +
+                             std::to_string(interface_nodes) + ")");
+      });
   if (!error.empty())
     throw InputError(error);
 }

@@ -1,7 +1,9 @@
 // Small MPI conveniences shared by the components.
 #pragma once
 
+#include <exception>
 #include <mpi.h>
+#include <string>
 
 namespace anxfsi
 {
@@ -11,5 +13,38 @@ inline int mpi_rank(MPI_Comm comm)
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   return rank;
+}
+
+/// The string `s` of rank `root`, on every rank. Collective.
+inline std::string broadcast_string(MPI_Comm comm, std::string s, int root = 0)
+{
+  int length = s.size();
+  MPI_Bcast(&length, 1, MPI_INT, root, comm);
+  s.resize(length);
+  MPI_Bcast(s.data(), length, MPI_CHAR, root, comm);
+  return s;
+}
+
+/// Run `work` on rank 0 only and return, on every rank, the message of the
+/// exception it threw there ("" if it succeeded), so that all ranks can
+/// fail together instead of leaving the others waiting. Collective.
+template <typename F>
+std::string failure_on_root(MPI_Comm comm, F&& work)
+{
+  std::string error;
+  if (mpi_rank(comm) == 0)
+  {
+    try
+    {
+      work();
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+      if (error.empty())
+        error = "unknown failure";
+    }
+  }
+  return broadcast_string(comm, std::move(error));
 }
 } // namespace anxfsi
