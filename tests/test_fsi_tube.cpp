@@ -98,8 +98,12 @@ TEST(FsiTube, SerialAndTwoRanksAgree)
     // point.
     EXPECT_LE(std::abs(p.sub_iterations - s[0]), 1);
     const bool same_path = p.sub_iterations == s[0];
-    auto near = [same_path](double a, double b)
-    { return std::abs(a - b) <= (same_path ? 1e-7 * std::abs(b) : 5e-12); };
+    // Relative to the displacement scale: u_z(A) is orders of magnitude
+    // below max|u| early on, so its own size is no yardstick for round-off
+    // (1e-7 of u_z(A) failed in one of four clean-clone runs).
+    const double scale = std::abs(s[1]);
+    auto near = [same_path, scale](double a, double b)
+    { return std::abs(a - b) <= (same_path ? 1e-7 * scale : 5e-12); };
     EXPECT_TRUE(near(p.max_displacement, s[1]));
     EXPECT_TRUE(near(p.probe_values[0], s[2]));
     EXPECT_TRUE(near(p.probe_values[2], s[3]));
