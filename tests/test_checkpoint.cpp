@@ -264,7 +264,8 @@ TEST(Checkpoint, MismatchedReadsAreRefusedNamingTheCause)
   State state(s, false);
 
   EXPECT_NE(error_of(comm, [&] { r.require_identity("case-B"); })
-                .find("written for 'case-A', this run is 'case-B'"),
+                .find("written for another case: 'case-A' in the checkpoint, "
+                      "'case-B' in this run"),
             std::string::npos);
   std::string m = error_of(comm, [&] { r.restore("fluid/u", *state.v); });
   EXPECT_NE(m.find("no entry 'fluid/u'"), std::string::npos) << m;

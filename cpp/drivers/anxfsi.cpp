@@ -217,6 +217,9 @@ int main(int argc, char** argv)
   run->add_option("--set", run_options.overrides,
                   "section.key=value override (repeatable), e.g. "
                   "--set time.t_end=0.1");
+  run->add_option("--restart", run_options.restart,
+                  "continue from a checkpoint: 'latest' (the newest in "
+                  "<output>/checkpoints) or a checkpoint file");
   run->add_flag("-d,--dry-run", run_options.dry_run,
                 "validate the case, print the effective configuration and "
                 "the physics blocks, run nothing");

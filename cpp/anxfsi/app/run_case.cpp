@@ -5,6 +5,7 @@
 #include "anxfsi/app/petsc_options.h"
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include <chrono>
 #include <ctime>
 #include <exception>
@@ -90,6 +91,14 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (rank == 0)
     print_case_plan(std::cout, c);
   apply_petsc_options(c);
+  // Found before the mesh is read, so a missing checkpoint costs nothing.
+  std::filesystem::path restart;
+  if (options.restart == "latest")
+    restart = checkpoint::latest(comm, c.output.directory / "checkpoints");
+  else if (!options.restart.empty())
+    restart = options.restart;
+  if (!restart.empty() && rank == 0)
+    std::cout << "restart: from " << restart.string() << "\n";
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain);
 
@@ -101,8 +110,10 @@ int run_case(MPI_Comm comm, const RunOptions& options)
       throw NotAvailable("rigid runs support a parabolic_inflow inlet only "
                          "(boundary.inlet.type = \"" +
                          inlet->type + "\")");
-    fluid::RigidFlowRun run(*domain.fluid, fluid_parameters(c),
-                            rigid_run_settings(c), inflow_rate(*inlet));
+    fluid::FluidRunSettings settings = rigid_run_settings(c);
+    settings.checkpoints.restart = restart;
+    fluid::RigidFlowRun run(*domain.fluid, fluid_parameters(c), settings,
+                            inflow_rate(*inlet));
     run.run();
     if (rank == 0)
       std::cout << "anxfsi: results in " << c.output.directory.string()
@@ -111,6 +122,8 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   }
   if (p.solid && !p.fluid)
   {
+    if (!restart.empty())
+      throw NotAvailable("solid-only runs cannot restart (--restart)");
     solid::SolidRun run(*domain.solid, solid_run_settings(c));
     run.run();
     if (rank == 0)
@@ -118,10 +131,11 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                 << " (displacement.xdmf, history.csv)\n";
     return 0;
   }
+  fsi::FsiSettings settings = fsi_settings(c);
+  settings.checkpoints.restart = restart;
   fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
                   fluid_parameters(c), solid_parameters(c),
-                  mesh_motion_parameters(c), coupling_parameters(c),
-                  fsi_settings(c));
+                  mesh_motion_parameters(c), coupling_parameters(c), settings);
   run.run();
   if (rank == 0)
     std::cout << "anxfsi: results in " << c.output.directory.string()

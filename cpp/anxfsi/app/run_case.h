@@ -28,6 +28,9 @@ struct RunOptions
   std::filesystem::path output;       ///< "" = the case's output.directory
   std::vector<std::string> overrides; ///< --set section.key=value
   bool dry_run = false;
+  /// --restart: "" (from the start), "latest" (the newest readable
+  /// checkpoint in <output>/checkpoints) or a checkpoint file.
+  std::string restart;
 };
 
 /// Run (or with dry_run, only validate and describe) a case. Collective.

@@ -104,6 +104,16 @@ void set_flow_qoi(const config::Case& c, fluid::FlowQoiSettings& s)
 }
 } // namespace
 
+checkpoint::Schedule checkpoint_schedule(const config::Case& c)
+{
+  checkpoint::Schedule s;
+  s.interval = c.checkpoint.interval;
+  s.keep = c.checkpoint.keep;
+  s.folder = c.output.directory / "checkpoints";
+  s.identity = config::restart_identity(c);
+  return s;
+}
+
 fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
 {
   fluid::FluidRunSettings s;
@@ -117,6 +127,7 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
   s.output_interval = any_field ? c.output.interval : 0;
   set_flow_qoi(c, s);
   s.write_time_series = c.qoi.time_series;
+  s.checkpoints = checkpoint_schedule(c);
   return s;
 }
 
@@ -189,6 +200,7 @@ fsi::FsiSettings fsi_settings(const config::Case& c)
   set_flow_qoi(c, s);
   for (const config::PointProbe& p : c.qoi.point_probes)
     s.probes.push_back({p.name, p.x});
+  s.checkpoints = checkpoint_schedule(c);
   const config::BoundaryCondition* inlet = c.boundary("inlet");
   if (inlet->type == "pressure")
   {

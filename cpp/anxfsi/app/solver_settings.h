@@ -22,6 +22,9 @@ fluid::FluidParameters fluid_parameters(const config::Case& c);
 std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc);
 
 /// Time loop, outputs and QoIs of a rigid run.
+/// [checkpoint]: interval, kept files, folder <output>/checkpoints and the
+/// case's restart identity (the restart file is the caller's).
+checkpoint::Schedule checkpoint_schedule(const config::Case& c);
 fluid::FluidRunSettings rigid_run_settings(const config::Case& c);
 
 /// Wall material, time scheme and clamped facets of a case.

@@ -296,9 +296,26 @@ Reader::Reader(MPI_Comm comm, const fs::path& path) : _comm(comm)
 
 void Reader::require_identity(const std::string& expected) const
 {
-  if (_identity != expected)
-    throw CheckpointError(path().string() + ": written for '" + _identity +
-                          "', this run is '" + expected + "'");
+  if (_identity == expected)
+    return;
+  // Identities may be documents (a case's configuration): name the first
+  // line that differs.
+  std::istringstream a(_identity), b(expected);
+  std::string line_a, line_b;
+  while (true)
+  {
+    const bool more_a = bool(std::getline(a, line_a));
+    const bool more_b = bool(std::getline(b, line_b));
+    if (!more_a)
+      line_a = "(nothing)";
+    if (!more_b)
+      line_b = "(nothing)";
+    if (line_a != line_b || !(more_a || more_b))
+      break;
+  }
+  throw CheckpointError(path().string() + ": written for another case: '" +
+                        line_a + "' in the checkpoint, '" + line_b +
+                        "' in this run");
 }
 
 bool Reader::has(const std::string& name) const

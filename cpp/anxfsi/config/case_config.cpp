@@ -551,6 +551,16 @@ Case parse_tree(toml::table& root, const std::string& name,
       o.fail("fields", "unknown field \"" + f + "\"");
   o.finish();
 
+  TableReader ck = r.table("checkpoint");
+  c.checkpoint.interval =
+      static_cast<int>(ck.integer("interval", c.checkpoint.interval));
+  if (c.checkpoint.interval < 0)
+    ck.fail("interval", "must be >= 0 (0: no checkpoints)");
+  c.checkpoint.keep = static_cast<int>(ck.integer("keep", c.checkpoint.keep));
+  if (c.checkpoint.keep < 1)
+    ck.fail("keep", "must be >= 1");
+  ck.finish();
+
   c.qoi = read_qoi(r.table("qoi"), c.physics);
 
   TableReader petsc = r.table("petsc");
@@ -768,6 +778,23 @@ std::string to_toml(const Case& c)
                             toml::toml_formatter::default_flags |
                                 toml::format_flags::relaxed_float_precision)
     << "\n";
+  return s.str();
+}
+
+std::string restart_identity(const Case& c)
+{
+  toml::table solution = c.effective;
+  for (const char* section :
+       {"case", "output", "qoi", "coupling", "petsc", "checkpoint"})
+    solution.erase(section);
+  if (toml::table* time = solution["time"].as_table())
+    time->erase("t_end");
+  if (toml::table* mesh = solution["mesh"].as_table())
+    mesh->erase("cache_dir");
+  std::ostringstream s;
+  s << toml::toml_formatter(solution,
+                            toml::toml_formatter::default_flags |
+                                toml::format_flags::relaxed_float_precision);
   return s.str();
 }
 } // namespace anxfsi::config

@@ -145,6 +145,12 @@ struct OutputSection
   std::vector<std::string> fields{"velocity", "pressure"};
 };
 
+/// [checkpoint]: state files a run can be continued from.
+struct CheckpointSection
+{
+  int interval = 0; ///< steps between checkpoints (and the last); 0: none
+  int keep = 2;     ///< newest checkpoints kept
+};
 /// [[qoi.line_probe]]: field values along a segment at given times.
 struct LineProbe
 {
@@ -191,6 +197,7 @@ struct Case
   CouplingSection coupling;
   MeshMotionSection mesh_motion;
   OutputSection output;
+  CheckpointSection checkpoint;
   QoiSection qoi;
   /// [petsc.<prefix>] options, e.g. petsc.fluid_.ksp_type = "gmres".
   std::map<std::string, std::map<std::string, std::string>> petsc;
@@ -220,4 +227,10 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
 
 /// The effective configuration as TOML text.
 std::string to_toml(const Case& c);
+/// What a checkpoint of this case belongs to: the effective configuration
+/// of everything that defines the solution (mesh, physics, fluid, solid,
+/// boundaries, time step, mesh motion) as TOML text, without what a
+/// restarted run may change (end time, output, QoIs, coupling method and
+/// tolerances, PETSc options, checkpoint settings, names).
+std::string restart_identity(const Case& c);
 } // namespace anxfsi::config

@@ -1,7 +1,9 @@
 // The interface fixed-point driver.
 #include "anxfsi/coupling/coupling_loop.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/utils.h"
+#include <algorithm>
 #include <cmath>
 #include <dolfinx/common/log.h>
 #include <sstream>
@@ -99,6 +101,7 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
       summary.history.back().omega = std::nan("");
       _monitor(step, summary.history.back());
       x = y;
+      _committed = _accelerator->state();
       return summary;
     }
     if (k == _parameters.max_iterations)
@@ -119,5 +122,92 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
           << " > tolerance " << _parameters.tolerance << " (first "
           << summary.history.front().residual << ")";
   throw CouplingNotConverged(message.str(), step, summary.residuals());
+}
+
+namespace
+{
+const std::vector<std::string> method_names{"constant", "aitken", "iqn_ils"};
+
+/// Interface vectors (3 values per node) side by side: row i holds the
+/// values of node i of each vector.
+std::vector<double> pack(const std::vector<std::vector<double>>& columns,
+                         std::size_t nodes)
+{
+  std::vector<double> rows(3 * nodes * columns.size());
+  for (std::size_t i = 0; i < nodes; ++i)
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      for (int k = 0; k < 3; ++k)
+        rows[(i * columns.size() + c) * 3 + k] = columns[c][3 * i + k];
+  return rows;
+}
+
+std::vector<std::vector<double>> unpack(std::span<const double> rows,
+                                        std::size_t nodes, std::size_t count)
+{
+  std::vector<std::vector<double>> columns(count,
+                                           std::vector<double>(3 * nodes));
+  for (std::size_t i = 0; i < nodes; ++i)
+    for (std::size_t c = 0; c < count; ++c)
+      for (int k = 0; k < 3; ++k)
+        columns[c][3 * i + k] = rows[(i * count + c) * 3 + k];
+  return columns;
+}
+} // namespace
+
+void CouplingLoop::write_checkpoint(checkpoint::Writer& out,
+                                    const std::string& prefix,
+                                    std::span<const std::int64_t> nodes) const
+{
+  const AcceleratorState& s = _committed;
+  const auto method =
+      std::find(method_names.begin(), method_names.end(), _accelerator->name());
+  out.add_integer(prefix + "method", method - method_names.begin());
+  out.add_integer(prefix + "iteration", s.iteration);
+  out.add_scalar(prefix + "omega", s.omega);
+  // (An empty dataset cannot be written: only IQN-ILS has columns.)
+  out.add_integer(prefix + "steps_kept", s.columns_per_step.size());
+  if (!s.columns_per_step.empty())
+    out.add_vector(prefix + "columns_per_step",
+                   std::vector<double>(s.columns_per_step.begin(),
+                                       s.columns_per_step.end()));
+  // Sizes agree on all ranks (a rank without interface nodes has empty
+  // vectors but the same number of columns).
+  std::int64_t columns = s.residual_differences.size();
+  out.add_integer(prefix + "columns", columns);
+  if (columns > 0)
+  {
+    out.add_rows(prefix + "residual_differences", nodes,
+                 pack(s.residual_differences, nodes.size()), 3 * columns);
+    out.add_rows(prefix + "output_differences", nodes,
+                 pack(s.output_differences, nodes.size()), 3 * columns);
+  }
+}
+
+bool CouplingLoop::read_checkpoint(const checkpoint::Reader& in,
+                                   const std::string& prefix,
+                                   std::span<const std::int64_t> nodes)
+{
+  const std::int64_t method = in.integer(prefix + "method");
+  if (method < 0 || method >= std::int64_t(method_names.size()) ||
+      method_names[method] != _accelerator->name())
+    return false;
+  AcceleratorState s;
+  s.method = _accelerator->name();
+  s.iteration = static_cast<int>(in.integer(prefix + "iteration"));
+  s.omega = in.scalar(prefix + "omega");
+  if (in.integer(prefix + "steps_kept") > 0)
+    for (double c : in.vector(prefix + "columns_per_step"))
+      s.columns_per_step.push_back(static_cast<int>(c));
+  const std::int64_t columns = in.integer(prefix + "columns");
+  if (columns > 0)
+  {
+    s.residual_differences = unpack(
+        in.rows(prefix + "residual_differences", nodes), nodes.size(), columns);
+    s.output_differences = unpack(in.rows(prefix + "output_differences", nodes),
+                                  nodes.size(), columns);
+  }
+  _accelerator->restore(s);
+  _committed = s;
+  return true;
 }
 } // namespace anxfsi::coupling

@@ -9,7 +9,14 @@
 #include <memory>
 #include <mpi.h>
 #include <span>
+#include <string>
 #include <vector>
+
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
 
 namespace anxfsi::coupling
 {
@@ -74,6 +81,17 @@ public:
   /// Replace the default monitor (an INFO log line on rank 0).
   void set_monitor(Monitor monitor) { _monitor = std::move(monitor); }
 
+  /// The accelerator's state after the last converged step under
+  /// `prefix` (collective). Interface vectors are stored as rows keyed by
+  /// interface node (`nodes`: InterfaceMap::owned_solid_nodes(), 3 values
+  /// each), so any partition reads them back.
+  void write_checkpoint(checkpoint::Writer& out, const std::string& prefix,
+                        std::span<const std::int64_t> nodes) const;
+  /// Continue with a checkpointed accelerator state. A state of another
+  /// method is not restored (the run switched methods): returns false.
+  bool read_checkpoint(const checkpoint::Reader& in, const std::string& prefix,
+                       std::span<const std::int64_t> nodes);
+
   /// The accelerator, e.g. for state() and restore() at checkpoints.
   InterfaceAccelerator& accelerator() { return *_accelerator; }
   const CouplingParameters& parameters() const { return _parameters; }
@@ -83,6 +101,7 @@ private:
   CouplingParameters _parameters;
   std::int64_t _num_interface_nodes;
   std::unique_ptr<InterfaceAccelerator> _accelerator;
+  AcceleratorState _committed; ///< state() after the last converged step
   Monitor _monitor;
 };
 } // namespace anxfsi::coupling

@@ -19,7 +19,8 @@ void FlowQoiSettings::validate() const
 
 FlowQoiRecorder::FlowQoiRecorder(const NavierStokes& fluid,
                                  const FlowQoiSettings& settings,
-                                 const std::filesystem::path& folder)
+                                 const std::filesystem::path& folder,
+                                 std::optional<double> resume_after)
     : _fluid(fluid), _settings(settings), _folder(folder)
 {
   _settings.validate();
@@ -34,9 +35,9 @@ FlowQoiRecorder::FlowQoiRecorder(const NavierStokes& fluid,
       fluid.velocity_space(), fluid.pressure_space(), _settings.qoi_begin,
       _settings.qoi_end);
   const auto& mesh = *fluid.domain().mesh;
-  _wall = std::make_unique<dolfinx::io::XDMFFile>(mesh.comm(),
-                                                  folder / "wall.xdmf", "w");
-  _wall->write_mesh(mesh);
+  _wall = std::make_unique<output::FieldSeries>(
+      mesh.comm(), folder / "wall.xdmf", mesh, resume_after,
+      std::vector<std::string>{"TAWSS", "OSI"}); // finish() writes them anew
 }
 
 void FlowQoiRecorder::record(double t, double dt, bool snapshot)
@@ -53,10 +54,11 @@ void FlowQoiRecorder::record(double t, double dt, bool snapshot)
       std::span<const PetscScalar> from = _wss->x()->array();
       std::copy(from.begin(), from.end(),
                 _wss_systole->x()->mutable_array().begin());
-      _wall->write_function(*_wss_systole, t);
+      _wall->write(*_wss_systole, t);
     }
     if (snapshot)
-      _wall->write_function(*_wss, t);
+      _wall->write(*_wss, t);
+    _wall->flush();
   }
   for (double tp : s.probe_times)
     if (near(tp))
@@ -67,11 +69,25 @@ void FlowQoiRecorder::finish()
 {
   if (_wall && _statistics->accumulated_time() > 0)
   {
-    _wall->write_function(*_statistics->tawss(), _settings.qoi_end);
-    _wall->write_function(*_statistics->osi(), _settings.qoi_end);
+    _wall->write(*_statistics->tawss(), _settings.qoi_end);
+    _wall->write(*_statistics->osi(), _settings.qoi_end);
   }
   if (_wall)
     _wall->close();
+}
+
+void FlowQoiRecorder::write_checkpoint(checkpoint::Writer& out,
+                                       const std::string& prefix) const
+{
+  if (_statistics)
+    _statistics->write_checkpoint(out, prefix);
+}
+
+void FlowQoiRecorder::read_checkpoint(const checkpoint::Reader& in,
+                                      const std::string& prefix)
+{
+  if (_statistics)
+    _statistics->read_checkpoint(in, prefix);
 }
 
 void FlowQoiRecorder::write_probe(double t) const

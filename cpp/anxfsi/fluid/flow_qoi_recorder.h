@@ -6,10 +6,12 @@
 
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/wall_shear_stress_statistics.h"
+#include "anxfsi/output/field_series.h"
 #include <array>
-#include <dolfinx/io/XDMFFile.h>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace anxfsi::fluid
@@ -42,9 +44,11 @@ struct FlowQoiSettings
 class FlowQoiRecorder
 {
 public:
-  /// Opens wall.xdmf in `folder` if settings.write_wss (collective).
+  /// Opens wall.xdmf in `folder` if settings.write_wss (collective); a
+  /// restarted run continues it after time `resume_after`.
   FlowQoiRecorder(const NavierStokes& fluid, const FlowQoiSettings& settings,
-                  const std::filesystem::path& folder);
+                  const std::filesystem::path& folder,
+                  std::optional<double> resume_after = std::nullopt);
 
   /// After the step (t - dt, t] (collective): accumulate WSS in the
   /// window, write the systolic snapshot and, if `snapshot`, a WSS
@@ -54,6 +58,11 @@ public:
   /// Write TAWSS and OSI if anything was accumulated (collective).
   void finish();
 
+  /// The TAWSS/OSI sums under `prefix` (collective; nothing without WSS).
+  void write_checkpoint(checkpoint::Writer& out,
+                        const std::string& prefix) const;
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix);
+
 private:
   void write_probe(double t) const;
 
@@ -62,6 +71,6 @@ private:
   std::filesystem::path _folder;
   std::shared_ptr<NavierStokes::Function> _wss, _wss_systole;
   std::unique_ptr<WallShearStressStatistics> _statistics;
-  std::unique_ptr<dolfinx::io::XDMFFile> _wall;
+  std::unique_ptr<output::FieldSeries> _wall;
 };
 } // namespace anxfsi::fluid

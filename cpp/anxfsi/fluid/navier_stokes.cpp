@@ -1,5 +1,6 @@
 // NavierStokes: forms, boundary conditions and the Newton loop.
 #include "anxfsi/fluid/navier_stokes.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
@@ -444,6 +445,27 @@ void NavierStokes::advance(double dt)
             _up_n->x()->mutable_array().begin());
   _history_levels = std::min(_history_levels + 1, 2);
   _dt_prev = dt;
+}
+
+void NavierStokes::write_checkpoint(checkpoint::Writer& out,
+                                    const std::string& prefix) const
+{
+  out.add(prefix + "solution_n", *_up_n);
+  out.add(prefix + "solution_nm1", *_up_nm1);
+  out.add_integer(prefix + "history_levels", _history_levels);
+  out.add_scalar(prefix + "dt_prev", _dt_prev);
+}
+
+void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
+                                   const std::string& prefix)
+{
+  in.restore(prefix + "solution_n", *_up_n);
+  in.restore(prefix + "solution_nm1", *_up_nm1);
+  _history_levels = static_cast<int>(in.integer(prefix + "history_levels"));
+  _dt_prev = in.scalar(prefix + "dt_prev");
+  std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
+            _up->x()->mutable_array().begin());
+  update_fields();
 }
 
 void NavierStokes::wall_force(Function& force) const

@@ -16,6 +16,12 @@
 #include <string>
 #include <vector>
 
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
+
 namespace anxfsi::fluid
 {
 /// What one step (or steady solve) did, for logs and benchmarks.
@@ -105,6 +111,14 @@ public:
   /// Declare that solution_n() and solution_nm1() hold valid levels dt_prev
   /// apart (e.g. set from an exact solution), so the next step may be BDF2.
   void assume_history(double dt_prev);
+
+  /// The committed time levels (solution_n(), solution_nm1(), their
+  /// spacing and how many are valid) under `prefix` (collective).
+  void write_checkpoint(checkpoint::Writer& out,
+                        const std::string& prefix) const;
+  /// Continue from write_checkpoint's levels: solution() starts as
+  /// solution_n(), as after advance() (collective).
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix);
 
   /// (velocity, pressure) at the current level.
   std::shared_ptr<Function> solution() const { return _up; }

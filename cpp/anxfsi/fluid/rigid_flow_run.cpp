@@ -1,10 +1,11 @@
 // RigidFlowRun: time loop, QoIs, CSV and XDMF output.
 #include "anxfsi/fluid/rigid_flow_run.h"
+#include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/output/csv_series.h"
+#include "anxfsi/output/field_series.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <dolfinx/io/XDMFFile.h>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -37,43 +38,78 @@ void RigidFlowRun::run()
     std::filesystem::create_directories(s.output_folder);
   MPI_Barrier(comm);
 
-  std::unique_ptr<dolfinx::io::XDMFFile> fields;
-  if (s.output_interval > 0)
+  // A restart continues the output files after the checkpoint's time.
+  std::optional<checkpoint::RestartPoint> restart =
+      checkpoint::open_restart(comm, s.checkpoints, s.dt);
+  std::optional<double> resume;
+  std::optional<std::size_t> keep_rows;
+  if (restart)
   {
-    fields = std::make_unique<dolfinx::io::XDMFFile>(
-        comm, s.output_folder / "fluid.xdmf", "w");
-    fields->write_mesh(*ns.domain().mesh);
+    resume = restart->time;
+    keep_rows = restart->step;
   }
-  FlowQoiRecorder qoi(ns, s, s.output_folder);
-  std::ofstream series;
-  if (s.write_time_series && rank == 0)
+  std::unique_ptr<output::FieldSeries> fields;
+  if (s.output_interval > 0)
+    fields = std::make_unique<output::FieldSeries>(
+        comm, s.output_folder / "fluid.xdmf", *ns.domain().mesh, resume);
+  FlowQoiRecorder qoi(ns, s, s.output_folder, resume);
+  output::CsvSeries series(s.write_time_series && rank == 0,
+                           s.output_folder / "time_series.csv",
+                           "t,Q_in,Q_out,P_out,p_in_mean,newton,krylov,"
+                           "time_assemble,time_solve,time_step",
+                           keep_rows);
+  auto write_state = [&](checkpoint::Writer& out)
   {
-    series.open(s.output_folder / "time_series.csv");
-    series << "t,Q_in,Q_out,P_out,p_in_mean,newton,krylov,time_assemble,"
-              "time_solve,time_step\n"
-           << std::setprecision(10);
+    ns.write_checkpoint(out, "fluid/");
+    qoi.write_checkpoint(out, "qoi/");
+  };
+  int first = 1;
+  if (restart)
+  {
+    ns.read_checkpoint(*restart->reader, "fluid/");
+    qoi.read_checkpoint(*restart->reader, "qoi/");
+    first = static_cast<int>(restart->step) + 1;
+    restart.reset();
   }
 
   const int steps = std::lround(s.t_end / s.dt);
-  for (int k = 1; k <= steps; ++k)
+  for (int k = first; k <= steps; ++k)
   {
     const double t = k * s.dt;
-    const StepReport r = ns.step(t, s.dt);
+    StepReport r;
+    try
+    {
+      r = ns.step(t, s.dt);
+    }
+    catch (const std::exception&)
+    {
+      // The committed levels are still those of step k - 1.
+      if (s.checkpoints.enabled() && k > first &&
+          !s.checkpoints.due(k - 1, steps))
+        checkpoint::write_checkpoint(comm, s.checkpoints, k - 1, t - s.dt, s.dt,
+                                     write_state);
+      throw;
+    }
     const bool output = s.output_interval > 0 && k % s.output_interval == 0;
     qoi.record(t, s.dt, output);
     if (output)
     {
-      fields->write_function(*ns.velocity(), t);
-      fields->write_function(*ns.pressure(), t);
+      fields->write(*ns.velocity(), t);
+      fields->write(*ns.pressure(), t);
+      fields->flush();
     }
     const double p_in = ns.mean_inlet_pressure();
     if (rank == 0)
     {
-      if (series.is_open())
-        series << t << ',' << r.q_in << ',' << r.q_out << ',' << r.p_out << ','
-               << p_in << ',' << r.newton_iterations << ','
-               << r.krylov_iterations << ',' << r.time_assemble << ','
-               << r.time_solve << ',' << r.time_total << '\n';
+      if (series.active())
+      {
+        std::ostringstream row;
+        row << std::setprecision(10) << t << ',' << r.q_in << ',' << r.q_out
+            << ',' << r.p_out << ',' << p_in << ',' << r.newton_iterations
+            << ',' << r.krylov_iterations << ',' << r.time_assemble << ','
+            << r.time_solve << ',' << r.time_total;
+        series.row(row.str());
+      }
       if (s.log_steps)
         std::printf("t = %.4f s  Newton %d  Krylov %d  |F| %.2e -> %.2e  "
                     "Q_in %.4e  Q_out %.4e m^3/s  P_out %.1f Pa  "
@@ -82,6 +118,9 @@ void RigidFlowRun::run()
                     r.residual_initial, r.residual_final, r.q_in, r.q_out,
                     r.p_out, r.time_assemble, r.time_solve);
     }
+    if (s.checkpoints.due(k, steps))
+      checkpoint::write_checkpoint(comm, s.checkpoints, k, t, s.dt,
+                                   write_state);
   }
   qoi.finish();
 }

@@ -2,6 +2,7 @@
 // benchmark run (the rigid twin of each FSI case).
 #pragma once
 
+#include "anxfsi/checkpoint/schedule.h"
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/fluid_parameters.h"
@@ -25,6 +26,8 @@ struct FluidRunSettings : FlowQoiSettings
   int output_interval = 10;
   bool write_time_series = true; ///< time_series.csv
   bool log_steps = true;         ///< one line per step on rank 0
+  /// Checkpoints every `interval` steps and at the last; restart from one.
+  checkpoint::Schedule checkpoints;
 };
 
 /// Runs NavierStokes from rest to t_end with a given inflow Q(t) and
@@ -45,7 +48,9 @@ public:
                const FluidRunSettings& settings,
                std::function<double(double)> inflow);
 
-  /// Run the whole time loop (collective).
+  /// Run the time loop to t_end (collective): from rest, or from the
+  /// checkpoint settings.checkpoints.restart, continuing the output files
+  /// after its time.
   void run();
 
   NavierStokes& solver() { return *_solver; }

@@ -1,5 +1,6 @@
 // WallShearStressStatistics: nodal TAWSS/OSI accumulation.
 #include "anxfsi/fluid/wall_shear_stress_statistics.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include <algorithm>
 #include <cmath>
 
@@ -79,5 +80,31 @@ WallShearStressStatistics::osi() const
     a[q] = m > 0 ? 0.5 * (1 - v / m) : 0.0;
   }
   return f;
+}
+void WallShearStressStatistics::write_checkpoint(
+    checkpoint::Writer& out, const std::string& prefix) const
+{
+  // Through Functions, which the checkpoint stores partition-independently.
+  dolfinx::fem::Function<PetscScalar> sum(_V), magnitude(_Q);
+  std::copy(_vector.begin(), _vector.end(), sum.x()->mutable_array().begin());
+  std::span<PetscScalar> m = magnitude.x()->mutable_array();
+  for (std::size_t q = 0; q < m.size(); ++q)
+    m[q] = _magnitude[_scalar_to_node[q]];
+  out.add(prefix + "wss_integral", sum);
+  out.add(prefix + "wss_magnitude_integral", magnitude);
+  out.add_scalar(prefix + "time", _time);
+}
+
+void WallShearStressStatistics::read_checkpoint(const checkpoint::Reader& in,
+                                                const std::string& prefix)
+{
+  dolfinx::fem::Function<PetscScalar> sum(_V), magnitude(_Q);
+  in.restore(prefix + "wss_integral", sum);
+  in.restore(prefix + "wss_magnitude_integral", magnitude);
+  std::span<const PetscScalar> v = sum.x()->array(), m = magnitude.x()->array();
+  std::copy(v.begin(), v.end(), _vector.begin());
+  for (std::size_t q = 0; q < m.size(); ++q)
+    _magnitude[_scalar_to_node[q]] = m[q];
+  _time = in.scalar(prefix + "time");
 }
 } // namespace anxfsi::fluid

@@ -4,6 +4,13 @@
 #include <dolfinx/fem/Function.h>
 #include <memory>
 #include <petscsystypes.h>
+#include <string>
+
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
 
 namespace anxfsi::fluid
 {
@@ -27,6 +34,11 @@ public:
   /// TAWSS [Pa] and OSI [-] of what was accumulated (zero off the wall).
   std::shared_ptr<dolfinx::fem::Function<PetscScalar>> tawss() const;
   std::shared_ptr<dolfinx::fem::Function<PetscScalar>> osi() const;
+  /// The sums and the accumulated time under `prefix` (collective).
+  void write_checkpoint(checkpoint::Writer& out,
+                        const std::string& prefix) const;
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix);
+
   /// Window time accumulated so far [s].
   double accumulated_time() const { return _time; }
 

@@ -1,5 +1,6 @@
 // The partitioned FSI time loop.
 #include "anxfsi/fsi/fsi_run.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/coupling/coupling_errors.h"
@@ -9,13 +10,15 @@
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/point_probe.h"
 #include "anxfsi/motion/mesh_motion.h"
+#include "anxfsi/output/csv_series.h"
+#include "anxfsi/output/field_series.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include <chrono>
 #include <cmath>
-#include <dolfinx/io/XDMFFile.h>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 namespace anxfsi::fsi
 {
@@ -80,12 +83,15 @@ struct FsiRun::Impl
   std::shared_ptr<Function> interface_displacement, wall_force;
 
   std::vector<double> d_n, d_nm1; // converged interface displacements
+  bool have_d_nm1 = false;        // (on every rank: d_nm1 may be empty)
   std::vector<std::int32_t> sac_cells;
   double sac_volume_reference = 0;
 
-  std::ofstream series;
-  std::unique_ptr<dolfinx::io::XDMFFile> fluid_file, solid_file;
+  std::unique_ptr<output::CsvSeries> series;
+  std::unique_ptr<output::FieldSeries> fluid_file, solid_file;
   std::unique_ptr<fluid::FlowQoiRecorder> qoi;
+  std::optional<checkpoint::RestartPoint> restart;
+  int last_checkpoint = -1; // step of the last checkpoint written
 
   // The last converged state, for the XDMF files after a failed step
   // (the failed sub-iterations have overwritten the solvers' fields).
@@ -115,8 +121,10 @@ struct FsiRun::Impl
       return;
     auto f = fields();
     for (int i = 0; i < 3; ++i)
-      fluid_file->write_function(*f[i], t);
-    solid_file->write_function(*f[3], t);
+      fluid_file->write(*f[i], t);
+    solid_file->write(*f[3], t);
+    fluid_file->flush();
+    solid_file->flush();
     t_written = t;
   }
 
@@ -149,8 +157,8 @@ struct FsiRun::Impl
     if (!saved.empty() && t_saved != t_written)
     {
       for (int i = 0; i < 3; ++i)
-        fluid_file->write_function(*saved[i], t_saved);
-      solid_file->write_function(*saved[3], t_saved);
+        fluid_file->write(*saved[i], t_saved);
+      solid_file->write(*saved[3], t_saved);
     }
     fluid_file->close();
     solid_file->close();
@@ -220,30 +228,82 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
     m.probe = std::make_unique<fluid::PointProbe>(solid_mesh.mesh, points);
   }
 
-  if (m.rank == 0)
+  // A restart continues the output files after the checkpoint's time.
+  m.restart =
+      checkpoint::open_restart(m.comm, settings.checkpoints, settings.dt);
+  std::optional<double> resume;
+  std::optional<std::size_t> keep_rows;
+  if (m.restart)
   {
-    fs::create_directories(settings.output_folder);
-    m.series.open(settings.output_folder / "time_series.csv");
-    m.series << "step,t,sub_iterations,residual,max_displacement,"
-                "sac_volume_change,Q_in,Q_out,P_out,min_volume_ratio,"
-                "time_fluid,time_solid,time_motion";
-    for (auto& p : settings.probes)
-      m.series << "," << p.name << "_ux," << p.name << "_uy," << p.name
-               << "_uz";
-    m.series << ",min_shape,fluid_newton,solid_newton,solid_factorisations\n";
+    resume = m.restart->time;
+    keep_rows = m.restart->step;
   }
+  if (m.rank == 0)
+    fs::create_directories(settings.output_folder);
   MPI_Barrier(m.comm);
-  m.qoi = std::make_unique<fluid::FlowQoiRecorder>(*m.fluid, settings,
-                                                   settings.output_folder);
+  std::ostringstream header;
+  header << "step,t,sub_iterations,residual,max_displacement,"
+            "sac_volume_change,Q_in,Q_out,P_out,min_volume_ratio,"
+            "time_fluid,time_solid,time_motion";
+  for (auto& p : settings.probes)
+    header << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
+  header << ",min_shape,fluid_newton,solid_newton,solid_factorisations";
+  m.series = std::make_unique<output::CsvSeries>(
+      m.rank == 0, settings.output_folder / "time_series.csv", header.str(),
+      keep_rows);
+  m.qoi = std::make_unique<fluid::FlowQoiRecorder>(
+      *m.fluid, settings, settings.output_folder, resume);
   if (settings.write_fields && settings.output_interval > 0)
   {
-    m.fluid_file = std::make_unique<dolfinx::io::XDMFFile>(
-        m.comm, settings.output_folder / "fluid.xdmf", "w");
-    m.fluid_file->write_mesh(*fluid_mesh.mesh); // the reference geometry
-    m.solid_file = std::make_unique<dolfinx::io::XDMFFile>(
-        m.comm, settings.output_folder / "solid.xdmf", "w");
-    m.solid_file->write_mesh(*solid_mesh.mesh);
+    // Written on the reference geometry (warp by the mesh displacement).
+    m.fluid_file = std::make_unique<output::FieldSeries>(
+        m.comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh,
+        resume);
+    m.solid_file = std::make_unique<output::FieldSeries>(
+        m.comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh,
+        resume);
   }
+  if (m.restart)
+  {
+    read_state(*m.restart->reader);
+    m.last_checkpoint = static_cast<int>(m.restart->step);
+    m.restart->reader.reset(); // close the file
+  }
+}
+
+void FsiRun::write_state(checkpoint::Writer& out) const
+{
+  const Impl& m = *_impl;
+  const auto nodes = m.velocity_map->owned_solid_nodes();
+  m.fluid->write_checkpoint(out, "fluid/");
+  m.solid->write_checkpoint(out, "solid/");
+  m.motion->write_checkpoint(out, "motion/");
+  m.loop->write_checkpoint(out, "coupling/", nodes);
+  out.add_rows("fsi/d_n", nodes, m.d_n, 3);
+  out.add_integer("fsi/have_d_nm1", m.have_d_nm1);
+  if (m.have_d_nm1)
+    out.add_rows("fsi/d_nm1", nodes, m.d_nm1, 3);
+  m.qoi->write_checkpoint(out, "qoi/");
+}
+
+void FsiRun::read_state(const checkpoint::Reader& in)
+{
+  Impl& m = *_impl;
+  const auto nodes = m.velocity_map->owned_solid_nodes();
+  m.fluid->read_checkpoint(in, "fluid/");
+  m.solid->read_checkpoint(in, "solid/");
+  m.motion->read_checkpoint(in, "motion/");
+  m.motion->update_geometry();
+  if (!m.loop->read_checkpoint(in, "coupling/", nodes) && m.rank == 0)
+    std::cerr << "anxfsi: warning: the checkpoint's coupling history is of "
+                 "another method; "
+              << m.loop->accelerator().name() << " starts afresh\n";
+  m.d_n = in.rows("fsi/d_n", nodes);
+  m.have_d_nm1 = in.integer("fsi/have_d_nm1") != 0;
+  m.d_nm1.clear();
+  if (m.have_d_nm1)
+    m.d_nm1 = in.rows("fsi/d_nm1", nodes);
+  m.qoi->read_checkpoint(in, "qoi/");
 }
 
 FsiRun::~FsiRun() = default;
@@ -315,6 +375,7 @@ FsiStepRecord FsiRun::step(int n, double t)
   m.motion->advance();
   m.d_nm1 = std::move(m.d_n);
   m.d_n = x;
+  m.have_d_nm1 = true;
 
   record.sub_iterations = summary.iterations;
   record.residual = summary.residual;
@@ -341,9 +402,21 @@ std::vector<FsiStepRecord> FsiRun::run()
   const auto& s = m.settings;
   const int steps = static_cast<int>(std::llround(s.t_end / s.dt));
   std::vector<FsiStepRecord> records;
-  m.write_fields(0.0);
-  m.save_state(0.0);
-  for (int n = 1; n <= steps; ++n)
+  const int first = m.restart ? static_cast<int>(m.restart->step) + 1 : 1;
+  const double t_first = (first - 1) * s.dt;
+  if (!m.restart)
+    m.write_fields(0.0);
+  else
+    m.t_written = t_first; // in the files already
+  m.save_state(t_first);
+  auto write_checkpoint = [&](int n)
+  {
+    checkpoint::write_checkpoint(m.comm, s.checkpoints, n, n * s.dt, s.dt,
+                                 [&](checkpoint::Writer& w)
+                                 { write_state(w); });
+    m.last_checkpoint = n;
+  };
+  for (int n = first; n <= steps; ++n)
   {
     const double t = (n - 1) * s.dt;
     FsiStepRecord r;
@@ -354,9 +427,22 @@ std::vector<FsiStepRecord> FsiRun::run()
     catch (const std::exception& e)
     {
       m.write_last_state();
+      // The solvers' committed levels are still those of step n - 1.
+      if (s.checkpoints.enabled() && m.last_checkpoint != n - 1 && n > 1)
+      {
+        try
+        {
+          write_checkpoint(n - 1);
+        }
+        catch (const std::exception& ce)
+        {
+          if (m.rank == 0)
+            std::cerr << "anxfsi: could not checkpoint step " << n - 1 << ": "
+                      << ce.what() << "\n";
+        }
+      }
       if (m.rank == 0)
       {
-        m.series.flush();
         std::cerr << "anxfsi: coupled step " << n << " (t = " << t << " -> "
                   << t + s.dt << " s) failed: " << e.what() << "\n";
         if (auto* c = dynamic_cast<const coupling::CouplingError*>(&e))
@@ -372,6 +458,10 @@ std::vector<FsiStepRecord> FsiRun::run()
                                    : "no fields were asked for; the time "
                                      "series is in ")
                   << s.output_folder.string() << "\n";
+        if (m.last_checkpoint >= 0)
+          std::cerr << "anxfsi: last checkpoint: step " << m.last_checkpoint
+                    << " in " << s.checkpoints.folder.string()
+                    << " (anxfsi run CASE --restart latest)\n";
       }
       throw;
     }
@@ -380,17 +470,17 @@ std::vector<FsiStepRecord> FsiRun::run()
     m.qoi->record(r.t, s.dt, output);
     if (m.rank == 0)
     {
-      m.series << std::setprecision(10) << r.step << "," << r.t << ","
-               << r.sub_iterations << "," << r.residual << ","
-               << r.max_displacement << "," << r.sac_volume_change << ","
-               << r.q_in << "," << r.q_out << "," << r.p_out << ","
-               << r.min_volume_ratio << "," << r.time_fluid << ","
-               << r.time_solid << "," << r.time_motion;
+      std::ostringstream row;
+      row << std::setprecision(10) << r.step << "," << r.t << ","
+          << r.sub_iterations << "," << r.residual << "," << r.max_displacement
+          << "," << r.sac_volume_change << "," << r.q_in << "," << r.q_out
+          << "," << r.p_out << "," << r.min_volume_ratio << "," << r.time_fluid
+          << "," << r.time_solid << "," << r.time_motion;
       for (double v : r.probe_values)
-        m.series << "," << v;
-      m.series << "," << r.min_shape << "," << r.fluid_newton << ","
-               << r.solid_newton << "," << r.solid_factorisations;
-      m.series << std::endl; // flushed: the file survives a killed run
+        row << "," << v;
+      row << "," << r.min_shape << "," << r.fluid_newton << ","
+          << r.solid_newton << "," << r.solid_factorisations;
+      m.series->row(row.str()); // flushed: the file survives a killed run
       std::cout << std::setprecision(4) << "step " << r.step << "  t = " << r.t
                 << " s  sub-iterations " << r.sub_iterations << "  |r| "
                 << r.residual << " m  max |u| " << r.max_displacement * 1e3
@@ -408,6 +498,8 @@ std::vector<FsiStepRecord> FsiRun::run()
     if (output)
       m.write_fields(r.t);
     m.save_state(r.t);
+    if (s.checkpoints.due(n, steps))
+      write_checkpoint(n);
   }
   m.qoi->finish();
   return records;

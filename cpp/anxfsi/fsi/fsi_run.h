@@ -3,6 +3,7 @@
 // interface displacement (Aitken, IQN-ILS or constant relaxation).
 #pragma once
 
+#include "anxfsi/checkpoint/schedule.h"
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/coupling/coupling_parameters.h"
 #include "anxfsi/fluid/flow_qoi_recorder.h"
@@ -39,6 +40,9 @@ struct FsiSettings : fluid::FlowQoiSettings
   /// an inlet pressure P(t) [Pa] (fluid::FluidParameters::pressure_inlet).
   std::function<double(double)> inflow_rate;
   std::function<double(double)> inlet_pressure;
+  /// Checkpoints: every `interval` steps, at the last step and, when a
+  /// step fails, of the last converged step; restart from one.
+  checkpoint::Schedule checkpoints;
 };
 
 /// What one coupled step did.
@@ -88,15 +92,24 @@ public:
          const FsiSettings& settings);
   ~FsiRun();
 
-  /// Run to t_end (collective). A coupling failure (no convergence, NaN)
-  /// or an inverting mesh writes the last converged state into the XDMF
-  /// files, reports the step and its residual history on rank 0 (stderr)
-  /// and rethrows.
+  /// Run to t_end (collective), from the start or from the checkpoint of
+  /// settings.checkpoints.restart (restored at construction; the output
+  /// files are continued after its time). A coupling failure (no
+  /// convergence, NaN) or an inverting mesh writes the last converged state
+  /// into the XDMF files and, if checkpoints are on, a checkpoint of it,
+  /// reports the step and its residual history on rank 0 (stderr) and
+  /// rethrows.
   /// @return one record per step
   std::vector<FsiStepRecord> run();
 
   /// One coupled step from t to t + dt (collective).
   FsiStepRecord step(int n, double t);
+
+  /// The state after the last completed step (all solvers, the coupling
+  /// history, the predictor's levels and the QoI sums) into `out`, and back
+  /// (collective).
+  void write_state(checkpoint::Writer& out) const;
+  void read_state(const checkpoint::Reader& in);
 
 private:
   struct Impl;

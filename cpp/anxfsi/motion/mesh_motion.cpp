@@ -1,6 +1,7 @@
 // Assemble-once harmonic extension, geometry update with inversion guard and
 // BDF mesh velocity. The operator is in forms/mesh_motion.py.
 #include "anxfsi/motion/mesh_motion.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
@@ -454,5 +455,28 @@ void MeshMotion::advance()
   std::copy(u_n.begin(), u_n.end(), u_nm1.begin());
   std::copy(u.begin(), u.end(), u_n.begin());
   _levels = std::min(_levels + 1, 2);
+}
+
+void MeshMotion::write_checkpoint(checkpoint::Writer& out,
+                                  const std::string& prefix) const
+{
+  out.add(prefix + "displacement_n", *_u_n);
+  out.add(prefix + "displacement_nm1", *_u_nm1);
+  out.add_integer(prefix + "levels", _levels);
+}
+
+void MeshMotion::read_checkpoint(const checkpoint::Reader& in,
+                                 const std::string& prefix)
+{
+  in.restore(prefix + "displacement_n", *_u_n);
+  in.restore(prefix + "displacement_nm1", *_u_nm1);
+  _levels = static_cast<int>(in.integer(prefix + "levels"));
+  std::span<const T> u_n = _u_n->x()->array();
+  std::copy(u_n.begin(), u_n.end(), _u->x()->mutable_array().begin());
+  // Written behind PETSc's back: a get/restore of the array drops the
+  // wrapping Vec's cached norms.
+  PetscScalar* a = nullptr;
+  VecGetArray(_u_petsc, &a);
+  VecRestoreArray(_u_petsc, &a);
 }
 } // namespace anxfsi::motion

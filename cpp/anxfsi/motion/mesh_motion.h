@@ -12,9 +12,16 @@
 #include <functional>
 #include <memory>
 #include <petscksp.h>
+#include <string>
 #include <vector>
 #include <xtensor/xarray.hpp>
 #include <xtensor/xtensor.hpp>
+
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
 
 namespace anxfsi::motion
 {
@@ -146,6 +153,14 @@ public:
 
   /// Accept the step: u^{n-1} <- u^n, u^n <- u_m.
   void advance();
+
+  /// The committed levels u^n, u^(n-1) under `prefix` (collective).
+  void write_checkpoint(checkpoint::Writer& out,
+                        const std::string& prefix) const;
+  /// Continue from write_checkpoint's levels, as after advance(): u_m =
+  /// u^n (the next solve's first guess). The geometry is not moved: call
+  /// update_geometry() for x = X + u_m. Collective.
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix);
 
   /// Mesh displacement u_m [m] (P1 vector, ghosts up to date).
   std::shared_ptr<const dolfinx::fem::Function<T>> displacement() const

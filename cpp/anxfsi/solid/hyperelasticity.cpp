@@ -1,6 +1,7 @@
 // Assembly, boundary conditions and the backtracking Newton method of the
 // wall solver. The physics is in forms/solid.py.
 #include "anxfsi/solid/hyperelasticity.h"
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/mpi.h"
 #include "solid.h"
 #include <algorithm>
@@ -94,6 +95,7 @@ void Hyperelasticity::make_spaces()
   _p_dofs_in_W = std::move(p_map);
 
   _w = std::make_shared<fem::Function<T>>(_W);
+  _w_n = std::make_shared<fem::Function<T>>(_W);
   _E = std::make_shared<fem::Function<T>>(_Q0);
   _p = std::make_shared<fem::Function<T>>(_P);
   for (auto* f :
@@ -419,6 +421,12 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
       // and only refactorises numerically.
       KSPSetOperators(_ksp, _A, _A);
       _factorised_mass = mass;
+      if (_parameters.reuse_jacobian)
+      {
+        _factorised = current_state();
+        if (_analysed.w.empty())
+          _analysed = _factorised;
+      }
       ++report.factorisations;
       report.time_jacobian += seconds_since(start);
     }
@@ -603,5 +611,117 @@ void Hyperelasticity::advance()
   _pending_dt = 0;
   _pending_residual0 = 0;
   ++_steps_taken;
+  std::span<const T> w = _w->x()->array();
+  std::copy(w.begin(), w.end(), _w_n->x()->mutable_array().begin());
+  _factorised_n = _factorised;
+  _factorised_n.stale = std::isnan(_factorised_mass);
+}
+
+Hyperelasticity::FactorisedState Hyperelasticity::current_state() const
+{
+  auto copy = [](const fem::Function<T>& f)
+  {
+    std::span<const T> a = f.x()->array();
+    return std::vector<T>(a.begin(), a.end());
+  };
+  return {copy(*_w),     copy(*_u_n),
+          copy(*_u_nm1), copy(*_v_n),
+          copy(*_v_nm1), {_b0->value[0], _b1->value[0], _b2->value[0]},
+          _dt->value[0]};
+}
+
+void Hyperelasticity::write_checkpoint(checkpoint::Writer& out,
+                                       const std::string& prefix) const
+{
+  out.add(prefix + "solution_n", *_w_n);
+  out.add(prefix + "displacement_n", *_u_n);
+  out.add(prefix + "displacement_nm1", *_u_nm1);
+  out.add(prefix + "velocity_n", *_v_n);
+  out.add(prefix + "velocity_nm1", *_v_nm1);
+  out.add_scalar(prefix + "dt_previous", _dt_previous);
+  out.add_integer(prefix + "steps_taken", _steps_taken);
+  const int factorised = !_factorised_n.w.empty();
+  int everywhere = 0;
+  MPI_Allreduce(&factorised, &everywhere, 1, MPI_INT, MPI_MIN,
+                _mesh.mesh->comm());
+  if (!everywhere)
+    return;
+  auto add = [&](const std::string& name, const FactorisedState& state)
+  {
+    auto add_field = [&](const std::string& field,
+                         std::shared_ptr<const fem::FunctionSpace> space,
+                         const std::vector<T>& values)
+    {
+      fem::Function<T> f(space);
+      std::copy(values.begin(), values.end(), f.x()->mutable_array().begin());
+      out.add(prefix + name + "/" + field, f);
+    };
+    add_field("w", _W, state.w);
+    add_field("u_n", _V, state.u_n);
+    add_field("u_nm1", _V, state.u_nm1);
+    add_field("v_n", _V, state.v_n);
+    add_field("v_nm1", _V, state.v_nm1);
+    out.add_vector(prefix + name + "/bdf", state.b);
+    out.add_scalar(prefix + name + "/dt", state.dt);
+    out.add_integer(prefix + name + "/stale", state.stale);
+  };
+  add("analysed_jacobian", _analysed);
+  add("jacobian", _factorised_n);
+}
+
+void Hyperelasticity::read_checkpoint(const checkpoint::Reader& in,
+                                      const std::string& prefix)
+{
+  _factorised_mass = std::numeric_limits<double>::quiet_NaN();
+  _factorised = {};
+  _analysed = {};
+  // Assemble and factorise the Jacobian at a checkpointed state (it
+  // overwrites the fields: the committed state is read afterwards).
+  auto factorise = [&](const std::string& name)
+  {
+    in.restore(prefix + name + "/w", *_w);
+    in.restore(prefix + name + "/u_n", *_u_n);
+    in.restore(prefix + name + "/u_nm1", *_u_nm1);
+    in.restore(prefix + name + "/v_n", *_v_n);
+    in.restore(prefix + name + "/v_nm1", *_v_nm1);
+    const std::vector<double> b = in.vector(prefix + name + "/bdf");
+    if (b.size() != 3)
+      throw checkpoint::CheckpointError(in.path().string() + ": " + prefix +
+                                        name + "/bdf: expected 3 values");
+    _b0->value = {b[0]};
+    _b1->value = {b[1]};
+    _b2->value = {b[2]};
+    _dt->value = {in.scalar(prefix + name + "/dt")};
+    _inertia->value = {1.0};
+    _load_factor->value = {1.0};
+    assemble_jacobian();
+    KSPSetOperators(_ksp, _A, _A);
+    KSPSetUp(_ksp);
+    _factorised_mass = b[0] / (_dt->value[0] * _dt->value[0]);
+    return current_state();
+  };
+  if (_parameters.reuse_jacobian && in.has(prefix + "jacobian/w"))
+  {
+    // As in the uninterrupted run: the analysis on the first matrix, then
+    // a numerical factorisation of the kept one.
+    _analysed = factorise("analysed_jacobian");
+    _factorised = factorise("jacobian");
+    if (in.integer(prefix + "jacobian/stale"))
+      _factorised_mass = std::numeric_limits<double>::quiet_NaN();
+  }
+  _factorised_n = _factorised;
+
+  in.restore(prefix + "solution_n", *_w_n);
+  in.restore(prefix + "displacement_n", *_u_n);
+  in.restore(prefix + "displacement_nm1", *_u_nm1);
+  in.restore(prefix + "velocity_n", *_v_n);
+  in.restore(prefix + "velocity_nm1", *_v_nm1);
+  _dt_previous = in.scalar(prefix + "dt_previous");
+  _steps_taken = static_cast<int>(in.integer(prefix + "steps_taken"));
+  _pending_dt = 0;
+  _pending_residual0 = 0;
+  std::span<const T> w_n = _w_n->x()->array();
+  std::copy(w_n.begin(), w_n.end(), _w->x()->mutable_array().begin());
+  extract_fields();
 }
 } // namespace anxfsi::solid

@@ -20,6 +20,12 @@
 #include <xtensor/xarray.hpp>
 #include <xtensor/xtensor.hpp>
 
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
+
 namespace anxfsi::solid
 {
 /// What one nonlinear solve did.
@@ -143,6 +149,18 @@ public:
   std::int64_t num_dofs() const;
   /// Smallest det F over all cells of the current state (collective).
   double min_det_F() const;
+  /// The committed state under `prefix` (collective): the (u, p) solution
+  /// and the u and v levels of the last advance(), the step count, and
+  /// with reuse_jacobian the states the kept Jacobian and the first one
+  /// (the direct solver's analysis) were factorised at, so that a restart
+  /// refactorises the very same matrices in the same order and continues
+  /// the modified Newton iterations exactly.
+  void write_checkpoint(checkpoint::Writer& out,
+                        const std::string& prefix) const;
+  /// Continue from write_checkpoint's state, as after advance()
+  /// (collective).
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix);
+
   /// Number of dynamic steps taken.
   int steps_taken() const { return _steps_taken; }
 
@@ -190,5 +208,23 @@ private:
 
   double _dt_previous = 0;
   int _steps_taken = 0;
+  // The solution committed by advance(), and the state the factorised
+  // Jacobian was assembled at (empty: none), current and as of the last
+  // advance(): what a checkpoint needs. The Jacobian depends on the
+  // history too (through the inertia in the pressure stabilisation).
+  std::shared_ptr<dolfinx::fem::Function<T>> _w_n;
+  struct FactorisedState
+  {
+    std::vector<T> w, u_n, u_nm1, v_n, v_nm1;
+    std::array<double, 3> b{0, 0, 0};
+    double dt = 0;
+    bool stale = false; ///< to be refreshed at the next iteration
+  };
+  FactorisedState current_state() const;
+  FactorisedState _factorised, _factorised_n;
+  // The first matrix factorised: the direct solver's analysis (ordering,
+  // scaling, pivot order) was made on it and is kept for every later
+  // numerical factorisation, so a restart must analyse it again.
+  FactorisedState _analysed;
 };
 } // namespace anxfsi::solid

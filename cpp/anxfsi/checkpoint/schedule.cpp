@@ -1,0 +1,103 @@
+// Checkpoint schedule: regular and final checkpoints, pruning, restart.
+#include "anxfsi/checkpoint/schedule.h"
+#include "anxfsi/checkpoint/collective.h"
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+namespace anxfsi::checkpoint
+{
+namespace fs = std::filesystem;
+
+namespace
+{
+/// checkpoint_<step>.h5 files in `folder`, newest first.
+std::vector<std::pair<std::int64_t, fs::path>> list(const fs::path& folder)
+{
+  static const std::regex pattern("checkpoint_([0-9]{1,18})\\.h5");
+  std::vector<std::pair<std::int64_t, fs::path>> found;
+  std::error_code error;
+  for (const auto& e : fs::directory_iterator(folder, error))
+  {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, pattern))
+      found.emplace_back(std::stoll(m[1]), e.path());
+  }
+  std::sort(found.rbegin(), found.rend());
+  return found;
+}
+} // namespace
+
+std::optional<RestartPoint> open_restart(MPI_Comm comm,
+                                         const Schedule& schedule, double dt)
+{
+  if (schedule.restart.empty())
+    return std::nullopt;
+  RestartPoint point;
+  point.reader = std::make_unique<Reader>(comm, schedule.restart);
+  const Reader& r = *point.reader;
+  r.require_identity(schedule.identity);
+  point.step = r.integer("run/step");
+  point.time = r.scalar("run/time");
+  const double written_dt = r.scalar("run/dt");
+  if (!(std::abs(written_dt - dt) <= 1e-12 * dt))
+  {
+    std::ostringstream message;
+    message << r.path().string() << ": written with time.dt = " << written_dt
+            << " s, the case has " << dt
+            << " s (a restart continues the same time grid)";
+    throw CheckpointError(message.str());
+  }
+  // Checkpoints of later steps belong to the run being redone from here.
+  together(comm,
+           [&]
+           {
+             int rank = 0;
+             MPI_Comm_rank(comm, &rank);
+             if (rank != 0 || schedule.folder.empty())
+               return;
+             for (const auto& [step, file] : list(schedule.folder))
+               if (step > point.step && !fs::equivalent(file, r.path()))
+                 fs::remove(file);
+           });
+  return point;
+}
+
+void write_checkpoint(MPI_Comm comm, const Schedule& schedule,
+                      std::int64_t step, double t, double dt,
+                      const std::function<void(Writer&)>& fill)
+{
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  together(comm,
+           [&]
+           {
+             if (rank == 0)
+               fs::create_directories(schedule.folder);
+           });
+  Writer out(comm, step_file(schedule.folder, step), schedule.identity);
+  out.add_integer("run/step", step);
+  out.add_scalar("run/time", t);
+  out.add_scalar("run/dt", dt);
+  fill(out);
+  out.commit();
+
+  // Keep the newest `keep`: the one just written is complete on disk.
+  together(comm,
+           [&]
+           {
+             if (rank != 0)
+               return;
+             const auto found = list(schedule.folder);
+             for (std::size_t i = std::max(schedule.keep, 1); i < found.size();
+                  ++i)
+               fs::remove(found[i].second);
+             std::cout << "checkpoint: step " << step << " (t = " << t
+                       << " s) in " << out.path().string() << "\n";
+           });
+}
+} // namespace anxfsi::checkpoint
