@@ -10,7 +10,7 @@ find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
 set(ANXFSI_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe --bind-to none)
 
 add_library(anxfsi_test_main STATIC main.cpp)
-target_link_libraries(anxfsi_test_main PUBLIC dolfinx GTest::gtest)
+target_link_libraries(anxfsi_test_main PUBLIC dolfinx GTest::gtest anxfsi_core)
 
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${tests})
@@ -135,6 +135,19 @@ set_tests_properties(cli_run_rigid_R2 cli_run_solid_R2_wall PROPERTIES TIMEOUT 3
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh ${cli}
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/study)
 set_tests_properties(cli_study PROPERTIES PROCESSORS 2 TIMEOUT 600
+  ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
+# Checkpoint/restart (issue #6): exact continuation in serial, on 2 ranks,
+# across rank counts, after kill -9, for a rigid run; refused restarts.
+foreach(t fsi_serial fsi_np2 fsi_ranks kill rigid errors)
+  add_test(NAME cli_restart_${t}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh ${cli}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/restart ${t})
+endforeach()
+set_tests_properties(cli_restart_fsi_np2 cli_restart_fsi_ranks cli_restart_kill
+  PROPERTIES PROCESSORS 2)
+set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_np2 cli_restart_fsi_ranks
+  cli_restart_kill cli_restart_rigid cli_restart_errors PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Postprocessing (Debian /usr/bin/python3): the report from the stored run

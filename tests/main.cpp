@@ -1,5 +1,6 @@
 // GoogleTest entry point shared by all tests: initialises MPI and PETSc so a
 // test runs the same way in serial and under mpirun.
+#include "anxfsi/core/process.h"
 #include <dolfinx/common/log.h>
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -7,6 +8,7 @@
 
 int main(int argc, char** argv)
 {
+  anxfsi::ensure_reproducible_partitioning(argv);
   ::testing::InitGoogleTest(&argc, argv);
   PetscInitialize(&argc, &argv, nullptr, nullptr);
   loguru::g_stderr_verbosity = loguru::Verbosity_WARNING;

@@ -12,6 +12,7 @@
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
 #include "anxfsi/checkpoint/hdf5_file.h"
+#include "anxfsi/core/process.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
@@ -169,6 +170,7 @@ bool all_ranks_failed()
 
 int main(int argc, char** argv)
 {
+  anxfsi::ensure_reproducible_partitioning(argv);
   CLI::App cli{"anxfsi: fluid-structure interaction in cerebral aneurysms "
                "(AnXplore benchmark)"};
   cli.require_subcommand(1);

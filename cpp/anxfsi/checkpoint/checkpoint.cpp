@@ -300,22 +300,28 @@ void Reader::require_identity(const std::string& expected) const
     return;
   // Identities may be documents (a case's configuration): name the first
   // line that differs.
+  // line that differs, with the TOML table it is in.
   std::istringstream a(_identity), b(expected);
-  std::string line_a, line_b;
+  std::string line_a, line_b, table;
+  auto trim = [](std::string s)
+  {
+    s.erase(0, s.find_first_not_of(" \t"));
+    return s;
+  };
   while (true)
   {
     const bool more_a = bool(std::getline(a, line_a));
     const bool more_b = bool(std::getline(b, line_b));
-    if (!more_a)
-      line_a = "(nothing)";
-    if (!more_b)
-      line_b = "(nothing)";
+    line_a = more_a ? trim(line_a) : "(nothing)";
+    line_b = more_b ? trim(line_b) : "(nothing)";
     if (line_a != line_b || !(more_a || more_b))
       break;
+    if (line_a.starts_with("["))
+      table = line_a + " ";
   }
   throw CheckpointError(path().string() + ": written for another case: '" +
-                        line_a + "' in the checkpoint, '" + line_b +
-                        "' in this run");
+                        table + line_a + "' in the checkpoint, '" + table +
+                        line_b + "' in this run");
 }
 
 bool Reader::has(const std::string& name) const
@@ -536,6 +542,9 @@ fs::path latest(MPI_Comm comm, const fs::path& directory)
           if (std::regex_match(name, m, pattern))
             candidates.emplace_back(std::stoll(m[1]), e.path());
         }
+        if (error == std::errc::no_such_file_or_directory)
+          throw CheckpointError(directory.string() +
+                                ": no checkpoint (the folder does not exist)");
         if (error)
           throw CheckpointError(directory.string() +
                                 ": cannot list checkpoints (" +

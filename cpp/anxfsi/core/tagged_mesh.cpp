@@ -1,6 +1,5 @@
 // Distributing a serial TetMesh into a DOLFINx mesh with tags.
 #include "anxfsi/core/tagged_mesh.h"
-#include <cstdlib>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/graph/AdjacencyList.h>
 #include <dolfinx/io/xdmf_utils.h>
@@ -43,11 +42,6 @@ make_tags(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int dim,
 TaggedMesh distribute(MPI_Comm comm, const TetMesh& on_root,
                       double length_scale)
 {
-  // PT-SCOTCH's threads make the partition differ from run to run, and
-  // with it the order of every parallel sum: a coupled run then wanders
-  // within its coupling tolerance and restarts cannot be exact. One thread
-  // per rank is deterministic (unless the user sets the variable).
-  setenv("SCOTCH_PTHREAD_NUMBER", "1", 0);
   dolfinx::fem::CoordinateElement cmap(dolfinx::mesh::CellType::tetrahedron, 1);
   std::vector<double> x(on_root.x);
   for (double& xi : x)

@@ -106,11 +106,15 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
                          const std::vector<std::string>& rewritten)
     : _comm(comm), _path(std::move(file))
 {
-  int resumed = 0;
+  int resumed = 0, meshes = 0;
   if (resume_after && rank_of(comm) == 0)
   {
     resumed = fs::exists(_path) &&
               truncate_xdmf_series(_path, *resume_after, rewritten);
+    pugi::xml_document xml;
+    if (resumed && xml.load_file(_path.c_str()))
+      meshes = static_cast<int>(
+          xml.select_nodes("/Xdmf/Domain/Grid[@GridType='Uniform']").size());
     if (!resumed)
       std::cerr << "anxfsi: warning: " << _path.string()
                 << (fs::exists(_path) ? " cannot be read (a kill during a "
@@ -119,15 +123,17 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
                 << "; the restarted run starts it anew\n";
   }
   MPI_Bcast(&resumed, 1, MPI_INT, 0, comm);
+  MPI_Bcast(&meshes, 1, MPI_INT, 0, comm);
+  dolfinx::mesh::Mesh named = mesh; // shares the topology
   if (resumed)
-    _file = std::make_unique<dolfinx::io::XDMFFile>(comm, _path, "a");
-  else
-  {
-    _file = std::make_unique<dolfinx::io::XDMFFile>(comm, _path, "w");
-    _file->write_mesh(mesh);
-    _dirty = true;
-    flush();
-  }
+    named.name = mesh.name + "_restart" + std::to_string(meshes);
+  _file =
+      std::make_unique<dolfinx::io::XDMFFile>(comm, _path, resumed ? "a" : "w");
+  _file->write_mesh(named);
+  _mesh_xpath =
+      "/Xdmf/Domain/Grid[@GridType='Uniform'][@Name='" + named.name + "']";
+  _dirty = true;
+  flush();
 }
 
 FieldSeries::~FieldSeries()
@@ -147,7 +153,7 @@ void FieldSeries::write(const Function& u, double t)
 {
   if (!_file)
     throw std::runtime_error("FieldSeries: " + _path.string() + " was closed");
-  _file->write_function(u, t);
+  _file->write_function(u, t, _mesh_xpath);
   _dirty = true;
 }
 

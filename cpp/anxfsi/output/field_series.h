@@ -27,7 +27,9 @@ namespace anxfsi::output
 /// Resuming (a restarted run): the levels with time > resume_after and
 /// those whose data are missing are removed from the XML and their HDF5
 /// datasets unlinked (rank 0, before the collective open); writing then
-/// appends to the same file, so ParaView sees one series.
+/// appends to the same file, so ParaView sees one series. The mesh is
+/// written again (as <name>_restart<k>) and the new levels refer to it:
+/// the restarted run may have another partition, hence another node order.
 class FieldSeries
 {
 public:
@@ -61,6 +63,7 @@ private:
   MPI_Comm _comm;
   std::filesystem::path _path;
   std::unique_ptr<dolfinx::io::XDMFFile> _file;
+  std::string _mesh_xpath; ///< the mesh grid the levels written refer to
   bool _dirty = false;
 };
 

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Checkpoint/restart and kill -9 (issue #6, items 1-3), on the tiny
+# pressure-wave tube (FSI) and the tiny R mesh (rigid):
+#   restart.sh ANXFSI SOURCE_DIR WORK_DIR TEST
+# TEST is one of
+#   fsi_serial  4 steps, then --restart latest to 6: the checkpoint of step 6,
+#               the XDMF levels and the time series equal the uninterrupted
+#               run's bit for bit (serial runs are deterministic)
+#   fsi_np2     the same on 2 ranks: fields to 1e-10 of their scale (the
+#               parallel direct solver is not bitwise reproducible; the
+#               IQN-ILS difference columns, round-off-level differences of
+#               converged iterates, are left out)
+#   fsi_ranks   a serial checkpoint continued on 2 ranks: within the
+#               coupling tolerance (1e-6 of the field scale)
+#   kill        a 2-rank run killed with SIGKILL right after its third
+#               checkpoint: every output written is readable; the restart
+#               matches the uninterrupted run as in fsi_np2
+#   rigid       a rigid run with TAWSS/OSI continued from step 2 of 4: bit
+#               for bit, TAWSS and OSI included
+#   errors      no checkpoint, another case's physics, another dt, a garbage
+#               file: exit code 2 and a message naming the cause
+set -euo pipefail
+cli=$1 src=$2 work=$3 test=$4
+py=/usr/bin/python3
+compare=("$py" "$src/postprocess/compare_checkpoints.py")
+outputs=("$py" "$src/tests/cli/check_outputs.py")
+mpi=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
+# IQN-ILS with reuse: its columns of past steps are part of the state.
+pw=("$src/cases/pressure_wave_C.toml" --set mesh.level=tiny
+    --set checkpoint.interval=2 --set output.interval=1
+    --set coupling.method=iqn_ils --set coupling.iqn_reuse=2)
+dt=5e-5
+t() { awk -v n="$1" -v dt="$dt" 'BEGIN { printf "%.10g", n * dt }'; } # time of step N
+ck() { printf '%s/checkpoints/checkpoint_%08d.h5' "$1" "$2"; }
+rm -rf "$work/$test"
+mkdir -p "$work/$test"
+cd "$work/$test"
+
+run_and_restart() { # run_and_restart LAUNCH_FIRST LAUNCH_SECOND DIR
+  $1 "$cli" run "${pw[@]}" -o "$3" --set time.t_end="$(t 4)" >"$3.log" 2>&1
+  $2 "$cli" run "${pw[@]}" -o "$3" --set time.t_end="$(t 6)" \
+    --restart latest >"$3.restart.log" 2>&1
+  grep -q "restart: from .*checkpoint_00000004.h5" "$3.restart.log"
+}
+
+case $test in
+fsi_serial)
+  "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
+  run_and_restart "" "" part
+  "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0
+  "${outputs[@]}" same full part 0
+  ;;
+fsi_np2)
+  "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
+  run_and_restart "${mpi[*]} -n 2" "${mpi[*]} -n 2" part
+  "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 1e-10 --skip coupling/
+  "${outputs[@]}" readable part 6
+  ;;
+fsi_ranks)
+  "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
+  run_and_restart "" "${mpi[*]} -n 2" part
+  "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 1e-6 --skip coupling/
+  "${outputs[@]}" readable part 6
+  ;;
+kill)
+  "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 8)" \
+    --set checkpoint.interval=1 >full.log 2>&1
+  setsid "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o killed \
+    --set time.t_end="$(t 8)" --set checkpoint.interval=1 >killed.log 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do
+    [ -f "$(ck killed 3)" ] && break
+    sleep 0.2
+  done
+  [ -f "$(ck killed 3)" ] || { echo "no third checkpoint"; cat killed.log; exit 1; }
+  kill -KILL -- "-$pid"
+  wait "$pid" || true
+  while pgrep -f "run .* -o killed" >/dev/null; do sleep 0.2; done
+  echo "killed after: $(ls killed/checkpoints | tr '\n' ' ')"
+  "${outputs[@]}" readable killed 3
+  "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o killed --set time.t_end="$(t 8)" \
+    --set checkpoint.interval=1 --restart latest >restart.log 2>&1
+  grep "restart: from" restart.log
+  "${compare[@]}" "$(ck full 8)" "$(ck killed 8)" --rtol 1e-10 --skip coupling/
+  "${outputs[@]}" readable killed 8
+  ;;
+rigid)
+  export ANXFSI_MESH_CACHE=${ANXFSI_MESH_CACHE:-$work/mesh-cache}
+  r=("$src/cases/R2_rigid.toml" --set mesh.sizes.core_size=1.0
+     --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2
+     --set mesh.sizes.solid_layers=1 --set "qoi.window=[0.0,0.02]"
+     --set "qoi.snapshot_times=[0.01]" --set output.interval=1
+     --set checkpoint.interval=2)
+  "$cli" run "${r[@]}" -o full --set time.t_end=0.02 >full.log 2>&1
+  "$cli" run "${r[@]}" -o part --set time.t_end=0.01 >part.log 2>&1
+  "$cli" run "${r[@]}" -o part --set time.t_end=0.02 --restart latest >part.restart.log 2>&1
+  "${compare[@]}" "$(ck full 4)" "$(ck part 4)" --rtol 0
+  "${outputs[@]}" same full part 0
+  grep -q 'Name="TAWSS"' part/wall.xdmf
+  ;;
+errors)
+  expect() { # expect REGEX COMMAND...: exit code 2 and REGEX in the output
+    local out code=0
+    out=$("${@:2}" 2>&1) || code=$?
+    if [ "$code" != 2 ] || ! grep -Eq -- "$1" <<<"$out"; then
+      printf 'expected exit 2 and /%s/, got %s:\n%s\n' "$1" "$code" "$out"
+      exit 1
+    fi
+    echo "ok: exit 2, /$1/"
+  }
+  expect "none/checkpoints: no checkpoint" "$cli" run "${pw[@]}" -o none --restart latest
+  "$cli" run "${pw[@]}" -o base --set time.t_end="$(t 2)" >base.log 2>&1
+  expect "written for another case: .\[solid.youngs_modulus\] artery = 300000.0. in the checkpoint" \
+    "$cli" run "${pw[@]}" -o base --set solid.youngs_modulus.artery=1e6 --restart latest
+  expect "written for another case: .\[time\] dt = 5e-05. in the checkpoint" \
+    "$cli" run "${pw[@]}" -o base --set time.dt=1e-4 --restart latest
+  head -c 3000 /dev/urandom >garbage.h5
+  expect "garbage.h5" "$cli" run "${pw[@]}" -o base --restart garbage.h5
+  expect "nowhere.h5" "$cli" run "${pw[@]}" -o base --restart nowhere.h5
+  ;;
+*)
+  echo "unknown test $test" >&2
+  exit 2
+  ;;
+esac
+echo "$test: passed"
