@@ -305,6 +305,16 @@ int main(int argc, char** argv)
     error = e.what();
     code = 5;
   }
+  catch (const NotFinite& e)
+  {
+    error = e.what();
+    code = 6;
+  }
+  catch (const ElementInversion& e)
+  {
+    error = e.what();
+    code = 7;
+  }
   catch (const std::bad_alloc&)
   {
     error = "out of memory";

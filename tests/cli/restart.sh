@@ -19,6 +19,10 @@
 #               for bit, TAWSS and OSI included
 #   errors      no checkpoint, another case's physics, another dt, a garbage
 #               file: exit code 2 and a message naming the cause
+#   failures    a rigid run whose inflow becomes 1e300 m^3/s at step 3 stops
+#               with exit code 6 (not finite) and leaves a checkpoint of step
+#               2 and readable outputs; a wall loaded far beyond its
+#               strength stops with exit code 7 (inverted element)
 set -euo pipefail
 cli=$1 src=$2 work=$3 test=$4
 py=/usr/bin/python3
@@ -117,6 +121,30 @@ errors)
   head -c 3000 /dev/urandom >garbage.h5
   expect "garbage.h5" "$cli" run "${pw[@]}" -o base --restart garbage.h5
   expect "nowhere.h5" "$cli" run "${pw[@]}" -o base --restart nowhere.h5
+  ;;
+failures)
+  export ANXFSI_MESH_CACHE=${ANXFSI_MESH_CACHE:-$work/mesh-cache}
+  printf 't,Q\n0,1e-6\n0.0125,1e-6\n0.013,1e300\n0.8,1e300\n' >blowup.csv
+  code=0
+  "$cli" run "$src/cases/R2_rigid.toml" -o blowup --set mesh.sizes.core_size=1.0 \
+    --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
+    --set mesh.sizes.solid_layers=1 --set time.t_end=0.03 --set output.interval=1 \
+    --set checkpoint.interval=100 \
+    --set "boundary.inlet.waveform={kind=\"csv\",file=\"$PWD/blowup.csv\"}" \
+    >blowup.log 2>&1 || code=$?
+  tail -3 blowup.log
+  [ "$code" = 6 ] || { echo "expected exit 6, got $code"; exit 1; }
+  grep -q "error: .*not finite at t = 0.015" blowup.log
+  grep -q "checkpoint: step 2 " blowup.log
+  "${outputs[@]}" readable blowup 2
+  "$py" -c "import h5py, sys; f = h5py.File(sys.argv[1]); assert f.attrs['complete'] == 1" \
+    "$(ck blowup 2)"
+  code=0
+  "$cli" run "${pw[@]}" -o inverted --set boundary.inlet.pressure=4e5 \
+    --set time.t_end="$(t 4)" >inverted.log 2>&1 || code=$?
+  tail -2 inverted.log
+  [ "$code" = 7 ] || { echo "expected exit 7, got $code"; exit 1; }
+  grep -q "error: solid step 1 .*inverted element" inverted.log
   ;;
 *)
   echo "unknown test $test" >&2

@@ -1,8 +1,10 @@
 // Small MPI conveniences shared by the components.
 #pragma once
 
+#include <cmath>
 #include <exception>
 #include <mpi.h>
+#include <span>
 #include <string>
 
 namespace anxfsi
@@ -46,5 +48,20 @@ std::string failure_on_root(MPI_Comm comm, F&& work)
     }
   }
   return broadcast_string(comm, std::move(error));
+}
+
+/// True if every value on every rank is finite (collective).
+inline bool all_finite(MPI_Comm comm, std::span<const double> values)
+{
+  int finite = 1;
+  for (double v : values)
+    if (!std::isfinite(v))
+    {
+      finite = 0;
+      break;
+    }
+  int everywhere = 0;
+  MPI_Allreduce(&finite, &everywhere, 1, MPI_INT, MPI_MIN, comm);
+  return everywhere == 1;
 }
 } // namespace anxfsi

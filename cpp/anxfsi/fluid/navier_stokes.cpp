@@ -1,6 +1,7 @@
 // NavierStokes: forms, boundary conditions and the Newton loop.
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
@@ -562,6 +563,11 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
       "fluid: assemble residual", [&] { r = assemble_residual(); },
       report.time_assemble);
   report.residual_initial = r;
+  if (!std::isfinite(r))
+    throw NotFinite("NavierStokes: residual of the first iterate is not "
+                    "finite at t = " +
+                    std::to_string(t) +
+                    " (non-finite previous level, wall or inlet data)");
   if (!keep_reference)
     _step_residual = r;
   const double r_tol = std::max(_parameters.newton_atol,
@@ -609,8 +615,8 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
         "fluid: assemble residual", [&] { r = assemble_residual(); },
         report.time_assemble);
     if (!std::isfinite(r))
-      throw std::runtime_error("NavierStokes: residual is not finite at t = " +
-                               std::to_string(t));
+      throw NotFinite("NavierStokes: residual is not finite at t = " +
+                      std::to_string(t));
     if (_parameters.verbose && rank == 0)
       std::cout << "  fluid Newton " << report.newton_iterations
                 << ": |F| = " << r << ", |dx| = " << dx_norm

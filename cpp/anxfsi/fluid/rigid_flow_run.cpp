@@ -1,6 +1,8 @@
 // RigidFlowRun: time loop, QoIs, CSV and XDMF output.
 #include "anxfsi/fluid/rigid_flow_run.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/output/csv_series.h"
 #include "anxfsi/output/field_series.h"
 #include <algorithm>
@@ -79,7 +81,12 @@ void RigidFlowRun::run()
     StepReport r;
     try
     {
-      r = ns.step(t, s.dt);
+      r = ns.solve_step(t, s.dt);
+      if (!all_finite(comm, ns.solution()->x()->array()))
+        throw NotFinite("rigid step " + std::to_string(k) +
+                        " (t = " + std::to_string(t) +
+                        " s): velocity or pressure has NaN or Inf values");
+      ns.advance(s.dt);
     }
     catch (const std::exception&)
     {

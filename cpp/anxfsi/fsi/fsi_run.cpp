@@ -1,7 +1,9 @@
 // The partitioned FSI time loop.
 #include "anxfsi/fsi/fsi_run.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
@@ -370,6 +372,16 @@ FsiStepRecord FsiRun::step(int n, double t)
   const coupling::CouplingSummary summary =
       m.loop->solve(n, x, fluid_then_solid);
 
+  // No NaN reaches a checkpoint or an output file unnoticed.
+  using Field = std::pair<const char*, std::shared_ptr<const Function>>;
+  for (const auto& [name, field] :
+       {Field{"fluid velocity and pressure", m.fluid->solution()},
+        Field{"solid displacement", m.solid->displacement()},
+        Field{"mesh displacement", m.motion->displacement()}})
+    if (!all_finite(m.comm, field->x()->array()))
+      throw NotFinite("coupled step " + std::to_string(n) +
+                      " (t = " + std::to_string(t1) + " s): the " + name +
+                      " has NaN or Inf values");
   m.fluid->advance(dt);
   m.solid->advance();
   m.motion->advance();

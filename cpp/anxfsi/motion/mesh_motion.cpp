@@ -2,6 +2,7 @@
 // BDF mesh velocity. The operator is in forms/mesh_motion.py.
 #include "anxfsi/motion/mesh_motion.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
@@ -409,7 +410,7 @@ MotionQuality MeshMotion::update_geometry()
       << "ratio " << q.min_volume_ratio << " (" << q.num_below_threshold
       << " cells below the allowed ratio " << _parameters.min_volume_ratio
       << "); the geometry is left unchanged";
-    throw std::runtime_error(s.str());
+    throw ElementInversion(s.str());
   }
   std::span<double> x = _mesh.mesh->geometry().x();
   std::span<const T> u = _u->x()->array();

@@ -2,6 +2,7 @@
 // wall solver. The physics is in forms/solid.py.
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "solid.h"
 #include <algorithm>
@@ -379,9 +380,8 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
   impose_bc_values();
   const double det0 = min_det_F();
   if (!(det0 > 0))
-    throw std::runtime_error(label +
-                             ": inverted element (det F = " + scientific(det0) +
-                             " <= 0) in the initial iterate");
+    throw ElementInversion(label + ": inverted element (det F = " +
+                           scientific(det0) + " <= 0) in the initial iterate");
   assemble_residual();
   double r = la::norm(*_b);
   report.time_residual += seconds_since(start);
@@ -409,7 +409,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                                " iterations (|R| = " + scientific(r) +
                                ", target " + scientific(target) + ")");
     if (!std::isfinite(r))
-      throw std::runtime_error(label + ": residual is not finite");
+      throw NotFinite(label + ": residual is not finite");
     ++report.iterations;
     const bool fresh =
         !_parameters.reuse_jacobian || std::isnan(_factorised_mass);
@@ -477,7 +477,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
       {
         if (det > 0)
           break;
-        throw std::runtime_error(
+        throw ElementInversion(
             label + ": inverted element (det F = " + scientific(det) +
             " <= 0) at Newton iteration " + std::to_string(report.iterations) +
             " that backtracking down to step " + scientific(lambda) +
