@@ -523,6 +523,26 @@ fs::path step_file(const fs::path& directory, std::int64_t step)
   return directory / name.str();
 }
 
+std::vector<std::pair<std::int64_t, fs::path>>
+list_checkpoints(const fs::path& directory)
+{
+  static const std::regex pattern("checkpoint_([0-9]{1,18})\\.h5");
+  std::vector<std::pair<std::int64_t, fs::path>> found;
+  std::error_code error;
+  for (const auto& e : fs::directory_iterator(directory, error))
+  {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, pattern))
+      found.emplace_back(std::stoll(m[1]), e.path());
+  }
+  if (error && error != std::errc::no_such_file_or_directory)
+    throw CheckpointError(directory.string() + ": cannot list checkpoints (" +
+                          error.message() + ")");
+  std::sort(found.rbegin(), found.rend());
+  return found;
+}
+
 fs::path latest(MPI_Comm comm, const fs::path& directory)
 {
   fs::path found;
@@ -532,24 +552,10 @@ fs::path latest(MPI_Comm comm, const fs::path& directory)
       {
         if (rank_of(comm) != 0)
           return;
-        static const std::regex pattern("checkpoint_([0-9]{1,18})\\.h5");
-        std::vector<std::pair<std::int64_t, fs::path>> candidates;
-        std::error_code error;
-        for (const auto& e : fs::directory_iterator(directory, error))
-        {
-          std::smatch m;
-          const std::string name = e.path().filename().string();
-          if (std::regex_match(name, m, pattern))
-            candidates.emplace_back(std::stoll(m[1]), e.path());
-        }
-        if (error == std::errc::no_such_file_or_directory)
+        if (!fs::exists(directory))
           throw CheckpointError(directory.string() +
                                 ": no checkpoint (the folder does not exist)");
-        if (error)
-          throw CheckpointError(directory.string() +
-                                ": cannot list checkpoints (" +
-                                error.message() + ")");
-        std::sort(candidates.rbegin(), candidates.rend());
+        const auto candidates = list_checkpoints(directory);
         for (auto& [step, file] : candidates)
         {
           try

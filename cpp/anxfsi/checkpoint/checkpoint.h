@@ -142,6 +142,12 @@ private:
 std::filesystem::path step_file(const std::filesystem::path& directory,
                                 std::int64_t step);
 
+/// The checkpoint_<step>.h5 files in `directory` with their steps, newest
+/// first (none if it does not exist). Local, not collective.
+/// @throws CheckpointError if the folder exists but cannot be listed
+std::vector<std::pair<std::int64_t, std::filesystem::path>>
+list_checkpoints(const std::filesystem::path& directory);
+
 /// The checkpoint of the highest step in `directory` that opens and is
 /// complete (corrupt ones are skipped with a warning on stderr), the same
 /// on every rank. Collective.

@@ -2,38 +2,15 @@
 #include "anxfsi/checkpoint/schedule.h"
 #include "anxfsi/checkpoint/collective.h"
 #include <algorithm>
-#include <cmath>
 #include <iostream>
-#include <regex>
-#include <sstream>
 #include <vector>
 
 namespace anxfsi::checkpoint
 {
 namespace fs = std::filesystem;
 
-namespace
-{
-/// checkpoint_<step>.h5 files in `folder`, newest first.
-std::vector<std::pair<std::int64_t, fs::path>> list(const fs::path& folder)
-{
-  static const std::regex pattern("checkpoint_([0-9]{1,18})\\.h5");
-  std::vector<std::pair<std::int64_t, fs::path>> found;
-  std::error_code error;
-  for (const auto& e : fs::directory_iterator(folder, error))
-  {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (std::regex_match(name, m, pattern))
-      found.emplace_back(std::stoll(m[1]), e.path());
-  }
-  std::sort(found.rbegin(), found.rend());
-  return found;
-}
-} // namespace
-
 std::optional<RestartPoint> open_restart(MPI_Comm comm,
-                                         const Schedule& schedule, double dt)
+                                         const Schedule& schedule)
 {
   if (schedule.restart.empty())
     return std::nullopt;
@@ -43,15 +20,6 @@ std::optional<RestartPoint> open_restart(MPI_Comm comm,
   r.require_identity(schedule.identity);
   point.step = r.integer("run/step");
   point.time = r.scalar("run/time");
-  const double written_dt = r.scalar("run/dt");
-  if (!(std::abs(written_dt - dt) <= 1e-12 * dt))
-  {
-    std::ostringstream message;
-    message << r.path().string() << ": written with time.dt = " << written_dt
-            << " s, the case has " << dt
-            << " s (a restart continues the same time grid)";
-    throw CheckpointError(message.str());
-  }
   // Checkpoints of later steps belong to the run being redone from here.
   together(comm,
            [&]
@@ -60,7 +28,7 @@ std::optional<RestartPoint> open_restart(MPI_Comm comm,
              MPI_Comm_rank(comm, &rank);
              if (rank != 0 || schedule.folder.empty())
                return;
-             for (const auto& [step, file] : list(schedule.folder))
+             for (const auto& [step, file] : list_checkpoints(schedule.folder))
                if (step > point.step && !fs::equivalent(file, r.path()))
                  fs::remove(file);
            });
@@ -92,7 +60,7 @@ void write_checkpoint(MPI_Comm comm, const Schedule& schedule,
            {
              if (rank != 0)
                return;
-             const auto found = list(schedule.folder);
+             const auto found = list_checkpoints(schedule.folder);
              for (std::size_t i = std::max(schedule.keep, 1); i < found.size();
                   ++i)
                fs::remove(found[i].second);

@@ -30,8 +30,10 @@ struct Schedule
 };
 
 /// The step and time a run continues from (collective): the checkpoint's
-/// run/step and run/time, after checking its identity and that it was
-/// written with time step `dt`. std::nullopt without schedule.restart.
+/// run/step and run/time, after checking its identity (which includes the
+/// time step). Checkpoints of later steps in schedule.folder are deleted:
+/// they belong to the run being redone. std::nullopt without
+/// schedule.restart.
 /// @throws CheckpointError naming the file and the mismatch
 struct RestartPoint
 {
@@ -40,7 +42,7 @@ struct RestartPoint
   std::unique_ptr<Reader> reader;
 };
 std::optional<RestartPoint> open_restart(MPI_Comm comm,
-                                         const Schedule& schedule, double dt);
+                                         const Schedule& schedule);
 
 /// Write checkpoint `step` (time t, time step dt): `fill` adds the solver
 /// state, then commit; older checkpoints beyond schedule.keep are deleted.

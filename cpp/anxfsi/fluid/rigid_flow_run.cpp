@@ -42,7 +42,7 @@ void RigidFlowRun::run()
 
   // A restart continues the output files after the checkpoint's time.
   std::optional<checkpoint::RestartPoint> restart =
-      checkpoint::open_restart(comm, s.checkpoints, s.dt);
+      checkpoint::open_restart(comm, s.checkpoints);
   std::optional<double> resume;
   std::optional<std::size_t> keep_rows;
   if (restart)

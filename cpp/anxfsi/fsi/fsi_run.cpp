@@ -231,8 +231,7 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   }
 
   // A restart continues the output files after the checkpoint's time.
-  m.restart =
-      checkpoint::open_restart(m.comm, settings.checkpoints, settings.dt);
+  m.restart = checkpoint::open_restart(m.comm, settings.checkpoints);
   std::optional<double> resume;
   std::optional<std::size_t> keep_rows;
   if (m.restart)
