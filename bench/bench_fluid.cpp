@@ -45,6 +45,7 @@ void poiseuille_table(int finest, int rank)
   FluidParameters p;
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = mu;
+  p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
   if (rank == 0)
     std::printf("\nsteady Poiseuille, Re ~ 48, exact WSS %.5f Pa\n%3s %8s "
                 "%7s %9s %11s %5s %11s %5s %11s %8s\n",

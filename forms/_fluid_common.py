@@ -123,18 +123,31 @@ def navier_stokes_forms(viscosity):
     p_outlet = p * ds(OUTLET)
     area_out = (1.0 + 0 * x[0]) * ds(OUTLET)
 
-    # Pressure operators of the Cahouet-Chabard approximation of the Schur
-    # complement (schur_preconditioner.h): S^-1 ~ rho bdf0 K_p^-1 + M_p^-1,
-    # K_p the pressure Laplacian [m], M_p the pressure mass weighted by
-    # 1/mu [m^3/(Pa s)], lumped (its row sums).
-    K_p = inner(grad(TrialFunction(Q)), grad(TestFunction(Q))) * dx
-    m_p = TestFunction(Q) / mu * dx
+    # Pressure-space approximation of the Schur complement
+    # (schur_preconditioner.h):
+    #   S^-1 ~ K_w^-1 + M_v^-1 + c_conv M^-1 D_w K_w^-1,
+    # K_w the Laplacian weighted by 1/(rho bdf0) + c_pspg tau_M / rho
+    # (reaction, and the PSPG block C), M_v the pressure mass weighted by
+    # 1/(mu + c_lsic rho tau_C) (viscosity, and the grad-div term), D_w the
+    # convection on the pressure space (PCD, Kay, Loghin and Wathen 2002),
+    # M the plain pressure mass; masses lumped (row sums).
+    inv_reaction = Constant(mesh)          # 1 / (rho bdf0) [m^3 s/kg], 0 if steady
+    schur_weights = Constant(mesh, shape=(3,))  # c_pspg, c_lsic, c_conv [-]
+    pt, qt = TrialFunction(Q), TestFunction(Q)
+    w_r = inv_reaction + schur_weights[0] * tau_m / rho
+    K_p = w_r * inner(grad(pt), grad(qt)) * dx
+    m_p = qt / (mu + schur_weights[1] * rho * tau_c) * dx
+    c_conv = schur_weights[2] * rho * w_r
+    D_p = (c_conv * dot(a, grad(pt)) * qt * dx
+           - c_conv * dot(a, n) * pt * qt * ds(INLET))
+    m_lumped = qt * dx
 
     forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
-             area_out, Q_in_data, K_p, m_p]
+             area_out, Q_in_data, K_p, m_p, D_p, m_lumped]
     return dict(forms=forms, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
                 tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
                 L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
                 p_in=p_in, area_in=area_in, p_outlet=p_outlet,
                 area_out=area_out, g_in=g_in, Q_in_data=Q_in_data, K_p=K_p,
-                m_p=m_p)
+                m_p=m_p, D_p=D_p, m_lumped=m_lumped,
+                inv_reaction=inv_reaction, schur_weights=schur_weights)

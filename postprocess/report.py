@@ -20,7 +20,17 @@ of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
                              wall node of lowest TAWSS of the rigid twin
 Rigid twin of run N: the run named N_rigid, else a rigid run on the same
 mesh, else --twin N=RIGID_NAME. Wall nodes of the twins are matched by their
-reference coordinates.
+reference coordinates, field by field: each field is read with the mesh its
+wall.xdmf entry points to (a restarted run writes the levels after the
+restart, and TAWSS/OSI, on a copy of the mesh with its nodes reordered).
+
+Pressure wave, per tube run (spec §8): u_x(A), u_z(A) [mm] against t [ms]
+(pressure_wave_A.png, pressure_wave_A_<run>.csv), and the wave speed in
+pressure_wave_speed.md/.csv: arrival time at each point probe on the inner
+wall = first time its radial displacement reaches half of its maximum over
+the run; speed = least-squares slope of z against arrival time; beside it
+the Moens-Korteweg speed sqrt(E h / (2 rho_f R)), also over sqrt(1 - nu^2),
+from the run's effective case.
 """
 import argparse
 import csv
@@ -69,6 +79,25 @@ def rigid_twin(fsi, rigid_runs, explicit):
     return None
 
 
+def twin_nodes(fsi, rigid, field, messages, tell=True):
+    """(rigid WallField, FSI WallField, j, usable) of one field, or None if
+    either run lacks it: j[i] is the FSI node at the rigid node i's
+    reference position (-1: none), usable the rigid bulge nodes that have
+    one. Matched per field: each field is on the wall nodes of the mesh it
+    was written on (a restarted run writes on a copy of the mesh whose
+    nodes are in another order). tell: say how many bulge nodes have no
+    twin (Table 2 does; the maps, on the same nodes, do not repeat it)."""
+    fr, ff = rigid.wall().fields.get(field), fsi.wall().fields.get(field)
+    if fr is None or ff is None:
+        return None
+    size = np.linalg.norm(fr.x.max(axis=0) - fr.x.min(axis=0))
+    j = match_nodes(fr.x, ff.x, 1e-6 * size)
+    if tell and np.any(j[fr.bulge] < 0):
+        say(messages, f"{fsi.name}: {np.sum(j[fr.bulge] < 0)} bulge nodes of "
+            f"{rigid.name} ({field}) have no twin node; they are left out")
+    return fr, ff, j, fr.bulge & (j >= 0)
+
+
 def table_row(fsi, rigid, messages):
     """Our Table 2 values of one compliant run (NaN where data is missing)."""
     row = {"case": fsi.name, "rigid_twin": rigid.name if rigid else "",
@@ -92,32 +121,29 @@ def table_row(fsi, rigid, messages):
         say(messages, f"{fsi.name}: wall.h5 missing in "
             f"{rigid.name if wr is None else fsi.name}, no WSS/TAWSS columns")
         return row
-    size = np.linalg.norm(wr.x.max(axis=0) - wr.x.min(axis=0))
-    j = match_nodes(wr.x, wf.x, 1e-6 * size)
-    if np.any(j[wr.bulge] < 0):
-        say(messages, f"{fsi.name}: {np.sum(j[wr.bulge] < 0)} bulge nodes of "
-            f"{rigid.name} have no twin node; they are left out")
-    usable = wr.bulge & (j >= 0)
 
     def spot(field, pick):
-        if field not in wr.fields or field not in wf.fields:
+        """The bulge node of the rigid twin picked by `pick` and the values
+        of both runs there; a field's nodes are matched on its own."""
+        twins = twin_nodes(fsi, rigid, field, messages)
+        if twins is None:
             say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
             return None
-        v = np.where(usable, wr.fields[field], np.nan)
+        fr, ff, j, usable = twins
+        v = np.where(usable, fr.values, np.nan)
         i = int(pick(v))
-        return i, wr.fields[field][i], wf.fields[field][j[i]]
+        return fr.x[i], fr.values[i], ff.values[j[i]]
 
     hit = spot("WSS_systole", np.nanargmax)
     if hit:
-        i, r, f = hit
+        x, r, f = hit
         row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
-                   impingement_x=wr.x[i, 0], impingement_y=wr.x[i, 1],
-                   impingement_z=wr.x[i, 2])
+                   impingement_x=x[0], impingement_y=x[1], impingement_z=x[2])
     hit = spot("TAWSS", np.nanargmin)
     if hit:
-        i, r, f = hit
+        x, r, f = hit
         row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
-                   fundus_x=wr.x[i, 0], fundus_y=wr.x[i, 1], fundus_z=wr.x[i, 2])
+                   fundus_x=x[0], fundus_y=x[1], fundus_z=x[2])
     return row
 
 
@@ -157,6 +183,134 @@ def write_table(rows, out_dir):
     return text
 
 
+# --- pressure-wave speed ------------------------------------------------------
+
+def moens_korteweg(run):
+    """c_MK = sqrt(E h / (2 rho_f R)) and the same with 1/(1 - nu^2) [m/s]
+    from the run's effective case (NaN without a wall)."""
+    solid = run.case.get("solid", {})
+    # Defaults of docs/case-files.md; the tube's wall cells are all `artery`.
+    E = solid.get("youngs_modulus", {}).get("artery", 6.9e6)
+    nu = solid.get("poisson_ratio", 0.45)
+    rho_f = run.case.get("fluid", {}).get("density", 1000.0)
+    h, R = run.geometry_m("wall_thickness", 1.0), run.geometry_m("radius", 5.0)
+    if not (E > 0 and h > 0 and R > 0):
+        return math.nan, math.nan
+    c = math.sqrt(E * h / (2 * rho_f * R))
+    return c, c / math.sqrt(1 - nu ** 2)
+
+
+def wall_stations(run):
+    """(z [m], probe name, radial displacement [m] per step) of the point
+    probes on the inner wall, sorted by z."""
+    s, R = run.series(), run.geometry_m("radius", 5.0)
+    stations = []
+    for probe in run.case.get("qoi", {}).get("point_probe", []):
+        x, y, z = probe["x"]
+        r = math.hypot(x, y)
+        if abs(r - R) <= 1e-3 * R and {probe["name"] + "_ux", probe["name"] + "_uy"} <= set(s):
+            u_r = (x * s[probe["name"] + "_ux"] + y * s[probe["name"] + "_uy"]) / r
+            stations.append((z, probe["name"], u_r))
+    return sorted(stations, key=lambda st: st[0])
+
+
+def wave_speed(run, messages):
+    """Arrival times at the wall stations and the wave speed fitted to them.
+
+    Arrival at a station: the first time its radial displacement reaches half
+    of its maximum over the run (linear between samples). Stations whose
+    maximum is below 1 % of the largest station's see no pulse (round-off,
+    clamped ends); a station whose maximum is its last sample has not seen
+    the pulse pass yet. Speed: least-squares slope of z against arrival."""
+    c_mk, c_mk_nu = moens_korteweg(run)
+    result = {"case": run.name, "level": run.level, "arrivals": [], "speed": math.nan,
+              "fit_rms": math.nan, "c_mk": c_mk, "c_mk_nu": c_mk_nu}
+    s = run.series()
+    if s is None or "t" not in s:
+        say(messages, f"wave speed of {run.name}: no time_series.csv")
+        return result
+    stations = wall_stations(run)
+    if not stations:
+        say(messages, f"wave speed of {run.name}: no point probe on the inner wall")
+        return result
+    t = s["t"]
+    largest = max(np.max(u) for _, _, u in stations)
+    skipped = {"weak": [], "rising": [], "early": []}
+    for z, name, u in stations:
+        peak = np.max(u)
+        k = int(np.argmax(u >= peak / 2))  # first sample at half the maximum
+        if largest <= 0 or peak < 0.01 * largest:
+            skipped["weak"].append(name)
+        elif np.argmax(u) == len(u) - 1:
+            skipped["rising"].append(name)
+        elif k == 0:
+            skipped["early"].append(name)
+        else:
+            arrival = t[k - 1] + (peak / 2 - u[k - 1]) / (u[k] - u[k - 1]) * (t[k] - t[k - 1])
+            result["arrivals"].append((name, z, peak, arrival))
+    why = {"weak": "maximum radial displacement below 1 % of the largest station's",
+           "rising": "still rising at the last step (the pulse has not passed)",
+           "early": "already above half its maximum at the first step"}
+    for reason, names in skipped.items():
+        if names:
+            say(messages, f"wave speed of {run.name}: stations {', '.join(names)} "
+                f"skipped, {why[reason]}")
+    if len(result["arrivals"]) < 2:
+        say(messages, f"wave speed of {run.name}: fewer than 2 stations with an "
+            "arrival time, no speed")
+        return result
+    _, z, _, arrival = map(np.array, zip(*result["arrivals"]))
+    slope, offset = np.polyfit(arrival, z, 1)
+    result["speed"] = slope
+    result["fit_rms"] = np.sqrt(np.mean((z - slope * arrival - offset) ** 2))
+    print(f"report: wave speed of {run.name}: {slope:.4g} m/s (fit RMS "
+          f"{1e3 * result['fit_rms']:.2g} mm) from stations "
+          f"{', '.join(n for n, *_ in result['arrivals'])}; c_MK {c_mk:.4g} m/s, "
+          f"with 1 - nu^2 {c_mk_nu:.4g} m/s")
+    return result
+
+
+def write_wave_speeds(results, out_dir):
+    """pressure_wave_speed.csv (a row per run, station lists joined by ";")
+    and .md (a summary row per run, then each run's arrival times)."""
+    g = lambda v, d: "—" if math.isnan(v) else f"{v:.{d}f}"
+    with open(os.path.join(out_dir, "pressure_wave_speed.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["case", "level", "stations", "z_mm", "arrival_ms", "speed_m_s",
+                    "fit_rms_mm", "c_mk_m_s", "c_mk_nu_m_s", "speed_over_c_mk",
+                    "speed_over_c_mk_nu"])
+        for r in results:
+            a = r["arrivals"]
+            w.writerow([r["case"], r["level"], ";".join(n for n, *_ in a),
+                        ";".join(f"{1e3 * z:g}" for _, z, _, _ in a),
+                        ";".join(f"{1e3 * t:.9g}" for *_, t in a), r["speed"],
+                        1e3 * r["fit_rms"], r["c_mk"], r["c_mk_nu"],
+                        r["speed"] / r["c_mk"], r["speed"] / r["c_mk_nu"]])
+    lines = ["Wave speed: least-squares slope of z against the arrival time at the "
+             "inner-wall stations (first time the radial displacement u_r, u_x at "
+             "y = 0, reaches half its maximum over the run). "
+             "c_MK = sqrt(E h / (2 rho_f R)); c_MK,ν = c_MK / sqrt(1 − ν²).", "",
+             "| case | level | stations | speed [m/s] | fit RMS [mm] | c_MK [m/s] "
+             "| c_MK,ν [m/s] | speed / c_MK | speed / c_MK,ν |",
+             "|---" * 9 + "|"]
+    for r in results:
+        lines.append(f"| {r['case']} | {r['level'] or '—'} | "
+                     f"{', '.join(n for n, *_ in r['arrivals']) or '—'} | "
+                     f"{g(r['speed'], 3)} | {g(1e3 * r['fit_rms'], 4)} | "
+                     f"{g(r['c_mk'], 3)} | {g(r['c_mk_nu'], 3)} | "
+                     f"{g(r['speed'] / r['c_mk'], 3)} | {g(r['speed'] / r['c_mk_nu'], 3)} |")
+    for r in results:
+        if r["arrivals"]:
+            lines += ["", f"{r['case']}:", "", "| station | z [mm] | max u_r [mm] "
+                      "| arrival [ms] |", "|---|---|---|---|"]
+            lines += [f"| {n} | {1e3 * z:.1f} | {1e3 * peak:.4g} | {1e3 * t:.4f} |"
+                      for n, z, peak, t in r["arrivals"]]
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(out_dir, "pressure_wave_speed.md"), "w") as f:
+        f.write(text)
+    return text
+
+
 # --- figures -----------------------------------------------------------------
 
 def figure(n_panels=1, width=6.4):
@@ -192,7 +346,9 @@ def plot_inflow_pressure(runs, out_dir, written, messages):
     save(fig, out_dir, "inflow_outlet_pressure.png", written)
 
 
-def plot_pressure_wave(runs, out_dir, written, messages):
+def plot_pressure_wave(runs, out_dir, written, messages, data):
+    """u_x(A), u_z(A) of every tube run: one figure, and per run the curves
+    as pressure_wave_A_<run>.csv (t [ms], displacements [mm])."""
     tube = []
     for r in runs:
         s = r.series()
@@ -208,6 +364,12 @@ def plot_pressure_wave(runs, out_dir, written, messages):
         name = f"{r.name} (level {r.level})"
         a.plot(s["t"] * 1e3, s[p + "_ux"] * 1e3, label=name)
         b.plot(s["t"] * 1e3, s[p + "_uz"] * 1e3, label=name)
+        path = f"pressure_wave_A_{r.name}.csv"
+        with open(os.path.join(out_dir, path), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["t_ms", f"{p}_ux_mm", f"{p}_uz_mm"])
+            w.writerows(zip(s["t"] * 1e3, s[p + "_ux"] * 1e3, s[p + "_uz"] * 1e3))
+        data.append(path)
     a.set(xlabel="t [ms]", ylabel=f"u_x({tube[0][1]}) [mm]", title="radial displacement")
     b.set(xlabel="t [ms]", ylabel=f"u_z({tube[0][1]}) [mm]", title="axial displacement")
     a.legend(fontsize=7)
@@ -263,15 +425,14 @@ def plot_difference_maps(fsi, rigid, out_dir, written, messages):
     wr, wf = rigid.wall(), fsi.wall()
     if wr is None or wf is None:
         return say(messages, f"difference maps of {fsi.name}: wall.h5 missing")
-    size = np.linalg.norm(wr.x.max(axis=0) - wr.x.min(axis=0))
-    j = match_nodes(wr.x, wf.x, 1e-6 * size)
-    keep = wr.bulge & (j >= 0)
-    x = wr.x[keep] * 1e3
     for field, unit in (("TAWSS", "Pa"), ("OSI", "")):
-        if field not in wr.fields or field not in wf.fields:
+        twins = twin_nodes(fsi, rigid, field, messages, tell=False)
+        if twins is None:
             say(messages, f"{field} difference map of {fsi.name}: no {field}")
             continue
-        d = wr.fields[field][keep] - wf.fields[field][j[keep]]
+        fr, ff, j, keep = twins
+        x = fr.x[keep] * 1e3
+        d = fr.values[keep] - ff.values[j[keep]]
         lim = max(np.max(np.abs(d)), 1e-30)
         fig, axes = figure(2, 5.2)
         for a, (i, k, view) in zip(axes, ((0, 1, "side view (x, y)"),
@@ -308,7 +469,7 @@ def main(argv=None):
         return 2
     os.makedirs(a.output, exist_ok=True)
     explicit = dict(t.split("=", 1) for t in a.twin)
-    messages, written = [], []
+    messages, written, data = [], [], []  # data: CSV files beside the figures
     print(f"report: {len(runs)} runs: " + ", ".join(f"{r.name} ({r.kind})" for r in runs))
     for r in runs:
         if not r.complete:
@@ -321,7 +482,12 @@ def main(argv=None):
     table = write_table(rows, a.output)
 
     plot_inflow_pressure(runs, a.output, written, messages)
-    plot_pressure_wave(runs, a.output, written, messages)
+    plot_pressure_wave(runs, a.output, written, messages, data)
+    tube, speeds = [r for r in runs if r.family == "tube"], ""
+    if tube:
+        speeds = write_wave_speeds([wave_speed(r, messages) for r in tube], a.output)
+    else:
+        say(messages, "pressure-wave speed: no tube run")
     plot_velocity_profiles(runs, twins, a.output, written, messages)
     plot_fsi_series(runs, a.output, written, messages, "sac_volume_change",
                     "V_sac / V_sac,0 − 1 [%]", 100, "sac_volume.png", "sac volume")
@@ -337,11 +503,17 @@ def main(argv=None):
             f"`{r.name}` ({r.kind}, {r.path})" for r in runs) + "\n\n## Table 2\n\n")
         out.write(table + "\n(data: table2.csv)\n\n## Figures\n\n")
         out.writelines(f"![{p}]({p})\n\n" for p in written)
+        if data:
+            out.write("Curves of the figures: " + ", ".join(data) + "\n\n")
+        if speeds:
+            out.write("## Pressure-wave speed\n\n" + speeds
+                      + "\n(data: pressure_wave_speed.csv, pressure_wave_speed.md)\n\n")
         if messages:
             out.write("## Skipped or incomplete\n\n")
             out.writelines(f"- {m}\n" for m in messages)
-    print(f"report: wrote {a.output}/report.md, table2.md, table2.csv and "
-          f"{len(written)} figures")
+    print(f"report: wrote {a.output}/report.md, table2.md, table2.csv, "
+          + "".join(f"{p}, " for p in data) + ("pressure_wave_speed.md, .csv, " if speeds else "")
+          + f"and {len(written)} figures")
     return 0
 
 

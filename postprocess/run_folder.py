@@ -5,9 +5,12 @@ A run folder holds what `anxfsi run` wrote (see docs/reproducing.md):
   effective_case.toml   every value the run used (its kind, mesh, QoI window)
   time_series.csv       one row per step; rigid: t,Q_in,Q_out,P_out,...;
                         FSI: step,t,sub_iterations,...,sac_volume_change,...
-  wall.h5 (+ .xdmf)     DOLFINx XDMF data: /Mesh/<m>/geometry and
+  wall.xdmf (+ .h5)     DOLFINx XDMF data: /Mesh/<m>/geometry and
                         /Function/<name>/<time> (WSS, WSS_systole, TAWSS, OSI)
-                        on the reference mesh (point data, one row per node)
+                        on the reference mesh (point data, one row per node);
+                        after a restart the later levels are on a copy of
+                        the mesh, /Mesh/<m>_restart<k>, nodes in another
+                        order: the .xdmf says which mesh each level is on
   probe_t<t>.csv        x,y,z,v_x,v_y,v_z along a line probe at time t
   run_complete          written last by a successful run
 Every part but effective_case.toml is optional: readers return None.
@@ -112,44 +115,312 @@ def h5_time(key):
     return float(key.replace("_", "."))
 
 
-class WallData:
-    """Point data of wall.h5 restricted to the wall nodes: x (N, 3) [m] and
-    named nodal fields, |vector| for vector fields (WSS, WSS_systole)."""
+class XdmfMesh:
+    """A mesh of an XDMF file: the Uniform Grid holding its Geometry (name),
+    the geometry's data reference (its identity) and, read on first use, x
+    (N, 3) and the topology's shape."""
 
-    def __init__(self, path, run):
-        import h5py
+    def __init__(self, xdmf, name, geometry, topology):
+        self.xdmf, self.name, self._geometry, self._topology = xdmf, name, geometry, topology
+        self.key = xdmf.data_key(geometry.find("DataItem"))
+        self._x = None
 
-        with h5py.File(path, "r") as h5:
-            mesh = h5["Mesh"][list(h5["Mesh"].keys())[0]]
-            x = np.asarray(mesh["geometry"], dtype=float)
-            topology = np.asarray(mesh["topology"])
-            functions = {}
-            for name in h5.get("Function", {}):
-                group = h5["Function"][name]
-                functions[name] = {h5_time(k): np.asarray(group[k]) for k in group}
-        self.times = {n: sorted(v) for n, v in functions.items()}
-        fields = {}
-        for name, by_time in functions.items():
-            v = by_time[max(by_time)]  # the last write (TAWSS/OSI: once)
-            fields[name] = np.linalg.norm(v, axis=1) if v.ndim == 2 and v.shape[1] > 1 \
-                else v.reshape(len(v))
-        # A surface mesh is all wall; on a volume mesh WSS is zero off Γ_FSI
-        # (round-off leaves ~1e-17 Pa next to it).
-        if topology.ndim == 2 and topology.shape[1] == 3:
-            on_wall = np.ones(len(x), dtype=bool)
-        else:
-            on_wall = np.zeros(len(x), dtype=bool)
-            for name in ("WSS_systole", "WSS", "TAWSS"):
-                for v in functions.get(name, {}).values():
+    @property
+    def x(self):
+        if self._x is None:
+            x = np.asarray(self.xdmf.data(self._geometry.find("DataItem")), dtype=float)
+            kind = self._geometry.get("GeometryType", "XYZ")
+            if kind == "XY":
+                x = x.reshape(-1, 2)
+                x = np.column_stack([x, np.zeros(len(x))])
+            elif kind != "XYZ":
+                raise ValueError(f"{self.xdmf.path}: mesh {self.name}: GeometryType "
+                                 f"{kind} is not supported")
+            self._x = x.reshape(-1, 3)
+        return self._x
+
+    def topology_shape(self):
+        """Shape of the connectivity array (cells, nodes per cell), or None."""
+        if self._topology is None or self._topology.find("DataItem") is None:
+            return None
+        return self.xdmf.shape(self._topology.find("DataItem"))
+
+
+class XdmfAttribute:
+    """One Attribute of an XDMF file at one time: name, time, center, the
+    mesh (XdmfMesh) of its Grid; values() reads it."""
+
+    def __init__(self, xdmf, name, time, center, mesh, item):
+        self.xdmf, self.name, self.time, self.center, self.mesh = xdmf, name, time, center, mesh
+        self._item = item
+
+    def values(self):
+        return self.xdmf.data(self._item)
+
+
+class Xdmf:
+    """The Attributes of an XDMF file (DOLFINx's XDMFFile output), each with
+    the mesh of its own Grid: the Geometry of the Grid itself or the one an
+    xi:include xpointer points to (DOLFINx: /Xdmf/Domain/Grid[@GridType=
+    'Uniform'][@Name='<mesh>'] or [1], /*[self::Topology or self::Geometry]).
+    A restarted run's file holds several meshes (<mesh>_restart<k>, nodes in
+    another order), so the mesh is per Attribute. HDF data items are read
+    from the HDF5 file named in them, relative to the XDMF file; XML items
+    inline. Use as a context manager (closes the HDF5 files)."""
+
+    XI = "{http://www.w3.org/2001/XInclude}include"
+
+    def __init__(self, path):
+        import xml.etree.ElementTree as ET
+
+        self.path = path
+        self.folder = os.path.dirname(os.path.abspath(path))
+        self.root = ET.parse(path).getroot()
+        self._parent = {c: p for p in self.root.iter() for c in p}
+        self._files = {}
+        self.meshes = {}  # by data key of the geometry
+        self.attributes = []
+        for grid in self.root.iter("Grid"):
+            if grid.get("GridType", "Uniform") != "Uniform" or grid.find("Attribute") is None:
+                continue
+            mesh = self._mesh(grid)
+            time = grid.find("Time")
+            for a in grid.findall("Attribute"):
+                item = a.find("DataItem")
+                if item is None:
+                    raise ValueError(f"{path}: Attribute {a.get('Name')} has no DataItem")
+                t = float(time.get("Value")) if time is not None else self._time_of(item)
+                self.attributes.append(XdmfAttribute(self, a.get("Name"), t,
+                                                     a.get("Center", "Node"), mesh, item))
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        for f in self._files.values():
+            f.close()
+        self._files = {}
+
+    def _time_of(self, item):
+        """Without a Time element: DOLFINx's dataset name ("1_08"), else 0."""
+        try:
+            return h5_time(item.text.strip().rsplit("/", 1)[-1])
+        except ValueError:
+            return 0.0
+
+    def _mesh(self, grid):
+        """The XdmfMesh of a Uniform Grid (its own Geometry or an included one)."""
+        parts = {}
+        for child in grid:
+            if child.tag in ("Geometry", "Topology"):
+                parts.setdefault(child.tag, (child, grid))
+            elif child.tag == self.XI:
+                for element in self._include(child):
+                    if element.tag in ("Geometry", "Topology"):
+                        parts.setdefault(element.tag, (element, self._parent.get(element)))
+        if "Geometry" not in parts:
+            raise ValueError(f"{self.path}: Grid {grid.get('Name')} has no Geometry")
+        geometry, owner = parts["Geometry"]
+        topology = parts.get("Topology", (None, None))[0]
+        mesh = XdmfMesh(self, owner.get("Name", "") if owner is not None else "",
+                        geometry, topology)
+        return self.meshes.setdefault(mesh.key, mesh)
+
+    def _include(self, include):
+        """The elements an xi:include xpointer(...) selects (absolute paths of
+        steps NAME or *, predicates [@A='v'], [n], [self::A or self::B])."""
+        if include.get("href"):
+            raise ValueError(f"{self.path}: xi:include of another file is not supported")
+        m = re.fullmatch(r"\s*xpointer\((.*)\)\s*", include.get("xpointer", ""))
+        if not m:
+            raise ValueError(f"{self.path}: xi:include without xpointer(...): "
+                             f"{include.get('xpointer')!r}")
+        steps = re.findall(r"/([^/\[]+)((?:\[[^\]]*\])*)", m.group(1))
+        if not steps or "".join("/" + n + p for n, p in steps) != m.group(1).strip():
+            raise ValueError(f"{self.path}: cannot follow xpointer {m.group(1)!r}")
+        nodes = [None]  # the document node: its only child is the root
+        for name, predicates in steps:
+            found = []
+            for node in nodes:
+                children = [self.root] if node is None else list(node)
+                current = [c for c in children if isinstance(c.tag, str)
+                           and (name == "*" or c.tag == name)]
+                for p in re.findall(r"\[([^\]]*)\]", predicates):
+                    current = self._predicate(current, p.strip())
+                found += current
+            nodes = found
+        return nodes
+
+    def _predicate(self, elements, p):
+        if re.fullmatch(r"\d+", p):
+            k = int(p)
+            return elements[k - 1:k]
+        m = re.fullmatch(r"@([\w:.-]+)\s*=\s*(['\"])(.*)\2", p)
+        if m:
+            return [e for e in elements if e.get(m.group(1)) == m.group(3)]
+        names = re.findall(r"self::([\w:.-]+)", p)
+        if names and re.fullmatch(r"self::[\w:.-]+(\s+or\s+self::[\w:.-]+)*", p):
+            return [e for e in elements if e.tag in names]
+        raise ValueError(f"{self.path}: xpointer predicate [{p}] is not supported")
+
+    def _hdf(self, item):
+        file, sep, dataset = item.text.strip().partition(":")
+        if not sep:
+            raise ValueError(f"{self.path}: HDF DataItem {item.text.strip()!r} "
+                             "is not FILE:/PATH")
+        path = os.path.join(self.folder, file)
+        if path not in self._files:
+            import h5py
+
+            self._files[path] = h5py.File(path, "r")
+        return self._files[path], dataset
+
+    def data_key(self, item):
+        """What identifies a data item: (HDF5 file, dataset), or the element."""
+        if item is None:
+            raise ValueError(f"{self.path}: a Geometry without DataItem")
+        if item.get("Format", "XML") == "HDF":
+            file, _, dataset = item.text.strip().partition(":")
+            return os.path.normpath(os.path.join(self.folder, file)), dataset
+        return id(item)
+
+    def shape(self, item):
+        if item.get("Format", "XML") == "HDF":
+            f, dataset = self._hdf(item)
+            return f[dataset].shape
+        return tuple(int(d) for d in item.get("Dimensions", "").split())
+
+    def data(self, item):
+        fmt = item.get("Format", "XML")
+        if fmt == "HDF":
+            f, dataset = self._hdf(item)
+            return np.asarray(f[dataset])
+        if fmt == "XML":
+            dims = tuple(int(d) for d in item.get("Dimensions", "").split())
+            values = np.array(item.text.split(), dtype=float)
+            return values.reshape(dims) if dims else values
+        raise ValueError(f"{self.path}: DataItem Format {fmt} is not supported")
+
+
+def point_fields(xdmf_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
+    """The last write of every node-centred Attribute of a wall XDMF file,
+    on the wall nodes of its own mesh: {name: (x (N, 3), values (N,) or
+    (N, k), mesh name, time)}, and {name: sorted times}.
+
+    Wall nodes, per mesh: all of a surface mesh (triangles); on a volume
+    mesh the nodes where a `wall_from` field written on that mesh is
+    non-zero at some time (WSS is zero off Γ_FSI; round-off leaves ~1e-17 Pa
+    next to it). A mesh that carries none of them takes the wall nodes of
+    the other meshes, matched by coordinates."""
+    with Xdmf(xdmf_path) as f:
+        nodal = [a for a in f.attributes if a.center == "Node"]
+        last = {}
+        for a in nodal:  # the last write (TAWSS/OSI: once); ties: the later entry
+            if a.name not in last or a.time >= last[a.name].time:
+                last[a.name] = a
+        times = {n: sorted({a.time for a in nodal if a.name == n}) for n in last}
+        on_wall = {}
+        for key, mesh in f.meshes.items():
+            shape = mesh.topology_shape()
+            if shape is not None and len(shape) == 2 and shape[1] == 3:
+                on_wall[key] = np.ones(len(mesh.x), dtype=bool)
+                continue
+            mask, seen = np.zeros(len(mesh.x), dtype=bool), False
+            for a in nodal:
+                if a.mesh is mesh and a.name in wall_from:
+                    v = a.values()
                     mag = np.linalg.norm(v.reshape(len(v), -1), axis=1)
-                    on_wall |= mag > 1e-9 * max(mag.max(), 1e-300)
-        self.x = x[on_wall]
-        self.fields = {n: f[on_wall] for n, f in fields.items()}
-        rho = np.hypot(np.hypot(self.x[:, 0], self.x[:, 1])
-                       - run.geometry_m("torus_radius", TORUS_RADIUS_MM), self.x[:, 2])
+                    mask |= mag > 1e-9 * max(mag.max(), 1e-300)
+                    seen = True
+            on_wall[key] = mask if seen else None
+        known = [k for k, m in on_wall.items() if m is not None]
+        for key, mask in on_wall.items():
+            if mask is None:  # borrow the wall of the meshes that know it
+                x = f.meshes[key].x
+                size = max(np.linalg.norm(x.max(axis=0) - x.min(axis=0)), 1e-300)
+                mask = np.zeros(len(x), dtype=bool)
+                for k in known:
+                    j = match_nodes(x, f.meshes[k].x, 1e-6 * size)
+                    mask |= (j >= 0) & on_wall[k][np.maximum(j, 0)]
+                on_wall[key] = mask
+        fields = {}
+        for name, a in last.items():
+            v, mask = a.values(), on_wall[a.mesh.key]
+            if len(v) != len(mask):
+                raise ValueError(f"{xdmf_path}: {name} at t = {a.time}: {len(v)} values "
+                                 f"on mesh {a.mesh.name} of {len(mask)} nodes")
+            fields[name] = (a.mesh.x[mask], v[mask], a.mesh.name, a.time)
+    return fields, times
+
+
+def h5_point_fields(h5_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
+    """point_fields() without the XDMF file: only a wall.h5 with one mesh
+    says which mesh its fields are on."""
+    import h5py
+
+    with h5py.File(h5_path, "r") as h5:
+        meshes = list(h5.get("Mesh", {}).keys())
+        if len(meshes) != 1:
+            raise ValueError(f"{h5_path}: {len(meshes)} meshes ({', '.join(meshes)}) and "
+                             "no .xdmf beside it to tell which one each field is on")
+        mesh = h5["Mesh"][meshes[0]]
+        x = np.asarray(mesh["geometry"], dtype=float)
+        topology_shape = mesh["topology"].shape
+        functions = {}
+        for name in h5.get("Function", {}):
+            group = h5["Function"][name]
+            functions[name] = {h5_time(k): np.asarray(group[k]) for k in group}
+    if len(topology_shape) == 2 and topology_shape[1] == 3:
+        on_wall = np.ones(len(x), dtype=bool)
+    else:
+        on_wall = np.zeros(len(x), dtype=bool)
+        for name in wall_from:
+            for v in functions.get(name, {}).values():
+                mag = np.linalg.norm(v.reshape(len(v), -1), axis=1)
+                on_wall |= mag > 1e-9 * max(mag.max(), 1e-300)
+    fields = {n: (x[on_wall], by_time[max(by_time)][on_wall], meshes[0], max(by_time))
+              for n, by_time in functions.items() if by_time}
+    return fields, {n: sorted(v) for n, v in functions.items()}
+
+
+def magnitude(v):
+    """|v| of a vector field (N, k > 1), the values of a scalar one."""
+    return np.linalg.norm(v, axis=1) if v.ndim == 2 and v.shape[1] > 1 else v.reshape(len(v))
+
+
+class WallField:
+    """One wall quantity at its last write, on the wall nodes of the mesh it
+    was written on: x (N, 3) [m], values (N,) (|v| of a vector field), bulge
+    (N,) mask, mesh (its name in the XDMF file), time."""
+
+    def __init__(self, name, x, values, mesh, time, run):
+        self.name, self.x, self.values, self.mesh, self.time = name, x, values, mesh, time
+        rho = np.hypot(np.hypot(x[:, 0], x[:, 1])
+                       - run.geometry_m("torus_radius", TORUS_RADIUS_MM), x[:, 2])
         # The bulge: wall nodes outside the torus lumen, on the dome side.
         self.bulge = (rho > run.geometry_m("lumen_radius", LUMEN_RADIUS_MM) * 1.0001) \
-            & (self.x[:, 1] > 0)
+            & (x[:, 1] > 0)
+
+
+class WallData:
+    """The wall quantities of wall.xdmf/wall.h5: fields {name: WallField}
+    (WSS, WSS_systole, TAWSS, OSI), times {name: sorted times written}.
+
+    Each field carries the coordinates of its own mesh: a restarted run
+    writes the time levels after the restart (and TAWSS/OSI at the end) on
+    a new copy of the mesh whose nodes are in another order, so fields of
+    one run are compared node by node only through match_nodes. wall.xdmf
+    says which mesh each field is on; without it wall.h5 must hold one."""
+
+    def __init__(self, path, run):
+        xdmf = os.path.splitext(path)[0] + ".xdmf"
+        fields, self.times = point_fields(xdmf) if os.path.exists(xdmf) \
+            else h5_point_fields(path)
+        self.fields = {n: WallField(n, x, magnitude(v), mesh, t, run)
+                       for n, (x, v, mesh, t) in fields.items()}
 
 
 def match_nodes(x_from, x_to, tolerance):

@@ -85,8 +85,11 @@ TEST(Config, InheritanceAndDefaults)
   EXPECT_EQ(pw.mesh.level, "M");
   EXPECT_EQ(pw.fluid.bdf_order, 1);
   EXPECT_DOUBLE_EQ(pw.boundary("inlet")->pressure_end_time, 3e-3);
-  ASSERT_EQ(pw.qoi.point_probes.size(), 1u);
+  // A (the paper's point) first, then the axial stations of the wave speed.
+  ASSERT_EQ(pw.qoi.point_probes.size(), 9u);
+  EXPECT_EQ(pw.qoi.point_probes[0].name, "A");
   EXPECT_DOUBLE_EQ(pw.qoi.point_probes[0].x[2], 25e-3);
+  EXPECT_DOUBLE_EQ(pw.qoi.point_probes[8].x[2], 45e-3);
 }
 
 TEST(Config, OverridesApplyBeforeValidation)

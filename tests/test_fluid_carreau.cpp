@@ -23,6 +23,7 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
   constexpr double radius = 1e-3, length = 3e-3, flow_rate = 1e-7;
   FluidParameters p;
   p.viscosity_model = ViscosityModel::carreau_yasuda;
+  p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
   const CarreauTubeFlow reference(p.carreau_yasuda, radius, flow_rate);
   // Newtonian flow at mu_inf for scale: shear thinning must show.
   const double wss_mu_inf =

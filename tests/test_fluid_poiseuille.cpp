@@ -28,6 +28,9 @@ FluidParameters newtonian()
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = mu;
   p.linear_solver = LinearSolver::fieldsplit_amg;
+  // Steady solves: selfp takes fewer iterations than the time-stepping
+  // default (fluid_parameters.h), which has no reaction term to lean on.
+  p.schur_preconditioner = SchurPreconditioner::selfp;
   return p;
 }
 

@@ -22,6 +22,11 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   p.carreau_yasuda.n = f.carreau_yasuda.n;
   p.carreau_yasuda.a = f.carreau_yasuda.a;
   p.bdf_order = f.bdf_order;
+  p.schur_preconditioner = f.schur_preconditioner == "selfp"
+                               ? fluid::SchurPreconditioner::selfp
+                           : f.schur_preconditioner == "cahouet_chabard"
+                               ? fluid::SchurPreconditioner::cahouet_chabard
+                               : fluid::SchurPreconditioner::pcd;
   if (const config::BoundaryCondition* out = c.boundary("outlet"))
   {
     p.backflow_beta = out->backflow_stabilisation;

@@ -283,6 +283,9 @@ FluidSection read_fluid(TableReader r)
     cy.fail("mu_inf", "must not exceed mu_0 (shear thinning)");
   cy.finish();
   f.bdf_order = bdf_order(r, f.bdf_order);
+  f.schur_preconditioner =
+      r.choice("schur_preconditioner", f.schur_preconditioner,
+               {"cahouet_chabard", "selfp", "pcd"});
   r.finish();
   return f;
 }
@@ -791,6 +794,8 @@ std::string restart_identity(const Case& c)
     time->erase("t_end");
   if (toml::table* mesh = solution["mesh"].as_table())
     mesh->erase("cache_dir");
+  if (toml::table* fluid = solution["fluid"].as_table())
+    fluid->erase("schur_preconditioner");
   std::ostringstream s;
   s << toml::toml_formatter(solution,
                             toml::toml_formatter::default_flags |

@@ -61,6 +61,10 @@ struct FluidSection
   double viscosity = 0.00345;                     ///< Pa s, Newtonian model
   CarreauYasuda carreau_yasuda;
   int bdf_order = 2; ///< 1 or 2
+  /// Schur block of the fieldsplit solver: "cahouet_chabard", "selfp" or
+  /// "pcd" (fluid::SchurPreconditioner). Not part of a restart's identity:
+  /// it changes the solution only to the solver tolerance.
+  std::string schur_preconditioner = "cahouet_chabard";
 };
 
 /// [solid]

@@ -31,24 +31,36 @@ struct CarreauYasuda
 /// given by the user overrides them.
 enum class LinearSolver
 {
-  /// GMRES + Schur-complement fieldsplit (velocity | pressure), BoomerAMG
-  /// on the velocity block, the Schur block as SchurPreconditioner says.
+  /// GMRES + Schur-complement fieldsplit (velocity | pressure): ILU(0) on
+  /// the velocity block of a time step (BoomerAMG if steady), the Schur
+  /// block as SchurPreconditioner says.
   fieldsplit_amg,
   /// MUMPS LU: robust reference for small problems.
   direct,
 };
 
 /// Approximation of the pressure Schur complement in fieldsplit_amg.
+/// Krylov iterations per Newton iteration on rigid R2 from developed flow
+/// (t = 0.2 s, dt = 5 ms), coarse (20,884 DOFs) -> medium (108,336 DOFs):
+/// selfp 26.6 -> 49, cahouet_chabard 53.6 -> 65.5, pcd 73 -> 106
+/// (bench/bench_fluid_solvers.sh). Cahouet-Chabard's iterations are cheaper
+/// (no B diag(A)^-1 B^T product, a Laplacian AMG): the same time per step as
+/// selfp at coarse, faster from medium on. Steady solves (no reaction term)
+/// favour selfp: steady Poiseuille at 4/8/16 cells across, 12/19.5/40
+/// against 34/40/58.
 enum class SchurPreconditioner
 {
-  /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"). Fewest
-  /// iterations on the benchmark's coarse and medium meshes, but they about
-  /// double per refinement (rigid R2: 23 -> 49 per Newton iteration).
+  /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"): diag(A) carries
+  /// the viscous and convective terms at the mesh scale, so the
+  /// approximation degrades under refinement (iterations x1.8 per level).
   selfp,
-  /// rho bdf0 AMG(K_p)^-1 + (M_p / mu)^-1 (CahouetChabardPreconditioner):
-  /// iterations grow more slowly (rigid R2: 36 -> 48, steady tube
-  /// 38 -> 44 -> 50), but it only overtakes selfp beyond the medium mesh.
+  /// rho bdf0 AMG(K_p)^-1 + M_v^-1, M_v the lumped pressure mass weighted
+  /// by 1/(mu + rho tau_C) (PressureSchurPreconditioner): Cahouet-Chabard
+  /// with the grad-div term of the stabilisation (iterations x1.2 per level).
   cahouet_chabard,
+  /// cahouet_chabard plus the pressure convection term of PCD
+  /// (PressureSchurPreconditioner): more iterations here.
+  pcd,
 };
 
 /// Parameters of NavierStokes. All SI.
@@ -84,7 +96,8 @@ struct FluidParameters
   int newton_max_iterations = 20;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
-  SchurPreconditioner schur_preconditioner = SchurPreconditioner::selfp;
+  SchurPreconditioner schur_preconditioner =
+      SchurPreconditioner::cahouet_chabard;
   double krylov_rtol = 1e-8;             ///< default -fluid_ksp_rtol
   std::string options_prefix = "fluid_"; ///< PETSc options prefix
   bool verbose = false; ///< log every Newton iteration on rank 0

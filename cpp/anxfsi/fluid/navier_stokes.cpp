@@ -31,7 +31,7 @@ using T = PetscScalar;
 struct CompiledForms
 {
   ufcx_form *F, *J, *L_wss, *M_wall, *Q_in, *Q_out, *p_in, *area_in, *p_outlet,
-      *area_out, *Q_in_data, *K_p, *m_p;
+      *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped;
   ufcx_function_space* (*space)(const char*);
 };
 
@@ -44,14 +44,16 @@ CompiledForms compiled_forms(ViscosityModel model)
             form_fluid_p_in,      form_fluid_area_in,
             form_fluid_p_outlet,  form_fluid_area_out,
             form_fluid_Q_in_data, form_fluid_K_p,
-            form_fluid_m_p,       functionspace_form_fluid_F};
+            form_fluid_m_p,       form_fluid_D_p,
+            form_fluid_m_lumped,  functionspace_form_fluid_F};
   return {form_fluid_carreau_F,         form_fluid_carreau_J,
           form_fluid_carreau_L_wss,     form_fluid_carreau_M_wall,
           form_fluid_carreau_Q_in,      form_fluid_carreau_Q_out,
           form_fluid_carreau_p_in,      form_fluid_carreau_area_in,
           form_fluid_carreau_p_outlet,  form_fluid_carreau_area_out,
           form_fluid_carreau_Q_in_data, form_fluid_carreau_K_p,
-          form_fluid_carreau_m_p,       functionspace_form_fluid_carreau_F};
+          form_fluid_carreau_m_p,       form_fluid_carreau_D_p,
+          form_fluid_carreau_m_lumped,  functionspace_form_fluid_carreau_F};
 }
 
 /// Tell PETSc that a wrapped array was written directly (PETSc caches norms
@@ -132,6 +134,8 @@ void NavierStokes::create_forms()
   _p_out = std::make_shared<Constant<T>>(par.outlet_p0);
   _beta = std::make_shared<Constant<T>>(par.backflow_beta);
   _p_inlet = std::make_shared<Constant<T>>(0.0);
+  _schur_inv_reaction = std::make_shared<Constant<T>>(0.0);
+  _schur_weights = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
   const CarreauYasuda& cy = par.carreau_yasuda;
   for (double value :
        {cy.mu_0, cy.mu_inf, cy.lambda, cy.n, cy.a, cy.shear_rate_floor})
@@ -156,7 +160,9 @@ void NavierStokes::create_forms()
       {"cy_lambda", _carreau[2]},
       {"cy_n", _carreau[3]},
       {"cy_a", _carreau[4]},
-      {"shear_floor", _carreau[5]}};
+      {"shear_floor", _carreau[5]},
+      {"inv_reaction", _schur_inv_reaction},
+      {"schur_weights", _schur_weights}};
   const std::map<dolfinx::fem::IntegralType,
                  const dolfinx::mesh::MeshTags<int>*>
       subdomains = {{dolfinx::fem::IntegralType::exterior_facet,
@@ -184,6 +190,8 @@ void NavierStokes::create_forms()
   _Q_in_data = make(compiled.Q_in_data, {});
   _K_p = make(compiled.K_p, {_Q, _Q});
   _m_p = make(compiled.m_p, {_Q});
+  _D_p = make(compiled.D_p, {_Q, _Q});
+  _m_lumped = make(compiled.m_lumped, {_Q});
 }
 
 void NavierStokes::create_boundary_conditions()
@@ -249,8 +257,8 @@ void NavierStokes::create_linear_solver()
     PCSetType(pc, PCFIELDSPLIT);
     PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
     PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER);
-    // Cahouet-Chabard builds its own pressure operators: A11 (unused) saves
-    // the B diag(A)^-1 B^T product.
+    // The pressure-space approximations build their own operators: A11
+    // (unused) saves the B diag(A)^-1 B^T product.
     PCFieldSplitSetSchurPre(pc,
                             _parameters.schur_preconditioner ==
                                     SchurPreconditioner::selfp
@@ -285,8 +293,7 @@ void NavierStokes::create_linear_solver()
     ISDestroy(&is_u);
     ISDestroy(&is_p);
 
-    if (_parameters.schur_preconditioner ==
-        SchurPreconditioner::cahouet_chabard)
+    if (_parameters.schur_preconditioner != SchurPreconditioner::selfp)
     {
       // The Schur vector holds the owned pressure dofs in increasing mixed
       // index: map each entry to its dof of the collapsed pressure space.
@@ -310,16 +317,38 @@ void NavierStokes::create_linear_solver()
         bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
             zero, std::move(dofs)));
       }
-      _schur_pc = std::make_unique<CahouetChabardPreconditioner>(
-          _Q, _K_p, _m_p, std::move(bcs), std::move(schur_to_q));
+      // The grad-div term (weight 1 in M_v) is what keeps the iterations
+      // nearly flat under refinement; the PSPG weight changes little
+      // (bench/bench_fluid_solvers.sh).
+      PressureSchurPreconditioner::Weights weights{0.0, 1.0, 0.0};
+      if (_parameters.schur_preconditioner == SchurPreconditioner::pcd)
+        weights.convection = 1;
+      // Experiments: -<prefix>schur_weights c_pspg,c_lsic,c_conv.
+      PetscReal w[3] = {weights.pspg, weights.lsic, weights.convection};
+      PetscInt nw = 3;
+      PetscBool set = PETSC_FALSE;
+      PetscOptionsGetRealArray(nullptr, _parameters.options_prefix.c_str(),
+                               "-schur_weights", w, &nw, &set);
+      if (set)
+        weights = {w[0], w[1], w[2]};
+      _schur_pc = std::make_unique<PressureSchurPreconditioner>(
+          _Q, _K_p, _m_p, _D_p, _m_lumped, _schur_inv_reaction, _schur_weights,
+          std::move(bcs), std::move(schur_to_q), weights);
     }
   }
 }
 
-void NavierStokes::set_up_linear_solver()
+void NavierStokes::set_up_linear_solver(bool steady)
 {
   // Field-split sub-solvers exist only after the first set-up: give them
-  // their defaults (one AMG V-cycle each), then let user options override.
+  // their defaults, then let user options override. Velocity block of a
+  // time step: block-Jacobi ILU(0). The mass term rho bdf0 M and the
+  // convection dominate it at dt = 5 ms, where ILU is as good a solve as
+  // BoomerAMG inside the Schur iteration (rigid R2, developed flow: 26.6
+  // against 25.3 Krylov iterations per Newton iteration at coarse, 49
+  // against 51 at medium; an exact velocity solve 21.9) at a third to a
+  // sixth of the cost (bench/bench_fluid_solvers.sh). Steady problems have
+  // no mass term: BoomerAMG. Schur block: see SchurPreconditioner.
   KSPSetUp(_ksp);
   PC pc;
   KSPGetPC(_ksp, &pc);
@@ -335,7 +364,9 @@ void NavierStokes::set_up_linear_solver()
       KSPSetType(sub[i], KSPPREONLY);
       PC sub_pc;
       KSPGetPC(sub[i], &sub_pc);
-      if (i == 1 && _schur_pc)
+      if (i == 0)
+        PCSetType(sub_pc, steady ? PCHYPRE : PCBJACOBI);
+      else if (_schur_pc)
         _schur_pc->attach(sub_pc);
       else
         PCSetType(sub_pc, PCHYPRE);
@@ -587,7 +618,7 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
         [&]
         {
           if (!_ksp_ready)
-            set_up_linear_solver();
+            set_up_linear_solver(_bdf->value[0] == 0);
           if (_schur_pc)
             _schur_pc->update(_parameters.rho * _bdf->value[0]);
           KSPSolve(_ksp, _b_petsc, _dx_petsc);

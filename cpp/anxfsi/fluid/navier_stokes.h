@@ -174,7 +174,7 @@ private:
   void create_forms();
   void create_boundary_conditions();
   void create_linear_solver();
-  void set_up_linear_solver();
+  void set_up_linear_solver(bool steady);
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
   StepReport solve_newton(double t, bool keep_reference);
@@ -195,8 +195,10 @@ private:
   std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
 
   std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
-      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data, _K_p, _m_p;
-  std::shared_ptr<dolfinx::fem::Constant<T>> _p_inlet;
+      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data, _K_p, _m_p, _D_p,
+      _m_lumped;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _p_inlet, _schur_inv_reaction,
+      _schur_weights;
   std::function<double(double)> _inlet_pressure;
   // Γ_FSI velocity dofs: in the mixed space and in velocity_space().
   std::vector<std::int32_t> _wall_dofs_W, _wall_dofs_V;
@@ -213,8 +215,8 @@ private:
   Vec _b_petsc = nullptr, _x_petsc = nullptr, _dx_petsc = nullptr;
   Mat _A = nullptr;
   KSP _ksp = nullptr;
-  // Schur-block preconditioner (SchurPreconditioner::cahouet_chabard).
-  std::unique_ptr<class CahouetChabardPreconditioner> _schur_pc;
+  // Schur-block preconditioner (all but SchurPreconditioner::selfp).
+  std::unique_ptr<class PressureSchurPreconditioner> _schur_pc;
 
   bool _ksp_ready = false;   // sub-solvers configured (first Jacobian)
   int _history_levels = 0;   // valid levels in _up_n, _up_nm1

@@ -118,12 +118,15 @@ void RigidFlowRun::run()
         series.row(row.str());
       }
       if (s.log_steps)
+      {
         std::printf("t = %.4f s  Newton %d  Krylov %d  |F| %.2e -> %.2e  "
                     "Q_in %.4e  Q_out %.4e m^3/s  P_out %.1f Pa  "
                     "assemble %.2f s  solve %.2f s\n",
                     t, r.newton_iterations, r.krylov_iterations,
                     r.residual_initial, r.residual_final, r.q_in, r.q_out,
                     r.p_out, r.time_assemble, r.time_solve);
+        std::fflush(stdout); // a log redirected to a file shows every step
+      }
     }
     if (s.checkpoints.due(k, steps))
       checkpoint::write_checkpoint(comm, s.checkpoints, k, t, s.dt,

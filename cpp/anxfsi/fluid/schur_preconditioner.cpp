@@ -6,44 +6,55 @@
 
 namespace anxfsi::fluid
 {
-CahouetChabardPreconditioner::CahouetChabardPreconditioner(
+PressureSchurPreconditioner::PressureSchurPreconditioner(
     std::shared_ptr<const dolfinx::fem::FunctionSpace> Q,
     std::shared_ptr<const dolfinx::fem::Form<T>> laplacian,
-    std::shared_ptr<const dolfinx::fem::Form<T>> weighted_mass,
+    std::shared_ptr<const dolfinx::fem::Form<T>> viscous_mass,
+    std::shared_ptr<const dolfinx::fem::Form<T>> convection,
+    std::shared_ptr<const dolfinx::fem::Form<T>> mass,
+    std::shared_ptr<dolfinx::fem::Constant<T>> inv_reaction,
+    std::shared_ptr<dolfinx::fem::Constant<T>> weights,
     std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>>
         traction_bcs,
-    std::vector<std::int32_t> schur_to_q)
-    : _Q(Q), _laplacian(laplacian), _weighted_mass(weighted_mass),
+    std::vector<std::int32_t> schur_to_q, Weights w)
+    : _Q(Q), _laplacian(laplacian), _viscous_mass(viscous_mass),
+      _convection(convection), _mass(mass), _inv_reaction(inv_reaction),
       _bcs(std::move(traction_bcs)), _schur_to_q(std::move(schur_to_q)),
-      _mass(Q->dofmap()->index_map, 1)
+      _weights(w), _m_viscous(Q->dofmap()->index_map, 1),
+      _m(Q->dofmap()->index_map, 1)
 {
   if (static_cast<std::int32_t>(_schur_to_q.size()) !=
       Q->dofmap()->index_map->size_local())
-    throw std::runtime_error("CahouetChabardPreconditioner: the Schur block "
+    throw std::runtime_error("PressureSchurPreconditioner: the Schur block "
                              "must hold exactly the owned pressure dofs");
+  weights->value = {w.pspg, w.lsic, w.convection};
   _K = dolfinx::fem::petsc::create_matrix(*_laplacian, "aij");
+  if (w.convection != 0)
+    _D = dolfinx::fem::petsc::create_matrix(*_convection, "aij");
   _xq = dolfinx::la::petsc::create_vector(*Q->dofmap()->index_map, 1);
   VecDuplicate(_xq, &_yq);
+  VecDuplicate(_xq, &_zq);
 }
 
-CahouetChabardPreconditioner::~CahouetChabardPreconditioner()
+PressureSchurPreconditioner::~PressureSchurPreconditioner()
 {
   if (_amg)
     PCDestroy(&_amg);
-  if (_K)
-    MatDestroy(&_K);
-  for (Vec* v : {&_xq, &_yq})
+  for (Mat* A : {&_K, &_D})
+    if (*A)
+      MatDestroy(A);
+  for (Vec* v : {&_xq, &_yq, &_zq})
     if (*v)
       VecDestroy(v);
 }
 
-void CahouetChabardPreconditioner::attach(PC pc)
+void PressureSchurPreconditioner::attach(PC pc)
 {
   PCSetType(pc, PCSHELL);
   PCShellSetContext(pc, this);
-  PCShellSetApply(pc, &CahouetChabardPreconditioner::apply);
-  PCShellSetName(pc, "Cahouet-Chabard: rho bdf0 AMG(K_p)^-1 + lumped "
-                     "(M_p / mu)^-1");
+  PCShellSetApply(pc, &PressureSchurPreconditioner::apply);
+  PCShellSetName(pc, "pressure Schur approximation: AMG(K_w)^-1 + lumped "
+                     "M_v^-1 + lumped M^-1 D_w AMG(K_w)^-1");
   if (!_amg)
   {
     // The Laplacian's AMG takes options under <Schur prefix>laplacian_.
@@ -57,58 +68,107 @@ void CahouetChabardPreconditioner::attach(PC pc)
   }
 }
 
-void CahouetChabardPreconditioner::update(double reaction)
+void PressureSchurPreconditioner::assemble(Mat A,
+                                           const dolfinx::fem::Form<T>& form,
+                                           bool with_bcs)
 {
-  _reaction = reaction;
-  std::span<T> m = _mass.mutable_array();
-  std::fill(m.begin(), m.end(), 0.0);
-  dolfinx::fem::assemble_vector(m, *_weighted_mass);
-  _mass.scatter_rev(std::plus<T>());
-  if (reaction == 0)
-    return; // steady: the mass term alone
-  MatZeroEntries(_K);
+  MatZeroEntries(A);
   dolfinx::fem::assemble_matrix(
-      dolfinx::la::petsc::Matrix::set_block_fn(_K, ADD_VALUES), *_laplacian,
-      _bcs);
-  MatAssemblyBegin(_K, MAT_FLUSH_ASSEMBLY);
-  MatAssemblyEnd(_K, MAT_FLUSH_ASSEMBLY);
-  dolfinx::fem::set_diagonal(
-      dolfinx::la::petsc::Matrix::set_fn(_K, INSERT_VALUES), *_Q, _bcs);
-  MatAssemblyBegin(_K, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_K, MAT_FINAL_ASSEMBLY);
-  PCSetOperators(_amg, _K, _K);
-  PCSetUp(_amg);
+      dolfinx::la::petsc::Matrix::set_block_fn(A, ADD_VALUES), form, {});
+  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+  if (!with_bcs)
+    return;
+  // Dirichlet rows and columns that keep the operator's own diagonal: a
+  // unit diagonal would make those rows of the inverse off by the
+  // operator's scale (units of m for K_p), a mode GMRES resolves slowly.
+  std::vector<PetscInt> rows;
+  auto map = _Q->dofmap()->index_map;
+  for (const auto& bc : _bcs)
+  {
+    auto [dofs, owned] = bc->dof_indices();
+    std::vector<std::int64_t> global(owned);
+    map->local_to_global(dofs.first(owned), global);
+    rows.insert(rows.end(), global.begin(), global.end());
+  }
+  Vec diagonal;
+  MatCreateVecs(A, &diagonal, nullptr);
+  MatGetDiagonal(A, diagonal);
+  MatZeroRowsColumns(A, rows.size(), rows.data(), 1.0, nullptr, nullptr);
+  const PetscScalar* d = nullptr;
+  VecGetArrayRead(diagonal, &d);
+  const std::int64_t first = map->local_range()[0];
+  for (PetscInt r : rows)
+    MatSetValue(A, r, r, d[r - first], INSERT_VALUES);
+  VecRestoreArrayRead(diagonal, &d);
+  VecDestroy(&diagonal);
+  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
 }
 
-PetscErrorCode CahouetChabardPreconditioner::apply(PC pc, Vec x, Vec y)
+void PressureSchurPreconditioner::assemble_lumped(
+    dolfinx::la::Vector<T>& m, const dolfinx::fem::Form<T>& form)
+{
+  std::span<T> values = m.mutable_array();
+  std::fill(values.begin(), values.end(), 0.0);
+  dolfinx::fem::assemble_vector(values, form);
+  m.scatter_rev(std::plus<T>());
+}
+
+void PressureSchurPreconditioner::update(double reaction)
+{
+  _inv_reaction->value[0] = reaction > 0 ? 1.0 / reaction : 0.0;
+  _use_laplacian = reaction > 0 || _weights.pspg != 0;
+  assemble_lumped(_m_viscous, *_viscous_mass);
+  if (!_use_laplacian)
+    return; // steady Cahouet-Chabard: the viscous mass alone
+  assemble(_K, *_laplacian, true);
+  PCSetOperators(_amg, _K, _K);
+  PCSetUp(_amg);
+  if (_D)
+  {
+    assemble_lumped(_m, *_mass);
+    assemble(_D, *_convection, true);
+  }
+}
+
+PetscErrorCode PressureSchurPreconditioner::apply(PC pc, Vec x, Vec y)
 {
   void* context = nullptr;
   PCShellGetContext(pc, &context);
-  auto& self = *static_cast<CahouetChabardPreconditioner*>(context);
+  auto& self = *static_cast<PressureSchurPreconditioner*>(context);
   const std::vector<std::int32_t>& q_of = self._schur_to_q;
-  std::span<const T> m = self._mass.array();
+  std::span<const T> m_v = self._m_viscous.array(), m = self._m.array();
   const PetscScalar* xs = nullptr;
   PetscScalar* ys = nullptr;
   VecGetArrayRead(x, &xs);
   VecGetArray(y, &ys);
-  if (self._reaction != 0)
+  for (std::size_t k = 0; k < q_of.size(); ++k)
+    ys[k] = xs[k] / m_v[q_of[k]];
+  if (self._use_laplacian)
   {
+    // z = AMG(K_w)^-1 x, in the pressure space's ordering.
     PetscScalar* xq = nullptr;
     VecGetArray(self._xq, &xq);
     for (std::size_t k = 0; k < q_of.size(); ++k)
       xq[q_of[k]] = xs[k];
     VecRestoreArray(self._xq, &xq);
-    PCApply(self._amg, self._xq, self._yq);
-    const PetscScalar* yq = nullptr;
-    VecGetArrayRead(self._yq, &yq);
+    PCApply(self._amg, self._xq, self._zq);
+    if (self._D)
+      MatMult(self._D, self._zq, self._yq); // D_w z
+    const PetscScalar *zq = nullptr, *yq = nullptr;
+    VecGetArrayRead(self._zq, &zq);
+    if (self._D)
+      VecGetArrayRead(self._yq, &yq);
     for (std::size_t k = 0; k < q_of.size(); ++k)
-      ys[k] = self._reaction * yq[q_of[k]];
-    VecRestoreArrayRead(self._yq, &yq);
+    {
+      const std::int32_t i = q_of[k];
+      ys[k] += zq[i] + (yq ? yq[i] / m[i] : 0.0);
+    }
+    VecRestoreArrayRead(self._zq, &zq);
+    if (yq)
+      VecRestoreArrayRead(self._yq, &yq);
   }
-  else
-    std::fill_n(ys, q_of.size(), 0.0);
-  for (std::size_t k = 0; k < q_of.size(); ++k)
-    ys[k] += xs[k] / m[q_of[k]];
   VecRestoreArray(y, &ys);
   VecRestoreArrayRead(x, &xs);
   return 0;

@@ -1,7 +1,9 @@
-// Cahouet-Chabard approximation of the pressure Schur complement of the
-// time-discrete Navier-Stokes Jacobian, as a PETSc shell preconditioner.
+// Pressure-space approximation of the Schur complement of the
+// time-discrete, VMS-stabilised Navier-Stokes Jacobian, as a PETSc shell
+// preconditioner.
 #pragma once
 
+#include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/DirichletBC.h>
 #include <dolfinx/fem/Form.h>
 #include <dolfinx/fem/FunctionSpace.h>
@@ -14,59 +16,83 @@ namespace anxfsi::fluid
 {
 /// For the velocity block A = rho bdf0 M + viscous + convective terms, the
 /// Schur complement S = C + B A^-1 B^T behaves like K_p / (rho bdf0) where
-/// the reaction dominates (low frequencies, small dt) and like M_p / mu
-/// where the viscosity does (steady flow, fine meshes). Its inverse is
-/// approximated by the inverse sum
+/// the reaction dominates (low frequencies, small dt), like M_p / mu where
+/// the viscosity does (steady flow, fine meshes) and like K_p D_p^-1 M_p
+/// where the flow crosses cells within a step (D_p: the convection on the
+/// pressure space). The inverse is approximated by
 ///
-///     S^-1 ~ rho bdf0 K_p^-1 + M_p^-1,
+///     S^-1 ~ K_w^-1 + M_v^-1 + M^-1 D_w K_w^-1
 ///
-/// K_p the pressure Laplacian (Dirichlet on the traction boundaries, where
-/// the pressure is set by the traction), inverted by one BoomerAMG V-cycle,
-/// and M_p the lumped pressure mass weighted by 1/mu (Carreau viscosity of
-/// the current iterate). Unlike "selfp" (B diag(A)^-1 B^T), whose
-/// low-frequency spectrum is off by (k h)^2 in the viscous regime, this
-/// keeps the growth of the Krylov iterations under refinement small.
-class CahouetChabardPreconditioner
+/// (forms/_fluid_common.py): K_w the Laplacian weighted by
+/// 1/(rho bdf0) + c_pspg tau_M / rho, inverted by one BoomerAMG V-cycle
+/// with Dirichlet rows on the traction boundaries (where the traction sets
+/// the pressure); M_v the lumped pressure mass weighted by
+/// 1/(mu + c_lsic rho tau_C); D_w the pressure convection (weight c_conv),
+/// M the lumped pressure mass. With all weights zero this is Cahouet and
+/// Chabard's (1988) approximation; c_conv = 1 adds the pressure
+/// convection-diffusion (PCD) term of Kay, Loghin and Wathen (2002);
+/// c_pspg and c_lsic account for the stabilisation's pressure block and
+/// grad-div term.
+class PressureSchurPreconditioner
 {
 public:
   using T = PetscScalar;
 
+  struct Weights
+  {
+    double pspg = 0;       ///< c_pspg: PSPG block in the Laplacian
+    double lsic = 0;       ///< c_lsic: grad-div term in the mass
+    double convection = 0; ///< c_conv: pressure convection (PCD)
+  };
+
   /// @param[in] Q the pressure space (collapsed)
-  /// @param[in] laplacian bilinear form K_p on Q
-  /// @param[in] weighted_mass linear form int q / mu on Q (row sums of M_p)
-  /// @param[in] traction_bcs pressure dofs of Q held at zero in K_p
+  /// @param[in] laplacian K_w; @param[in] viscous_mass row sums of M_v;
+  /// @param[in] convection D_w; @param[in] mass row sums of M (forms on Q)
+  /// @param[in] inv_reaction, weights the forms' constants 1/(rho bdf0) and
+  /// (c_pspg, c_lsic, c_conv), set by this class
+  /// @param[in] traction_bcs pressure dofs of Q with Dirichlet rows in K_w
   /// @param[in] schur_to_q local Q dof of each local entry of the Schur
   /// vector (the field-split ordering of the owned pressure dofs)
-  CahouetChabardPreconditioner(
+  PressureSchurPreconditioner(
       std::shared_ptr<const dolfinx::fem::FunctionSpace> Q,
       std::shared_ptr<const dolfinx::fem::Form<T>> laplacian,
-      std::shared_ptr<const dolfinx::fem::Form<T>> weighted_mass,
+      std::shared_ptr<const dolfinx::fem::Form<T>> viscous_mass,
+      std::shared_ptr<const dolfinx::fem::Form<T>> convection,
+      std::shared_ptr<const dolfinx::fem::Form<T>> mass,
+      std::shared_ptr<dolfinx::fem::Constant<T>> inv_reaction,
+      std::shared_ptr<dolfinx::fem::Constant<T>> weights,
       std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>>
           traction_bcs,
-      std::vector<std::int32_t> schur_to_q);
-  ~CahouetChabardPreconditioner();
-  CahouetChabardPreconditioner(const CahouetChabardPreconditioner&) = delete;
-  CahouetChabardPreconditioner&
-  operator=(const CahouetChabardPreconditioner&) = delete;
+      std::vector<std::int32_t> schur_to_q, Weights w);
+  ~PressureSchurPreconditioner();
+  PressureSchurPreconditioner(const PressureSchurPreconditioner&) = delete;
+  PressureSchurPreconditioner&
+  operator=(const PressureSchurPreconditioner&) = delete;
 
   /// Make pc (the Schur block's preconditioner) apply this approximation.
   void attach(PC pc);
 
-  /// Reassemble K_p and M_p for the current iterate and mesh and set up
+  /// Reassemble the operators for the current iterate and mesh and set up
   /// the AMG; reaction = rho bdf0 [kg/(m^3 s)] (0 for steady problems).
   void update(double reaction);
 
 private:
   static PetscErrorCode apply(PC pc, Vec x, Vec y);
+  void assemble(Mat A, const dolfinx::fem::Form<T>& form, bool with_bcs);
+  void assemble_lumped(dolfinx::la::Vector<T>& m,
+                       const dolfinx::fem::Form<T>& form);
 
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _Q;
-  std::shared_ptr<const dolfinx::fem::Form<T>> _laplacian, _weighted_mass;
+  std::shared_ptr<const dolfinx::fem::Form<T>> _laplacian, _viscous_mass,
+      _convection, _mass;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _inv_reaction;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
   std::vector<std::int32_t> _schur_to_q;
-  double _reaction = 0;
-  dolfinx::la::Vector<T> _mass;
-  Mat _K = nullptr;
+  Weights _weights;
+  bool _use_laplacian = false; // K_w is not zero (transient, or PSPG)
+  dolfinx::la::Vector<T> _m_viscous, _m;
+  Mat _K = nullptr, _D = nullptr;
   PC _amg = nullptr;
-  Vec _xq = nullptr, _yq = nullptr;
+  Vec _xq = nullptr, _yq = nullptr, _zq = nullptr;
 };
 } // namespace anxfsi::fluid
