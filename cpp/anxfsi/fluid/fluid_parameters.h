@@ -42,7 +42,7 @@ enum class LinearSolver
 /// Approximation of the pressure Schur complement in fieldsplit_amg.
 /// Krylov iterations per Newton iteration on rigid R2 from developed flow
 /// (t = 0.2 s, dt = 5 ms), coarse (20,884 DOFs) -> medium (108,336 DOFs):
-/// selfp 26.6 -> 49, cahouet_chabard 53.6 -> 65.5, pcd 73 -> 106
+/// selfp 26.9 -> 49.0, cahouet_chabard 55.2 -> 65.5; pcd 56.0 at coarse
 /// (bench/bench_fluid_solvers.sh). Cahouet-Chabard's iterations are cheaper
 /// (no B diag(A)^-1 B^T product, a Laplacian AMG): the same time per step as
 /// selfp at coarse, faster from medium on. Steady solves (no reaction term)
