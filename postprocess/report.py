@@ -30,7 +30,11 @@ pressure_wave_speed.md/.csv: arrival time at each point probe on the inner
 wall = first time its radial displacement reaches half of its maximum over
 the run; speed = least-squares slope of z against arrival time; beside it
 the Moens-Korteweg speed sqrt(E h / (2 rho_f R)), also over sqrt(1 - nu^2),
-from the run's effective case.
+from the run's effective case. The middle cross-section (y = 0) of each tube
+run's fluid.xdmf at the paper's 4, 6, 8, 10 ms, those the run has
+(postprocess/mid_section.py, deformed configuration): pressure contours
+mid_section_<run>.png, the section as mid_section_<run>.xdmf/.h5 and the
+pressure along the axis in mid_section_<run>_axis.csv.
 """
 import argparse
 import csv
@@ -41,6 +45,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import mid_section  # noqa: E402
 from run_folder import find_runs, match_nodes  # noqa: E402
 
 MMHG = 133.322
@@ -376,6 +381,49 @@ def plot_pressure_wave(runs, out_dir, written, messages, data):
     save(fig, out_dir, "pressure_wave_A.png", written)
 
 
+def plot_mid_sections(runs, out_dir, written, messages, data):
+    """The middle cross-section of every tube run with a fluid.xdmf holding
+    pressure, at the paper's times it has reached (mid_section.py)."""
+    for r in runs:
+        if r.family != "tube":
+            continue
+        path = os.path.join(r.path, "fluid.xdmf")
+        if not os.path.exists(path):
+            say(messages, f"mid-section of {r.name}: no fluid.xdmf")
+            continue
+        notes = []
+        try:
+            with mid_section.FluidSeries(path) as fluid:
+                levels = fluid.levels()
+                if not levels:
+                    say(messages, f"mid-section of {r.name}: no pressure in fluid.xdmf")
+                    continue
+                found, missing = mid_section.match_times(mid_section.PAPER_TIMES, levels)
+                for t in missing:
+                    why = "not reached" if t > max(levels) else "no level near it"
+                    say(messages, f"mid-section of {r.name}: t = {mid_section.ms(t)} "
+                        f"skipped, {why} ({mid_section.describe_levels(levels)})")
+                if not found:
+                    continue
+                for req, t in found:
+                    if abs(t - req) > 1e-9 * max(1.0, abs(req)):
+                        say(messages, f"mid-section of {r.name}: t = {mid_section.ms(req)} "
+                            f"drawn with the nearest level, {mid_section.ms(t)}")
+                stem = f"mid_section_{r.name}"
+                names, _ = mid_section.write_sections(
+                    fluid, out_dir, found, stem=stem, png=stem + ".png",
+                    title=f"{r.name}: pressure on the middle cross-section y = 0",
+                    messages=notes)
+        except (OSError, ValueError) as e:
+            say(messages, f"mid-section of {r.name}: {e}")
+            continue
+        for n in notes:
+            say(messages, f"mid-section of {r.name}: {n}")
+        xdmf, h5, axis, png = names
+        written.append(png)
+        data.extend((xdmf, h5, axis))
+
+
 def plot_velocity_profiles(runs, twins, out_dir, written, messages):
     pairs = [(r, "rigid") for r in runs if r.kind == "rigid" and r.probes()]
     pairs += [(f, "FSI") for f in runs if f.kind == "fsi" and f.family == "aneurysm"
@@ -483,6 +531,7 @@ def main(argv=None):
 
     plot_inflow_pressure(runs, a.output, written, messages)
     plot_pressure_wave(runs, a.output, written, messages, data)
+    plot_mid_sections(runs, a.output, written, messages, data)
     tube, speeds = [r for r in runs if r.family == "tube"], ""
     if tube:
         speeds = write_wave_speeds([wave_speed(r, messages) for r in tube], a.output)
@@ -504,7 +553,7 @@ def main(argv=None):
         out.write(table + "\n(data: table2.csv)\n\n## Figures\n\n")
         out.writelines(f"![{p}]({p})\n\n" for p in written)
         if data:
-            out.write("Curves of the figures: " + ", ".join(data) + "\n\n")
+            out.write("Data of the figures: " + ", ".join(data) + "\n\n")
         if speeds:
             out.write("## Pressure-wave speed\n\n" + speeds
                       + "\n(data: pressure_wave_speed.csv, pressure_wave_speed.md)\n\n")

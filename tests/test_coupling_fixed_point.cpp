@@ -38,6 +38,7 @@ CouplingParameters parameters(const std::string& method, double omega = 0.1)
   p.tolerance = 1e-10;
   p.max_iterations = 400;
   p.iqn_filter = 1e-10;
+  p.iqn_reuse = 0; // one step at a time: no past steps to reuse
   return p;
 }
 

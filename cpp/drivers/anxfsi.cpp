@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <dolfinx/common/log.h>
+#include <dolfinx/common/timing.h>
 #include <hdf5.h>
 #include <iostream>
 #include <new>
@@ -225,6 +226,10 @@ int main(int argc, char** argv)
   run->add_flag("-d,--dry-run", run_options.dry_run,
                 "validate the case, print the effective configuration and "
                 "the physics blocks, run nothing");
+  bool timings = false;
+  run->add_flag("--timings", timings,
+                "print the wall time of every phase (assembly, solves, "
+                "coupling, output; max over ranks) at the end");
 
   study::StudyOptions study_options;
   CLI::App* study_cli = cli.add_subcommand(
@@ -283,7 +288,11 @@ int main(int argc, char** argv)
     else if (*info)
       code = info_command(target, sets);
     else if (*run)
+    {
       code = app::run_case(MPI_COMM_WORLD, run_options);
+      if (timings)
+        dolfinx::list_timings(MPI_COMM_WORLD, {dolfinx::TimingType::wall});
+    }
   }
   catch (const InputError& e) // includes config and checkpoint errors
   {

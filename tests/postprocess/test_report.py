@@ -9,7 +9,12 @@ is c, and c_MK is the one of its case. Restarted runs (wall.h5 holding the
 mesh twice, nodes in two orders, the .xdmf saying which level is on which):
 a restart fabricated from the stored runs gives exactly their Table 2
 columns, the real restarted rigid run of data/runs/restarted those of the
-uninterrupted one, and rigid_summary.py the same summary.
+uninterrupted one, and rigid_summary.py the same summary. The middle
+cross-section (mid_section.py) of synthetic tube runs (structured box
+meshes, linear fields): values exact at the cut points, the area and
+boundary of the box's y = 0 cut, with and without nodes on the plane; a
+uniform mesh displacement moves the section with it; a time the run lacks
+exits 2 writing nothing, and report.py skips it with a message.
 
 Usage: test_report.py [WORK_DIR]   (ctest passes a folder in the build tree)
 """
@@ -478,6 +483,353 @@ class WaveSpeed(unittest.TestCase):
         for name in ("pressure_wave_speed.csv", "pressure_wave_A_pw_synthetic.csv",
                      "pressure_wave_A.png", "| pw_synthetic | synthetic | z05, z10"):
             self.assertIn(name, text)
+
+
+MID_SECTION = os.path.join(SOURCE, "postprocess", "mid_section.py")
+MM = 1e-3
+XDMF_GRID = """      <Grid Name="{name}" GridType="Uniform">
+        <xi:include xpointer="xpointer(/Xdmf/Domain/Grid[@GridType='Uniform'][@Name='{mesh}']/*[self::Topology or self::Geometry])" />
+        <Time Value="{time}" />
+        <Attribute Name="{name}" AttributeType="{kind}" Center="Node">
+          <DataItem Dimensions="{n} {k}" Format="HDF">fluid.h5:/Function/{name}/{key}</DataItem>
+        </Attribute>
+      </Grid>
+"""
+
+
+def box_mesh(xs, ys, zs, seed, jiggle_y):
+    """A structured tetrahedral mesh of the box xs x ys x zs (6 tetrahedra a
+    cell, the same split everywhere: conforming). The interior nodes move by
+    up to 0.1 of a cell in x and z (and y if jiggle_y), the nodes renumbered
+    at random, each tetrahedron's nodes in a random order. Of the nodes on
+    y = 0, a third are 1.2e-18 m off it, as gmsh writes some (round-off)."""
+    rng = np.random.default_rng(seed)
+    grid = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1)
+    n = grid.shape[:3]
+    x = grid.reshape(-1, 3).copy()
+    ijk = np.stack(np.meshgrid(*map(np.arange, n), indexing="ij"), axis=-1).reshape(-1, 3)
+    interior = np.all((ijk > 0) & (ijk < np.array(n) - 1), axis=1)
+    h = np.array([xs[1] - xs[0], ys[1] - ys[0], zs[1] - zs[0]])
+    shift = rng.uniform(-0.1, 0.1, x.shape) * h * [1, 1 if jiggle_y else 0, 1]
+    x[interior] += shift[interior]
+    on = np.flatnonzero(x[:, 1] == 0)
+    x[on[::3], 1] = 1.2e-18 * rng.choice([-1, 1], len(on[::3]))
+    index = lambda i, j, k: (i * n[1] + j) * n[2] + k
+    cells = []
+    for perm in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)):
+        # A path from corner 000 to 111 of the cell, one axis at a time.
+        corners = [np.zeros(3, dtype=int)]
+        for axis in perm:
+            corners.append(corners[-1] + np.eye(3, dtype=int)[axis])
+        i, j, k = np.meshgrid(*[np.arange(m - 1) for m in n], indexing="ij")
+        cells.append(np.stack([index(i + c[0], j + c[1], k + c[2]).ravel()
+                               for c in corners], axis=1))
+    cells = np.concatenate(cells)
+    order = rng.permutation(len(x))  # new node k is old node order[k]
+    x, cells = x[order], np.argsort(order)[cells]
+    cells = np.take_along_axis(cells, rng.random(cells.shape).argsort(axis=1), axis=1)
+    return x, cells
+
+
+def pressure_at(x, t):
+    """The linear pressure of the synthetic runs [Pa] (x in m)."""
+    return 300 * t + 20 * x[..., 0] + 70 * x[..., 1] + 50 * x[..., 2] + 0.3
+
+
+def velocity_at(x, t):
+    return x @ np.array([[1.0, 2.0, -3.0], [0.5, -1.0, 4.0], [2.0, 0.0, 1.0]]) \
+        + [t, 0.1, -0.2]
+
+
+def write_fluid_run(folder, name, x, cells, displacements, restart_after=None):
+    """A tube run folder with fluid.xdmf/.h5 in DOLFINx's layout (as
+    /work/s4/pw/pressure_wave_tiny): levels {t: mesh displacement (3,) or
+    None}, pressure and velocity the linear fields of the reference
+    coordinates. Levels after restart_after are on a copy of the mesh,
+    fluid_restart1, its nodes in another order (as a restart on another
+    number of ranks writes them)."""
+    order = np.random.default_rng(7).permutation(len(x))  # new node k is old order[k]
+    meshes = {"fluid": (x, cells), "fluid_restart1": (x[order], np.argsort(order)[cells])}
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    with open(os.path.join(folder, "effective_case.toml"), "w") as f:
+        f.write(f"[case]\nname = '{name}'\n\n[mesh]\nfamily = 'tube'\nlevel = 'box'\n\n"
+                "[physics]\ncoupling = true\nfluid = true\nmesh_motion = true\nsolid = true\n")
+    n = len(x)
+    grids = {"velocity": [], "pressure": [], "mesh_displacement": []}
+    with h5py.File(os.path.join(folder, "fluid.h5"), "w") as h5:
+        for mesh, (xm, cm) in meshes.items():
+            if mesh == "fluid" or restart_after is not None:
+                h5[f"Mesh/{mesh}/geometry"] = xm
+                h5[f"Mesh/{mesh}/topology"] = cm.astype(np.int64)
+        for t, d in displacements.items():
+            mesh = "fluid" if restart_after is None or t <= restart_after else "fluid_restart1"
+            xm = meshes[mesh][0]
+            key = ("%.17g" % t).replace(".", "_")
+            fields = {"velocity": velocity_at(xm, t), "pressure": pressure_at(xm, t)[:, None]}
+            if d is not None:
+                fields["mesh_displacement"] = np.tile(d, (n, 1))
+            for field, v in fields.items():
+                h5[f"Function/{field}/{key}"] = v
+                grids[field].append(XDMF_GRID.format(
+                    name=field, mesh=mesh, time="%.17g" % t, n=n, k=v.shape[1], key=key,
+                    kind="Scalar" if v.shape[1] == 1 else "Vector"))
+    mesh_grid = lambda mesh: f"""    <Grid Name="{mesh}" GridType="Uniform">
+      <Topology TopologyType="Tetrahedron" NumberOfElements="{len(cells)}" NodesPerElement="4">
+        <DataItem Dimensions="{len(cells)} 4" NumberType="Int" Format="HDF">fluid.h5:/Mesh/{mesh}/topology</DataItem>
+      </Topology>
+      <Geometry GeometryType="XYZ">
+        <DataItem Dimensions="{n} 3" Format="HDF">fluid.h5:/Mesh/{mesh}/geometry</DataItem>
+      </Geometry>
+    </Grid>
+"""
+    with open(os.path.join(folder, "fluid.xdmf"), "w") as f:
+        f.write('<?xml version="1.0"?>\n<Xdmf Version="3.0" '
+                'xmlns:xi="http://www.w3.org/2001/XInclude">\n  <Domain>\n' + mesh_grid("fluid"))
+        for field, g in grids.items():
+            if g:
+                f.write(f'    <Grid Name="{field}" GridType="Collection" '
+                        f'CollectionType="Temporal">\n' + "".join(g) + "    </Grid>\n")
+        if restart_after is not None:  # appended at the restart
+            f.write(mesh_grid("fluid_restart1"))
+        f.write("  </Domain>\n</Xdmf>\n")
+
+
+def run_mid_section(folder, out, *options):
+    r = subprocess.run([sys.executable, MID_SECTION, folder, "-o", out, *options],
+                       capture_output=True, text=True)
+    return r.returncode, r.stdout + r.stderr
+
+
+def read_sections(out, stem="mid_section"):
+    """[(time, points, triangles, pressure, velocity)] of an output, read
+    through its .xdmf: a Temporal collection of Triangle grids whose data
+    items name datasets of the .h5 with the shapes they say."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(os.path.join(out, stem + ".xdmf")).getroot()
+    assert root.get("Version") == "3.0"
+    (collection,) = root.find("Domain")
+    assert collection.get("CollectionType") == "Temporal", collection.attrib
+    sections = []
+    with h5py.File(os.path.join(out, stem + ".h5"), "r") as h5:
+        def data(element):
+            item = element.find("DataItem")
+            file, path = item.text.strip().split(":")
+            assert file == stem + ".h5", file
+            v = h5[path][()]
+            assert v.shape == tuple(int(d) for d in item.get("Dimensions").split()), path
+            return v
+
+        for grid in collection.findall("Grid"):
+            topology = grid.find("Topology")
+            assert topology.get("TopologyType") == "Triangle"
+            tris = data(topology)
+            assert int(topology.get("NumberOfElements")) == len(tris)
+            attributes = {a.get("Name"): data(a) for a in grid.findall("Attribute")}
+            sections.append((float(grid.find("Time").get("Value")), data(grid.find("Geometry")),
+                             tris, attributes["pressure"].ravel(), attributes.get("velocity")))
+    return sections
+
+
+def triangle_areas(points, tris, normal_axis=1):
+    """Signed areas, positive for a normal along +normal_axis."""
+    u, v = (normal_axis + 1) % 3, (normal_axis + 2) % 3
+    p0, p1, p2 = (points[tris[:, i]] for i in range(3))
+    return 0.5 * ((p1[:, u] - p0[:, u]) * (p2[:, v] - p0[:, v])
+                  - (p1[:, v] - p0[:, v]) * (p2[:, u] - p0[:, u]))
+
+
+def boundary_length(points, tris):
+    """Length of the edges of one triangle only, and the largest number of
+    triangles on an edge."""
+    edges = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    unique, count = np.unique(edges, axis=0, return_counts=True)
+    once = unique[count == 1]
+    return np.linalg.norm(points[once[:, 0]] - points[once[:, 1]], axis=1).sum(), count.max()
+
+
+class MidSection(unittest.TestCase):
+    """mid_section.py on synthetic tube runs: box meshes [-5, 5] x Y x [0, 20]
+    mm, pressure and velocity linear in the reference coordinates. "on":
+    a node layer at y = 0 (the section is made of faces of tetrahedra),
+    levels with mesh displacements (0.7, 0, 0), (0.7, 0.3, 0) mm and none;
+    "off": no node on y = 0, no mesh_displacement at all, restarted after
+    5 ms (the later levels on a copy of the mesh, nodes reordered)."""
+    times = (0.004, 0.006, 0.008, 0.010)
+    shift = {0.004: (0.7 * MM, 0, 0), 0.006: (0.7 * MM, 0.3 * MM, 0), 0.008: (0, 0, 0),
+             0.010: (0.7 * MM, 0, 0)}
+    width, length = 10 * MM, 20 * MM
+
+    @classmethod
+    def setUpClass(cls):
+        base = os.path.join(WORK, "mid_section")
+        xs, zs = np.linspace(-5, 5, 5) * MM, np.linspace(0, 20, 6) * MM
+        cls.on = box_mesh(xs, np.linspace(-5, 5, 5) * MM, zs, 3, jiggle_y=False)
+        cls.off = box_mesh(xs, np.linspace(-4.3, 5.7, 5) * MM, zs, 4, jiggle_y=True)
+        cls.on_folder, cls.off_folder = (os.path.join(base, n) for n in ("on", "off"))
+        write_fluid_run(cls.on_folder, "box_on", *cls.on, cls.shift)
+        write_fluid_run(cls.off_folder, "box_off", *cls.off, dict.fromkeys(cls.times),
+                        restart_after=0.005)
+        cls.out = {k: os.path.join(base, "out_" + k) for k in ("reference", "deformed", "off")}
+        for k in cls.out.values():
+            shutil.rmtree(k, ignore_errors=True)
+        cls.runs = {"reference": run_mid_section(cls.on_folder, cls.out["reference"],
+                                                 "--reference"),
+                    "deformed": run_mid_section(cls.on_folder, cls.out["deformed"]),
+                    "off": run_mid_section(cls.off_folder, cls.out["off"])}
+
+    def sections(self, kind):
+        code, log = self.runs[kind]
+        self.assertEqual(code, 0, log)
+        for name in ("mid_section.xdmf", "mid_section.h5", "mid_section_axis.csv",
+                     "mid_section_pressure.png"):
+            self.assertGreater(os.path.getsize(os.path.join(self.out[kind], name)), 0, name)
+        with open(os.path.join(self.out[kind], "mid_section_pressure.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        sections = read_sections(self.out[kind])
+        self.assertEqual([round(t, 12) for t, *_ in sections], list(self.times))
+        return sections
+
+    def check_exact(self, sections, displacements):
+        """Values of the linear fields at the reference positions of the cut
+        points, the box's cut (area, perimeter), conforming, y = 0 exactly."""
+        for t, x, tris, p, v in sections:
+            d = np.array(displacements.get(t) or (0, 0, 0))
+            self.assertTrue(np.all(x[:, 1] == 0), t)
+            self.assertLess(np.max(np.abs(p - pressure_at(x - d, t))), 1e-12, t)
+            self.assertLess(np.max(np.abs(v - velocity_at(x - d, t))), 1e-12, t)
+            signed = triangle_areas(x, tris)
+            # Oriented along +y, none degenerate (the smallest cut here is
+            # far above round-off), no point twice.
+            self.assertGreater(signed.min(), 1e-6 * signed.mean(), t)
+            self.assertEqual(len(np.unique(np.round(x / MM, 9), axis=0)), len(x), t)
+            self.assertAlmostEqual(signed.sum(), self.width * self.length,
+                                   delta=1e-12 * self.width * self.length)
+            perimeter, most = boundary_length(x, tris)
+            self.assertLessEqual(most, 2)  # an edge in 2 triangles at most
+            self.assertAlmostEqual(perimeter, 2 * (self.width + self.length),
+                                   delta=1e-12 * self.length)
+            self.assertAlmostEqual(x[:, 0].min(), -5 * MM + d[0], delta=1e-15)
+            self.assertAlmostEqual(x[:, 2].max(), 20 * MM + d[2], delta=1e-15)
+
+    def test_section_through_faces_is_exact(self):
+        sections = self.sections("reference")
+        self.check_exact(sections, {})
+        for _, _, tris, *_ in sections:
+            # The faces on y = 0: two triangles per quadrilateral, each once.
+            self.assertEqual(len(tris), 2 * 4 * 5)
+
+    def test_section_across_cells_is_exact(self):
+        sections = self.sections("off")
+        self.check_exact(sections, {})
+        # The same cut, its points in another order after the restart.
+        (_, x4, *_), (_, x6, *_) = sections[:2]
+        self.assertFalse(np.array_equal(x4, x6))
+        self.assertEqual(sorted(map(tuple, x4)), sorted(map(tuple, x6)))
+        self.assertIn("no mesh_displacement at t = 4 ms: reference configuration",
+                      self.runs["off"][1])
+        self.assertGreater(len(sections[0][2]), 2 * 4 * 5)
+
+    def test_the_deformed_section_moves_with_the_mesh(self):
+        reference, deformed = self.sections("reference"), self.sections("deformed")
+        self.check_exact(deformed, self.shift)
+        for (t, x0, tris0, p0, v0), (_, x, tris, p, v) in zip(reference, deformed):
+            if self.shift[t][1] == 0:  # moved in x only: the same cut, moved
+                np.testing.assert_array_equal(tris, tris0)
+                np.testing.assert_allclose(x, x0 + self.shift[t], rtol=0, atol=1e-15)
+                np.testing.assert_allclose(p, p0, rtol=0, atol=1e-12)
+                np.testing.assert_allclose(v, v0, rtol=0, atol=1e-12)
+        with h5py.File(os.path.join(self.out["deformed"], "mid_section.h5"), "r") as h5:
+            self.assertEqual(len(h5["Mesh"]), 4)  # a geometry per level
+        with h5py.File(os.path.join(self.out["reference"], "mid_section.h5"), "r") as h5:
+            self.assertEqual(list(h5["Mesh"]), ["mid_section"])
+
+    def test_pressure_along_the_axis(self):
+        self.sections("off")
+        with open(os.path.join(self.out["off"], "mid_section_axis.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(set(rows[0]), {"t_ms", "z_mm", "p_Pa"})
+        for t in self.times:
+            z = np.array([float(r["z_mm"]) for r in rows if abs(float(r["t_ms"]) - 1e3 * t)
+                          < 1e-9]) * MM
+            p = np.array([float(r["p_Pa"]) for r in rows if abs(float(r["t_ms"]) - 1e3 * t)
+                          < 1e-9])
+            self.assertGreater(len(z), 5)
+            self.assertTrue(np.all(np.diff(z) > 0), t)  # sorted, each point once
+            self.assertAlmostEqual(z[0], 0, delta=1e-15)
+            self.assertAlmostEqual(z[-1], 20 * MM, delta=1e-15)
+            on_axis = pressure_at(np.column_stack([0 * z, 0 * z, z]), t)
+            self.assertLess(np.max(np.abs(p - on_axis)), 1e-12)
+
+    def test_other_planes_of_the_box(self):
+        sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
+        import mid_section
+
+        x, cells = self.off
+        for axis, value, expected in ((0, 0.0, self.length * self.width),
+                                      (2, 7.5 * MM, self.width * self.width),
+                                      # Boundary faces: given by the cells
+                                      # on the negative side only.
+                                      (2, 20 * MM, self.width * self.width),
+                                      (2, 0.0, 0.0), (2, -1 * MM, 0.0)):
+            points, tris, cut = mid_section.slice_tetrahedra(
+                x, cells, axis, value, {"p": pressure_at(x, 0)})
+            self.assertAlmostEqual(mid_section.area(points, tris), expected,
+                                   delta=1e-12 * self.length * self.width, msg=(axis, value))
+            if len(tris):
+                self.assertTrue(np.all(points[:, axis] == value))
+                self.assertLess(np.max(np.abs(cut["p"] - pressure_at(points, 0))), 1e-12)
+
+
+class MidSectionTimes(unittest.TestCase):
+    """A run that stopped at 8 ms: asking for 10 ms exits 2 and writes
+    nothing; report.py draws 4, 6, 8 ms and says why not 10."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = os.path.join(WORK, "mid_section_times", "box_short")
+        x, cells = box_mesh(np.linspace(-5, 5, 3) * MM, np.linspace(-5, 5, 3) * MM,
+                            np.linspace(0, 20, 4) * MM, 5, jiggle_y=False)
+        write_fluid_run(cls.folder, "box_short", x, cells,
+                        {t: (0, 0, 0) for t in (0.0, 0.002, 0.004, 0.006, 0.008)})
+
+    def test_a_missing_time_exits_2_and_writes_nothing(self):
+        out = os.path.join(WORK, "mid_section_times", "missing")
+        shutil.rmtree(out, ignore_errors=True)
+        code, log = run_mid_section(self.folder, out)
+        self.assertEqual(code, 2, log)
+        self.assertIn("t = 0.01 s (10 ms)", log)
+        self.assertIn("5 levels: 0, 2, 4, 6, 8 ms", log)
+        self.assertFalse(os.path.exists(out) and os.listdir(out), log)
+        # The nearest level within half of the gap between levels (1 ms).
+        code, log = run_mid_section(self.folder, out, "--times", "0.0089", "0.0091")
+        self.assertEqual(code, 2, log)
+        self.assertIn("t = 0.0091 s (9.1 ms);", log)
+        self.assertNotIn("8.9 ms", log)
+        self.assertFalse(os.path.exists(out) and os.listdir(out), log)
+        code, log = run_mid_section(self.folder, out, "--times", "0.0069", "0.0089",
+                                    "--reference")
+        self.assertEqual(code, 0, log)
+        self.assertIn("t = 6 ms (nearest to 6.9 ms)", log)
+        self.assertIn("t = 8 ms (nearest to 8.9 ms)", log)
+
+    def test_report_skips_the_times_not_reached(self):
+        out = os.path.join(WORK, "mid_section_times", "report")
+        shutil.rmtree(out, ignore_errors=True)
+        code, log = run_report(out, self.folder)
+        self.assertEqual(code, 0, log)
+        self.assertIn("mid-section of box_short: t = 10 ms skipped, not reached", log)
+        names = ("mid_section_box_short.png", "mid_section_box_short.xdmf",
+                 "mid_section_box_short.h5", "mid_section_box_short_axis.csv")
+        with open(os.path.join(out, "report.md")) as f:
+            text = f.read()
+        for name in names:
+            self.assertGreater(os.path.getsize(os.path.join(out, name)), 0, name)
+            self.assertIn(name, text)
+        self.assertIn("![mid_section_box_short.png](mid_section_box_short.png)", text)
+        self.assertEqual([round(t, 12) for t, *_ in read_sections(out, "mid_section_box_short")],
+                         [0.004, 0.006, 0.008])
 
 
 if __name__ == "__main__":

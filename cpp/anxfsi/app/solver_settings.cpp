@@ -22,6 +22,9 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   p.carreau_yasuda.n = f.carreau_yasuda.n;
   p.carreau_yasuda.a = f.carreau_yasuda.a;
   p.bdf_order = f.bdf_order;
+  // Coupling sub-iterations re-solve a step with a slightly moved wall:
+  // the Jacobian of the last solve serves them (chord iterations).
+  p.reuse_jacobian = c.physics.coupling;
   p.schur_preconditioner = f.schur_preconditioner == "selfp"
                                ? fluid::SchurPreconditioner::selfp
                            : f.schur_preconditioner == "cahouet_chabard"

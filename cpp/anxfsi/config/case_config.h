@@ -129,8 +129,8 @@ struct CouplingSection
   double omega = 0.1;            ///< first (or constant) relaxation
   double tolerance = 1e-7;       ///< m, RMS interface residual
   int max_iterations = 50;
-  int iqn_reuse = 0;                ///< past steps kept by IQN-ILS
-  double iqn_filter = 1e-8;         ///< QR filtering threshold
+  int iqn_reuse = 8;                ///< past steps kept by IQN-ILS
+  double iqn_filter = 1e-3;         ///< QR filtering threshold
   std::string predictor = "linear"; ///< or "constant"
 };
 

@@ -461,6 +461,8 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
   set_time_discretisation(dt, false);
   // The previous level (or the last sub-iterate) is the first iterate.
   if (!warm_start)
+    _jacobian_of_step = false;
+  if (!warm_start)
     std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
               _up->x()->mutable_array().begin());
   // A re-solve of the same step (coupling sub-iteration) converges to the
@@ -607,24 +609,33 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
   int rank = 0;
   MPI_Comm_rank(_domain.mesh->comm(), &rank);
 
+  // A coupling sub-iteration moves the wall by a small increment: the
+  // Jacobian of the previous solve of this step is still a good one.
+  bool fresh_jacobian =
+      !(keep_reference && _parameters.reuse_jacobian && _jacobian_of_step);
   bool converged = r <= r_tol;
   while (!converged &&
          report.newton_iterations < _parameters.newton_max_iterations)
   {
-    timed(
-        "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
-        report.time_assemble);
+    if (fresh_jacobian)
+    {
+      timed(
+          "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
+          report.time_assemble);
+      ++report.jacobian_assemblies;
+    }
     timed(
         "fluid: linear solve",
         [&]
         {
           if (!_ksp_ready)
             set_up_linear_solver(_bdf->value[0] == 0);
-          if (_schur_pc)
+          if (_schur_pc && fresh_jacobian)
             _schur_pc->update(_parameters.rho * _bdf->value[0]);
           KSPSolve(_ksp, _b_petsc, _dx_petsc);
         },
         report.time_solve);
+    _jacobian_of_step = true;
     PetscInt its = 0;
     KSPGetIterationNumber(_ksp, &its);
     KSPConvergedReason reason;
@@ -643,12 +654,17 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
     PetscReal dx_norm = 0, x_norm = 0;
     VecNorm(_dx_petsc, NORM_2, &dx_norm);
     VecNorm(_x_petsc, NORM_2, &x_norm);
+    const double r_previous = r;
     timed(
         "fluid: assemble residual", [&] { r = assemble_residual(); },
         report.time_assemble);
     if (!std::isfinite(r))
       throw NotFinite("NavierStokes: residual is not finite at t = " +
                       std::to_string(t));
+    // A chord iteration that contracts poorly: the stored Jacobian is
+    // too old; a Newton iteration always gets a fresh one.
+    fresh_jacobian = !(keep_reference && _parameters.reuse_jacobian) ||
+                     r > _parameters.reuse_contraction * r_previous;
     if (_parameters.verbose && rank == 0)
       std::cout << "  fluid Newton " << report.newton_iterations
                 << ": |F| = " << r << ", |dx| = " << dx_norm

@@ -28,7 +28,8 @@ namespace anxfsi::fluid
 struct StepReport
 {
   double t = 0;                ///< time level solved for [s]
-  int newton_iterations = 0;   ///< Jacobian solves
+  int newton_iterations = 0;   ///< linear solves (Newton or chord)
+  int jacobian_assemblies = 0; ///< Jacobians (and preconditioners) built
   int krylov_iterations = 0;   ///< summed over the Newton iterations
   double residual_initial = 0; ///< |F| at the first iterate
   double residual_final = 0;   ///< |F| at the accepted iterate
@@ -218,10 +219,11 @@ private:
   // Schur-block preconditioner (all but SchurPreconditioner::selfp).
   std::unique_ptr<class PressureSchurPreconditioner> _schur_pc;
 
-  bool _ksp_ready = false;   // sub-solvers configured (first Jacobian)
-  int _history_levels = 0;   // valid levels in _up_n, _up_nm1
-  double _dt_prev = 0;       // spacing of _up_n and _up_nm1
-  double _t = 0;             // time of the level being solved
-  double _step_residual = 0; // |F_0| of the step's cold start
+  bool _ksp_ready = false;        // sub-solvers configured (first Jacobian)
+  bool _jacobian_of_step = false; // _A belongs to the step being solved
+  int _history_levels = 0;        // valid levels in _up_n, _up_nm1
+  double _dt_prev = 0;            // spacing of _up_n and _up_nm1
+  double _t = 0;                  // time of the level being solved
+  double _step_residual = 0;      // |F_0| of the step's cold start
 };
 } // namespace anxfsi::fluid

@@ -346,6 +346,7 @@ FsiStepRecord FsiRun::step(int n, double t)
                                "step " +
                                std::to_string(n));
     record.fluid_newton += fr.newton_iterations;
+    record.fluid_jacobians += fr.jacobian_assemblies;
     record.q_in = fr.q_in;
     record.q_out = fr.q_out;
     record.p_out = fr.p_out;
@@ -502,9 +503,9 @@ std::vector<FsiStepRecord> FsiRun::run()
                 << r.time_solid << "/" << r.time_motion << " s  (solid: J "
                 << r.time_solid_jacobian << " s, solves " << r.time_solid_linear
                 << " s, residuals " << r.time_solid_residual
-                << " s; Newton fluid " << r.fluid_newton << ", solid "
-                << r.solid_newton << ", " << r.solid_factorisations
-                << " factorisations)\n";
+                << " s; Newton fluid " << r.fluid_newton << " ("
+                << r.fluid_jacobians << " Jacobians), solid " << r.solid_newton
+                << ", " << r.solid_factorisations << " factorisations)\n";
     }
     if (output)
       m.write_fields(r.t);

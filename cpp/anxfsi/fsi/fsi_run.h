@@ -60,6 +60,7 @@ struct FsiStepRecord
   double time_fluid = 0, time_solid = 0, time_motion = 0; ///< wall time [s]
   std::vector<double> probe_values;                       ///< 3 per probe
   int fluid_newton = 0;         ///< fluid Newton iterations, all sub-its.
+  int fluid_jacobians = 0;      ///< fluid Jacobians built, all sub-its.
   int solid_newton = 0;         ///< solid Newton iterations, all sub-its.
   int solid_factorisations = 0; ///< solid Jacobians factorised
   /// Solid time split [s]: Jacobian assembly, linear solves, residuals.

@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# Accuracy against cost on the pressure-wave tube: the peak radial
+# displacement u_x(A) (inner wall, mid-length) and its time, over time step
+# and mesh level, against the wall time of the run.
+#
+# The reference is the finest run: level C at dt = 0.05 ms (the paper's), to
+# be given as REFERENCE=<run folder> (e.g. a full `anxfsi run
+# cases/pressure_wave_C.toml`); without it the finest run of the table is
+# the reference and its own row reads 0.
+#
+# Usage: bench/bench_pressure_wave_accuracy.sh [RANKS]   (1)
+#   LEVELS="tiny mid" (mid: 1.4 mm core, 3 wall layers, set through
+#   [mesh.sizes]; C itself is the reference), DTS_tiny, DTS_mid (ms).
+# Every run goes to t = 9 ms (the peak at A is near 7 ms).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${ANXFSI_BUILD_DIR:-$here/build}
+ranks=${1:-1}
+out=${ANXFSI_RESULTS:-$here/results}/bench/pressure_wave_accuracy
+levels=${LEVELS:-tiny mid}
+mpirun=(mpirun --allow-run-as-root --oversubscribe -n "$ranks")
+mkdir -p "$out"
+
+level_args() {
+  case $1 in
+    tiny) echo "--set mesh.level=tiny" ;;
+    mid) echo "--set mesh.level=tiny --set mesh.sizes.core_size=1.4" \
+      "--set mesh.sizes.bl_first_layer=0.14 --set mesh.sizes.bl_total=1.4" \
+      "--set mesh.sizes.bl_growth=1.2 --set mesh.sizes.solid_layers=3" ;;
+    C) echo "--set mesh.level=C" ;;
+    *) echo "unknown level $1" >&2; exit 2 ;;
+  esac
+}
+
+for level in $levels; do
+  dts_var=DTS_$level
+  dts=${!dts_var:-$([ "$level" = tiny ] && echo "0.2 0.1 0.05" || echo "0.1 0.05")}
+  for dt_ms in $dts; do
+    run=$out/${level}_dt${dt_ms}
+    [ -f "$run/run_complete" ] && continue # a finished run is kept
+    dt=$(/usr/bin/python3 -c "print($dt_ms * 1e-3)")
+    start=$(date +%s.%N)
+    set +e
+    # shellcheck disable=SC2046 # level_args is a list of words
+    "${mpirun[@]}" "$build/bin/anxfsi" run "$here/cases/pressure_wave_C.toml" \
+      -o "$run" $(level_args "$level") --set time.dt="$dt" \
+      --set time.t_end=9e-3 --set coupling.method=iqn_ils \
+      --set 'output.fields=[]' \
+      --set checkpoint.interval=0 >"$run.log" 2>&1
+    echo $? >"$run.exit"
+    set -e
+    /usr/bin/python3 -c "print($(date +%s.%N) - $start)" >"$run.wall"
+  done
+done
+
+/usr/bin/python3 - "$out" "$ranks" "${REFERENCE:-}" <<'EOF'
+import csv, glob, os, re, sys
+out, ranks, reference = sys.argv[1:]
+
+def peak(rows, column="A_ux"):
+    """Largest value of a column and its time, refined by the parabola
+    through the three samples around the largest one (the runs' steps
+    differ: the sampled maximum alone would carry an O(dt) time error)."""
+    t = [float(r["t"]) for r in rows]
+    u = [float(r[column]) for r in rows]
+    k = max(range(len(u)), key=u.__getitem__)
+    if 0 < k < len(u) - 1:
+        h = t[k + 1] - t[k]
+        a, b, c = u[k - 1], u[k], u[k + 1]
+        d = a - 2 * b + c
+        if d < 0 and abs(t[k] - t[k - 1] - h) < 1e-12:
+            s = 0.5 * (a - c) / d
+            return b - 0.25 * (a - c) * s, t[k] + s * h
+    return u[k], t[k]
+
+def read(run):
+    path = os.path.join(run, "time_series.csv")
+    return list(csv.DictReader(open(path))) if os.path.exists(path) else []
+
+def cells(run):
+    """Fluid and solid tetrahedra from the run's log."""
+    log = run + ".log"
+    if not os.path.exists(log):
+        return "-"
+    found = re.findall(r"(fluid|solid) mesh: (\d+) tetrahedra", open(log).read())
+    return " + ".join(f"{int(n)/1e3:.1f}k" for _, n in found) or "-"
+
+runs = []
+for run in sorted(glob.glob(f"{out}/*_dt*")):
+    if not os.path.isdir(run):
+        continue
+    level, dt = os.path.basename(run).rsplit("_dt", 1)
+    rows = read(run)
+    code = open(run + ".exit").read().strip() if os.path.exists(run + ".exit") else "?"
+    wall = float(open(run + ".wall").read()) if os.path.exists(run + ".wall") else float("nan")
+    runs.append(dict(level=level, dt=float(dt), rows=rows, code=code, wall=wall,
+                     cells=cells(run)))
+
+if reference:
+    ref_rows = read(reference)
+    ref_name = f"{os.path.basename(reference.rstrip('/'))} (given)"
+else:
+    done = [r for r in runs if r["rows"] and r["code"] == "0"]
+    order = {"tiny": 0, "mid": 1, "C": 2}
+    best = max(done, key=lambda r: (order.get(r["level"], 0), -r["dt"]))
+    ref_rows, ref_name = best["rows"], f"{best['level']}, dt {best['dt']:g} ms (finest here)"
+ref_u, ref_t = peak(ref_rows)
+if float(ref_rows[-1]["t"]) < ref_t + 1e-3:
+    print(f"warning: the reference ends at t = {float(ref_rows[-1]['t'])*1e3:.2f} ms, "
+          "within 1 ms of its peak: it may not have reached it")
+
+print(f"pressure wave: peak u_x(A) against run time, {ranks} rank(s); reference "
+      f"{ref_name}: peak {ref_u*1e3:.5f} mm at {ref_t*1e3:.3f} ms")
+print("| level | tets fluid + solid | dt [ms] | steps | sub-its mean | wall [s] | "
+      "s/step | peak u_x(A) [mm] | t_peak [ms] | rel. error peak | error t_peak [ms] | exit |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+for r in runs:
+    rows = r["rows"]
+    if not rows:
+        print(f"| {r['level']} | {r['cells']} | {r['dt']:g} | 0 | - | - | - | - | - | - | - | {r['code']} |")
+        continue
+    u, t = peak(rows)
+    its = [float(x["sub_iterations"]) for x in rows]
+    n = len(rows)
+    print(f"| {r['level']} | {r['cells']} | {r['dt']:g} | {n} | {sum(its)/n:.1f} | "
+          f"{r['wall']:.0f} | {r['wall']/n:.2f} | {u*1e3:.5f} | {t*1e3:.3f} | "
+          f"{abs(u-ref_u)/abs(ref_u):.2e} | {abs(t-ref_t)*1e3:.3f} | {r['code']} |")
+EOF
