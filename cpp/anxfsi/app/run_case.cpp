@@ -62,6 +62,19 @@ private:
   std::chrono::steady_clock::time_point _start;
   int _exceptions, _rank = 0, _size = 1;
 };
+
+/// "anxfsi: results in DIR (the files the run wrote)", on rank 0.
+void report_results(const fs::path& folder)
+{
+  std::string files;
+  for (const char* name :
+       {"fluid.xdmf", "solid.xdmf", "wall.xdmf", "displacement.xdmf",
+        "time_series.csv", "history.csv"})
+    if (fs::exists(folder / name))
+      files += (files.empty() ? "" : ", ") + std::string(name);
+  std::cout << "anxfsi: results in " << folder.string() << " ("
+            << (files.empty() ? "no files were asked for" : files) << ")\n";
+}
 } // namespace
 
 int run_case(MPI_Comm comm, const RunOptions& options)
@@ -116,8 +129,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                             inflow_rate(*inlet));
     run.run();
     if (rank == 0)
-      std::cout << "anxfsi: results in " << c.output.directory.string()
-                << " (fluid.xdmf, wall.xdmf, time_series.csv)\n";
+      report_results(c.output.directory);
     return 0;
   }
   if (p.solid && !p.fluid)
@@ -127,8 +139,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     solid::SolidRun run(*domain.solid, solid_run_settings(c));
     run.run();
     if (rank == 0)
-      std::cout << "anxfsi: results in " << c.output.directory.string()
-                << " (displacement.xdmf, history.csv)\n";
+      report_results(c.output.directory);
     return 0;
   }
   fsi::FsiSettings settings = fsi_settings(c);
@@ -138,8 +149,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                   mesh_motion_parameters(c), coupling_parameters(c), settings);
   run.run();
   if (rank == 0)
-    std::cout << "anxfsi: results in " << c.output.directory.string()
-              << " (fluid.xdmf, solid.xdmf, time_series.csv)\n";
+    report_results(c.output.directory);
   return 0;
 }
 } // namespace anxfsi::app

@@ -93,13 +93,20 @@ namespace
 {
 /// The wall and line-probe QoIs of [qoi], the same for rigid and coupled
 /// runs.
+bool asks_for(const config::Case& c, const std::string& field)
+{
+  const auto& f = c.output.fields;
+  return std::find(f.begin(), f.end(), field) != f.end();
+}
+
 void set_flow_qoi(const config::Case& c, fluid::FlowQoiSettings& s)
 {
   s.qoi_begin = c.qoi.window[0];
   s.qoi_end = c.qoi.window[1];
   s.systole = c.qoi.snapshot_times.empty() ? c.qoi.window[0]
                                            : c.qoi.snapshot_times.front();
-  s.write_wss = c.qoi.wss || c.qoi.tawss_osi;
+  s.wss_snapshots = asks_for(c, "wss");
+  s.write_wss = c.qoi.wss || c.qoi.tawss_osi || s.wss_snapshots;
   s.probe_times.clear();
   if (!c.qoi.line_probes.empty())
   {
@@ -128,12 +135,12 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
   s.t_end = c.time.t_end;
   s.dt = c.time.dt;
   s.output_folder = c.output.directory;
-  const auto& fields = c.output.fields;
-  const bool any_field =
-      std::find(fields.begin(), fields.end(), "velocity") != fields.end() ||
-      std::find(fields.begin(), fields.end(), "pressure") != fields.end();
-  s.output_interval = any_field ? c.output.interval : 0;
   set_flow_qoi(c, s);
+  s.write_velocity = asks_for(c, "velocity");
+  s.write_pressure = asks_for(c, "pressure");
+  s.output_interval = s.write_velocity || s.write_pressure || s.wss_snapshots
+                          ? c.output.interval
+                          : 0;
   s.write_time_series = c.qoi.time_series;
   s.checkpoints = checkpoint_schedule(c);
   return s;
@@ -204,7 +211,7 @@ fsi::FsiSettings fsi_settings(const config::Case& c)
   s.t_end = c.time.t_end;
   s.output_folder = c.output.directory;
   s.output_interval = c.output.interval;
-  s.write_fields = !c.output.fields.empty();
+  s.fields = c.output.fields;
   set_flow_qoi(c, s);
   for (const config::PointProbe& p : c.qoi.point_probes)
     s.probes.push_back({p.name, p.x});

@@ -23,8 +23,7 @@ const std::vector<std::string> tube_geometry{"radius", "length",
 const std::vector<std::string> size_keys{
     "core_size", "bl_first_layer", "bl_total", "bl_growth", "solid_layers"};
 const std::vector<std::string> output_fields{
-    "velocity", "pressure", "displacement", "mesh_displacement",
-    "wss",      "tawss",    "osi",          "solid_pressure"};
+    "velocity", "pressure", "displacement", "mesh_displacement", "wss"};
 
 /// Keys deeper than this are refused before toml++ sees them: it builds
 /// and destroys nested tables recursively, and a header like [x.x.x...]
@@ -549,9 +548,18 @@ Case parse_tree(toml::table& root, const std::string& name,
     o.fail("interval", "must be >= 1");
   c.output.fields = o.strings("fields", c.output.fields);
   for (const std::string& f : c.output.fields)
+  {
+    // Window QoIs, not fields of every output step: say where they are.
+    if (f == "tawss" || f == "osi")
+      o.fail("fields", "\"" + f +
+                           "\" is a QoI of the window, written once at its "
+                           "end: set [qoi] tawss_osi = true");
     if (std::find(output_fields.begin(), output_fields.end(), f) ==
         output_fields.end())
-      o.fail("fields", "unknown field \"" + f + "\"");
+      o.fail("fields", "unknown field \"" + f +
+                           "\" (velocity, pressure, displacement, "
+                           "mesh_displacement, wss)");
+  }
   o.finish();
 
   TableReader ck = r.table("checkpoint");

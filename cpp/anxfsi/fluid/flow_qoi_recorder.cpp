@@ -45,6 +45,7 @@ void FlowQoiRecorder::record(double t, double dt, bool snapshot)
   const auto& s = _settings;
   auto near = [&](double target) { return std::abs(t - target) < 0.5 * dt; };
   const bool in_window = t > s.qoi_begin && t - dt < s.qoi_end;
+  snapshot = snapshot && s.wss_snapshots;
   if (_wall && (in_window || near(s.systole) || snapshot))
   {
     _fluid.compute_wall_shear_stress(*_wss);

@@ -30,6 +30,9 @@ struct FlowQoiSettings
   std::array<double, 3> probe_end = {0.0, 9.4e-3, 0.0};
   int probe_points = 189; ///< points along the probe line
   bool write_wss = true;  ///< WSS snapshots, systolic WSS, TAWSS and OSI
+  /// WSS at every field output (output.fields has "wss"); without it
+  /// wall.xdmf holds only the systolic WSS, TAWSS and OSI.
+  bool wss_snapshots = true;
 
   /// @throws std::runtime_error naming the first invalid setting
   void validate() const;

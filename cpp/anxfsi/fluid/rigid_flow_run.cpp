@@ -51,7 +51,7 @@ void RigidFlowRun::run()
     keep_rows = restart->step;
   }
   std::unique_ptr<output::FieldSeries> fields;
-  if (s.output_interval > 0)
+  if (s.output_interval > 0 && (s.write_velocity || s.write_pressure))
     fields = std::make_unique<output::FieldSeries>(
         comm, s.output_folder / "fluid.xdmf", *ns.domain().mesh, resume);
   FlowQoiRecorder qoi(ns, s, s.output_folder, resume);
@@ -99,10 +99,12 @@ void RigidFlowRun::run()
     }
     const bool output = s.output_interval > 0 && k % s.output_interval == 0;
     qoi.record(t, s.dt, output);
-    if (output)
+    if (output && fields)
     {
-      fields->write(*ns.velocity(), t);
-      fields->write(*ns.pressure(), t);
+      if (s.write_velocity)
+        fields->write(*ns.velocity(), t);
+      if (s.write_pressure)
+        fields->write(*ns.pressure(), t);
       fields->flush();
     }
     const double p_in = ns.mean_inlet_pressure();

@@ -22,10 +22,11 @@ struct FluidRunSettings : FlowQoiSettings
   double dt = 5e-3;   ///< time step [s]
   std::filesystem::path output_folder = "results/rigid";
   /// Steps between XDMF writes of velocity/pressure (and WSS if
-  /// write_wss); 0 writes no fields.
+  /// write_wss and wss_snapshots); 0 writes no fields.
   int output_interval = 10;
-  bool write_time_series = true; ///< time_series.csv
-  bool log_steps = true;         ///< one line per step on rank 0
+  bool write_velocity = true, write_pressure = true; ///< into fluid.xdmf
+  bool write_time_series = true;                     ///< time_series.csv
+  bool log_steps = true; ///< one line per step on rank 0
   /// Checkpoints every `interval` steps and at the last; restart from one.
   checkpoint::Schedule checkpoints;
 };

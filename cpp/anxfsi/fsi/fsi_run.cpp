@@ -15,6 +15,7 @@
 #include "anxfsi/output/csv_series.h"
 #include "anxfsi/output/field_series.h"
 #include "anxfsi/solid/hyperelasticity.h"
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -110,41 +111,60 @@ struct FsiRun::Impl
     return global;
   }
 
-  /// The fields written to fluid.xdmf (3) and solid.xdmf (1).
-  std::vector<std::shared_ptr<const Function>> fields() const
+  /// The fields asked for (FsiSettings::fields), each with its file.
+  std::vector<std::pair<output::FieldSeries*, std::shared_ptr<const Function>>>
+  fields() const
   {
-    return {fluid->velocity(), fluid->pressure(), motion->displacement(),
-            solid->displacement()};
+    std::vector<
+        std::pair<output::FieldSeries*, std::shared_ptr<const Function>>>
+        chosen;
+    auto add = [&](const char* name, output::FieldSeries* file,
+                   std::shared_ptr<const Function> f)
+    {
+      if (file && asked(name))
+        chosen.emplace_back(file, std::move(f));
+    };
+    add("velocity", fluid_file.get(), fluid->velocity());
+    add("pressure", fluid_file.get(), fluid->pressure());
+    add("mesh_displacement", fluid_file.get(), motion->displacement());
+    add("displacement", solid_file.get(), solid->displacement());
+    return chosen;
+  }
+
+  bool asked(const std::string& name) const
+  {
+    return std::find(settings.fields.begin(), settings.fields.end(), name) !=
+           settings.fields.end();
+  }
+
+  void flush_files()
+  {
+    for (auto* file : {fluid_file.get(), solid_file.get()})
+      if (file)
+        file->flush();
   }
 
   void write_fields(double t)
   {
-    if (!fluid_file)
-      return;
-    auto f = fields();
-    for (int i = 0; i < 3; ++i)
-      fluid_file->write(*f[i], t);
-    solid_file->write(*f[3], t);
-    fluid_file->flush();
-    solid_file->flush();
+    for (auto& [file, f] : fields())
+      file->write(*f, t);
+    flush_files();
     t_written = t;
   }
 
   void save_state(double t)
   {
     t_saved = t;
-    if (!fluid_file)
-      return;
     auto f = fields();
     if (saved.empty())
-      for (auto& g : f)
+      for (auto& [file, g] : f)
       {
         saved.push_back(std::make_shared<Function>(g->function_space()));
         saved.back()->name = g->name;
       }
     for (std::size_t i = 0; i < f.size(); ++i)
     {
-      std::span<const double> from = f[i]->x()->array();
+      std::span<const double> from = f[i].second->x()->array();
       std::copy(from.begin(), from.end(),
                 saved[i]->x()->mutable_array().begin());
     }
@@ -154,16 +174,15 @@ struct FsiRun::Impl
   /// (unless written already), then close them so they stay readable.
   void write_last_state()
   {
-    if (!fluid_file)
-      return;
     if (!saved.empty() && t_saved != t_written)
     {
-      for (int i = 0; i < 3; ++i)
-        fluid_file->write(*saved[i], t_saved);
-      solid_file->write(*saved[3], t_saved);
+      auto f = fields();
+      for (std::size_t i = 0; i < f.size(); ++i)
+        f[i].first->write(*saved[i], t_saved);
     }
-    fluid_file->close();
-    solid_file->close();
+    for (auto* file : {fluid_file.get(), solid_file.get()})
+      if (file)
+        file->close();
   }
 };
 
@@ -254,15 +273,18 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
       keep_rows);
   m.qoi = std::make_unique<fluid::FlowQoiRecorder>(
       *m.fluid, settings, settings.output_folder, resume);
-  if (settings.write_fields && settings.output_interval > 0)
+  if (settings.output_interval > 0)
   {
     // Written on the reference geometry (warp by the mesh displacement).
-    m.fluid_file = std::make_unique<output::FieldSeries>(
-        m.comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh,
-        resume);
-    m.solid_file = std::make_unique<output::FieldSeries>(
-        m.comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh,
-        resume);
+    if (m.asked("velocity") || m.asked("pressure") ||
+        m.asked("mesh_displacement"))
+      m.fluid_file = std::make_unique<output::FieldSeries>(
+          m.comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh,
+          resume);
+    if (m.asked("displacement"))
+      m.solid_file = std::make_unique<output::FieldSeries>(
+          m.comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh,
+          resume);
   }
   if (m.restart)
   {
@@ -466,9 +488,10 @@ std::vector<FsiStepRecord> FsiRun::run()
           std::cerr << "\n";
         }
         std::cerr << "anxfsi: last converged step t = " << m.t_saved << " s; "
-                  << (m.fluid_file ? "its fields are in "
-                                   : "no fields were asked for; the time "
-                                     "series is in ")
+                  << (m.fluid_file || m.solid_file
+                          ? "its fields are in "
+                          : "no fields were asked for; the time "
+                            "series is in ")
                   << s.output_folder.string() << "\n";
         if (m.last_checkpoint >= 0)
           std::cerr << "anxfsi: last checkpoint: step " << m.last_checkpoint

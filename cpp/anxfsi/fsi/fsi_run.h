@@ -33,8 +33,12 @@ struct FsiSettings : fluid::FlowQoiSettings
   double dt = 5e-3;
   double t_end = 1.8;
   std::filesystem::path output_folder = "results/fsi";
-  int output_interval = 1;  ///< steps between XDMF writes; 0: none
-  bool write_fields = true; ///< fluid.xdmf and solid.xdmf
+  int output_interval = 1; ///< steps between XDMF writes; 0: none
+  /// Fields written every output_interval steps: velocity, pressure,
+  /// mesh_displacement (fluid.xdmf) and displacement (solid.xdmf); a file
+  /// with none of its fields is not created.
+  std::vector<std::string> fields{"velocity", "pressure", "mesh_displacement",
+                                  "displacement"};
   std::vector<DisplacementProbe> probes;
   /// The inflow: a flow rate Q(t) [m^3/s] (parabolic inlet) or, if set,
   /// an inlet pressure P(t) [Pa] (fluid::FluidParameters::pressure_inlet).
