@@ -11,39 +11,41 @@
 # Usage: bench/bench_pressure_wave_accuracy.sh [RANKS]   (1)
 #   LEVELS="tiny mid" (mid: 1.4 mm core, 3 wall layers, set through
 #   [mesh.sizes]; C itself is the reference), DTS_tiny, DTS_mid (ms).
-# Every run goes to t = 9 ms (the peak at A is near 7 ms).
+# Every run goes to t = 9 ms (the peak at A is near 7 ms); finished runs are
+# kept, so LEVELS="" only prints the table of the runs already there.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
 ranks=${1:-1}
 out=${ANXFSI_RESULTS:-$here/results}/bench/pressure_wave_accuracy
-levels=${LEVELS:-tiny mid}
+levels=${LEVELS-tiny mid}
 mpirun=(mpirun --allow-run-as-root --oversubscribe -n "$ranks")
 mkdir -p "$out"
 
-level_args() {
+# The overrides of a level, into the array `level`.
+set_level() {
   case $1 in
-    tiny) echo "--set mesh.level=tiny" ;;
-    mid) echo "--set mesh.level=tiny --set mesh.sizes.core_size=1.4" \
-      "--set mesh.sizes.bl_first_layer=0.14 --set mesh.sizes.bl_total=1.4" \
-      "--set mesh.sizes.bl_growth=1.2 --set mesh.sizes.solid_layers=3" ;;
-    C) echo "--set mesh.level=C" ;;
-    *) echo "unknown level $1" >&2; exit 2 ;;
+    tiny) level=(--set mesh.level=tiny) ;;
+    mid) level=(--set mesh.level=tiny --set mesh.sizes.core_size=1.4
+      --set mesh.sizes.bl_first_layer=0.14 --set mesh.sizes.bl_total=1.4
+      --set mesh.sizes.bl_growth=1.2 --set mesh.sizes.solid_layers=3) ;;
+    C) level=(--set mesh.level=C) ;;
+    *) echo "unknown level \"$1\" (tiny, mid, C)" >&2; exit 2 ;;
   esac
 }
 
-for level in $levels; do
-  dts_var=DTS_$level
-  dts=${!dts_var:-$([ "$level" = tiny ] && echo "0.2 0.1 0.05" || echo "0.1 0.05")}
+for name in $levels; do
+  set_level "$name"
+  dts_var=DTS_$name
+  dts=${!dts_var:-$([ "$name" = tiny ] && echo "0.2 0.1 0.05" || echo "0.1 0.05")}
   for dt_ms in $dts; do
-    run=$out/${level}_dt${dt_ms}
+    run=$out/${name}_dt${dt_ms}
     [ -f "$run/run_complete" ] && continue # a finished run is kept
     dt=$(/usr/bin/python3 -c "print($dt_ms * 1e-3)")
     start=$(date +%s.%N)
     set +e
-    # shellcheck disable=SC2046 # level_args is a list of words
     "${mpirun[@]}" "$build/bin/anxfsi" run "$here/cases/pressure_wave_C.toml" \
-      -o "$run" $(level_args "$level") --set time.dt="$dt" \
+      -o "$run" "${level[@]}" --set time.dt="$dt" \
       --set time.t_end=9e-3 --set coupling.method=iqn_ils \
       --set 'output.fields=[]' \
       --set checkpoint.interval=0 >"$run.log" 2>&1
