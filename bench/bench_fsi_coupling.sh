@@ -36,7 +36,7 @@ out, level, ranks = sys.argv[1:]
 print(f"pressure wave, level {level}, {ranks} ranks (first omega 0.1; "
       "constant omega 0.5; at most 100 sub-iterations)")
 print("| dt [ms] | method | steps | sub-its mean | max | fluid s/step | "
-      "solid s/step | motion s/step | max |u| [mm] | exit |")
+      "solid s/step | motion s/step | max abs u [mm] | exit |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for run in sorted(glob.glob(f"{out}/*_dt*")):
     if not os.path.isdir(run):
