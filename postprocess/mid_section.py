@@ -235,7 +235,6 @@ class FluidSeries:
         for a in self.xdmf.attributes:
             if a.center == "Node":
                 self.by_name.setdefault(a.name, {})[a.time] = a
-        self._cells = {}
 
     def __enter__(self):
         return self
@@ -248,21 +247,6 @@ class FluidSeries:
 
     def has(self, name, t):
         return t in self.by_name.get(name, {})
-
-    def cells(self, mesh):
-        """The tetrahedra (M, 4) of a mesh (the vertices of higher-order
-        cells: their first four nodes)."""
-        if mesh.key not in self._cells:
-            topology = mesh._topology  # run_folder keeps the element, not its data
-            if topology is None or topology.find("DataItem") is None:
-                raise ValueError(f"{self.path}: mesh {mesh.name} has no topology")
-            kind = topology.get("TopologyType", "")
-            if not kind.lower().startswith("tetrahedron"):
-                raise ValueError(f"{self.path}: mesh {mesh.name} is of {kind or 'unknown'} "
-                                 "cells, not tetrahedra")
-            c = np.asarray(self.xdmf.data(topology.find("DataItem")))
-            self._cells[mesh.key] = c.reshape(len(c), -1)[:, :4].astype(np.int64)
-        return self._cells[mesh.key]
 
     def level(self, t, names=("pressure", "velocity", "mesh_displacement")):
         """(x (N, 3) reference coordinates, cells, {name: values}) at a level
@@ -281,7 +265,7 @@ class FluidSeries:
                                  f"mesh {mesh.name} of {len(mesh.x)} nodes")
             values[n] = v.reshape(len(v), -1)
         values["pressure"] = values["pressure"].reshape(-1)
-        return mesh.x, self.cells(mesh), values
+        return mesh.x, mesh.cells, values
 
 
 class Section:

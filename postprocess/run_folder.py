@@ -118,12 +118,13 @@ def h5_time(key):
 class XdmfMesh:
     """A mesh of an XDMF file: the Uniform Grid holding its Geometry (name),
     the geometry's data reference (its identity) and, read on first use, x
-    (N, 3) and the topology's shape."""
+    (N, 3), the tetrahedra and the topology's shape."""
 
     def __init__(self, xdmf, name, geometry, topology):
         self.xdmf, self.name, self._geometry, self._topology = xdmf, name, geometry, topology
         self.key = xdmf.data_key(geometry.find("DataItem"))
         self._x = None
+        self._cells = None
 
     @property
     def x(self):
@@ -138,6 +139,22 @@ class XdmfMesh:
                                  f"{kind} is not supported")
             self._x = x.reshape(-1, 3)
         return self._x
+
+    @property
+    def cells(self):
+        """The tetrahedra (M, 4) (of higher-order cells: their first four
+        nodes, the vertices)."""
+        if self._cells is None:
+            item = self._topology.find("DataItem") if self._topology is not None else None
+            if item is None:
+                raise ValueError(f"{self.xdmf.path}: mesh {self.name} has no topology")
+            kind = self._topology.get("TopologyType", "")
+            if not kind.lower().startswith("tetrahedron"):
+                raise ValueError(f"{self.xdmf.path}: mesh {self.name} is of "
+                                 f"{kind or 'unknown'} cells, not tetrahedra")
+            c = np.asarray(self.xdmf.data(item))
+            self._cells = c.reshape(len(c), -1)[:, :4].astype(np.int64)
+        return self._cells
 
     def topology_shape(self):
         """Shape of the connectivity array (cells, nodes per cell), or None."""
