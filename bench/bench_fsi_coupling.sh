@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Coupling benchmark on the pressure-wave tube: sub-iterations per step and
-# time per step by phase for Aitken, IQN-ILS and constant relaxation, over
-# time steps, through the real FSI run (`anxfsi run`).
+# Coupling benchmark: sub-iterations per step and time per step by phase
+# for Aitken, IQN-ILS and constant relaxation, through the real FSI run
+# (`anxfsi run`), on the pressure-wave tube (dt 0.05 and 0.1 ms) or on R2
+# at the coarse level (the case's dt, 5 ms).
 # Usage: bench/bench_fsi_coupling.sh [LEVEL [STEPS [RANKS]]]   (tiny 4 2)
+#   LEVEL: a tube mesh level (tiny, C, M, F), or R2.
+#   R2 from rest: STEPS = 60 reaches t = 0.3 s, past the first systole
+#   (0.28 s); the inflow ramp alone (t < 0.05 s) needs 1-3 sub-iterations.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
@@ -11,7 +15,15 @@ out=${ANXFSI_RESULTS:-$here/results}/bench/fsi_coupling_$level
 mpirun=(mpirun --allow-run-as-root --oversubscribe -n "$ranks")
 mkdir -p "$out"
 
-for dt in 5e-5 1e-4; do
+if [ "$level" = R2 ]; then
+  case_file=$here/cases/R2.toml dts=(5e-3) mesh=(--set mesh.level=coarse)
+  title="R2, level coarse"
+else
+  case_file=$here/cases/pressure_wave_C.toml dts=(5e-5 1e-4)
+  mesh=(--set mesh.level="$level") title="pressure wave, level $level"
+fi
+
+for dt in "${dts[@]}"; do
   for method in aitken iqn_ils constant; do
     run=$out/${method}_dt$dt
     t_end=$(/usr/bin/python3 -c "print($steps * $dt)")
@@ -20,8 +32,8 @@ for dt in 5e-5 1e-4; do
     omega=()
     [ "$method" = constant ] && omega=(--set coupling.omega=0.5)
     set +e
-    "${mpirun[@]}" "$build/bin/anxfsi" run "$here/cases/pressure_wave_C.toml" \
-      -o "$run" --set mesh.level="$level" --set time.dt="$dt" \
+    "${mpirun[@]}" "$build/bin/anxfsi" run "$case_file" \
+      -o "$run" "${mesh[@]}" --set time.dt="$dt" \
       --set time.t_end="$t_end" --set coupling.method="$method" \
       "${omega[@]}" --set coupling.max_iterations=100 \
       --set 'output.fields=[]' >"$run.log" 2>&1
@@ -30,10 +42,10 @@ for dt in 5e-5 1e-4; do
   done
 done
 
-/usr/bin/python3 - "$out" "$level" "$ranks" <<'EOF'
+/usr/bin/python3 - "$out" "$title" "$ranks" <<'EOF'
 import csv, glob, os, sys
-out, level, ranks = sys.argv[1:]
-print(f"pressure wave, level {level}, {ranks} ranks (first omega 0.1; "
+out, title, ranks = sys.argv[1:]
+print(f"{title}, {ranks} ranks (first omega 0.1; "
       "constant omega 0.5; at most 100 sub-iterations)")
 print("| dt [ms] | method | steps | sub-its mean | max | fluid s/step | "
       "solid s/step | motion s/step | max abs u [mm] | exit |")
