@@ -131,7 +131,7 @@ set_tests_properties(cli_run_rigid_R2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_run_rigid_R2 cli_run_solid_R2_wall PROPERTIES TIMEOUT 300
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
-# output.fields chooses the fields a run writes (rigid and coupled).
+# output.fields chooses the fields a run writes (rigid, coupled, solid-only).
 add_test(NAME cli_output_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_fields.sh
          ${cli} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/output_fields)
 set_tests_properties(cli_output_fields PROPERTIES TIMEOUT 300

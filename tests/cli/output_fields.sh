@@ -2,7 +2,8 @@
 # output.fields selects what is written (and computed): a rigid run asked for
 # only "wss" writes WSS levels into wall.xdmf and no fluid.xdmf; a coupled
 # run asked for only "pressure" writes pressure alone into fluid.xdmf and no
-# solid.xdmf; the closing line names the files that exist.
+# solid.xdmf; a solid-only run asked for "displacement" writes no wall
+# velocity; the closing line names the files that exist.
 #   output_fields.sh ANXFSI SOURCE_DIR WORK_DIR
 set -euo pipefail
 cli=$1 src=$2 work=$3
@@ -40,4 +41,20 @@ for f in velocity mesh_displacement; do
 done
 grep -q "results in fsi (fluid.xdmf, time_series.csv)" fsi.log ||
   fail "coupled: closing line: $(grep 'results in' fsi.log)"
-echo "output.fields: rigid [wss] and coupled [pressure] write what they ask for"
+"$cli" run "$src/cases/R2_wall_inflation.toml" -o solid --set mesh.sizes.core_size=1.0 \
+  --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
+  --set mesh.sizes.solid_layers=1 --set solid.load_steps=2 \
+  --set 'output.fields=["displacement"]' >solid.log 2>&1 ||
+  fail "solid-only run: $(tail -n 3 solid.log)"
+[ "$(levels solid/displacement.xdmf displacement)" = 3 ] ||
+  fail "solid-only: $(levels solid/displacement.xdmf displacement) displacement levels, expected 3"
+[ "$(levels solid/displacement.xdmf velocity)" = 0 ] ||
+  fail "solid-only: the wall velocity written, not asked for"
+"$cli" run "$src/cases/R2_wall_inflation.toml" -o solid_none --set mesh.sizes.core_size=1.0 \
+  --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
+  --set mesh.sizes.solid_layers=1 --set solid.load_steps=2 \
+  --set 'output.fields=["pressure"]' >solid_none.log 2>&1 ||
+  fail "solid-only run without solid fields: $(tail -n 3 solid_none.log)"
+[ ! -e solid_none/displacement.xdmf ] ||
+  fail "solid-only: displacement.xdmf written with neither displacement nor velocity asked for"
+echo "output.fields: rigid [wss], coupled [pressure] and solid-only [displacement] write what they ask for"

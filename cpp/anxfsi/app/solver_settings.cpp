@@ -91,14 +91,15 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
 
 namespace
 {
-/// The wall and line-probe QoIs of [qoi], the same for rigid and coupled
-/// runs.
+/// Whether output.fields lists `field`.
 bool asks_for(const config::Case& c, const std::string& field)
 {
   const auto& f = c.output.fields;
   return std::find(f.begin(), f.end(), field) != f.end();
 }
 
+/// The wall and line-probe QoIs of [qoi], the same for rigid and coupled
+/// runs.
 void set_flow_qoi(const config::Case& c, fluid::FlowQoiSettings& s)
 {
   s.qoi_begin = c.qoi.window[0];
@@ -180,7 +181,11 @@ solid::SolidRunSettings solid_run_settings(const config::Case& c)
   const config::BoundaryCondition* fsi = c.boundary("fsi");
   s.pressure = fsi && fsi->type == "pressure" ? fsi->pressure : 0.0;
   s.output_directory = c.output.directory;
-  s.output_interval = c.output.fields.empty() ? 0 : c.output.interval;
+  // No fluid here: "velocity" is the wall's.
+  s.write_displacement = asks_for(c, "displacement");
+  s.write_velocity = asks_for(c, "velocity");
+  s.output_interval =
+      s.write_displacement || s.write_velocity ? c.output.interval : 0;
   return s;
 }
 

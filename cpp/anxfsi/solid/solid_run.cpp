@@ -64,14 +64,23 @@ std::vector<SolidRunRecord> SolidRun::run()
   if (rank == 0)
     std::filesystem::create_directories(out);
   MPI_Barrier(comm);
+  std::vector<std::shared_ptr<const dolfinx::fem::Function<double>>> fields;
+  if (_settings.write_displacement)
+    fields.push_back(wall.displacement());
+  if (_settings.write_velocity)
+    fields.push_back(wall.velocity());
   std::unique_ptr<dolfinx::io::XDMFFile> xdmf;
-  if (_settings.output_interval > 0)
+  auto write_fields = [&](double t)
+  {
+    for (auto& f : fields)
+      xdmf->write_function(*f, t);
+  };
+  if (_settings.output_interval > 0 && !fields.empty())
   {
     xdmf = std::make_unique<dolfinx::io::XDMFFile>(
         comm, out / "displacement.xdmf", "w");
     xdmf->write_mesh(*_mesh.mesh);
-    xdmf->write_function(*wall.displacement(), 0.0);
-    xdmf->write_function(*wall.velocity(), 0.0);
+    write_fields(0.0);
   }
   std::ofstream csv;
   if (rank == 0)
@@ -122,10 +131,7 @@ std::vector<SolidRunRecord> SolidRun::run()
           << record.max_displacement << "," << record.lumen_volume << ","
           << record.seconds << std::endl;
     if (xdmf && (n % _settings.output_interval == 0 || n == steps))
-    {
-      xdmf->write_function(*wall.displacement(), record.time);
-      xdmf->write_function(*wall.velocity(), record.time);
-    }
+      write_fields(record.time);
   }
   if (xdmf)
     xdmf->close();

@@ -25,7 +25,9 @@ struct SolidRunSettings
   /// Axes (0, 1, 2) of symmetry planes through the origin (sector meshes).
   std::vector<int> symmetry_planes;
   std::filesystem::path output_directory = "results/solid";
-  int output_interval = 1; ///< steps between XDMF outputs (0: none)
+  int output_interval = 1;        ///< steps between XDMF outputs (0: none)
+  bool write_displacement = true; ///< into displacement.xdmf
+  bool write_velocity = true;     ///< the wall velocity, beside it
 
   /// Throws std::runtime_error naming the setting if one is out of range
   /// (and validates `solid`).
@@ -45,8 +47,8 @@ struct SolidRunRecord
 };
 
 /// A solid-only run: builds the solver, applies the pressure programme,
-/// writes displacement.xdmf (displacement, velocity) and history.csv in
-/// the output directory.
+/// writes displacement.xdmf (the displacement and velocity asked for) and
+/// history.csv in the output directory.
 class SolidRun
 {
 public:
