@@ -216,7 +216,10 @@ fsi::FsiSettings fsi_settings(const config::Case& c)
   s.t_end = c.time.t_end;
   s.output_folder = c.output.directory;
   s.output_interval = c.output.interval;
-  s.fields = c.output.fields;
+  s.write_velocity = asks_for(c, "velocity");
+  s.write_pressure = asks_for(c, "pressure");
+  s.write_mesh_displacement = asks_for(c, "mesh_displacement");
+  s.write_displacement = asks_for(c, "displacement");
   set_flow_qoi(c, s);
   for (const config::PointProbe& p : c.qoi.point_probes)
     s.probes.push_back({p.name, p.x});

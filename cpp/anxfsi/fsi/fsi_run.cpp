@@ -111,30 +111,25 @@ struct FsiRun::Impl
     return global;
   }
 
-  /// The fields asked for (FsiSettings::fields), each with its file.
+  /// The fields asked for (FsiSettings::write_*), each with its file.
   std::vector<std::pair<output::FieldSeries*, std::shared_ptr<const Function>>>
   fields() const
   {
     std::vector<
         std::pair<output::FieldSeries*, std::shared_ptr<const Function>>>
         chosen;
-    auto add = [&](const char* name, output::FieldSeries* file,
+    auto add = [&](bool asked, output::FieldSeries* file,
                    std::shared_ptr<const Function> f)
     {
-      if (file && asked(name))
+      if (file && asked)
         chosen.emplace_back(file, std::move(f));
     };
-    add("velocity", fluid_file.get(), fluid->velocity());
-    add("pressure", fluid_file.get(), fluid->pressure());
-    add("mesh_displacement", fluid_file.get(), motion->displacement());
-    add("displacement", solid_file.get(), solid->displacement());
+    add(settings.write_velocity, fluid_file.get(), fluid->velocity());
+    add(settings.write_pressure, fluid_file.get(), fluid->pressure());
+    add(settings.write_mesh_displacement, fluid_file.get(),
+        motion->displacement());
+    add(settings.write_displacement, solid_file.get(), solid->displacement());
     return chosen;
-  }
-
-  bool asked(const std::string& name) const
-  {
-    return std::find(settings.fields.begin(), settings.fields.end(), name) !=
-           settings.fields.end();
   }
 
   void flush_files()
@@ -276,12 +271,12 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   if (settings.output_interval > 0)
   {
     // Written on the reference geometry (warp by the mesh displacement).
-    if (m.asked("velocity") || m.asked("pressure") ||
-        m.asked("mesh_displacement"))
+    if (settings.write_velocity || settings.write_pressure ||
+        settings.write_mesh_displacement)
       m.fluid_file = std::make_unique<output::FieldSeries>(
           m.comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh,
           resume);
-    if (m.asked("displacement"))
+    if (settings.write_displacement)
       m.solid_file = std::make_unique<output::FieldSeries>(
           m.comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh,
           resume);

@@ -34,11 +34,12 @@ struct FsiSettings : fluid::FlowQoiSettings
   double t_end = 1.8;
   std::filesystem::path output_folder = "results/fsi";
   int output_interval = 1; ///< steps between XDMF writes; 0: none
-  /// Fields written every output_interval steps: velocity, pressure,
-  /// mesh_displacement (fluid.xdmf) and displacement (solid.xdmf); a file
-  /// with none of its fields is not created.
-  std::vector<std::string> fields{"velocity", "pressure", "mesh_displacement",
-                                  "displacement"};
+  /// Fields written every output_interval steps, as in the rigid run's
+  /// FluidRunSettings: velocity, pressure and mesh displacement into
+  /// fluid.xdmf, the wall displacement into solid.xdmf; a file with none of
+  /// its fields is not created.
+  bool write_velocity = true, write_pressure = true;
+  bool write_mesh_displacement = true, write_displacement = true;
   std::vector<DisplacementProbe> probes;
   /// The inflow: a flow rate Q(t) [m^3/s] (parabolic inlet) or, if set,
   /// an inlet pressure P(t) [Pa] (fluid::FluidParameters::pressure_inlet).
