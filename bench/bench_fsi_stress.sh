@@ -17,6 +17,7 @@
 #   after the 0.2 s ramp) to t = 0.35 s.
 # Environment: ANXFSI_BIN (default build/bin/anxfsi), ANXFSI_STRESS_RANKS (1),
 # ANXFSI_STRESS_BLOCKS ("mass steps soft": which blocks run),
+# ANXFSI_STRESS_METHODS ("aitken iqn_ils constant"; constant: tube only),
 # ANXFSI_STRESS_E (aneurysm moduli of the soft block, "0.69e6 0.17e6"),
 # ANXFSI_STRESS_FIELDS (1: write fields every step and scan their HDF5;
 # 0: output.fields=[]), ANXFSI_RESULTS (results).
@@ -61,21 +62,23 @@ run_one() {
 
 tube=$here/cases/pressure_wave_C.toml
 blocks=" ${ANXFSI_STRESS_BLOCKS:-mass steps soft} "
+read -ra methods <<<"${ANXFSI_STRESS_METHODS:-aitken iqn_ils constant}"
 [[ $blocks == *" mass "* ]] && for rho in 1200 1000 750 500; do
-  for method in aitken iqn_ils constant; do
+  for method in "${methods[@]}"; do
     run_one tube "rho_s $rho (ratio $(/usr/bin/python3 -c "print($rho / 1000)"))" \
       "$method" "$steps_tube" 5e-5 "tube_rho${rho}_$method" "$tube" \
       --set mesh.level=tiny --set solid.density="$rho"
   done
 done
 [[ $blocks == *" steps "* ]] && for dt in 1e-4 2e-4; do
-  for method in aitken iqn_ils constant; do
+  for method in "${methods[@]}"; do
     run_one tube "dt $dt s (rho_s 1200)" "$method" "$steps_tube" "$dt" \
       "tube_dt${dt}_$method" "$tube" --set mesh.level=tiny
   done
 done
 [[ $blocks == *" soft "* ]] && for e in ${ANXFSI_STRESS_E:-0.69e6 0.17e6}; do
-  for method in aitken iqn_ils; do
+  for method in "${methods[@]}"; do
+    [ "$method" = constant ] && continue
     run_one R2 "E_aneurysm $e Pa" "$method" "$steps_r2" 5e-3 \
       "R2_E${e}_$method" "$here/cases/R2.toml" --set mesh.level=coarse \
       --set solid.youngs_modulus.aneurysm="$e"
