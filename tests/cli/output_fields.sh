@@ -16,10 +16,18 @@ fail() {
   exit 1
 }
 levels() { grep -c "<Attribute Name=\"$2\"" "$1" || true; } # levels of a field
+# The aneurysm cases on a small mesh (core 1 mm, thin boundary layer, one
+# wall layer).
+small_mesh=(--set mesh.sizes.core_size=1.0 --set mesh.sizes.bl_first_layer=0.1
+  --set mesh.sizes.bl_total=0.2 --set mesh.sizes.solid_layers=1)
+# solid_run FOLDER FIELDS: the R2 wall inflated in two load steps.
+solid_run() {
+  "$cli" run "$src/cases/R2_wall_inflation.toml" -o "$1" "${small_mesh[@]}" \
+    --set solid.load_steps=2 --set "output.fields=$2" >"$1.log" 2>&1 ||
+    fail "solid-only run $1: $(tail -n 3 "$1.log")"
+}
 
-"$cli" run "$src/cases/R2_rigid.toml" -o rigid --set mesh.sizes.core_size=1.0 \
-  --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
-  --set mesh.sizes.solid_layers=1 --set time.t_end=0.01 \
+"$cli" run "$src/cases/R2_rigid.toml" -o rigid "${small_mesh[@]}" --set time.t_end=0.01 \
   --set output.interval=1 --set 'output.fields=["wss"]' \
   --set qoi.wss=false --set qoi.tawss_osi=false >rigid.log 2>&1 ||
   fail "rigid run: $(tail -n 3 rigid.log)"
@@ -41,20 +49,13 @@ for f in velocity mesh_displacement; do
 done
 grep -q "results in fsi (fluid.xdmf, time_series.csv)" fsi.log ||
   fail "coupled: closing line: $(grep 'results in' fsi.log)"
-"$cli" run "$src/cases/R2_wall_inflation.toml" -o solid --set mesh.sizes.core_size=1.0 \
-  --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
-  --set mesh.sizes.solid_layers=1 --set solid.load_steps=2 \
-  --set 'output.fields=["displacement"]' >solid.log 2>&1 ||
-  fail "solid-only run: $(tail -n 3 solid.log)"
+
+solid_run solid '["displacement"]'
 [ "$(levels solid/displacement.xdmf displacement)" = 3 ] ||
   fail "solid-only: $(levels solid/displacement.xdmf displacement) displacement levels, expected 3"
 [ "$(levels solid/displacement.xdmf velocity)" = 0 ] ||
   fail "solid-only: the wall velocity written, not asked for"
-"$cli" run "$src/cases/R2_wall_inflation.toml" -o solid_none --set mesh.sizes.core_size=1.0 \
-  --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2 \
-  --set mesh.sizes.solid_layers=1 --set solid.load_steps=2 \
-  --set 'output.fields=["pressure"]' >solid_none.log 2>&1 ||
-  fail "solid-only run without solid fields: $(tail -n 3 solid_none.log)"
+solid_run solid_none '["pressure"]'
 [ ! -e solid_none/displacement.xdmf ] ||
   fail "solid-only: displacement.xdmf written with neither displacement nor velocity asked for"
 echo "output.fields: rigid [wss], coupled [pressure] and solid-only [displacement] write what they ask for"

@@ -184,8 +184,7 @@ solid::SolidRunSettings solid_run_settings(const config::Case& c)
   // No fluid here: "velocity" is the wall's.
   s.write_displacement = asks_for(c, "displacement");
   s.write_velocity = asks_for(c, "velocity");
-  s.output_interval =
-      s.write_displacement || s.write_velocity ? c.output.interval : 0;
+  s.output_interval = c.output.interval; // no file when neither is asked
   return s;
 }
 
