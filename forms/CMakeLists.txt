@@ -15,7 +15,7 @@ foreach(form ${forms})
     COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
     COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}
             ${ANXFSI_PYTHON} -m ffcx ${form} -o ${out}
-    DEPENDS ${form} ${helpers}
+    DEPENDS ${form} ${helpers} ${PROJECT_SOURCE_DIR}/cpp/anxfsi/core/tags.h
     COMMENT "FFCx: forms/${name}.py"
     VERBATIM)
   add_library(anxfsi_form_${name} STATIC ${out}/${name}.c)

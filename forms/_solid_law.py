@@ -3,11 +3,6 @@
 # the post-processing functionals cannot disagree about the physics.
 import ufl
 
-# Every measure gets an explicit degree. P1 displacement makes F cellwise
-# constant, so every integrand is at most quadratic (p q, rho a.v, t.v).
-QUADRATURE_DEGREE = 2
-METADATA = {"quadrature_degree": QUADRATURE_DEGREE}
-
 
 def lame(E, nu):
     """Shear and bulk moduli from Young's modulus and Poisson's ratio."""

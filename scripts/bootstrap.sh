@@ -18,6 +18,7 @@ packages=(
   gmsh libgmsh-dev libtet1.5-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev
   openmpi-bin python3-matplotlib python3-h5py
+  libopenblas0-serial
 )
 
 install_packages() {

@@ -7,6 +7,7 @@
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/checkpoint/hdf5_file.h"
 #include "solid.h"
+#include "solid_p2.h"
 #include <basix/finite-element.h>
 #include <cmath>
 #include <dolfinx/fem/utils.h>
@@ -40,30 +41,34 @@ std::shared_ptr<dolfinx::mesh::Mesh> box(MPI_Comm comm, std::size_t nx = 4)
 
 /// The field written: component c at point x. DOLFINx's dof coordinates
 /// are the push-forward of reference points, off by rounding in a way that
-/// depends on the cell used; the box's nodes and cell midpoints lie on a
-/// grid of 1/4, so rounding to it makes the field exact on any partition.
+/// depends on the cell used; the box's nodes, edge and cell midpoints lie
+/// on a grid of 1/8, so rounding to it makes the field exact on any
+/// partition.
 double field(const double* x, int c)
 {
-  auto grid = [](double v) { return std::round(4 * v) / 4; };
+  auto grid = [](double v) { return std::round(8 * v) / 8; };
   return std::sin(grid(x[0]) + 2.1 * grid(x[1]) + 3.3 * grid(x[2]) + c) +
          0.01 * c;
 }
 
-/// The solid's state spaces: mixed (u, p), P1 vector, DG0.
+/// The solid's state spaces: mixed (u, p), P1 vector, DG0, and those of
+/// the P2 wall (dofs on edges): mixed P2-P1, P2 vector.
 struct Spaces
 {
   std::shared_ptr<dolfinx::mesh::Mesh> mesh;
-  std::shared_ptr<FunctionSpace> W, V, Q0;
+  std::shared_ptr<FunctionSpace> W, V, Q0, W2, V2;
   explicit Spaces(std::shared_ptr<dolfinx::mesh::Mesh> m) : mesh(m)
   {
-    auto space = [&](const char* name)
+    auto space = [&](auto form, const char* name)
     {
-      return std::make_shared<FunctionSpace>(dolfinx::fem::create_functionspace(
-          functionspace_form_solid_residual, name, mesh));
+      return std::make_shared<FunctionSpace>(
+          dolfinx::fem::create_functionspace(form, name, mesh));
     };
-    W = space("w");
-    V = space("u_n");
-    Q0 = space("E");
+    W = space(functionspace_form_solid_residual, "w");
+    V = space(functionspace_form_solid_residual, "u_n");
+    Q0 = space(functionspace_form_solid_residual, "E");
+    W2 = space(functionspace_form_solid_p2_residual, "w");
+    V2 = space(functionspace_form_solid_p2_residual, "u_n");
   }
 };
 
@@ -83,14 +88,16 @@ void fill(Function<double>& u, const FunctionSpace& space,
     }
 }
 
-/// The expected state on a mesh: w = (u, p), v, E.
+/// The expected state on a mesh: w = (u, p), v, E, and w2, v2 of P2.
 struct State
 {
-  std::shared_ptr<Function<double>> w, v, e;
+  std::shared_ptr<Function<double>> w, v, e, w2, v2;
   explicit State(const Spaces& s, bool filled)
       : w(std::make_shared<Function<double>>(s.W)),
         v(std::make_shared<Function<double>>(s.V)),
-        e(std::make_shared<Function<double>>(s.Q0))
+        e(std::make_shared<Function<double>>(s.Q0)),
+        w2(std::make_shared<Function<double>>(s.W2)),
+        v2(std::make_shared<Function<double>>(s.V2))
   {
     if (!filled)
       return;
@@ -98,9 +105,12 @@ struct State
     {
       auto [sub, map] = s.W->sub({i})->collapse();
       fill(*w, sub, map, 3 * i);
+      auto [sub2, map2] = s.W2->sub({i})->collapse();
+      fill(*w2, sub2, map2, 11 + 3 * i);
     }
     fill(*v, *s.V, {}, 5);
     fill(*e, *s.Q0, {}, 9);
+    fill(*v2, *s.V2, {}, 15);
   }
 };
 
@@ -147,6 +157,8 @@ void write_state(MPI_Comm comm, const fs::path& file, const std::string& id)
   w.add("solid/w", *state.w);
   w.add("solid/v", *state.v);
   w.add("modulus", *state.e);
+  w.add("solid_p2/w", *state.w2);
+  w.add("solid_p2/v", *state.v2);
   const auto keys = my_keys(comm, 40);
   w.add_rows("coupling/V", keys, row_values(keys), 2);
   w.add_scalar("time", 0.125);
@@ -166,9 +178,12 @@ void check_state(MPI_Comm comm, const fs::path& file, const std::string& id)
   r.restore("solid/w", *restored.w);
   r.restore("solid/v", *restored.v);
   r.restore("modulus", *restored.e);
+  r.restore("solid_p2/w", *restored.w2);
+  r.restore("solid_p2/v", *restored.v2);
   for (auto [a, b] :
        {std::pair{expected.w, restored.w}, std::pair{expected.v, restored.v},
-        std::pair{expected.e, restored.e}})
+        std::pair{expected.e, restored.e}, std::pair{expected.w2, restored.w2},
+        std::pair{expected.v2, restored.v2}})
   {
     auto x = a->x()->array(), y = b->x()->array();
     ASSERT_EQ(x.size(), y.size());
@@ -187,9 +202,10 @@ void check_state(MPI_Comm comm, const fs::path& file, const std::string& id)
   EXPECT_EQ(r.integer("step"), 25);
   EXPECT_EQ(r.vector("coupling/omega_history"),
             (std::vector<double>{0.3, -0.7, 1e-300}));
-  EXPECT_EQ(r.names(), (std::vector<std::string>{
-                           "coupling/V", "coupling/omega_history", "modulus",
-                           "solid/v", "solid/w", "step", "time"}));
+  EXPECT_EQ(r.names(),
+            (std::vector<std::string>{
+                "coupling/V", "coupling/omega_history", "modulus", "solid/v",
+                "solid/w", "solid_p2/v", "solid_p2/w", "step", "time"}));
 }
 
 /// The message of the CheckpointError `f` throws (on every rank alike).

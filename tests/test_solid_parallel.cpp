@@ -1,6 +1,7 @@
 // The wall solver gives the same answer on any number of ranks: the coarse
 // shell is inflated (statics and a few dynamic steps) on all ranks and on
-// rank 0 alone, and the two results are compared.
+// rank 0 alone, and the two results are compared, for the P1-P1 and the
+// P2-P1 wall.
 // ctest-ranks: 1 2
 // ctest-libs: anxfsi_solid anxfsi_meshing
 #include "anxfsi/core/tagged_mesh.h"
@@ -18,9 +19,10 @@ namespace
 {
 /// Mean radial displacement after inflation, max |u| after inflation, and
 /// mean radial displacement after 5 further dynamic steps at 2x pressure.
-std::array<double, 3> run(MPI_Comm comm, const TetMesh& on_root)
+std::array<double, 3> run(MPI_Comm comm, const TetMesh& on_root, int degree)
 {
   solid::SolidParameters p;
+  p.displacement_degree = degree;
   p.youngs_modulus = {{tags::aneurysm, 0.69e6}};
   p.clamped_facets = {};
   p.newton_monitor = false;
@@ -42,8 +44,13 @@ std::array<double, 3> run(MPI_Comm comm, const TetMesh& on_root)
 }
 } // namespace
 
-TEST(SolidParallel, SameResultOnAllRanksAndOnOne)
+class SolidParallel : public testing::TestWithParam<int>
 {
+};
+
+TEST_P(SolidParallel, SameResultOnAllRanksAndOnOne)
+{
+  const int degree = GetParam();
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -54,10 +61,10 @@ TEST(SolidParallel, SameResultOnAllRanksAndOnOne)
     options.mesh_size = 0.2;
     serial = meshing::spherical_shell(options);
   }
-  const std::array<double, 3> parallel = run(MPI_COMM_WORLD, serial);
+  const std::array<double, 3> parallel = run(MPI_COMM_WORLD, serial, degree);
   std::array<double, 3> alone{0, 0, 0};
   if (rank == 0)
-    alone = run(MPI_COMM_SELF, serial);
+    alone = run(MPI_COMM_SELF, serial, degree);
   MPI_Bcast(alone.data(), 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   const char* names[3] = {"static mean u_r", "static max |u|",
                           "dynamic mean u_r"};
@@ -65,9 +72,19 @@ TEST(SolidParallel, SameResultOnAllRanksAndOnOne)
   {
     const double difference = std::abs(parallel[k] - alone[k]) / alone[k];
     if (rank == 0)
-      std::cout << names[k] << ": " << size << " ranks " << parallel[k]
-                << " m, 1 rank " << alone[k] << " m, rel. difference "
-                << difference << "\n";
+      std::cout << "P" << degree << " " << names[k] << ": " << size << " ranks "
+                << parallel[k] << " m, 1 rank " << alone[k]
+                << " m, rel. difference " << difference << "\n";
     EXPECT_LT(difference, 1e-9) << names[k];
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(DisplacementDegree, SolidParallel,
+                         testing::Values(1, 2),
+                         [](const testing::TestParamInfo<int>& info)
+                         {
+                           // (not "P" + to_string: GCC 12 -Wrestrict)
+                           std::string name(1, 'P');
+                           name += std::to_string(info.param);
+                           return name;
+                         });

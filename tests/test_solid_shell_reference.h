@@ -142,7 +142,7 @@ struct ShellResult
   int newton_iterations = 0;
 };
 
-inline ShellResult inflate_shell(double mesh_size_mm, double nu)
+inline ShellResult inflate_shell(double mesh_size_mm, double nu, int degree = 1)
 {
   TetMesh serial;
   int rank = 0;
@@ -160,6 +160,7 @@ inline ShellResult inflate_shell(double mesh_size_mm, double nu)
   solid::SolidParameters parameters;
   parameters.youngs_modulus = {{tags::aneurysm, youngs_modulus}};
   parameters.poisson_ratio = nu;
+  parameters.displacement_degree = degree;
   parameters.quasi_static = true;
   parameters.clamped_facets = {};
   parameters.newton_monitor = false;
@@ -178,15 +179,17 @@ inline ShellResult inflate_shell(double mesh_size_mm, double nu)
 /// Errors against the reference on a sequence of meshes; prints the table
 /// and returns the relative errors.
 inline std::vector<double>
-convergence_table(double nu, const std::vector<double>& sizes_mm)
+convergence_table(double nu, const std::vector<double>& sizes_mm,
+                  int degree = 1)
 {
   const double reference = reference_displacement(nu);
   std::vector<double> errors, h;
-  std::cout << "nu = " << nu << ": mesh size [mm], cells, dofs, Newton its "
+  std::cout << "P" << degree << "-P1, nu = " << nu
+            << ": mesh size [mm], cells, dofs, Newton its "
             << "(2 load steps), u_r(R_i) [m], rel. error, rate\n";
   for (double size : sizes_mm)
   {
-    ShellResult r = inflate_shell(size, nu);
+    ShellResult r = inflate_shell(size, nu, degree);
     errors.push_back(std::abs(r.displacement - reference) / reference);
     h.push_back(std::cbrt(1.0 / r.cells));
     std::cout << std::setw(6) << size << std::setw(9) << r.cells << std::setw(9)

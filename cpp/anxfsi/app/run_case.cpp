@@ -113,7 +113,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (!restart.empty() && rank == 0)
     std::cout << "restart: from " << restart.string() << "\n";
   Domain domain = load_domain(comm, c);
-  print_domain_summary(std::cout, domain);
+  print_domain_summary(std::cout, domain, c.solid.displacement_degree);
 
   const config::PhysicsSection& p = c.physics;
   if (p.fluid && !p.solid)

@@ -155,6 +155,7 @@ solid::SolidParameters solid_parameters(const config::Case& c)
     p.youngs_modulus[*tags::lookup(tags::cell_names, name)] = e;
   p.poisson_ratio = c.solid.poisson_ratio;
   p.density = c.solid.density;
+  p.displacement_degree = c.solid.displacement_degree;
   p.bdf_order = c.solid.bdf_order;
   p.quasi_static = c.solid.analysis == "quasi_static" && !c.physics.coupling;
   // A coupling loop re-solves each step with slightly changed loads: the

@@ -16,20 +16,29 @@ bool is_root(MPI_Comm comm)
 } // namespace
 
 void print_mesh_summary(std::ostream& out, const std::string& part,
-                        const TaggedMesh& m)
+                        const TaggedMesh& m, int displacement_degree)
 {
   const MeshMeasures r = measure(m);
+  const bool fluid = part == "fluid";
+  // P2 nodes: the vertices and the edge midpoints.
+  std::int64_t displacement_nodes = r.num_vertices;
+  if (!fluid && displacement_degree == 2)
+  {
+    m.mesh->topology_mutable().create_entities(1);
+    displacement_nodes += m.mesh->topology().index_map(1)->size_global();
+  }
   if (!is_root(m.mesh->comm()))
     return;
   int size;
   MPI_Comm_size(m.mesh->comm(), &size);
   const std::int64_t nv = r.num_vertices;
-  const bool fluid = part == "fluid";
+  const std::int64_t nu = displacement_nodes;
   out << std::fixed;
   out << part << " mesh: " << r.num_cells << " tetrahedra, " << nv
       << " vertices, on " << size << " rank(s)\n";
-  out << "  DOFs: " << (fluid ? "velocity" : "displacement") << " P1^3 "
-      << 3 * nv << ", pressure P1 " << nv << ", total " << 4 * nv;
+  out << "  DOFs: " << (fluid ? "velocity" : "displacement") << " P"
+      << (fluid ? 1 : displacement_degree) << "^3 " << 3 * nu
+      << ", pressure P1 " << nv << ", total " << 3 * nu + nv;
   if (fluid)
     out << "; mesh displacement P1^3 " << 3 * nv;
   out << "\n";
@@ -52,7 +61,8 @@ void print_mesh_summary(std::ostream& out, const std::string& part,
   out.unsetf(std::ios::floatfield);
 }
 
-void print_domain_summary(std::ostream& out, const Domain& d)
+void print_domain_summary(std::ostream& out, const Domain& d,
+                          int displacement_degree)
 {
   MPI_Comm comm = d.fluid ? d.fluid->mesh->comm() : d.solid->mesh->comm();
   if (is_root(comm))
@@ -64,7 +74,7 @@ void print_domain_summary(std::ostream& out, const Domain& d)
   if (d.fluid)
     print_mesh_summary(out, "fluid", *d.fluid);
   if (d.solid)
-    print_mesh_summary(out, "solid", *d.solid);
+    print_mesh_summary(out, "solid", *d.solid, displacement_degree);
 }
 
 void print_case_plan(std::ostream& out, const config::Case& c)
@@ -83,7 +93,10 @@ void print_case_plan(std::ostream& out, const config::Case& c)
        "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF" +
            std::to_string(c.fluid.bdf_order));
   line("solid", p.solid,
-       "mixed u-p Simo-Taylor/neo-Hookean, " + c.solid.analysis + ", BDF" +
+       std::string("mixed u-p Simo-Taylor/neo-Hookean, ") +
+           (c.solid.displacement_degree == 2 ? "P2-P1 Taylor-Hood"
+                                             : "P1-P1 stabilised") +
+           ", " + c.solid.analysis + ", BDF" +
            std::to_string(c.solid.bdf_order));
   line("mesh_motion", p.mesh_motion, "harmonic extension, gamma = 1/d^2");
   line("coupling", p.coupling, "Dirichlet-Neumann, " + c.coupling.method);

@@ -179,7 +179,8 @@ void Writer::add(const std::string& name,
            });
   std::span<const double> x = u.x()->array();
   for (auto [rows, part] :
-       {std::pair{&keys.vertices, "/vertex"}, std::pair{&keys.cells, "/cell"}})
+       {std::pair{&keys.vertices, "/vertex"}, std::pair{&keys.edges, "/edge"},
+        std::pair{&keys.cells, "/cell"}})
   {
     if (rows->width == 0)
       continue;
@@ -434,7 +435,8 @@ void Reader::restore(const std::string& name,
   together(_comm, [&] { keys = function_keys(V, false); });
   std::span<double> x = u.x()->mutable_array();
   for (auto [rows, part] :
-       {std::pair{&keys.vertices, "/vertex"}, std::pair{&keys.cells, "/cell"}})
+       {std::pair{&keys.vertices, "/vertex"}, std::pair{&keys.edges, "/edge"},
+        std::pair{&keys.cells, "/cell"}})
   {
     if (rows->width == 0)
       continue;

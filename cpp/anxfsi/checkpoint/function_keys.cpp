@@ -8,6 +8,7 @@
 #include <dolfinx/fem/DofMap.h>
 #include <dolfinx/fem/ElementDofLayout.h>
 #include <dolfinx/fem/FiniteElement.h>
+#include <dolfinx/mesh/cell_types.h>
 
 namespace anxfsi::checkpoint
 {
@@ -23,6 +24,21 @@ std::vector<int> vertex_nodes(const dolfinx::mesh::Mesh& mesh, int vertices)
     nodes[v] = layout.entity_dofs(0, v).at(0);
   return nodes;
 }
+
+/// The largest number of dofs a scalar (leaf) element of `layout` has on
+/// one edge.
+int dofs_per_edge(const dolfinx::fem::ElementDofLayout& layout)
+{
+  if (layout.num_sub_dofmaps() == 0)
+    return layout.num_entity_dofs(1);
+  int n = 0;
+  for (int k = 0; k < layout.num_sub_dofmaps(); ++k)
+  {
+    const int component[1] = {k};
+    n = std::max(n, dofs_per_edge(layout.sub_layout(component)));
+  }
+  return n;
+}
 } // namespace
 
 FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
@@ -35,12 +51,19 @@ FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
   const dolfinx::fem::DofMap& dofmap = *V.dofmap();
   const dolfinx::fem::ElementDofLayout& layout = dofmap.element_dof_layout();
   const int tdim = mesh.topology().dim();
-  for (int d = 1; d < tdim; ++d)
+  for (int d = 2; d < tdim; ++d)
     if (layout.num_entity_dofs(d) > 0)
       throw CheckpointError("cannot checkpoint element " +
                             V.element()->signature() +
-                            ": it has dofs on edges or faces (only vertex "
-                            "and cell dofs are supported: P1, DG, mixed)");
+                            ": it has dofs on faces (only vertex, single "
+                            "edge and cell dofs are supported: P1, P2, DG, "
+                            "mixed)");
+  // One dof of a scalar element on an edge has no orientation to record;
+  // several would need one.
+  if (tdim > 1 && dofs_per_edge(layout) > 1)
+    throw CheckpointError("cannot checkpoint element " +
+                          V.element()->signature() +
+                          ": it has several dofs per edge");
 
   const int bs = dofmap.bs();
   const std::int32_t owned_blocks = dofmap.index_map->size_local();
@@ -56,8 +79,13 @@ FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
   const std::int32_t num_cells =
       cell_map->size_local() + cell_map->num_ghosts();
 
+  const std::int64_t num_nodes = mesh.geometry().index_map()->size_global();
+  const dolfinx::graph::AdjacencyList<int> edge_vertices =
+      dolfinx::mesh::get_entity_vertices(mesh.topology().cell_type(), 1);
+
   FunctionKeys keys;
   keys.vertices.width = layout.num_entity_dofs(0) * bs;
+  keys.edges.width = tdim > 1 ? layout.num_entity_dofs(1) * bs : 0;
   keys.cells.width = layout.num_entity_dofs(tdim) * bs;
   std::vector<char> seen(
       dofmap.index_map->size_local() + dofmap.index_map->num_ghosts(), 0);
@@ -83,13 +111,20 @@ FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
   for (std::int32_t c = 0; c < num_cells; ++c)
   {
     auto cell_dofs = dofmap.cell_dofs(c);
+    auto nodes = x_dofmap.links(c);
     if (keys.vertices.width > 0)
-    {
-      auto nodes = x_dofmap.links(c);
       for (int v = 0; v < num_vertices; ++v)
         add_row(keys.vertices, input_index[nodes[node_at[v]]], cell_dofs,
                 layout.entity_dofs(0, v));
-    }
+    if (keys.edges.width > 0)
+      for (int e = 0; e < edge_vertices.num_nodes(); ++e)
+      {
+        auto ends = edge_vertices.links(e);
+        std::int64_t a = input_index[nodes[node_at[ends[0]]]];
+        std::int64_t b = input_index[nodes[node_at[ends[1]]]];
+        add_row(keys.edges, std::min(a, b) * num_nodes + std::max(a, b),
+                cell_dofs, layout.entity_dofs(1, e));
+      }
     // Ghost cells may lack an original index; their dofs are ghosts, filled
     // by a forward scatter after reading.
     if (keys.cells.width > 0 &&

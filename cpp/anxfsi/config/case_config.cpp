@@ -312,6 +312,13 @@ SolidSection read_solid(TableReader r)
   else
     for (auto& [k, v] : s.youngs_modulus)
       e.number(k, v); // record the defaults in the effective configuration
+  const std::int64_t degree =
+      r.integer("displacement_degree", s.displacement_degree);
+  if (degree != 1 && degree != 2)
+    r.fail("displacement_degree",
+           "must be 1 (P1-P1 stabilised) or 2 (P2-P1 Taylor-Hood), got " +
+               std::to_string(degree));
+  s.displacement_degree = static_cast<int>(degree);
   s.bdf_order = bdf_order(r, s.bdf_order);
   s.analysis = r.choice("analysis", s.analysis, {"dynamic", "quasi_static"});
   s.load_steps = static_cast<int>(r.integer("load_steps", s.load_steps));

@@ -75,6 +75,8 @@ struct SolidSection
   /// Young's modulus [Pa] per cell tag name ([solid.youngs_modulus]).
   std::map<std::string, double> youngs_modulus{{"artery", 6.9e6},
                                                {"aneurysm", 0.69e6}};
+  /// 1: P1-P1 stabilised (the paper's), 2: P2-P1 Taylor-Hood.
+  int displacement_degree = 1;
   int bdf_order = 2;                ///< 1 or 2
   std::string analysis = "dynamic"; ///< or "quasi_static" (solid-only runs)
   int load_steps = 10;              ///< quasi-static load increments

@@ -128,7 +128,9 @@ struct FsiRun::Impl
     add(settings.write_pressure, fluid_file.get(), fluid->pressure());
     add(settings.write_mesh_displacement, fluid_file.get(),
         motion->displacement());
-    add(settings.write_displacement, solid_file.get(), solid->displacement());
+    // The wall at its vertices: XDMF shows fields of the mesh's degree.
+    add(settings.write_displacement, solid_file.get(),
+        solid->vertex_displacement());
     return chosen;
   }
 
@@ -212,10 +214,12 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   m.motion =
       std::make_unique<motion::MeshMotion>(fluid_mesh, motion_parameters);
 
+  // The fluid and the mesh motion are P1: they meet the wall at its
+  // vertices, whatever the wall's degree.
   m.motion_map = std::make_unique<coupling::InterfaceMap>(
-      *m.motion->space(), *m.solid->displacement_space(), num_interface_nodes);
+      *m.motion->space(), *m.solid->vertex_space(), num_interface_nodes);
   m.velocity_map = std::make_unique<coupling::InterfaceMap>(
-      *m.fluid->velocity_space(), *m.solid->displacement_space(),
+      *m.fluid->velocity_space(), *m.solid->vertex_space(),
       num_interface_nodes);
   m.loop = std::make_unique<coupling::CouplingLoop>(m.comm, coupling_parameters,
                                                     num_interface_nodes);
@@ -381,8 +385,8 @@ FsiStepRecord FsiRun::step(int n, double t)
     record.time_solid_jacobian += sr.time_jacobian;
     record.time_solid_linear += sr.time_linear_solve;
     record.time_solid_residual += sr.time_residual;
-    m.velocity_map->solid_to_interface(m.solid->displacement()->x()->array(), y,
-                                       3);
+    m.velocity_map->solid_to_interface(
+        m.solid->vertex_displacement()->x()->array(), y, 3);
     t_solid += seconds_since(start);
     ++k;
   };

@@ -5,6 +5,7 @@
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "solid.h"
+#include "solid_p2.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,25 @@ std::string scientific(double value)
   std::ostringstream s;
   s << std::scientific << std::setprecision(3) << value;
   return s.str();
+}
+
+/// The generated forms of one displacement degree (forms/solid.py,
+/// forms/solid_p2.py).
+struct WallForms
+{
+  ufcx_form* residual;
+  ufcx_form* jacobian;
+  ufcx_expression* det_F;
+  ufcx_function_space* (*space)(const char*);
+};
+
+WallForms wall_forms(int degree)
+{
+  if (degree == 2)
+    return {form_solid_p2_residual, form_solid_p2_jacobian,
+            expression_solid_p2_detF, functionspace_form_solid_p2_residual};
+  return {form_solid_residual, form_solid_jacobian, expression_solid_detF,
+          functionspace_form_solid_residual};
 }
 
 /// The facets of `tags` carrying `value` (local indices).
@@ -84,10 +104,11 @@ Hyperelasticity::~Hyperelasticity()
 
 void Hyperelasticity::make_spaces()
 {
-  _W = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
-      functionspace_form_solid_residual, "w", _mesh.mesh));
-  _Q0 = std::make_shared<fem::FunctionSpace>(fem::create_functionspace(
-      functionspace_form_solid_residual, "E", _mesh.mesh));
+  const WallForms forms = wall_forms(_parameters.displacement_degree);
+  _W = std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(forms.space, "w", _mesh.mesh));
+  _Q0 = std::make_shared<fem::FunctionSpace>(
+      fem::create_functionspace(forms.space, "E", _mesh.mesh));
   auto [V, u_map] = _W->sub({0})->collapse();
   _V = std::make_shared<fem::FunctionSpace>(std::move(V));
   _u_dofs_in_W = std::move(u_map);
@@ -99,13 +120,68 @@ void Hyperelasticity::make_spaces()
   _w_n = std::make_shared<fem::Function<T>>(_W);
   _E = std::make_shared<fem::Function<T>>(_Q0);
   _p = std::make_shared<fem::Function<T>>(_P);
-  for (auto* f :
-       {&_u, &_u_n, &_u_nm1, &_v_n, &_v_nm1, &_traction, &_nodal_force})
+  for (auto* f : {&_u, &_u_n, &_u_nm1, &_v_n, &_v_nm1})
     *f = std::make_shared<fem::Function<T>>(_V);
   _w->name = "w";
   _u->name = "displacement";
   _p->name = "pressure";
   _v_n->name = "velocity";
+
+  if (_parameters.displacement_degree == 1)
+  {
+    _V1 = _V;
+    _u_vertex = _u;
+    _v_vertex = _v_n;
+  }
+  else
+  {
+    _V1 = std::make_shared<fem::FunctionSpace>(
+        fem::create_functionspace(forms.space, "traction", _mesh.mesh));
+    _u_vertex = std::make_shared<fem::Function<T>>(_V1);
+    _v_vertex = std::make_shared<fem::Function<T>>(_V1);
+    _u_vertex->name = "displacement";
+    _v_vertex->name = "velocity";
+    // A Lagrange dof at a vertex is the value there: the vertex views are
+    // copies of those dofs.
+    const fem::DofMap& d1 = *_V1->dofmap();
+    const fem::DofMap& d2 = *_V->dofmap();
+    const fem::ElementDofLayout& l1 = d1.element_dof_layout();
+    const fem::ElementDofLayout& l2 = d2.element_dof_layout();
+    _vertex_in_V.assign(d1.index_map->size_local() + d1.index_map->num_ghosts(),
+                        -1);
+    auto cells = _mesh.mesh->topology().index_map(3);
+    const std::int32_t num_cells = cells->size_local() + cells->num_ghosts();
+    for (std::int32_t c = 0; c < num_cells; ++c)
+      for (int v = 0; v < 4; ++v)
+        _vertex_in_V[d1.cell_dofs(c)[l1.entity_dofs(0, v)[0]]] =
+            d2.cell_dofs(c)[l2.entity_dofs(0, v)[0]];
+  }
+  _traction = std::make_shared<fem::Function<T>>(_V1);
+  _nodal_force = std::make_shared<fem::Function<T>>(_V1);
+  _nodal_load = _parameters.displacement_degree == 1
+                    ? _nodal_force
+                    : std::make_shared<fem::Function<T>>(_V);
+}
+
+void Hyperelasticity::update_vertex_fields()
+{
+  if (_vertex_in_V.empty())
+    return;
+  for (auto [from, to] : {std::pair{_u, _u_vertex}, std::pair{_v_n, _v_vertex}})
+  {
+    std::span<const T> a = from->x()->array();
+    std::span<T> b = to->x()->mutable_array();
+    for (std::size_t i = 0; i < _vertex_in_V.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        b[3 * i + k] = a[3 * _vertex_in_V[i] + k];
+  }
+}
+
+void Hyperelasticity::update_nodal_load()
+{
+  if (!_load_transfer)
+    return; // P1: the nodal forces are the load
+  _load_transfer->apply(*_nodal_force, *_nodal_load);
 }
 
 void Hyperelasticity::set_material()
@@ -191,12 +267,16 @@ void Hyperelasticity::make_forms()
                 {"pressure_scale", _pressure_scale}};
   const std::map<fem::IntegralType, const dolfinx::mesh::MeshTags<int>*>
       subdomains{{fem::IntegralType::exterior_facet, _mesh.facet_tags.get()}};
+  const WallForms forms = wall_forms(_parameters.displacement_degree);
   _residual = std::make_shared<fem::Form<T>>(fem::create_form<T>(
-      *form_solid_residual, {_W}, coefficients, constants, subdomains));
+      *forms.residual, {_W}, coefficients, constants, subdomains));
   _jacobian = std::make_shared<fem::Form<T>>(fem::create_form<T>(
-      *form_solid_jacobian, {_W, _W}, coefficients, constants, subdomains));
-  _det_F = std::make_shared<fem::Expression<T>>(fem::create_expression<T>(
-      *expression_solid_detF, {{"w", _w}}, {}, _mesh.mesh));
+      *forms.jacobian, {_W, _W}, coefficients, constants, subdomains));
+  _det_F = std::make_shared<fem::Expression<T>>(
+      fem::create_expression<T>(*forms.det_F, {{"w", _w}}, {}, _mesh.mesh));
+  if (_parameters.displacement_degree == 2)
+    _load_transfer =
+        std::make_unique<InterfaceLoadTransfer>(_V1, _V, *_mesh.facet_tags);
 }
 
 void Hyperelasticity::make_linear_solver()
@@ -317,7 +397,8 @@ double Hyperelasticity::min_det_F() const
       _mesh.mesh->topology().index_map(3)->size_local();
   std::vector<std::int32_t> cells(num_cells);
   std::iota(cells.begin(), cells.end(), 0);
-  xt::xtensor<T, 2> values({cells.size(), 1});
+  // det F at every evaluation point of the expression (one for P1).
+  xt::xtensor<T, 2> values({cells.size(), _det_F->X().second[0]});
   _det_F->eval(std::span<const std::int32_t>(cells), values);
   double local = values.size() ? xt::amin(values)() : 1.0;
   // NaN (log of a negative J upstream) counts as inverted.
@@ -343,7 +424,7 @@ void Hyperelasticity::assemble_residual()
   fem::assemble_vector<T>(b, *_residual);
   _b->scatter_rev(std::plus<T>());
   const double factor = _load_factor->value[0];
-  std::span<const T> f = _nodal_force->x()->array();
+  std::span<const T> f = _nodal_load->x()->array();
   const std::int32_t num_owned =
       _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
   for (std::int32_t i = 0; i < num_owned; ++i)
@@ -377,6 +458,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
   NewtonReport report;
 
   auto start = clock::now();
+  update_nodal_load();
   impose_bc_values();
   const double det0 = min_det_F();
   if (!(det0 > 0))
@@ -530,6 +612,7 @@ void Hyperelasticity::extract_fields()
   const double scale = _pressure_scale->value[0];
   for (std::size_t i = 0; i < p.size(); ++i)
     p[i] = scale * w[_p_dofs_in_W[i]];
+  update_vertex_fields();
 }
 
 NewtonReport Hyperelasticity::solve_static(double load_factor)
@@ -545,6 +628,7 @@ NewtonReport Hyperelasticity::solve_static(double load_factor)
   for (auto& f : {_v_n, _v_nm1})
     std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
               0.0);
+  update_vertex_fields();
   _dt_previous = 0;
   return report;
 }
@@ -607,6 +691,7 @@ void Hyperelasticity::advance()
     v_nm1[i] = v_n[i];
     v_n[i] = v;
   }
+  update_vertex_fields();
   _dt_previous = dt;
   _pending_dt = 0;
   _pending_residual0 = 0;

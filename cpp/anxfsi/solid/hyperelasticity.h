@@ -3,6 +3,7 @@
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/solid/interface_load.h"
 #include "anxfsi/solid/solid_parameters.h"
 #include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/DirichletBC.h>
@@ -43,12 +44,15 @@ struct NewtonReport
 };
 
 /// Finite-strain wall: Psi = U(J) + W(Cbar) (Simo-Taylor + neo-Hookean),
-/// total Lagrangian, mixed P1 displacement / P1 pressure with residual-based
-/// pressure stabilisation, BDF1/BDF2 inertia. Loads act on Γ_FSI
-/// (tags::fsi): a follower pressure, an interface traction (a P1 vector
-/// Function, force per current area) and a nodal force vector (the
-/// assembled fluid reaction). Displacements are measured from the mesh as
-/// given (the unloaded reference configuration); the state starts at rest.
+/// total Lagrangian, mixed displacement / P1 pressure, BDF1/BDF2 inertia:
+/// P1-P1 with residual-based pressure stabilisation, or P2-P1 Taylor-Hood
+/// (SolidParameters::displacement_degree), on affine tetrahedra. Loads act
+/// on Γ_FSI (tags::fsi): a follower pressure, an interface traction (force
+/// per current area) and nodal forces at the mesh vertices (the assembled
+/// fluid reaction); both are P1 vertex fields at every degree, since the
+/// fluid they come from is P1 (vertex_space()). Displacements are measured
+/// from the mesh as given (the unloaded reference configuration); the
+/// state starts at rest.
 ///
 /// The residual is R(u, p) = F_int + M a - f_ext; Newton solves
 /// J dw = R and updates w -= lambda dw, halving lambda until |R| decreases
@@ -85,16 +89,18 @@ public:
   void set_pressure(double pressure);
 
   /// Interface traction on Γ_FSI [Pa = N per m^2 of *current* area], a P1
-  /// vector field on displacement_space(); zero until the caller fills it.
+  /// vector field on vertex_space(); zero until the caller fills it.
   /// The caller must keep its ghost values up to date (scatter_fwd).
   std::shared_ptr<dolfinx::fem::Function<T>> interface_traction()
   {
     return _traction;
   }
 
-  /// Nodal forces on the solid [N per node and component], e.g. the
-  /// assembled fluid reaction, in displacement_space() layout; added to
-  /// f_ext. Only owned entries are read. Zero until the caller fills it.
+  /// Nodal forces on the solid [N per vertex and component], e.g. the
+  /// assembled fluid reaction, in vertex_space() layout; added to f_ext
+  /// as they are (P1) or through InterfaceLoadTransfer (P2, which conserves
+  /// their sum). Only owned entries are read. Zero until the caller fills
+  /// it.
   std::shared_ptr<dolfinx::fem::Function<T>> nodal_force()
   {
     return _nodal_force;
@@ -118,8 +124,8 @@ public:
   NewtonReport solve_step(double t, double dt);
   void advance();
 
-  /// Displacement u [m] (collapsed P1 vector Function, updated by each
-  /// solve).
+  /// Displacement u [m] in displacement_space() (collapsed P1 or P2
+  /// vector Function, updated by each solve).
   std::shared_ptr<const dolfinx::fem::Function<T>> displacement() const
   {
     return _u;
@@ -128,6 +134,18 @@ public:
   std::shared_ptr<const dolfinx::fem::Function<T>> velocity() const
   {
     return _v_n;
+  }
+  /// The displacement and the velocity at the mesh vertices, as P1 fields
+  /// of vertex_space(): what the P1 fluid and the mesh motion see, and what
+  /// XDMF files show (the same Functions as displacement() and velocity()
+  /// for P1).
+  std::shared_ptr<const dolfinx::fem::Function<T>> vertex_displacement() const
+  {
+    return _u_vertex;
+  }
+  std::shared_ptr<const dolfinx::fem::Function<T>> vertex_velocity() const
+  {
+    return _v_vertex;
   }
   /// Pressure p = U'(J) [Pa] (collapsed P1 Function).
   std::shared_ptr<const dolfinx::fem::Function<T>> pressure_field() const
@@ -138,6 +156,13 @@ public:
   {
     return _V;
   }
+  /// P1 vector space of the vertex fields (displacement_space() for P1).
+  std::shared_ptr<const dolfinx::fem::FunctionSpace> vertex_space() const
+  {
+    return _V1;
+  }
+  /// Polynomial degree of the displacement (1 or 2).
+  int displacement_degree() const { return _parameters.displacement_degree; }
   /// Young's modulus per cell (DG0).
   std::shared_ptr<const dolfinx::fem::Function<T>> youngs_modulus() const
   {
@@ -178,18 +203,26 @@ private:
   void assemble_jacobian();
   void impose_bc_values();
   void extract_fields();
+  void update_vertex_fields();
+  void update_nodal_load();
   double characteristic_cell_size() const;
 
   TaggedMesh _mesh;
   SolidParameters _parameters;
-  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _P, _Q0;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _V1, _P, _Q0;
   std::vector<std::int32_t> _u_dofs_in_W, _p_dofs_in_W;
+  // P2: the block dof of _V at each block dof of _V1 (empty for P1).
+  std::vector<std::int32_t> _vertex_in_V;
 
   std::array<double, 3> _pending_bdf{0, 0, 0}; // BDF weights of solve_step
   double _pending_dt = 0;                      // its dt (0: nothing pending)
   double _pending_residual0 = 0; // |R| of the pending step's first solve
   std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
       _v_nm1, _traction, _nodal_force;
+  // Vertex views and the nodal forces as a load on _V: the same Functions
+  // as _u, _v_n and _nodal_force for P1.
+  std::shared_ptr<dolfinx::fem::Function<T>> _u_vertex, _v_vertex, _nodal_load;
+  std::unique_ptr<InterfaceLoadTransfer> _load_transfer; // P2 only
   std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,
       _inertia, _pressure, _load_factor, _alpha, _pressure_scale;
   std::shared_ptr<dolfinx::fem::Form<T>> _residual, _jacobian;

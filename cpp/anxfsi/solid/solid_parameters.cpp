@@ -45,6 +45,10 @@ void SolidParameters::validate() const
            "Poisson's ratio must lie in (-1, 0.5)");
   if (!(density >= 0) || !std::isfinite(density))
     reject("density", density, "density must be non-negative");
+  if (displacement_degree != 1 && displacement_degree != 2)
+    reject("displacement_degree", displacement_degree,
+           "the displacement degree must be 1 (P1-P1 stabilised) or 2 "
+           "(P2-P1 Taylor-Hood)");
   if (bdf_order != 1 && bdf_order != 2)
     reject("bdf_order", bdf_order, "BDF order must be 1 or 2");
   if (!(stabilisation_alpha > 0))

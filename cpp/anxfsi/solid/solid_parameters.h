@@ -18,10 +18,15 @@ struct SolidParameters
   std::map<std::int32_t, double> youngs_modulus{{tags::artery, 6.9e6},
                                                 {tags::aneurysm, 0.69e6}};
   double poisson_ratio = 0.45; ///< nu, in (-1, 0.5)
-  double density = 1200.0;     ///< reference density rho_s0 [kg/m^3]
-  int bdf_order = 2;           ///< 1 or 2 (the first step is always BDF1)
-  bool quasi_static = false;   ///< drop inertia: step() = solve_static(1)
-  /// Pressure stabilisation: tau = alpha h^2 / (2 mu), h = cell diameter.
+  /// Polynomial degree of the displacement: 1 is P1-P1 with pressure
+  /// stabilisation (the paper's method), 2 is P2-P1 Taylor-Hood (inf-sup
+  /// stable, no stabilisation), on the same affine tetrahedra.
+  int displacement_degree = 1;
+  double density = 1200.0;   ///< reference density rho_s0 [kg/m^3]
+  int bdf_order = 2;         ///< 1 or 2 (the first step is always BDF1)
+  bool quasi_static = false; ///< drop inertia: step() = solve_static(1)
+  /// Pressure stabilisation of P1-P1: tau = alpha h^2 / (2 mu), h = cell
+  /// diameter (unused by P2-P1).
   double stabilisation_alpha = 1.0;
   /// Facet tags (tags::Facet) where the displacement is zero.
   std::vector<std::int32_t> clamped_facets{tags::clamp_inlet,

@@ -65,10 +65,11 @@ std::vector<SolidRunRecord> SolidRun::run()
     std::filesystem::create_directories(out);
   MPI_Barrier(comm);
   std::vector<std::shared_ptr<const dolfinx::fem::Function<double>>> fields;
+  // The wall at its vertices: XDMF shows fields of the mesh's degree.
   if (_settings.write_displacement)
-    fields.push_back(wall.displacement());
+    fields.push_back(wall.vertex_displacement());
   if (_settings.write_velocity)
-    fields.push_back(wall.velocity());
+    fields.push_back(wall.vertex_velocity());
   std::unique_ptr<dolfinx::io::XDMFFile> xdmf;
   auto write_fields = [&](double t)
   {

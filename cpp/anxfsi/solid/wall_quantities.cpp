@@ -2,6 +2,7 @@
 #include "anxfsi/solid/wall_quantities.h"
 #include "anxfsi/core/tags.h"
 #include "solid_functionals.h"
+#include "solid_p2_functionals.h"
 #include <cmath>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/utils.h>
@@ -37,11 +38,22 @@ WallQuantities::WallQuantities(const Hyperelasticity& wall) : _wall(wall)
     return std::make_shared<fem::Form<T>>(fem::create_form<T>(
         *form, {}, used_c, used_k, subdomains, wall.mesh().mesh));
   };
-  _fsi_area = make(form_solid_functionals_fsi_area);
-  _radial = make(form_solid_functionals_fsi_radial_displacement);
-  _lumen_volume = make(form_solid_functionals_lumen_volume);
-  _strain_energy = make(form_solid_functionals_strain_energy);
-  _kinetic_energy = make(form_solid_functionals_kinetic_energy);
+  if (wall.displacement_degree() == 2)
+  {
+    _fsi_area = make(form_solid_p2_functionals_fsi_area);
+    _radial = make(form_solid_p2_functionals_fsi_radial_displacement);
+    _lumen_volume = make(form_solid_p2_functionals_lumen_volume);
+    _strain_energy = make(form_solid_p2_functionals_strain_energy);
+    _kinetic_energy = make(form_solid_p2_functionals_kinetic_energy);
+  }
+  else
+  {
+    _fsi_area = make(form_solid_functionals_fsi_area);
+    _radial = make(form_solid_functionals_fsi_radial_displacement);
+    _lumen_volume = make(form_solid_functionals_lumen_volume);
+    _strain_energy = make(form_solid_functionals_strain_energy);
+    _kinetic_energy = make(form_solid_functionals_kinetic_energy);
+  }
 }
 
 double WallQuantities::assemble(const fem::Form<T>& form) const
@@ -84,10 +96,11 @@ double WallQuantities::fsi_swept_volume(
     if (tags.values()[k] == tags::fsi && tags.indices()[k] < num_owned_facets)
       facets.push_back(tags.indices()[k]);
 
-  // Geometry node -> displacement dof: for P1 both follow the cell's
-  // vertex order.
+  // Geometry node -> vertex displacement dof: both follow the cell's
+  // vertex order. (A P2 wall's facets are swept as straight triangles
+  // through their vertices.)
   const auto& x_dofmap = mesh.geometry().dofmap();
-  const auto& u_dofmap = *_wall.displacement_space()->dofmap();
+  const auto& u_dofmap = *_wall.vertex_space()->dofmap();
   std::vector<std::int32_t> node_dof(mesh.geometry().x().size() / 3, -1);
   for (std::int32_t c = 0; c < x_dofmap.num_nodes(); ++c)
   {
@@ -104,7 +117,7 @@ double WallQuantities::fsi_swept_volume(
   const std::vector<std::int32_t> facet_nodes =
       dolfinx::mesh::entities_to_geometry(mesh, 2, facets, false);
   std::span<const double> x = mesh.geometry().x();
-  std::span<const T> u = _wall.displacement()->x()->array();
+  std::span<const T> u = _wall.vertex_displacement()->x()->array();
   using Vec3 = std::array<double, 3>;
   auto at = [&](std::int32_t node, double s)
   {

@@ -40,7 +40,8 @@ public:
   double fsi_swept_volume(
       const std::function<bool(const std::array<double, 3>&)>& in_region =
           nullptr) const;
-  /// Largest |u| over the mesh nodes [m].
+  /// Largest |u| over the displacement nodes [m] (for P2 the vertices and
+  /// the edge midpoints).
   double max_displacement() const;
 
 private:
