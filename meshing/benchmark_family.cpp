@@ -3,9 +3,11 @@
 #include "anxfsi/core/tags.h"
 #include "meshing/domes.h"
 #include "meshing/layered_mesh.h"
+#include <algorithm>
 #include <cmath>
 #include <gmsh.h>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 namespace anxfsi::meshing
@@ -151,7 +153,7 @@ TetMesh tube(const TubeGeometry& geometry, const MeshSizes& sizes,
        tags::outlet,
        tags::clamp_outlet}};
   return layered_mesh(wall, spec, planes,
-                      [](const Point&, bool solid)
+                      [](const Point&, bool solid, std::int32_t)
                       { return solid ? tags::artery : tags::fluid; });
 }
 
@@ -235,16 +237,85 @@ int build_lumen(const AneurysmGeometry& g)
   return volume;
 }
 
+// Split the lumen `volume` of the current model along its intersection with
+// the torus of tube radius `distance` about the centreline circle (see
+// WeakRegionRule::conforming). The lumen becomes two or more volumes that
+// share the torus faces inside it; the curves where these meet the lumen
+// wall are edges of the wall faces on both sides, so the surface mesh
+// follows them. Returns the lumen wall faces (not on the cut plane y = 0,
+// not between two lumen volumes), and in `aneurysm` whether each lies
+// outside the torus.
+std::vector<int> split_lumen(const AneurysmGeometry& g, int volume,
+                             double distance, std::vector<int>& aneurysm)
+{
+  if (!(distance > g.lumen_radius))
+    throw std::runtime_error("aneurysm: the weak region distance (" +
+                             std::to_string(distance) +
+                             " mm) must exceed the lumen radius");
+  const int torus =
+      gmsh::model::occ::addTorus(0, 0, 0, g.torus_radius, distance);
+  gmsh::vectorpair pieces;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::fragment({{3, volume}}, {{3, torus}}, pieces, map);
+  gmsh::model::occ::synchronize();
+  // map[0]: the pieces of the lumen, map[1]: those of the torus.
+  std::set<int> lumen, inside;
+  for (auto [d, v] : map[0])
+    lumen.insert(v);
+  for (auto [d, v] : map[1])
+    inside.insert(v);
+  gmsh::vectorpair outside_lumen;
+  for (int v : inside)
+    if (!lumen.count(v))
+      outside_lumen.push_back({3, v});
+  gmsh::model::occ::remove(outside_lumen, true);
+  gmsh::model::occ::synchronize();
+  // Each face of a lumen volume, with the lumen volumes it bounds.
+  std::map<int, std::vector<int>> volumes_of_face;
+  for (int v : lumen)
+  {
+    std::vector<int> up, down;
+    gmsh::model::getAdjacencies(3, v, up, down);
+    for (int f : down)
+      volumes_of_face[f].push_back(v);
+  }
+  std::vector<int> wall;
+  aneurysm.clear();
+  for (auto& [f, volumes] : volumes_of_face)
+  {
+    if (volumes.size() != 1 || in_plane(f, 1, 0, 1e-6))
+      continue;
+    wall.push_back(f);
+    aneurysm.push_back(inside.count(volumes[0]) ? 0 : 1);
+  }
+  if (std::find(aneurysm.begin(), aneurysm.end(), 1) == aneurysm.end() ||
+      std::find(aneurysm.begin(), aneurysm.end(), 0) == aneurysm.end())
+    throw std::runtime_error("aneurysm: the torus of tube radius " +
+                             std::to_string(distance) +
+                             " mm does not split the lumen wall");
+  return wall;
+}
+
 TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
                  const GmshOptions& options)
 {
   const LayerSpec spec = layer_spec(sizes, g.wall);
   GmshSession session(options);
   const bool stl_dome = !g.dome_stl.empty();
-  build_lumen(g);
+  const bool conforming = g.weak_region == WeakRegionRule::conforming;
+  if (stl_dome && conforming)
+    throw std::runtime_error(
+        "aneurysm: the conforming weak region needs the sphere dome (STL"
+        " domes are remeshed triangulations): use the centroid rule");
+  const int lumen = build_lumen(g);
+  std::vector<int> wall_faces, face_patch;
+  if (conforming)
+    wall_faces = split_lumen(g, lumen, g.weak_region_distance, face_patch);
+  else
+    wall_faces = wall_surfaces(1, {0});
   set_surface_size(sizes.core_size);
   gmsh::model::mesh::generate(2);
-  LumenSurface wall = lumen_surface_from_model(wall_surfaces(1, {0}));
+  LumenSurface wall = lumen_surface_from_model(wall_faces, face_patch);
   gmsh::model::remove();
   // OpenCASCADE numbers the faces of a fused faceted dome differently from
   // run to run (not those of the sphere). The extrusion below depends on
@@ -285,9 +356,11 @@ TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
   const double sac_distance =
       g.sac_distance >= 0 ? g.sac_distance : g.lumen_radius;
   return layered_mesh(wall, spec, planes,
-                      [&](const Point& c, bool solid)
+                      [&](const Point& c, bool solid, std::int32_t patch)
                       {
                         const double d = centreline_distance(g, c.data());
+                        if (solid && conforming)
+                          return patch == 1 ? tags::aneurysm : tags::artery;
                         if (solid)
                           return d > wall_distance ? tags::aneurysm
                                                    : tags::artery;
@@ -310,6 +383,20 @@ CadMeasures aneurysm_cad_measures(const AneurysmGeometry& geometry,
       double area = 0;
       gmsh::model::occ::getMass(2, s, area);
       m.wall_area += area;
+    }
+    if (geometry.weak_region == WeakRegionRule::conforming &&
+        geometry.dome_stl.empty())
+    {
+      std::vector<int> patch;
+      const std::vector<int> faces =
+          split_lumen(geometry, lumen, geometry.weak_region_distance, patch);
+      for (std::size_t i = 0; i < faces.size(); ++i)
+      {
+        double area = 0;
+        gmsh::model::occ::getMass(2, faces[i], area);
+        if (patch[i] == 1)
+          m.aneurysm_wall_area += area;
+      }
     }
     return m;
   }

@@ -43,6 +43,21 @@ MeshSizes fluid_tube_sizes(double h);
 std::vector<std::string> aneurysm_levels();
 std::vector<std::string> tube_levels();
 
+/// How the wall is divided into artery and aneurysm (the weak region).
+enum class WeakRegionRule
+{
+  /// The lumen surface is split along the curve where it crosses the torus
+  /// of tube radius `weak_region_distance` about the centreline circle;
+  /// gmsh meshes that curve as mesh edges, and each wall cell takes the
+  /// side of the lumen triangle it is extruded from. The boundary is the
+  /// same surface at every mesh level.
+  conforming,
+  /// Per cell by its centroid's distance from the centreline circle
+  /// (`aneurysm_wall_distance`): the benchmark's default rule, jagged and
+  /// moving with the mesh.
+  centroid,
+};
+
 /// The idealised aneurysm (benchmark geometry R), lengths in mm. The lumen
 /// is half a torus (y >= 0, centreline circle of radius `torus_radius` in
 /// the x-y plane) fused with a sphere (the dome) centred at (0,
@@ -67,8 +82,21 @@ struct AneurysmGeometry
   /// so that the union has a single neck. The fillet is attempted and
   /// skipped if OpenCASCADE refuses it on the faceted neck.
   std::string dome_stl;
-  /// Solid cells whose centroid is farther than this from the torus
-  /// centreline circle are tagged aneurysm (< 0: lumen_radius + wall).
+  /// The weak-region rule. STL domes support only the centroid rule (their
+  /// lumen is a remeshed and smoothed triangulation, not an OCC surface).
+  WeakRegionRule weak_region = WeakRegionRule::conforming;
+  /// Conforming rule: the lumen is split where its distance from the
+  /// centreline circle is this (mm; the curve lies on the neck fillet).
+  /// The default 1.515 mm reproduces the centroid rule's region: it gives
+  /// the same aneurysm wall volume as the centroid rule at the medium and
+  /// fine levels (to 0.1 %). A purely geometric estimate agrees: the lumen
+  /// points whose mid-wall point (half a wall out along the normal) lies
+  /// at lumen_radius + wall = 1.6 mm from the circle are 1.527-1.532 mm
+  /// from it all along the neck.
+  double weak_region_distance = 1.515;
+  /// Centroid rule: solid cells whose centroid is farther than this from
+  /// the torus centreline circle are tagged aneurysm (< 0: lumen_radius +
+  /// wall).
   double aneurysm_wall_distance = -1;
   /// Fluid cells whose centroid is farther than this from the centreline
   /// circle are tagged sac (< 0: lumen_radius).
@@ -92,6 +120,10 @@ struct CadMeasures
 {
   double lumen_volume = 0; ///< mm^3
   double wall_area = 0;    ///< lumen wall (Γ_FSI) area, mm^2
+  /// Conforming weak region: area of the lumen wall's aneurysm patch
+  /// (farther than weak_region_distance from the centreline), mm^2; 0 for
+  /// the centroid rule.
+  double aneurysm_wall_area = 0;
 };
 
 /// Measure the lumen of `geometry` as OpenCASCADE builds it (no mesh).

@@ -90,12 +90,16 @@ std::vector<double> geometric_layers(double first, double total, double growth)
   return heights;
 }
 
-LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags)
+LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags,
+                                      const std::vector<int>& patches)
 {
+  if (!patches.empty() && patches.size() != surface_tags.size())
+    throw std::runtime_error("lumen_surface_from_model: one patch per surface");
   LumenSurface wall;
   std::unordered_map<std::size_t, std::int64_t> index;
-  for (int s : surface_tags)
+  for (std::size_t i_surface = 0; i_surface < surface_tags.size(); ++i_surface)
   {
+    const int s = surface_tags[i_surface];
     std::vector<std::size_t> node_tags;
     std::vector<double> coords, parametric;
     gmsh::model::mesh::getNodes(node_tags, coords, parametric, 2, s, true,
@@ -110,6 +114,9 @@ LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags)
     gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, s);
     for (std::size_t t : element_nodes)
       wall.triangles.push_back(index.at(t));
+    if (!patches.empty())
+      wall.patch.insert(wall.patch.end(), element_nodes.size() / 3,
+                        patches[i_surface]);
   }
   return wall;
 }
@@ -134,21 +141,28 @@ void canonical_order(LumenSurface& surface)
     new_index[order[i]] = i;
     std::copy_n(surface.x.begin() + 3 * order[i], 3, x.begin() + 3 * i);
   }
-  std::vector<std::array<std::int64_t, 3>> triangles(surface.triangles.size() /
+  // Each triangle with its patch as a fourth entry (0 without patches).
+  std::vector<std::array<std::int64_t, 4>> triangles(surface.triangles.size() /
                                                      3);
   for (std::size_t t = 0; t < triangles.size(); ++t)
   {
     auto& tri = triangles[t];
     for (int k = 0; k < 3; ++k)
       tri[k] = new_index[surface.triangles[3 * t + k]];
-    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()),
-                tri.end());
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.begin() + 3),
+                tri.begin() + 3);
+    tri[3] = surface.patch.empty() ? 0 : surface.patch[t];
   }
   std::sort(triangles.begin(), triangles.end());
   surface.x = std::move(x);
   surface.triangles.clear();
-  for (auto& tri : triangles)
-    surface.triangles.insert(surface.triangles.end(), tri.begin(), tri.end());
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    surface.triangles.insert(surface.triangles.end(), triangles[t].begin(),
+                             triangles[t].begin() + 3);
+    if (!surface.patch.empty())
+      surface.patch[t] = static_cast<std::int32_t>(triangles[t][3]);
+  }
 }
 
 void orient_outward(LumenSurface& wall, const Point& cut_axis)
@@ -254,6 +268,126 @@ void add_discrete_surface(const LumenSurface& surface)
   for (auto& v : nodes)
     ++v;
   gmsh::model::mesh::addElementsByType(1, 2, {}, nodes);
+}
+
+} // namespace
+
+namespace
+{
+// The patch of each wall cell of `mesh` (-1 for the others): that of the
+// lumen triangle whose prism column holds it. gmsh's boundary-layer
+// extrusion puts the layer-k node above lumen node v at x_v + h_k n_v with
+// a unit normal n_v, so the column of a wall node is the lumen node at a
+// layer height from it to rounding, along a direction close to the
+// surface normal there (which rules out coincidences); and every cell of a
+// split prism has nodes in all three columns of its triangle. Both are
+// checked: a wall cell whose columns are not a lumen triangle throws.
+// `lumen_node[i]` is the mesh node of wall node i.
+std::vector<std::int32_t>
+wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
+                  const TetMesh& mesh, const std::vector<char>& solid,
+                  const std::vector<std::int64_t>& lumen_node)
+{
+  const std::size_t num_lumen = wall.x.size() / 3;
+  const std::size_t num_triangles = wall.triangles.size() / 3;
+  const double thickness = heights.back();
+  // Unit (area-weighted) vertex normals of the lumen, up to sign.
+  std::vector<Point> normal(num_lumen, Point{0, 0, 0});
+  std::map<std::array<std::int64_t, 3>, std::int32_t> triangle_patch;
+  for (std::size_t t = 0; t < num_triangles; ++t)
+  {
+    const std::int64_t* v = &wall.triangles[3 * t];
+    const Point p0 = node(wall.x, v[0]);
+    const Point n =
+        cross(sub(node(wall.x, v[1]), p0), sub(node(wall.x, v[2]), p0));
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        normal[v[k]][j] += n[j];
+    std::array<std::int64_t, 3> key{v[0], v[1], v[2]};
+    std::sort(key.begin(), key.end());
+    triangle_patch[key] = wall.patch[t];
+  }
+  for (Point& n : normal)
+  {
+    const double l = std::sqrt(dot(n, n));
+    for (double& c : n)
+      c /= l;
+  }
+  // Lumen nodes bucketed on a grid of the wall thickness.
+  auto cell_of = [&](const Point& p)
+  {
+    std::array<std::int64_t, 3> c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::int64_t>(std::floor(p[k] / thickness));
+    return c;
+  };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::int64_t>> grid;
+  for (std::size_t i = 0; i < num_lumen; ++i)
+    grid[cell_of(node(wall.x, i))].push_back(i);
+
+  std::vector<std::int64_t> column(mesh.num_nodes(), -1);
+  for (std::size_t i = 0; i < num_lumen; ++i)
+    column[lumen_node[i]] = i;
+  // A loose tolerance against rounding (gmsh works in double precision on
+  // coordinates of order 10 mm), far below any real height difference.
+  const double tolerance = 1e-9 * (1 + thickness);
+  auto find_column = [&](std::int64_t m)
+  {
+    const Point y = node(mesh.x, m);
+    const auto c = cell_of(y);
+    std::int64_t best = -1;
+    double best_residual = tolerance;
+    for (std::int64_t i = -1; i <= 1; ++i)
+      for (std::int64_t j = -1; j <= 1; ++j)
+        for (std::int64_t k = -1; k <= 1; ++k)
+        {
+          auto it = grid.find({c[0] + i, c[1] + j, c[2] + k});
+          if (it == grid.end())
+            continue;
+          for (std::int64_t v : it->second)
+          {
+            const Point d = sub(y, node(wall.x, v));
+            const double r = std::sqrt(dot(d, d));
+            if (std::abs(dot(d, normal[v])) < 0.5 * r)
+              continue;
+            for (double h : heights)
+              if (std::abs(r - h) < best_residual)
+              {
+                best_residual = std::abs(r - h);
+                best = v;
+              }
+          }
+        }
+    if (best < 0)
+      throw std::runtime_error("layered_mesh: wall node " + std::to_string(m) +
+                               " is above no lumen node");
+    return best;
+  };
+
+  std::vector<std::int32_t> patch(mesh.num_cells(), -1);
+  for (std::int64_t c = 0; c < mesh.num_cells(); ++c)
+  {
+    if (!solid[c])
+      continue;
+    std::array<std::int64_t, 4> cols;
+    for (int j = 0; j < 4; ++j)
+    {
+      const std::int64_t m = mesh.cells[4 * c + j];
+      if (column[m] < 0)
+        column[m] = find_column(m);
+      cols[j] = column[m];
+    }
+    std::sort(cols.begin(), cols.end());
+    auto last = std::unique(cols.begin(), cols.end());
+    auto it = last - cols.begin() == 3
+                  ? triangle_patch.find({cols[0], cols[1], cols[2]})
+                  : triangle_patch.end();
+    if (it == triangle_patch.end())
+      throw std::runtime_error("layered_mesh: wall cell " + std::to_string(c) +
+                               " is in no prism column of the lumen");
+    patch[c] = it->second;
+  }
+  return patch;
 }
 } // namespace
 
@@ -368,6 +502,7 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   gmsh::model::add("anxfsi_layered");
   // The wall as a discrete surface; classifySurfaces exports it to the
   // built-in kernel, which is where extrudeBoundaryLayer works.
+  const bool patched = !wall.patch.empty();
   add_discrete_surface(wall);
   gmsh::model::mesh::classifySurfaces(M_PI, true, false, M_PI, true);
   gmsh::option::setNumber("Geometry.ExtrudeReturnLateralEntities", 0);
@@ -467,6 +602,23 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   for (auto [d, v] : fluid_out)
     if (d == 3)
       add_volume(v, false);
+  // Patches of the wall cells, from the unprojected nodes. gmsh renumbers
+  // the lumen nodes but keeps their coordinates bit for bit.
+  std::vector<std::int32_t> cell_patch;
+  if (patched)
+  {
+    std::map<Point, std::int64_t> lumen_index;
+    for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
+      lumen_index[node(wall.x, i)] = i;
+    std::vector<std::int64_t> lumen_node(wall.x.size() / 3, -1);
+    for (std::int64_t m = 0; m < mesh.num_nodes(); ++m)
+      if (auto it = lumen_index.find(node(mesh.x, m)); it != lumen_index.end())
+        lumen_node[it->second] = m;
+    if (std::find(lumen_node.begin(), lumen_node.end(), -1) != lumen_node.end())
+      throw std::runtime_error("layered_mesh: gmsh moved lumen nodes");
+    cell_patch =
+        wall_cell_patches(wall, layers.wall_heights, mesh, solid, lumen_node);
+  }
 
   // The core: its boundary triangles, with the nodes numbered in order of
   // first use, and TetGen's fill.
@@ -619,7 +771,8 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 3; ++k)
         centroid[k] += 0.25 * mesh.x[3 * mesh.cells[4 * c + j] + k];
-    mesh.cell_tags[c] = tag_cell(centroid, solid[c]);
+    mesh.cell_tags[c] =
+        tag_cell(centroid, solid[c], cell_patch.empty() ? -1 : cell_patch[c]);
   }
   auto add_facet = [&](const Face& f, std::int32_t tag)
   {

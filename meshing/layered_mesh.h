@@ -19,6 +19,10 @@ struct LumenSurface
 {
   std::vector<double> x;               ///< 3 coordinates per node
   std::vector<std::int64_t> triangles; ///< 3 node indices per triangle
+  /// Optional patch number (0, 1, ...) of each triangle, e.g. artery and
+  /// aneurysm; patches meet along mesh edges. Empty: one patch. The wall
+  /// cells extruded from a triangle inherit its patch (CellTagger).
+  std::vector<std::int32_t> patch;
 };
 
 /// A plane section of the vessel: a disc of the lumen (tagged `fluid_tag`)
@@ -43,9 +47,11 @@ struct LayerSpec
   double core_size = 0;
 };
 
-/// Tag of a cell from its centroid and whether it is a wall (solid) cell.
-using CellTagger =
-    std::function<std::int32_t(const Point& centroid, bool solid)>;
+/// Tag of a cell from its centroid, whether it is a wall (solid) cell and,
+/// for a wall cell of a surface with patches, the patch of the lumen
+/// triangle it was extruded from (-1 otherwise).
+using CellTagger = std::function<std::int32_t(const Point& centroid, bool solid,
+                                              std::int32_t patch)>;
 
 /// Cumulative heights of `n` equal layers of total thickness `total`.
 std::vector<double> equal_layers(double total, int n);
@@ -57,15 +63,19 @@ std::vector<double> equal_layers(double total, int n);
 std::vector<double> geometric_layers(double first, double total, double growth);
 
 /// Collect the triangles of surfaces `surface_tags` of the current gmsh
-/// model (already meshed in 2D), with shared nodes merged.
-LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags);
+/// model (already meshed in 2D), with shared nodes merged. If `patches` is
+/// not empty, it gives the patch of each surface (same length as
+/// `surface_tags`) and the result carries it per triangle.
+LumenSurface lumen_surface_from_model(const std::vector<int>& surface_tags,
+                                      const std::vector<int>& patches = {});
 
 /// Renumber the nodes of `surface` in lexicographic order of their
 /// coordinates and its triangles in order of their nodes (each rotated to
 /// start at its smallest node, so orientations are kept); -0 becomes +0.
 /// The result depends only on the set of triangles, not on their order:
 /// OpenCASCADE numbers the faces of a boolean result in an order that can
-/// change from run to run, and with them gmsh's surface nodes.
+/// change from run to run, and with them gmsh's surface nodes. Patches
+/// follow their triangles.
 /// @throws std::runtime_error if two nodes have the same coordinates
 void canonical_order(LumenSurface& surface);
 
@@ -100,7 +110,10 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis);
 /// projected onto them exactly (vertex normals at the rims are not exactly
 /// in-plane). Triangles are tagged: sections by `planes`, lumen wall fsi
 /// (fluid/solid interface, or fluid boundary without a wall), outer wall
-/// exterior. Needs an initialised gmsh; leaves a model named
+/// exterior. If `wall` has patches, each is its own gmsh surface and the
+/// extruded wall cells know their patch (exactly, not by position): the
+/// patch boundary is a ruled surface through the wall along the extrusion.
+/// Needs an initialised gmsh; leaves a model named
 /// "anxfsi_layered" as the current one.
 /// @throws std::runtime_error if gmsh creates non-tetrahedral cells or the
 /// projection onto the planes inverts a cell.

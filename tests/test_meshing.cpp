@@ -363,7 +363,8 @@ TEST(Meshing, AneurysmCoarseMatchesAnalyticShape)
     }
   }
 
-  // Sac and aneurysm-wall rule: distance of the centroid to the centreline.
+  // Sac rule: distance of the centroid to the centreline (the wall's
+  // weak-region rules are tested in test_weak_region).
   for (std::int64_t c = 0; c < m.num_cells(); ++c)
   {
     double p[3] = {0, 0, 0};
@@ -373,9 +374,9 @@ TEST(Meshing, AneurysmCoarseMatchesAnalyticShape)
     const double d = centreline_distance(g, p);
     const auto t = m.cell_tags[c];
     if (tags::is_fluid_cell(t))
+    {
       ASSERT_EQ(t, d > rt ? tags::sac : tags::fluid) << "cell " << c;
-    else
-      ASSERT_EQ(t, d > rt + e ? tags::aneurysm : tags::artery) << "cell " << c;
+    }
   }
   // The sac is the sphere's part outside the tube, less its wall layer.
   std::cout << "  sac volume " << tag_volume(s, tags::sac)
@@ -557,11 +558,13 @@ TEST(Meshing, StlDomeSubstitution)
   open.triangles.resize(open.triangles.size() - 3);
   write_stl(open, dir / "open.stl");
   AneurysmGeometry bad;
+  bad.weak_region = WeakRegionRule::centroid; // the rule of STL domes
   bad.dome_stl = (dir / "open.stl").string();
   EXPECT_THROW(mesh_aneurysm(bad, aneurysm_sizes("coarse")),
                std::runtime_error);
 
   AneurysmGeometry g;
+  g.weak_region = WeakRegionRule::centroid;
   g.dome_stl = (shipped / "ellipsoid.stl").string();
   const TetMesh m = mesh_aneurysm(g, aneurysm_sizes("coarse"));
   const MeshStatistics s = mesh_statistics(m);
