@@ -76,6 +76,8 @@ add_test(NAME cli_negative_modulus COMMAND ${expect} 2
          ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/negative_modulus.toml --dry-run)
 add_test(NAME cli_bad_override COMMAND ${expect} 2 "--set: time.dt: must be > 0|time.dt: must be > 0"
          ${cli} run ${cases}/R2.toml --dry-run --set time.dt=-1)
+add_test(NAME cli_bad_weak_region COMMAND ${expect} 2 "mesh.weak_region: .jagged. is not one of"
+         ${cli} run ${cases}/R2.toml --dry-run --set mesh.weak_region=jagged)
 add_test(NAME cli_garbage_msh COMMAND ${expect} 2 "garbage.msh: gmsh cannot read it"
          ${cli} info ${CMAKE_CURRENT_SOURCE_DIR}/data/garbage.msh)
 add_test(NAME cli_missing_domain COMMAND ${expect} 2 "nowhere.xdmf does not exist"
@@ -87,8 +89,13 @@ set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
 # Two processes generate bit-identical meshes (restarts, stored values).
 add_test(NAME cli_mesh_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
          ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible --family tube --level tiny)
+# The aneurysm with its conforming weak region (lumen split by OCC).
+add_test(NAME cli_mesh_reproducible_aneurysm
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
+         ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible_aneurysm --level coarse)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
-  cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
+  cli_bad_override cli_bad_weak_region cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
+  cli_mesh_reproducible_aneurysm
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Output folders that cannot take the results are refused before any mesh

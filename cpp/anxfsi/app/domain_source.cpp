@@ -38,6 +38,8 @@ std::string cache_key(const config::MeshSection& m)
   std::ostringstream s;
   s << std::setprecision(17) << generator_version << "|" << m.family << "|"
     << m.level << "|" << m.dome << "|";
+  if (m.family == "aneurysm")
+    s << "weak_region=" << m.weak_region << "|";
   for (auto& [k, v] : m.geometry)
     s << k << "=" << v << ";";
   s << "|";
@@ -116,6 +118,10 @@ DomainMeshes generate_domain(const config::MeshSection& m)
       set("neck_fillet", g.neck_fillet);
       set("aneurysm_wall_distance", g.aneurysm_wall_distance);
       set("sac_distance", g.sac_distance);
+      set("weak_region_distance", g.weak_region_distance);
+      g.weak_region = m.weak_region == "centroid"
+                          ? meshing::WeakRegionRule::centroid
+                          : meshing::WeakRegionRule::conforming;
       if (!m.dome.empty())
       {
         g.dome_stl = m.dome;
@@ -142,6 +148,8 @@ DomainMeshes generate_domain(const config::MeshSection& m)
     meta["solid_layers"] = std::to_string(sizes.solid_layers);
     if (!m.dome.empty())
       meta["dome"] = m.dome;
+    if (m.family == "aneurysm")
+      meta["weak_region"] = m.weak_region;
   }
   DomainMeshes domain = split_fluid_solid(whole);
   meta["length_unit"] = m.length_unit;

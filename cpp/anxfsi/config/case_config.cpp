@@ -16,8 +16,9 @@ const std::vector<std::string> aneurysm_levels{"coarse", "medium", "fine",
                                                "paper"};
 const std::vector<std::string> tube_levels{"tiny", "C", "M", "F"};
 const std::vector<std::string> aneurysm_geometry{
-    "torus_radius",  "lumen_radius", "wall_thickness",         "sphere_radius",
-    "sphere_height", "neck_fillet",  "aneurysm_wall_distance", "sac_distance"};
+    "torus_radius",           "lumen_radius",  "wall_thickness",
+    "sphere_radius",          "sphere_height", "neck_fillet",
+    "aneurysm_wall_distance", "sac_distance",  "weak_region_distance"};
 const std::vector<std::string> tube_geometry{"radius", "length",
                                              "wall_thickness"};
 const std::vector<std::string> size_keys{
@@ -220,6 +221,23 @@ MeshSection read_mesh(TableReader r, const fs::path& base)
                              m.dome + "\"");
         m.dome = p.string();
       }
+      // STL domes are remeshed triangulations, not OCC surfaces that can be
+      // split along a curve: they keep the per-cell centroid rule.
+      m.weak_region =
+          r.choice("weak_region", m.dome.empty() ? "conforming" : "centroid",
+                   {"conforming", "centroid"});
+      if (!m.dome.empty() && m.weak_region == "conforming")
+        r.fail("weak_region", "\"conforming\" needs the sphere dome; domes"
+                              " use \"centroid\"");
+      const double lumen_radius = m.geometry.count("lumen_radius")
+                                      ? m.geometry.at("lumen_radius")
+                                      : 1.4;
+      if (m.geometry.count("weak_region_distance") &&
+          !(m.geometry.at("weak_region_distance") > lumen_radius))
+        r.table("geometry")
+            .fail("weak_region_distance", "must exceed the lumen radius (" +
+                                              std::to_string(lumen_radius) +
+                                              ")");
     }
   }
   m.length_unit = r.choice("length_unit", "mm", {"m", "cm", "mm"});

@@ -28,6 +28,10 @@ struct MeshSection
   /// Dome substituted for the sphere: "" (sphere), a synthetic dome name
   /// ("ellipsoid", "tilted", "bleb") or the path of a closed STL surface.
   std::string dome;
+  /// Aneurysm family: how the wall is split into artery and aneurysm,
+  /// "conforming" (a curve on the lumen, the default with the sphere) or
+  /// "centroid" (per cell; the only rule for domes). Empty for the others.
+  std::string weak_region;
   /// Where generated meshes are cached ("" = $ANXFSI_MESH_CACHE or
   /// ~/.cache/anxfsi/meshes).
   std::filesystem::path cache_dir;
