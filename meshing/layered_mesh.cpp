@@ -605,7 +605,7 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   // Patches of the wall cells, from the unprojected nodes. gmsh renumbers
   // the lumen nodes but keeps their coordinates bit for bit.
   std::vector<std::int32_t> cell_patch;
-  if (patched)
+  if (patched && !layers.wall_heights.empty())
   {
     std::map<Point, std::int64_t> lumen_index;
     for (std::size_t i = 0; i < wall.x.size() / 3; ++i)

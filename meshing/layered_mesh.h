@@ -110,13 +110,15 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis);
 /// projected onto them exactly (vertex normals at the rims are not exactly
 /// in-plane). Triangles are tagged: sections by `planes`, lumen wall fsi
 /// (fluid/solid interface, or fluid boundary without a wall), outer wall
-/// exterior. If `wall` has patches, each is its own gmsh surface and the
-/// extruded wall cells know their patch (exactly, not by position): the
-/// patch boundary is a ruled surface through the wall along the extrusion.
-/// Needs an initialised gmsh; leaves a model named
-/// "anxfsi_layered" as the current one.
-/// @throws std::runtime_error if gmsh creates non-tetrahedral cells or the
-/// projection onto the planes inverts a cell.
+/// exterior. If `wall` has patches, each wall cell gets the patch of the
+/// lumen triangle whose prism column holds it (found from the extrusion's
+/// node columns, not from the cell's position), so the patch boundary is
+/// the ruled surface through the wall along the extrusion. Needs an
+/// initialised gmsh; leaves a model named "anxfsi_layered" as the current
+/// one.
+/// @throws std::runtime_error if gmsh creates non-tetrahedral cells, the
+/// projection onto the planes inverts a cell, or a wall cell lies in no
+/// prism column of the lumen.
 TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
                      const std::vector<CutPlane>& planes,
                      const CellTagger& tag_cell);
