@@ -6,7 +6,9 @@
 #   fsi_serial  4 steps, then --restart latest to 6: the checkpoint of step 6,
 #               the XDMF levels and the time series equal the uninterrupted
 #               run's bit for bit (serial runs are deterministic)
-#   fsi_np2     the same on 2 ranks: fields to 1e-10 of their scale (the
+#   fsi_p2      fsi_serial with the quadratic wall (solid.displacement_degree
+#               = 2, edge dofs in the checkpoint): bit for bit
+#   fsi_np2     the same as fsi_serial on 2 ranks: fields to 1e-10 of their scale (the
 #               parallel direct solver is not bitwise reproducible; the
 #               IQN-ILS difference columns, round-off-level differences of
 #               converged iterates, are left out)
@@ -49,6 +51,13 @@ run_and_restart() { # run_and_restart LAUNCH_FIRST LAUNCH_SECOND DIR
 
 case $test in
 fsi_serial)
+  "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
+  run_and_restart "" "" part
+  "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0
+  "${outputs[@]}" same full part 0
+  ;;
+fsi_p2)
+  pw+=(--set solid.displacement_degree=2)
   "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
   run_and_restart "" "" part
   "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0

@@ -90,6 +90,13 @@ std::vector<SolidRunRecord> SolidRun::run()
     csv << (dynamic ? "step,time_s" : "step,load_factor")
         << ",pressure_Pa,newton_iterations,max_displacement_m,"
            "lumen_volume_m3,seconds\n";
+    // Row 0: the unloaded reference, so volume changes need no other file.
+  }
+  {
+    const double reference_volume = quantities.lumen_volume();
+    if (rank == 0)
+      csv << 0 << "," << 0 << "," << 0 << "," << 0 << "," << 0 << ","
+          << std::setprecision(10) << reference_volume << "," << 0 << std::endl;
   }
 
   std::vector<SolidRunRecord> history;
