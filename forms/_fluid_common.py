@@ -2,7 +2,9 @@
 # form with residual-based VMS stabilisation, BDF1/BDF2 in time, resistance
 # outlet with backflow stabilisation, and the wall-shear-stress and flux
 # functionals. fluid.py (Newtonian) and fluid_carreau.py (Carreau-Yasuda)
-# only differ in the viscosity they pass to navier_stokes_forms().
+# only differ in the viscosity they pass to navier_stokes_forms();
+# fluid_semi_implicit.py and fluid_carreau_semi_implicit.py are the same
+# forms with the nonlinearities extrapolated in time (semi_implicit=True).
 import ufl
 from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
                  FunctionSpace, JacobianInverse, Measure, Mesh, MixedElement,
@@ -42,8 +44,35 @@ def shear_rate(u, floor):
     return sqrt(2 * inner(D, D) + floor**2)
 
 
-def navier_stokes_forms(viscosity):
+def carreau_yasuda_law():
+    """The Carreau-Yasuda law
+        mu = mu_inf + (mu_0 - mu_inf) (1 + (lambda g)^a)^((n - 1)/a),
+    g the regularised shear rate, as (viscosity(u), its constants by name)."""
+    c = dict(mu_0=Constant(mesh),         # zero-shear viscosity [Pa s]
+             mu_inf=Constant(mesh),       # infinite-shear viscosity [Pa s]
+             cy_lambda=Constant(mesh),    # relaxation time [s]
+             cy_n=Constant(mesh),         # power-law index [-]
+             cy_a=Constant(mesh),         # Yasuda transition exponent [-]
+             shear_floor=Constant(mesh))  # shear-rate regularisation [1/s]
+
+    def viscosity(u):
+        g = shear_rate(u, c["shear_floor"])
+        return c["mu_inf"] + (c["mu_0"] - c["mu_inf"]) * (
+            1 + (c["cy_lambda"] * g)**c["cy_a"])**((c["cy_n"] - 1) / c["cy_a"])
+    return viscosity, c
+
+
+def navier_stokes_forms(viscosity, semi_implicit=False):
     """All fluid forms for a viscosity law mu = viscosity(u) [Pa s].
+
+    semi_implicit=False: the fully implicit residual F(up) and its Jacobian
+    (Newton). semi_implicit=True: the convective velocity, the viscosity,
+    the VMS parameters and the backflow switch are taken from the velocity
+    extrapolated from the two previous levels,
+        u* = extrap[0] u_n + extrap[1] u_nm1,
+    (ALE convective velocity u* - w), so F is affine in up and J is the
+    matrix of one linear solve per step. The outlet pressure p_out stays a
+    constant of the form either way (the solver makes it implicit).
 
     Returns a dict of names -> UFL objects; the form files put them in their
     namespace so FFCx names the kernels and coefficients after them."""
@@ -64,8 +93,15 @@ def navier_stokes_forms(viscosity):
     v, q = TestFunctions(W)
     n = FacetNormal(mesh)
 
-    mu = viscosity(u)
-    a = u - w  # ALE convective velocity
+    extra = {}
+    if semi_implicit:
+        extrap = Constant(mesh, shape=(2,))  # extrapolation weights [-]
+        extra["extrap"] = extrap
+        u_adv = extrap[0] * u_n + extrap[1] * u_nm1
+    else:
+        u_adv = u
+    mu = viscosity(u_adv)
+    a = u_adv - w  # ALE convective velocity
     dudt = bdf[0] * u + bdf[1] * u_n + bdf[2] * u_nm1
 
     # Strong momentum residual; the viscous term vanishes for P1 (D(u) and
@@ -84,6 +120,7 @@ def navier_stokes_forms(viscosity):
     # Velocity subscale u' = -tau_M r_m / rho, pressure subscale
     # p' = -rho tau_C div u.
     un = dot(u, n)
+    un_adv = dot(u_adv, n)
     F = (rho * inner(dudt + grad(u) * a, v) * dx
          + inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
          - p * div(v) * dx + q * r_c * dx
@@ -99,14 +136,16 @@ def navier_stokes_forms(viscosity):
          + p_inlet * inner(n, v) * ds(INLET)
          - mu * inner(grad(u).T * n, v) * ds(INLET)
          # backflow: removes the kinetic energy that inflow brings in
-         - 0.5 * beta * rho * 0.5 * (un - abs(un)) * inner(u, v) * ds(OUTLET))
+         - 0.5 * beta * rho * 0.5 * (un_adv - abs(un_adv)) * inner(u, v)
+         * ds(OUTLET))
     J = derivative(F, up, TrialFunction(W))
 
     # Wall shear stress, projected onto P1 on the wall with the lumped facet
     # mass (M_wall). Pressure has no tangential part, so only the viscous
     # traction enters.
+    # The viscosity of the solution itself, in both schemes.
     vw = TestFunction(V)
-    traction = 2 * mu * sym(grad(u)) * n
+    traction = 2 * viscosity(u) * sym(grad(u)) * n
     # Sign: the shear force of the fluid on the wall (points downstream).
     wss = -(traction - dot(traction, n) * n)
     L_wss = inner(wss, vw) * ds(FSI)
@@ -144,7 +183,7 @@ def navier_stokes_forms(viscosity):
 
     forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
              area_out, Q_in_data, K_p, m_p, D_p, m_lumped]
-    return dict(forms=forms, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
+    return dict(forms=forms, **extra, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
                 tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
                 L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
                 p_in=p_in, area_in=area_in, p_outlet=p_outlet,

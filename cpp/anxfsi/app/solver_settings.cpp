@@ -22,6 +22,8 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   p.carreau_yasuda.n = f.carreau_yasuda.n;
   p.carreau_yasuda.a = f.carreau_yasuda.a;
   p.bdf_order = f.bdf_order;
+  p.scheme = f.scheme == "semi_implicit" ? fluid::FluidScheme::semi_implicit
+                                         : fluid::FluidScheme::newton;
   // Coupling sub-iterations re-solve a step with a slightly moved wall:
   // the Jacobian of the last solve serves them (chord iterations).
   p.reuse_jacobian = c.physics.coupling;

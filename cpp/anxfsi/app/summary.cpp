@@ -81,7 +81,7 @@ void print_case_plan(std::ostream& out, const config::Case& c)
   };
   line("fluid", p.fluid,
        "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF" +
-           std::to_string(c.fluid.bdf_order));
+           std::to_string(c.fluid.bdf_order) + ", " + c.fluid.scheme);
   line("solid", p.solid,
        "mixed u-p Simo-Taylor/neo-Hookean, " + c.solid.analysis + ", BDF" +
            std::to_string(c.solid.bdf_order));

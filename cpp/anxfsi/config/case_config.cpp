@@ -282,6 +282,7 @@ FluidSection read_fluid(TableReader r)
     cy.fail("mu_inf", "must not exceed mu_0 (shear thinning)");
   cy.finish();
   f.bdf_order = bdf_order(r, f.bdf_order);
+  f.scheme = r.choice("scheme", f.scheme, {"newton", "semi_implicit"});
   f.schur_preconditioner =
       r.choice("schur_preconditioner", f.schur_preconditioner,
                {"cahouet_chabard", "selfp", "pcd"});

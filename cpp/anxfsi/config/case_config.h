@@ -61,6 +61,10 @@ struct FluidSection
   double viscosity = 0.00345;                     ///< Pa s, Newtonian model
   CarreauYasuda carreau_yasuda;
   int bdf_order = 2; ///< 1 or 2
+  /// "newton" (fully implicit) or "semi_implicit" (extrapolated
+  /// convection, viscosity and stabilisation: one linear solve per step);
+  /// fluid::FluidScheme. Part of a restart's identity.
+  std::string scheme = "newton";
   /// Schur block of the fieldsplit solver: "cahouet_chabard", "selfp" or
   /// "pcd" (fluid::SchurPreconditioner). Not part of a restart's identity:
   /// it changes the solution only to the solver tolerance.

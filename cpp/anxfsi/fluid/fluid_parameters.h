@@ -63,6 +63,21 @@ enum class SchurPreconditioner
   pcd,
 };
 
+/// Time discretisation of the nonlinear terms (the time derivative is BDF
+/// either way, see FluidParameters::bdf_order).
+enum class FluidScheme
+{
+  /// Fully implicit: Newton on the residual of the step (reference).
+  newton,
+  /// The convective velocity, the viscosity, the VMS parameters and the
+  /// backflow switch from the velocity extrapolated from the two previous
+  /// levels, u* = (1 + w) u_n - w u_nm1 (w = dt / dt_prev; u* = u_n in the
+  /// first BDF1 step and with bdf_order 1), ALE convective velocity u* - w_m:
+  /// one linear solve per step (per coupling sub-iteration). The resistance
+  /// outlet stays implicit (NavierStokes::solve_step).
+  semi_implicit,
+};
+
 /// Parameters of NavierStokes. All SI.
 struct FluidParameters
 {
@@ -72,6 +87,7 @@ struct FluidParameters
   CarreauYasuda carreau_yasuda; ///< used by ViscosityModel::carreau_yasuda
 
   int bdf_order = 1; ///< 1 or 2 (BDF2 starts with one BDF1 step)
+  FluidScheme scheme = FluidScheme::newton;
   /// Time scale in the transient part of tau_M, (2/dt_stab)^2 [s]; 0 means
   /// the current dt. A fixed value makes the discrete space problem
   /// independent of dt (time-order studies).
@@ -102,6 +118,16 @@ struct FluidParameters
   /// tolerances are met as in full Newton.
   bool reuse_jacobian = false;
   double reuse_contraction = 0.1;
+
+  /// Set-up reuse (NavierStokes): keep the field-split preconditioner
+  /// while a solve takes at most this factor times the Krylov iterations of
+  /// the preconditioner's first solve (0: rebuild for every new matrix, as
+  /// before). Experiments: -<prefix>reuse_growth.
+  double preconditioner_reuse_growth = 1.5;
+  /// Rebuild the Schur approximation's pressure Laplacian and AMG only when
+  /// dt or the geometry change (false: for every preconditioner set-up).
+  /// Experiments: -<prefix>reuse_laplacian 0.
+  bool reuse_laplacian = true;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
   SchurPreconditioner schur_preconditioner =

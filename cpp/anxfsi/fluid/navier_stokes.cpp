@@ -7,6 +7,8 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
 #include "fluid.h"
 #include "fluid_carreau.h"
+#include "fluid_carreau_semi_implicit.h"
+#include "fluid_semi_implicit.h"
 #include <cmath>
 #include <dolfinx/common/Timer.h>
 #include <dolfinx/common/log.h>
@@ -26,8 +28,9 @@ namespace
 {
 using T = PetscScalar;
 
-/// The compiled forms of one viscosity model (the two form files define
-/// the same forms with the same coefficient names).
+/// The compiled forms of one viscosity model and scheme (the four form
+/// files define the same forms with the same coefficient names; the
+/// semi-implicit ones also use the constant "extrap").
 struct CompiledForms
 {
   ufcx_form *F, *J, *L_wss, *M_wall, *Q_in, *Q_out, *p_in, *area_in, *p_outlet,
@@ -35,26 +38,27 @@ struct CompiledForms
   ufcx_function_space* (*space)(const char*);
 };
 
-CompiledForms compiled_forms(ViscosityModel model)
+/// FORMS(prefix) lists the forms and the space of one form file.
+#define ANXFSI_COMPILED_FORMS(f)                                               \
+  CompiledForms                                                                \
+  {                                                                            \
+    form_##f##_F, form_##f##_J, form_##f##_L_wss, form_##f##_M_wall,           \
+        form_##f##_Q_in, form_##f##_Q_out, form_##f##_p_in,                    \
+        form_##f##_area_in, form_##f##_p_outlet, form_##f##_area_out,          \
+        form_##f##_Q_in_data, form_##f##_K_p, form_##f##_m_p, form_##f##_D_p,  \
+        form_##f##_m_lumped, functionspace_form_##f##_F                        \
+  }
+
+CompiledForms compiled_forms(ViscosityModel model, FluidScheme scheme)
 {
-  if (model == ViscosityModel::newtonian)
-    return {form_fluid_F,         form_fluid_J,
-            form_fluid_L_wss,     form_fluid_M_wall,
-            form_fluid_Q_in,      form_fluid_Q_out,
-            form_fluid_p_in,      form_fluid_area_in,
-            form_fluid_p_outlet,  form_fluid_area_out,
-            form_fluid_Q_in_data, form_fluid_K_p,
-            form_fluid_m_p,       form_fluid_D_p,
-            form_fluid_m_lumped,  functionspace_form_fluid_F};
-  return {form_fluid_carreau_F,         form_fluid_carreau_J,
-          form_fluid_carreau_L_wss,     form_fluid_carreau_M_wall,
-          form_fluid_carreau_Q_in,      form_fluid_carreau_Q_out,
-          form_fluid_carreau_p_in,      form_fluid_carreau_area_in,
-          form_fluid_carreau_p_outlet,  form_fluid_carreau_area_out,
-          form_fluid_carreau_Q_in_data, form_fluid_carreau_K_p,
-          form_fluid_carreau_m_p,       form_fluid_carreau_D_p,
-          form_fluid_carreau_m_lumped,  functionspace_form_fluid_carreau_F};
+  const bool newtonian = model == ViscosityModel::newtonian;
+  if (scheme == FluidScheme::semi_implicit)
+    return newtonian ? ANXFSI_COMPILED_FORMS(fluid_semi_implicit)
+                     : ANXFSI_COMPILED_FORMS(fluid_carreau_semi_implicit);
+  return newtonian ? ANXFSI_COMPILED_FORMS(fluid)
+                   : ANXFSI_COMPILED_FORMS(fluid_carreau);
 }
+#undef ANXFSI_COMPILED_FORMS
 
 /// Tell PETSc that a wrapped array was written directly (PETSc caches norms
 /// per object state; get/restore bumps the state).
@@ -81,7 +85,8 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   mesh->topology_mutable().create_connectivity(mesh->topology().dim() - 1,
                                                mesh->topology().dim());
 
-  const CompiledForms compiled = compiled_forms(parameters.viscosity_model);
+  const CompiledForms compiled =
+      compiled_forms(parameters.viscosity_model, parameters.scheme);
   _W = std::make_shared<dolfinx::fem::FunctionSpace>(
       dolfinx::fem::create_functionspace(compiled.space, "up", mesh));
   {
@@ -130,6 +135,7 @@ void NavierStokes::create_forms()
   _rho = std::make_shared<Constant<T>>(par.rho);
   _mu = std::make_shared<Constant<T>>(par.mu);
   _bdf = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
+  _extrap = std::make_shared<Constant<T>>(std::vector<T>{1.0, 0.0});
   _tau_dt = std::make_shared<Constant<T>>(0.0);
   _p_out = std::make_shared<Constant<T>>(par.outlet_p0);
   _beta = std::make_shared<Constant<T>>(par.backflow_beta);
@@ -151,6 +157,7 @@ void NavierStokes::create_forms()
       {"rho", _rho},
       {"mu", _mu},
       {"bdf", _bdf},
+      {"extrap", _extrap},
       {"tau_dt", _tau_dt},
       {"p_out", _p_out},
       {"p_inlet", _p_inlet},
@@ -168,7 +175,8 @@ void NavierStokes::create_forms()
       subdomains = {{dolfinx::fem::IntegralType::exterior_facet,
                      _domain.facet_tags.get()}};
 
-  const CompiledForms compiled = compiled_forms(_parameters.viscosity_model);
+  const CompiledForms compiled =
+      compiled_forms(_parameters.viscosity_model, _parameters.scheme);
   auto make =
       [&](ufcx_form* form,
           std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>
@@ -267,6 +275,9 @@ void NavierStokes::create_linear_solver()
                             nullptr);
   }
   KSPSetFromOptions(_ksp);
+  PetscOptionsGetReal(nullptr, _parameters.options_prefix.c_str(),
+                      "-reuse_growth", &_parameters.preconditioner_reuse_growth,
+                      nullptr);
 
   PCType pc_type;
   PCGetType(pc, &pc_type);
@@ -334,6 +345,10 @@ void NavierStokes::create_linear_solver()
       _schur_pc = std::make_unique<PressureSchurPreconditioner>(
           _Q, _K_p, _m_p, _D_p, _m_lumped, _schur_inv_reaction, _schur_weights,
           std::move(bcs), std::move(schur_to_q), weights);
+      PetscBool reuse = _parameters.reuse_laplacian ? PETSC_TRUE : PETSC_FALSE;
+      PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
+                          "-reuse_laplacian", &reuse, nullptr);
+      _schur_pc->set_reuse_laplacian(reuse == PETSC_TRUE);
     }
   }
 }
@@ -420,13 +435,18 @@ void NavierStokes::set_time_discretisation(double dt, bool steady)
     throw std::runtime_error("NavierStokes::step: dt must be positive");
   if (_parameters.bdf_order == 2 && _history_levels >= 2)
   {
-    // Variable-step BDF2 with ratio w = dt / dt_prev.
+    // Variable-step BDF2 with ratio w = dt / dt_prev; the semi-implicit
+    // terms from the linear extrapolation of the two levels to t.
     const double w = dt / _dt_prev;
     _bdf->value = {(1 + 2 * w) / (1 + w) / dt, -(1 + w) / dt,
                    w * w / (1 + w) / dt};
+    _extrap->value = {1 + w, -w};
   }
   else
+  {
     _bdf->value = {1.0 / dt, -1.0 / dt, 0.0};
+    _extrap->value = {1.0, 0.0};
+  }
   _tau_dt->value[0] = std::pow(2.0 / stab_dt, 2);
 }
 
@@ -461,10 +481,16 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
   set_time_discretisation(dt, false);
   // The previous level (or the last sub-iterate) is the first iterate.
   if (!warm_start)
+  {
     _jacobian_of_step = false;
-  if (!warm_start)
+    // Each step starts with a fresh preconditioner, so that a restart
+    // (which starts a step) continues bit for bit.
+    _pc_current = false;
     std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
               _up->x()->mutable_array().begin());
+  }
+  if (_parameters.scheme == FluidScheme::semi_implicit)
+    return solve_semi_implicit(t);
   // A re-solve of the same step (coupling sub-iteration) converges to the
   // step's tolerance: its own first residual is already small, and a
   // tolerance relative to it would over-solve every sub-iteration.
@@ -523,7 +549,11 @@ void NavierStokes::wall_force(Function& force) const
 
 StepReport NavierStokes::solve_steady(double t)
 {
+  if (_parameters.scheme != FluidScheme::newton)
+    throw std::runtime_error(
+        "NavierStokes::solve_steady: steady solves need FluidScheme::newton");
   set_time_discretisation(0.0, true);
+  _pc_current = false;
   StepReport report = solve_newton(t, false);
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
@@ -539,15 +569,20 @@ double NavierStokes::functional(const dolfinx::fem::Form<T>& form) const
   return global;
 }
 
+double NavierStokes::resistance_pressure() const
+{
+  const double ramp = _parameters.outlet_p0_ramp > 0
+                          ? std::min(_t / _parameters.outlet_p0_ramp, 1.0)
+                          : 1.0;
+  return ramp * _parameters.outlet_p0 +
+         _parameters.outlet_resistance * functional(*_Q_out);
+}
+
 double NavierStokes::assemble_residual()
 {
   // Resistance law from the current iterate, so that at convergence P and
   // Q_out belong to the same solution.
-  const double ramp = _parameters.outlet_p0_ramp > 0
-                          ? std::min(_t / _parameters.outlet_p0_ramp, 1.0)
-                          : 1.0;
-  _p_out->value[0] = ramp * _parameters.outlet_p0 +
-                     _parameters.outlet_resistance * functional(*_Q_out);
+  _p_out->value[0] = resistance_pressure();
   std::span<T> b = _b->mutable_array();
   std::fill(b.begin(), b.end(), 0.0);
   dolfinx::fem::assemble_vector(b, *_F);
@@ -624,27 +659,10 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
           report.time_assemble);
       ++report.jacobian_assemblies;
     }
-    timed(
-        "fluid: linear solve",
-        [&]
-        {
-          if (!_ksp_ready)
-            set_up_linear_solver(_bdf->value[0] == 0);
-          if (_schur_pc && fresh_jacobian)
-            _schur_pc->update(_parameters.rho * _bdf->value[0]);
-          KSPSolve(_ksp, _b_petsc, _dx_petsc);
-        },
-        report.time_solve);
+    const int its_before = report.krylov_iterations;
+    linear_solve(report, fresh_jacobian);
     _jacobian_of_step = true;
-    PetscInt its = 0;
-    KSPGetIterationNumber(_ksp, &its);
-    KSPConvergedReason reason;
-    KSPGetConvergedReason(_ksp, &reason);
-    if (reason < 0)
-      throw std::runtime_error("NavierStokes: linear solver diverged (reason " +
-                               std::to_string(reason) +
-                               ") at t = " + std::to_string(t));
-    report.krylov_iterations += its;
+    const int its = report.krylov_iterations - its_before;
     ++report.newton_iterations;
 
     // x was written outside PETSc since the last norm (set_bc, copies).
@@ -679,6 +697,157 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
         " (|F| = " + std::to_string(r) +
         ", |F_0| = " + std::to_string(report.residual_initial) + ")");
   update_fields();
+  report.q_in = inlet_flow_rate();
+  report.q_out = outlet_flow_rate();
+  report.p_out = outlet_pressure();
+  report.time_total = total_timer.stop();
+  return report;
+}
+
+void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
+{
+  dolfinx::common::Timer timer("fluid: linear solve");
+  dolfinx::common::Timer total;
+  if (!_ksp_ready)
+    set_up_linear_solver(_bdf->value[0] == 0);
+  // A new matrix gets a new preconditioner unless the current one (built
+  // earlier in this step) still works: its iterations did not grow past
+  // reuse_growth times those of its first solve.
+  const bool rebuild =
+      new_matrix &&
+      !(_pc_current && _parameters.preconditioner_reuse_growth > 0);
+  {
+    dolfinx::common::Timer setup("fluid: preconditioner set-up");
+    if (_schur_pc && rebuild &&
+        _schur_pc->update(_parameters.rho * _bdf->value[0]))
+      ++report.laplacian_setups;
+    KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE);
+    KSPSetUp(_ksp);
+    report.time_setup += setup.stop();
+  }
+  if (rebuild)
+    ++report.preconditioner_setups;
+  KSPSolve(_ksp, _b_petsc, _dx_petsc);
+  PetscInt its = 0;
+  KSPGetIterationNumber(_ksp, &its);
+  KSPConvergedReason reason;
+  KSPGetConvergedReason(_ksp, &reason);
+  report.krylov_iterations += its;
+  if (reason < 0 && !rebuild && new_matrix)
+  {
+    // The kept preconditioner failed on this matrix: build a new one.
+    _pc_current = false;
+    report.time_solve += total.stop();
+    linear_solve(report, true);
+    return;
+  }
+  if (reason < 0)
+    throw std::runtime_error("NavierStokes: linear solver diverged (reason " +
+                             std::to_string(reason) +
+                             ") at t = " + std::to_string(_t));
+  if (rebuild)
+  {
+    _pc_current = true;
+    _pc_fresh_iterations = static_cast<int>(its);
+  }
+  else if (its > _parameters.preconditioner_reuse_growth *
+                     std::max(_pc_fresh_iterations, 1))
+    _pc_current = false; // too slow now: rebuild for the next matrix
+  report.time_solve += total.stop();
+}
+
+StepReport NavierStokes::solve_semi_implicit(double t)
+{
+  _t = t;
+  dolfinx::common::Timer total_timer("fluid: step");
+  StepReport report;
+  report.t = t;
+  apply_inlet(t);
+  dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
+  _up->x()->scatter_fwd();
+  auto timed = [](const std::string& name, auto&& f, double& sum)
+  {
+    dolfinx::common::Timer timer(name);
+    f();
+    sum += timer.stop();
+  };
+  // F is affine in the unknown: one Newton step from any first iterate
+  // solves it, to the Krylov tolerance.
+  double r = 0;
+  timed(
+      "fluid: assemble residual", [&] { r = assemble_residual(); },
+      report.time_assemble);
+  report.residual_initial = r;
+  if (!std::isfinite(r))
+    throw NotFinite("NavierStokes: residual of the first iterate is not "
+                    "finite at t = " +
+                    std::to_string(t) +
+                    " (non-finite previous level, wall or inlet data)");
+  timed(
+      "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
+      report.time_assemble);
+  ++report.jacobian_assemblies;
+  const double r_tol =
+      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+  auto update = [&]
+  {
+    linear_solve(report, report.newton_iterations == 0);
+    ++report.newton_iterations;
+    mark_modified(_x_petsc);
+    VecAXPY(_x_petsc, -1.0, _dx_petsc);
+    _up->x()->scatter_fwd();
+  };
+  update();
+  if (_parameters.outlet_resistance != 0 && !_parameters.pressure_inlet)
+  {
+    // Implicit resistance outlet. With the inlet velocity given, a change
+    // dP of the outlet traction is met exactly by p + dP with the same
+    // velocity (-int dP div v = -dP int_outlet v.n; the residual sees only
+    // grad p), so the step's Q_out does not depend on P: shift the pressure
+    // to P(Q_out) of this solution.
+    const double used = _p_out->value[0];
+    const double implicit = resistance_pressure();
+    std::span<T> up = _up->x()->mutable_array();
+    for (std::int32_t d : _pressure_dofs)
+      up[d] += implicit - used;
+    _p_out->value[0] = implicit;
+  }
+  else if (_parameters.outlet_resistance != 0)
+  {
+    // Pressure inlet: Q_out depends on P. Fixed point on P with the same
+    // matrix and preconditioner until the residual meets the tolerance.
+    timed(
+        "fluid: assemble residual", [&] { r = assemble_residual(); },
+        report.time_assemble);
+    while (r > r_tol &&
+           report.newton_iterations < _parameters.newton_max_iterations)
+    {
+      update();
+      timed(
+          "fluid: assemble residual", [&] { r = assemble_residual(); },
+          report.time_assemble);
+      if (!std::isfinite(r))
+        throw NotFinite("NavierStokes: residual is not finite at t = " +
+                        std::to_string(t));
+    }
+    if (r > r_tol)
+      throw std::runtime_error(
+          "NavierStokes: the semi-implicit step's resistance iteration did "
+          "not converge at t = " +
+          std::to_string(t) + " (|F| = " + std::to_string(r) + ")");
+  }
+  // |F| of the solution: the fixed point's last residual, else the Krylov
+  // (true, right-preconditioned) residual of the one solve.
+  PetscReal krylov_residual = 0;
+  KSPGetResidualNorm(_ksp, &krylov_residual);
+  const bool iterated =
+      _parameters.outlet_resistance != 0 && _parameters.pressure_inlet;
+  report.residual_final = iterated ? r : krylov_residual;
+  report.converged = true;
+  update_fields();
+  if (!std::isfinite(report.residual_final))
+    throw NotFinite("NavierStokes: semi-implicit step not finite at t = " +
+                    std::to_string(t));
   report.q_in = inlet_flow_rate();
   report.q_out = outlet_flow_rate();
   report.p_out = outlet_pressure();

@@ -1,5 +1,6 @@
 // Rigid- or moving-wall incompressible Navier-Stokes (P1-P1, VMS, ALE) on a
-// tagged fluid mesh: one Newton solve per time step.
+// tagged fluid mesh: one Newton solve (FluidScheme::newton) or one linear
+// solve (FluidScheme::semi_implicit) per time step.
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
@@ -27,18 +28,21 @@ namespace anxfsi::fluid
 /// What one step (or steady solve) did, for logs and benchmarks.
 struct StepReport
 {
-  double t = 0;                ///< time level solved for [s]
-  int newton_iterations = 0;   ///< linear solves (Newton or chord)
-  int jacobian_assemblies = 0; ///< Jacobians (and preconditioners) built
-  int krylov_iterations = 0;   ///< summed over the Newton iterations
-  double residual_initial = 0; ///< |F| at the first iterate
-  double residual_final = 0;   ///< |F| at the accepted iterate
+  double t = 0;                  ///< time level solved for [s]
+  int newton_iterations = 0;     ///< linear solves (Newton or chord)
+  int jacobian_assemblies = 0;   ///< Jacobians (system matrices) assembled
+  int preconditioner_setups = 0; ///< velocity-block (field-split) set-ups
+  int laplacian_setups = 0;      ///< pressure Laplacian + AMG rebuilds
+  int krylov_iterations = 0;     ///< summed over the Newton iterations
+  double residual_initial = 0;   ///< |F| at the first iterate
+  double residual_final = 0;     ///< |F| at the accepted iterate
   bool converged = false;
   double q_in = 0;          ///< inlet flow rate [m^3/s], positive inwards
   double q_out = 0;         ///< outlet flow rate [m^3/s], positive outwards
   double p_out = 0;         ///< outlet pressure P [Pa] used in the traction
   double time_assemble = 0; ///< wall time [s] in assembly
   double time_solve = 0;    ///< wall time [s] in the linear solver
+  double time_setup = 0;    ///< of which preconditioner set-up [s]
   double time_total = 0;    ///< wall time [s] of the whole step
 };
 
@@ -52,7 +56,19 @@ struct StepReport
 /// and on the outlet the traction -P n with P = p0 + R Q_out plus backflow
 /// stabilisation. P is re-evaluated from the current iterate before every
 /// residual, so at convergence it satisfies the resistance law with the
-/// step's own Q_out (implicit, not lagged).
+/// step's own Q_out (implicit, not lagged). FluidScheme::semi_implicit
+/// keeps it implicit too: with a velocity inlet the velocity of the linear
+/// step does not depend on P (a change of P is exactly a change of the
+/// pressure level), so after the solve the pressure is shifted by
+/// P(Q_out) - P_used; with a pressure inlet the step iterates the solve
+/// (same matrix and preconditioner) until |F| meets the Newton tolerances.
+///
+/// Set-up reuse: the pressure Laplacian of the Schur approximation and its
+/// AMG are rebuilt only when rho bdf0 (dt, BDF order) or the mesh
+/// geometry changed; the field-split preconditioner (velocity-block ILU,
+/// blocks, M_v) is kept across linear solves while its Krylov iterations
+/// stay below FluidParameters::preconditioner_reuse_growth times those of
+/// its first solve (and rebuilt at once if a solve with it fails).
 ///
 /// The unknown is the mixed (velocity, pressure) function solution(); the
 /// collapsed velocity() and pressure() are refreshed after every solve.
@@ -179,6 +195,12 @@ private:
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
   StepReport solve_newton(double t, bool keep_reference);
+  StepReport solve_semi_implicit(double t);
+  /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
+  /// iterations and times to `report`.
+  void linear_solve(StepReport& report, bool new_matrix);
+  /// P = ramped p0 + R Q_out(solution()) [Pa].
+  double resistance_pressure() const;
   double assemble_residual();
   void assemble_jacobian();
   double functional(const dolfinx::fem::Form<T>& form) const;
@@ -191,8 +213,8 @@ private:
 
   std::shared_ptr<Function> _up, _up_n, _up_nm1, _w, _u, _p;
   std::shared_ptr<Function> _g_inlet, _g_wall;
-  std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _mu, _bdf, _tau_dt, _p_out,
-      _beta;
+  std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _mu, _bdf, _extrap, _tau_dt,
+      _p_out, _beta;
   std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
 
   std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
@@ -220,6 +242,8 @@ private:
   std::unique_ptr<class PressureSchurPreconditioner> _schur_pc;
 
   bool _ksp_ready = false;        // sub-solvers configured (first Jacobian)
+  bool _pc_current = false;       // the set-up preconditioner may be reused
+  int _pc_fresh_iterations = 0;   // Krylov iterations of its first solve
   bool _jacobian_of_step = false; // _A belongs to the step being solved
   int _history_levels = 0;        // valid levels in _up_n, _up_nm1
   double _dt_prev = 0;            // spacing of _up_n and _up_nm1

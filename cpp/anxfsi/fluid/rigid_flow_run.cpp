@@ -123,10 +123,12 @@ void RigidFlowRun::run()
       {
         std::printf("t = %.4f s  Newton %d  Krylov %d  |F| %.2e -> %.2e  "
                     "Q_in %.4e  Q_out %.4e m^3/s  P_out %.1f Pa  "
-                    "assemble %.2f s  solve %.2f s\n",
+                    "assemble %.2f s  solve %.2f s  (set-up %.2f s: %d "
+                    "preconditioners, %d Laplacian AMG)\n",
                     t, r.newton_iterations, r.krylov_iterations,
                     r.residual_initial, r.residual_final, r.q_in, r.q_out,
-                    r.p_out, r.time_assemble, r.time_solve);
+                    r.p_out, r.time_assemble, r.time_solve, r.time_setup,
+                    r.preconditioner_setups, r.laplacian_setups);
         std::fflush(stdout); // a log redirected to a file shows every step
       }
     }

@@ -1,7 +1,9 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
+#include <algorithm>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/la/petsc.h>
+#include <dolfinx/mesh/Mesh.h>
 #include <stdexcept>
 
 namespace anxfsi::fluid
@@ -115,21 +117,36 @@ void PressureSchurPreconditioner::assemble_lumped(
   m.scatter_rev(std::plus<T>());
 }
 
-void PressureSchurPreconditioner::update(double reaction)
+bool PressureSchurPreconditioner::update(double reaction)
 {
   _inv_reaction->value[0] = reaction > 0 ? 1.0 / reaction : 0.0;
   _use_laplacian = reaction > 0 || _weights.pspg != 0;
   assemble_lumped(_m_viscous, *_viscous_mass);
   if (!_use_laplacian)
-    return; // steady Cahouet-Chabard: the viscous mass alone
-  assemble(_K, *_laplacian, true);
-  PCSetOperators(_amg, _K, _K);
-  PCSetUp(_amg);
+    return false; // steady Cahouet-Chabard: the viscous mass alone
   if (_D)
   {
     assemble_lumped(_m, *_mass);
     assemble(_D, *_convection, true);
   }
+  // K_w = (1/(rho bdf0)) K_p on the current mesh (c_pspg = 0): the AMG
+  // set-up, the dearest part of this preconditioner, only when dt or the
+  // geometry moved (every coupling sub-iteration in FSI).
+  std::span<const double> x = _Q->mesh()->geometry().x();
+  const bool same_local =
+      _reuse_laplacian && _weights.pspg == 0 && reaction == _built_reaction &&
+      std::equal(x.begin(), x.end(), _built_geometry.begin(),
+                 _built_geometry.end());
+  int same = same_local ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, _Q->mesh()->comm());
+  if (same)
+    return false;
+  assemble(_K, *_laplacian, true);
+  PCSetOperators(_amg, _K, _K);
+  PCSetUp(_amg);
+  _built_reaction = reaction;
+  _built_geometry.assign(x.begin(), x.end());
+  return true;
 }
 
 PetscErrorCode PressureSchurPreconditioner::apply(PC pc, Vec x, Vec y)

@@ -74,7 +74,15 @@ public:
 
   /// Reassemble the operators for the current iterate and mesh and set up
   /// the AMG; reaction = rho bdf0 [kg/(m^3 s)] (0 for steady problems).
-  void update(double reaction);
+  /// With reuse_laplacian, K_w and its AMG are kept when neither the
+  /// reaction nor the mesh geometry changed since they were built (K_w
+  /// depends on nothing else unless c_pspg != 0): the same operator a
+  /// rebuild would give, bit for bit.
+  /// @return whether K_w and its AMG were rebuilt
+  bool update(double reaction);
+
+  /// Keep K_w and its AMG while reaction and geometry are unchanged.
+  void set_reuse_laplacian(bool reuse) { _reuse_laplacian = reuse; }
 
 private:
   static PetscErrorCode apply(PC pc, Vec x, Vec y);
@@ -90,6 +98,9 @@ private:
   std::vector<std::int32_t> _schur_to_q;
   Weights _weights;
   bool _use_laplacian = false; // K_w is not zero (transient, or PSPG)
+  bool _reuse_laplacian = false;
+  double _built_reaction = -1;         // reaction of the K_w in _K (-1: none)
+  std::vector<double> _built_geometry; // mesh nodes when _K was built
   dolfinx::la::Vector<T> _m_viscous, _m;
   Mat _K = nullptr, _D = nullptr;
   PC _amg = nullptr;
