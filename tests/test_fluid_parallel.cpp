@@ -29,15 +29,16 @@ const char* qoi_names[num_qois] = {"Q_out", "P_out", "mean inlet p",
 
 /// Per step: Q_out [m^3/s], P_out [Pa], mean inlet pressure [Pa] and the
 /// largest nodal WSS magnitude [Pa].
-std::vector<std::array<double, num_qois>> run(MPI_Comm comm,
-                                              const TetMesh& on_root)
+std::vector<std::array<double, num_qois>>
+run(MPI_Comm comm, const TetMesh& on_root, FluidScheme scheme)
 {
   FluidParameters p; // Carreau-Yasuda blood
   p.bdf_order = 2;
+  p.scheme = scheme;
   p.outlet_p0 = -3683.0;
   p.outlet_resistance = 2.246e9;
   // Tight enough that the partition-dependent Krylov error is far below the
-  // tolerance of the comparison.
+  // tolerance. Both fluid schemes.
   p.newton_rtol = 1e-11;
   p.krylov_rtol = 1e-10;
   NavierStokes solver(distribute(comm, on_root, 1e-3), p);
@@ -61,7 +62,21 @@ std::vector<std::array<double, num_qois>> run(MPI_Comm comm,
 }
 } // namespace
 
-TEST(FluidParallel, SameQuantitiesOnAllRanksAndOnOne)
+class FluidParallel : public testing::TestWithParam<FluidScheme>
+{
+};
+
+INSTANTIATE_TEST_SUITE_P(Schemes, FluidParallel,
+                         testing::Values(FluidScheme::newton,
+                                         FluidScheme::semi_implicit),
+                         [](const auto& info)
+                         {
+                           return std::string(info.param == FluidScheme::newton
+                                                  ? "newton"
+                                                  : "semi_implicit");
+                         });
+
+TEST_P(FluidParallel, SameQuantitiesOnAllRanksAndOnOne)
 {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -70,10 +85,10 @@ TEST(FluidParallel, SameQuantitiesOnAllRanksAndOnOne)
   if (rank == 0)
     tube = meshing::mesh_tube({radius * 1e3, length * 1e3, 0.0},
                               meshing::fluid_tube_sizes(0.5 * radius * 1e3));
-  const auto parallel = run(MPI_COMM_WORLD, tube);
+  const auto parallel = run(MPI_COMM_WORLD, tube, GetParam());
   std::vector<std::array<double, num_qois>> alone(steps);
   if (rank == 0)
-    alone = run(MPI_COMM_SELF, tube);
+    alone = run(MPI_COMM_SELF, tube, GetParam());
   MPI_Bcast(alone.data(), steps * num_qois, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   for (int k = 0; k < num_qois; ++k)
   {

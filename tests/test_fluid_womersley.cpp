@@ -4,8 +4,8 @@
 //
 // Womersley flow in a straight tube (exact inlet profile, zero outlet
 // pressure): centreline velocity against the Bessel solution over a period,
-// and the observed time orders of BDF1 and BDF2 against a temporal
-// reference on a fixed mesh.
+// and the observed time orders of BDF1 and BDF2 (Newton) and of the
+// semi-implicit BDF2 scheme against a temporal reference on a fixed mesh.
 #include "anxfsi/fluid/analytic_flows.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/point_probe.h"
@@ -35,9 +35,11 @@ void fill_exact(double t, NavierStokes::Function& g)
       });
 }
 
-FluidParameters parameters(int bdf_order)
+FluidParameters parameters(int bdf_order,
+                           FluidScheme scheme = FluidScheme::newton)
 {
   FluidParameters p;
+  p.scheme = scheme;
   p.viscosity_model = ViscosityModel::newtonian;
   p.rho = rho;
   p.mu = mu;
@@ -78,12 +80,45 @@ double difference(const std::vector<double>& a, const std::vector<double>& b,
   MPI_Allreduce(MPI_IN_PLACE, s, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   return std::sqrt(s[0] / s[1]);
 }
+
+const char* scheme_name(FluidScheme s)
+{
+  return s == FluidScheme::newton ? "newton" : "semi_implicit";
+}
+
+class FluidWomersleyScheme : public testing::TestWithParam<FluidScheme>
+{
+};
+
+/// The temporal reference of the order tests: Newton BDF2 at dt = T/640
+/// with a fixed stabilisation time scale (computed once).
+const std::vector<double>& temporal_reference(const TaggedMesh& tube,
+                                              FluidParameters p, double t_end)
+{
+  static std::vector<double> reference;
+  if (reference.empty())
+    reference = run(tube, p, period / 640, t_end);
+  return reference;
+}
+
+FluidParameters fixed_stabilisation(int order, FluidScheme scheme)
+{
+  FluidParameters p = parameters(order, scheme);
+  p.stabilisation_dt = period / 100; // same discrete space problem for all dt
+  return p;
+}
 } // namespace
 
-TEST(FluidWomersley, CentrelineVelocityOverAPeriod)
+INSTANTIATE_TEST_SUITE_P(Schemes, FluidWomersleyScheme,
+                         testing::Values(FluidScheme::newton,
+                                         FluidScheme::semi_implicit),
+                         [](const auto& info)
+                         { return std::string(scheme_name(info.param)); });
+
+TEST_P(FluidWomersleyScheme, CentrelineVelocityOverAPeriod)
 {
   TaggedMesh tube = fluid_tube(radius, length, radius / 4);
-  NavierStokes solver(tube, parameters(2));
+  NavierStokes solver(tube, parameters(2, GetParam()));
   solver.set_inlet_velocity(fill_exact);
   NavierStokes::Function u0(solver.velocity_space());
   fill_exact(0.0, u0);
@@ -111,12 +146,13 @@ TEST(FluidWomersley, CentrelineVelocityOverAPeriod)
                   t, u_h, u_ex, r.q_out, exact.flow_rate(t));
   }
   if (root())
-    std::printf("alpha = %.2f dofs = %ld: max |u_c error| / max |u_c| = %.3e, "
-                "max |Q error| / max |Q| = %.3e; Newton/step %.1f, "
-                "Krylov/Newton %.1f\n",
-                exact.womersley_number(), static_cast<long>(solver.num_dofs()),
-                max_error / u_amplitude, q_error / q_amplitude,
-                double(newton) / steps, double(krylov) / newton);
+    std::printf("%s: alpha = %.2f dofs = %ld: max |u_c error| / max |u_c| = "
+                "%.3e, max |Q error| / max |Q| = %.3e; linear solves/step "
+                "%.1f, Krylov/solve %.1f\n",
+                scheme_name(GetParam()), exact.womersley_number(),
+                static_cast<long>(solver.num_dofs()), max_error / u_amplitude,
+                q_error / q_amplitude, double(newton) / steps,
+                double(krylov) / newton);
   // h = R/4 gives 3.4% L2 velocity error in steady Poiseuille (same mesh
   // family); the centreline is smoother than the mean.
   EXPECT_LT(max_error / u_amplitude, 0.03);
@@ -128,13 +164,9 @@ TEST(FluidWomersley, TimeOrdersOfBdf1AndBdf2)
   TaggedMesh tube = fluid_tube(radius, length, radius / 2);
   const double t_end = period / 4;
   auto fixed = [](int order)
-  {
-    FluidParameters p = parameters(order);
-    p.stabilisation_dt = period / 100; // same discrete space problem for all dt
-    return p;
-  };
-  const std::vector<double> reference =
-      run(tube, fixed(2), period / 640, t_end);
+  { return fixed_stabilisation(order, FluidScheme::newton); };
+  const std::vector<double>& reference =
+      temporal_reference(tube, fixed(2), t_end);
   NavierStokes probe(tube, fixed(1));
   const std::size_t owned =
       probe.velocity_space()->dofmap()->index_map->size_local() * 3;
@@ -153,4 +185,33 @@ TEST(FluidWomersley, TimeOrdersOfBdf1AndBdf2)
   }
   EXPECT_NEAR(order[1], 1.0, 0.15);
   EXPECT_NEAR(order[2], 2.0, 0.2);
+}
+
+TEST(FluidWomersley, TimeOrderOfSemiImplicitBdf2)
+{
+  // Against the Newton reference: the extrapolated scheme converges to the
+  // same time-continuous solution, at second order.
+  TaggedMesh tube = fluid_tube(radius, length, radius / 2);
+  const double t_end = period / 4;
+  const std::vector<double>& reference = temporal_reference(
+      tube, fixed_stabilisation(2, FluidScheme::newton), t_end);
+  NavierStokes probe(tube, parameters(2));
+  const std::size_t owned =
+      probe.velocity_space()->dofmap()->index_map->size_local() * 3;
+  std::vector<double> e;
+  for (int n : {20, 40, 80})
+    e.push_back(
+        difference(run(tube, fixed_stabilisation(2, FluidScheme::semi_implicit),
+                       period / n, t_end),
+                   reference, owned));
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (root())
+      std::printf("semi-implicit BDF2 dt = T/%d: |u - u_ref|/|u_ref| = %.3e  "
+                  "order %.2f\n",
+                  20 << k, e[k], k ? std::log2(e[k - 1] / e[k]) : 0.0);
+  const double order = std::log2(e[1] / e[2]);
+  if (root())
+    std::printf("observed order of semi-implicit BDF2 (T/40 -> T/80): %.2f\n",
+                order);
+  EXPECT_GE(order, 1.8);
 }

@@ -10,7 +10,8 @@
 // outlet pressure p0, u = 0, p = p0 solves the ALE equations on every
 // configuration exactly: any spurious source from the mesh motion (a
 // convective w term acting without u, a mis-signed or lagged geometric
-// term) would set the fluid in motion.
+// term) would set the fluid in motion. Both fluid schemes (the
+// semi-implicit one convects with the extrapolated u* - w).
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/motion/mesh_motion.h"
@@ -52,13 +53,29 @@ motion::MeshMotion::VectorField twist(double angle)
 }
 } // namespace
 
-TEST(AleFluid, RestStaysAtRestInAMovingMesh)
+class AleFluid : public testing::TestWithParam<fluid::FluidScheme>
+{
+};
+
+INSTANTIATE_TEST_SUITE_P(Schemes, AleFluid,
+                         testing::Values(fluid::FluidScheme::newton,
+                                         fluid::FluidScheme::semi_implicit),
+                         [](const auto& info)
+                         {
+                           return std::string(info.param ==
+                                                      fluid::FluidScheme::newton
+                                                  ? "newton"
+                                                  : "semi_implicit");
+                         });
+
+TEST_P(AleFluid, RestStaysAtRestInAMovingMesh)
 {
   TaggedMesh tube = fluid::fluid_tube(radius, length, 0.4e-3);
   fluid::FluidParameters fp;
   fp.viscosity_model = fluid::ViscosityModel::newtonian;
   fp.mu = 3.5e-3;
   fp.bdf_order = 2;
+  fp.scheme = GetParam();
   fp.outlet_p0 = p0;
   fp.linear_solver = fluid::LinearSolver::direct; // u to round-off
   fluid::NavierStokes ns(tube, fp);

@@ -9,6 +9,8 @@
 // this code. That last check is loose (2e-3) because the mesh generator does
 // not yet reproduce the same core tetrahedralisation bit for bit (the same
 // nodes, another connectivity: a discretisation-level change, 6e-4 seen).
+// Both fluid schemes, against the same stored (Newton) values and
+// tolerances.
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/fsi/fsi_run.h"
@@ -24,7 +26,8 @@ namespace
 // with Aitken in serial (tolerance 1e-12 m).
 constexpr double stored_max_displacement[2] = {1.24882683e-06, 3.055185986e-06};
 
-std::vector<fsi::FsiStepRecord> run(const std::string& method)
+std::vector<fsi::FsiStepRecord> run(const std::string& method,
+                                    const std::string& scheme)
 {
   int size;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -34,9 +37,10 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method)
   config::Case c = config::parse_case(
       ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
       {"mesh.level=tiny", "time.t_end=1e-4", "coupling.method=" + method,
-       "coupling.iqn_reuse=2", "output.fields=[]",
+       "fluid.scheme=\"" + scheme + "\"", "coupling.iqn_reuse=2",
+       "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +
-           std::to_string(size) + "\"",
+           scheme + std::to_string(size) + "\"",
        "mesh.cache_dir=\"" + cache + "\""});
   Domain d = app::load_domain(MPI_COMM_WORLD, c);
   fsi::FsiRun fsi(*d.fluid, *d.solid, d.num_interface_nodes,
@@ -47,10 +51,18 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method)
 }
 } // namespace
 
-TEST(FsiPressureWave, AcceleratorsAgreeWithStoredValues)
+class FsiPressureWave : public testing::TestWithParam<std::string>
 {
-  const auto aitken = run("aitken");
-  const auto iqn = run("iqn_ils");
+};
+
+INSTANTIATE_TEST_SUITE_P(Schemes, FsiPressureWave,
+                         testing::Values("newton", "semi_implicit"),
+                         [](const auto& info) { return info.param; });
+
+TEST_P(FsiPressureWave, AcceleratorsAgreeWithStoredValues)
+{
+  const auto aitken = run("aitken", GetParam());
+  const auto iqn = run("iqn_ils", GetParam());
   ASSERT_EQ(aitken.size(), 2u);
   ASSERT_EQ(iqn.size(), 2u);
   int rank;
@@ -58,11 +70,11 @@ TEST(FsiPressureWave, AcceleratorsAgreeWithStoredValues)
   for (int n = 0; n < 2; ++n)
   {
     if (rank == 0)
-      std::printf("step %d: max|u| aitken %.9e (%d sub-it.)  iqn_ils %.9e "
+      std::printf("%s step %d: max|u| aitken %.9e (%d sub-it.)  iqn_ils %.9e "
                   "(%d)  stored %.9e m\n",
-                  n + 1, aitken[n].max_displacement, aitken[n].sub_iterations,
-                  iqn[n].max_displacement, iqn[n].sub_iterations,
-                  stored_max_displacement[n]);
+                  GetParam().c_str(), n + 1, aitken[n].max_displacement,
+                  aitken[n].sub_iterations, iqn[n].max_displacement,
+                  iqn[n].sub_iterations, stored_max_displacement[n]);
     EXPECT_LT(aitken[n].residual, 1e-12);
     EXPECT_LT(iqn[n].residual, 1e-12);
     // The interface tolerance is 1e-12 m (RMS): both fixed points agree

@@ -17,6 +17,8 @@
 #               matches the uninterrupted run as in fsi_np2
 #   rigid       a rigid run with TAWSS/OSI continued from step 2 of 4: bit
 #               for bit, TAWSS and OSI included
+#   fsi_serial_semi_implicit, rigid_semi_implicit: the same with
+#               fluid.scheme = "semi_implicit"
 #   errors      no checkpoint, another case's physics, another dt, a garbage
 #               file: exit code 2 and a message naming the cause
 #   failures    a rigid run whose inflow becomes 1e300 m^3/s at step 3 stops
@@ -39,6 +41,14 @@ ck() { printf '%s/checkpoints/checkpoint_%08d.h5' "$1" "$2"; }
 rm -rf "$work/$test"
 mkdir -p "$work/$test"
 cd "$work/$test"
+# TEST_semi_implicit: TEST with fluid.scheme = "semi_implicit" (its state,
+# the two previous levels, is the checkpoint's fluid state too).
+scheme=()
+if [[ $test == *_semi_implicit ]]; then
+  test=${test%_semi_implicit}
+  scheme=(--set 'fluid.scheme="semi_implicit"')
+fi
+pw+=("${scheme[@]}")
 
 run_and_restart() { # run_and_restart LAUNCH_FIRST LAUNCH_SECOND DIR
   $1 "$cli" run "${pw[@]}" -o "$3" --set time.t_end="$(t 4)" >"$3.log" 2>&1
@@ -94,7 +104,7 @@ rigid)
      --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2
      --set mesh.sizes.solid_layers=1 --set "qoi.window=[0.0,0.02]"
      --set "qoi.snapshot_times=[0.01]" --set output.interval=1
-     --set checkpoint.interval=2)
+     --set checkpoint.interval=2 "${scheme[@]}")
   "$cli" run "${r[@]}" -o full --set time.t_end=0.02 >full.log 2>&1
   "$cli" run "${r[@]}" -o part --set time.t_end=0.01 >part.log 2>&1
   "$cli" run "${r[@]}" -o part --set time.t_end=0.02 --restart latest >part.restart.log 2>&1

@@ -132,7 +132,9 @@ struct FluidParameters
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
   SchurPreconditioner schur_preconditioner =
       SchurPreconditioner::cahouet_chabard;
-  double krylov_rtol = 1e-8;             ///< default -fluid_ksp_rtol
+  /// Default -fluid_ksp_rtol (semi_implicit: min(krylov_rtol, newton_rtol),
+  /// so its one solve meets Newton's residual tolerance).
+  double krylov_rtol = 1e-8;
   std::string options_prefix = "fluid_"; ///< PETSc options prefix
   bool verbose = false; ///< log every Newton iteration on rank 0
 };

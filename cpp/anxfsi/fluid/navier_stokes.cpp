@@ -245,8 +245,14 @@ void NavierStokes::create_linear_solver()
   // Defaults are set on the objects, then the options database (user
   // options under the prefix) overrides them; the database itself is left
   // alone, as several instances may share a prefix.
-  KSPSetTolerances(_ksp, _parameters.krylov_rtol, PETSC_DEFAULT, PETSC_DEFAULT,
-                   2000);
+  // The semi-implicit step is one linear solve: it meets Newton's residual
+  // tolerance |F| <= newton_rtol |F_0| when the Krylov solver does (the
+  // true residual, with right preconditioning).
+  const double rtol =
+      _parameters.scheme == FluidScheme::semi_implicit
+          ? std::min(_parameters.krylov_rtol, _parameters.newton_rtol)
+          : _parameters.krylov_rtol;
+  KSPSetTolerances(_ksp, rtol, PETSC_DEFAULT, PETSC_DEFAULT, 2000);
   PC pc;
   KSPGetPC(_ksp, &pc);
   if (_parameters.linear_solver == LinearSolver::direct)
