@@ -1,7 +1,7 @@
-// Fluid solver benchmark: Womersley flow (BDF2) error against run time over
-// meshes and time steps, steady Poiseuille flow (velocity and WSS errors and
-// their rates), and the Krylov iterations of the default preconditioner
-// under refinement in both. Run:
+// Fluid solver benchmark: Womersley flow (BDF2, both fluid schemes) error
+// against run time over meshes and time steps, steady Poiseuille flow
+// (velocity and WSS errors and their rates), and the Krylov iterations of
+// the default preconditioner under refinement in both. Run:
 //   [mpirun -n P] build/bench/bench_fluid [womersley] [poiseuille] [N]
 // (default: both tables; N the finest Poiseuille mesh, 2R/h, default 16;
 // 32 takes several minutes). Prints the tables on rank 0.
@@ -140,10 +140,13 @@ void womersley_table(int rank)
   p.bdf_order = 2;
   p.backflow_beta = 0;
   if (rank == 0)
-    std::printf("\nWomersley alpha = %.2f, one period, BDF2, GMRES + "
-                "fieldsplit(Schur, BoomerAMG)\n%8s %9s %10s %9s %8s %8s\n",
-                exact.womersley_number(), "dofs", "dt [s]", "u_c err", "s/step",
-                "Newton/st", "Krylov/N");
+    std::printf(
+        "\nWomersley alpha = %.2f, one period from the exact field, BDF2, "
+        "GMRES + fieldsplit(Schur), centreline velocity against the "
+        "analytic solution\n\n| DOFs | dt [s] | scheme | max u_c error / "
+        "max u_c | s/step | time / newton's | linear solves/step | "
+        "Krylov/step |\n|---|---|---|---|---|---|---|---|\n",
+        exact.womersley_number());
   for (double h : {radius / 2, radius / 4, radius / 8})
   {
     TaggedMesh mesh = tube(h, rank);
@@ -151,32 +154,44 @@ void womersley_table(int rank)
     {
       if (h < radius / 5 && n == 80)
         continue; // keeps the benchmark to a few minutes on 2 cores
-      NavierStokes ns(mesh, p);
-      ns.set_inlet_velocity(fill);
-      NavierStokes::Function u0(ns.velocity_space());
-      fill(0.0, u0);
-      ns.set_velocity(u0);
-      PointProbe centre(mesh.mesh, {{0, 0, 0.5 * length}});
-      const double dt = period / n;
-      double err = 0, amp = 0, newton = 0, krylov = 0;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 1; k <= n; ++k)
+      double newton_seconds = 0;
+      for (FluidScheme scheme :
+           {FluidScheme::newton, FluidScheme::semi_implicit})
       {
-        const StepReport r = ns.step(k * dt, dt);
-        newton += r.newton_iterations;
-        krylov += r.krylov_iterations;
-        const double u_ex = exact.velocity(0, k * dt);
-        err =
-            std::max(err, std::abs(centre.evaluate(*ns.velocity())[2] - u_ex));
-        amp = std::max(amp, std::abs(u_ex));
+        p.scheme = scheme;
+        NavierStokes ns(mesh, p);
+        ns.set_inlet_velocity(fill);
+        NavierStokes::Function u0(ns.velocity_space());
+        fill(0.0, u0);
+        ns.set_velocity(u0);
+        PointProbe centre(mesh.mesh, {{0, 0, 0.5 * length}});
+        const double dt = period / n;
+        double err = 0, amp = 0, newton = 0, krylov = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 1; k <= n; ++k)
+        {
+          const StepReport r = ns.step(k * dt, dt);
+          newton += r.newton_iterations;
+          krylov += r.krylov_iterations;
+          const double u_ex = exact.velocity(0, k * dt);
+          err = std::max(err,
+                         std::abs(centre.evaluate(*ns.velocity())[2] - u_ex));
+          amp = std::max(amp, std::abs(u_ex));
+        }
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                .count();
+        if (scheme == FluidScheme::newton)
+          newton_seconds = seconds;
+        if (rank == 0)
+          std::printf("| %ld | %.2e | %s | %.3e | %.3f | %.2f | %.2f | %.1f "
+                      "|\n",
+                      static_cast<long>(ns.num_dofs()), dt,
+                      scheme == FluidScheme::newton ? "newton"
+                                                    : "semi_implicit",
+                      err / amp, seconds / n, seconds / newton_seconds,
+                      newton / n, krylov / n);
       }
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-              .count();
-      if (rank == 0)
-        std::printf("%8ld %9.2e %10.3e %9.3f %8.2f %8.1f\n",
-                    static_cast<long>(ns.num_dofs()), dt, err / amp,
-                    seconds / n, newton / n, krylov / newton);
     }
   }
 }

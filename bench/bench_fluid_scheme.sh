@@ -1,0 +1,207 @@
+#!/usr/bin/env bash
+# Fluid time scheme: time against error over fluid.scheme and dt (issue 15).
+#   womersley  build/bench/bench_fluid womersley: both schemes against the
+#              analytic solution (meshes x dt)
+#   r2         rigid R2, coarse, RANKS ranks, each scheme from rest to T_END
+#              (developed flow after the 0.2 s ramp): per-step time, linear
+#              solves and Krylov iterations over (T_DEV, T_END], and the QoIs
+#              against newton at the same dt: P_out, Q_out over (T_DEV,
+#              T_END], bulge WSS at T_END, TAWSS and OSI over [T_DEV, T_END]
+#   reuse      set-up reuse: each scheme's state at T_DEV continued for
+#              REUSE_STEPS steps with and without the reuse of the pressure
+#              Laplacian's AMG and of the field-split preconditioner
+# Usage: bench/bench_fluid_scheme.sh [womersley] [r2] [reuse]  (default: all)
+# Environment: RANKS (2), DTS ("0.005"), T_DEV (0.2), T_END (0.3),
+# REUSE_STEPS (8), BASELINE (another anxfsi binary, e.g. one built before
+# the set-up reuse: its newton joins the r2 table as "newton (BASELINE)").
+# Runs already complete are kept (delete results/bench/fluid_scheme to redo).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${ANXFSI_BUILD_DIR:-$here/build}
+out=${ANXFSI_RESULTS:-$here/results}/bench/fluid_scheme
+ranks=${RANKS:-2} dts=(${DTS:-0.005}) t_dev=${T_DEV:-0.2} t_end=${T_END:-0.3}
+reuse_steps=${REUSE_STEPS:-8} baseline=${BASELINE:-}
+parts=("$@")
+[ ${#parts[@]} -gt 0 ] || parts=(womersley r2 reuse)
+mpirun=(mpirun --allow-run-as-root --oversubscribe --bind-to none -n "$ranks")
+case=$here/cases/R2_rigid.toml
+py=/usr/bin/python3
+mkdir -p "$out"
+want() { [[ " ${parts[*]} " == *" $1 "* ]]; }
+steps_of() { $py -c "print(round($1 / $2))"; }
+quiet=(--set output.interval=100000 --set qoi.tawss_osi=true
+  --set "qoi.window=[$t_dev,$t_end]" --set "qoi.snapshot_times=[$t_end]")
+
+if want womersley; then
+  "${mpirun[@]}" "$build/bench/bench_fluid" womersley | tee "$out/womersley.md"
+fi
+
+# run_r2 BINARY SCHEME DT DIR
+run_r2() {
+  [ -f "$4/run_complete" ] && return 0
+  rm -rf "$4"
+  echo "rigid R2 coarse, $2, dt $3 s, 0 to $t_end s ($1) ..." >&2
+  set +e
+  "${mpirun[@]}" "$1" run "$case" -o "$4" --set time.dt="$3" \
+    --set time.t_end="$t_end" --set fluid.scheme="\"$2\"" \
+    --set checkpoint.interval="$(steps_of "$t_dev" "$3")" \
+    --set checkpoint.keep=10 "${quiet[@]}" >"$4.log" 2>&1
+  echo $? >"$4.exit"
+  set -e
+}
+
+if want r2 || want reuse; then
+  for dt in "${dts[@]}"; do
+    for scheme in newton semi_implicit; do
+      run_r2 "$build/bin/anxfsi" $scheme "$dt" "$out/r2_${scheme}_dt$dt"
+    done
+    if [ -n "$baseline" ]; then
+      # An older binary knows no fluid.scheme: its runs are newton.
+      d=$out/r2_baseline_dt$dt
+      if [ ! -f "$d/run_complete" ]; then
+        rm -rf "$d"
+        echo "rigid R2 coarse, baseline newton, dt $dt s ..." >&2
+        set +e
+        "${mpirun[@]}" "$baseline" run "$case" -o "$d" --set time.dt="$dt" \
+          --set time.t_end="$t_end" "${quiet[@]}" >"$d.log" 2>&1
+        echo $? >"$d.exit"
+        set -e
+      fi
+    fi
+  done
+fi
+
+if want r2; then
+  $py - "$out" "$t_dev" "$t_end" "$ranks" "$here/postprocess" "${dts[@]}" <<'EOF'
+import os, sys
+import numpy as np
+out, t_dev, t_end, ranks, post = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4], sys.argv[5]
+dts = sys.argv[6:]
+sys.path.insert(0, post)
+from run_folder import RunFolder, match_nodes, read_csv
+
+def series(run):
+    s = read_csv(os.path.join(run, "time_series.csv"))
+    keep = s["t"] > t_dev + 1e-9
+    return {k: np.asarray(v)[keep] for k, v in s.items()}
+
+def wall(run, field):
+    try:
+        return RunFolder(run).wall().fields.get(field)
+    except Exception:
+        return None
+
+def field_difference(ref, run, field):
+    """max over bulge nodes of |f - f_ref| / max over bulge |f_ref| (OSI:
+    the absolute difference)."""
+    a, b = wall(ref, field), wall(run, field)
+    if a is None or b is None:
+        return "-"
+    size = np.linalg.norm(a.x.max(axis=0) - a.x.min(axis=0))
+    j = match_nodes(a.x, b.x, 1e-6 * size)
+    m = a.bulge & (j >= 0)
+    d = np.abs(b.values[j[m]] - a.values[m])
+    if field == "OSI":
+        return f"{d.max():.1e} abs"
+    return f"{100 * d.max() / np.abs(a.values[m]).max():.2f} %"
+
+print(f"\nrigid R2, coarse, {ranks} ranks, from rest; timed over "
+      f"t in ({t_dev}, {t_end}] s (developed flow); QoIs against newton at the "
+      "same dt: P_out, Q_out max over the window of |x - x_newton| / max |x_newton|, "
+      "bulge fields max over the bulge nodes of |f - f_newton| / max |f_newton| "
+      f"(OSI: absolute), WSS at t = {t_end} s, TAWSS/OSI over [{t_dev}, {t_end}] s\n")
+print("| dt [s] | scheme | exit | steps timed | fluid s/step | time / newton's | "
+      "linear solves/step | Krylov/step | P_out | Q_out | bulge WSS | bulge TAWSS | bulge OSI |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for dt in dts:
+    ref = os.path.join(out, f"r2_newton_dt{dt}")
+    try:
+        sr = series(ref)
+        t_ref = sr["time_step"].mean()
+    except Exception:
+        sr, t_ref = None, float("nan")
+    for name in ["baseline", "newton", "semi_implicit"]:
+        run = os.path.join(out, f"r2_{name}_dt{dt}")
+        if not os.path.isdir(run):
+            continue
+        code = open(run + ".exit").read().strip() if os.path.exists(run + ".exit") else "-"
+        try:
+            s = series(run)
+        except Exception:
+            print(f"| {dt} | {name} | {code} | 0 | - | - | - | - | - | - | - | - | - |")
+            continue
+        n = len(s["t"])
+        ts = s["time_step"].mean()
+        row = [dt, "newton (BASELINE binary)" if name == "baseline" else name,
+               code, n, f"{ts:.3f}", f"{ts / t_ref:.2f}",
+               f"{s['newton'].mean():.2f}", f"{s['krylov'].mean():.1f}"]
+        for col in ("P_out", "Q_out"):
+            if sr is None or len(sr[col]) != n:
+                row.append("-")
+            else:
+                row.append(f"{100 * np.abs(s[col] - sr[col]).max() / np.abs(sr[col]).max():.3f} %")
+        for field in ("WSS_systole", "TAWSS", "OSI"):
+            row.append(field_difference(ref, run, field))
+        print("| " + " | ".join(str(x) for x in row) + " |")
+EOF
+fi
+
+if want reuse; then
+  dt=${dts[0]}
+  state_step=$(steps_of "$t_dev" "$dt")
+  t_stop=$($py -c "print($t_dev + $reuse_steps * $dt)")
+  runs=$out/reuse_runs.txt
+  : >"$runs"
+  # name | scheme | PETSc options (set-up reuse switches)
+  variants=(
+    "newton, no reuse (as before)|newton|reuse_laplacian=\"0\" reuse_growth=\"0\""
+    "newton, Laplacian AMG reuse|newton|reuse_growth=\"0\""
+    "newton, both (default)|newton|"
+    "semi_implicit, no reuse|semi_implicit|reuse_laplacian=\"0\" reuse_growth=\"0\""
+    "semi_implicit, both (default)|semi_implicit|"
+  )
+  for entry in "${variants[@]}"; do
+    IFS='|' read -r name scheme options <<<"$entry"
+    state=$out/r2_${scheme}_dt$dt
+    ck=$(printf '%s/checkpoints/checkpoint_%08d.h5' "$state" "$state_step")
+    [ -f "$ck" ] || { echo "no checkpoint $ck: run the r2 part first" >&2; exit 1; }
+    run=$out/reuse_$(echo "$name" | tr -c 'A-Za-z0-9\n' _)
+    rm -rf "$run"
+    cp -r "$state" "$run"
+    rm -f "$run/run_complete"
+    sets=()
+    for o in $options; do sets+=(--set "petsc.fluid_.$o"); done
+    set +e
+    "${mpirun[@]}" "$build/bin/anxfsi" run "$case" -o "$run" \
+      --restart "$run/checkpoints/$(basename "$ck")" --set time.dt="$dt" \
+      --set time.t_end="$t_stop" --set fluid.scheme="\"$scheme\"" \
+      --set checkpoint.interval=0 "${quiet[@]}" "${sets[@]}" >"$run.log" 2>&1
+    echo $? >"$run.exit"
+    set -e
+    echo "$name|$run" >>"$runs"
+  done
+  $py - "$runs" "$reuse_steps" "$dt" "$t_dev" "$ranks" <<'EOF'
+import re, sys
+runs, steps, dt, t_dev, ranks = sys.argv[1:6]
+print(f"\nset-up reuse: rigid R2 coarse, {ranks} ranks, {steps} steps of {dt} s "
+      f"from each scheme's state at t = {t_dev} s (the first step after a "
+      "restart builds everything)\n")
+print("| variant | exit | s/step | assemble s/step | solve s/step | of which set-up | "
+      "preconditioners/step | Laplacian AMGs/step | linear solves/step | Krylov/step |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+step = re.compile(r"^t = .*Newton (\d+)\s+Krylov (\d+).*assemble ([\d.]+) s\s+solve "
+                  r"([\d.]+) s\s+\(set-up ([\d.]+) s: (\d+) preconditioners, (\d+) Laplacian")
+for line in open(runs):
+    name, run = line.strip().split("|")
+    code = open(run + ".exit").read().strip()
+    rows = [step.match(l) for l in open(run + ".log")]
+    rows = [[float(x) for x in m.groups()] for m in rows if m]
+    if not rows:
+        print(f"| {name} | {code} | - | - | - | - | - | - | - | - |")
+        continue
+    n = len(rows)
+    mean = [sum(r[i] for r in rows) / n for i in range(7)]
+    print(f"| {name} | {code} | {mean[2] + mean[3]:.3f} | {mean[2]:.3f} | {mean[3]:.3f} | "
+          f"{mean[4]:.3f} | {mean[5]:.2f} | {mean[6]:.2f} | {mean[0]:.2f} | {mean[1]:.1f} |")
+EOF
+fi
