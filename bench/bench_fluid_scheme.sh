@@ -7,12 +7,14 @@
 #              solves and Krylov iterations over (T_DEV, T_END], and the QoIs
 #              against newton at the same dt: P_out, Q_out over (T_DEV,
 #              T_END], bulge WSS at T_END, TAWSS and OSI over [T_DEV, T_END]
-#   reuse      set-up reuse: each scheme's state at T_DEV continued for
+#   reuse      the same sitting: each scheme's state at T_DEV continued for
 #              REUSE_STEPS steps with and without the reuse of the pressure
-#              Laplacian's AMG and of the field-split preconditioner
+#              Laplacian's AMG and of the field-split preconditioner (and
+#              BASELINE's newton from its own state), ROUNDS times in turn
+#              so that a changing machine load hits every variant alike
 # Usage: bench/bench_fluid_scheme.sh [womersley] [r2] [reuse]  (default: all)
 # Environment: RANKS (2), DTS ("0.005"), T_DEV (0.2), T_END (0.3),
-# REUSE_STEPS (8), BASELINE (another anxfsi binary, e.g. one built before
+# REUSE_STEPS (8), ROUNDS (2), BASELINE (another anxfsi binary, e.g. one built before
 # the set-up reuse: its newton joins the r2 table as "newton (BASELINE)").
 # Runs already complete are kept (delete results/bench/fluid_scheme to redo).
 set -euo pipefail
@@ -20,7 +22,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
 out=${ANXFSI_RESULTS:-$here/results}/bench/fluid_scheme
 ranks=${RANKS:-2} dts=(${DTS:-0.005}) t_dev=${T_DEV:-0.2} t_end=${T_END:-0.3}
-reuse_steps=${REUSE_STEPS:-8} baseline=${BASELINE:-}
+reuse_steps=${REUSE_STEPS:-8} rounds=${ROUNDS:-2} baseline=${BASELINE:-}
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(womersley r2 reuse)
 mpirun=(mpirun --allow-run-as-root --oversubscribe --bind-to none -n "$ranks")
@@ -63,7 +65,9 @@ if want r2 || want reuse; then
         echo "rigid R2 coarse, baseline newton, dt $dt s ..." >&2
         set +e
         "${mpirun[@]}" "$baseline" run "$case" -o "$d" --set time.dt="$dt" \
-          --set time.t_end="$t_end" "${quiet[@]}" >"$d.log" 2>&1
+          --set time.t_end="$t_end" \
+          --set checkpoint.interval="$(steps_of "$t_dev" "$dt")" \
+          --set checkpoint.keep=10 "${quiet[@]}" >"$d.log" 2>&1
         echo $? >"$d.exit"
         set -e
       fi
@@ -102,22 +106,23 @@ def field_difference(ref, run, field):
     m = a.bulge & (j >= 0)
     d = np.abs(b.values[j[m]] - a.values[m])
     if field == "OSI":
-        return f"{d.max():.1e} abs"
+        return f"{d.max():.1e} abs ({np.abs(a.values[m]).max():.3f})"
     return f"{100 * d.max() / np.abs(a.values[m]).max():.2f} %"
 
 print(f"\nrigid R2, coarse, {ranks} ranks, from rest; timed over "
       f"t in ({t_dev}, {t_end}] s (developed flow); QoIs against newton at the "
-      "same dt: P_out, Q_out max over the window of |x - x_newton| / max |x_newton|, "
+      "same dt: P_out, Q_out, mean inlet pressure: max over the window of |x - x_newton| / max |x_newton|, "
       "bulge fields max over the bulge nodes of |f - f_newton| / max |f_newton| "
       f"(OSI: absolute), WSS at t = {t_end} s, TAWSS/OSI over [{t_dev}, {t_end}] s\n")
-print("| dt [s] | scheme | exit | steps timed | fluid s/step | time / newton's | "
-      "linear solves/step | Krylov/step | P_out | Q_out | bulge WSS | bulge TAWSS | bulge OSI |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| dt [s] | scheme | exit | steps timed | fluid s/step (median) | time / newton's | "
+      "linear solves/step | Krylov/step | P_out | Q_out | mean inlet p | bulge WSS | "
+      "bulge TAWSS | bulge OSI (max OSI) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for dt in dts:
     ref = os.path.join(out, f"r2_newton_dt{dt}")
     try:
         sr = series(ref)
-        t_ref = sr["time_step"].mean()
+        t_ref = np.median(sr["time_step"])
     except Exception:
         sr, t_ref = None, float("nan")
     for name in ["baseline", "newton", "semi_implicit"]:
@@ -128,14 +133,14 @@ for dt in dts:
         try:
             s = series(run)
         except Exception:
-            print(f"| {dt} | {name} | {code} | 0 | - | - | - | - | - | - | - | - | - |")
+            print(f"| {dt} | {name} | {code} | 0 | - | - | - | - | - | - | - | - | - | - |")
             continue
         n = len(s["t"])
-        ts = s["time_step"].mean()
+        ts = np.median(s["time_step"])
         row = [dt, "newton (BASELINE binary)" if name == "baseline" else name,
                code, n, f"{ts:.3f}", f"{ts / t_ref:.2f}",
                f"{s['newton'].mean():.2f}", f"{s['krylov'].mean():.1f}"]
-        for col in ("P_out", "Q_out"):
+        for col in ("P_out", "Q_out", "p_in_mean"):
             if sr is None or len(sr[col]) != n:
                 row.append("-")
             else:
@@ -160,48 +165,72 @@ if want reuse; then
     "semi_implicit, no reuse|semi_implicit|reuse_laplacian=\"0\" reuse_growth=\"0\""
     "semi_implicit, both (default)|semi_implicit|"
   )
+  [ -n "$baseline" ] && variants=("newton (BASELINE binary)|baseline|" "${variants[@]}")
+  for round in $(seq "$rounds"); do
   for entry in "${variants[@]}"; do
     IFS='|' read -r name scheme options <<<"$entry"
     state=$out/r2_${scheme}_dt$dt
     ck=$(printf '%s/checkpoints/checkpoint_%08d.h5' "$state" "$state_step")
     [ -f "$ck" ] || { echo "no checkpoint $ck: run the r2 part first" >&2; exit 1; }
-    run=$out/reuse_$(echo "$name" | tr -c 'A-Za-z0-9\n' _)
+    run=$out/reuse_$(echo "$name" | tr -c 'A-Za-z0-9\n' _)_$round
     rm -rf "$run"
     cp -r "$state" "$run"
     rm -f "$run/run_complete"
     sets=()
     for o in $options; do sets+=(--set "petsc.fluid_.$o"); done
+    bin=$build/bin/anxfsi scheme_set=(--set fluid.scheme="\"$scheme\"")
+    [ "$scheme" = baseline ] && bin=$baseline scheme_set=()
     set +e
-    "${mpirun[@]}" "$build/bin/anxfsi" run "$case" -o "$run" \
+    "${mpirun[@]}" "$bin" run "$case" -o "$run" \
       --restart "$run/checkpoints/$(basename "$ck")" --set time.dt="$dt" \
-      --set time.t_end="$t_stop" --set fluid.scheme="\"$scheme\"" \
+      --set time.t_end="$t_stop" "${scheme_set[@]}" \
       --set checkpoint.interval=0 "${quiet[@]}" "${sets[@]}" >"$run.log" 2>&1
     echo $? >"$run.exit"
     set -e
     echo "$name|$run" >>"$runs"
   done
-  $py - "$runs" "$reuse_steps" "$dt" "$t_dev" "$ranks" <<'EOF'
+  done
+  $py - "$runs" "$reuse_steps" "$dt" "$t_dev" "$ranks" "$rounds" <<'EOF'
 import re, sys
-runs, steps, dt, t_dev, ranks = sys.argv[1:6]
-print(f"\nset-up reuse: rigid R2 coarse, {ranks} ranks, {steps} steps of {dt} s "
-      f"from each scheme's state at t = {t_dev} s (the first step after a "
-      "restart builds everything)\n")
-print("| variant | exit | s/step | assemble s/step | solve s/step | of which set-up | "
-      "preconditioners/step | Laplacian AMGs/step | linear solves/step | Krylov/step |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+from collections import OrderedDict
+import numpy as np
+runs, steps, dt, t_dev, ranks, rounds = sys.argv[1:7]
+print(f"\nthe same sitting: rigid R2 coarse, {ranks} ranks, {steps} steps of {dt} s "
+      f"from each scheme's state at t = {t_dev} s, {rounds} round(s) of all variants "
+      "in turn; per-step medians over the rounds' steps (the first step after a "
+      "restart builds everything; means in the solver columns)\n")
+print("| variant | exit | steps | s/step (median) | / newton (no reuse) | assemble s/step | "
+      "solve s/step | of which set-up | preconditioners/step | Laplacian AMGs/step | "
+      "linear solves/step | Krylov/step |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 step = re.compile(r"^t = .*Newton (\d+)\s+Krylov (\d+).*assemble ([\d.]+) s\s+solve "
-                  r"([\d.]+) s\s+\(set-up ([\d.]+) s: (\d+) preconditioners, (\d+) Laplacian")
+                  r"([\d.]+) s(?:\s+\(set-up ([\d.]+) s: (\d+) preconditioners, (\d+) Laplacian)?")
+data = OrderedDict()
 for line in open(runs):
     name, run = line.strip().split("|")
-    code = open(run + ".exit").read().strip()
-    rows = [step.match(l) for l in open(run + ".log")]
-    rows = [[float(x) for x in m.groups()] for m in rows if m]
-    if not rows:
-        print(f"| {name} | {code} | - | - | - | - | - | - | - | - |")
+    d = data.setdefault(name, {"codes": [], "rows": []})
+    d["codes"].append(open(run + ".exit").read().strip())
+    for l in open(run + ".log"):
+        m = step.match(l)
+        if m:
+            d["rows"].append([float(x) if x is not None else float("nan") for x in m.groups()])
+ref = None
+for name, d in data.items():
+    if name.startswith("newton, no reuse") and d["rows"]:
+        r = np.array(d["rows"])
+        ref = np.median(r[:, 2] + r[:, 3])
+for name, d in data.items():
+    code = ",".join(sorted(set(d["codes"])))
+    if not d["rows"]:
+        print(f"| {name} | {code} | 0 | - | - | - | - | - | - | - | - | - |")
         continue
-    n = len(rows)
-    mean = [sum(r[i] for r in rows) / n for i in range(7)]
-    print(f"| {name} | {code} | {mean[2] + mean[3]:.3f} | {mean[2]:.3f} | {mean[3]:.3f} | "
-          f"{mean[4]:.3f} | {mean[5]:.2f} | {mean[6]:.2f} | {mean[0]:.2f} | {mean[1]:.1f} |")
+    r = np.array(d["rows"])
+    total = np.median(r[:, 2] + r[:, 3])
+    mean = np.nanmean(r, axis=0) if not np.isnan(r[:, 4]).all() else r.mean(axis=0)
+    cell = lambda i, f: "-" if np.isnan(r[:, i]).all() else format(np.nanmean(r[:, i]), f)
+    ratio = f"{total / ref:.2f}" if ref else "-"
+    print(f"| {name} | {code} | {len(r)} | {total:.3f} | {ratio} | {np.median(r[:, 2]):.3f} | "
+          f"{np.median(r[:, 3]):.3f} | {cell(4, '.3f')} | {cell(5, '.2f')} | {cell(6, '.2f')} | "
+          f"{r[:, 0].mean():.2f} | {r[:, 1].mean():.1f} |")
 EOF
 fi

@@ -76,6 +76,9 @@ add_test(NAME cli_negative_modulus COMMAND ${expect} 2
          ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/negative_modulus.toml --dry-run)
 add_test(NAME cli_bad_override COMMAND ${expect} 2 "--set: time.dt: must be > 0|time.dt: must be > 0"
          ${cli} run ${cases}/R2.toml --dry-run --set time.dt=-1)
+add_test(NAME cli_bad_fluid_scheme COMMAND ${expect} 2
+         "fluid.scheme: .implicit. is not one of .newton., .semi_implicit."
+         ${cli} run ${cases}/R2_rigid.toml --dry-run --set "fluid.scheme=\"implicit\"")
 add_test(NAME cli_garbage_msh COMMAND ${expect} 2 "garbage.msh: gmsh cannot read it"
          ${cli} info ${CMAKE_CURRENT_SOURCE_DIR}/data/garbage.msh)
 add_test(NAME cli_missing_domain COMMAND ${expect} 2 "nowhere.xdmf does not exist"
@@ -88,7 +91,7 @@ set_tests_properties(cli_mesh_tube_np2 PROPERTIES PROCESSORS 2)
 add_test(NAME cli_mesh_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
          ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible --family tube --level tiny)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
-  cli_bad_override cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
+  cli_bad_override cli_bad_fluid_scheme cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Output folders that cannot take the results are refused before any mesh

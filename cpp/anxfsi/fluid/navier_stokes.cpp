@@ -729,6 +729,24 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
       ++report.laplacian_setups;
     KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE);
     KSPSetUp(_ksp);
+    if (rebuild)
+    {
+      // Field split sets its blocks' solvers up lazily, in the first
+      // application: do it here, so that set-up time is counted as such.
+      PC pc;
+      KSPGetPC(_ksp, &pc);
+      PCType type;
+      PCGetType(pc, &type);
+      if (std::string(type) == PCFIELDSPLIT)
+      {
+        PetscInt n = 0;
+        KSP* sub = nullptr;
+        PCFieldSplitGetSubKSP(pc, &n, &sub);
+        if (n > 0)
+          KSPSetUp(sub[0]);
+        PetscFree(sub);
+      }
+    }
     report.time_setup += setup.stop();
   }
   if (rebuild)
