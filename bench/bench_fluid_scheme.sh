@@ -148,6 +148,21 @@ for dt in dts:
         for field in ("WSS_systole", "TAWSS", "OSI"):
             row.append(field_difference(ref, run, field))
         print("| " + " | ".join(str(x) for x in row) + " |")
+
+# Newton's own time error: every run against newton at the smallest dt.
+fine = min(dts, key=float)
+ref = os.path.join(out, f"r2_newton_dt{fine}")
+if len(dts) > 1 and os.path.isdir(ref):
+    print(f"\nthe same runs against newton at the smallest dt ({fine} s): the "
+          "bulge fields (as above; the time series differ in their sampling)\n")
+    print("| dt [s] | scheme | bulge WSS | bulge TAWSS | bulge OSI (max OSI) |")
+    print("|---|---|---|---|---|")
+    for dt in sorted(dts, key=float, reverse=True):
+        for name in ["newton", "semi_implicit"]:
+            run = os.path.join(out, f"r2_{name}_dt{dt}")
+            if os.path.isdir(run) and run != ref:
+                print(f"| {dt} | {name} | " + " | ".join(
+                    field_difference(ref, run, f) for f in ("WSS_systole", "TAWSS", "OSI")) + " |")
 EOF
 fi
 
