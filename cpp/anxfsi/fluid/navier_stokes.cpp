@@ -757,6 +757,10 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
   KSPConvergedReason reason;
   KSPGetConvergedReason(_ksp, &reason);
   report.krylov_iterations += its;
+  if (reason == KSP_DIVERGED_NANORINF)
+    throw NotFinite("NavierStokes: the linear solve is not finite at t = " +
+                    std::to_string(_t) +
+                    " (non-finite matrix, right-hand side or preconditioner)");
   if (reason < 0 && !rebuild && new_matrix)
   {
     // The kept preconditioner failed on this matrix: build a new one.
