@@ -17,8 +17,8 @@
 #               matches the uninterrupted run as in fsi_np2
 #   rigid       a rigid run with TAWSS/OSI continued from step 2 of 4: bit
 #               for bit, TAWSS and OSI included
-#   fsi_serial_semi_implicit, rigid_semi_implicit: the same with
-#               fluid.scheme = "semi_implicit"
+#   fsi_serial_newton, rigid_newton: the same with fluid.scheme = "newton"
+#               (the other tests run the default, "semi_implicit")
 #   errors      no checkpoint, another case's physics, another dt, a garbage
 #               file: exit code 2 and a message naming the cause
 #   failures    a rigid run whose inflow becomes 1e300 m^3/s at step 3 stops
@@ -41,12 +41,13 @@ ck() { printf '%s/checkpoints/checkpoint_%08d.h5' "$1" "$2"; }
 rm -rf "$work/$test"
 mkdir -p "$work/$test"
 cd "$work/$test"
-# TEST_semi_implicit: TEST with fluid.scheme = "semi_implicit" (its state,
-# the two previous levels, is the checkpoint's fluid state too).
+# TEST_newton: TEST with fluid.scheme = "newton" (the cases' default is
+# "semi_implicit", whose state, the two previous levels, is the
+# checkpoint's fluid state too).
 scheme=()
-if [[ $test == *_semi_implicit ]]; then
-  test=${test%_semi_implicit}
-  scheme=(--set 'fluid.scheme="semi_implicit"')
+if [[ $test == *_newton ]]; then
+  test=${test%_newton}
+  scheme=(--set 'fluid.scheme="newton"')
 fi
 pw+=("${scheme[@]}")
 

@@ -61,10 +61,12 @@ struct FluidSection
   double viscosity = 0.00345;                     ///< Pa s, Newtonian model
   CarreauYasuda carreau_yasuda;
   int bdf_order = 2; ///< 1 or 2
-  /// "newton" (fully implicit) or "semi_implicit" (extrapolated
-  /// convection, viscosity and stabilisation: one linear solve per step);
-  /// fluid::FluidScheme. Part of a restart's identity.
-  std::string scheme = "newton";
+  /// "semi_implicit" (extrapolated convection, viscosity and
+  /// stabilisation: one linear solve per step) or "newton" (fully implicit,
+  /// the reference); fluid::FluidScheme. The default is the one
+  /// bench/bench_fluid_scheme.sh selects (docs/reproducing.md, "Fluid time
+  /// scheme"). Part of a restart's identity.
+  std::string scheme = "semi_implicit";
   /// Schur block of the fieldsplit solver: "cahouet_chabard", "selfp" or
   /// "pcd" (fluid::SchurPreconditioner). Not part of a restart's identity:
   /// it changes the solution only to the solver tolerance.
