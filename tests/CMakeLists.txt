@@ -78,6 +78,9 @@ add_test(NAME cli_bad_override COMMAND ${expect} 2 "--set: time.dt: must be > 0|
          ${cli} run ${cases}/R2.toml --dry-run --set time.dt=-1)
 add_test(NAME cli_bad_weak_region COMMAND ${expect} 2 "mesh.weak_region: .jagged. is not one of"
          ${cli} run ${cases}/R2.toml --dry-run --set mesh.weak_region=jagged)
+add_test(NAME cli_bad_fluid_scheme COMMAND ${expect} 2
+         "fluid.scheme: .implicit. is not one of .newton., .semi_implicit."
+         ${cli} run ${cases}/R2_rigid.toml --dry-run --set "fluid.scheme=\"implicit\"")
 add_test(NAME cli_garbage_msh COMMAND ${expect} 2 "garbage.msh: gmsh cannot read it"
          ${cli} info ${CMAKE_CURRENT_SOURCE_DIR}/data/garbage.msh)
 add_test(NAME cli_missing_domain COMMAND ${expect} 2 "nowhere.xdmf does not exist"
@@ -94,7 +97,7 @@ add_test(NAME cli_mesh_reproducible_aneurysm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
          ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible_aneurysm --level coarse)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
-  cli_bad_override cli_bad_weak_region cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
+  cli_bad_override cli_bad_weak_region cli_bad_fluid_scheme cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
   cli_mesh_reproducible_aneurysm
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
@@ -152,7 +155,8 @@ set_tests_properties(cli_study PROPERTIES PROCESSORS 2 TIMEOUT 600
 
 # Checkpoint/restart (issue #6): exact continuation in serial, on 2 ranks,
 # across rank counts, after kill -9, for a rigid run; refused restarts.
-foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures)
+foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures
+        fsi_serial_newton rigid_newton)
   add_test(NAME cli_restart_${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh ${cli}
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/restart ${t})
@@ -161,6 +165,7 @@ set_tests_properties(cli_restart_fsi_np2 cli_restart_fsi_ranks cli_restart_kill
   PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_np2 cli_restart_fsi_ranks
   cli_restart_kill cli_restart_rigid cli_restart_errors cli_restart_failures
+  cli_restart_fsi_serial_newton cli_restart_rigid_newton
   PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 

@@ -91,7 +91,7 @@ void print_case_plan(std::ostream& out, const config::Case& c)
   };
   line("fluid", p.fluid,
        "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF" +
-           std::to_string(c.fluid.bdf_order));
+           std::to_string(c.fluid.bdf_order) + ", " + c.fluid.scheme);
   line("solid", p.solid,
        std::string("mixed u-p Simo-Taylor/neo-Hookean, ") +
            (c.solid.displacement_degree == 2 ? "P2-P1 Taylor-Hood"
