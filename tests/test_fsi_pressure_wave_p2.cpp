@@ -23,8 +23,10 @@ namespace
 constexpr int steps = 3;
 // max |u| over the Γ_FSI vertices [m] after each step (dt = 0.05 ms,
 // IQN-ILS, tolerance 1e-12 m), first serial run of the P2 wall.
+// Recorded with the default fluid scheme (semi_implicit); the newton
+// fluid gave 1.194684662e-06, 3.014198375e-06, 5.420440242e-06.
 constexpr double stored_max_displacement[steps] = {
-    1.194684662e-06, 3.014198375e-06, 5.420440242e-06};
+    1.194720870e-06, 3.014324862e-06, 5.420689429e-06};
 
 std::vector<fsi::FsiStepRecord> run()
 {
