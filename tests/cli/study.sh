@@ -20,8 +20,11 @@ set = ["output.fields=[]", "qoi.wss=false", "qoi.tawss_osi=false"]
 
 [[grid]]
 files = ["$src/cases/R2_rigid.toml"]
+# The newton fluid: its steps are slow enough for the 0.5 s progress
+# report to see the 3-step case running (semi-implicit steps are not).
 set = ["mesh.sizes.core_size=1.0", "mesh.sizes.bl_first_layer=0.1",
-       "mesh.sizes.bl_total=0.2", "mesh.sizes.solid_layers=1"]
+       "mesh.sizes.bl_total=0.2", "mesh.sizes.solid_layers=1",
+       "fluid.scheme=\"newton\""]
 [grid.vary]
 "time.t_end" = [0.005, 0.015]
 
