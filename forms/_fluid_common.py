@@ -12,8 +12,7 @@ from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
                  VectorElement, as_vector, derivative, div, dot, grad, inner,
                  split, sqrt, sym, tr)
 
-# Facet tags (cpp/anxfsi/core/tags.h).
-INLET, OUTLET, FSI = 1, 2, 3
+from _tags import FSI, INLET, OUTLET  # noqa: F401 (cpp/anxfsi/core/tags.h)
 
 # P1 fields make D(u) and mu cellwise constant, so degree 2 integrates the
 # Galerkin terms exactly; without it UFL estimates absurd degrees for the

@@ -4,7 +4,7 @@
 from ufl import (Coefficient, Constant, FunctionSpace, Measure, Mesh,
                  VectorElement, inner, tetrahedron)
 
-FSI = 3  # tags::fsi
+from _tags import FSI  # cpp/anxfsi/core/tags.h
 
 mesh = Mesh(VectorElement("Lagrange", tetrahedron, 1))
 V = FunctionSpace(mesh, VectorElement("Lagrange", tetrahedron, 1))
