@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `anxfsi study` end to end on real runs: a tiny study (two rigid R2 cases of
-# one and three steps on a very coarse mesh, and a case whose mesh file is
+# one and twelve steps on a very coarse mesh, and a case whose mesh file is
 # garbage) runs two at a time, reports the failure with its exit code and
 # the progress of the running cases, resumes (complete cases are skipped),
 # reruns a case whose completion marker is gone on 2 MPI ranks (the default
@@ -20,13 +20,14 @@ set = ["output.fields=[]", "qoi.wss=false", "qoi.tawss_osi=false"]
 
 [[grid]]
 files = ["$src/cases/R2_rigid.toml"]
-# The newton fluid: its steps are slow enough for the 0.5 s progress
-# report to see the 3-step case running (semi-implicit steps are not).
+# The newton fluid and 12 steps: long enough for the 0.5 s progress report
+# to see the second case running on an idle machine (3 newton steps were
+# not always; semi-implicit steps are faster still).
 set = ["mesh.sizes.core_size=1.0", "mesh.sizes.bl_first_layer=0.1",
        "mesh.sizes.bl_total=0.2", "mesh.sizes.solid_layers=1",
        "fluid.scheme=\"newton\""]
 [grid.vary]
-"time.t_end" = [0.005, 0.015]
+"time.t_end" = [0.005, 0.06]
 
 [[case]]
 file = "$src/tests/cli/garbage_mesh.toml"
@@ -51,16 +52,16 @@ has() { # has REGEX FILE
   grep -Eq -- "$1" "$2" || { cat "$2"; fail "no /$1/ in $2"; }
 }
 
-one=R2_rigid_t_end-0.005 two=R2_rigid_t_end-0.015
+one=R2_rigid_t_end-0.005 two=R2_rigid_t_end-0.06
 expect 1 "$work/first.log" "$anxfsi" study "$work/tiny.toml" --progress-interval 0.5
 has "\[done\] $one" "$work/first.log"
 has "\[done\] $two" "$work/first.log"
-has "$two +t = 0.0(05|10) / 0.015 s \((33|67) %\)" "$work/first.log" # progress
+has "$two +t = 0\.0[0-9]+ / 0\.060 s \([0-9]{1,2} %\)" "$work/first.log" # progress
 has "\[FAIL\] garbage_mesh: exit code 2 .*garbage.msh" "$work/first.log"
 has "3 cases, 2 succeeded, 0 skipped \(complete\), 1 failed" "$work/first.log"
 has "garbage_mesh +FAILED +2 " "$work/first.log"
 has '^case = "R2_rigid"$' "$out/$two/run_complete"
-[ "$(tail -n +2 "$out/$two/time_series.csv" | wc -l)" = 3 ] || fail "$two: not 3 steps"
+[ "$(tail -n +2 "$out/$two/time_series.csv" | wc -l)" = 12 ] || fail "$two: not 12 steps"
 
 expect 1 "$work/second.log" "$anxfsi" study "$work/tiny.toml"
 has "\[skip\] $one: complete" "$work/second.log"
@@ -71,7 +72,7 @@ has "\[FAIL\] garbage_mesh: exit code 2" "$work/second.log"
 rm "$out/$two/run_complete"
 expect 0 "$work/third.log" "$anxfsi" study "$work/tiny.toml" --only "$two" -j 1 --ranks 2
 has "\[rerun\] $two: incomplete" "$work/third.log"
-has "\[start\] $two \(2 ranks, 3 steps\)" "$work/third.log"
+has "\[start\] $two \(2 ranks, 12 steps\)" "$work/third.log"
 has '^ranks = 2$' "$out/$two/run_complete" # run through the default mpirun
 has "1 cases, 1 succeeded" "$work/third.log"
 
