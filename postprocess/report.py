@@ -5,7 +5,8 @@ the paper's values beside ours) and the figures as PNG.
 Usage: postprocess/report.py RUN_OR_STUDY_FOLDER... -o REPORT_DIR
                              [--twin FSI=RIGID ...]
 A folder without effective_case.toml (a study folder) stands for its run
-sub-folders. Writes REPORT_DIR/table2.md, table2.csv, report.md (table,
+sub-folders. Writes REPORT_DIR/table2.md, table2.csv (a case's finest mesh
+level), table2_levels.md, table2_levels.csv (every level), report.md (tables,
 figures and what was skipped) and the PNGs. Missing parts (no wall.h5, no
 probes, no pressure-wave run) skip their figure or column with a message.
 
@@ -75,13 +76,13 @@ def rigid_twin(fsi, rigid_runs, explicit):
         for r in rigid_runs:
             if r.name == explicit[fsi.name]:
                 return r
-    for r in rigid_runs:
+    # A twin shares the mesh (a study of levels has an R2_rigid per level):
+    # the one named after the FSI run first, else any on the same mesh.
+    same_mesh = [r for r in rigid_runs if r.mesh_key() == fsi.mesh_key()]
+    for r in same_mesh:
         if r.name == fsi.name + "_rigid":
             return r
-    for r in rigid_runs:
-        if r.mesh_key() == fsi.mesh_key():
-            return r
-    return None
+    return same_mesh[0] if same_mesh else None
 
 
 def twin_nodes(fsi, rigid, field, messages, tell=True):
@@ -105,7 +106,7 @@ def twin_nodes(fsi, rigid, field, messages, tell=True):
 
 def table_row(fsi, rigid, messages):
     """Our Table 2 values of one compliant run (NaN where data is missing)."""
-    row = {"case": fsi.name, "rigid_twin": rigid.name if rigid else "",
+    row = {"case": fsi.name, "level": fsi.level, "rigid_twin": rigid.name if rigid else "",
            "window_begin": fsi.window[0], "window_end": fsi.window[1]}
     row.update({c: math.nan for c in COLUMNS})
     s, mask = fsi.series(), fsi.in_window()
@@ -157,10 +158,51 @@ def label(name):
     return name[:-len("_rigid")] if name.endswith("_rigid") else name
 
 
+# Mesh levels from coarse to fine: Table 2 shows a case's finest level run.
+LEVELS = ("tiny", "coarse", "mid", "medium", "fine")
+LEVEL_COLUMNS = ("sac_volume_pct", "max_displacement_mm", "wss_drop_pct",
+                 "tawss_increase_pct")
+
+
+def level_rank(level):
+    return LEVELS.index(level) if level in LEVELS else -1
+
+
+def write_levels(rows, out_dir):
+    """table2_levels.csv / .md: every compliant run by case and mesh level,
+    with the change from the next coarser level of the same case."""
+    rows = sorted(rows, key=lambda r: (label(r["case"]), level_rank(r["level"])))
+    with open(os.path.join(out_dir, "table2_levels.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["case", "level", *LEVEL_COLUMNS])
+        for r in rows:
+            w.writerow([label(r["case"]), r["level"], *[r[c] for c in COLUMNS]])
+    fmt = lambda v, d: "—" if math.isnan(v) else f"{v:.{d}f}"
+    lines = ["| case | level | " + " | ".join(HEADINGS) + " |",
+             "|---" * (2 + len(COLUMNS)) + "|"]
+    previous = {}
+    for r in rows:
+        k = label(r["case"])
+        cells = []
+        for c, d in zip(COLUMNS, (2, 3, 1, 1)):
+            v, p = r[c], previous.get(k, {}).get(c, math.nan)
+            change = "" if math.isnan(p) or math.isnan(v) or p == 0 \
+                else f" ({100 * (v - p) / abs(p):+.1f} %)"
+            cells.append(fmt(v, d) + change)
+        lines.append(f"| {k} | {r['level'] or '—'} | " + " | ".join(cells) + " |")
+        previous[k] = r
+    text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
+            "level run of the same case.\n")
+    with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
+        f.write(text)
+    return text
+
+
 def write_table(rows, out_dir):
-    ours = {label(r["case"]): r for r in rows}
+    finest = sorted(rows, key=lambda r: level_rank(r["level"]))
+    ours = {label(r["case"]): r for r in finest}
     order = list(PAPER) + [k for k in ours if k not in PAPER]
-    extra = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
+    extra = ("level", "rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
              "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
              "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
@@ -424,7 +466,7 @@ def plot_mid_sections(runs, out_dir, written, messages, data):
         data.extend((xdmf, h5, axis))
 
 
-def plot_velocity_profiles(runs, twins, out_dir, written, messages):
+def plot_velocity_profiles(runs, out_dir, written, messages):
     pairs = [(r, "rigid") for r in runs if r.kind == "rigid" and r.probes()]
     pairs += [(f, "FSI") for f in runs if f.kind == "fsi" and f.family == "aneurysm"
               and f.probes()]
@@ -467,7 +509,7 @@ def plot_fsi_series(runs, out_dir, written, messages, column, ylabel, scale, nam
     save(fig, out_dir, name, written)
 
 
-def plot_difference_maps(fsi, rigid, out_dir, written, messages):
+def plot_difference_maps(fsi, rigid, stem, out_dir, written, messages):
     import matplotlib.colors as colors
 
     wr, wf = rigid.wall(), fsi.wall()
@@ -491,8 +533,8 @@ def plot_difference_maps(fsi, rigid, out_dir, written, messages):
             a.set(xlabel="xyz"[i] + " [mm]", ylabel="xyz"[k] + " [mm]", title=view,
                   aspect="equal")
         fig.colorbar(sc, ax=axes, label=f"{field} rigid − FSI" + (f" [{unit}]" if unit else ""))
-        fig.suptitle(f"{fsi.name}: {field} difference on the bulge ({keep.sum()} nodes)")
-        path = f"{field.lower()}_difference_{fsi.name}.png"
+        fig.suptitle(f"{stem}: {field} difference on the bulge ({keep.sum()} nodes)")
+        path = f"{field.lower()}_difference_{stem}.png"
         import matplotlib.pyplot as plt
 
         fig.savefig(os.path.join(out_dir, path), dpi=110)
@@ -525,9 +567,11 @@ def main(argv=None):
 
     rigid = [r for r in runs if r.kind == "rigid"]
     fsi = [r for r in runs if r.kind == "fsi" and r.family == "aneurysm"]
-    twins = {f.name: rigid_twin(f, rigid, explicit) for f in fsi}
-    rows = [table_row(f, twins[f.name], messages) for f in fsi]
+    # By folder: a study of mesh levels has several runs of one name.
+    twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
+    rows = [table_row(f, twins[f.path], messages) for f in fsi]
     table = write_table(rows, a.output)
+    levels = write_levels(rows, a.output) if rows else ""
 
     plot_inflow_pressure(runs, a.output, written, messages)
     plot_pressure_wave(runs, a.output, written, messages, data)
@@ -537,20 +581,27 @@ def main(argv=None):
         speeds = write_wave_speeds([wave_speed(r, messages) for r in tube], a.output)
     else:
         say(messages, "pressure-wave speed: no tube run")
-    plot_velocity_profiles(runs, twins, a.output, written, messages)
+    plot_velocity_profiles(runs, a.output, written, messages)
     plot_fsi_series(runs, a.output, written, messages, "sac_volume_change",
                     "V_sac / V_sac,0 − 1 [%]", 100, "sac_volume.png", "sac volume")
     plot_fsi_series(runs, a.output, written, messages, "sub_iterations",
                     "coupling sub-iterations", 1, "coupling_iterations.png",
                     "coupling sub-iterations per step", families=("aneurysm", "tube"))
     for f in fsi:
-        if twins[f.name]:
-            plot_difference_maps(f, twins[f.name], a.output, written, messages)
+        if twins[f.path]:
+            several = sum(g.name == f.name for g in fsi) > 1
+            stem = f"{f.name}_{f.level}" if several and f.level else f.name
+            plot_difference_maps(f, twins[f.path], stem, a.output, written, messages)
 
     with open(os.path.join(a.output, "report.md"), "w") as out:
         out.write("# Benchmark report\n\nRuns: " + ", ".join(
             f"`{r.name}` ({r.kind}, {r.path})" for r in runs) + "\n\n## Table 2\n\n")
-        out.write(table + "\n(data: table2.csv)\n\n## Figures\n\n")
+        out.write(table + "\n(data: table2.csv; a case run at several mesh levels "
+                  "shows its finest here)\n\n")
+        if levels:
+            out.write("## Table 2 by mesh level\n\n" + levels
+                      + "\n(data: table2_levels.csv)\n\n")
+        out.write("## Figures\n\n")
         out.writelines(f"![{p}]({p})\n\n" for p in written)
         if data:
             out.write("Data of the figures: " + ", ".join(data) + "\n\n")
@@ -560,7 +611,7 @@ def main(argv=None):
         if messages:
             out.write("## Skipped or incomplete\n\n")
             out.writelines(f"- {m}\n" for m in messages)
-    print(f"report: wrote {a.output}/report.md, table2.md, table2.csv, "
+    print(f"report: wrote {a.output}/report.md, table2.md, table2.csv, table2_levels.csv, "
           + "".join(f"{p}, " for p in data) + ("pressure_wave_speed.md, .csv, " if speeds else "")
           + f"and {len(written)} figures")
     return 0

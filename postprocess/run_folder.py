@@ -56,8 +56,10 @@ class RunFolder:
         self._series = self._wall = None
 
     def mesh_key(self):
-        """What makes two runs share a mesh (twins must)."""
-        return repr(sorted(self.case.get("mesh", {}).items()))
+        """What makes two runs share a mesh (twins must). Where a mesh is
+        cached does not change it."""
+        mesh = {k: v for k, v in self.case.get("mesh", {}).items() if k != "cache_dir"}
+        return repr(sorted(mesh.items()))
 
     def geometry_m(self, key, default_mm):
         mesh = self.case.get("mesh", {})

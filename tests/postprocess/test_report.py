@@ -176,6 +176,64 @@ class Report(unittest.TestCase):
         self.assertEqual(r1["wss_drop_pct"], r2["wss_drop_pct"])
         self.assertEqual(r1["paper_wss_drop_pct"], "4.1")
 
+    def test_levels_pair_with_their_own_rigid_twin(self):
+        # A study of two levels: R2 and R2_rigid at "coarse" (the stored runs)
+        # and copies relabelled "medium", with the medium FSI displacement
+        # doubled and the medium rigid systolic WSS scaled by 1.5. Each
+        # level pairs with the twin of its own mesh; table2.csv shows the
+        # finest level, table2_levels.csv both.
+        root = os.path.join(WORK, "levels")
+        shutil.rmtree(root, ignore_errors=True)
+        for name in ("R2", "R2_rigid"):
+            shutil.copytree(os.path.join(RUNS, name), os.path.join(root, name + "_coarse"))
+            medium = os.path.join(root, name + "_medium")
+            shutil.copytree(os.path.join(RUNS, name), medium)
+            path = os.path.join(medium, "effective_case.toml")
+            with open(path) as f:
+                text = f.read()
+            self.assertIn("level = 'coarse'", text)
+            with open(path, "w") as f:
+                f.write(text.replace("level = 'coarse'", "level = 'medium'"))
+        series = os.path.join(root, "R2_medium", "time_series.csv")
+        with open(series) as f:
+            rows = list(csv.DictReader(f))
+        with open(series, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            for r in rows:
+                r["max_displacement"] = repr(2 * float(r["max_displacement"]))
+                w.writerow(r)
+        with h5py.File(os.path.join(root, "R2_rigid_medium", "wall.h5"), "r+") as h:
+            for d in h["Function/WSS_systole"].values():
+                d[...] = 1.5 * d[()]
+        out = os.path.join(WORK, "levels_report")
+        code, log = run_report(out, root)
+        self.assertEqual(code, 0, log)
+        with open(os.path.join(out, "table2_levels.csv")) as f:
+            levels = {r["level"]: r for r in csv.DictReader(f)}
+        self.assertEqual(sorted(levels), ["coarse", "medium"])
+        coarse, medium = levels["coarse"], levels["medium"]
+        stored = table(self.out)["R2"]
+        self.assertEqual(coarse["case"], "R2")
+        for c in ("wss_drop_pct", "tawss_increase_pct", "max_displacement_mm"):
+            self.assertAlmostEqual(float(coarse[c]), float(stored[c]), delta=1e-12)
+        self.assertAlmostEqual(float(coarse["sac_volume_pct"]),
+                               float(stored["sac_volume_variation_pct"]), delta=1e-12)
+        self.assertAlmostEqual(float(medium["max_displacement_mm"]),
+                               2 * float(coarse["max_displacement_mm"]), delta=1e-12)
+        # drop = (r - f) / f: with r -> 1.5 r at the same spot,
+        # 1 + drop -> 1.5 (1 + drop).
+        self.assertAlmostEqual(1 + float(medium["wss_drop_pct"]) / 100,
+                               1.5 * (1 + float(coarse["wss_drop_pct"]) / 100), delta=1e-9)
+        self.assertEqual(medium["tawss_increase_pct"], coarse["tawss_increase_pct"])
+        finest = table(out)["R2"]
+        self.assertEqual(finest["level"], "medium")
+        self.assertEqual(finest["max_displacement_mm"], medium["max_displacement_mm"])
+        with open(os.path.join(out, "table2_levels.md")) as f:
+            self.assertIn("(+100.0 %)", f.read())
+        for level in ("coarse", "medium"):  # one map per level, none overwritten
+            self.assertTrue(os.path.isfile(os.path.join(out, f"tawss_difference_R2_{level}.png")))
+
     def test_missing_parts_skip_with_a_message(self):
         partial = os.path.join(WORK, "partial")
         shutil.rmtree(partial, ignore_errors=True)
