@@ -27,16 +27,6 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   // Coupling sub-iterations re-solve a step with a slightly moved wall:
   // the Jacobian of the last solve serves them (chord iterations).
   p.reuse_jacobian = c.physics.coupling;
-  if (c.physics.coupling)
-  {
-    // A sub-iteration's wall solve need only be well below the coupling
-    // tolerance: at 1e-6 of the step's first |R| its last increment is about
-    // 1e-3 of it. A reused Jacobian that still halves |R| per iteration is
-    // cheaper than a refactorisation, which costs ~15 residual evaluations
-    // (docs/reproducing.md, "Coupled step cost").
-    p.newton_rtol = 1e-6;
-    p.reuse_contraction = 0.5;
-  }
   p.schur_preconditioner = f.schur_preconditioner == "selfp"
                                ? fluid::SchurPreconditioner::selfp
                            : f.schur_preconditioner == "cahouet_chabard"
@@ -173,6 +163,16 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   // A coupling loop re-solves each step with slightly changed loads: the
   // factorised Jacobian of the last solve serves them (modified Newton).
   p.reuse_jacobian = c.physics.coupling;
+  if (c.physics.coupling)
+  {
+    // A sub-iteration's wall solve need only be well below the coupling
+    // tolerance: at 1e-6 of the step's first |R| its last increment is about
+    // 1e-3 of it. A reused Jacobian that still halves |R| per iteration is
+    // cheaper than a refactorisation, which costs ~15 residual evaluations
+    // (docs/reproducing.md, "Coupled step cost").
+    p.newton_rtol = 1e-6;
+    p.reuse_contraction = 0.5;
+  }
   // The coupled step line already reports the solid's Newton counts; one
   // line per solid iteration of every sub-iteration would bury it.
   p.newton_monitor = !c.physics.coupling;
