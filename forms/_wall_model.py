@@ -15,10 +15,19 @@ from _tags import FSI
 
 
 def quadrature_degree(degree):
-    """P1: F is cellwise constant, every integrand at most quadratic.
-    P2: grad u is linear, the mass term P2 x P2 is quartic; 4 integrates it
-    exactly and the (rational) stress terms to the order of the element."""
+    """Of the mass term and the surface terms. P1: F is cellwise constant,
+    every integrand at most quadratic. P2: the mass term P2 x P2 is quartic;
+    4 integrates it exactly."""
     return 2 if degree == 1 else 4
+
+
+def stress_quadrature_degree(degree):
+    """Of the stress and mass-conservation terms: 2k - 2 = 2 for P2 (grad u
+    and grad v linear) integrates the linearised stiffness exactly and keeps
+    the optimal order of the element (Ciarlet's quadrature condition); the
+    11 points of degree 4 cost 2.75x the 4 of degree 2 in the kernel's most
+    expensive part (the Piola stress)."""
+    return 2
 
 
 def wall_forms(degree):
@@ -39,6 +48,8 @@ def wall_forms(degree):
     metadata = {"quadrature_degree": quadrature_degree(degree)}
     dx = ufl.dx(domain=domain, metadata=metadata)
     ds = ufl.ds(domain=domain, metadata=metadata)
+    dx_stress = ufl.dx(domain=domain,
+                       metadata={"quadrature_degree": stress_quadrature_degree(degree)})
 
     w = Coefficient(W)  # current iterate (u, p / pressure_scale)
     u, p_scaled = ufl.split(w)
@@ -86,7 +97,7 @@ def wall_forms(degree):
     cof_N = J * Finv.T * N  # Nanson: n da = J F^-T N dA
     P = first_piola(F, p, mu)
 
-    R_momentum = (inner(P, grad(v)) + rho_s * dot(acceleration, v)) * dx \
+    R_momentum = inner(P, grad(v)) * dx_stress + rho_s * dot(acceleration, v) * dx \
         + load_factor * pressure * dot(cof_N, v) * ds(FSI) \
         - load_factor * dot(traction, v) * sqrt(dot(cof_N, cof_N)) * ds(FSI)
     # Mass: p = U'(J), divided by kappa so the nu -> 1/2 limit reads J = 1.
@@ -106,7 +117,7 @@ def wall_forms(degree):
         momentum_residual = Finv.T * grad(p) - rho_s / J * acceleration
         mass = mass - tau * J * dot(Finv.T * grad(q), momentum_residual)
         names["alpha"] = alpha
-    R_mass = pressure_scale * mass * dx
+    R_mass = pressure_scale * mass * dx_stress
 
     residual = R_momentum + R_mass
     jacobian = derivative(residual, w, dw)

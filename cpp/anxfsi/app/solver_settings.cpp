@@ -166,11 +166,12 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   if (c.physics.coupling)
   {
     // A sub-iteration's wall solve need only be well below the coupling
-    // tolerance: at 1e-6 of the step's first |R| its last increment is about
-    // 1e-3 of it. A reused Jacobian that still halves |R| per iteration is
-    // cheaper than a refactorisation, which costs ~15 residual evaluations
-    // (docs/reproducing.md, "Coupled step cost").
-    p.newton_rtol = 1e-6;
+    // tolerance on the interface displacement: a last increment of 1 % of
+    // it leaves an error of about c/(1 - c) of that (c, the contraction of
+    // the reused Jacobian, is 0.02-0.2). A reused Jacobian that still halves
+    // |R| per iteration is cheaper than a refactorisation, which costs ~15
+    // residual evaluations (docs/reproducing.md, "Coupled step cost").
+    p.newton_increment_atol = 1e-2 * c.coupling.tolerance;
     p.reuse_contraction = 0.5;
   }
   // The coupled step line already reports the solid's Newton counts; one

@@ -587,6 +587,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
     report.time_residual += seconds_since(start);
     const double step = lambda * la::norm(*_dw);
     const double size = la::norm(*_w->x());
+    const double largest = lambda * la::norm(*_dw, la::Norm::linf);
     r = r_trial;
     report.min_det_F = det;
     if (print)
@@ -594,7 +595,8 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
                 << " lambda = " << lambda << (fresh ? "" : " (reused J)")
                 << "\n";
-    converged = !(r > target) || step <= _parameters.newton_stol * size;
+    converged = !(r > target) || step <= _parameters.newton_stol * size ||
+                largest <= _parameters.newton_increment_atol;
   }
   report.residual = r;
   report.min_det_F = min_det_F();
@@ -663,6 +665,8 @@ NewtonReport Hyperelasticity::solve_step(double t, double dt)
   _load_factor->value = {1.0};
 
   const bool first_solve = _pending_residual0 == 0;
+  if (first_solve && order == 2)
+    extrapolate_iterate();
   std::ostringstream label;
   label << "solid step " << _steps_taken + 1 << " (t = " << t + dt << " s, BDF"
         << order << ")";
@@ -670,6 +674,25 @@ NewtonReport Hyperelasticity::solve_step(double t, double dt)
   if (first_solve)
     _pending_residual0 = report.residual0;
   return report;
+}
+
+void Hyperelasticity::extrapolate_iterate()
+{
+  // The step's first Newton iterate: u* = 2 u_n - u_nm1 (second order in
+  // dt, the pressure of the last step) instead of u_n. In smooth motion its
+  // residual is much smaller, which saves Newton iterations of the first
+  // coupling sub-iteration; the converged step does not depend on it. An
+  // extrapolation that inverts a cell falls back to u_n.
+  std::span<T> w = _w->x()->mutable_array();
+  std::span<const T> u_n = _u_n->x()->array();
+  std::span<const T> u_nm1 = _u_nm1->x()->array();
+  for (std::size_t i = 0; i < u_n.size(); ++i)
+    w[_u_dofs_in_W[i]] = 2 * u_n[i] - u_nm1[i];
+  if (!(min_det_F() > 0))
+  {
+    std::span<const T> w_n = _w_n->x()->array();
+    std::copy(w_n.begin(), w_n.end(), w.begin());
+  }
 }
 
 void Hyperelasticity::advance()

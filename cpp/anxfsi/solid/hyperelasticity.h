@@ -202,6 +202,8 @@ private:
   void assemble_residual();
   void assemble_jacobian();
   void impose_bc_values();
+  /// Set the step's first iterate to the BDF2 extrapolation of u.
+  void extrapolate_iterate();
   void extract_fields();
   void update_vertex_fields();
   void update_nodal_load();

@@ -55,7 +55,8 @@ void SolidParameters::validate() const
     reject("stabilisation_alpha", stabilisation_alpha,
            "the pressure stabilisation must be positive (P1-P1 is unstable "
            "without it)");
-  if (!(newton_rtol > 0) || !(newton_atol >= 0) || !(newton_stol >= 0))
+  if (!(newton_rtol > 0) || !(newton_atol >= 0) || !(newton_stol >= 0) ||
+      !(newton_increment_atol >= 0))
     reject("newton_rtol/atol/stol", newton_rtol,
            "tolerances must be positive (rtol) or non-negative");
   if (newton_max_iterations < 1)
