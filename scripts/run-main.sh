@@ -51,7 +51,10 @@ if ! $short; then
   run R2_rigid "$results/R2_rigid"
   runs+=("$results/R2_rigid")
 fi
-run R2 "$results/R2" --set time.t_end=$t_end
+# IQN-ILS instead of the paper's Aitken: the same fixed point to the same
+# tolerance (Table 2's columns agree to 0.1 %, docs/reproducing.md), in
+# 2.0 sub-iterations per step instead of 2.6.
+run R2 "$results/R2" --set time.t_end=$t_end --set coupling.method=iqn_ils
 /usr/bin/python3 "$here/postprocess/report.py" "${runs[@]}" -o "$results/report"
 
 elapsed=$(($(date +%s) - start))

@@ -495,12 +495,13 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
     std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
               _up->x()->mutable_array().begin());
   }
-  if (_parameters.scheme == FluidScheme::semi_implicit)
-    return solve_semi_implicit(t);
   // A re-solve of the same step (coupling sub-iteration) converges to the
   // step's tolerance: its own first residual is already small, and a
   // tolerance relative to it would over-solve every sub-iteration.
-  return solve_newton(t, warm_start && _step_residual > 0);
+  const bool keep_reference = warm_start && _step_residual > 0;
+  if (_parameters.scheme == FluidScheme::semi_implicit)
+    return solve_semi_implicit(t, keep_reference);
+  return solve_newton(t, keep_reference);
 }
 
 void NavierStokes::advance(double dt)
@@ -784,7 +785,7 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
   report.time_solve += total.stop();
 }
 
-StepReport NavierStokes::solve_semi_implicit(double t)
+StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
 {
   _t = t;
   dolfinx::common::Timer total_timer("fluid: step");
@@ -811,12 +812,27 @@ StepReport NavierStokes::solve_semi_implicit(double t)
                     "finite at t = " +
                     std::to_string(t) +
                     " (non-finite previous level, wall or inlet data)");
+  if (!keep_reference)
+    _step_residual = r;
   timed(
       "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
       report.time_assemble);
   ++report.jacobian_assemblies;
-  const double r_tol =
-      std::max(_parameters.newton_atol, _parameters.newton_rtol * r);
+  const double r_tol = std::max(_parameters.newton_atol,
+                                _parameters.newton_rtol * _step_residual);
+  // The Krylov solver's true residual is |F| of the update (F is affine):
+  // a sub-iteration stops at the step's absolute accuracy, not at rtol of
+  // its own, already small, first residual. The solver's own tolerances
+  // are restored after the step.
+  PetscReal ksp_rtol = 0, ksp_atol = 0, ksp_dtol = 0;
+  PetscInt ksp_max_it = 0;
+  if (keep_reference && _ksp_ready)
+  {
+    KSPGetTolerances(_ksp, &ksp_rtol, &ksp_atol, &ksp_dtol, &ksp_max_it);
+    KSPSetTolerances(_ksp, ksp_rtol,
+                     std::max(ksp_atol, ksp_rtol * _step_residual), ksp_dtol,
+                     ksp_max_it);
+  }
   auto update = [&]
   {
     linear_solve(report, report.newton_iterations == 0);
@@ -864,6 +880,8 @@ StepReport NavierStokes::solve_semi_implicit(double t)
           "not converge at t = " +
           std::to_string(t) + " (|F| = " + std::to_string(r) + ")");
   }
+  if (keep_reference && _ksp_ready)
+    KSPSetTolerances(_ksp, ksp_rtol, ksp_atol, ksp_dtol, ksp_max_it);
   // |F| of the solution: the fixed point's last residual, else the Krylov
   // (true, right-preconditioned) residual of the one solve.
   PetscReal krylov_residual = 0;

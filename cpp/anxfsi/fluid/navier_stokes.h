@@ -195,7 +195,7 @@ private:
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
   StepReport solve_newton(double t, bool keep_reference);
-  StepReport solve_semi_implicit(double t);
+  StepReport solve_semi_implicit(double t, bool keep_reference);
   /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
   /// iterations and times to `report`.
   void linear_solve(StepReport& report, bool new_matrix);

@@ -483,6 +483,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
   std::span<T> w = _w->x()->mutable_array();
   std::vector<T> w0(w.size());
   bool converged = !(r > target);
+  double previous_step = 0; // |dw| of the last accepted iteration
   while (!converged)
   {
     if (report.iterations == _parameters.newton_max_iterations)
@@ -595,8 +596,14 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
                 << " lambda = " << lambda << (fresh ? "" : " (reused J)")
                 << "\n";
+    // The error left after this increment: c/(1 - c) |dw| for an
+    // iteration contracting by c; |dw| itself until c is known and small.
+    const double contraction = previous_step > 0 ? step / previous_step : 1;
+    const double error_estimate =
+        contraction < 0.5 ? largest * contraction / (1 - contraction) : largest;
+    previous_step = step;
     converged = !(r > target) || step <= _parameters.newton_stol * size ||
-                largest <= _parameters.newton_increment_atol;
+                error_estimate <= _parameters.newton_increment_atol;
   }
   report.residual = r;
   report.min_det_F = min_det_F();

@@ -38,9 +38,12 @@ struct SolidParameters
   double newton_rtol = 1e-9;
   double newton_atol = 1e-15; ///< on |R| [N] (all rows are forces)
   double newton_stol = 1e-14; ///< on |dw| relative to |w| (all lengths)
-  /// Also converged when the largest entry of the last increment is at most
-  /// this [m] (0: off). A coupling loop sets it far below its own
-  /// tolerance on the interface displacement.
+  /// Also converged when the iterate's estimated error is at most this [m]
+  /// (0: off): c/(1 - c) times the largest entry of the last increment,
+  /// c = |dw_k| / |dw_k-1| the observed contraction (the bound of a
+  /// contracting iteration); the increment itself in the first iteration
+  /// or when c >= 1/2. A coupling loop sets it far below its own tolerance
+  /// on the interface displacement.
   double newton_increment_atol = 0;
   int newton_max_iterations = 25;
   int newton_max_backtracks = 10; ///< halvings of the Newton step
