@@ -12,12 +12,15 @@ build=${ANXFSI_BUILD_DIR:-$here/build}
 jobs=${ANXFSI_JOBS:-$(nproc)}
 
 # Debian packages the project needs (and nothing from any other registry).
+# python3-paraview has pvpython (Debian's `paraview` has only the GUI); its
+# render window needs an X server, so headless machines render in Xvfb.
 packages=(
   build-essential cmake pkg-config git
   fenicsx libdolfinx-dev python3-ffcx python3-ufl python3-basix python3-numpy
   gmsh libgmsh-dev libtet1.5-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev
   openmpi-bin python3-matplotlib python3-h5py
+  python3-paraview xvfb xauth
   libopenblas0-serial
 )
 
