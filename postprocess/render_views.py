@@ -1,73 +1,555 @@
-"""Standard views of anxfsi XDMF outputs rendered to PNG with ParaView.
+"""The views users look at, rendered from a run folder's XDMF files with
+ParaView, and a ParaView state file that opens the same views interactively.
 
-Usage: pvpython postprocess/render_views.py FILE.xdmf... -o OUT_DIR
-For each file: the last time step, coloured by its most telling point array
-(WSS/TAWSS/OSI on wall files, velocity on fluid files, displacement on solid
-files), seen along -z (the torus plane) and along -y (from the dome).
-Writes OUT_DIR/<folder>_<file stem>_<view>.png; exits 1 if a file cannot be opened.
-Needs ParaView's pvpython (Debian package paraview), not /usr/bin/python3.
+Usage: pvpython postprocess/render_views.py RUN... [-o OUT] [--warp-scale S]
+Headless (no $DISPLAY): xvfb-run -a pvpython postprocess/render_views.py ...
+Needs pvpython from Debian's python3-paraview (the `paraview` package has the
+GUI only) and, without a display, Xvfb (Debian xvfb, xauth): Debian's
+ParaView renders through X only (no EGL or OSMesa build).
+
+Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
+  aneurysm runs, at the systolic snapshot (qoi.snapshot_times[0], the
+  stored level nearest to it):
+    <run>_velocity_slice.png  |v| [m/s] on the torus plane z = 0 of the
+        fluid in its deformed (ALE) configuration, uniform-length arrows for
+        the direction, the wall's section (solid slice, deformed) in grey and
+        the lumen outline in black; seen from +z
+    <run>_wall_warped.png     the wall (solid.xdmf) warped by its
+        displacement times the stated scale factor (title), coloured by |u|
+        [mm], the reference wall as a wireframe; from +z and from the dome
+  and on the lumen wall (wall.xdmf, reference configuration; the inlet and
+  outlet caps at y = 0 cut away), from +z and from the dome:
+    <run>_wss_systole.png  |WSS| at systole [Pa]
+    <run>_tawss.png        TAWSS [Pa]
+    <run>_osi.png          OSI [-] (colour range 0 ... 0.5)
+  tube runs (pressure wave): <run>_mid_section.png, pressure [kPa] on the
+    middle section y = 0 (deformed if fluid.xdmf has mesh_displacement) at
+    the paper's 4, 6, 8, 10 ms (those the run has; else its last level),
+    colour range -0.3 ... 1.5 kPa as the paper's, the wall's section grey
+  <run>_views.pvsm   ParaView state of all of them (a layout tab per view,
+                     absolute paths to the run's XDMF files): File > Load State
+  <run>_views.json   what was drawn: time, field ranges, colour ranges,
+                     bounds, warp scale, titles (tests compare with the data)
+A view whose file or field is missing is skipped with a message. Exit 1 if a
+run folder cannot be read, 0 otherwise.
 """
 import argparse
+import json
+import math
 import os
 import sys
+import tomllib
+import xml.etree.ElementTree as ET
 
-from paraview import simple as pv
+import numpy as np
 
-PREFERRED = ("WSS_systole", "TAWSS", "OSI", "WSS", "velocity", "u", "displacement")
-VIEWS = {"front": ((0, 0, 1), (0, 1, 0)), "dome": ((0, 1, 0), (0, 0, 1))}
+try:
+    from paraview import simple as pv
+except ImportError:
+    sys.exit("render_views: needs ParaView's Python: run it with pvpython "
+             "(Debian: apt-get install python3-paraview)")
+
+SIZE = (1200, 800)
+PAPER_TIMES = (4e-3, 6e-3, 8e-3, 10e-3)  # s, the paper's mid-section figure
+PRESSURE_RANGE_KPA = (-0.3, 1.5)         # the paper's shared colour range
+OSI_RANGE = (0.0, 0.5)                   # OSI's whole range
+BLACK, GREY, WHITE = [0.0, 0.0, 0.0], [0.6, 0.6, 0.6], [1.0, 1.0, 1.0]
+# Camera: (direction from the focal point to the camera, view up)
+FRONT = ((0, 0, 1), (0, 1, 0))  # the torus plane z = 0, dome up
+DOME = ((0, 1, 0), (0, 0, -1))  # down onto the sac from +y, x to the right
 
 
-def render(path, out_dir):
-    reader = pv.Xdmf3ReaderS(FileName=[path])
-    times = list(reader.TimestepValues) if reader.TimestepValues else [0.0]
-    if not isinstance(times, list):
-        times = [times]
-    reader.UpdatePipeline(time=times[-1])
-    arrays = list(reader.PointData.keys())
-    name = next((a for p in PREFERRED for a in arrays if a == p),
-                arrays[0] if arrays else None)
+def say(text):
+    print("render_views: " + text, flush=True)
+
+
+def collections(path):
+    """{function: its times} of the temporal collections of a dolfinx XDMF
+    file, in file order: the blocks Xdmf3ReaderT gives, one per function."""
+    domain = ET.parse(path).getroot().find("Domain")
+    return {g.get("Name"): [float(t.get("Value")) for t in g.iter("Time")]
+            for g in domain.findall("Grid") if g.get("GridType") == "Collection"}
+
+
+class Fields:
+    """A dolfinx XDMF file: one reader, a block per function. `dataset(names)`
+    joins the named functions into one unstructured grid (they must be on
+    the same mesh at the time shown, as `anxfsi run` writes them)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.field_times = collections(path)
+        self.names = list(self.field_times)
+        self.reader = pv.Xdmf3ReaderT(registrationName=os.path.basename(path),
+                                      FileName=[path])
+        times = self.reader.TimestepValues
+        try:
+            self.times = [float(t) for t in times] or [0.0]
+        except TypeError:  # one level: a number, not a list
+            self.times = [float(times)]
+
+    def has(self, name):
+        return name in self.names
+
+    def dataset(self, *names):
+        if len(self.names) == 1:  # one function: the reader gives no blocks
+            assert names == tuple(self.names), (names, self.names)
+            return self.reader
+        blocks = [pv.ExtractBlock(registrationName=n, Input=self.reader,
+                                  Selectors=[f"/Root/Block{self.names.index(n)}"])
+                  for n in names]
+        joined = pv.AppendAttributes(registrationName="+".join(names), Input=blocks) \
+            if len(blocks) > 1 else blocks[0]
+        return pv.MergeBlocks(registrationName="merged " + "+".join(names),
+                              Input=joined)
+
+
+def nearest(times, t):
+    return min(times, key=lambda s: abs(s - t))
+
+
+def fetch_range(source, array, component=-1, time=None):
+    source.UpdatePipeline(time)
+    a = source.PointData[array]
+    return list(a.GetRange(component)) if a is not None else None
+
+
+def bounds(source, time=None):
+    source.UpdatePipeline(time)
+    return list(source.GetDataInformation().GetBounds())
+
+
+def make_view(time, size=SIZE):
     view = pv.CreateRenderView()
-    view.ViewSize = [1200, 800]
-    view.ViewTime = times[-1]
-    shown = pv.Show(reader, view)
-    if name:
-        pv.ColorBy(shown, ("POINTS", name, "Magnitude"))
-        shown.RescaleTransferFunctionToDataRange(True, False)
-        shown.SetScalarBarVisibility(view, True)
+    view.ViewSize = list(size)
+    view.ViewTime = time
+    view.UseColorPaletteForBackground = 0
+    view.Background = WHITE
+    view.OrientationAxesVisibility = 0  # it would hide data; titles say the axes
+    view.CameraParallelProjection = 1
+    return view
+
+
+def title(view, text, where="Upper Center"):
+    t = pv.Text(registrationName="title", Text=text)
+    rep = pv.Show(t, view)
+    rep.WindowLocation = where
+    rep.Justification = "Left" if "Left" in where else "Center"
+    rep.Color = BLACK
+    rep.FontSize = 13
+    return t
+
+
+def colour(rep, view, array, component, label, rng, preset):
+    """Colour `rep` by a point array (its transfer function, ParaView's one
+    per array name) over the fixed range `rng`, with a labelled colour bar."""
+    pv.ColorBy(rep, ("POINTS", array) + ((component,) if component else ()))
+    lut = pv.GetColorTransferFunction(array)
+    lut.ApplyPreset(preset, True)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.RescaleTransferFunction(*rng)
+    pv.GetOpacityTransferFunction(array).RescaleTransferFunction(*rng)
+    bar = pv.GetScalarBar(lut, view)
+    bar.Title = label
+    bar.ComponentTitle = ""
+    bar.TitleColor = bar.LabelColor = BLACK
+    bar.TitleFontSize = bar.LabelFontSize = 14
+    bar.RangeLabelFormat = "%-#.3g"
+    bar.WindowLocation = "Any Location"
+    bar.Orientation = "Vertical"
+    bar.Position = [0.87, 0.12]
+    bar.ScalarBarLength = 0.6
+    rep.SetScalarBarVisibility(view, True)
+    return lut
+
+
+def plain(rep, rgb):
+    """One colour, no array."""
+    rep.ColorArrayName = ["POINTS", ""]
+    rep.AmbientColor = rep.DiffuseColor = rgb
+
+
+def place_camera(view, camera, b, margin=1.08, bar=0.17):
+    """Parallel projection along `camera` = (direction to the camera, up)
+    framing the bounds `b` in the view's left 1 - `bar` (the colour bar's
+    room on the right). The scale comes from the bounds' extent across and
+    up the screen (ResetCamera before the first render sees no data)."""
+    d, up = (np.array(v, float) for v in camera)
+    d, up = d / np.linalg.norm(d), up / np.linalg.norm(up)
+    right = np.cross(-d, up)
+    c = np.array([(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2])
+    half = np.array([b[1] - b[0], b[3] - b[2], b[5] - b[4]]) / 2
+    reach = lambda axis: float(np.abs(axis) @ half)  # box half-extent along axis
+    width, height = view.ViewSize
+    scale = margin * max(reach(up), reach(right) * height / (width * (1 - bar)))
+    # shift the focus right so that the data sits left of the colour bar
+    c = c + right * bar * scale * width / height
+    diag = float(np.linalg.norm(half)) * 2 or 1.0
+    view.CameraFocalPoint = list(c)
+    view.CameraPosition = list(c + 4 * diag * d)
+    view.CameraViewUp = list(up)
+    view.CameraParallelScale = scale
+
+
+def save(views, layout_name, png, size):
+    """A layout holding `views` side by side, saved as one PNG."""
+    layout = pv.CreateLayout(layout_name)
+    if len(views) == 1:
+        layout.AssignView(0, views[0])
+    else:
+        layout.SplitHorizontal(0, 0.5)
+        layout.AssignView(1, views[0])
+        layout.AssignView(2, views[1])
+    layout.SetSize(*size)
+    pv.SaveScreenshot(png, layout, ImageResolution=list(size))
+    return layout
+
+
+def vertical_layout(views, layout_name, png, size):
+    """Views stacked top to bottom (the mid-section times)."""
+    layout = pv.CreateLayout(layout_name)
+    cell, left = 0, len(views)
+    for v in views[:-1]:
+        layout.SplitVertical(cell, 1.0 / left)
+        layout.AssignView(2 * cell + 1, v)
+        cell, left = 2 * cell + 2, left - 1
+    layout.AssignView(cell, views[-1])
+    layout.SetSize(*size)
+    pv.SaveScreenshot(png, layout, ImageResolution=list(size))
+    return layout
+
+
+def nice_scale(target):
+    """The 1-2-5 number at or below `target` (a warp factor), at least 1."""
+    if not target > 1:
+        return 1.0
+    p = 10 ** math.floor(math.log10(target))
+    return max(m * p for m in (1, 2, 5) if m * p <= target)
+
+
+# --- aneurysm views ------------------------------------------------------------
+
+def plane_cut(name, source, normal, clip=False):
+    """Slice (or, with clip, the half on the negative side) of `source` by
+    the plane through the origin with this normal."""
+    f = pv.Clip(registrationName=name, Input=source) if clip else \
+        pv.Slice(registrationName=name, Input=source)
+    key = "ClipType" if clip else "SliceType"
+    setattr(f, key, "Plane")
+    getattr(f, key).Origin = [0, 0, 0]
+    getattr(f, key).Normal = list(normal)
+    if clip:
+        f.Invert = 1  # keep the side the normal points away from
+    return f
+
+
+def velocity_slice(run, fluid, solid, t, out, info):
+    have_md = fluid.has("mesh_displacement")
+    data = fluid.dataset("velocity", *(("mesh_displacement",) if have_md else ()))
+    shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
+                            Vectors=["POINTS", "mesh_displacement"], ScaleFactor=1.0) \
+        if have_md else data
+    cut = plane_cut("plane z = 0", shown, (0, 0, 1))
+    vrange = fetch_range(cut, "velocity", -1, t)
+    if vrange is None or cut.GetDataInformation().GetNumberOfPoints() == 0:
+        return say(f"{run}: velocity slice skipped, the fluid does not cross z = 0")
+    view = make_view(t)
+    rep = pv.Show(cut, view)
+    colour(rep, view, "velocity", "Magnitude", "velocity magnitude [m/s]",
+           (0.0, vrange[1]), "Turbo")
+    outline = pv.FeatureEdges(registrationName="lumen outline", Input=cut)
+    outline.FeatureEdges = 0
+    outline.NonManifoldEdges = 0
+    e = pv.Show(outline, view)
+    plain(e, BLACK)
+    e.LineWidth = 2.0
+    b = bounds(cut, t)
+    size = max(b[1] - b[0], b[3] - b[2])
+    # Arrows where the flow moves (1 % of the largest speed): a node at rest
+    # on the rigid wall has no direction.
+    speed = pv.Calculator(registrationName="speed", Input=cut, ResultArrayName="speed",
+                          Function="mag(velocity)")
+    moving = pv.Threshold(registrationName="moving", Input=speed,
+                          Scalars=["POINTS", "speed"], LowerThreshold=0.01 * vrange[1],
+                          UpperThreshold=1e30, ThresholdMethod="Between")
+    arrows = pv.Glyph(registrationName="direction", Input=pv.ExtractSurface(Input=moving),
+                      GlyphType="Arrow")
+    arrows.OrientationArray = ["POINTS", "velocity"]
+    arrows.ScaleArray = ["POINTS", "No scale array"]
+    arrows.ScaleFactor = 0.025 * size
+    arrows.GlyphMode = "Uniform Spatial Distribution (Surface Sampling)"
+    arrows.MaximumNumberOfSamplePoints = 600
+    a = pv.Show(arrows, view)
+    plain(a, BLACK)
+    wall_note = "lumen outline black"
+    if solid is not None and solid.has("displacement"):
+        wall = pv.WarpByVector(registrationName="deformed wall",
+                               Input=solid.dataset("displacement"),
+                               Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
+        ring = plane_cut("wall section z = 0", wall, (0, 0, 1))
+        r = pv.Show(ring, view)
+        plain(r, GREY)
+        b = bounds(ring, t)
+        wall_note = "deformed wall grey, lumen outline black"
+    text = (f"{run}: velocity on the torus plane z = 0, t = {t:.3f} s, "
+            f"{'deformed (ALE)' if have_md else 'reference'} configuration "
+            f"({wall_note}; arrows: direction)\nseen from +z: x to the right, y up")
+    title(view, text)
+    place_camera(view, FRONT, b)
+    png = os.path.join(out, f"{run}_velocity_slice.png")
+    save([view], "velocity slice", png, SIZE)
+    info["velocity_slice"] = {"png": png, "time": t, "title": text,
+                              "colour_range": [0.0, vrange[1]], "velocity_range": vrange,
+                              "slice_bounds": bounds(cut, t), "view_bounds": b,
+                              "deformed": have_md}
+    return png
+
+
+def wall_warped(run, solid, t, scale, out, info):
+    data = solid.dataset("displacement")
+    mm = pv.Calculator(registrationName="u [mm]", Input=data,
+                       ResultArrayName="displacement_mm",
+                       Function="mag(displacement)*1000")
+    urange = fetch_range(mm, "displacement_mm", 0, t)
+    ref = bounds(data, t)
+    size = math.dist(ref[0::2], ref[1::2])
+    if scale is None:  # the largest 1-2-5 factor that moves the wall <= 5 % of its size
+        scale = nice_scale(0.05 * size / max(urange[1] * 1e-3, 1e-30))
+    warped = pv.WarpByVector(registrationName=f"warped x{scale:g}", Input=mm,
+                             Vectors=["POINTS", "displacement"], ScaleFactor=scale)
+    # From +z: the back half (z <= 0) of the warped wall, its cut face at z = 0
+    # beside the reference wall's section there (black lines); from the dome:
+    # the whole warped wall.
+    half = pv.ExtractSurface(registrationName="warped wall, z <= 0",
+                             Input=plane_cut("clip z = 0", warped, (0, 0, 1), clip=True))
+    whole = pv.ExtractSurface(registrationName="warped wall", Input=warped)
+    section = pv.FeatureEdges(registrationName="reference section edges",
+                              Input=plane_cut("reference section z = 0", data, (0, 0, 1)))
+    section.FeatureEdges = 0
+    section.NonManifoldEdges = 0
+    views = []
+    for camera, surface in ((FRONT, half), (DOME, whole)):
+        view = make_view(t, (SIZE[0] // 2 + 300, SIZE[1]))
+        rep = pv.Show(surface, view)
+        colour(rep, view, "displacement_mm", None, "displacement magnitude [mm]",
+               (0.0, urange[1]), "Plasma (matplotlib)")
+        if camera is FRONT:
+            e = pv.Show(section, view)
+            plain(e, BLACK)
+            e.LineWidth = 2.0
+        place_camera(view, camera, bounds(warped, t))
+        views.append(view)
+    text = (f"{run}: wall warped by its displacement x {scale:g}, t = {t:.3f} s, "
+            f"largest displacement {urange[1]:.3g} mm\n"
+            "left: the half z < 0 from +z (x right, y up), black the reference wall's "
+            "section z = 0; right: from the dome (+y: x right, z down)")
+    title(views[0], text, "Upper Left Corner")
+    png = os.path.join(out, f"{run}_wall_warped.png")
+    save(views, "wall warped", png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
+    info["wall_warped"] = {"png": png, "time": t, "title": text, "warp_scale": scale,
+                           "displacement_mm_range": urange, "reference_bounds": ref,
+                           "warped_bounds": bounds(warped, t),
+                           "colour_range": [0.0, urange[1]]}
+    return png
+
+
+WALL_FIELDS = (  # view, array, component, colour bar label, what, preset
+    ("wss_systole", "WSS_systole", "Magnitude", "WSS magnitude [Pa]", "WSS at systole",
+     "Viridis (matplotlib)"),
+    ("tawss", "TAWSS", None, "TAWSS [Pa]", "TAWSS over the QoI window",
+     "Viridis (matplotlib)"),
+    ("osi", "OSI", None, "OSI [-]", "OSI over the QoI window", "Rainbow Desaturated"),
+)
+
+
+def wall_views(run, wall, out, info):
+    """WSS at systole, TAWSS, OSI on the lumen wall. WSS and TAWSS span two
+    decades between the sac and the parent artery: a logarithmic colour
+    scale over [max / 100, max] (lower values take the lowest colour), so
+    that the sac shows its pattern beside the artery. OSI: linear, 0 ... 0.5."""
     written = []
-    # <run folder>_<file>: every run has its own wall.xdmf
-    stem = os.path.basename(os.path.dirname(path)) + "_" + \
-        os.path.splitext(os.path.basename(path))[0]
-    for view_name, (normal, up) in VIEWS.items():
-        view.CameraPosition = normal
-        view.CameraFocalPoint = (0, 0, 0)
-        view.CameraViewUp = up
-        view.ResetCamera()
-        png = os.path.join(out_dir, f"{stem}_{view_name}.png")
-        pv.SaveScreenshot(png, view, ImageResolution=[1200, 800])
+    for name, array, component, label, what, preset in WALL_FIELDS:
+        if not wall.has(array):
+            say(f"{run}: {name} skipped, no {array} in {wall.path}")
+            continue
+        t = wall.field_times[array][-1]
+        surface = pv.ExtractSurface(registrationName=f"{array} on the wall",
+                                    Input=wall.dataset(array))
+        # The inlet and outlet caps lie on y = 0: cut them away.
+        lumen = pv.Clip(registrationName="caps cut", Input=surface)
+        lumen.ClipType = "Plane"
+        lumen.ClipType.Origin = [0, 1e-9, 0]
+        lumen.ClipType.Normal = [0, 1, 0]
+        lumen.Invert = 0
+        rng = fetch_range(lumen, array, -1 if component else 0, t)
+        log = array != "OSI" and rng[1] > 0
+        crange = [rng[1] / 100, rng[1]] if log else list(OSI_RANGE)
+        views = []
+        for camera in (FRONT, DOME):
+            view = make_view(t, (SIZE[0] // 2 + 300, SIZE[1]))
+            rep = pv.Show(lumen, view)
+            lut = colour(rep, view, array, component, label, crange, preset)
+            if log:
+                lut.UseLogScale = 1
+                lut.RescaleTransferFunction(*crange)
+            place_camera(view, camera, bounds(lumen, t))
+            views.append(view)
+        text = (f"{run}: {what} on the lumen wall, left from +z (x right, y up), "
+                "right from the dome (+y: x right, z down)")
+        if log:
+            text += (f"\nlogarithmic colour scale, {crange[0]:.3g} ... {crange[1]:.3g} Pa "
+                     "(the largest value / 100 ... the largest)")
+        title(views[0], text, "Upper Left Corner")
+        png = os.path.join(out, f"{run}_{name}.png")
+        save(views, name, png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
+        info[name] = {"png": png, "time": t, "title": text, "label": label,
+                      "field_range": rng, "colour_range": crange, "log_scale": log,
+                      "bounds": bounds(lumen, t)}
         written.append(png)
-    pv.Delete(view)
-    pv.Delete(reader)
-    print(f"render_views: {path}: {len(arrays)} point arrays, coloured by {name}, "
-          f"t = {times[-1]}: {', '.join(written)}")
+    return written
+
+
+# --- tube view -----------------------------------------------------------------
+
+def mid_section(run, fluid, solid, out, info):
+    found = []
+    for want in PAPER_TIMES:
+        t = nearest(fluid.times, want)
+        if abs(t - want) < 1e-9 * max(1.0, want) + 1e-7:
+            found.append(t)
+    if not found:
+        found = [fluid.times[-1]]
+        say(f"{run}: mid-section: none of the paper's 4, 6, 8, 10 ms stored, "
+            f"the last level ({1e3 * found[0]:.3g} ms) instead")
+    have_md = fluid.has("mesh_displacement")
+    data = fluid.dataset("pressure", *(("mesh_displacement",) if have_md else ()))
+    shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
+                            Vectors=["POINTS", "mesh_displacement"], ScaleFactor=1.0) \
+        if have_md else data
+    cut = plane_cut("middle section y = 0", shown, (0, 1, 0))
+    kpa = pv.Calculator(registrationName="p [kPa]", Input=cut,
+                        ResultArrayName="pressure_kPa", Function="pressure/1000")
+    ring = None
+    if solid is not None and solid.has("displacement"):
+        # The wall in the fluid's configuration: deformed with it, else the
+        # reference one too (a deformed wall round a reference fluid would
+        # leave a gap of the displacement between them).
+        wall = pv.WarpByVector(registrationName="deformed wall",
+                               Input=solid.dataset("displacement"),
+                               Vectors=["POINTS", "displacement"], ScaleFactor=1.0) \
+            if have_md else solid.dataset("displacement")
+        ring = plane_cut("wall section y = 0", wall, (0, 1, 0))
+    views, ranges = [], []
+    b = bounds(ring if ring is not None else kpa, found[-1])
+    # A panel as wide as the section is long (its margins and the colour bar's room)
+    panel = (int(300 * 1.1 * (b[5] - b[4]) / (1.3 * max(b[1] - b[0], 1e-30) * 0.83)), 300)
+    for t in found:
+        view = make_view(t, panel)
+        rep = pv.Show(kpa, view)
+        colour(rep, view, "pressure_kPa", None, "p [kPa]",
+               PRESSURE_RANGE_KPA, "Cool to Warm")
+        pv.GetScalarBar(pv.GetColorTransferFunction("pressure_kPa"), view).Position = \
+            [0.92, 0.05]
+        pv.GetScalarBar(pv.GetColorTransferFunction("pressure_kPa"), view).ScalarBarLength = 0.9
+        b = bounds(kpa, t)
+        if ring is not None:
+            r = pv.Show(ring, view)
+            plain(r, GREY)
+            b = bounds(ring, t)
+        t_text = pv.Text(registrationName=f"t = {1e3 * t:.3g} ms",
+                         Text=f"t = {1e3 * t:.3g} ms")
+        tr = pv.Show(t_text, view)
+        tr.WindowLocation = "Upper Left Corner"
+        tr.Color = BLACK
+        tr.FontSize = 12
+        # z to the right, x up: from +y with x as the view's up
+        place_camera(view, ((0, 1, 0), (1, 0, 0)), b, 1.3)
+        views.append(view)
+        ranges.append(fetch_range(kpa, "pressure_kPa", 0, t))
+    text = (f"{run}: pressure on the middle section y = 0 "
+            f"({'deformed' if have_md else 'reference'} configuration; wall grey), "
+            "seen from +y: z (the axis) to the right, x up")
+    title(views[0], text, "Upper Center")
+    png = os.path.join(out, f"{run}_mid_section.png")
+    vertical_layout(views, "mid-section", png, (panel[0], panel[1] * len(views)))
+    info["mid_section"] = {"png": png, "times": found, "title": text,
+                           "pressure_kPa_ranges": ranges,
+                           "colour_range": list(PRESSURE_RANGE_KPA),
+                           "slice_bounds": bounds(kpa, found[-1]), "deformed": have_md}
+    return png
+
+
+# --- per run -------------------------------------------------------------------
+
+def render_run(folder, out, warp_scale):
+    folder = os.path.abspath(folder)
+    run = os.path.basename(folder.rstrip("/"))
+    with open(os.path.join(folder, "effective_case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    family = case.get("mesh", {}).get("family", "aneurysm")
+    os.makedirs(out, exist_ok=True)
+    pv.ResetSession()
+    open_file = lambda name: Fields(os.path.join(folder, name)) \
+        if os.path.exists(os.path.join(folder, name)) else None
+    fluid, solid, wall = (open_file(n) for n in ("fluid.xdmf", "solid.xdmf", "wall.xdmf"))
+    info = {"run": run, "folder": folder, "family": family, "views": {}}
+    views, written = info["views"], []
+    if family == "tube":
+        if fluid and fluid.has("pressure"):
+            written.append(mid_section(run, fluid, solid, out, views))
+        else:
+            say(f"{run}: mid-section skipped, no pressure in fluid.xdmf")
+    else:
+        snapshots = case.get("qoi", {}).get("snapshot_times", [])
+        if fluid and fluid.has("velocity"):
+            t = nearest(fluid.times, snapshots[0] if snapshots else fluid.times[-1])
+            written.append(velocity_slice(run, fluid, solid, t, out, views))
+        else:
+            say(f"{run}: velocity slice skipped, no velocity in fluid.xdmf")
+        if solid and solid.has("displacement"):
+            t = nearest(solid.times, snapshots[0] if snapshots else solid.times[-1])
+            written.append(wall_warped(run, solid, t, warp_scale, out, views))
+        else:
+            say(f"{run}: warped wall skipped, no displacement in solid.xdmf (rigid run?)")
+        if wall:
+            written += wall_views(run, wall, out, views)
+        else:
+            say(f"{run}: WSS, TAWSS, OSI skipped, no wall.xdmf")
+    written = [w for w in written if w]
+    state = os.path.join(out, f"{run}_views.pvsm")
+    pv.SaveState(state)
+    info["state"] = state
+    with open(os.path.join(out, f"{run}_views.json"), "w") as f:
+        json.dump(info, f, indent=1)
+    say(f"{run}: {len(written)} views: " + ", ".join(os.path.basename(w) for w in written)
+        + f"; state {state}")
     return written
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("files", nargs="+")
-    parser.add_argument("-o", "--output", required=True)
+    parser.add_argument("runs", nargs="+", help="run folders (with effective_case.toml)")
+    parser.add_argument("-o", "--output", help="folder for the PNGs, .pvsm and .json "
+                        "(default: RUN/views of each run)")
+    parser.add_argument("--warp-scale", type=float, default=None,
+                        help="factor of the warped wall (default: the largest of "
+                        "1, 2, 5, 10, ... moving it by at most 5 %% of its size)")
     a = parser.parse_args()
-    os.makedirs(a.output, exist_ok=True)
     failed = 0
-    for f in a.files:
+    for folder in a.runs:
         try:
-            render(os.path.abspath(f), a.output)
-        except Exception as e:  # report every file, then fail
-            print(f"render_views: {f}: cannot render: {e}")
+            render_run(folder, a.output or os.path.join(folder, "views"), a.warp_scale)
+        except Exception as e:  # report every run, then fail
+            say(f"{folder}: cannot render: {type(e).__name__}: {e}")
             failed += 1
     return 1 if failed else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    # Leave without ParaView's clean-up: under Xvfb, destroying the render
+    # windows at exit raises an X error (GLXBadContext) whose handler exits 1
+    # after every image and state file is written.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
