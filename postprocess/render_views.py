@@ -2,10 +2,10 @@
 ParaView, and a ParaView state file that opens the same views interactively.
 
 Usage: pvpython postprocess/render_views.py RUN... [-o OUT] [--warp-scale S]
-Headless (no $DISPLAY): xvfb-run -a pvpython postprocess/render_views.py ...
 Needs pvpython from Debian's python3-paraview (the `paraview` package has the
-GUI only) and, without a display, Xvfb (Debian xvfb, xauth): Debian's
-ParaView renders through X only (no EGL or OSMesa build).
+GUI only). Debian's ParaView renders through X only (no EGL or OSMesa
+build): without $DISPLAY the script runs itself again inside Xvfb
+(xvfb-run, Debian xvfb and xauth).
 
 Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
   aneurysm runs, at the systolic snapshot (qoi.snapshot_times[0], the
@@ -28,8 +28,11 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
     colour range -0.3 ... 1.5 kPa as the paper's, the wall's section grey
   <run>_views.pvsm   ParaView state of all of them (a layout tab per view,
                      absolute paths to the run's XDMF files): File > Load State
-  <run>_views.json   what was drawn: time, field ranges, colour ranges,
-                     bounds, warp scale, titles (tests compare with the data)
+  <run>_views.json   what was drawn: time, field ranges, colour ranges and
+                     end colours, bounds, warp scale, titles (tests compare
+                     them with the data)
+  index.json         (with -o) the runs rendered and their .json files
+<run> is the folder's name, or parent_folder where two given share a name.
 A view whose file or field is missing is skipped with a message. Exit 1 if a
 run folder cannot be read, 0 otherwise.
 """
@@ -72,9 +75,11 @@ def collections(path):
 
 
 class Fields:
-    """A dolfinx XDMF file: one reader, a block per function. `dataset(names)`
-    joins the named functions into one unstructured grid (they must be on
-    the same mesh at the time shown, as `anxfsi run` writes them)."""
+    """A dolfinx XDMF file: one reader, a block per function.
+    `dataset(t, names)` joins the named functions at time t into one
+    unstructured grid (they must be on one mesh then, as `anxfsi run` writes
+    them), pinned to t (ForceTime): a state file opens each view at its own
+    time whatever the animation time is."""
 
     def __init__(self, path):
         self.path = path
@@ -89,19 +94,22 @@ class Fields:
             self.times = [float(times)]
 
     def has(self, name):
-        return name in self.names
+        return name in self.field_times
 
-    def dataset(self, *names):
+    def dataset(self, t, *names):
         if len(self.names) == 1:  # one function: the reader gives no blocks
             assert names == tuple(self.names), (names, self.names)
-            return self.reader
-        blocks = [pv.ExtractBlock(registrationName=n, Input=self.reader,
-                                  Selectors=[f"/Root/Block{self.names.index(n)}"])
-                  for n in names]
-        joined = pv.AppendAttributes(registrationName="+".join(names), Input=blocks) \
-            if len(blocks) > 1 else blocks[0]
-        return pv.MergeBlocks(registrationName="merged " + "+".join(names),
-                              Input=joined)
+            joined = self.reader
+        else:
+            blocks = [pv.ExtractBlock(registrationName=n, Input=self.reader,
+                                      Selectors=[f"/Root/Block{self.names.index(n)}"])
+                      for n in names]
+            joined = pv.MergeBlocks(
+                registrationName="merged " + "+".join(names),
+                Input=pv.AppendAttributes(registrationName="+".join(names), Input=blocks)
+                if len(blocks) > 1 else blocks[0])
+        return pv.ForceTime(registrationName=f"{'+'.join(names)} at t = {t:.6g} s",
+                            Input=joined, ForcedTime=t, IgnorePipelineTime=1)
 
 
 def nearest(times, t):
@@ -161,6 +169,12 @@ def colour(rep, view, array, component, label, rng, preset):
     bar.ScalarBarLength = 0.6
     rep.SetScalarBarVisibility(view, True)
     return lut
+
+
+def end_colours(array):
+    """RGB (0-255) of the lowest and highest colour of an array's map."""
+    p = list(pv.GetColorTransferFunction(array).RGBPoints)
+    return [[round(255 * c) for c in p[1:4]], [round(255 * c) for c in p[-3:]]]
 
 
 def plain(rep, rgb):
@@ -245,7 +259,7 @@ def plane_cut(name, source, normal, clip=False):
 
 def velocity_slice(run, fluid, solid, t, out, info):
     have_md = fluid.has("mesh_displacement")
-    data = fluid.dataset("velocity", *(("mesh_displacement",) if have_md else ()))
+    data = fluid.dataset(t, "velocity", *(("mesh_displacement",) if have_md else ()))
     shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
                             Vectors=["POINTS", "mesh_displacement"], ScaleFactor=1.0) \
         if have_md else data
@@ -284,7 +298,7 @@ def velocity_slice(run, fluid, solid, t, out, info):
     wall_note = "lumen outline black"
     if solid is not None and solid.has("displacement"):
         wall = pv.WarpByVector(registrationName="deformed wall",
-                               Input=solid.dataset("displacement"),
+                               Input=solid.dataset(t, "displacement"),
                                Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
         ring = plane_cut("wall section z = 0", wall, (0, 0, 1))
         r = pv.Show(ring, view)
@@ -301,12 +315,12 @@ def velocity_slice(run, fluid, solid, t, out, info):
     info["velocity_slice"] = {"png": png, "time": t, "title": text,
                               "colour_range": [0.0, vrange[1]], "velocity_range": vrange,
                               "slice_bounds": bounds(cut, t), "view_bounds": b,
-                              "deformed": have_md}
+                              "deformed": have_md, "colours": end_colours("velocity")}
     return png
 
 
 def wall_warped(run, solid, t, scale, out, info):
-    data = solid.dataset("displacement")
+    data = solid.dataset(t, "displacement")
     mm = pv.Calculator(registrationName="u [mm]", Input=data,
                        ResultArrayName="displacement_mm",
                        Function="mag(displacement)*1000")
@@ -349,7 +363,8 @@ def wall_warped(run, solid, t, scale, out, info):
     info["wall_warped"] = {"png": png, "time": t, "title": text, "warp_scale": scale,
                            "displacement_mm_range": urange, "reference_bounds": ref,
                            "warped_bounds": bounds(warped, t),
-                           "colour_range": [0.0, urange[1]]}
+                           "colour_range": [0.0, urange[1]],
+                           "colours": end_colours("displacement_mm")}
     return png
 
 
@@ -374,7 +389,7 @@ def wall_views(run, wall, out, info):
             continue
         t = wall.field_times[array][-1]
         surface = pv.ExtractSurface(registrationName=f"{array} on the wall",
-                                    Input=wall.dataset(array))
+                                    Input=wall.dataset(t, array))
         # The inlet and outlet caps lie on y = 0: cut them away.
         lumen = pv.Clip(registrationName="caps cut", Input=surface)
         lumen.ClipType = "Plane"
@@ -404,6 +419,7 @@ def wall_views(run, wall, out, info):
         save(views, name, png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
         info[name] = {"png": png, "time": t, "title": text, "label": label,
                       "field_range": rng, "colour_range": crange, "log_scale": log,
+                      "colours": end_colours(array),
                       "bounds": bounds(lumen, t)}
         written.append(png)
     return written
@@ -422,40 +438,43 @@ def mid_section(run, fluid, solid, out, info):
         say(f"{run}: mid-section: none of the paper's 4, 6, 8, 10 ms stored, "
             f"the last level ({1e3 * found[0]:.3g} ms) instead")
     have_md = fluid.has("mesh_displacement")
-    data = fluid.dataset("pressure", *(("mesh_displacement",) if have_md else ()))
-    shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
-                            Vectors=["POINTS", "mesh_displacement"], ScaleFactor=1.0) \
-        if have_md else data
-    cut = plane_cut("middle section y = 0", shown, (0, 1, 0))
-    kpa = pv.Calculator(registrationName="p [kPa]", Input=cut,
-                        ResultArrayName="pressure_kPa", Function="pressure/1000")
-    ring = None
-    if solid is not None and solid.has("displacement"):
-        # The wall in the fluid's configuration: deformed with it, else the
-        # reference one too (a deformed wall round a reference fluid would
-        # leave a gap of the displacement between them).
-        wall = pv.WarpByVector(registrationName="deformed wall",
-                               Input=solid.dataset("displacement"),
-                               Vectors=["POINTS", "displacement"], ScaleFactor=1.0) \
-            if have_md else solid.dataset("displacement")
-        ring = plane_cut("wall section y = 0", wall, (0, 1, 0))
+
+    def section(t):
+        """(pressure [kPa] on y = 0, the wall's section or None) at time t.
+        The wall in the fluid's configuration: deformed with it, else the
+        reference one too (a deformed wall round a reference fluid would
+        leave a gap of the displacement between them)."""
+        data = fluid.dataset(t, "pressure", *(("mesh_displacement",) if have_md else ()))
+        shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
+                                Vectors=["POINTS", "mesh_displacement"],
+                                ScaleFactor=1.0) if have_md else data
+        kpa = pv.Calculator(registrationName="p [kPa]",
+                            Input=plane_cut("middle section y = 0", shown, (0, 1, 0)),
+                            ResultArrayName="pressure_kPa", Function="pressure/1000")
+        if solid is None or not solid.has("displacement"):
+            return kpa, None
+        wall = solid.dataset(nearest(solid.times, t), "displacement")
+        if have_md:
+            wall = pv.WarpByVector(registrationName="deformed wall", Input=wall,
+                                   Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
+        return kpa, plane_cut("wall section y = 0", wall, (0, 1, 0))
+
     views, ranges = [], []
-    b = bounds(ring if ring is not None else kpa, found[-1])
-    # A panel as wide as the section is long (its margins and the colour bar's room)
-    panel = (int(300 * 1.1 * (b[5] - b[4]) / (1.3 * max(b[1] - b[0], 1e-30) * 0.83)), 300)
+    panel = None
     for t in found:
+        kpa, ring = section(t)
+        b = bounds(ring if ring is not None else kpa, t)
+        if panel is None:  # as wide as the section is long, with the bar's room
+            panel = (int(300 * 1.1 * (b[5] - b[4]) / (1.3 * max(b[1] - b[0], 1e-30) * 0.83)),
+                     300)
         view = make_view(t, panel)
         rep = pv.Show(kpa, view)
         colour(rep, view, "pressure_kPa", None, "p [kPa]",
                PRESSURE_RANGE_KPA, "Cool to Warm")
-        pv.GetScalarBar(pv.GetColorTransferFunction("pressure_kPa"), view).Position = \
-            [0.92, 0.05]
-        pv.GetScalarBar(pv.GetColorTransferFunction("pressure_kPa"), view).ScalarBarLength = 0.9
-        b = bounds(kpa, t)
+        bar = pv.GetScalarBar(pv.GetColorTransferFunction("pressure_kPa"), view)
+        bar.Position, bar.ScalarBarLength = [0.92, 0.05], 0.9
         if ring is not None:
-            r = pv.Show(ring, view)
-            plain(r, GREY)
-            b = bounds(ring, t)
+            plain(pv.Show(ring, view), GREY)
         t_text = pv.Text(registrationName=f"t = {1e3 * t:.3g} ms",
                          Text=f"t = {1e3 * t:.3g} ms")
         tr = pv.Show(t_text, view)
@@ -475,15 +494,16 @@ def mid_section(run, fluid, solid, out, info):
     info["mid_section"] = {"png": png, "times": found, "title": text,
                            "pressure_kPa_ranges": ranges,
                            "colour_range": list(PRESSURE_RANGE_KPA),
-                           "slice_bounds": bounds(kpa, found[-1]), "deformed": have_md}
+                           "slice_bounds": bounds(kpa, found[-1]), "deformed": have_md,
+                           "wall_section": ring is not None,
+                           "colours": end_colours("pressure_kPa")}
     return png
 
 
 # --- per run -------------------------------------------------------------------
 
-def render_run(folder, out, warp_scale):
-    folder = os.path.abspath(folder)
-    run = os.path.basename(folder.rstrip("/"))
+def render_run(folder, run, out, warp_scale):
+    """The views of one run folder, named `run` in file names and titles."""
     with open(os.path.join(folder, "effective_case.toml"), "rb") as f:
         case = tomllib.load(f)
     family = case.get("mesh", {}).get("family", "aneurysm")
@@ -526,6 +546,32 @@ def render_run(folder, out, warp_scale):
     return written
 
 
+def names(folders):
+    """A file name per run folder: its own, or parent_folder where two share
+    a name (a study's mesh levels)."""
+    base = [os.path.basename(f) for f in folders]
+    return [b if base.count(b) == 1 else
+            os.path.basename(os.path.dirname(f)) + "_" + b for f, b in zip(folders, base)]
+
+
+def in_x_server(argv):
+    """Run again inside Xvfb when there is no display: Debian's ParaView
+    renders through X only. -noreset: the server otherwise resets as its
+    last client leaves, and a window opened then fails ("bad X server
+    connection")."""
+    if os.environ.get("DISPLAY") or os.environ.get("ANXFSI_NO_XVFB"):
+        return
+    import shutil
+
+    if not shutil.which("xvfb-run"):
+        sys.exit("render_views: no $DISPLAY and no xvfb-run (Debian: apt-get install "
+                 "xvfb xauth); ParaView here renders through X only")
+    pvpython = shutil.which("pvpython") or sys.executable
+    os.environ["ANXFSI_NO_XVFB"] = "1"
+    os.execvp("xvfb-run", ["xvfb-run", "-a", "-s", "-screen 0 1920x1200x24 -noreset",
+                           pvpython, os.path.abspath(__file__), *argv])
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", help="run folders (with effective_case.toml)")
@@ -535,13 +581,21 @@ def main():
                         help="factor of the warped wall (default: the largest of "
                         "1, 2, 5, 10, ... moving it by at most 5 %% of its size)")
     a = parser.parse_args()
-    failed = 0
-    for folder in a.runs:
+    in_x_server(sys.argv[1:])
+    folders = [os.path.abspath(f).rstrip("/") for f in a.runs]
+    failed, index = 0, []
+    for folder, run in zip(folders, names(folders)):
+        out = os.path.abspath(a.output or os.path.join(folder, "views"))
         try:
-            render_run(folder, a.output or os.path.join(folder, "views"), a.warp_scale)
+            render_run(folder, run, out, a.warp_scale)
+            index.append({"run": run, "folder": folder,
+                          "json": os.path.join(out, f"{run}_views.json")})
         except Exception as e:  # report every run, then fail
             say(f"{folder}: cannot render: {type(e).__name__}: {e}")
             failed += 1
+    if a.output:
+        with open(os.path.join(a.output, "index.json"), "w") as f:
+            json.dump(index, f, indent=1)
     return 1 if failed else 0
 
 
