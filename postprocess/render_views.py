@@ -536,13 +536,14 @@ def render_run(folder, run, out, warp_scale):
         else:
             say(f"{run}: WSS, TAWSS, OSI skipped, no wall.xdmf")
     written = [w for w in written if w]
-    state = os.path.join(out, f"{run}_views.pvsm")
-    pv.SaveState(state)
+    state = os.path.join(out, f"{run}_views.pvsm") if written else None
+    if state:
+        pv.SaveState(state)
     info["state"] = state
     with open(os.path.join(out, f"{run}_views.json"), "w") as f:
         json.dump(info, f, indent=1)
     say(f"{run}: {len(written)} views: " + ", ".join(os.path.basename(w) for w in written)
-        + f"; state {state}")
+        + (f"; state {state}" if state else "; no state file"))
     return written
 
 

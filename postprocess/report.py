@@ -3,12 +3,18 @@
 the paper's values beside ours) and the figures as PNG.
 
 Usage: postprocess/report.py RUN_OR_STUDY_FOLDER... -o REPORT_DIR
-                             [--twin FSI=RIGID ...]
+                             [--twin FSI=RIGID ...] [--views auto|on|off]
 A folder without effective_case.toml (a study folder) stands for its run
 sub-folders. Writes REPORT_DIR/table2.md, table2.csv (a case's finest mesh
 level), table2_levels.md, table2_levels.csv (every level), report.md (tables,
 figures and what was skipped) and the PNGs. Missing parts (no wall.h5, no
 probes, no pressure-wave run) skip their figure or column with a message.
+
+ParaView views (--views auto, the default: when pvpython is installed, Debian
+python3-paraview; on: required; off: none): postprocess/render_views.py
+renders every run's views into REPORT_DIR/views (velocity on z = 0, the
+warped wall, WSS/TAWSS/OSI, the pressure-wave mid-section) with a ParaView
+state file per run, and report.md shows them under "ParaView views".
 
 Table 2, per compliant aneurysm run (benchmark spec §7), over the QoI window
 of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
@@ -542,12 +548,68 @@ def plot_difference_maps(fsi, rigid, stem, out_dir, written, messages):
         written.append(path)
 
 
+# --- ParaView views -------------------------------------------------------------
+
+def paraview_views(runs, out_dir, mode, messages):
+    """Render the runs' views with pvpython (render_views.py) into
+    out_dir/views; the Markdown that shows them, "" if none. Returns
+    without rendering when mode is off, or auto without pvpython."""
+    import json
+    import shutil
+    import subprocess
+
+    if mode == "off":
+        return ""
+    pvpython = shutil.which("pvpython")
+    if pvpython is None:
+        say(messages, "ParaView views: skipped, no pvpython (Debian: apt-get install "
+            "python3-paraview)")
+        if mode == "on":
+            raise SystemExit("report: --views on needs pvpython")
+        return ""
+    folder = os.path.join(out_dir, "views")
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "render_views.py")
+    r = subprocess.run([pvpython, script, *[run.path for run in runs], "-o", folder],
+                       capture_output=True, text=True)
+    log = [line for line in (r.stdout + r.stderr).splitlines()
+           if line.startswith("render_views:")]
+    for line in log:
+        print("report: " + line)
+        if "skipped" in line or "cannot" in line:
+            messages.append(line)
+    if r.returncode != 0:
+        say(messages, f"ParaView views: render_views.py exited {r.returncode}")
+    try:
+        with open(os.path.join(folder, "index.json")) as f:
+            index = json.load(f)
+    except (OSError, ValueError):
+        say(messages, "ParaView views: no views/index.json, none shown")
+        return ""
+    text = []
+    for entry in index:
+        with open(entry["json"]) as f:
+            info = json.load(f)
+        if not info["views"]:
+            continue
+        text.append(f"### {entry['run']}\n\nParaView state (File > Load State): "
+                    f"`views/{os.path.basename(info['state'])}`, reading "
+                    f"{entry['folder']}\n")
+        for name, view in info["views"].items():
+            png = "views/" + os.path.basename(view["png"])
+            text.append(f"![{view['title'].splitlines()[0]}]({png})\n")
+    if r.returncode == 0 and not text:
+        say(messages, "ParaView views: no run has fields to show (fluid, solid or wall .xdmf)")
+    return "\n".join(text) + "\n" if text else ""
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", help="run folders or study folders")
     parser.add_argument("-o", "--output", required=True, help="report folder")
     parser.add_argument("--twin", action="append", default=[],
                         help="FSI=RIGID: the rigid twin of an FSI run")
+    parser.add_argument("--views", choices=("auto", "on", "off"), default="auto",
+                        help="ParaView views of the runs (auto: if pvpython is installed)")
     a = parser.parse_args(argv)
 
     import matplotlib
@@ -593,6 +655,8 @@ def main(argv=None):
             stem = f"{f.name}_{f.level}" if several and f.level else f.name
             plot_difference_maps(f, twins[f.path], stem, a.output, written, messages)
 
+    views = paraview_views(runs, a.output, a.views, messages)
+
     with open(os.path.join(a.output, "report.md"), "w") as out:
         out.write("# Benchmark report\n\nRuns: " + ", ".join(
             f"`{r.name}` ({r.kind}, {r.path})" for r in runs) + "\n\n## Table 2\n\n")
@@ -605,6 +669,8 @@ def main(argv=None):
         out.writelines(f"![{p}]({p})\n\n" for p in written)
         if data:
             out.write("Data of the figures: " + ", ".join(data) + "\n\n")
+        if views:
+            out.write("## ParaView views\n\n" + views)
         if speeds:
             out.write("## Pressure-wave speed\n\n" + speeds
                       + "\n(data: pressure_wave_speed.csv, pressure_wave_speed.md)\n\n")

@@ -44,7 +44,8 @@ FIGURES = ("inflow_outlet_pressure.png", "pressure_wave_A.png", "velocity_profil
 
 
 def run_report(out, *folders):
-    r = subprocess.run([sys.executable, REPORT, *folders, "-o", out],
+    # --views off: the ParaView views have their own test (test_views.py)
+    r = subprocess.run([sys.executable, REPORT, *folders, "-o", out, "--views", "off"],
                        capture_output=True, text=True)
     return r.returncode, r.stdout + r.stderr
 
