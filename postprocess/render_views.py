@@ -41,6 +41,7 @@ import json
 import math
 import os
 import sys
+import time
 import tomllib
 import xml.etree.ElementTree as ET
 
@@ -311,7 +312,7 @@ def velocity_slice(run, fluid, solid, t, out, info):
     title(view, text)
     place_camera(view, FRONT, b)
     png = os.path.join(out, f"{run}_velocity_slice.png")
-    save([view], "velocity slice", png, SIZE)
+    save([view], "velocity_slice", png, SIZE)
     info["velocity_slice"] = {"png": png, "time": t, "title": text,
                               "colour_range": [0.0, vrange[1]], "velocity_range": vrange,
                               "slice_bounds": bounds(cut, t), "view_bounds": b,
@@ -359,7 +360,7 @@ def wall_warped(run, solid, t, scale, out, info):
             "section z = 0; right: from the dome (+y: x right, z down)")
     title(views[0], text, "Upper Left Corner")
     png = os.path.join(out, f"{run}_wall_warped.png")
-    save(views, "wall warped", png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
+    save(views, "wall_warped", png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
     info["wall_warped"] = {"png": png, "time": t, "title": text, "warp_scale": scale,
                            "displacement_mm_range": urange, "reference_bounds": ref,
                            "warped_bounds": bounds(warped, t),
@@ -490,7 +491,7 @@ def mid_section(run, fluid, solid, out, info):
             "seen from +y: z (the axis) to the right, x up")
     title(views[0], text, "Upper Center")
     png = os.path.join(out, f"{run}_mid_section.png")
-    vertical_layout(views, "mid-section", png, (panel[0], panel[1] * len(views)))
+    vertical_layout(views, "mid_section", png, (panel[0], panel[1] * len(views)))
     info["mid_section"] = {"png": png, "times": found, "title": text,
                            "pressure_kPa_ranges": ranges,
                            "colour_range": list(PRESSURE_RANGE_KPA),
@@ -504,6 +505,7 @@ def mid_section(run, fluid, solid, out, info):
 
 def render_run(folder, run, out, warp_scale):
     """The views of one run folder, named `run` in file names and titles."""
+    start = time.time()
     with open(os.path.join(folder, "effective_case.toml"), "rb") as f:
         case = tomllib.load(f)
     family = case.get("mesh", {}).get("family", "aneurysm")
@@ -536,6 +538,7 @@ def render_run(folder, run, out, warp_scale):
         else:
             say(f"{run}: WSS, TAWSS, OSI skipped, no wall.xdmf")
     written = [w for w in written if w]
+    rendered = time.time()
     state = os.path.join(out, f"{run}_views.pvsm") if written else None
     if state:
         pv.SaveState(state)
@@ -543,7 +546,8 @@ def render_run(folder, run, out, warp_scale):
     with open(os.path.join(out, f"{run}_views.json"), "w") as f:
         json.dump(info, f, indent=1)
     say(f"{run}: {len(written)} views: " + ", ".join(os.path.basename(w) for w in written)
-        + (f"; state {state}" if state else "; no state file"))
+        + (f"; state {state}" if state else "; no state file")
+        + f" ({rendered - start:.1f} s, state {time.time() - rendered:.1f} s)")
     return written
 
 

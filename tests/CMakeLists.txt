@@ -170,14 +170,15 @@ set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_n
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Postprocessing (Debian /usr/bin/python3): the report from the stored run
-# folders of data/runs; ParaView views of every stored XDMF (skipped, exit
-# 77, without pvpython).
+# folders of data/runs; the ParaView views (pvpython, Debian python3-paraview,
+# which scripts/bootstrap.sh installs; skipped, exit 77, only without it) of
+# data/views and data/runs/R2_rigid, checked against the runs' files.
 set(ANXFSI_PYTHON /usr/bin/python3)
 add_test(NAME postprocess_report
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_report.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess)
 add_test(NAME postprocess_pvpython
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_pvpython.sh
-                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
+         COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_views.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
 set_tests_properties(postprocess_report postprocess_pvpython PROPERTIES TIMEOUT 300)
 set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)
