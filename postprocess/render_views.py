@@ -374,7 +374,7 @@ WALL_FIELDS = (  # view, array, component, colour bar label, what, preset
      "Viridis (matplotlib)"),
     ("tawss", "TAWSS", None, "TAWSS [Pa]", "TAWSS over the QoI window",
      "Viridis (matplotlib)"),
-    ("osi", "OSI", None, "OSI [-]", "OSI over the QoI window", "Rainbow Desaturated"),
+    ("osi", "OSI", None, "OSI [-]", "OSI over the QoI window", "Jet"),
 )
 
 
