@@ -15,19 +15,24 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
         the direction, the wall's section (solid slice, deformed) in grey and
         the lumen outline in black; seen from +z
     <run>_wall_warped.png     the wall (solid.xdmf) warped by its
-        displacement times the stated scale factor (title), coloured by |u|
-        [mm], the reference wall as a wireframe; from +z and from the dome
+        displacement times the factor in the title (--warp-scale, default
+        the largest 1-2-5 number moving it by at most 5 % of its size),
+        coloured by |u| [mm]; from +z its half z < 0 with the reference
+        wall's section z = 0 in black lines, and from the dome
   and on the lumen wall (wall.xdmf, reference configuration; the inlet and
   outlet caps at y = 0 cut away), from +z and from the dome:
-    <run>_wss_systole.png  |WSS| at systole [Pa]
-    <run>_tawss.png        TAWSS [Pa]
-    <run>_osi.png          OSI [-] (colour range 0 ... 0.5)
+    <run>_wss_systole.png  |WSS| at systole [Pa], logarithmic colour scale
+                           over [max / 100, max]: the sac's values are a
+                           decade or two below the parent artery's
+    <run>_tawss.png        TAWSS [Pa], the same
+    <run>_osi.png          OSI [-], linear over its range 0 ... 0.5
   tube runs (pressure wave): <run>_mid_section.png, pressure [kPa] on the
     middle section y = 0 (deformed if fluid.xdmf has mesh_displacement) at
     the paper's 4, 6, 8, 10 ms (those the run has; else its last level),
     colour range -0.3 ... 1.5 kPa as the paper's, the wall's section grey
   <run>_views.pvsm   ParaView state of all of them (a layout tab per view,
-                     absolute paths to the run's XDMF files): File > Load State
+                     each pinned to its time; absolute paths to the run's
+                     XDMF files): File > Load State in the GUI
   <run>_views.json   what was drawn: time, field ranges, colour ranges and
                      end colours, bounds, warp scale, titles (tests compare
                      them with the data)
