@@ -26,6 +26,11 @@ foreach(dir ${components})
   list(APPEND ANXFSI_COMPONENTS anxfsi_${component})
 endforeach()
 
+# `anxfsi study --emit slurm` writes a report job that runs this tree's
+# postprocess/report.py.
+target_compile_definitions(anxfsi_study PRIVATE
+  ANXFSI_POSTPROCESS_DIR="${CMAKE_SOURCE_DIR}/postprocess")
+
 # Everything, for the CLI and the tests that span components.
 add_library(anxfsi INTERFACE)
 target_link_libraries(anxfsi INTERFACE ${ANXFSI_COMPONENTS} anxfsi_meshing)

@@ -19,6 +19,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libgtest-dev
   openmpi-bin python3-matplotlib python3-h5py
   libopenblas0-serial
+  slurm-wlm munge # tests/cli/slurm.sh starts its own single-node Slurm
 )
 
 install_packages() {

@@ -153,6 +153,15 @@ add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh ${
 set_tests_properties(cli_study PROPERTIES PROCESSORS 2 TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# A real Slurm (Debian slurm-wlm and munge, started by the test in a
+# temporary folder) runs a study written by --emit slurm: a job cut by its
+# time limit, submitted again, continues from its checkpoint; the report job
+# runs after the cases. Skipped (77) only when Slurm cannot start here.
+add_test(NAME cli_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm.sh ${cli}
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/slurm)
+set_tests_properties(cli_slurm PROPERTIES PROCESSORS 2 TIMEOUT 900 SKIP_RETURN_CODE 77
+  LABELS slurm ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
 # Checkpoint/restart (issue #6): exact continuation in serial, on 2 ranks,
 # across rank counts, after kill -9, for a rigid run; refused restarts.
 foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures

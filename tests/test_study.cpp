@@ -2,10 +2,12 @@
 // Study files and the study runner: a grid expands into every combination
 // with the overrides in order, bad study files fail at FILE:LINE:COL, the
 // runner keeps `parallel` processes busy, reports exit codes, skips complete
-// cases and reruns stale ones, and Slurm scripts carry the case's command.
+// cases and reruns stale ones, Slurm scripts carry the case's command and
+// continue from checkpoints, and -o moves the study.
 // (tests/cli/study.sh runs real `anxfsi run` cases through `anxfsi study`.)
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/config/table_reader.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/study/slurm_scripts.h"
 #include "anxfsi/study/study_file.h"
 #include "anxfsi/study/study_runner.h"
@@ -260,31 +262,91 @@ TEST(StudyRunner, ProgressReadsTheTimeSeries)
   EXPECT_EQ(format_duration(3720), "1h02m");
 }
 
-TEST(SlurmScripts, OneScriptPerCaseAndASubmitScript)
+TEST(SlurmScripts, OneScriptPerCaseAReportJobAndASubmitScript)
 {
   const fs::path f = write_study(
       "slurm", "[[case]]\nfile = \"" + (cases / "R2.toml").string() +
                    "\"\nranks = 8\nset = [\"time.t_end=0.1\"]\n"
                    "[slurm]\npartition = \"long\"\ntime = \"12:00:00\"\n"
                    "directives = [\"--mem-per-cpu=2G\"]\n"
-                   "setup = [\"module load anxfsi\"]\n");
+                   "setup = [\"module load anxfsi\"]\n"
+                   "python = \"python3\"\n");
   const Study s = read_study(f);
+  const fs::path report_py =
+      fs::path(ANXFSI_SOURCE_DIR) / "postprocess" / "report.py";
   const std::vector<fs::path> written =
-      write_slurm_scripts(s, "/opt/anxfsi/bin/anxfsi");
-  ASSERT_EQ(written.size(), 2u);
+      write_slurm_scripts(s, "/opt/anxfsi/bin/anxfsi", report_py);
+  ASSERT_EQ(written.size(), 3u);
   const std::string job = read(written[0]);
   for (const std::string& want : std::vector<std::string>{
            "#SBATCH --ntasks=8\n", "#SBATCH --time=12:00:00\n",
            "#SBATCH --partition=long\n", "#SBATCH --mem-per-cpu=2G\n",
            "module load anxfsi\n",
+           // Continues from a checkpoint only when there is one.
+           "if compgen -G '" +
+               (s.output / "R2" / "checkpoints" / "checkpoint_*.h5").string() +
+               "' >/dev/null; then\n  restart=(--restart latest)\nfi\n",
            "'srun' '/opt/anxfsi/bin/anxfsi' 'run' '" +
                (cases / "R2.toml").string() + "' '-o' '" +
-               (s.output / "R2").string() + "' '--set' 'time.t_end=0.1'\n",
+               (s.output / "R2").string() +
+               "' '--set' 'time.t_end=0.1' \"${restart[@]}\"\n",
            "/R2/run_complete' ]; then"})
     EXPECT_NE(job.find(want), std::string::npos) << want << " in\n" << job;
   EXPECT_TRUE(fs::is_directory(s.output / "R2")); // Slurm writes its log there
-  const std::string submit = read(written[1]);
-  EXPECT_NE(submit.find("] || sbatch '" + written[0].string() + "'"),
-            std::string::npos)
-      << submit;
+
+  EXPECT_EQ(written[1], s.output / "slurm" / "report.sbatch");
+  const std::string report = read(written[1]);
+  for (const std::string& want : std::vector<std::string>{
+           "#SBATCH --ntasks=1\n", "#SBATCH --partition=long\n",
+           "#SBATCH --kill-on-invalid-dep=yes\n", "module load anxfsi\n",
+           "'python3' '" + report_py.string() + "' '" + s.output.string() +
+               "' '-o' '" + (s.output / "report").string() + "'\n"})
+    EXPECT_NE(report.find(want), std::string::npos) << want << " in\n"
+                                                    << report;
+  EXPECT_EQ(report.find("--mem-per-cpu"), std::string::npos); // cases' only
+
+  const std::string submit = read(written[2]);
+  for (const std::string& want : std::vector<std::string>{
+           "] || submit \"$@\" '" + written[0].string() + "'",
+           "after=(--dependency=afterok:",
+           "sbatch --parsable \"${after[@]}\" '" + written[1].string() + "'"})
+    EXPECT_NE(submit.find(want), std::string::npos) << want << " in\n"
+                                                    << submit;
+
+  // Without report.py (an installed anxfsi): no report job.
+  const std::vector<fs::path> no_report =
+      write_slurm_scripts(s, "/opt/anxfsi/bin/anxfsi", "/nowhere/report.py");
+  ASSERT_EQ(no_report.size(), 2u);
+  EXPECT_EQ(read(no_report[1]).find("report.sbatch"), std::string::npos);
+}
+
+TEST(SlurmScripts, RefusesCasesNamedLikeItsFolders)
+{
+  for (const std::string name : {"slurm", "report"})
+  {
+    const fs::path f =
+        write_study("slurm_" + name, "[[case]]\nfile = \"" +
+                                         (cases / "R2_rigid.toml").string() +
+                                         "\"\nname = \"" + name + "\"\n");
+    const Study s = read_study(f);
+    EXPECT_THROW(
+        write_slurm_scripts(s, "/opt/anxfsi/bin/anxfsi", "/nowhere/report.py"),
+        InputError)
+        << name;
+  }
+}
+
+TEST(StudyFile, OutputMovesEveryCaseFolder)
+{
+  const fs::path f = write_study(
+      "output", "[[case]]\nfile = \"" + (cases / "R2_rigid.toml").string() +
+                    "\"\n[[case]]\nfile = \"" + (cases / "R2.toml").string() +
+                    "\"\n");
+  Study s = read_study(f);
+  const fs::path elsewhere = f.parent_path() / "elsewhere";
+  set_output(s, elsewhere);
+  EXPECT_EQ(s.output, elsewhere);
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].output, elsewhere / "R2_rigid");
+  EXPECT_EQ(s.cases[1].output, elsewhere / "R2");
 }

@@ -238,6 +238,9 @@ int main(int argc, char** argv)
   study_cli->add_option("study", study_options.file, "the study file (.toml)")
       ->required()
       ->check(CLI::ExistingFile);
+  study_cli->add_option("-o,--output", study_options.output,
+                        "output folder of the study (default: [study] "
+                        "output); each case runs into <output>/<case>");
   study_cli->add_option("-j,--parallel", study_options.parallel,
                         "cases at a time (default: [study] parallel)");
   study_cli->add_option("--ranks", study_options.ranks,

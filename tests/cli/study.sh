@@ -4,7 +4,8 @@
 # garbage) runs two at a time, reports the failure with its exit code and
 # the progress of the running cases, resumes (complete cases are skipped),
 # reruns a case whose completion marker is gone on 2 MPI ranks (the default
-# mpirun launcher), lists the states (--dry-run) and writes Slurm scripts.
+# mpirun launcher), lists the states (--dry-run), writes Slurm scripts and
+# moves the study with -o. (tests/cli/slurm.sh submits them to a real Slurm.)
 # Usage: study.sh ANXFSI SOURCE_DIR WORK_DIR
 set -u
 anxfsi=$1 src=$2 work=$3
@@ -89,8 +90,16 @@ for c in "$one" "$two" garbage_mesh; do
   has "^'srun' '[^']*anxfsi' 'run' '$src/(cases|tests/cli)/[a-zA-Z_0-9]+.toml' '-o' '$out/$c'" "$job"
   bash -n "$job" || fail "$job: shell syntax"
 done
-[ "$(grep -c sbatch "$out/slurm/submit_all.sh")" = 3 ] || fail "submit_all.sh: not 3 jobs"
+[ "$(grep -c '|| submit ' "$out/slurm/submit_all.sh")" = 3 ] || fail "submit_all.sh: not 3 jobs"
+has "sbatch --parsable .*'$out/slurm/report.sbatch'" "$out/slurm/submit_all.sh"
 bash -n "$out/slurm/submit_all.sh" || fail "submit_all.sh: shell syntax"
+bash -n "$out/slurm/report.sbatch" || fail "report.sbatch: shell syntax"
+
+# -o puts the study elsewhere: every case folder under it.
+expect 0 "$work/moved.log" "$anxfsi" study "$work/tiny.toml" --dry-run -o "$work/moved"
+has "3 cases into $work/moved," "$work/moved.log"
+has "$two: pending, 12 steps.*" "$work/moved.log"
+has " -o $work/moved/$two " "$work/moved.log"
 
 expect 2 "$work/bad.log" "$anxfsi" study "$work/tiny.toml" --set time.dt=-1
 has "time.dt: must be > 0" "$work/bad.log"

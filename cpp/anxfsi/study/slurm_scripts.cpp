@@ -1,6 +1,7 @@
-// Slurm job scripts for the cases of a study.
+// Slurm job scripts for the cases of a study and for its report.
 #include "anxfsi/study/slurm_scripts.h"
 #include "anxfsi/app/run_case.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/study/study_runner.h"
 #include <fstream>
 #include <stdexcept>
@@ -31,14 +32,39 @@ std::string join(const std::vector<std::string>& words)
   }
   return line;
 }
+
+/// The #SBATCH lines every job of the study shares.
+void common_directives(std::ostream& out, const SlurmSettings& s)
+{
+  out << "#SBATCH --time=" << s.time << "\n";
+  if (!s.partition.empty())
+    out << "#SBATCH --partition=" << s.partition << "\n";
+  if (!s.account.empty())
+    out << "#SBATCH --account=" << s.account << "\n";
+}
+
+void check_written(std::ofstream& out, const fs::path& file)
+{
+  out.close();
+  if (!out)
+    throw std::runtime_error("cannot write " + file.string());
+}
 } // namespace
 
 std::vector<fs::path> write_slurm_scripts(const Study& study,
-                                          const fs::path& anxfsi)
+                                          const fs::path& anxfsi,
+                                          const fs::path& report_script)
 {
+  for (const StudyCase& c : study.cases)
+    if (c.name == "slurm" || c.name == "report")
+      throw InputError(c.where + ": a case named \"" + c.name +
+                       "\" would share its folder with the study's " +
+                       (c.name == "slurm" ? "job scripts" : "report") +
+                       " (give it another name)");
   const fs::path dir = study.output / "slurm";
   fs::create_directories(dir);
   const SlurmSettings& s = study.slurm;
+  const std::string cwd = quote(fs::current_path().string());
   std::vector<fs::path> written;
   for (const StudyCase& c : study.cases)
   {
@@ -48,45 +74,98 @@ std::vector<fs::path> write_slurm_scripts(const Study& study,
     out << "#!/bin/bash\n"
         << "# Case " << c.name << " of study " << study.name
         << " (written by anxfsi study --emit slurm from " << study.file.string()
-        << ")\n"
+        << ").\n# Submitted again after its time limit cut it, it continues "
+           "from the newest\n# checkpoint in its folder.\n"
         << "#SBATCH --job-name=" << study.name << "." << c.name << "\n"
-        << "#SBATCH --ntasks=" << c.ranks << "\n"
-        << "#SBATCH --time=" << s.time << "\n";
-    if (!s.partition.empty())
-      out << "#SBATCH --partition=" << s.partition << "\n";
-    if (!s.account.empty())
-      out << "#SBATCH --account=" << s.account << "\n";
+        << "#SBATCH --ntasks=" << c.ranks << "\n";
+    common_directives(out, s);
     out << "#SBATCH --output=" << (c.output / "slurm-%j.log").string() << "\n";
     for (const std::string& d : s.directives)
       out << "#SBATCH " << d << "\n";
     out << "set -eo pipefail\n"; // no -u: module scripts use unset names
     for (const std::string& line : s.setup)
       out << line << "\n";
-    out << "cd " << quote(fs::current_path().string()) << "\n"
+    out << "cd " << cwd << "\n"
         << "if [ -f " << quote((c.output / app::completion_marker).string())
-        << " ]; then\n  echo 'complete: " << c.name << "'\n  exit 0\nfi\n";
+        << " ]; then\n  echo 'complete: " << c.name
+        << "'\n  exit 0\nfi\n"
+        // `--restart latest` refuses a folder without a checkpoint.
+        << "restart=()\n"
+        << "if compgen -G "
+        << quote((c.output / "checkpoints" / "checkpoint_*.h5").string())
+        << " >/dev/null; then\n  restart=(--restart latest)\nfi\n";
     // The launcher takes the rank count from --ntasks (or from {ranks}).
     std::vector<std::string> command = with_ranks(s.launcher, c.ranks);
     for (const std::string& w : run_arguments(c, anxfsi))
       command.push_back(w);
-    out << join(command) << "\n";
-    if (!out)
-      throw std::runtime_error("cannot write " + script.string());
+    out << join(command) << " \"${restart[@]}\"\n";
+    check_written(out, script);
     written.push_back(script);
+  }
+  const std::size_t num_cases = written.size();
+
+  const fs::path report = dir / "report.sbatch";
+  const bool with_report = fs::exists(report_script);
+  if (with_report)
+  {
+    std::ofstream out(report);
+    out << "#!/bin/bash\n"
+        << "# The report of study " << study.name
+        << " (postprocess/report.py), after its cases:\n# submit_all.sh "
+           "submits it with --dependency=afterok on the case jobs, and\n# a "
+           "case job that fails or is cut cancels it (--kill-on-invalid-dep)."
+           "\n"
+        << "#SBATCH --job-name=" << study.name << ".report\n"
+        << "#SBATCH --ntasks=1\n";
+    common_directives(out, s);
+    out << "#SBATCH --output=" << (dir / "report-%j.log").string() << "\n"
+        << "#SBATCH --kill-on-invalid-dep=yes\n"
+        << "set -eo pipefail\n";
+    for (const std::string& line : s.setup)
+      out << line << "\n";
+    out << "cd " << cwd << "\n"
+        << join({s.python, report_script.string(), study.output.string(), "-o",
+                 (study.output / "report").string()})
+        << "\n";
+    check_written(out, report);
+    written.push_back(report);
   }
 
   const fs::path submit = dir / "submit_all.sh";
   std::ofstream out(submit);
   out << "#!/bin/bash\n"
       << "# Submit every case of study " << study.name
-      << " whose folder holds no " << app::completion_marker << ".\n"
-      << "set -euo pipefail\n";
-  for (std::size_t i = 0; i < study.cases.size(); ++i)
+      << " whose folder holds no " << app::completion_marker;
+  if (with_report)
+    out << ", then the\n# report job, which runs once they all succeeded. Run "
+           "it again after a\n# job was cut by its time limit: the case "
+           "continues from its checkpoint.\n";
+  else
+    out << ".\n# Run it again after a job was cut by its time limit: the case "
+           "continues\n# from its checkpoint.\n";
+  out << "# Usage: submit_all.sh [SBATCH OPTION...]  (given to every case job, "
+         "e.g. --time=2:00:00)\n"
+      << "set -euo pipefail\n"
+      << "jobs=()\n"
+      << "submit() { # submit [OPTION...] SCRIPT\n"
+      << "  local id\n"
+      << "  id=$(sbatch --parsable \"$@\")\n"
+      << "  jobs+=(\"${id%%;*}\")\n"
+      << "  echo \"${*: -1}: job ${id%%;*}\"\n"
+      << "}\n";
+  for (std::size_t i = 0; i < num_cases; ++i)
     out << "[ -f "
         << quote((study.cases[i].output / app::completion_marker).string())
-        << " ] || sbatch " << quote(written[i].string()) << "\n";
-  if (!out)
-    throw std::runtime_error("cannot write " + submit.string());
+        << " ] || submit \"$@\" " << quote(written[i].string()) << "\n";
+  if (with_report)
+    out << "after=()\n"
+        << "if ((${#jobs[@]})); then\n"
+        << "  after=(--dependency=afterok:\"$(IFS=:; echo \"${jobs[*]}\")\")\n"
+        << "fi\n"
+        << "id=$(sbatch --parsable \"${after[@]}\" " << quote(report.string())
+        << ")\n"
+        << "echo \"" << report.string() << ": job ${id%%;*}\"\n";
+  check_written(out, submit);
   written.push_back(submit);
   for (const fs::path& p : written)
     fs::permissions(p, fs::perms::owner_exec | fs::perms::group_exec,

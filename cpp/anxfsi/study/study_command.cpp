@@ -62,6 +62,8 @@ int study_main(const StudyOptions& options)
   try
   {
     Study s = select(read_study(options.file, options.overrides), options.only);
+    if (!options.output.empty())
+      set_output(s, options.output);
     if (options.parallel > 0)
       s.parallel = options.parallel;
     if (options.ranks > 0)
@@ -76,10 +78,16 @@ int study_main(const StudyOptions& options)
     }
     if (options.emit == "slurm")
     {
-      std::vector<fs::path> written = write_slurm_scripts(s, anxfsi);
-      std::cout << "study " << s.name << ": wrote " << written.size() - 1
-                << " job scripts; submit them with " << written.back().string()
-                << "\n";
+      // The report script of the tree this anxfsi was built from.
+      const fs::path report = fs::path(ANXFSI_POSTPROCESS_DIR) / "report.py";
+      std::vector<fs::path> written = write_slurm_scripts(s, anxfsi, report);
+      std::cout << "study " << s.name << ": wrote " << s.cases.size()
+                << " job scripts";
+      if (written.size() > s.cases.size() + 1)
+        std::cout << " and the report job";
+      else
+        std::cout << " (no report job: " << report.string() << " is missing)";
+      std::cout << "; submit them with " << written.back().string() << "\n";
       return 0;
     }
 

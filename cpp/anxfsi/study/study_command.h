@@ -12,6 +12,7 @@ struct StudyOptions
 {
   std::filesystem::path file;
   std::vector<std::string> overrides; ///< --set, for every case
+  std::filesystem::path output;       ///< -o: "" = [study] output
   int parallel = 0;                   ///< 0: [study] parallel
   int ranks = 0;                      ///< 0: each case's ranks
   std::vector<std::string> only;      ///< run these cases only

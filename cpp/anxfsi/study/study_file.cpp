@@ -277,6 +277,7 @@ Study read_study(const fs::path& file,
   s.slurm.launcher = slurm.strings("launcher", s.slurm.launcher);
   s.slurm.directives = slurm.strings("directives", {});
   s.slurm.setup = slurm.strings("setup", {});
+  s.slurm.python = slurm.string("python", s.slurm.python);
   slurm.finish();
 
   r.finish();
@@ -284,6 +285,13 @@ Study read_study(const fs::path& file,
     throw ConfigError(file.string() +
                       ": the study names no case (add [[case]] or [[grid]])");
   return s;
+}
+
+void set_output(Study& study, const fs::path& output)
+{
+  study.output = fs::absolute(output);
+  for (StudyCase& c : study.cases)
+    c.output = study.output / c.name;
 }
 
 std::vector<std::string> launcher_command(const Study& study,

@@ -38,6 +38,8 @@ struct SlurmSettings
   std::vector<std::string> launcher{"srun"};
   std::vector<std::string> directives; ///< extra #SBATCH lines, e.g. --mem=8G
   std::vector<std::string> setup;      ///< shell lines before the run
+  /// The Python of the report job (numpy, matplotlib, h5py).
+  std::string python = "/usr/bin/python3";
 };
 
 /// A whole study.
@@ -62,6 +64,10 @@ struct Study
 /// @throws config::ConfigError naming the file, line and key
 Study read_study(const std::filesystem::path& file,
                  const std::vector<std::string>& overrides = {});
+
+/// Move a study's output (and every case folder in it) to `output`
+/// (`anxfsi study -o`); relative to the current folder.
+void set_output(Study& study, const std::filesystem::path& output);
 
 /// `line` with every `{ranks}` replaced by the rank count.
 std::vector<std::string> with_ranks(std::vector<std::string> line, int ranks);
