@@ -102,6 +102,8 @@ done
 [ -S "$run/munge/socket" ] || skip "munged did not start: $(tail -n 3 "$run/log/munged.out")"
 
 host=$(hostname -s)
+# (nproc alone obeys OMP_NUM_THREADS, which the test suite sets to 1.)
+cpus=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
 node=anxfsi-node
 export SLURM_CONF=$run/slurm.conf
 cat >"$SLURM_CONF" <<EOF
@@ -136,7 +138,7 @@ KillWait=5
 OverTimeLimit=0
 # Finished jobs stay visible to scontrol for 10 minutes.
 MinJobAge=600
-NodeName=$node NodeAddr=127.0.0.1 CPUs=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc) State=UNKNOWN
+NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
 slurmctld -D -f "$SLURM_CONF" >"$run/log/slurmctld.out" 2>&1 &
@@ -199,9 +201,12 @@ expect_state() { # expect_state ID STATE WHAT
 # submitted SUBMIT_LOG NAME: the job id submit_all.sh printed for a script.
 submitted() { awk -v name="/$2.sbatch:" 'index($0, name) { print $NF }' "$1"; }
 
-# Two rigid R2 cases on the coarse mesh, 1 rank each: "short" (2 steps) and
-# "long" (120 steps, 1-2 min on an idle machine: over the 1-minute --time,
-# which Slurm enforces 60-90 s after the start), checkpoints every 10 steps.
+# Two rigid R2 cases on the coarse mesh, checkpoints every 10 steps:
+# "short" (2 steps on 2 ranks: srun starts the Open MPI ranks) and "long"
+# (150 steps on 1 rank, about 2.5 min on an idle machine: over the 1-minute
+# --time, which Slurm enforces 60-90 s after the start).
+long_steps=150
+short_ranks=$((cpus >= 2 ? 2 : 1))
 out=$work/out
 cat >"$work/study.toml" <<EOF
 [study]
@@ -213,12 +218,13 @@ set = ["output.fields=[]", "qoi.wss=false", "qoi.tawss_osi=false",
 [[case]]
 file = "$src/cases/R2_rigid.toml"
 name = "short"
+ranks = $short_ranks
 set = ["time.t_end=0.01"]
 
 [[case]]
 file = "$src/cases/R2_rigid.toml"
 name = "long"
-set = ["time.t_end=0.6"]
+set = ["time.t_end=$(awk -v n=$long_steps 'BEGIN { print n * 0.005 }')"]
 
 [slurm]
 time = "00:10:00"
@@ -237,6 +243,8 @@ long1=$(sbatch --parsable --time=1 "$out/slurm/long.sbatch") || fail "sbatch lon
 report1=$(sbatch --parsable --dependency=afterok:"$long1" "$out/slurm/report.sbatch") ||
   fail "sbatch report.sbatch"
 wait_jobs 240 "$long1" "$report1"
+[ "$(job_state "$long1")" = COMPLETED ] &&
+  fail "long ran its $long_steps steps within the 1-minute limit: this machine needs a longer case"
 expect_state "$long1" TIMEOUT "long with --time=1"
 expect_state "$report1" CANCELLED "the report job after the cut job"
 [ -e "$out/report" ] && fail "the report job ran after the cut job"
@@ -245,7 +253,7 @@ has "DUE TO TIME LIMIT" "$out/long/slurm-$long1.log"
 compgen -G "$out/long/checkpoints/checkpoint_*.h5" >/dev/null ||
   fail "long: no checkpoint after $(tail -n +2 "$out/long/time_series.csv" | wc -l) steps"
 cut_at=$(tail -n +2 "$out/long/time_series.csv" | wc -l)
-echo "slurm: long cut by its time limit after $cut_at of 120 steps ($((SECONDS - start_time)) s)"
+echo "slurm: long cut by its time limit after $cut_at of $long_steps steps, $(scontrol show job -o "$long1" | grep -o 'RunTime=[^ ]*') ($((SECONDS - start_time)) s)"
 
 # 2. submit_all.sh: short, long again (from its checkpoint), the report after
 # both.
@@ -267,9 +275,10 @@ grep -q "restart: from" "$out/short/slurm-$short.log" && fail "short restarted w
 for c in short long; do
   has '^case = "R2_rigid"$' "$out/$c/run_complete"
 done
+has "^ranks = $short_ranks$" "$out/short/run_complete"
 steps=$(tail -n +2 "$out/long/time_series.csv" | wc -l)
-[ "$steps" = 120 ] || fail "long: $steps rows in time_series.csv (expected 120, each step once)"
-[ "$(cut -d, -f1 "$out/long/time_series.csv" | tail -n +2 | sort -u | wc -l)" = 120 ] ||
+[ "$steps" = $long_steps ] || fail "long: $steps rows in time_series.csv (expected $long_steps, each step once)"
+[ "$(cut -d, -f1 "$out/long/time_series.csv" | tail -n +2 | sort -u | wc -l)" = $long_steps ] ||
   fail "long: a time repeated in time_series.csv"
 has "Runs: .*$out/long.*$out/short|Runs: .*$out/short.*$out/long" "$out/report/report.md"
 [ -s "$out/report/inflow_outlet_pressure.png" ] || fail "report: no inflow_outlet_pressure.png"
