@@ -147,10 +147,10 @@ pids+=($ctld_pid)
 slurmd -D -f "$SLURM_CONF" -N "$node" >"$run/log/slurmd.out" 2>&1 &
 pids+=($!)
 # ctest stops a test past its timeout with SIGKILL, which runs no trap: a
-# watchdog stops the daemons then.
+# watchdog cancels the jobs and stops the daemons then.
 (
   while kill -0 $$ 2>/dev/null; do sleep 2; done
-  kill "${pids[@]}"
+  stop_slurm
 ) >/dev/null 2>&1 &
 watchdog=$!
 for _ in $(seq 60); do
