@@ -22,6 +22,7 @@ packages=(
   openmpi-bin python3-matplotlib python3-h5py
   python3-paraview xvfb xauth
   libopenblas0-serial
+  slurm-wlm munge # tests/cli/slurm.sh starts its own single-node Slurm
 )
 
 install_packages() {
