@@ -31,7 +31,7 @@ py=/usr/bin/python3
 mkdir -p "$out"
 want() { [[ " ${parts[*]} " == *" $1 "* ]]; }
 steps_of() { $py -c "print(round($1 / $2))"; }
-quiet=(--set output.interval=100000 --set qoi.tawss_osi=true
+quiet=(-v --set output.interval=100000 --set qoi.tawss_osi=true
   --set "qoi.window=[$t_dev,$t_end]" --set "qoi.snapshot_times=[$t_end]")
 
 if want womersley; then

@@ -19,7 +19,7 @@ out=${ANXFSI_RESULTS:-$here/results}/bench/fluid_solvers
 mpirun=(mpirun --allow-run-as-root --oversubscribe -n "$ranks")
 case=$here/cases/R2_rigid.toml
 t_state=0.2 state_step=40 dt=0.005
-quiet=(--set output.interval=100000 --set qoi.tawss_osi=false
+quiet=(-v --set output.interval=100000 --set qoi.tawss_osi=false
   --set 'qoi.snapshot_times=[]')
 mkdir -p "$out"
 

@@ -176,8 +176,9 @@ int main(int argc, char** argv)
                "(AnXplore benchmark)"};
   cli.require_subcommand(1);
   cli.set_help_all_flag("--help-all", "help for every subcommand");
-  bool verbose = false;
-  cli.add_flag("-v,--verbose", verbose, "DOLFINx's own INFO log on stderr");
+  bool dolfinx_log = false;
+  cli.add_flag("--dolfinx-log", dolfinx_log,
+               "DOLFINx's own INFO log on stderr");
 
   std::string case_file, family = "aneurysm", level, dome, from, output;
   std::vector<std::string> sets;
@@ -227,6 +228,9 @@ int main(int argc, char** argv)
                 "validate the case, print the effective configuration and "
                 "the physics blocks, run nothing");
   bool timings = false;
+  run->add_flag("-v,--verbose", run_options.verbose,
+                "besides one line per step, its phase times and solver counts "
+                "and a line per coupling sub-iteration and Newton iteration");
   run->add_flag("--timings", timings,
                 "print the wall time of every phase (assembly, solves, "
                 "coupling, output; max over ranks) at the end");
@@ -278,8 +282,8 @@ int main(int argc, char** argv)
   int petsc_argc = 1;
   PetscInitialize(&petsc_argc, &argv, nullptr, nullptr);
   loguru::g_stderr_verbosity =
-      verbose ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
-  if (!verbose)
+      dolfinx_log ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
+  if (!dolfinx_log)
     H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
 
   int code = 0;

@@ -60,12 +60,34 @@ run_and_restart() { # run_and_restart LAUNCH_FIRST LAUNCH_SECOND DIR
   grep -q "restart: from .*checkpoint_00000004.h5" "$3.restart.log"
 }
 
+# progress LOG FIRST LAST WHAT: the log has one line per step FIRST..LAST,
+# "step k/LAST  t = ...", WHAT on it, then its wall time and the ETA ("done"
+# on the last); without --verbose no line per sub-iteration or phase.
+progress() {
+  local lines
+  lines=$(grep -E "^step [0-9]+/$3  t = [0-9.e-]+ s  $4 .* [0-9.e+-]+ s  (ETA [0-9hms]+|done)\$" "$1" |
+    awk '{ split($2, k, "/"); print k[1] }' | tr '\n' ' ')
+  [ "$lines" = "$(seq -s ' ' "$2" "$3") " ] ||
+    { echo "$1: progress lines for steps [$lines], expected $2..$3:"; cat "$1"; exit 1; }
+  ! grep -E "^mesh_motion:|Newton [0-9]+ \|R\||fluid/solid/motion|Krylov" "$1" ||
+    { echo "$1: detail lines without --verbose"; exit 1; }
+  echo "ok: $1 has one progress line per step, $2 to $3"
+}
+
 case $test in
 fsi_serial)
   "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
   run_and_restart "" "" part
   "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0
   "${outputs[@]}" same full part 0
+  progress full.log 1 6 "sub-iterations [0-9]+"
+  progress part.restart.log 5 6 "sub-iterations [0-9]+"
+  # --verbose: the step's phases, and the sub-iterations' solver lines.
+  "$cli" run "${pw[@]}" -o verbose --set time.t_end="$(t 1)" -v >verbose.log 2>&1
+  for line in "^step 1/1  t = " "^  Q_in .*fluid/solid/motion" "^mesh_motion: " \
+    "^solid step 1 .*Newton 1 \|R\|"; do
+    grep -Eq "$line" verbose.log || { echo "verbose.log: no /$line/"; cat verbose.log; exit 1; }
+  done
   ;;
 fsi_p2)
   pw+=(--set solid.displacement_degree=2)
@@ -121,6 +143,8 @@ rigid)
   "${compare[@]}" "$(ck full 4)" "$(ck part 4)" --rtol 0
   "${outputs[@]}" same full part 0
   grep -q 'Name="TAWSS"' part/wall.xdmf
+  progress full.log 1 4 "Newton [0-9]+"
+  progress part.restart.log 3 4 "Newton [0-9]+"
   ;;
 errors)
   expect() { # expect REGEX COMMAND...: exit code 2 and REGEX in the output

@@ -125,8 +125,10 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                          inlet->type + "\")");
     fluid::FluidRunSettings settings = rigid_run_settings(c);
     settings.checkpoints.restart = restart;
-    fluid::RigidFlowRun run(*domain.fluid, fluid_parameters(c), settings,
-                            inflow_rate(*inlet));
+    settings.verbose = options.verbose;
+    fluid::FluidParameters flow = fluid_parameters(c);
+    flow.verbose = options.verbose;
+    fluid::RigidFlowRun run(*domain.fluid, flow, settings, inflow_rate(*inlet));
     run.run();
     if (rank == 0)
       report_results(c.output.directory);
@@ -136,7 +138,9 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   {
     if (!restart.empty())
       throw NotAvailable("solid-only runs cannot restart (--restart)");
-    solid::SolidRun run(*domain.solid, solid_run_settings(c));
+    solid::SolidRunSettings settings = solid_run_settings(c);
+    settings.solid.newton_monitor = options.verbose;
+    solid::SolidRun run(*domain.solid, settings);
     run.run();
     if (rank == 0)
       report_results(c.output.directory);
@@ -144,9 +148,15 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   }
   fsi::FsiSettings settings = fsi_settings(c);
   settings.checkpoints.restart = restart;
+  settings.verbose = options.verbose;
+  fluid::FluidParameters flow = fluid_parameters(c);
+  flow.verbose = options.verbose;
+  solid::SolidParameters wall = solid_parameters(c);
+  wall.newton_monitor = options.verbose;
+  motion::MeshMotionParameters motion = mesh_motion_parameters(c);
+  motion.monitor = options.verbose;
   fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
-                  fluid_parameters(c), solid_parameters(c),
-                  mesh_motion_parameters(c), coupling_parameters(c), settings);
+                  flow, wall, motion, coupling_parameters(c), settings);
   run.run();
   if (rank == 0)
     report_results(c.output.directory);

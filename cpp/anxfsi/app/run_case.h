@@ -31,6 +31,9 @@ struct RunOptions
   /// --restart: "" (from the start), "latest" (the newest readable
   /// checkpoint in <output>/checkpoints) or a checkpoint file.
   std::string restart;
+  /// --verbose: each step's phase times and solver counts, and a line per
+  /// coupling sub-iteration and Newton iteration (else one line per step).
+  bool verbose = false;
 };
 
 /// Run (or with dry_run, only validate and describe) a case. Collective.

@@ -166,17 +166,15 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   if (c.physics.coupling)
   {
     // A sub-iteration's wall solve need only be well below the coupling
-    // tolerance on the interface displacement: a last increment of 1 % of
-    // it leaves an error of about c/(1 - c) of that (c, the contraction of
-    // the reused Jacobian, is 0.02-0.2). A reused Jacobian that still halves
-    // |R| per iteration is cheaper than a refactorisation, which costs ~15
-    // residual evaluations (docs/reproducing.md, "Coupled step cost").
+    // tolerance on the interface displacement: Newton stops once its
+    // estimated error c/(1 - c) |dw| (c, the observed contraction of the
+    // reused Jacobian, is 0.002-0.2) is 1 % of it. A reused Jacobian that
+    // still halves |R| per iteration is cheaper than a refactorisation,
+    // which costs ~15 residual evaluations (docs/reproducing.md, "Coupled
+    // step cost").
     p.newton_increment_atol = 1e-2 * c.coupling.tolerance;
     p.reuse_contraction = 0.5;
   }
-  // The coupled step line already reports the solid's Newton counts; one
-  // line per solid iteration of every sub-iteration would bury it.
-  p.newton_monitor = !c.physics.coupling;
   p.clamped_facets.clear();
   for (const config::BoundaryCondition& bc : c.boundaries)
     if (bc.type == "clamped")

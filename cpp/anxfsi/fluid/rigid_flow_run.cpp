@@ -3,6 +3,7 @@
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
+#include "anxfsi/core/step_progress.h"
 #include "anxfsi/output/csv_series.h"
 #include "anxfsi/output/field_series.h"
 #include <algorithm>
@@ -75,10 +76,12 @@ void RigidFlowRun::run()
   }
 
   const int steps = std::lround(s.t_end / s.dt);
+  StepProgress progress(steps);
   for (int k = first; k <= steps; ++k)
   {
     const double t = k * s.dt;
     StepReport r;
+    progress.start(k);
     try
     {
       r = ns.solve_step(t, s.dt);
@@ -119,8 +122,16 @@ void RigidFlowRun::run()
             << r.time_solve << ',' << r.time_total;
         series.row(row.str());
       }
-      if (s.log_steps)
-      {
+    }
+    const double seconds = progress.finish();
+    if (rank == 0 && s.log_steps)
+    {
+      std::printf("%s  t = %.4f s  Newton %d  Q_in %.4e m^3/s  P_out %.1f "
+                  "Pa  %.3g s  %s\n",
+                  progress.counter().c_str(), t, r.newton_iterations, r.q_in,
+                  r.p_out, seconds, progress.eta().c_str());
+      // The benchmarks under bench/ read this line (--verbose).
+      if (s.verbose)
         std::printf("t = %.4f s  Newton %d  Krylov %d  |F| %.2e -> %.2e  "
                     "Q_in %.4e  Q_out %.4e m^3/s  P_out %.1f Pa  "
                     "assemble %.2f s  solve %.2f s  (set-up %.2f s: %d "
@@ -129,8 +140,7 @@ void RigidFlowRun::run()
                     r.residual_initial, r.residual_final, r.q_in, r.q_out,
                     r.p_out, r.time_assemble, r.time_solve, r.time_setup,
                     r.preconditioner_setups, r.laplacian_setups);
-        std::fflush(stdout); // a log redirected to a file shows every step
-      }
+      std::fflush(stdout); // a log redirected to a file shows every step
     }
     if (s.checkpoints.due(k, steps))
       checkpoint::write_checkpoint(comm, s.checkpoints, k, t, s.dt,

@@ -26,7 +26,11 @@ struct FluidRunSettings : FlowQoiSettings
   int output_interval = 10;
   bool write_velocity = true, write_pressure = true; ///< into fluid.xdmf
   bool write_time_series = true;                     ///< time_series.csv
-  bool log_steps = true; ///< one line per step on rank 0
+  /// One line per step on rank 0 (step k/N, t, Newton iterations, P_out,
+  /// wall time, ETA); with verbose also its residuals, Krylov iterations
+  /// and phase times.
+  bool log_steps = true;
+  bool verbose = false;
   /// Checkpoints every `interval` steps and at the last; restart from one.
   checkpoint::Schedule checkpoints;
 };

@@ -4,6 +4,7 @@
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/mpi.h"
+#include "anxfsi/core/step_progress.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
@@ -449,10 +450,12 @@ std::vector<FsiStepRecord> FsiRun::run()
                                  { write_state(w); });
     m.last_checkpoint = n;
   };
+  StepProgress progress(steps);
   for (int n = first; n <= steps; ++n)
   {
     const double t = (n - 1) * s.dt;
     FsiStepRecord r;
+    progress.start(n);
     try
     {
       r = step(n, t);
@@ -515,19 +518,28 @@ std::vector<FsiStepRecord> FsiRun::run()
       row << "," << r.min_shape << "," << r.fluid_newton << ","
           << r.solid_newton << "," << r.solid_factorisations;
       m.series->row(row.str()); // flushed: the file survives a killed run
-      std::cout << std::setprecision(4) << "step " << r.step << "  t = " << r.t
+    }
+    const double seconds = progress.finish();
+    if (m.rank == 0)
+    {
+      std::cout << std::setprecision(4) << progress.counter() << "  t = " << r.t
                 << " s  sub-iterations " << r.sub_iterations << "  |r| "
                 << r.residual << " m  max |u| " << r.max_displacement * 1e3
-                << " mm  dV_sac " << 100 * r.sac_volume_change << " %  Q_in "
-                << r.q_in << "  P_out " << r.p_out << " Pa  min det J ratio "
-                << r.min_volume_ratio << "  min shape " << r.min_shape
-                << "  fluid/solid/motion " << r.time_fluid << "/"
-                << r.time_solid << "/" << r.time_motion << " s  (solid: J "
-                << r.time_solid_jacobian << " s, solves " << r.time_solid_linear
-                << " s, residuals " << r.time_solid_residual
-                << " s; Newton fluid " << r.fluid_newton << " ("
-                << r.fluid_jacobians << " Jacobians), solid " << r.solid_newton
-                << ", " << r.solid_factorisations << " factorisations)\n";
+                << " mm  dV_sac " << 100 * r.sac_volume_change << " %  "
+                << std::setprecision(3) << seconds << " s  " << progress.eta()
+                << "\n";
+      if (s.verbose)
+        std::cout << std::setprecision(4) << "  Q_in " << r.q_in << "  P_out "
+                  << r.p_out << " Pa  min det J ratio " << r.min_volume_ratio
+                  << "  min shape " << r.min_shape << "  fluid/solid/motion "
+                  << r.time_fluid << "/" << r.time_solid << "/" << r.time_motion
+                  << " s  (solid: J " << r.time_solid_jacobian << " s, solves "
+                  << r.time_solid_linear << " s, residuals "
+                  << r.time_solid_residual << " s; Newton fluid "
+                  << r.fluid_newton << " (" << r.fluid_jacobians
+                  << " Jacobians), solid " << r.solid_newton << ", "
+                  << r.solid_factorisations << " factorisations)\n";
+      std::cout << std::flush;
     }
     if (output)
       m.write_fields(r.t);

@@ -48,6 +48,9 @@ struct FsiSettings : fluid::FlowQoiSettings
   /// Checkpoints: every `interval` steps, at the last step and, when a
   /// step fails, of the last converged step; restart from one.
   checkpoint::Schedule checkpoints;
+  /// One line per step (step k/N, t, sub-iterations, |r|, wall motion,
+  /// wall time, ETA); with verbose also its phase times and Newton counts.
+  bool verbose = false;
 };
 
 /// What one coupled step did.

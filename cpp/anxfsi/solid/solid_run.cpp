@@ -1,12 +1,13 @@
 // The loop of a solid-only run and its output.
 #include "anxfsi/solid/solid_run.h"
+#include "anxfsi/core/step_progress.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/solid/wall_quantities.h"
-#include <chrono>
 #include <cmath>
 #include <dolfinx/io/XDMFFile.h>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -103,11 +104,12 @@ std::vector<SolidRunRecord> SolidRun::run()
   const int steps =
       dynamic ? static_cast<int>(std::lround(_settings.t_end / _settings.dt))
               : _settings.load_steps;
+  StepProgress progress(steps);
   for (int n = 1; n <= steps; ++n)
   {
     SolidRunRecord record;
     record.step = n;
-    const auto start = std::chrono::steady_clock::now();
+    progress.start(n);
     if (dynamic)
     {
       record.time = n * _settings.dt;
@@ -127,12 +129,18 @@ std::vector<SolidRunRecord> SolidRun::run()
       wall.set_pressure(_settings.pressure);
       record.newton_iterations = wall.solve_static(record.time).iterations;
     }
-    record.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-            .count();
+    record.seconds = progress.finish();
     record.max_displacement = quantities.max_displacement();
     record.lumen_volume = quantities.lumen_volume();
     history.push_back(record);
+    if (rank == 0)
+      std::cout << std::setprecision(4) << progress.counter()
+                << (dynamic ? "  t = " : "  load ") << record.time
+                << (dynamic ? " s" : "") << "  p " << record.pressure
+                << " Pa  Newton " << record.newton_iterations << "  max |u| "
+                << record.max_displacement * 1e3 << " mm  "
+                << std::setprecision(3) << record.seconds << " s  "
+                << progress.eta() << std::endl;
     if (rank == 0)
       csv << record.step << "," << std::setprecision(10) << record.time << ","
           << record.pressure << "," << record.newton_iterations << ","

@@ -196,20 +196,6 @@ std::vector<std::string> run_command(const Study& study, const StudyCase& c,
   return line;
 }
 
-std::string format_duration(double seconds)
-{
-  const long s = std::lround(std::max(seconds, 0.0));
-  std::ostringstream out;
-  out << std::setfill('0');
-  if (s >= 3600)
-    out << s / 3600 << "h" << std::setw(2) << (s % 3600) / 60 << "m";
-  else if (s >= 60)
-    out << s / 60 << "m" << std::setw(2) << s % 60 << "s";
-  else
-    out << s << "s";
-  return out.str();
-}
-
 std::vector<CaseOutcome>
 run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
 {

@@ -2,6 +2,7 @@
 // skipping the complete ones, with progress and an ETA.
 #pragma once
 
+#include "anxfsi/core/step_progress.h" // format_duration
 #include "anxfsi/study/study_file.h"
 #include <functional>
 #include <iosfwd>
@@ -69,6 +70,4 @@ void print_summary(std::ostream& out, const Study& study,
                    const std::vector<CaseOutcome>& outcomes,
                    double wall_seconds);
 
-/// "1h02m", "3m12s", "45s".
-std::string format_duration(double seconds);
 } // namespace anxfsi::study
