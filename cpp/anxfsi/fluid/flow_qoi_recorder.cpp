@@ -37,7 +37,8 @@ FlowQoiRecorder::FlowQoiRecorder(const NavierStokes& fluid,
   const auto& mesh = *fluid.domain().mesh;
   _wall = std::make_unique<output::FieldSeries>(
       mesh.comm(), folder / "wall.xdmf", mesh, resume_after,
-      std::vector<std::string>{"TAWSS", "OSI"}); // finish() writes them anew
+      std::vector<std::string>{"TAWSS", "OSI",
+                               "RRT"}); // finish() writes them anew
 }
 
 void FlowQoiRecorder::record(double t, double dt, bool snapshot)
@@ -72,6 +73,7 @@ void FlowQoiRecorder::finish()
   {
     _wall->write(*_statistics->tawss(), _settings.qoi_end);
     _wall->write(*_statistics->osi(), _settings.qoi_end);
+    _wall->write(*_statistics->rrt(), _settings.qoi_end);
   }
   if (_wall)
     _wall->close();

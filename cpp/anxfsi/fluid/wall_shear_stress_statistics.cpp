@@ -81,6 +81,25 @@ WallShearStressStatistics::osi() const
   }
   return f;
 }
+
+std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
+WallShearStressStatistics::rrt() const
+{
+  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
+  f->name = "RRT";
+  std::span<PetscScalar> a = f->x()->mutable_array();
+  for (std::size_t q = 0; q < a.size(); ++q)
+  {
+    const std::int32_t i = _scalar_to_node[q];
+    const double v = std::sqrt(_vector[3 * i] * _vector[3 * i] +
+                               _vector[3 * i + 1] * _vector[3 * i + 1] +
+                               _vector[3 * i + 2] * _vector[3 * i + 2]);
+    // 1 / ((1 - 2 OSI) TAWSS) without the cancellation of 1 - 2 OSI; a
+    // mean vector at round-off of the mean magnitude is a zero one.
+    a[q] = v > 1e-12 * _magnitude[i] ? _time / v : 0.0;
+  }
+  return f;
+}
 void WallShearStressStatistics::write_checkpoint(
     checkpoint::Writer& out, const std::string& prefix) const
 {

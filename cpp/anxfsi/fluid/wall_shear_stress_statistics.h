@@ -1,4 +1,5 @@
-// Time statistics of the wall shear stress: TAWSS and OSI over a window.
+// Time statistics of the wall shear stress: TAWSS, OSI and RRT over a
+// window.
 #pragma once
 
 #include <dolfinx/fem/Function.h>
@@ -16,7 +17,9 @@ namespace anxfsi::fluid
 {
 /// Accumulates int |tau| dt and int tau dt per wall node over [t_begin,
 /// t_end] (rectangle rule on each step's overlap with the window), giving
-/// TAWSS = int |tau| dt / T and OSI = (1 - |int tau dt| / int |tau| dt) / 2.
+/// TAWSS = int |tau| dt / T, OSI = (1 - |int tau dt| / int |tau| dt) / 2 and
+/// the relative residence time RRT = 1 / ((1 - 2 OSI) TAWSS) = T / |int tau
+/// dt| (Himburg et al. 2004).
 class WallShearStressStatistics
 {
 public:
@@ -34,6 +37,9 @@ public:
   /// TAWSS [Pa] and OSI [-] of what was accumulated (zero off the wall).
   std::shared_ptr<dolfinx::fem::Function<PetscScalar>> tawss() const;
   std::shared_ptr<dolfinx::fem::Function<PetscScalar>> osi() const;
+  /// RRT [1/Pa]; zero off the wall and where the mean WSS vector vanishes
+  /// to round-off (OSI = 1/2, where RRT is unbounded).
+  std::shared_ptr<dolfinx::fem::Function<PetscScalar>> rrt() const;
   /// The sums and the accumulated time under `prefix` (collective).
   void write_checkpoint(checkpoint::Writer& out,
                         const std::string& prefix) const;
