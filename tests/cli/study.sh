@@ -3,8 +3,8 @@
 # one and twelve steps on a very coarse mesh, and a case whose mesh file is
 # garbage) runs two at a time, reports the failure with its exit code and
 # the progress of the running cases, resumes (complete cases are skipped),
-# reruns a case whose completion marker is gone on 2 MPI ranks (the default
-# mpirun launcher), lists the states (--dry-run), writes Slurm scripts and
+# continues a case cut short from its latest checkpoint on 2 MPI ranks (the
+# default mpirun launcher), lists the states (--dry-run), writes Slurm scripts and
 # moves the study with -o. (tests/cli/slurm.sh submits them to a real Slurm.)
 # Usage: study.sh ANXFSI SOURCE_DIR WORK_DIR
 set -u
@@ -26,7 +26,7 @@ files = ["$src/cases/R2_rigid.toml"]
 # not always; semi-implicit steps are faster still).
 set = ["mesh.sizes.core_size=1.0", "mesh.sizes.bl_first_layer=0.1",
        "mesh.sizes.bl_total=0.2", "mesh.sizes.solid_layers=1",
-       "fluid.scheme=\"newton\""]
+       "fluid.scheme=\"newton\"", "checkpoint.interval=4"]
 [grid.vary]
 "time.t_end" = [0.005, 0.06]
 
@@ -70,12 +70,19 @@ has "\[skip\] $two: complete" "$work/second.log"
 has "1 of 3 cases to run" "$work/second.log"
 has "\[FAIL\] garbage_mesh: exit code 2" "$work/second.log"
 
-rm "$out/$two/run_complete"
+# A case cut after step 8 (its last checkpoint) continues from there, its
+# log appended to, on 2 ranks.
+rm "$out/$two/run_complete" "$out/$two/checkpoints/checkpoint_00000012.h5"
 expect 0 "$work/third.log" "$anxfsi" study "$work/tiny.toml" --only "$two" -j 1 --ranks 2
 has "\[rerun\] $two: incomplete" "$work/third.log"
-has "\[start\] $two \(2 ranks, 12 steps\)" "$work/third.log"
+has "\[start\] $two \(2 ranks, 12 steps, from its latest checkpoint\)" "$work/third.log"
 has '^ranks = 2$' "$out/$two/run_complete" # run through the default mpirun
 has "1 cases, 1 succeeded" "$work/third.log"
+has "restart: from .*checkpoint_00000008.h5" "$out/$two/run.log"
+has "^step 12/12 " "$out/$two/run.log"
+[ "$(grep -c '^step 1/12 ' "$out/$two/run.log")" = 1 ] || fail "$two: run.log not appended to"
+[ "$(tail -n +2 "$out/$two/time_series.csv" | cut -d, -f1 | sort -u | wc -l)" = 12 ] ||
+  fail "$two: time_series.csv has not 12 distinct steps after the restart"
 
 expect 0 "$work/list.log" "$anxfsi" study "$work/tiny.toml" --dry-run
 has "$one: complete, 1 steps, 1 rank" "$work/list.log"

@@ -104,6 +104,8 @@ int study_main(const StudyOptions& options)
         line = {"/usr/bin/stdbuf", "-oL", "-eL"};
       for (std::string& w : run_command(s, c, anxfsi))
         line.push_back(std::move(w));
+      if (has_checkpoint(c.output))
+        line.insert(line.end(), {"--restart", "latest"});
       return line;
     };
     const auto start = std::chrono::steady_clock::now();

@@ -60,9 +60,10 @@ struct Running
   Clock::time_point start;
 };
 
-/// Start a case's process with its output in <output>/run.log.
+/// Start a case's process with its output in <output>/run.log (appended to
+/// by a case that continues from a checkpoint).
 pid_t spawn(const std::vector<std::string>& command, const fs::path& log,
-            std::string& error)
+            bool append, std::string& error)
 {
   std::vector<char*> argv;
   for (const std::string& a : command)
@@ -71,8 +72,9 @@ pid_t spawn(const std::vector<std::string>& command, const fs::path& log,
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(
+      &actions, 1, log.c_str(),
+      O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
   const int code =
@@ -175,6 +177,18 @@ double simulated_time(const fs::path& folder)
   // when the study starts it through stdbuf.
   return std::max(time_series_time(folder / "time_series.csv"),
                   log_time(folder / "run.log"));
+}
+
+bool has_checkpoint(const fs::path& folder)
+{
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder / "checkpoints", ec))
+  {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5")
+      return true;
+  }
+  return false;
 }
 
 std::vector<std::string> run_arguments(const StudyCase& c,
@@ -290,8 +304,9 @@ run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
       fs::create_directories(c.output);
       fs::remove(c.output / app::completion_marker);
       const fs::path log = c.output / "run.log";
+      const bool resumes = has_checkpoint(c.output);
       std::string error;
-      const pid_t pid = spawn(options.command(c), log, error);
+      const pid_t pid = spawn(options.command(c), log, resumes, error);
       if (pid < 0)
       {
         outcomes[i] = {Status::failed, 127, 0, error};
@@ -302,7 +317,8 @@ run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
       }
       running.push_back({i, pid, Clock::now()});
       out << "[start] " << c.name << " (" << c.ranks << " rank"
-          << (c.ranks > 1 ? "s" : "") << ", " << c.steps() << " steps), log "
+          << (c.ranks > 1 ? "s" : "") << ", " << c.steps() << " steps"
+          << (resumes ? ", from its latest checkpoint" : "") << "), log "
           << log.string() << "\n"
           << std::flush;
     }

@@ -50,6 +50,11 @@ struct RunnerOptions
   std::function<std::vector<std::string>(const StudyCase&)> command;
 };
 
+/// Whether a case folder holds a checkpoint (checkpoints/checkpoint_*.h5):
+/// a case cut short continues from it (`--restart latest`) instead of
+/// starting again, its run.log appended to.
+bool has_checkpoint(const std::filesystem::path& folder);
+
 /// `anxfsi run CASE -o OUTPUT --set ...` for a case.
 std::vector<std::string> run_arguments(const StudyCase& c,
                                        const std::filesystem::path& anxfsi);
