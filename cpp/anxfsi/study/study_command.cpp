@@ -104,7 +104,7 @@ int study_main(const StudyOptions& options)
         line = {"/usr/bin/stdbuf", "-oL", "-eL"};
       for (std::string& w : run_command(s, c, anxfsi))
         line.push_back(std::move(w));
-      if (has_checkpoint(c.output))
+      if (continues_from_checkpoint(c))
         line.insert(line.end(), {"--restart", "latest"});
       return line;
     };

@@ -179,10 +179,13 @@ double simulated_time(const fs::path& folder)
                   log_time(folder / "run.log"));
 }
 
-bool has_checkpoint(const fs::path& folder)
+bool continues_from_checkpoint(const StudyCase& c)
 {
+  if (case_state(c) != CaseState::incomplete ||
+      read_file(c.output / "effective_case.toml") != c.effective_toml)
+    return false;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder / "checkpoints", ec))
+  for (const auto& e : fs::directory_iterator(c.output / "checkpoints", ec))
   {
     const std::string name = e.path().filename().string();
     if (name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5")
@@ -304,7 +307,7 @@ run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
       fs::create_directories(c.output);
       fs::remove(c.output / app::completion_marker);
       const fs::path log = c.output / "run.log";
-      const bool resumes = has_checkpoint(c.output);
+      const bool resumes = continues_from_checkpoint(c);
       std::string error;
       const pid_t pid = spawn(options.command(c), log, resumes, error);
       if (pid < 0)

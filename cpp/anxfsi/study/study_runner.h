@@ -50,10 +50,11 @@ struct RunnerOptions
   std::function<std::vector<std::string>(const StudyCase&)> command;
 };
 
-/// Whether a case folder holds a checkpoint (checkpoints/checkpoint_*.h5):
-/// a case cut short continues from it (`--restart latest`) instead of
-/// starting again, its run.log appended to.
-bool has_checkpoint(const std::filesystem::path& folder);
+/// Whether an incomplete case continues from the latest checkpoint in its
+/// folder (`--restart latest`, its run.log appended to) instead of starting
+/// again: it left one (checkpoints/checkpoint_*.h5) and ran with the
+/// configuration the study gives it now (effective_case.toml).
+bool continues_from_checkpoint(const StudyCase& c);
 
 /// `anxfsi run CASE -o OUTPUT --set ...` for a case.
 std::vector<std::string> run_arguments(const StudyCase& c,
