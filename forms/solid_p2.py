@@ -4,7 +4,8 @@
 # to its P2 load.
 from _wall_model import interface_load_forms, wall_forms
 
-globals().update(wall_forms(degree=2))
+_wall = wall_forms(degree=2)
+globals().update(_wall)
 _load = interface_load_forms()
 globals().update(_load)
-forms = forms + [_load["interface_load"], _load["lumped_area"]]
+forms = _wall["forms"] + [_load["interface_load"], _load["lumped_area"]]
