@@ -5,6 +5,8 @@
 #   scripts/bootstrap.sh validate  install, build, run the long validation runs
 #   scripts/bootstrap.sh bench     install, build, run the benchmarks
 #   scripts/bootstrap.sh build     install and build only
+#   scripts/bootstrap.sh lint      install, run scripts/lint.sh [format]
+#                                  [python] [tidy] (default: all three)
 # Installing is idempotent: packages already present are not touched.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -23,6 +25,7 @@ packages=(
   python3-paraview xvfb xauth
   libopenblas0-serial
   slurm-wlm munge # tests/cli/slurm.sh starts its own single-node Slurm
+  clang-format clang-tidy pyflakes3 # scripts/lint.sh
 )
 
 install_packages() {
@@ -55,6 +58,8 @@ configure_and_build() {
 cmd=${1:-main}
 shift || true
 install_packages
+# Linting reads the sources (clang-tidy configures a build of its own).
+[ "$cmd" = lint ] && exec "$here/scripts/lint.sh" "$@"
 configure_and_build
 case "$cmd" in
   build) ;;
@@ -67,6 +72,6 @@ case "$cmd" in
   bench)
     exec "$here/scripts/run-bench.sh" "$@" ;;
   *)
-    echo "usage: scripts/bootstrap.sh main|test|validate|bench|build" >&2
+    echo "usage: scripts/bootstrap.sh main|test|validate|bench|build|lint" >&2
     exit 2 ;;
 esac

@@ -61,8 +61,8 @@ TEST(FsiPressureWaveP2, QuadraticWallAgainstStoredValues)
   {
     const fsi::FsiStepRecord& r = records[n];
     if (rank == 0)
-      std::printf("step %d: max|u| %.9e m (%d sub-it.), stored %.9e m\n",
-                  n + 1, r.max_displacement, r.sub_iterations,
+      std::printf("step %d: max|u| %.9e m (%d sub-it.), stored %.9e m\n", n + 1,
+                  r.max_displacement, r.sub_iterations,
                   stored_max_displacement[n]);
     EXPECT_LT(r.residual, 1e-12);
     EXPECT_NEAR(r.max_displacement, stored_max_displacement[n],

@@ -132,8 +132,7 @@ TEST(InterfaceLoad, UniformTractionKeepsItsFirstMoment)
       std::map<std::string, std::shared_ptr<const Function>>{},
       std::map<std::string,
                std::shared_ptr<const dolfinx::fem::Constant<double>>>{},
-      {{dolfinx::fem::IntegralType::exterior_facet,
-        s.mesh.facet_tags.get()}});
+      {{dolfinx::fem::IntegralType::exterior_facet, s.mesh.facet_tags.get()}});
   dolfinx::la::Vector<double> m(s.V1->dofmap()->index_map, 3);
   dolfinx::fem::assemble_vector<double>(m.mutable_array(), area_form);
   m.scatter_rev(std::plus<double>());
@@ -146,8 +145,8 @@ TEST(InterfaceLoad, UniformTractionKeepsItsFirstMoment)
   const std::array<double, 6> before = totals(f), after = totals(load);
   for (int c = 0; c < 6; ++c)
   {
-    const double error = std::abs(after[c] - before[c]) /
-                         std::max(std::abs(before[c]), 1e-30);
+    const double error =
+        std::abs(after[c] - before[c]) / std::max(std::abs(before[c]), 1e-30);
     std::cout << (c < 3 ? "force" : "moment") << " component " << c % 3
               << ": vertex " << before[c] << ", P2 " << after[c]
               << ", rel. difference " << error << "\n";
