@@ -53,53 +53,47 @@ void WallShearStressStatistics::accumulate(
   }
 }
 
+template <typename F>
+std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
+WallShearStressStatistics::nodal_field(const std::string& name, F&& value) const
+{
+  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
+  f->name = name;
+  std::span<PetscScalar> a = f->x()->mutable_array();
+  for (std::size_t q = 0; q < a.size(); ++q)
+  {
+    const std::int32_t i = _scalar_to_node[q];
+    const double v = std::sqrt(_vector[3 * i] * _vector[3 * i] +
+                               _vector[3 * i + 1] * _vector[3 * i + 1] +
+                               _vector[3 * i + 2] * _vector[3 * i + 2]);
+    a[q] = value(_magnitude[i], v);
+  }
+  return f;
+}
+
 std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
 WallShearStressStatistics::tawss() const
 {
-  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
-  f->name = "TAWSS";
-  std::span<PetscScalar> a = f->x()->mutable_array();
-  for (std::size_t q = 0; q < a.size(); ++q)
-    a[q] = _time > 0 ? _magnitude[_scalar_to_node[q]] / _time : 0.0;
-  return f;
+  return nodal_field("TAWSS", [this](double m, double)
+                     { return _time > 0 ? m / _time : 0.0; });
 }
 
 std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
 WallShearStressStatistics::osi() const
 {
-  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
-  f->name = "OSI";
-  std::span<PetscScalar> a = f->x()->mutable_array();
-  for (std::size_t q = 0; q < a.size(); ++q)
-  {
-    const std::int32_t i = _scalar_to_node[q];
-    const double m = _magnitude[i];
-    const double v = std::sqrt(_vector[3 * i] * _vector[3 * i] +
-                               _vector[3 * i + 1] * _vector[3 * i + 1] +
-                               _vector[3 * i + 2] * _vector[3 * i + 2]);
-    a[q] = m > 0 ? 0.5 * (1 - v / m) : 0.0;
-  }
-  return f;
+  return nodal_field("OSI", [](double m, double v)
+                     { return m > 0 ? 0.5 * (1 - v / m) : 0.0; });
 }
 
 std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
 WallShearStressStatistics::rrt() const
 {
-  auto f = std::make_shared<dolfinx::fem::Function<PetscScalar>>(_Q);
-  f->name = "RRT";
-  std::span<PetscScalar> a = f->x()->mutable_array();
-  for (std::size_t q = 0; q < a.size(); ++q)
-  {
-    const std::int32_t i = _scalar_to_node[q];
-    const double v = std::sqrt(_vector[3 * i] * _vector[3 * i] +
-                               _vector[3 * i + 1] * _vector[3 * i + 1] +
-                               _vector[3 * i + 2] * _vector[3 * i + 2]);
-    // 1 / ((1 - 2 OSI) TAWSS) without the cancellation of 1 - 2 OSI; a
-    // mean vector at round-off of the mean magnitude is a zero one.
-    a[q] = v > 1e-12 * _magnitude[i] ? _time / v : 0.0;
-  }
-  return f;
+  // 1 / ((1 - 2 OSI) TAWSS) without the cancellation of 1 - 2 OSI; a mean
+  // vector at round-off of the mean magnitude is a zero one.
+  return nodal_field("RRT", [this](double m, double v)
+                     { return v > 1e-12 * m ? _time / v : 0.0; });
 }
+
 void WallShearStressStatistics::write_checkpoint(
     checkpoint::Writer& out, const std::string& prefix) const
 {

@@ -49,6 +49,11 @@ public:
   double accumulated_time() const { return _time; }
 
 private:
+  /// A P1 scalar field of value(int |tau| dt, |int tau dt|) per wall node.
+  template <typename F>
+  std::shared_ptr<dolfinx::fem::Function<PetscScalar>>
+  nodal_field(const std::string& name, F&& value) const;
+
   std::shared_ptr<const dolfinx::fem::FunctionSpace> _V, _Q;
   double _t_begin, _t_end, _time = 0;
   std::vector<double> _magnitude, _vector;   // per node, per node x 3
