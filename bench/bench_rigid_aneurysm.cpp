@@ -47,6 +47,7 @@ int main(int argc, char** argv)
     std::vector<std::string> levels;
     FluidParameters p;
     p.bdf_order = 2;
+    p.scheme = FluidScheme::newton;
     p.outlet_p0 = -3683.0;
     p.outlet_resistance = 2.246e9;
     std::string solver_name = "GMRES + fieldsplit(Schur selfp, BoomerAMG)";

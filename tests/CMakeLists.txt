@@ -163,9 +163,11 @@ set_tests_properties(cli_slurm PROPERTIES PROCESSORS 2 TIMEOUT 900 SKIP_RETURN_C
   LABELS slurm ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Checkpoint/restart (issue #6): exact continuation in serial, on 2 ranks,
-# across rank counts, after kill -9, for a rigid run; refused restarts.
+# across rank counts, after kill -9, for a rigid run; refused restarts;
+# failure checkpoints of a diverging rigid run and of a coupled run whose
+# coupling fails after step 2 (issue #17), and the restart from the latter.
 foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures
-        fsi_serial_newton rigid_newton)
+        coupling_failure fsi_serial_newton rigid_newton)
   add_test(NAME cli_restart_${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh ${cli}
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/restart ${t})
@@ -174,7 +176,7 @@ set_tests_properties(cli_restart_fsi_np2 cli_restart_fsi_ranks cli_restart_kill
   PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_np2 cli_restart_fsi_ranks
   cli_restart_kill cli_restart_rigid cli_restart_errors cli_restart_failures
-  cli_restart_fsi_serial_newton cli_restart_rigid_newton
+  cli_restart_coupling_failure cli_restart_fsi_serial_newton cli_restart_rigid_newton
   PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 

@@ -5,6 +5,7 @@
 #include "anxfsi/config/case_config.h"
 #include "anxfsi/core/tags.h"
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 
 using namespace anxfsi;
@@ -63,15 +64,15 @@ TEST(Config, InheritanceAndDefaults)
   config::Case r2 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml");
   EXPECT_TRUE(r2.physics.coupling && r2.physics.solid &&
               r2.physics.mesh_motion);
-  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("aneurysm"), 0.69e6);
-  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at("artery"), 6.9e6);
+  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at(tags::aneurysm), 0.69e6);
+  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at(tags::artery), 6.9e6);
   EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
   EXPECT_DOUBLE_EQ(r2.coupling.tolerance, 1e-7);
   EXPECT_EQ(r2.boundary("inlet")->waveform.kind, "ica_fourier");
   EXPECT_EQ(r2.boundary("outlet")->resistance, 2.246e9);
 
   config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
-  EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at("aneurysm"), 0.345e6);
+  EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at(tags::aneurysm), 0.345e6);
 
   config::Case rigid_twin =
       config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml");
@@ -101,7 +102,7 @@ TEST(Config, OverridesApplyBeforeValidation)
                                        "qoi.window=[0.0, 0.1]"});
   EXPECT_DOUBLE_EQ(c.time.t_end, 0.1);
   EXPECT_EQ(c.mesh.level, "medium");
-  EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at("aneurysm"), 1e6);
+  EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at(tags::aneurysm), 1e6);
   EXPECT_EQ(c.coupling.method, "iqn_ils");
   EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
   // An override is validated like the file and named as coming from --set.
@@ -281,21 +282,90 @@ INSTANTIATE_TEST_SUITE_P(
                   "[case]\nextends = \"no_such_base.toml\"\n",
                   {},
                   "case.extends: cannot open"},
+        Malformed{"a file's value through extends names the file",
+                  "[case]\nextends = \"" ANXFSI_SOURCE_DIR
+                  "/cases/R2_rigid.toml\"\n[time]\ndt = nan\n",
+                  {},
+                  "case.toml:4:6: time.dt: must be finite"},
+        Malformed{"a bare-word override names itself",
+                  rigid,
+                  {"mesh.weak_region=jagged"},
+                  "--set mesh.weak_region=jagged: mesh.weak_region: "},
+        Malformed{"IQN-ILS filter of 1 (CouplingParameters::validate)",
+                  rigid,
+                  {"coupling.iqn_filter=1"},
+                  "--set coupling.iqn_filter=1: coupling.iqn_filter: must "
+                  "lie in [0, 1)"},
+        Malformed{"zero wall density (SolidParameters::validate)",
+                  rigid + "[solid]\ndensity = 0.0\n",
+                  {},
+                  "case.toml:14:11: solid.density: must be > 0"},
+        Malformed{"an int that does not fit",
+                  rigid,
+                  {"coupling.max_iterations=4294967297"},
+                  "coupling.max_iterations: is out of range"},
+        Malformed{"no-slip outlet (not implemented: was a natural outlet)",
+                  rigid,
+                  {"boundary.outlet.type=no_slip"},
+                  "boundary.outlet.type: \"no_slip\" is not one of"},
+        Malformed{"end time of the outlet pressure (never applied)",
+                  rigid,
+                  {"boundary.outlet={type=\"pressure\",end_time=1.0}"},
+                  "boundary.outlet.end_time: unknown key"},
+        Malformed{
+            "a csv table the run cannot read",
+            rigid,
+            {"boundary.inlet.waveform={kind=\"csv\",file=\"" ANXFSI_SOURCE_DIR
+             "/tests/data/garbage.msh\"}"},
+            "boundary.inlet.waveform.file: InflowWaveform: "},
+        Malformed{"a constant Fourier shape (InflowWaveform::benchmark)",
+                  rigid,
+                  {"boundary.inlet.waveform.cos_coefficients=[0.0]",
+                   "boundary.inlet.waveform.sin_coefficients=[0.0]"},
+                  "boundary.inlet.waveform.cos_coefficients: InflowWaveform: "
+                  "the Fourier shape is constant"},
         Malformed{"WSS without fluid",
                   rigid,
                   {"physics.fluid=false", "physics.solid=true",
                    "boundary={fsi={type=\"pressure\"}}", "qoi.wss=true"},
                   "qoi.wss: needs physics.fluid = true"}));
 
+TEST(Config, CsvWaveformsAreReadRelativeToTheCaseAndHaveNoRamp)
+{
+  const fs::path dir = fs::path(ANXFSI_BINARY_DIR) / "tests" / "config_csv";
+  fs::create_directories(dir);
+  std::ofstream(dir / "q.csv") << "t,Q\n0,1e-6\n0.8,2e-6\n";
+  std::ofstream(dir / "case.toml")
+      << rigid << "[boundary.inlet.waveform]\nkind = \"csv\"\n"
+      << "file = \"q.csv\"\n";
+  // Relative to the case file, not to the working directory.
+  const config::Case c = config::parse_case(dir / "case.toml");
+  EXPECT_EQ(c.boundary("inlet")->waveform.csv, dir / "q.csv");
+  // A ramp is never applied to a table: the key is refused.
+  try
+  {
+    config::parse_case(dir / "case.toml",
+                       {"boundary.inlet.waveform.ramp_time=0.1"});
+    FAIL() << "ramp_time accepted for a csv waveform";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(
+                  "boundary.inlet.waveform.ramp_time: unknown key"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Config, TagsMissingFromTheMeshAreNamed)
 {
   config::Case c = config::parse_case_text(rigid, "case.toml");
   using namespace anxfsi::tags;
   EXPECT_NO_THROW(
-      config::check_tags(c, {fluid, sac}, {inlet, outlet, fsi}, {}));
+      config::check_tags(c, {tags::fluid, sac}, {inlet, outlet, fsi}, {}));
   try
   {
-    config::check_tags(c, {fluid}, {inlet, fsi}, {});
+    config::check_tags(c, {tags::fluid}, {inlet, fsi}, {});
     FAIL() << "a mesh without an outlet was accepted";
   }
   catch (const ConfigError& e)
@@ -311,7 +381,7 @@ TEST(Config, TagsMissingFromTheMeshAreNamed)
       {
         try
         {
-          config::check_tags(r2, {fluid, sac, artery, aneurysm},
+          config::check_tags(r2, {tags::fluid, sac, artery, aneurysm},
                              {inlet, outlet, fsi},
                              {fsi, exterior, clamp_inlet, clamp_outlet});
         }

@@ -27,6 +27,7 @@ TEST(FluidAneurysm, MassConservationAndResistanceLaw)
 
   FluidParameters p; // Carreau-Yasuda blood, benchmark outlet
   p.bdf_order = 2;
+  p.scheme = FluidScheme::newton;
   p.outlet_p0 = -3683.0;
   p.outlet_resistance = 2.246e9;
   NavierStokes solver(fluid, p);

@@ -22,6 +22,7 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
 {
   constexpr double radius = 1e-3, length = 3e-3, flow_rate = 1e-7;
   FluidParameters p;
+  p.scheme = FluidScheme::newton; // steady solves
   p.viscosity_model = ViscosityModel::carreau_yasuda;
   p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
   const CarreauTubeFlow reference(p.carreau_yasuda, radius, flow_rate);

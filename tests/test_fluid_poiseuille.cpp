@@ -25,6 +25,7 @@ constexpr double mu = 0.004, flow_rate = 1.5e-7; // [Pa s], [m^3/s] (Re ~ 48)
 FluidParameters newtonian()
 {
   FluidParameters p;
+  p.scheme = FluidScheme::newton; // steady solves
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = mu;
   p.linear_solver = LinearSolver::fieldsplit_amg;

@@ -51,7 +51,9 @@ TEST(FluidRun, ShortRigidRunWritesConsistentQuantities)
 {
   constexpr double radius = 1e-3, length = 4e-3;
   TaggedMesh tube = fluid_tube(radius, length, radius / 2);
-  FluidParameters p; // Carreau-Yasuda blood, BDF1
+  FluidParameters p; // Carreau-Yasuda blood
+  p.bdf_order = 1;
+  p.scheme = FluidScheme::newton;
   p.outlet_p0 = -3683.0;
   p.outlet_resistance = 2.246e9;
   FluidRunSettings s;

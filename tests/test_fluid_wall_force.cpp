@@ -20,6 +20,8 @@ TEST(FluidWallForce, UniformPressureIsExact)
   constexpr double radius = 1e-3, length = 3e-3, pressure = 1333.2;
   TaggedMesh tube = fluid_tube(radius, length, radius / 3);
   FluidParameters p;
+  p.bdf_order = 1;
+  p.scheme = FluidScheme::newton;
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = 0.004;
   p.pressure_inlet = true;

@@ -43,10 +43,10 @@ TEST(SolidInput, RejectsOutOfRangeParameters)
   };
   EXPECT_EQ(with([](auto&) {}), ""); // the defaults are valid
   EXPECT_NE(with([](auto& p) { p.youngs_modulus[tags::aneurysm] = -1e5; })
-                .find("youngs_modulus[aneurysm]"),
+                .find("youngs_modulus.aneurysm"),
             std::string::npos);
   EXPECT_NE(with([](auto& p) { p.youngs_modulus[tags::artery] = 0; })
-                .find("youngs_modulus[artery]"),
+                .find("youngs_modulus.artery"),
             std::string::npos);
   for (double nu : {0.5, 0.7, -1.0, -1.5})
     EXPECT_NE(

@@ -6,8 +6,8 @@
 // continue from checkpoints, and -o moves the study.
 // (tests/cli/study.sh runs real `anxfsi run` cases through `anxfsi study`.)
 #include "anxfsi/app/run_case.h"
-#include "anxfsi/config/table_reader.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/table_reader.h"
 #include "anxfsi/study/slurm_scripts.h"
 #include "anxfsi/study/study_file.h"
 #include "anxfsi/study/study_runner.h"

@@ -27,6 +27,13 @@
 #               with exit code 6 (not finite) and leaves a checkpoint of step
 #               2 and readable outputs; a wall loaded far beyond its
 #               strength stops with exit code 7 (inverted element)
+#   coupling_failure  a coupled run whose coupling fails after two
+#               converged steps (IQN-ILS without reuse and the constant
+#               predictor: at step 3 |r| stalls at ~8e-12 m > 1e-12 m)
+#               stops with exit code 4 and writes its failure checkpoint
+#               of step 2 (no regular one is due); its outputs stay
+#               readable; `--restart latest` with the case's coupling
+#               settings continues from step 2 and completes
 set -euo pipefail
 cli=$1 src=$2 work=$3 test=$4
 py=/usr/bin/python3
@@ -192,6 +199,32 @@ failures)
   tail -2 inverted.log
   [ "$code" = 7 ] || { echo "expected exit 7, got $code"; exit 1; }
   grep -q "error: solid step 1 .*inverted element" inverted.log
+  ;;
+coupling_failure)
+  stall=(--set checkpoint.interval=100 --set time.t_end="$(t 4)")
+  code=0
+  "$cli" run "${pw[@]}" "${stall[@]}" -o stalled --set coupling.iqn_reuse=0 \
+    --set coupling.predictor=constant --set coupling.max_iterations=30 \
+    >stalled.log 2>&1 || code=$?
+  grep "^step " stalled.log | cut -c1-60
+  tail -4 stalled.log
+  [ "$code" = 4 ] || { echo "expected exit 4, got $code"; exit 1; }
+  grep -q "error: coupling step 3: not converged in 30 sub-iterations" stalled.log
+  grep -q "^checkpoint: step 2 " stalled.log
+  grep -q "last checkpoint: step 2 in .*(anxfsi run CASE --restart latest)" stalled.log
+  [ ! -e stalled/run_complete ] || { echo "a failed run left run_complete"; exit 1; }
+  [ "$(ls stalled/checkpoints)" = "checkpoint_00000002.h5" ]
+  "${outputs[@]}" readable stalled 2
+  "$py" -c "import h5py, sys; f = h5py.File(sys.argv[1]); assert f.attrs['complete'] == 1" \
+    "$(ck stalled 2)"
+  head -3 stalled/time_series.csv >steps_1_2.csv
+  "$cli" run "${pw[@]}" "${stall[@]}" -o stalled --restart latest >restart.log 2>&1
+  grep -q "restart: from .*checkpoint_00000002.h5" restart.log
+  grep "^step " restart.log | cut -c1-60
+  [ -e stalled/run_complete ] || { echo "the restart did not complete"; exit 1; }
+  "${outputs[@]}" readable stalled 4
+  cmp <(head -3 stalled/time_series.csv) steps_1_2.csv
+  [ "$(($(wc -l <stalled/time_series.csv) - 1))" = 4 ]
   ;;
 *)
   echo "unknown test $test" >&2

@@ -63,6 +63,23 @@ private:
   int _exceptions, _rank = 0, _size = 1;
 };
 
+/// What this build cannot run with this case, refused before the output
+/// folder or a mesh is touched, and by --dry-run too (exit code 3).
+void check_available(const config::Case& c, const RunOptions& options)
+{
+  const config::PhysicsSection& p = c.physics;
+  if (p.fluid && !p.solid)
+  {
+    const config::BoundaryCondition* inlet = c.boundary("inlet");
+    if (inlet->type != "parabolic_inflow")
+      throw NotAvailable("rigid runs support a parabolic_inflow inlet only "
+                         "(boundary.inlet.type = \"" +
+                         inlet->type + "\")");
+  }
+  if (p.solid && !p.fluid && !options.restart.empty())
+    throw NotAvailable("solid-only runs cannot restart (--restart)");
+}
+
 /// "anxfsi: results in DIR (the files the run wrote)", on rank 0.
 void report_results(const fs::path& folder)
 {
@@ -84,6 +101,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   config::Case c = config::parse_case(options.case_file, options.overrides);
   if (!options.output.empty())
     c.output.directory = options.output;
+  check_available(c, options);
 
   if (options.dry_run)
   {
@@ -119,10 +137,6 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (p.fluid && !p.solid)
   {
     const config::BoundaryCondition* inlet = c.boundary("inlet");
-    if (inlet->type != "parabolic_inflow")
-      throw NotAvailable("rigid runs support a parabolic_inflow inlet only "
-                         "(boundary.inlet.type = \"" +
-                         inlet->type + "\")");
     fluid::FluidRunSettings settings = rigid_run_settings(c);
     settings.checkpoints.restart = restart;
     settings.verbose = options.verbose;
@@ -136,8 +150,6 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   }
   if (p.solid && !p.fluid)
   {
-    if (!restart.empty())
-      throw NotAvailable("solid-only runs cannot restart (--restart)");
     solid::SolidRunSettings settings = solid_run_settings(c);
     settings.solid.newton_monitor = options.verbose;
     solid::SolidRun run(*domain.solid, settings);

@@ -1,4 +1,5 @@
-// Case model -> solver parameters.
+// Case model -> solver parameters: the solvers' sections as read, plus the
+// settings derived from other sections or from the kind of run.
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/tags.h"
@@ -9,29 +10,10 @@ namespace anxfsi::app
 {
 fluid::FluidParameters fluid_parameters(const config::Case& c)
 {
-  fluid::FluidParameters p;
-  const config::FluidSection& f = c.fluid;
-  p.rho = f.density;
-  p.mu = f.viscosity;
-  p.viscosity_model = f.viscosity_model == "newtonian"
-                          ? fluid::ViscosityModel::newtonian
-                          : fluid::ViscosityModel::carreau_yasuda;
-  p.carreau_yasuda.mu_0 = f.carreau_yasuda.mu_0;
-  p.carreau_yasuda.mu_inf = f.carreau_yasuda.mu_inf;
-  p.carreau_yasuda.lambda = f.carreau_yasuda.lambda;
-  p.carreau_yasuda.n = f.carreau_yasuda.n;
-  p.carreau_yasuda.a = f.carreau_yasuda.a;
-  p.bdf_order = f.bdf_order;
-  p.scheme = f.scheme == "semi_implicit" ? fluid::FluidScheme::semi_implicit
-                                         : fluid::FluidScheme::newton;
+  fluid::FluidParameters p = c.fluid; // the [fluid] keys
   // Coupling sub-iterations re-solve a step with a slightly moved wall:
   // the Jacobian of the last solve serves them (chord iterations).
   p.reuse_jacobian = c.physics.coupling;
-  p.schur_preconditioner = f.schur_preconditioner == "selfp"
-                               ? fluid::SchurPreconditioner::selfp
-                           : f.schur_preconditioner == "cahouet_chabard"
-                               ? fluid::SchurPreconditioner::cahouet_chabard
-                               : fluid::SchurPreconditioner::pcd;
   if (const config::BoundaryCondition* out = c.boundary("outlet"))
   {
     p.backflow_beta = out->backflow_stabilisation;
@@ -54,7 +36,7 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
   const config::Waveform& w = bc.waveform;
   if (w.kind == "constant")
   {
-    const double q = w.flow_rate, ramp = w.ramp_time;
+    const double q = w.flow_rate, ramp = w.fourier.ramp;
     return [q, ramp](double t)
     { return ramp > 0 && t < ramp ? q * std::max(t, 0.0) / ramp : q; };
   }
@@ -71,17 +53,9 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc)
                        ".waveform.file: " + e.what());
     }
   }
-  fluid::InflowWaveform::Fourier f;
-  f.q_min = w.q_min;
-  f.q_max = w.q_max;
-  f.period = w.period;
-  f.t_peak = w.peak_time;
-  f.ramp = w.ramp_time;
-  f.cos_coefficients = w.cos_coefficients;
-  f.sin_coefficients = w.sin_coefficients;
   try
   {
-    auto fourier = fluid::InflowWaveform::benchmark(f);
+    auto fourier = fluid::InflowWaveform::benchmark(w.fourier);
     return [fourier](double t) { return fourier(t); };
   }
   catch (const std::exception& e)
@@ -151,15 +125,9 @@ fluid::FluidRunSettings rigid_run_settings(const config::Case& c)
 
 solid::SolidParameters solid_parameters(const config::Case& c)
 {
-  solid::SolidParameters p;
-  p.youngs_modulus.clear();
-  for (auto& [name, e] : c.solid.youngs_modulus)
-    p.youngs_modulus[*tags::lookup(tags::cell_names, name)] = e;
-  p.poisson_ratio = c.solid.poisson_ratio;
-  p.density = c.solid.density;
-  p.displacement_degree = c.solid.displacement_degree;
-  p.bdf_order = c.solid.bdf_order;
-  p.quasi_static = c.solid.analysis == "quasi_static" && !c.physics.coupling;
+  solid::SolidParameters p = c.solid; // the [solid] material and scheme
+  p.quasi_static =
+      c.solid_analysis.analysis == "quasi_static" && !c.physics.coupling;
   // A coupling loop re-solves each step with slightly changed loads: the
   // factorised Jacobian of the last solve serves them (modified Newton).
   p.reuse_jacobian = c.physics.coupling;
@@ -186,8 +154,7 @@ solid::SolidRunSettings solid_run_settings(const config::Case& c)
 {
   solid::SolidRunSettings s;
   s.solid = solid_parameters(c);
-  s.analysis = c.solid.analysis;
-  s.load_steps = c.solid.load_steps;
+  static_cast<solid::SolidAnalysis&>(s) = c.solid_analysis;
   s.dt = c.time.dt;
   s.t_end = c.time.t_end;
   const config::BoundaryCondition* fsi = c.boundary("fsi");
@@ -202,22 +169,12 @@ solid::SolidRunSettings solid_run_settings(const config::Case& c)
 
 motion::MeshMotionParameters mesh_motion_parameters(const config::Case& c)
 {
-  motion::MeshMotionParameters p;
-  p.distance_regularisation = c.mesh_motion.distance_regularisation;
-  return p;
+  return c.mesh_motion;
 }
 
 coupling::CouplingParameters coupling_parameters(const config::Case& c)
 {
-  coupling::CouplingParameters p;
-  p.method = c.coupling.method;
-  p.omega = c.coupling.omega;
-  p.tolerance = c.coupling.tolerance;
-  p.max_iterations = c.coupling.max_iterations;
-  p.iqn_reuse = c.coupling.iqn_reuse;
-  p.iqn_filter = c.coupling.iqn_filter;
-  p.predictor = c.coupling.predictor;
-  return p;
+  return c.coupling;
 }
 
 fsi::FsiSettings fsi_settings(const config::Case& c)

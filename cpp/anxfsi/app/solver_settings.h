@@ -1,5 +1,9 @@
-// From the case model to each solver's own parameter struct: the only place
-// that knows both, so the solvers stay independent of the case format.
+// From the case model to what each solver is given: the solvers' own
+// parameter types as the case read them ([fluid], [solid], [coupling],
+// [mesh_motion] parse and check themselves), completed with the settings
+// that are not case keys but follow from other sections or from the kind
+// of run (outlet law, clamps, the Newton settings of coupled runs), and
+// the run settings of each kind of run.
 #pragma once
 
 #include "anxfsi/config/case_config.h"
@@ -14,7 +18,8 @@
 
 namespace anxfsi::app
 {
-/// Fluid physics and numerics of a case (outlet law from [boundary.outlet]).
+/// [fluid] of a case, the outlet law from [boundary.outlet] and, coupled,
+/// the chord Newton of sub-iterations.
 fluid::FluidParameters fluid_parameters(const config::Case& c);
 
 /// The inflow Q(t) [m^3/s] of a "parabolic_inflow" boundary.
@@ -27,7 +32,7 @@ std::function<double(double)> inflow_rate(const config::BoundaryCondition& bc);
 checkpoint::Schedule checkpoint_schedule(const config::Case& c);
 fluid::FluidRunSettings rigid_run_settings(const config::Case& c);
 
-/// Wall material, time scheme and clamped facets of a case.
+/// [solid] of a case, the clamped facets and, coupled, modified Newton.
 solid::SolidParameters solid_parameters(const config::Case& c);
 
 /// A solid-only run (load on Γ_FSI from [boundary.fsi]).

@@ -90,13 +90,15 @@ void print_case_plan(std::ostream& out, const config::Case& c)
         << (on ? "yes  " : "no   ") << (on ? what : "") << "\n";
   };
   line("fluid", p.fluid,
-       "ALE Navier-Stokes P1-P1 VMS, " + c.fluid.viscosity_model + ", BDF" +
-           std::to_string(c.fluid.bdf_order) + ", " + c.fluid.scheme);
+       std::string("ALE Navier-Stokes P1-P1 VMS, ") +
+           fluid::to_string(c.fluid.viscosity_model) + ", BDF" +
+           std::to_string(c.fluid.bdf_order) + ", " +
+           fluid::to_string(c.fluid.scheme));
   line("solid", p.solid,
        std::string("mixed u-p Simo-Taylor/neo-Hookean, ") +
            (c.solid.displacement_degree == 2 ? "P2-P1 Taylor-Hood"
                                              : "P1-P1 stabilised") +
-           ", " + c.solid.analysis + ", BDF" +
+           ", " + c.solid_analysis.analysis + ", BDF" +
            std::to_string(c.solid.bdf_order));
   line("mesh_motion", p.mesh_motion, "harmonic extension, gamma = 1/d^2");
   line("coupling", p.coupling, "Dirichlet-Neumann, " + c.coupling.method);

@@ -1,6 +1,7 @@
 // Parsing and validation of case files into the typed Case model.
 #include "anxfsi/config/case_config.h"
 #include "anxfsi/core/tags.h"
+#include "anxfsi/fluid/inflow_waveform.h"
 #include <algorithm>
 #include <fstream>
 #include <set>
@@ -119,20 +120,40 @@ void apply_override(toml::table& root, const std::string& text)
   const std::string value = text.substr(eq + 1);
 
   // The value in TOML syntax (1e-3, true, [1, 2], "x"); a bare word that is
-  // not TOML is taken as a string, so --set mesh.level=medium works.
+  // not TOML is taken as a string, so --set mesh.level=medium works. Both
+  // are parsed with the override as their source, which an error in the
+  // value then names (TableReader::where).
+  const std::string source = "--set " + text;
   toml::table holder;
   if (line_of_deep_key("v = " + value))
     throw ConfigError("--set " + path + ": a value with keys of more than " +
                       std::to_string(max_key_parts) + " parts");
   try
   {
-    holder = toml::parse("v = " + value, "--set " + text);
+    holder = toml::parse("v = " + value, std::string_view(source));
   }
   catch (const toml::parse_error&)
   {
-    holder = toml::parse("v = \"\"", "--set " + text);
-    holder.insert_or_assign("v", value);
+    std::ostringstream quoted;
+    quoted << toml::value<std::string>(value);
+    try
+    {
+      holder = toml::parse("v = " + quoted.str(), std::string_view(source));
+    }
+    catch (const toml::parse_error& e)
+    {
+      throw ConfigError(
+          source + ": cannot read the value: " + std::string(e.description()));
+    }
   }
+  // Tables the override creates have its source too.
+  auto new_table = [&source]
+  {
+    toml::table h = toml::parse("v = {}", std::string_view(source));
+    toml::table t = std::move(*h.get("v")->as_table());
+    t.is_inline(false);
+    return t;
+  };
 
   toml::table* t = &root;
   std::stringstream parts(path);
@@ -152,8 +173,10 @@ void apply_override(toml::table& root, const std::string& text)
   for (std::size_t i = 0; i + 1 < keys.size(); ++i)
   {
     done += (done.empty() ? "" : ".") + keys[i];
-    auto [it, inserted] = t->insert(keys[i], toml::table{});
-    t = it->second.as_table();
+    toml::node* next = t->get(keys[i]);
+    if (!next)
+      next = &t->insert(keys[i], new_table()).first->second;
+    t = next->as_table();
     if (!t)
       throw ConfigError("--set " + text + ": '" + done + "' is not a table");
   }
@@ -165,6 +188,8 @@ std::map<std::string, double>
 named_numbers(TableReader r, const std::vector<std::string>& allowed)
 {
   std::map<std::string, double> out;
+  for (const std::string& k : allowed)
+    r.declare(k);
   for (const std::string& k : r.keys())
   {
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
@@ -202,10 +227,10 @@ MeshSection read_mesh(TableReader r, const fs::path& base)
                       m.family == "tube" ? tube_geometry : aneurysm_geometry);
     m.sizes = named_numbers(r.table("sizes"), size_keys);
     if (m.sizes.count("bl_growth") && m.sizes["bl_growth"] < 1)
-      r.fail("sizes", "bl_growth must be >= 1");
+      r.table("sizes").fail("bl_growth", "must be >= 1");
     if (m.sizes.count("solid_layers") &&
         m.sizes["solid_layers"] != std::floor(m.sizes["solid_layers"]))
-      r.fail("sizes", "solid_layers must be an integer");
+      r.table("sizes").fail("solid_layers", "must be an integer");
     if (m.family == "aneurysm")
     {
       m.dome = r.string("dome", "");
@@ -274,106 +299,55 @@ PhysicsSection read_physics(TableReader r)
   return p;
 }
 
-int bdf_order(TableReader& r, int fallback)
-{
-  std::int64_t k = r.integer("bdf_order", fallback);
-  if (k != 1 && k != 2)
-    r.fail("bdf_order", "must be 1 or 2 (got " + std::to_string(k) + ")");
-  return static_cast<int>(k);
-}
-
-FluidSection read_fluid(TableReader r)
-{
-  FluidSection f;
-  f.density = r.positive("density", r.number("density", f.density));
-  f.viscosity_model = r.choice("viscosity_model", f.viscosity_model,
-                               {"carreau_yasuda", "newtonian"});
-  f.viscosity = r.positive("viscosity", r.number("viscosity", f.viscosity));
-  TableReader cy = r.table("carreau_yasuda");
-  CarreauYasuda& c = f.carreau_yasuda;
-  c.mu_0 = cy.positive("mu_0", cy.number("mu_0", c.mu_0));
-  c.mu_inf = cy.positive("mu_inf", cy.number("mu_inf", c.mu_inf));
-  c.lambda = cy.positive("lambda", cy.number("lambda", c.lambda));
-  c.n = cy.positive("n", cy.number("n", c.n));
-  c.a = cy.positive("a", cy.number("a", c.a));
-  if (c.mu_inf > c.mu_0)
-    cy.fail("mu_inf", "must not exceed mu_0 (shear thinning)");
-  cy.finish();
-  f.bdf_order = bdf_order(r, f.bdf_order);
-  f.scheme = r.choice("scheme", f.scheme, {"newton", "semi_implicit"});
-  f.schur_preconditioner =
-      r.choice("schur_preconditioner", f.schur_preconditioner,
-               {"cahouet_chabard", "selfp", "pcd"});
-  r.finish();
-  return f;
-}
-
-SolidSection read_solid(TableReader r)
-{
-  SolidSection s;
-  s.density = r.positive("density", r.number("density", s.density));
-  s.poisson_ratio = r.in_range(
-      "poisson_ratio", r.number("poisson_ratio", s.poisson_ratio), -1.0, 0.5);
-  TableReader e = r.table("youngs_modulus");
-  if (e.present())
-  {
-    s.youngs_modulus.clear();
-    for (const std::string& k : e.keys())
-    {
-      auto tag = tags::lookup(tags::cell_names, k);
-      if (!tag || tags::is_fluid_cell(*tag))
-        e.fail(k, "not a solid cell tag (known: artery, aneurysm)");
-      s.youngs_modulus[k] = e.positive(k, e.number(k));
-    }
-    if (s.youngs_modulus.empty())
-      e.fail("", "needs at least one modulus");
-  }
-  else
-    for (auto& [k, v] : s.youngs_modulus)
-      e.number(k, v); // record the defaults in the effective configuration
-  const std::int64_t degree =
-      r.integer("displacement_degree", s.displacement_degree);
-  if (degree != 1 && degree != 2)
-    r.fail("displacement_degree",
-           "must be 1 (P1-P1 stabilised) or 2 (P2-P1 Taylor-Hood), got " +
-               std::to_string(degree));
-  s.displacement_degree = static_cast<int>(degree);
-  s.bdf_order = bdf_order(r, s.bdf_order);
-  s.analysis = r.choice("analysis", s.analysis, {"dynamic", "quasi_static"});
-  s.load_steps = static_cast<int>(r.integer("load_steps", s.load_steps));
-  if (s.load_steps < 1)
-    r.fail("load_steps", "must be >= 1");
-  r.finish();
-  return s;
-}
-
-Waveform read_waveform(TableReader r)
+Waveform read_waveform(TableReader r, const fs::path& base)
 {
   Waveform w;
+  fluid::InflowWaveform::Fourier& f = w.fourier;
   w.kind = r.choice("kind", w.kind, {"ica_fourier", "csv", "constant"});
   if (w.kind == "csv")
   {
-    w.csv = r.string("file");
+    const fs::path file = r.string("file");
+    w.csv = file.is_relative() ? base / file : file;
     if (!fs::exists(w.csv))
       r.fail("file", "no such file: " + w.csv.string());
+    try
+    {
+      fluid::InflowWaveform::from_csv(w.csv, 1.0, true); // as the run reads it
+    }
+    catch (const std::exception& e)
+    {
+      r.fail("file", e.what());
+    }
   }
   else if (w.kind == "constant")
     w.flow_rate = r.number("flow_rate");
   else
   {
-    w.q_min = r.non_negative("q_min", r.number("q_min", w.q_min));
-    w.q_max = r.positive("q_max", r.number("q_max", w.q_max));
-    if (w.q_max <= w.q_min)
+    f.q_min = r.non_negative("q_min", r.number("q_min", f.q_min));
+    f.q_max = r.positive("q_max", r.number("q_max", f.q_max));
+    if (f.q_max <= f.q_min)
       r.fail("q_max", "must exceed q_min");
-    w.period = r.positive("period", r.number("period", w.period));
-    w.peak_time =
-        r.non_negative("peak_time", r.number("peak_time", w.peak_time));
-    w.cos_coefficients = r.numbers("cos_coefficients", {});
-    w.sin_coefficients = r.numbers("sin_coefficients", {});
-    if (w.cos_coefficients.size() != w.sin_coefficients.size())
+    f.period = r.positive("period", r.number("period", f.period));
+    f.t_peak = r.non_negative("peak_time", r.number("peak_time", f.t_peak));
+    f.cos_coefficients = r.numbers("cos_coefficients", {});
+    f.sin_coefficients = r.numbers("sin_coefficients", {});
+    if (f.cos_coefficients.size() != f.sin_coefficients.size())
       r.fail("sin_coefficients", "needs as many entries as cos_coefficients");
   }
-  w.ramp_time = r.non_negative("ramp_time", r.number("ramp_time", w.ramp_time));
+  // A table is used as given (InflowWaveform::from_csv has no ramp).
+  if (w.kind != "csv")
+    f.ramp = r.non_negative("ramp_time", r.number("ramp_time", f.ramp));
+  if (w.kind == "ica_fourier")
+  {
+    try
+    {
+      fluid::InflowWaveform::benchmark(f); // the solver's own checks
+    }
+    catch (const std::exception& e)
+    {
+      r.fail("cos_coefficients", e.what());
+    }
+  }
   r.finish();
   return w;
 }
@@ -397,13 +371,18 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     bc.tag_value = *tag;
     bc.where = b.file();
 
+    // The conditions the solvers implement on each facet: the fluid's
+    // inflow is its inlet and its outlet law its outlet (fluid_parameters),
+    // and the wall is loaded on Γ_FSI only (solid_run_settings, FsiRun).
     std::vector<std::string> types;
     if (*tag == tags::fsi)
       types = {"fsi", "no_slip", "pressure", "traction_free"};
-    else if (tags::is_fluid_facet(*tag))
-      types = {"parabolic_inflow", "pressure", "resistance", "no_slip"};
+    else if (*tag == tags::inlet)
+      types = {"parabolic_inflow", "pressure"};
+    else if (*tag == tags::outlet)
+      types = {"resistance", "pressure"};
     else
-      types = {"clamped", "traction_free", "pressure"};
+      types = {"clamped", "traction_free"};
     bc.type = b.choice("type", "", types);
 
     if (*tag == tags::fsi)
@@ -428,9 +407,7 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     if (bc.type == "parabolic_inflow")
     {
       TableReader w = b.table("waveform");
-      bc.waveform = read_waveform(w);
-      if (!bc.waveform.csv.empty() && bc.waveform.csv.is_relative())
-        bc.waveform.csv = base / bc.waveform.csv;
+      bc.waveform = read_waveform(w, base);
     }
     else if (bc.type == "resistance")
     {
@@ -442,12 +419,14 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     }
     else if (bc.type == "pressure")
     {
-      bc.pressure = b.number("pressure", 0.0);
-      bc.pressure_end_time = b.number("end_time", -1.0);
+      bc.pressure = b.number("pressure", bc.pressure);
+      // Only the inlet pressure is switched off (FsiRun's inlet pressure);
+      // the outlet's and the wall's hold for all time.
+      if (*tag == tags::inlet)
+        bc.pressure_end_time = b.number("end_time", bc.pressure_end_time);
     }
-    if (bc.type == "resistance" ||
-        (bc.type == "pressure" && tags::is_fluid_facet(*tag) &&
-         *tag != tags::fsi))
+    // The outlet's law, where backflow can enter (fluid_parameters).
+    if (*tag == tags::outlet)
     {
       bc.backflow_stabilisation = b.non_negative(
           "backflow_stabilisation",
@@ -457,28 +436,6 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     out.push_back(bc);
   }
   return out;
-}
-
-CouplingSection read_coupling(TableReader r)
-{
-  CouplingSection c;
-  c.method = r.choice("method", c.method, {"aitken", "iqn_ils", "constant"});
-  c.omega = r.number("omega", c.omega);
-  if (!(c.omega > 0 && c.omega <= 1))
-    r.fail("omega", "must lie in (0, 1]");
-  c.tolerance = r.positive("tolerance", r.number("tolerance", c.tolerance));
-  c.max_iterations =
-      static_cast<int>(r.integer("max_iterations", c.max_iterations));
-  if (c.max_iterations < 1)
-    r.fail("max_iterations", "must be >= 1");
-  c.iqn_reuse = static_cast<int>(r.integer("iqn_reuse", c.iqn_reuse));
-  if (c.iqn_reuse < 0)
-    r.fail("iqn_reuse", "must be >= 0");
-  c.iqn_filter =
-      r.non_negative("iqn_filter", r.number("iqn_filter", c.iqn_filter));
-  c.predictor = r.choice("predictor", c.predictor, {"linear", "constant"});
-  r.finish();
-  return c;
 }
 
 std::array<double, 3> point(TableReader& r, const std::string& key)
@@ -539,7 +496,7 @@ Case parse_tree(toml::table& root, const std::string& name,
     apply_override(root, o);
 
   Case c;
-  TableReader r(&root, "", name, &c.effective);
+  TableReader r(&root, "", name, &c.effective, &c.keys);
   TableReader head = r.table("case");
   c.name = head.string("name", fs::path(name).stem().string());
   c.description = head.string("description", "");
@@ -547,8 +504,15 @@ Case parse_tree(toml::table& root, const std::string& name,
 
   c.physics = read_physics(r.table("physics"));
   c.mesh = read_mesh(r.table("mesh"), base);
-  c.fluid = read_fluid(r.table("fluid"));
-  c.solid = read_solid(r.table("solid"));
+  // The solvers' sections: each parameter type reads, defaults and checks
+  // its own keys.
+  TableReader fluid = r.table("fluid");
+  c.fluid = fluid::FluidParameters::read(fluid);
+  fluid.finish();
+  TableReader solid = r.table("solid");
+  c.solid = solid::SolidParameters::read(solid);
+  c.solid_analysis = solid::SolidAnalysis::read(solid);
+  solid.finish();
   c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
 
   TableReader t = r.table("time");
@@ -558,13 +522,12 @@ Case parse_tree(toml::table& root, const std::string& name,
     t.fail("dt", "is larger than time.t_end");
   t.finish();
 
-  c.coupling = read_coupling(r.table("coupling"));
-  TableReader mm = r.table("mesh_motion");
-  c.mesh_motion.distance_regularisation =
-      mm.positive("distance_regularisation",
-                  mm.number("distance_regularisation",
-                            c.mesh_motion.distance_regularisation));
-  mm.finish();
+  TableReader coupling = r.table("coupling");
+  c.coupling = coupling::CouplingParameters::read(coupling);
+  coupling.finish();
+  TableReader mesh_motion = r.table("mesh_motion");
+  c.mesh_motion = motion::MeshMotionParameters::read(mesh_motion);
+  mesh_motion.finish();
 
   TableReader o = r.table("output");
   c.output.directory = o.string("directory", "results/" + c.name);
@@ -661,17 +624,18 @@ toml::table parse_toml(const std::string& text, const std::string& name)
   }
 }
 
-/// Copy `child` over `base`: tables merge key by key, anything else
-/// replaces.
-void merge_into(toml::table& base, const toml::table& child)
+/// Move `child` over `base`: tables merge key by key, anything else
+/// replaces. Moved, not copied: a copied toml++ node loses its source, and
+/// an error in the value would no longer name its file and line.
+void merge_into(toml::table& base, toml::table&& child)
 {
-  for (auto& [key, value] : child)
+  for (auto&& [key, value] : child)
   {
     toml::node* existing = base.get(key);
     if (existing && existing->is_table() && value.is_table())
-      merge_into(*existing->as_table(), *value.as_table());
+      merge_into(*existing->as_table(), std::move(*value.as_table()));
     else
-      base.insert_or_assign(key, value);
+      base.insert_or_assign(key, std::move(value));
   }
 }
 
@@ -731,7 +695,7 @@ toml::table resolve_extends(toml::table root, const fs::path& base_dir,
       resolve_extends(parse_toml(read_case_text(file, where), file.string()),
                       file.parent_path(), chain);
   root["case"].as_table()->erase("extends");
-  merge_into(base, root);
+  merge_into(base, std::move(root));
   return base;
 }
 } // namespace
@@ -792,7 +756,7 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
       if (tags::is_fluid_cell(t))
         continue;
       std::string name(tags::name_of(tags::cell_names, t));
-      if (!c.solid.youngs_modulus.count(name))
+      if (!c.solid.youngs_modulus.count(t))
         throw ConfigError(file +
                           ": solid.youngs_modulus: no modulus for the "
                           "mesh's '" +

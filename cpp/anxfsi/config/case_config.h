@@ -1,12 +1,23 @@
 // The one configuration model: a case file (TOML) parsed into typed,
-// validated sections. Physical values are SI; generator geometry is in the
-// mesh's length unit (mm by default). docs/case-files.md lists every key.
+// validated sections. The solvers' sections ([fluid], [solid], [coupling],
+// [mesh_motion]) are the solvers' own parameter types, which read and check
+// their keys themselves; the rest (mesh, physics, boundaries, time, output,
+// checkpoints, QoIs) is read here. Physical values are SI; generator
+// geometry is in the mesh's length unit (mm by default).
+// docs/case-files.md lists every key.
 #pragma once
 
-#include "anxfsi/config/table_reader.h"
+#include "anxfsi/core/table_reader.h"
+#include "anxfsi/coupling/coupling_parameters.h"
+#include "anxfsi/fluid/fluid_parameters.h"
+#include "anxfsi/fluid/inflow_waveform.h"
+#include "anxfsi/motion/mesh_motion_parameters.h"
+#include "anxfsi/solid/solid_parameters.h"
+#include "anxfsi/solid/solid_run.h"
 #include <array>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -46,67 +57,17 @@ struct PhysicsSection
   bool coupling = false;
 };
 
-/// [fluid.carreau_yasuda]: mu(g) = mu_inf + (mu_0 - mu_inf)(1+(lambda
-/// g)^a)^((n-1)/a)
-struct CarreauYasuda
-{
-  double mu_0 = 0.056;     ///< Pa s
-  double mu_inf = 0.00345; ///< Pa s
-  double lambda = 1.902;   ///< s
-  double n = 0.22;
-  double a = 1.25;
-};
-
-/// [fluid]
-struct FluidSection
-{
-  double density = 1000.0;                        ///< kg/m3
-  std::string viscosity_model = "carreau_yasuda"; ///< or "newtonian"
-  double viscosity = 0.00345;                     ///< Pa s, Newtonian model
-  CarreauYasuda carreau_yasuda;
-  int bdf_order = 2; ///< 1 or 2
-  /// "semi_implicit" (extrapolated convection, viscosity and
-  /// stabilisation: one linear solve per step) or "newton" (fully implicit,
-  /// the reference); fluid::FluidScheme. The default is the one
-  /// bench/bench_fluid_scheme.sh selects (docs/reproducing.md, "Fluid time
-  /// scheme"). Part of a restart's identity.
-  std::string scheme = "semi_implicit";
-  /// Schur block of the fieldsplit solver: "cahouet_chabard", "selfp" or
-  /// "pcd" (fluid::SchurPreconditioner). Not part of a restart's identity:
-  /// it changes the solution only to the solver tolerance.
-  std::string schur_preconditioner = "cahouet_chabard";
-};
-
-/// [solid]
-struct SolidSection
-{
-  double density = 1200.0;     ///< kg/m3 (reference configuration)
-  double poisson_ratio = 0.45; ///< in (-1, 0.5)
-  /// Young's modulus [Pa] per cell tag name ([solid.youngs_modulus]).
-  std::map<std::string, double> youngs_modulus{{"artery", 6.9e6},
-                                               {"aneurysm", 0.69e6}};
-  /// 1: P1-P1 stabilised (the paper's), 2: P2-P1 Taylor-Hood.
-  int displacement_degree = 1;
-  int bdf_order = 2;                ///< 1 or 2
-  std::string analysis = "dynamic"; ///< or "quasi_static" (solid-only runs)
-  int load_steps = 10;              ///< quasi-static load increments
-};
-
 /// A flow-rate waveform Q(t) [m3/s].
 struct Waveform
 {
   std::string kind = "ica_fourier"; ///< "ica_fourier", "csv" or "constant"
   std::filesystem::path csv;        ///< kind "csv": columns t [s], Q [m3/s]
   double flow_rate = 0;             ///< kind "constant" [m3/s]
-  double q_min = 1.6398e-6;         ///< kind "ica_fourier": range [m3/s]
-  double q_max = 4.0142e-6;
-  double period = 0.8;     ///< s
-  double peak_time = 1.08; ///< s, time of the maximum
-  double ramp_time = 0.2;  ///< s, linear ramp from 0
-  /// Fourier coefficients of the normalised shape (a_k, b_k, k = 1..); the
-  /// default is the ICA shape of the spec.
-  std::vector<double> cos_coefficients;
-  std::vector<double> sin_coefficients;
+  /// Kind "ica_fourier": the inflow's own parameters, with their defaults
+  /// (the ICA shape of the spec): keys q_min, q_max, period, peak_time
+  /// (t_peak), cos_coefficients, sin_coefficients. Key ramp_time (`ramp`,
+  /// s, linear ramp from 0) is also the ramp of kind "constant".
+  fluid::InflowWaveform::Fourier fourier;
 };
 
 /// [boundary.<facet tag name>]
@@ -132,25 +93,6 @@ struct TimeSection
 {
   double dt = 5e-3;   ///< s
   double t_end = 1.8; ///< s
-};
-
-/// [coupling]: partitioned Dirichlet–Neumann fixed point.
-struct CouplingSection
-{
-  std::string method = "aitken"; ///< "aitken", "iqn_ils" or "constant"
-  double omega = 0.1;            ///< first (or constant) relaxation
-  double tolerance = 1e-7;       ///< m, RMS interface residual
-  int max_iterations = 50;
-  int iqn_reuse = 8;                ///< past steps kept by IQN-ILS
-  double iqn_filter = 1e-3;         ///< QR filtering threshold
-  std::string predictor = "linear"; ///< or "constant"
-};
-
-/// [mesh_motion]
-struct MeshMotionSection
-{
-  /// d is replaced by d + distance_regularisation [m] in gamma = 1/d^2.
-  double distance_regularisation = 1e-5;
 };
 
 /// [output]
@@ -206,12 +148,13 @@ struct Case
   std::string description;
   MeshSection mesh;
   PhysicsSection physics;
-  FluidSection fluid;
-  SolidSection solid;
+  fluid::FluidParameters fluid;        ///< [fluid]
+  solid::SolidParameters solid;        ///< [solid]: material and time scheme
+  solid::SolidAnalysis solid_analysis; ///< [solid]: analysis, load_steps
   std::vector<BoundaryCondition> boundaries;
   TimeSection time;
-  CouplingSection coupling;
-  MeshMotionSection mesh_motion;
+  coupling::CouplingParameters coupling;    ///< [coupling]
+  motion::MeshMotionParameters mesh_motion; ///< [mesh_motion]
   OutputSection output;
   CheckpointSection checkpoint;
   QoiSection qoi;
@@ -219,6 +162,10 @@ struct Case
   std::map<std::string, std::map<std::string, std::string>> petsc;
   /// Every value used, defaults included, as TOML (written to the output).
   toml::table effective;
+  /// The full name of every key the reader knows in this case, set or not
+  /// ("fluid.bdf_order", "qoi.point_probe[].x"); which keys there are
+  /// depends on the case (boundary types, waveform kinds, mesh family).
+  std::set<std::string> keys;
 
   /// The boundary condition of a facet tag, or nullptr.
   const BoundaryCondition* boundary(const std::string& tag) const;

@@ -1,13 +1,19 @@
-// Settings of the partitioned Dirichlet–Neumann coupling, mirroring the case
-// file's [coupling] section (docs/case-files.md).
+// Settings of the partitioned Dirichlet–Neumann coupling and the case
+// file's [coupling] section that sets them (docs/case-files.md): read,
+// defaults and checks in this one place.
 #pragma once
 
 #include <string>
 
+namespace anxfsi::config
+{
+class TableReader;
+}
+
 namespace anxfsi::coupling
 {
-/// The interface fixed-point settings. Field names and defaults follow the
-/// [coupling] section of a case file; `aitken_bound` is not (yet) a case key.
+/// The interface fixed-point settings. Every member but `aitken_bound` is
+/// the case key of its name in [coupling], with these defaults.
 struct CouplingParameters
 {
   /// "aitken", "iqn_ils" or "constant".
@@ -31,9 +37,17 @@ struct CouplingParameters
   /// First guess of a step: "linear" (2 d^n - d^(n-1)) or "constant" (d^n).
   std::string predictor = "linear";
   /// Aitken: |omega| is clipped to this value (0: unbounded, as the paper).
+  /// Not a case key.
   double aitken_bound = 0;
 
-  /// @throws std::runtime_error naming the key of the first invalid value
+  /// The keys of a case file's [coupling] section with the defaults above,
+  /// validated: a bad value fails at its source (FILE:LINE:COL or the
+  /// --set override). Finishing the section (unknown keys) is the
+  /// caller's.
+  static CouplingParameters read(config::TableReader& coupling);
+
+  /// @throws ParameterError ("[coupling] KEY: ...") naming the key of the
+  /// first invalid value
   void validate() const;
 };
 } // namespace anxfsi::coupling

@@ -1,7 +1,14 @@
-// Physical and numerical parameters of the incompressible fluid solver.
+// Physical and numerical parameters of the incompressible fluid solver, and
+// the [fluid] section of a case file that sets them (read, defaults and
+// checks in this one place).
 #pragma once
 
 #include <string>
+
+namespace anxfsi::config
+{
+class TableReader;
+}
 
 namespace anxfsi::fluid
 {
@@ -78,16 +85,27 @@ enum class FluidScheme
   semi_implicit,
 };
 
-/// Parameters of NavierStokes. All SI.
+/// Parameters of NavierStokes. All SI. The defaults are those of a case
+/// file (docs/case-files.md): members named by a case key in their comment
+/// are read from [fluid] by read(); the others are set by the program
+/// (app/solver_settings.cpp: the outlet law from [boundary.outlet], the
+/// Newton settings of a coupled run).
 struct FluidParameters
 {
-  double rho = 1000.0; ///< density [kg/m^3]
+  double rho = 1000.0; ///< density [kg/m^3]; key `density`
+  /// Key `viscosity_model`: "carreau_yasuda" or "newtonian".
   ViscosityModel viscosity_model = ViscosityModel::carreau_yasuda;
-  double mu = 0.00345;          ///< Newtonian viscosity [Pa s]
-  CarreauYasuda carreau_yasuda; ///< used by ViscosityModel::carreau_yasuda
+  double mu = 0.00345; ///< Newtonian viscosity [Pa s]; key `viscosity`
+  /// Used by ViscosityModel::carreau_yasuda; keys carreau_yasuda.mu_0,
+  /// mu_inf, lambda, n, a (not shear_rate_floor).
+  CarreauYasuda carreau_yasuda;
 
-  int bdf_order = 1; ///< 1 or 2 (BDF2 starts with one BDF1 step)
-  FluidScheme scheme = FluidScheme::newton;
+  /// 1 or 2 (BDF2 starts with one BDF1 step); key `bdf_order`.
+  int bdf_order = 2;
+  /// Key `scheme`: "semi_implicit" or "newton". The default is the one
+  /// bench/bench_fluid_scheme.sh selects (docs/reproducing.md, "Fluid time
+  /// scheme").
+  FluidScheme scheme = FluidScheme::semi_implicit;
   /// Time scale in the transient part of tau_M, (2/dt_stab)^2 [s]; 0 means
   /// the current dt. A fixed value makes the discrete space problem
   /// independent of dt (time-order studies).
@@ -130,6 +148,7 @@ struct FluidParameters
   bool reuse_laplacian = true;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
+  /// Key `schur_preconditioner`: "cahouet_chabard", "selfp" or "pcd".
   SchurPreconditioner schur_preconditioner =
       SchurPreconditioner::cahouet_chabard;
   /// Default -fluid_ksp_rtol (semi_implicit: min(krylov_rtol, newton_rtol),
@@ -137,5 +156,19 @@ struct FluidParameters
   double krylov_rtol = 1e-8;
   std::string options_prefix = "fluid_"; ///< PETSc options prefix
   bool verbose = false; ///< log every Newton iteration on rank 0
+
+  /// The keys of a case file's [fluid] section with the defaults above,
+  /// validated: a bad value fails at its source (FILE:LINE:COL or the
+  /// --set override). Finishing the section (unknown keys) is the
+  /// caller's.
+  static FluidParameters read(config::TableReader& fluid);
+
+  /// @throws ParameterError naming the case key of the first invalid value
+  void validate() const;
 };
+
+/// The case-file names of the choices.
+const char* to_string(ViscosityModel model);
+const char* to_string(FluidScheme scheme);
+const char* to_string(SchurPreconditioner schur);
 } // namespace anxfsi::fluid

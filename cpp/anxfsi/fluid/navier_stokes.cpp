@@ -76,10 +76,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
 {
   if (!domain.mesh || !domain.facet_tags)
     throw std::runtime_error("NavierStokes: mesh and facet tags required");
-  if (parameters.bdf_order != 1 && parameters.bdf_order != 2)
-    throw std::runtime_error("NavierStokes: bdf_order must be 1 or 2");
-  if (parameters.rho <= 0)
-    throw std::runtime_error("NavierStokes: rho must be positive");
+  parameters.validate();
   auto mesh = domain.mesh;
   mesh->topology_mutable().create_entities(mesh->topology().dim() - 1);
   mesh->topology_mutable().create_connectivity(mesh->topology().dim() - 1,

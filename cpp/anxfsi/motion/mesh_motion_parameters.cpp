@@ -1,23 +1,27 @@
-// Range checks of the mesh-motion settings.
+// The [mesh_motion] section of a case file and the range checks of the
+// mesh-motion settings.
 #include "anxfsi/motion/mesh_motion_parameters.h"
-#include <cmath>
-#include <stdexcept>
+#include "anxfsi/core/parameter_error.h"
+#include "anxfsi/core/table_reader.h"
 
 namespace anxfsi::motion
 {
+MeshMotionParameters MeshMotionParameters::read(config::TableReader& r)
+{
+  MeshMotionParameters p;
+  p.distance_regularisation =
+      r.number("distance_regularisation", p.distance_regularisation);
+  r.check(p);
+  return p;
+}
+
 void MeshMotionParameters::validate() const
 {
-  if (!(distance_regularisation > 0) || !std::isfinite(distance_regularisation))
-    throw std::runtime_error("mesh_motion.distance_regularisation must be a "
-                             "positive length in m (got " +
-                             std::to_string(distance_regularisation) + ")");
-  if (!(min_volume_ratio > 0 && min_volume_ratio < 1))
-    throw std::runtime_error("mesh_motion.min_volume_ratio must lie in (0, 1) "
-                             "(got " +
-                             std::to_string(min_volume_ratio) + ")");
-  if (petsc_prefix.empty() || petsc_prefix.back() != '_')
-    throw std::runtime_error("mesh_motion.petsc_prefix must be non-empty and "
-                             "end with '_' (got \"" +
-                             petsc_prefix + "\")");
+  const ParameterChecks check("mesh_motion");
+  check.positive("distance_regularisation", distance_regularisation);
+  check.in_open("min_volume_ratio", min_volume_ratio, 0, 1);
+  check.require(
+      !petsc_prefix.empty() && petsc_prefix.back() == '_', "petsc_prefix",
+      "must be non-empty and end with '_' (got \"" + petsc_prefix + "\")");
 }
 } // namespace anxfsi::motion

@@ -1,8 +1,14 @@
-// Settings of the ALE mesh-motion solver, with the range checks that reject
-// bad input before any assembly.
+// Settings of the ALE mesh-motion solver and the case file's [mesh_motion]
+// section that sets them, with the range checks that reject bad input
+// before any assembly.
 #pragma once
 
 #include <string>
+
+namespace anxfsi::config
+{
+class TableReader;
+}
 
 namespace anxfsi::motion
 {
@@ -28,8 +34,13 @@ struct MeshMotionParameters
   /// Print one line per solve (iterations, time, volume ratio) on rank 0.
   bool monitor = true;
 
-  /// Throw std::runtime_error naming the parameter if a value is out of
-  /// range.
+  /// The keys of a case file's [mesh_motion] section (only
+  /// distance_regularisation) with the defaults above, validated; finishing
+  /// the section is the caller's.
+  static MeshMotionParameters read(config::TableReader& mesh_motion);
+
+  /// @throws ParameterError ("[mesh_motion] KEY: ...") naming the parameter
+  /// if a value is out of range
   void validate() const;
 };
 } // namespace anxfsi::motion

@@ -1,20 +1,17 @@
-// Range checks of the wall solver's settings.
+// The [solid] section of a case file and the range checks of the wall
+// solver's settings.
 #include "anxfsi/solid/solid_parameters.h"
-#include <cmath>
-#include <sstream>
+#include "anxfsi/core/parameter_error.h"
+#include "anxfsi/core/table_reader.h"
 #include <stdexcept>
 
 namespace anxfsi::solid
 {
 namespace
 {
-[[noreturn]] void reject(const std::string& name, double value,
-                         const std::string& rule)
+std::string tag_name(std::int32_t tag)
 {
-  std::ostringstream message;
-  message << "solid parameter " << name << " = " << value
-          << " is invalid: " << rule;
-  throw std::runtime_error(message.str());
+  return std::string(tags::name_of(tags::cell_names, tag));
 }
 } // namespace
 
@@ -28,42 +25,57 @@ double SolidParameters::shear_modulus(std::int32_t tag) const
   return it->second / (2 * (1 + poisson_ratio));
 }
 
+SolidParameters SolidParameters::read(config::TableReader& r)
+{
+  SolidParameters p;
+  p.density = r.number("density", p.density);
+  p.poisson_ratio = r.number("poisson_ratio", p.poisson_ratio);
+  config::TableReader e = r.table("youngs_modulus");
+  for (std::int32_t tag : {tags::artery, tags::aneurysm})
+    e.declare(tag_name(tag));
+  if (e.present())
+  {
+    p.youngs_modulus.clear();
+    for (const std::string& k : e.keys())
+    {
+      auto tag = tags::lookup(tags::cell_names, k);
+      if (!tag || tags::is_fluid_cell(*tag))
+        e.fail(k, "not a solid cell tag (known: artery, aneurysm)");
+      p.youngs_modulus[*tag] = e.number(k);
+    }
+  }
+  else
+    for (auto& [tag, value] : p.youngs_modulus)
+      e.number(tag_name(tag), value); // the defaults, into the effective case
+  e.finish();
+  p.displacement_degree =
+      r.integer("displacement_degree", p.displacement_degree);
+  p.bdf_order = r.integer("bdf_order", p.bdf_order);
+  r.check(p);
+  return p;
+}
+
 void SolidParameters::validate() const
 {
-  if (youngs_modulus.empty())
-    throw std::runtime_error("solid parameter youngs_modulus: no cell tag "
-                             "has a Young's modulus");
+  const ParameterChecks check("solid");
+  check.require(!youngs_modulus.empty(), "youngs_modulus",
+                "needs at least one modulus");
   for (auto [tag, E] : youngs_modulus)
-  {
-    if (!(E > 0) || !std::isfinite(E))
-      reject("youngs_modulus[" +
-                 std::string(tags::name_of(tags::cell_names, tag)) + "]",
-             E, "Young's modulus must be positive");
-  }
-  if (!(poisson_ratio > -1 && poisson_ratio < 0.5))
-    reject("poisson_ratio", poisson_ratio,
-           "Poisson's ratio must lie in (-1, 0.5)");
-  if (!(density >= 0) || !std::isfinite(density))
-    reject("density", density, "density must be non-negative");
-  if (displacement_degree != 1 && displacement_degree != 2)
-    reject("displacement_degree", displacement_degree,
-           "the displacement degree must be 1 (P1-P1 stabilised) or 2 "
-           "(P2-P1 Taylor-Hood)");
-  if (bdf_order != 1 && bdf_order != 2)
-    reject("bdf_order", bdf_order, "BDF order must be 1 or 2");
-  if (!(stabilisation_alpha > 0))
-    reject("stabilisation_alpha", stabilisation_alpha,
-           "the pressure stabilisation must be positive (P1-P1 is unstable "
-           "without it)");
-  if (!(newton_rtol > 0) || !(newton_atol >= 0) || !(newton_stol >= 0) ||
-      !(newton_increment_atol >= 0))
-    reject("newton_rtol/atol/stol", newton_rtol,
-           "tolerances must be positive (rtol) or non-negative");
-  if (newton_max_iterations < 1)
-    reject("newton_max_iterations", newton_max_iterations, "must be >= 1");
-  if (!(reuse_contraction > 0 && reuse_contraction < 1))
-    reject("reuse_contraction", reuse_contraction, "must lie in (0, 1)");
-  if (newton_max_backtracks < 0)
-    reject("newton_max_backtracks", newton_max_backtracks, "must be >= 0");
+    check.positive("youngs_modulus." + tag_name(tag), E);
+  check.in_open("poisson_ratio", poisson_ratio, -1, 0.5);
+  check.positive("density", density);
+  check.require(displacement_degree == 1 || displacement_degree == 2,
+                "displacement_degree",
+                "must be 1 (P1-P1 stabilised) or 2 (P2-P1 Taylor-Hood), got " +
+                    std::to_string(displacement_degree));
+  check.one_or_two("bdf_order", bdf_order);
+  check.positive("stabilisation_alpha", stabilisation_alpha);
+  check.positive("newton_rtol", newton_rtol);
+  check.non_negative("newton_atol", newton_atol);
+  check.non_negative("newton_stol", newton_stol);
+  check.non_negative("newton_increment_atol", newton_increment_atol);
+  check.at_least("newton_max_iterations", newton_max_iterations, 1);
+  check.at_least("newton_max_backtracks", newton_max_backtracks, 0);
+  check.in_open("reuse_contraction", reuse_contraction, 0, 1);
 }
 } // namespace anxfsi::solid

@@ -1,5 +1,7 @@
 // Material, time-integration and nonlinear-solver settings of the arterial
-// wall solver, with the range checks that reject bad input early.
+// wall solver and the case file's [solid] keys that set them, with the
+// range checks that reject bad input early (read, defaults and checks in
+// this one place).
 #pragma once
 
 #include "anxfsi/core/tags.h"
@@ -8,23 +10,39 @@
 #include <string>
 #include <vector>
 
+namespace anxfsi::config
+{
+class TableReader;
+}
+
 namespace anxfsi::solid
 {
-/// Settings of one Hyperelasticity solver. SI units throughout.
+/// Settings of one Hyperelasticity solver. SI units throughout. Members
+/// named by a case key in their comment are read from [solid] by read(),
+/// with these defaults; the others are set by the program
+/// (app/solver_settings.cpp: clamps from the boundaries, the modified
+/// Newton of a coupled run).
 struct SolidParameters
 {
   /// Young's modulus [Pa] per solid cell tag (tags::Cell). Every solid cell
-  /// of the mesh must carry a tag listed here.
+  /// of the mesh must carry a tag listed here. Keys
+  /// [solid.youngs_modulus] artery, aneurysm (a given table replaces the
+  /// defaults).
   std::map<std::int32_t, double> youngs_modulus{{tags::artery, 6.9e6},
                                                 {tags::aneurysm, 0.69e6}};
-  double poisson_ratio = 0.45; ///< nu, in (-1, 0.5)
+  double poisson_ratio = 0.45; ///< nu, in (-1, 0.5); key `poisson_ratio`
   /// Polynomial degree of the displacement: 1 is P1-P1 with pressure
   /// stabilisation (the paper's method), 2 is P2-P1 Taylor-Hood (inf-sup
-  /// stable, no stabilisation), on the same affine tetrahedra.
+  /// stable, no stabilisation), on the same affine tetrahedra. Key
+  /// `displacement_degree`.
   int displacement_degree = 1;
-  double density = 1200.0;   ///< reference density rho_s0 [kg/m^3]
-  int bdf_order = 2;         ///< 1 or 2 (the first step is always BDF1)
-  bool quasi_static = false; ///< drop inertia: step() = solve_static(1)
+  /// Reference density rho_s0 [kg/m^3], > 0; key `density`.
+  double density = 1200.0;
+  /// 1 or 2 (the first step is always BDF1); key `bdf_order`.
+  int bdf_order = 2;
+  /// Drop inertia: step() = solve_static(1). Set from solid.analysis of a
+  /// solid-only run (SolidAnalysis).
+  bool quasi_static = false;
   /// Pressure stabilisation of P1-P1: tau = alpha h^2 / (2 mu), h = cell
   /// diameter (unused by P2-P1).
   double stabilisation_alpha = 1.0;
@@ -64,8 +82,15 @@ struct SolidParameters
   /// Shear modulus mu = E / (2 (1 + nu)) of a tag's material.
   double shear_modulus(std::int32_t tag) const;
 
-  /// Throw std::runtime_error naming the parameter if a value is out of
-  /// range (E <= 0, nu outside (-1, 0.5), rho < 0, BDF order not 1/2, ...).
+  /// The keys above of a case file's [solid] section, validated: a bad
+  /// value fails at its source (FILE:LINE:COL or the --set override).
+  /// Finishing the section (unknown keys) is the caller's: SolidAnalysis
+  /// reads the rest of it.
+  static SolidParameters read(config::TableReader& solid);
+
+  /// @throws ParameterError ("[solid] KEY: ...") naming the parameter if a
+  /// value is out of range (E <= 0, nu outside (-1, 0.5), rho <= 0, BDF
+  /// order not 1/2, ...)
   void validate() const;
 };
 } // namespace anxfsi::solid

@@ -1,6 +1,8 @@
 // The loop of a solid-only run and its output.
 #include "anxfsi/solid/solid_run.h"
+#include "anxfsi/core/parameter_error.h"
 #include "anxfsi/core/step_progress.h"
+#include "anxfsi/core/table_reader.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/solid/wall_quantities.h"
 #include <cmath>
@@ -21,14 +23,28 @@ namespace
 }
 } // namespace
 
+SolidAnalysis SolidAnalysis::read(config::TableReader& r)
+{
+  SolidAnalysis a;
+  a.analysis = r.choice("analysis", a.analysis, {"dynamic", "quasi_static"});
+  a.load_steps = r.integer("load_steps", a.load_steps);
+  r.check(a);
+  return a;
+}
+
+void SolidAnalysis::validate() const
+{
+  const ParameterChecks check("solid");
+  check.require(analysis == "quasi_static" || analysis == "dynamic", "analysis",
+                "must be \"quasi_static\" or \"dynamic\", not \"" + analysis +
+                    "\"");
+  check.at_least("load_steps", load_steps, 1);
+}
+
 void SolidRunSettings::validate() const
 {
   solid.validate();
-  if (analysis != "quasi_static" && analysis != "dynamic")
-    reject("analysis",
-           "must be \"quasi_static\" or \"dynamic\", not \"" + analysis + "\"");
-  if (load_steps < 1)
-    reject("load_steps", "must be >= 1");
+  SolidAnalysis::validate();
   if (analysis == "dynamic" && !(dt > 0 && t_end >= dt))
     reject("dt/t_end", "need 0 < dt <= t_end");
   if (!std::isfinite(pressure))

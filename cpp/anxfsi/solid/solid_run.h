@@ -10,12 +10,26 @@
 
 namespace anxfsi::solid
 {
-/// What a solid-only run does. SI units.
-struct SolidRunSettings
+/// How a solid-only run loads the wall: the case keys solid.analysis and
+/// solid.load_steps, with these defaults (a coupled run is dynamic).
+struct SolidAnalysis
 {
-  SolidParameters solid;                 ///< material and solver
-  std::string analysis = "quasi_static"; ///< or "dynamic"
-  int load_steps = 10;      ///< quasi-static: equal pressure increments
+  std::string analysis = "dynamic"; ///< or "quasi_static"
+  int load_steps = 10;              ///< quasi-static: equal pressure increments
+
+  /// `analysis` and `load_steps` of a case file's [solid] section,
+  /// validated (the rest of it is SolidParameters::read's; finishing it is
+  /// the caller's).
+  static SolidAnalysis read(config::TableReader& solid);
+
+  /// @throws ParameterError ("[solid] KEY: ...") for an invalid value
+  void validate() const;
+};
+
+/// What a solid-only run does. SI units.
+struct SolidRunSettings : SolidAnalysis
+{
+  SolidParameters solid;    ///< material and solver
   double dt = 1e-4;         ///< dynamic: time step [s]
   double t_end = 1e-2;      ///< dynamic: end time [s]
   double pressure = 5332.9; ///< lumen pressure on Γ_FSI [Pa] (40 mmHg)
@@ -30,7 +44,7 @@ struct SolidRunSettings
   bool write_velocity = true;     ///< the wall velocity, beside it
 
   /// Throws std::runtime_error naming the setting if one is out of range
-  /// (and validates `solid`).
+  /// (and validates `solid` and the analysis).
   void validate() const;
 };
 

@@ -1,20 +1,42 @@
 // Typed, validated access to one TOML table of a case file.
-#include "anxfsi/config/table_reader.h"
+#include "anxfsi/core/table_reader.h"
+#include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace anxfsi::config
 {
 TableReader::TableReader(const toml::table* table, std::string prefix,
-                         std::string file, toml::table* effective)
-    : _table(table), _effective(effective), _prefix(std::move(prefix)),
-      _file(std::move(file))
+                         std::string file, toml::table* effective,
+                         std::set<std::string>* declared)
+    : _table(table), _effective(effective), _declared(declared),
+      _prefix(std::move(prefix)), _file(std::move(file))
 {
+}
+
+void TableReader::declare(const std::string& key) const
+{
+  if (!_declared)
+    return;
+  // qoi.line_probe[0].name -> qoi.line_probe[].name
+  std::string name;
+  const std::string f = full(key);
+  for (std::size_t i = 0; i < f.size(); ++i)
+  {
+    name += f[i];
+    if (f[i] == '[')
+      while (i + 1 < f.size() &&
+             std::isdigit(static_cast<unsigned char>(f[i + 1])))
+        ++i;
+  }
+  _declared->insert(name);
 }
 
 template <typename T>
 void TableReader::record(const std::string& key, const T& value) const
 {
+  declare(key);
   if (!_effective)
     return;
   if constexpr (std::is_same_v<T, std::vector<double>> ||
@@ -47,28 +69,31 @@ std::string TableReader::full(const std::string& key) const
 
 std::string TableReader::where(const toml::node* n) const
 {
-  std::ostringstream s;
+  // Every node has a source: case files and their bases name their own
+  // file (values inherited through [case] extends are moved, not copied:
+  // a copy would lose it), and overrides are parsed from "--set KEY=VALUE"
+  // (case_config.cpp), whose text is then the location.
   const toml::node* at = n ? n : _table;
-  if (at && at->source().begin.line > 0)
-  {
-    // Values inherited through [case] extends name their own file.
-    const auto& path = at->source().path;
-    if (path && path->rfind("--set", 0) == 0)
-      s << *path; // a command-line override: its text is the location
-    else
-      s << (path && !path->empty() ? *path : _file) << ":"
-        << at->source().begin.line << ":" << at->source().begin.column;
-  }
-  else if (at)
-    s << "--set"; // values given on the command line have no source line
-  else
-    s << _file;
+  if (!at)
+    return _file;
+  const toml::source_region& source = at->source();
+  const auto& path = source.path;
+  if (path && path->rfind("--set", 0) == 0)
+    return *path;
+  if (source.begin.line == 0)
+    return _file;
+  std::ostringstream s;
+  s << (path && !path->empty() ? *path : _file) << ":" << source.begin.line
+    << ":" << source.begin.column;
   return s.str();
 }
 
 void TableReader::fail(const std::string& key, const std::string& what) const
 {
-  const toml::node* n = _table ? _table->get(key) : nullptr;
+  const toml::node* n = nullptr;
+  if (_table && !key.empty())
+    n = key.find('.') == std::string::npos ? _table->get(key)
+                                           : _table->at_path(key).node();
   throw ConfigError(where(n) + ": " + full(key) + ": " + what);
 }
 
@@ -120,6 +145,15 @@ std::int64_t TableReader::integer(const std::string& key, std::int64_t fallback)
   }
   record(key, v);
   return v;
+}
+
+int TableReader::integer(const std::string& key, int fallback)
+{
+  const std::int64_t v = integer(key, static_cast<std::int64_t>(fallback));
+  if (v < std::numeric_limits<int>::min() ||
+      v > std::numeric_limits<int>::max())
+    fail(key, "is out of range (got " + std::to_string(v) + ")");
+  return static_cast<int>(v);
 }
 
 bool TableReader::boolean(const std::string& key, bool fallback)
@@ -240,7 +274,8 @@ TableReader TableReader::table(const std::string& key)
     auto [it, inserted] = _effective->insert(key, toml::table{});
     sub = it->second.as_table();
   }
-  return TableReader(n ? n->as_table() : nullptr, full(key), _file, sub);
+  return TableReader(n ? n->as_table() : nullptr, full(key), _file, sub,
+                     _declared);
 }
 
 std::vector<TableReader> TableReader::tables(const std::string& key)
@@ -261,9 +296,9 @@ std::vector<TableReader> TableReader::tables(const std::string& key)
       effective->push_back(toml::table{});
   }
   for (std::size_t i = 0; i < a->size(); ++i)
-    out.emplace_back(a->get(i)->as_table(),
-                     full(key) + "[" + std::to_string(i) + "]", _file,
-                     effective ? effective->get(i)->as_table() : nullptr);
+    out.emplace_back(
+        a->get(i)->as_table(), full(key) + "[" + std::to_string(i) + "]", _file,
+        effective ? effective->get(i)->as_table() : nullptr, _declared);
   return out;
 }
 

@@ -1,0 +1,85 @@
+// The [fluid] section of a case file and the range checks of the fluid
+// solver's parameters.
+#include "anxfsi/fluid/fluid_parameters.h"
+#include "anxfsi/core/parameter_error.h"
+#include "anxfsi/core/table_reader.h"
+#include <utility>
+#include <vector>
+
+namespace anxfsi::fluid
+{
+namespace
+{
+const std::vector<std::pair<std::string, ViscosityModel>> viscosity_models{
+    {"carreau_yasuda", ViscosityModel::carreau_yasuda},
+    {"newtonian", ViscosityModel::newtonian}};
+const std::vector<std::pair<std::string, FluidScheme>> schemes{
+    {"newton", FluidScheme::newton},
+    {"semi_implicit", FluidScheme::semi_implicit}};
+const std::vector<std::pair<std::string, SchurPreconditioner>> schurs{
+    {"cahouet_chabard", SchurPreconditioner::cahouet_chabard},
+    {"selfp", SchurPreconditioner::selfp},
+    {"pcd", SchurPreconditioner::pcd}};
+
+template <typename E>
+const char* name_of(const std::vector<std::pair<std::string, E>>& names,
+                    E value)
+{
+  for (const auto& [name, v] : names)
+    if (v == value)
+      return name.c_str();
+  return "?";
+}
+} // namespace
+
+const char* to_string(ViscosityModel model)
+{
+  return name_of(viscosity_models, model);
+}
+const char* to_string(FluidScheme scheme) { return name_of(schemes, scheme); }
+const char* to_string(SchurPreconditioner schur)
+{
+  return name_of(schurs, schur);
+}
+
+FluidParameters FluidParameters::read(config::TableReader& r)
+{
+  FluidParameters p;
+  p.rho = r.number("density", p.rho);
+  p.viscosity_model =
+      r.choice("viscosity_model", p.viscosity_model, viscosity_models);
+  p.mu = r.number("viscosity", p.mu);
+  config::TableReader cy = r.table("carreau_yasuda");
+  CarreauYasuda& c = p.carreau_yasuda;
+  c.mu_0 = cy.number("mu_0", c.mu_0);
+  c.mu_inf = cy.number("mu_inf", c.mu_inf);
+  c.lambda = cy.number("lambda", c.lambda);
+  c.n = cy.number("n", c.n);
+  c.a = cy.number("a", c.a);
+  cy.finish();
+  p.bdf_order = r.integer("bdf_order", p.bdf_order);
+  p.scheme = r.choice("scheme", p.scheme, schemes);
+  p.schur_preconditioner =
+      r.choice("schur_preconditioner", p.schur_preconditioner, schurs);
+  r.check(p);
+  return p;
+}
+
+void FluidParameters::validate() const
+{
+  const ParameterChecks check("fluid");
+  check.positive("density", rho);
+  check.positive("viscosity", mu);
+  const CarreauYasuda& c = carreau_yasuda;
+  check.positive("carreau_yasuda.mu_0", c.mu_0);
+  check.positive("carreau_yasuda.mu_inf", c.mu_inf);
+  check.positive("carreau_yasuda.lambda", c.lambda);
+  check.positive("carreau_yasuda.n", c.n);
+  check.positive("carreau_yasuda.a", c.a);
+  check.require(c.mu_inf <= c.mu_0, "carreau_yasuda.mu_inf",
+                "must not exceed mu_0 (shear thinning)");
+  check.positive("carreau_yasuda.shear_rate_floor", c.shear_rate_floor);
+  check.one_or_two("bdf_order", bdf_order);
+  check.non_negative("stabilisation_dt", stabilisation_dt);
+}
+} // namespace anxfsi::fluid
