@@ -27,13 +27,12 @@
 #               with exit code 6 (not finite) and leaves a checkpoint of step
 #               2 and readable outputs; a wall loaded far beyond its
 #               strength stops with exit code 7 (inverted element)
-#   coupling_failure  a coupled run whose coupling fails after two
-#               converged steps (IQN-ILS without reuse and the constant
-#               predictor: at step 3 |r| stalls at ~8e-12 m > 1e-12 m)
-#               stops with exit code 4 and writes its failure checkpoint
-#               of step 2 (no regular one is due); its outputs stay
-#               readable; `--restart latest` with the case's coupling
-#               settings continues from step 2 and completes
+#   coupling_failure  a coupled run whose coupling fails at step 2 (one
+#               sub-iteration allowed, a tolerance only step 1 meets) stops
+#               with exit code 4 and writes its failure checkpoint of step
+#               1 (no regular one is due); its outputs stay readable;
+#               `--restart latest` with the case's coupling settings
+#               continues from step 1 and completes
 set -euo pipefail
 cli=$1 src=$2 work=$3 test=$4
 py=/usr/bin/python3
@@ -201,30 +200,35 @@ failures)
   grep -q "error: solid step 1 .*inverted element" inverted.log
   ;;
 coupling_failure)
-  stall=(--set checkpoint.interval=100 --set time.t_end="$(t 4)")
+  # One sub-iteration allowed and a tolerance (1e-5 m) that step 1's first
+  # residual (2.0e-6 m, from the zero guess) meets: step 1 takes the
+  # unrelaxed first iterate, a wall that overshoots (4.1 um where the
+  # converged step has 1.25 um), and step 2 starts 9e-5 m or more from its
+  # fixed point. Deterministic: the margins are 5x and 9x, not round-off.
+  fail=(--set checkpoint.interval=100 --set time.t_end="$(t 4)")
   code=0
-  "$cli" run "${pw[@]}" "${stall[@]}" -o stalled --set coupling.iqn_reuse=0 \
-    --set coupling.predictor=constant --set coupling.max_iterations=30 \
-    >stalled.log 2>&1 || code=$?
-  grep "^step " stalled.log | cut -c1-60
-  tail -4 stalled.log
+  "$cli" run "${pw[@]}" "${fail[@]}" -o failed --set coupling.max_iterations=1 \
+    --set coupling.tolerance=1e-5 >failed.log 2>&1 || code=$?
+  grep "^step " failed.log | cut -c1-70
+  tail -3 failed.log
   [ "$code" = 4 ] || { echo "expected exit 4, got $code"; exit 1; }
-  grep -q "error: coupling step 3: not converged in 30 sub-iterations" stalled.log
-  grep -q "^checkpoint: step 2 " stalled.log
-  grep -q "last checkpoint: step 2 in .*(anxfsi run CASE --restart latest)" stalled.log
-  [ ! -e stalled/run_complete ] || { echo "a failed run left run_complete"; exit 1; }
-  [ "$(ls stalled/checkpoints)" = "checkpoint_00000002.h5" ]
-  "${outputs[@]}" readable stalled 2
+  grep -q "error: coupling step 2: not converged in 1 sub-iterations" failed.log
+  grep -q "^checkpoint: step 1 " failed.log
+  grep -q "last checkpoint: step 1 in .*(anxfsi run CASE --restart latest)" failed.log
+  [ ! -e failed/run_complete ] || { echo "a failed run left run_complete"; exit 1; }
+  [ "$(ls failed/checkpoints)" = "checkpoint_00000001.h5" ]
+  "${outputs[@]}" readable failed 1
   "$py" -c "import h5py, sys; f = h5py.File(sys.argv[1]); assert f.attrs['complete'] == 1" \
-    "$(ck stalled 2)"
-  head -3 stalled/time_series.csv >steps_1_2.csv
-  "$cli" run "${pw[@]}" "${stall[@]}" -o stalled --restart latest >restart.log 2>&1
-  grep -q "restart: from .*checkpoint_00000002.h5" restart.log
-  grep "^step " restart.log | cut -c1-60
-  [ -e stalled/run_complete ] || { echo "the restart did not complete"; exit 1; }
-  "${outputs[@]}" readable stalled 4
-  cmp <(head -3 stalled/time_series.csv) steps_1_2.csv
-  [ "$(($(wc -l <stalled/time_series.csv) - 1))" = 4 ]
+    "$(ck failed 1)"
+  head -2 failed/time_series.csv >step_1.csv
+  # The case's own coupling settings (those of the other tests) fix it.
+  "$cli" run "${pw[@]}" "${fail[@]}" -o failed --restart latest >restart.log 2>&1
+  grep -q "restart: from .*checkpoint_00000001.h5" restart.log
+  grep "^step " restart.log | cut -c1-70
+  [ -e failed/run_complete ] || { echo "the restart did not complete"; exit 1; }
+  "${outputs[@]}" readable failed 4
+  cmp <(head -2 failed/time_series.csv) step_1.csv
+  [ "$(($(wc -l <failed/time_series.csv) - 1))" = 4 ]
   ;;
 *)
   echo "unknown test $test" >&2
