@@ -318,11 +318,11 @@ INSTANTIATE_TEST_SUITE_P(
             {"boundary.inlet.waveform={kind=\"csv\",file=\"" ANXFSI_SOURCE_DIR
              "/tests/data/garbage.msh\"}"},
             "boundary.inlet.waveform.file: InflowWaveform: "},
-        Malformed{"a constant Fourier shape (InflowWaveform::benchmark)",
+        Malformed{"a constant Fourier shape (InflowWaveform::Fourier)",
                   rigid,
                   {"boundary.inlet.waveform.cos_coefficients=[0.0]",
                    "boundary.inlet.waveform.sin_coefficients=[0.0]"},
-                  "boundary.inlet.waveform.cos_coefficients: InflowWaveform: "
+                  "boundary.inlet.waveform.cos_coefficients: "
                   "the Fourier shape is constant"},
         Malformed{"WSS without fluid",
                   rigid,

@@ -80,6 +80,32 @@ void check_available(const config::Case& c, const RunOptions& options)
     throw NotAvailable("solid-only runs cannot restart (--restart)");
 }
 
+/// The settings the run gives its solvers, built and checked as the
+/// solvers check them, before any mesh is read: a dry run refuses exactly
+/// what a run refuses (issue #17). The case reader has checked every key
+/// already; this covers what the settings add to them (the outlet law, the
+/// coupled run's Newton settings, the run's times and QoIs, the inflow).
+void check_run_settings(const config::Case& c)
+{
+  const config::PhysicsSection& p = c.physics;
+  if (p.fluid && !p.solid)
+  {
+    fluid_parameters(c).validate();
+    rigid_run_settings(c).validate();
+    inflow_rate(*c.boundary("inlet"));
+  }
+  else if (p.solid && !p.fluid)
+    solid_run_settings(c).validate();
+  else
+  {
+    fluid_parameters(c).validate();
+    solid_parameters(c).validate();
+    mesh_motion_parameters(c).validate();
+    coupling_parameters(c).validate();
+    fsi_settings(c).validate(); // builds the inflow too
+  }
+}
+
 /// "anxfsi: results in DIR (the files the run wrote)", on rank 0.
 void report_results(const fs::path& folder)
 {
@@ -102,6 +128,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (!options.output.empty())
     c.output.directory = options.output;
   check_available(c, options);
+  check_run_settings(c);
 
   if (options.dry_run)
   {

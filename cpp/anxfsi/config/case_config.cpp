@@ -302,10 +302,10 @@ PhysicsSection read_physics(TableReader r)
 Waveform read_waveform(TableReader r, const fs::path& base)
 {
   Waveform w;
-  fluid::InflowWaveform::Fourier& f = w.fourier;
   w.kind = r.choice("kind", w.kind, {"ica_fourier", "csv", "constant"});
   if (w.kind == "csv")
   {
+    // A table is used as given (InflowWaveform::from_csv has no ramp).
     const fs::path file = r.string("file");
     w.csv = file.is_relative() ? base / file : file;
     if (!fs::exists(w.csv))
@@ -320,34 +320,13 @@ Waveform read_waveform(TableReader r, const fs::path& base)
     }
   }
   else if (w.kind == "constant")
+  {
     w.flow_rate = r.number("flow_rate");
+    w.fourier.ramp =
+        r.non_negative("ramp_time", r.number("ramp_time", w.fourier.ramp));
+  }
   else
-  {
-    f.q_min = r.non_negative("q_min", r.number("q_min", f.q_min));
-    f.q_max = r.positive("q_max", r.number("q_max", f.q_max));
-    if (f.q_max <= f.q_min)
-      r.fail("q_max", "must exceed q_min");
-    f.period = r.positive("period", r.number("period", f.period));
-    f.t_peak = r.non_negative("peak_time", r.number("peak_time", f.t_peak));
-    f.cos_coefficients = r.numbers("cos_coefficients", {});
-    f.sin_coefficients = r.numbers("sin_coefficients", {});
-    if (f.cos_coefficients.size() != f.sin_coefficients.size())
-      r.fail("sin_coefficients", "needs as many entries as cos_coefficients");
-  }
-  // A table is used as given (InflowWaveform::from_csv has no ramp).
-  if (w.kind != "csv")
-    f.ramp = r.non_negative("ramp_time", r.number("ramp_time", f.ramp));
-  if (w.kind == "ica_fourier")
-  {
-    try
-    {
-      fluid::InflowWaveform::benchmark(f); // the solver's own checks
-    }
-    catch (const std::exception& e)
-    {
-      r.fail("cos_coefficients", e.what());
-    }
-  }
+    w.fourier = fluid::InflowWaveform::Fourier::read(r); // the solver's keys
   r.finish();
   return w;
 }

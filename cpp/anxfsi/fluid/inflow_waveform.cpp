@@ -1,5 +1,7 @@
 // InflowWaveform: the Fourier default of spec §4 and CSV tables.
 #include "anxfsi/fluid/inflow_waveform.h"
+#include "anxfsi/core/parameter_error.h"
+#include "anxfsi/core/table_reader.h"
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -92,21 +94,49 @@ InflowWaveform::fourier_shape_extremes(const Fourier& parameters,
   return {shape(s_min), shape(s_max)};
 }
 
+InflowWaveform::Fourier InflowWaveform::Fourier::read(config::TableReader& r)
+{
+  Fourier f;
+  f.q_min = r.number("q_min", f.q_min);
+  f.q_max = r.number("q_max", f.q_max);
+  f.period = r.number("period", f.period);
+  f.t_peak = r.number("peak_time", f.t_peak);
+  f.ramp = r.number("ramp_time", f.ramp);
+  f.cos_coefficients = r.numbers("cos_coefficients", {});
+  f.sin_coefficients = r.numbers("sin_coefficients", {});
+  r.check(f);
+  return f;
+}
+
+void InflowWaveform::Fourier::validate() const
+{
+  const ParameterChecks check("boundary.inlet.waveform");
+  check.non_negative("q_min", q_min);
+  check.positive("q_max", q_max);
+  check.require(q_max > q_min, "q_max", "must exceed q_min");
+  check.positive("period", period);
+  check.non_negative("peak_time", t_peak);
+  check.non_negative("ramp_time", ramp);
+  for (double c : cos_coefficients)
+    check.require(std::isfinite(c), "cos_coefficients",
+                  "every entry must be finite");
+  for (double c : sin_coefficients)
+    check.require(std::isfinite(c), "sin_coefficients",
+                  "every entry must be finite");
+  check.require(cos_coefficients.size() == sin_coefficients.size(),
+                "sin_coefficients",
+                "needs as many entries as cos_coefficients");
+  const auto [lo, hi] = fourier_shape_extremes(*this, nullptr);
+  check.require(hi > lo, "cos_coefficients", "the Fourier shape is constant");
+}
+
 InflowWaveform InflowWaveform::benchmark(const Fourier& parameters)
 {
-  if (!(parameters.period > 0) || parameters.ramp < 0 ||
-      !(parameters.q_max > parameters.q_min))
-    throw std::runtime_error("InflowWaveform: need period > 0, ramp >= 0 "
-                             "and q_max > q_min");
-  if (parameters.cos_coefficients.size() != parameters.sin_coefficients.size())
-    throw std::runtime_error("InflowWaveform: as many sine as cosine "
-                             "coefficients are needed");
+  parameters.validate();
   InflowWaveform w;
   w._fourier = true;
   w._parameters = parameters;
   std::tie(w._q_lo, w._q_hi) = fourier_shape_extremes(parameters, &w._s_peak);
-  if (!(w._q_hi > w._q_lo))
-    throw std::runtime_error("InflowWaveform: the Fourier shape is constant");
   return w;
 }
 

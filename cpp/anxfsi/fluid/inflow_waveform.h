@@ -4,6 +4,11 @@
 #include <filesystem>
 #include <vector>
 
+namespace anxfsi::config
+{
+class TableReader;
+}
+
 namespace anxfsi::fluid
 {
 /// A flow-rate history Q(t) [m^3/s], t [s].
@@ -17,19 +22,32 @@ class InflowWaveform
 {
 public:
   /// Parameters of the default waveform; defaults are the benchmark's.
+  /// The case keys of a waveform of kind "ica_fourier"
+  /// ([boundary.inlet.waveform]) are named in the comments.
   struct Fourier
   {
-    double q_min = 1.6398e-6; ///< [m^3/s] (3.683 kPa / R_d)
-    double q_max = 4.0142e-6; ///< [m^3/s] (40 mmHg at the outlet)
-    double period = 0.8;      ///< [s]
-    double t_peak = 1.08;     ///< time of the peak (systole) [s]
-    double ramp = 0.2;        ///< linear ramp duration [s]
+    double q_min = 1.6398e-6; ///< [m^3/s] (3.683 kPa / R_d); key q_min
+    double q_max = 4.0142e-6; ///< [m^3/s] (40 mmHg at the outlet); key q_max
+    double period = 0.8;      ///< [s]; key period
+    double t_peak = 1.08;     ///< time of the peak (systole) [s]; key peak_time
+    double ramp = 0.2;        ///< linear ramp duration [s]; key ramp_time
     /// Shape coefficients a_k, b_k (k = 1..n) of q(s) = 1 + sum a_k
     /// cos(2 pi k s) + b_k sin(2 pi k s); empty: Hoi et al.'s ICA shape.
+    /// Keys cos_coefficients, sin_coefficients.
     std::vector<double> cos_coefficients, sin_coefficients;
+
+    /// The keys above of a waveform table with these defaults, validated:
+    /// a bad value fails at its source (FILE:LINE:COL or the --set
+    /// override). Finishing the table (unknown keys) is the caller's.
+    static Fourier read(config::TableReader& waveform);
+
+    /// @throws ParameterError naming the case key of the first invalid
+    /// value (q_min < 0, q_max <= q_min, period <= 0, a constant shape, ...)
+    void validate() const;
   };
 
   /// The benchmark default.
+  /// @throws ParameterError if `parameters` are invalid (Fourier::validate)
   static InflowWaveform benchmark(const Fourier& parameters);
   static InflowWaveform benchmark() { return benchmark(Fourier{}); }
 

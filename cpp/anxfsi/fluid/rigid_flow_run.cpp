@@ -15,16 +15,21 @@
 
 namespace anxfsi::fluid
 {
+void FluidRunSettings::validate() const
+{
+  if (!(dt > 0) || !(t_end > 0))
+    throw std::runtime_error("FluidRunSettings: dt and t_end must be > 0");
+  if (output_interval < 0)
+    throw std::runtime_error("FluidRunSettings: output_interval must be >= 0");
+  FlowQoiSettings::validate();
+}
+
 RigidFlowRun::RigidFlowRun(const TaggedMesh& fluid,
                            const FluidParameters& parameters,
                            const FluidRunSettings& settings,
                            std::function<double(double)> inflow)
     : _settings(settings)
 {
-  if (!(settings.dt > 0) || !(settings.t_end > 0))
-    throw std::runtime_error("FluidRunSettings: dt and t_end must be > 0");
-  if (settings.output_interval < 0)
-    throw std::runtime_error("FluidRunSettings: output_interval must be >= 0");
   settings.validate();
   _solver = std::make_unique<NavierStokes>(fluid, parameters);
   _solver->set_inflow_rate(std::move(inflow));

@@ -33,6 +33,10 @@ struct FluidRunSettings : FlowQoiSettings
   bool verbose = false;
   /// Checkpoints every `interval` steps and at the last; restart from one.
   checkpoint::Schedule checkpoints;
+
+  /// @throws std::runtime_error naming the setting if one is out of range
+  /// (the QoI settings included)
+  void validate() const;
 };
 
 /// Runs NavierStokes from rest to t_end with a given inflow Q(t) and
