@@ -141,6 +141,93 @@ set_tests_properties(cli_run_rigid_R2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_run_rigid_R2 cli_run_solid_R2_wall PROPERTIES TIMEOUT 300
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# [petsc.PREFIX] options (issue #17): an option PETSc rejects, one that no
+# solver reads once set up, or one of no solver of the run stops the run
+# with exit code 2 naming it, in serial and on 2 ranks; an error on one rank
+# only does not hang the other; valid options (monitors, the fluid's inner
+# solvers, hypre, MUMPS) run. One step of the tiny rigid R mesh and of the
+# tiny pressure-wave tube. expect.sh matches its pattern line by line: a
+# valid run's exit code 0 says every option was read (or the run stops with
+# 2), its pattern that one of the options took effect.
+set(tiny_rigid ${cases}/R2_rigid.toml --set mesh.sizes.core_size=1.0
+    --set mesh.sizes.bl_first_layer=0.1 --set mesh.sizes.bl_total=0.2
+    --set mesh.sizes.solid_layers=1 --set time.t_end=0.005)
+set(tiny_tube ${cases}/pressure_wave_C.toml --set mesh.level=tiny
+    --set time.t_end=5e-5)
+set(petsc_out ${CMAKE_CURRENT_BINARY_DIR}/cli/petsc)
+set(mpirun2 ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2)
+set(bad_type "petsc.fluid_.ksp_type=\"nonsense\"")
+set(bad_type_error
+    "^anxfsi: error: \\[petsc.fluid_\\] ksp_type = .nonsense.: PETSc rejects it: KSPSetFromOptions failed .*Unable to find requested KSP type nonsense")
+set(misspelt_error
+    "^anxfsi: error: \\[petsc.fluid_\\] ksp_rtoll: no solver reads this PETSc option")
+add_test(NAME cli_petsc_bad_type COMMAND ${expect} 2 "${bad_type_error}"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/bad_type --set ${bad_type})
+add_test(NAME cli_petsc_bad_type_np2 COMMAND ${expect} 2 "${bad_type_error}"
+         ${mpirun2} ${cli} run ${tiny_rigid} -o ${petsc_out}/bad_type_np2
+         --set ${bad_type})
+add_test(NAME cli_petsc_bad_value COMMAND ${expect} 2
+         "\\[petsc.fluid_\\] ksp_rtol = .1e-6x.: PETSc rejects it: .*1e-6x"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/bad_value
+         --set "petsc.fluid_.ksp_rtol=\"1e-6x\"")
+add_test(NAME cli_petsc_misspelt COMMAND ${expect} 2 "${misspelt_error}"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/misspelt
+         --set "petsc.fluid_.ksp_rtoll=\"1e-6\"")
+add_test(NAME cli_petsc_misspelt_np2 COMMAND ${expect} 2 "${misspelt_error}"
+         ${mpirun2} ${cli} run ${tiny_rigid} -o ${petsc_out}/misspelt_np2
+         --set "petsc.fluid_.ksp_rtoll=\"1e-6\"")
+add_test(NAME cli_petsc_misspelt_inner COMMAND ${expect} 2
+         "\\[petsc.fluid_\\] fieldsplit_u_ksp_rtoll: no solver reads"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/misspelt_inner
+         --set "petsc.fluid_.fieldsplit_u_ksp_rtoll=\"1e-6\"")
+add_test(NAME cli_petsc_other_type COMMAND ${expect} 2
+         "\\[petsc.mesh_motion_\\] ksp_gmres_restart: no solver reads"
+         ${cli} run ${tiny_tube} -o ${petsc_out}/other_type
+         --set "petsc.mesh_motion_.ksp_gmres_restart=\"50\"")
+add_test(NAME cli_petsc_no_solver COMMAND ${expect} 2
+         "\\[petsc.solid_\\] ksp_type: no solver of this run reads this option"
+         ${cli} run ${tiny_rigid} --dry-run --set "petsc.solid_.ksp_type=\"gmres\"")
+# Rank 0 alone gets the bad type: it waits 30 s for the other rank, stuck
+# in a collective, then ends both (MPI_Abort).
+add_test(NAME cli_petsc_rank_only_np2 COMMAND ${expect} 2
+         "anxfsi: error \\(rank 0 only\\): \\[petsc.fluid_\\] ksp_type = .nonsense."
+         ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS}
+         -n 1 ${cli} run ${tiny_rigid} -o ${petsc_out}/rank_only --set ${bad_type}
+         : -n 1 ${cli} run ${tiny_rigid} -o ${petsc_out}/rank_only)
+add_test(NAME cli_petsc_valid_rigid COMMAND ${expect} 0
+         "Linear fluid_fieldsplit_u_ solve converged"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/valid_rigid
+         --set "petsc.fluid_.ksp_rtol=\"1e-9\""
+         --set "petsc.fluid_.ksp_monitor=\"\""
+         --set "petsc.fluid_.ksp_converged_reason=\"\""
+         --set "petsc.fluid_.fieldsplit_u_ksp_converged_reason=\"\""
+         --set "petsc.fluid_.fieldsplit_u_sub_pc_factor_levels=\"1\""
+         --set "petsc.fluid_.fieldsplit_p_laplacian_pc_hypre_boomeramg_strong_threshold=\"0.5\"")
+add_test(NAME cli_petsc_valid_rigid_np2 COMMAND ${expect} 0
+         "KSP Residual norm"
+         ${mpirun2} ${cli} run ${tiny_rigid} -o ${petsc_out}/valid_rigid_np2
+         --set "fluid.schur_preconditioner=\"selfp\""
+         --set "petsc.fluid_.ksp_monitor=\"\""
+         --set "petsc.fluid_.fieldsplit_u_pc_type=\"hypre\""
+         --set "petsc.fluid_.fieldsplit_u_pc_hypre_boomeramg_max_iter=\"2\""
+         --set "petsc.fluid_.fieldsplit_p_pc_hypre_boomeramg_strong_threshold=\"0.5\"")
+add_test(NAME cli_petsc_valid_fsi COMMAND ${expect} 0
+         "Linear solid_ solve converged"
+         ${cli} run ${tiny_tube} -o ${petsc_out}/valid_fsi
+         --set "petsc.mesh_motion_.ksp_rtol=\"1e-11\""
+         --set "petsc.mesh_motion_.ksp_converged_reason=\"\""
+         --set "petsc.mesh_motion_.pc_hypre_boomeramg_strong_threshold=\"0.6\""
+         --set "petsc.solid_.ksp_converged_reason=\"\""
+         --set "petsc.solid_.mat_mumps_icntl_14=\"40\"")
+set(petsc_tests cli_petsc_bad_type cli_petsc_bad_type_np2 cli_petsc_bad_value
+  cli_petsc_misspelt cli_petsc_misspelt_np2 cli_petsc_misspelt_inner
+  cli_petsc_other_type cli_petsc_no_solver cli_petsc_rank_only_np2
+  cli_petsc_valid_rigid cli_petsc_valid_rigid_np2 cli_petsc_valid_fsi)
+set_tests_properties(${petsc_tests} PROPERTIES TIMEOUT 120
+  ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+set_tests_properties(cli_petsc_bad_type_np2 cli_petsc_misspelt_np2
+  cli_petsc_rank_only_np2 cli_petsc_valid_rigid_np2 PROPERTIES PROCESSORS 2)
+
 # output.fields chooses the fields a run writes (rigid, coupled, solid-only).
 add_test(NAME cli_output_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_fields.sh
          ${cli} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/output_fields)

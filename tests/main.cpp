@@ -1,5 +1,6 @@
 // GoogleTest entry point shared by all tests: initialises MPI and PETSc so a
 // test runs the same way in serial and under mpirun.
+#include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/process.h"
 #include <dolfinx/common/log.h>
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@ int main(int argc, char** argv)
   anxfsi::ensure_reproducible_partitioning(argv);
   ::testing::InitGoogleTest(&argc, argv);
   PetscInitialize(&argc, &argv, nullptr, nullptr);
+  anxfsi::petsc::use_exceptions_for_errors(); // as the command line does
   loguru::g_stderr_verbosity = loguru::Verbosity_WARNING;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

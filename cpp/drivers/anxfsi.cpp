@@ -12,6 +12,7 @@
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
 #include "anxfsi/checkpoint/hdf5_file.h"
+#include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/process.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/study/study_command.h"
@@ -280,7 +281,15 @@ int main(int argc, char** argv)
   // PETSc after CLI11, so --help needs no MPI; PETSc options come from the
   // case file, not the command line.
   int petsc_argc = 1;
-  PetscInitialize(&petsc_argc, &argv, nullptr, nullptr);
+  if (PetscInitialize(&petsc_argc, &argv, nullptr, nullptr) != 0)
+  {
+    std::cerr << "anxfsi: error: PETSc failed to initialise\n";
+    return 1;
+  }
+  // PETSc errors become exceptions naming the call and PETSc's message
+  // (exit code 1, or 2 for options of the case it rejects), not a printed
+  // traceback after which the run carries on.
+  petsc::use_exceptions_for_errors();
   loguru::g_stderr_verbosity =
       dolfinx_log ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
   if (!dolfinx_log)
@@ -359,6 +368,6 @@ int main(int argc, char** argv)
   if (code != 0 && is_root())
     std::cerr << "anxfsi: error: " << (error.empty() ? "unknown" : error)
               << "\n";
-  PetscFinalize();
+  ANXFSI_PETSC_WARN(PetscFinalize());
   return code;
 }

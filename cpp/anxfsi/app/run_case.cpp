@@ -129,10 +129,12 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     c.output.directory = options.output;
   check_available(c, options);
   check_run_settings(c);
+  const std::vector<std::string> prefixes = solver_prefixes(c);
 
   if (options.dry_run)
   {
     check_output_path(c.output.directory);
+    check_petsc_prefixes(c, prefixes);
     if (rank == 0)
     {
       print_case_plan(std::cout, c);
@@ -148,7 +150,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
                   config::to_toml(c));
   if (rank == 0)
     print_case_plan(std::cout, c);
-  apply_petsc_options(c);
+  apply_petsc_options(c, prefixes);
   // Found before the mesh is read, so a missing checkpoint costs nothing.
   std::filesystem::path restart;
   if (options.restart == "latest")
@@ -161,42 +163,46 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   print_domain_summary(std::cout, domain, c.solid.displacement_degree);
 
   const config::PhysicsSection& p = c.physics;
-  if (p.fluid && !p.solid)
-  {
-    const config::BoundaryCondition* inlet = c.boundary("inlet");
-    fluid::FluidRunSettings settings = rigid_run_settings(c);
-    settings.checkpoints.restart = restart;
-    settings.verbose = options.verbose;
-    fluid::FluidParameters flow = fluid_parameters(c);
-    flow.verbose = options.verbose;
-    fluid::RigidFlowRun run(*domain.fluid, flow, settings, inflow_rate(*inlet));
-    run.run();
-    if (rank == 0)
-      report_results(c.output.directory);
-    return 0;
-  }
-  if (p.solid && !p.fluid)
-  {
-    solid::SolidRunSettings settings = solid_run_settings(c);
-    settings.solid.newton_monitor = options.verbose;
-    solid::SolidRun run(*domain.solid, settings);
-    run.run();
-    if (rank == 0)
-      report_results(c.output.directory);
-    return 0;
-  }
-  fsi::FsiSettings settings = fsi_settings(c);
-  settings.checkpoints.restart = restart;
-  settings.verbose = options.verbose;
-  fluid::FluidParameters flow = fluid_parameters(c);
-  flow.verbose = options.verbose;
-  solid::SolidParameters wall = solid_parameters(c);
-  wall.newton_monitor = options.verbose;
-  motion::MeshMotionParameters motion = mesh_motion_parameters(c);
-  motion.monitor = options.verbose;
-  fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
-                  flow, wall, motion, coupling_parameters(c), settings);
-  run.run();
+  // The solvers check their [petsc.PREFIX] options once they are set up.
+  name_petsc_option_errors(
+      c,
+      [&]
+      {
+        if (p.fluid && !p.solid)
+        {
+          const config::BoundaryCondition* inlet = c.boundary("inlet");
+          fluid::FluidRunSettings settings = rigid_run_settings(c);
+          settings.checkpoints.restart = restart;
+          settings.verbose = options.verbose;
+          fluid::FluidParameters flow = fluid_parameters(c);
+          flow.verbose = options.verbose;
+          fluid::RigidFlowRun run(*domain.fluid, flow, settings,
+                                  inflow_rate(*inlet));
+          run.run();
+          return;
+        }
+        if (p.solid && !p.fluid)
+        {
+          solid::SolidRunSettings settings = solid_run_settings(c);
+          settings.solid.newton_monitor = options.verbose;
+          solid::SolidRun run(*domain.solid, settings);
+          run.run();
+          return;
+        }
+        fsi::FsiSettings settings = fsi_settings(c);
+        settings.checkpoints.restart = restart;
+        settings.verbose = options.verbose;
+        fluid::FluidParameters flow = fluid_parameters(c);
+        flow.verbose = options.verbose;
+        solid::SolidParameters wall = solid_parameters(c);
+        wall.newton_monitor = options.verbose;
+        motion::MeshMotionParameters motion = mesh_motion_parameters(c);
+        motion.monitor = options.verbose;
+        fsi::FsiRun run(*domain.fluid, *domain.solid,
+                        domain.num_interface_nodes, flow, wall, motion,
+                        coupling_parameters(c), settings);
+        run.run();
+      });
   if (rank == 0)
     report_results(c.output.directory);
   return 0;

@@ -2,6 +2,7 @@
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
@@ -65,8 +66,8 @@ CompiledForms compiled_forms(ViscosityModel model, FluidScheme scheme)
 void mark_modified(Vec v)
 {
   PetscScalar* a = nullptr;
-  VecGetArray(v, &a);
-  VecRestoreArray(v, &a);
+  ANXFSI_PETSC_CHECK(VecGetArray(v, &a));
+  ANXFSI_PETSC_CHECK(VecRestoreArray(v, &a));
 }
 } // namespace
 
@@ -117,12 +118,12 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
 NavierStokes::~NavierStokes()
 {
   if (_ksp)
-    KSPDestroy(&_ksp);
+    ANXFSI_PETSC_WARN(KSPDestroy(&_ksp));
   if (_A)
-    MatDestroy(&_A);
+    ANXFSI_PETSC_WARN(MatDestroy(&_A));
   for (Vec* v : {&_b_petsc, &_x_petsc, &_dx_petsc})
     if (*v)
-      VecDestroy(v);
+      ANXFSI_PETSC_WARN(VecDestroy(v));
 }
 
 void NavierStokes::create_forms()
@@ -235,9 +236,10 @@ void NavierStokes::create_linear_solver()
   _dx_petsc = dolfinx::la::petsc::create_vector(*map, bs);
   _A = dolfinx::fem::petsc::create_matrix(*_J, "aij");
 
-  KSPCreate(comm, &_ksp);
-  KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str());
-  KSPSetOperators(_ksp, _A, _A);
+  ANXFSI_PETSC_CHECK(KSPCreate(comm, &_ksp));
+  ANXFSI_PETSC_CHECK(
+      KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str()));
+  ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
 
   // Defaults are set on the objects, then the options database (user
   // options under the prefix) overrides them; the database itself is left
@@ -249,41 +251,45 @@ void NavierStokes::create_linear_solver()
       _parameters.scheme == FluidScheme::semi_implicit
           ? std::min(_parameters.krylov_rtol, _parameters.newton_rtol)
           : _parameters.krylov_rtol;
-  KSPSetTolerances(_ksp, rtol, PETSC_DEFAULT, PETSC_DEFAULT, 2000);
+  ANXFSI_PETSC_CHECK(
+      KSPSetTolerances(_ksp, rtol, PETSC_DEFAULT, PETSC_DEFAULT, 2000));
   PC pc;
-  KSPGetPC(_ksp, &pc);
+  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
   if (_parameters.linear_solver == LinearSolver::direct)
   {
-    KSPSetType(_ksp, KSPPREONLY);
-    PCSetType(pc, PCLU);
-    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+    ANXFSI_PETSC_CHECK(KSPSetType(_ksp, KSPPREONLY));
+    ANXFSI_PETSC_CHECK(PCSetType(pc, PCLU));
+    ANXFSI_PETSC_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   }
   else
   {
-    KSPSetType(_ksp, KSPGMRES);
-    KSPGMRESSetRestart(_ksp, 200);
+    ANXFSI_PETSC_CHECK(KSPSetType(_ksp, KSPGMRES));
+    ANXFSI_PETSC_CHECK(KSPGMRESSetRestart(_ksp, 200));
     // Right preconditioning: the test is on the true residual, which the
     // badly scaled (velocity, pressure) preconditioned norm is not.
-    KSPSetPCSide(_ksp, PC_RIGHT);
-    PCSetType(pc, PCFIELDSPLIT);
-    PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR);
-    PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER);
+    ANXFSI_PETSC_CHECK(KSPSetPCSide(_ksp, PC_RIGHT));
+    ANXFSI_PETSC_CHECK(PCSetType(pc, PCFIELDSPLIT));
+    ANXFSI_PETSC_CHECK(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
+    ANXFSI_PETSC_CHECK(
+        PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER));
     // The pressure-space approximations build their own operators: A11
     // (unused) saves the B diag(A)^-1 B^T product.
-    PCFieldSplitSetSchurPre(pc,
-                            _parameters.schur_preconditioner ==
-                                    SchurPreconditioner::selfp
-                                ? PC_FIELDSPLIT_SCHUR_PRE_SELFP
-                                : PC_FIELDSPLIT_SCHUR_PRE_A11,
-                            nullptr);
+    ANXFSI_PETSC_CHECK(PCFieldSplitSetSchurPre(
+        pc,
+        _parameters.schur_preconditioner == SchurPreconditioner::selfp
+            ? PC_FIELDSPLIT_SCHUR_PRE_SELFP
+            : PC_FIELDSPLIT_SCHUR_PRE_A11,
+        nullptr));
   }
-  KSPSetFromOptions(_ksp);
-  PetscOptionsGetReal(nullptr, _parameters.options_prefix.c_str(),
-                      "-reuse_growth", &_parameters.preconditioner_reuse_growth,
-                      nullptr);
+  ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(_ksp), _ksp);
+  ANXFSI_PETSC_CHECK_OPTIONS(
+      PetscOptionsGetReal(nullptr, _parameters.options_prefix.c_str(),
+                          "-reuse_growth",
+                          &_parameters.preconditioner_reuse_growth, nullptr),
+      _ksp);
 
   PCType pc_type;
-  PCGetType(pc, &pc_type);
+  ANXFSI_PETSC_CHECK(PCGetType(pc, &pc_type));
   if (std::string(pc_type) == PCFIELDSPLIT)
   {
     // Owned dofs of each field, in global numbering of the mixed space.
@@ -297,15 +303,15 @@ void NavierStokes::create_linear_solver()
           global.push_back(offset + d);
       std::sort(global.begin(), global.end());
       IS is;
-      ISCreateGeneral(comm, global.size(), global.data(), PETSC_COPY_VALUES,
-                      &is);
+      ANXFSI_PETSC_CHECK(ISCreateGeneral(comm, global.size(), global.data(),
+                                         PETSC_COPY_VALUES, &is));
       return is;
     };
     IS is_u = make_is(_velocity_dofs), is_p = make_is(_pressure_dofs);
-    PCFieldSplitSetIS(pc, "u", is_u);
-    PCFieldSplitSetIS(pc, "p", is_p);
-    ISDestroy(&is_u);
-    ISDestroy(&is_p);
+    ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "u", is_u));
+    ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "p", is_p));
+    ANXFSI_PETSC_CHECK(ISDestroy(&is_u));
+    ANXFSI_PETSC_CHECK(ISDestroy(&is_p));
 
     if (_parameters.schur_preconditioner != SchurPreconditioner::selfp)
     {
@@ -341,16 +347,20 @@ void NavierStokes::create_linear_solver()
       PetscReal w[3] = {weights.pspg, weights.lsic, weights.convection};
       PetscInt nw = 3;
       PetscBool set = PETSC_FALSE;
-      PetscOptionsGetRealArray(nullptr, _parameters.options_prefix.c_str(),
-                               "-schur_weights", w, &nw, &set);
+      ANXFSI_PETSC_CHECK_OPTIONS(
+          PetscOptionsGetRealArray(nullptr, _parameters.options_prefix.c_str(),
+                                   "-schur_weights", w, &nw, &set),
+          _ksp);
       if (set)
         weights = {w[0], w[1], w[2]};
       _schur_pc = std::make_unique<PressureSchurPreconditioner>(
           _Q, _K_p, _m_p, _D_p, _m_lumped, _schur_inv_reaction, _schur_weights,
           std::move(bcs), std::move(schur_to_q), weights);
       PetscBool reuse = _parameters.reuse_laplacian ? PETSC_TRUE : PETSC_FALSE;
-      PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
-                          "-reuse_laplacian", &reuse, nullptr);
+      ANXFSI_PETSC_CHECK_OPTIONS(
+          PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
+                              "-reuse_laplacian", &reuse, nullptr),
+          _ksp);
       _schur_pc->set_reuse_laplacian(reuse == PETSC_TRUE);
     }
   }
@@ -368,30 +378,30 @@ void NavierStokes::set_up_linear_solver(bool steady)
   // better) at a third to a sixth of the cost (bench/bench_fluid_solvers.sh).
   // Steady problems have no mass term: BoomerAMG. Schur block: see
   // SchurPreconditioner.
-  KSPSetUp(_ksp);
+  ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
   PC pc;
-  KSPGetPC(_ksp, &pc);
+  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
   PCType pc_type;
-  PCGetType(pc, &pc_type);
+  ANXFSI_PETSC_CHECK(PCGetType(pc, &pc_type));
   if (std::string(pc_type) == PCFIELDSPLIT)
   {
     PetscInt n = 0;
     KSP* sub = nullptr;
-    PCFieldSplitGetSubKSP(pc, &n, &sub);
+    ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
     for (PetscInt i = 0; i < n; ++i)
     {
-      KSPSetType(sub[i], KSPPREONLY);
+      ANXFSI_PETSC_CHECK(KSPSetType(sub[i], KSPPREONLY));
       PC sub_pc;
-      KSPGetPC(sub[i], &sub_pc);
+      ANXFSI_PETSC_CHECK(KSPGetPC(sub[i], &sub_pc));
       if (i == 0)
-        PCSetType(sub_pc, steady ? PCHYPRE : PCBJACOBI);
+        ANXFSI_PETSC_CHECK(PCSetType(sub_pc, steady ? PCHYPRE : PCBJACOBI));
       else if (_schur_pc)
         _schur_pc->attach(sub_pc);
       else
-        PCSetType(sub_pc, PCHYPRE);
-      KSPSetFromOptions(sub[i]);
+        ANXFSI_PETSC_CHECK(PCSetType(sub_pc, PCHYPRE));
+      ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(sub[i]), sub[i]);
     }
-    PetscFree(sub);
+    ANXFSI_PETSC_CHECK(PetscFree(sub));
   }
   _ksp_ready = true;
 }
@@ -597,21 +607,21 @@ double NavierStokes::assemble_residual()
   // The array was written behind PETSc's back: drop its cached norms.
   mark_modified(_b_petsc);
   PetscReal norm = 0;
-  VecNorm(_b_petsc, NORM_2, &norm);
+  ANXFSI_PETSC_CHECK(VecNorm(_b_petsc, NORM_2, &norm));
   return norm;
 }
 
 void NavierStokes::assemble_jacobian()
 {
-  MatZeroEntries(_A);
+  ANXFSI_PETSC_CHECK(MatZeroEntries(_A));
   dolfinx::fem::assemble_matrix(
       dolfinx::la::petsc::Matrix::set_block_fn(_A, ADD_VALUES), *_J, _bcs);
-  MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY));
   dolfinx::fem::set_diagonal(
       dolfinx::la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_W, _bcs);
-  MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
 }
 
 StepReport NavierStokes::solve_newton(double t, bool keep_reference)
@@ -671,11 +681,11 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
 
     // x was written outside PETSc since the last norm (set_bc, copies).
     mark_modified(_x_petsc);
-    VecAXPY(_x_petsc, -1.0, _dx_petsc);
+    ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
     _up->x()->scatter_fwd();
     PetscReal dx_norm = 0, x_norm = 0;
-    VecNorm(_dx_petsc, NORM_2, &dx_norm);
-    VecNorm(_x_petsc, NORM_2, &x_norm);
+    ANXFSI_PETSC_CHECK(VecNorm(_dx_petsc, NORM_2, &dx_norm));
+    ANXFSI_PETSC_CHECK(VecNorm(_x_petsc, NORM_2, &x_norm));
     const double r_previous = r;
     timed(
         "fluid: assemble residual", [&] { r = assemble_residual(); },
@@ -722,38 +732,55 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
       !(_pc_current && _parameters.preconditioner_reuse_growth > 0);
   {
     dolfinx::common::Timer setup("fluid: preconditioner set-up");
+    // The first set-up is where the inner solvers read their options: a
+    // PETSc error there is the options' fault.
+    const bool first = !_options_checked;
+    auto set_up = [first](KSP ksp)
+    {
+      if (first)
+        ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(ksp), ksp);
+      else
+        ANXFSI_PETSC_CHECK(KSPSetUp(ksp));
+    };
     if (_schur_pc && rebuild &&
         _schur_pc->update(_parameters.rho * _bdf->value[0]))
       ++report.laplacian_setups;
-    KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE);
-    KSPSetUp(_ksp);
-    if (rebuild)
+    ANXFSI_PETSC_CHECK(
+        KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE));
+    set_up(_ksp);
+    if (rebuild || first)
     {
       // Field split sets its blocks' solvers up lazily, in the first
-      // application: do it here, so that set-up time is counted as such.
+      // application: do it here, so that set-up time is counted as such
+      // and every inner solver has read its options before the check.
       PC pc;
-      KSPGetPC(_ksp, &pc);
+      ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
       PCType type;
-      PCGetType(pc, &type);
+      ANXFSI_PETSC_CHECK(PCGetType(pc, &type));
       if (std::string(type) == PCFIELDSPLIT)
       {
         PetscInt n = 0;
         KSP* sub = nullptr;
-        PCFieldSplitGetSubKSP(pc, &n, &sub);
-        if (n > 0)
-          KSPSetUp(sub[0]);
-        PetscFree(sub);
+        ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
+        for (PetscInt i = 0; i < n; ++i)
+          set_up(sub[i]);
+        ANXFSI_PETSC_CHECK(PetscFree(sub));
       }
     }
     report.time_setup += setup.stop();
   }
+  if (!_options_checked)
+  {
+    petsc::check_options_used(_domain.mesh->comm(), _parameters.options_prefix);
+    _options_checked = true;
+  }
   if (rebuild)
     ++report.preconditioner_setups;
-  KSPSolve(_ksp, _b_petsc, _dx_petsc);
+  ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _dx_petsc));
   PetscInt its = 0;
-  KSPGetIterationNumber(_ksp, &its);
+  ANXFSI_PETSC_CHECK(KSPGetIterationNumber(_ksp, &its));
   KSPConvergedReason reason;
-  KSPGetConvergedReason(_ksp, &reason);
+  ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
   report.krylov_iterations += its;
   if (reason == KSP_DIVERGED_NANORINF)
     throw NotFinite("NavierStokes: the linear solve is not finite at t = " +
@@ -835,7 +862,7 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
     linear_solve(report, report.newton_iterations == 0);
     ++report.newton_iterations;
     mark_modified(_x_petsc);
-    VecAXPY(_x_petsc, -1.0, _dx_petsc);
+    ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
     _up->x()->scatter_fwd();
   };
   update();
@@ -882,7 +909,7 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   // |F| of the solution: the fixed point's last residual, else the Krylov
   // (true, right-preconditioned) residual of the one solve.
   PetscReal krylov_residual = 0;
-  KSPGetResidualNorm(_ksp, &krylov_residual);
+  ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &krylov_residual));
   const bool iterated =
       _parameters.outlet_resistance != 0 && _parameters.pressure_inlet;
   report.residual_final = iterated ? r : krylov_residual;

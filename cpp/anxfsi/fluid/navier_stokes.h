@@ -242,6 +242,7 @@ private:
   std::unique_ptr<class PressureSchurPreconditioner> _schur_pc;
 
   bool _ksp_ready = false;        // sub-solvers configured (first Jacobian)
+  bool _options_checked = false;  // all options of the prefix were read
   bool _pc_current = false;       // the set-up preconditioner may be reused
   int _pc_fresh_iterations = 0;   // Krylov iterations of its first solve
   bool _jacobian_of_step = false; // _A belongs to the step being solved

@@ -1,4 +1,5 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
+#include "anxfsi/core/petsc_check.h"
 #include <algorithm>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
@@ -34,39 +35,41 @@ PressureSchurPreconditioner::PressureSchurPreconditioner(
   if (w.convection != 0)
     _D = dolfinx::fem::petsc::create_matrix(*_convection, "aij");
   _xq = dolfinx::la::petsc::create_vector(*Q->dofmap()->index_map, 1);
-  VecDuplicate(_xq, &_yq);
-  VecDuplicate(_xq, &_zq);
+  ANXFSI_PETSC_CHECK(VecDuplicate(_xq, &_yq));
+  ANXFSI_PETSC_CHECK(VecDuplicate(_xq, &_zq));
 }
 
 PressureSchurPreconditioner::~PressureSchurPreconditioner()
 {
   if (_amg)
-    PCDestroy(&_amg);
+    ANXFSI_PETSC_WARN(PCDestroy(&_amg));
   for (Mat* A : {&_K, &_D})
     if (*A)
-      MatDestroy(A);
+      ANXFSI_PETSC_WARN(MatDestroy(A));
   for (Vec* v : {&_xq, &_yq, &_zq})
     if (*v)
-      VecDestroy(v);
+      ANXFSI_PETSC_WARN(VecDestroy(v));
 }
 
 void PressureSchurPreconditioner::attach(PC pc)
 {
-  PCSetType(pc, PCSHELL);
-  PCShellSetContext(pc, this);
-  PCShellSetApply(pc, &PressureSchurPreconditioner::apply);
-  PCShellSetName(pc, "pressure Schur approximation: AMG(K_w)^-1 + lumped "
-                     "M_v^-1 + lumped M^-1 D_w AMG(K_w)^-1");
+  ANXFSI_PETSC_CHECK(PCSetType(pc, PCSHELL));
+  ANXFSI_PETSC_CHECK(PCShellSetContext(pc, this));
+  ANXFSI_PETSC_CHECK(PCShellSetApply(pc, &PressureSchurPreconditioner::apply));
+  ANXFSI_PETSC_CHECK(
+      PCShellSetName(pc, "pressure Schur approximation: AMG(K_w)^-1 + lumped "
+                         "M_v^-1 + lumped M^-1 D_w AMG(K_w)^-1"));
   if (!_amg)
   {
     // The Laplacian's AMG takes options under <Schur prefix>laplacian_.
     const char* prefix = nullptr;
-    PCGetOptionsPrefix(pc, &prefix);
-    PCCreate(PetscObjectComm(reinterpret_cast<PetscObject>(pc)), &_amg);
-    PCSetOptionsPrefix(_amg, prefix);
-    PCAppendOptionsPrefix(_amg, "laplacian_");
-    PCSetType(_amg, PCHYPRE);
-    PCSetFromOptions(_amg);
+    ANXFSI_PETSC_CHECK(PCGetOptionsPrefix(pc, &prefix));
+    ANXFSI_PETSC_CHECK(
+        PCCreate(PetscObjectComm(reinterpret_cast<PetscObject>(pc)), &_amg));
+    ANXFSI_PETSC_CHECK(PCSetOptionsPrefix(_amg, prefix));
+    ANXFSI_PETSC_CHECK(PCAppendOptionsPrefix(_amg, "laplacian_"));
+    ANXFSI_PETSC_CHECK(PCSetType(_amg, PCHYPRE));
+    ANXFSI_PETSC_CHECK_OPTIONS(PCSetFromOptions(_amg), _amg);
   }
 }
 
@@ -74,11 +77,11 @@ void PressureSchurPreconditioner::assemble(Mat A,
                                            const dolfinx::fem::Form<T>& form,
                                            bool with_bcs)
 {
-  MatZeroEntries(A);
+  ANXFSI_PETSC_CHECK(MatZeroEntries(A));
   dolfinx::fem::assemble_matrix(
       dolfinx::la::petsc::Matrix::set_block_fn(A, ADD_VALUES), form, {});
-  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
   if (!with_bcs)
     return;
   // Dirichlet rows and columns that keep the operator's own diagonal: a
@@ -94,18 +97,19 @@ void PressureSchurPreconditioner::assemble(Mat A,
     rows.insert(rows.end(), global.begin(), global.end());
   }
   Vec diagonal;
-  MatCreateVecs(A, &diagonal, nullptr);
-  MatGetDiagonal(A, diagonal);
-  MatZeroRowsColumns(A, rows.size(), rows.data(), 1.0, nullptr, nullptr);
+  ANXFSI_PETSC_CHECK(MatCreateVecs(A, &diagonal, nullptr));
+  ANXFSI_PETSC_CHECK(MatGetDiagonal(A, diagonal));
+  ANXFSI_PETSC_CHECK(
+      MatZeroRowsColumns(A, rows.size(), rows.data(), 1.0, nullptr, nullptr));
   const PetscScalar* d = nullptr;
-  VecGetArrayRead(diagonal, &d);
+  ANXFSI_PETSC_CHECK(VecGetArrayRead(diagonal, &d));
   const std::int64_t first = map->local_range()[0];
   for (PetscInt r : rows)
-    MatSetValue(A, r, r, d[r - first], INSERT_VALUES);
-  VecRestoreArrayRead(diagonal, &d);
-  VecDestroy(&diagonal);
-  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+    ANXFSI_PETSC_CHECK(MatSetValue(A, r, r, d[r - first], INSERT_VALUES));
+  ANXFSI_PETSC_CHECK(VecRestoreArrayRead(diagonal, &d));
+  ANXFSI_PETSC_CHECK(VecDestroy(&diagonal));
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
 }
 
 void PressureSchurPreconditioner::assemble_lumped(
@@ -142,52 +146,55 @@ bool PressureSchurPreconditioner::update(double reaction)
   if (same)
     return false;
   assemble(_K, *_laplacian, true);
-  PCSetOperators(_amg, _K, _K);
-  PCSetUp(_amg);
+  ANXFSI_PETSC_CHECK(PCSetOperators(_amg, _K, _K));
+  ANXFSI_PETSC_CHECK(PCSetUp(_amg));
   _built_reaction = reaction;
   _built_geometry.assign(x.begin(), x.end());
   return true;
 }
 
+// A PETSc callback: errors go back to PETSc as codes (PetscCall), never as
+// exceptions through its C frames.
 PetscErrorCode PressureSchurPreconditioner::apply(PC pc, Vec x, Vec y)
 {
+  PetscFunctionBeginUser;
   void* context = nullptr;
-  PCShellGetContext(pc, &context);
+  PetscCall(PCShellGetContext(pc, &context));
   auto& self = *static_cast<PressureSchurPreconditioner*>(context);
   const std::vector<std::int32_t>& q_of = self._schur_to_q;
   std::span<const T> m_v = self._m_viscous.array(), m = self._m.array();
   const PetscScalar* xs = nullptr;
   PetscScalar* ys = nullptr;
-  VecGetArrayRead(x, &xs);
-  VecGetArray(y, &ys);
+  PetscCall(VecGetArrayRead(x, &xs));
+  PetscCall(VecGetArray(y, &ys));
   for (std::size_t k = 0; k < q_of.size(); ++k)
     ys[k] = xs[k] / m_v[q_of[k]];
   if (self._use_laplacian)
   {
     // z = AMG(K_w)^-1 x, in the pressure space's ordering.
     PetscScalar* xq = nullptr;
-    VecGetArray(self._xq, &xq);
+    PetscCall(VecGetArray(self._xq, &xq));
     for (std::size_t k = 0; k < q_of.size(); ++k)
       xq[q_of[k]] = xs[k];
-    VecRestoreArray(self._xq, &xq);
-    PCApply(self._amg, self._xq, self._zq);
+    PetscCall(VecRestoreArray(self._xq, &xq));
+    PetscCall(PCApply(self._amg, self._xq, self._zq));
     if (self._D)
-      MatMult(self._D, self._zq, self._yq); // D_w z
+      PetscCall(MatMult(self._D, self._zq, self._yq)); // D_w z
     const PetscScalar *zq = nullptr, *yq = nullptr;
-    VecGetArrayRead(self._zq, &zq);
+    PetscCall(VecGetArrayRead(self._zq, &zq));
     if (self._D)
-      VecGetArrayRead(self._yq, &yq);
+      PetscCall(VecGetArrayRead(self._yq, &yq));
     for (std::size_t k = 0; k < q_of.size(); ++k)
     {
       const std::int32_t i = q_of[k];
       ys[k] += zq[i] + (yq ? yq[i] / m[i] : 0.0);
     }
-    VecRestoreArrayRead(self._zq, &zq);
+    PetscCall(VecRestoreArrayRead(self._zq, &zq));
     if (yq)
-      VecRestoreArrayRead(self._yq, &yq);
+      PetscCall(VecRestoreArrayRead(self._yq, &yq));
   }
-  VecRestoreArray(y, &ys);
-  VecRestoreArrayRead(x, &xs);
-  return 0;
+  PetscCall(VecRestoreArray(y, &ys));
+  PetscCall(VecRestoreArrayRead(x, &xs));
+  PetscFunctionReturn(0);
 }
 } // namespace anxfsi::fluid

@@ -4,6 +4,7 @@
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
+#include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
 #include "anxfsi/motion/interface_distance.h"
@@ -86,13 +87,13 @@ MeshMotion::MeshMotion(const TaggedMesh& fluid,
 MeshMotion::~MeshMotion()
 {
   if (_ksp)
-    KSPDestroy(&_ksp);
+    ANXFSI_PETSC_WARN(KSPDestroy(&_ksp));
   for (Mat* m : {&_A, &_A0})
     if (*m)
-      MatDestroy(m);
+      ANXFSI_PETSC_WARN(MatDestroy(m));
   for (Vec* v : {&_u_petsc, &_g_petsc, &_b_petsc})
     if (*v)
-      VecDestroy(v);
+      ANXFSI_PETSC_WARN(VecDestroy(v));
 }
 
 void MeshMotion::make_spaces()
@@ -193,26 +194,26 @@ void MeshMotion::assemble_operators()
   // squeezes out at final assembly if they are never inserted. That cuts
   // the matrix and the AMG hierarchy (and its V-cycle cost) several-fold.
   _A0 = fem::petsc::create_matrix(*_a);
-  MatSetOption(_A0, MAT_IGNORE_ZERO_ENTRIES, PETSC_TRUE);
-  MatZeroEntries(_A0);
+  ANXFSI_PETSC_CHECK(MatSetOption(_A0, MAT_IGNORE_ZERO_ENTRIES, PETSC_TRUE));
+  ANXFSI_PETSC_CHECK(MatZeroEntries(_A0));
   fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A0, ADD_VALUES), *_a,
                        none);
-  MatAssemblyBegin(_A0, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_A0, MAT_FINAL_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A0, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A0, MAT_FINAL_ASSEMBLY));
 
   // Symmetric elimination keeps CG applicable; the lifting -A0 g moves the
   // eliminated columns to the right-hand side.
   _A = fem::petsc::create_matrix(*_a);
-  MatSetOption(_A, MAT_IGNORE_ZERO_ENTRIES, PETSC_TRUE);
-  MatZeroEntries(_A);
+  ANXFSI_PETSC_CHECK(MatSetOption(_A, MAT_IGNORE_ZERO_ENTRIES, PETSC_TRUE));
+  ANXFSI_PETSC_CHECK(MatZeroEntries(_A));
   fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A, ADD_VALUES), *_a,
                        bcs);
-  MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY));
   fem::set_diagonal<T>(la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_V, bcs);
-  MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
-  MatSetOption(_A, MAT_SPD, PETSC_TRUE);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatSetOption(_A, MAT_SPD, PETSC_TRUE));
 }
 
 void MeshMotion::make_solver()
@@ -223,20 +224,23 @@ void MeshMotion::make_solver()
                                        _V->dofmap()->index_map_bs());
   _b_petsc = la::petsc::create_vector_wrap(*_b);
 
-  KSPCreate(_mesh.mesh->comm(), &_ksp);
-  KSPSetOptionsPrefix(_ksp, _parameters.petsc_prefix.c_str());
+  ANXFSI_PETSC_CHECK(KSPCreate(_mesh.mesh->comm(), &_ksp));
+  ANXFSI_PETSC_CHECK(
+      KSPSetOptionsPrefix(_ksp, _parameters.petsc_prefix.c_str()));
   // Defaults first, so that options of the prefix override them.
-  KSPSetType(_ksp, KSPCG);
+  ANXFSI_PETSC_CHECK(KSPSetType(_ksp, KSPCG));
   PC pc;
-  KSPGetPC(_ksp, &pc);
-  PCSetType(pc, PCHYPRE);
-  PCHYPRESetType(pc, "boomeramg");
-  KSPSetTolerances(_ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000);
+  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
+  ANXFSI_PETSC_CHECK(PCSetType(pc, PCHYPRE));
+  ANXFSI_PETSC_CHECK(PCHYPRESetType(pc, "boomeramg"));
+  ANXFSI_PETSC_CHECK(
+      KSPSetTolerances(_ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
   // The previous step's displacement is a good start in time stepping.
-  KSPSetInitialGuessNonzero(_ksp, PETSC_TRUE);
-  KSPSetOperators(_ksp, _A, _A);
-  KSPSetFromOptions(_ksp);
-  KSPSetUp(_ksp);
+  ANXFSI_PETSC_CHECK(KSPSetInitialGuessNonzero(_ksp, PETSC_TRUE));
+  ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
+  ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(_ksp), _ksp);
+  ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
+  petsc::check_options_used(_mesh.mesh->comm(), _parameters.petsc_prefix);
 }
 
 std::int64_t MeshMotion::num_dofs() const
@@ -317,14 +321,14 @@ MotionSolveReport MeshMotion::solve()
   const double t0 = MPI_Wtime();
   const std::vector<std::shared_ptr<const fem::DirichletBC<T>>> bcs{_bc};
   // b = -A0 g (g is zero off the boundary), then b = g on boundary rows.
-  MatMult(_A0, _g_petsc, _b_petsc);
-  VecScale(_b_petsc, -1.0);
+  ANXFSI_PETSC_CHECK(MatMult(_A0, _g_petsc, _b_petsc));
+  ANXFSI_PETSC_CHECK(VecScale(_b_petsc, -1.0));
   fem::set_bc<T>(_b->mutable_array(), bcs);
-  KSPSolve(_ksp, _b_petsc, _u_petsc);
+  ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _u_petsc));
   KSPConvergedReason reason;
-  KSPGetConvergedReason(_ksp, &reason);
-  KSPGetIterationNumber(_ksp, &report.iterations);
-  KSPGetResidualNorm(_ksp, &report.residual_norm);
+  ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
+  ANXFSI_PETSC_CHECK(KSPGetIterationNumber(_ksp, &report.iterations));
+  ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &report.residual_norm));
   if (reason < 0)
     throw std::runtime_error("mesh motion: linear solve failed (KSP reason " +
                              std::to_string(static_cast<int>(reason)) +
@@ -477,7 +481,7 @@ void MeshMotion::read_checkpoint(const checkpoint::Reader& in,
   // Written behind PETSc's back: a get/restore of the array drops the
   // wrapping Vec's cached norms.
   PetscScalar* a = nullptr;
-  VecGetArray(_u_petsc, &a);
-  VecRestoreArray(_u_petsc, &a);
+  ANXFSI_PETSC_CHECK(VecGetArray(_u_petsc, &a));
+  ANXFSI_PETSC_CHECK(VecRestoreArray(_u_petsc, &a));
 }
 } // namespace anxfsi::motion

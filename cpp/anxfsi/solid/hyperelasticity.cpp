@@ -4,6 +4,7 @@
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
+#include "anxfsi/core/petsc_check.h"
 #include "solid.h"
 #include "solid_p2.h"
 #include <algorithm>
@@ -93,13 +94,13 @@ Hyperelasticity::Hyperelasticity(const TaggedMesh& mesh,
 Hyperelasticity::~Hyperelasticity()
 {
   if (_ksp)
-    KSPDestroy(&_ksp);
+    ANXFSI_PETSC_WARN(KSPDestroy(&_ksp));
   if (_A)
-    MatDestroy(&_A);
+    ANXFSI_PETSC_WARN(MatDestroy(&_A));
   if (_b_petsc)
-    VecDestroy(&_b_petsc);
+    ANXFSI_PETSC_WARN(VecDestroy(&_b_petsc));
   if (_dw_petsc)
-    VecDestroy(&_dw_petsc);
+    ANXFSI_PETSC_WARN(VecDestroy(&_dw_petsc));
 }
 
 void Hyperelasticity::make_spaces()
@@ -289,15 +290,16 @@ void Hyperelasticity::make_linear_solver()
   _dw_petsc = la::petsc::create_vector_wrap(*_dw);
   _A = fem::petsc::create_matrix(*_jacobian);
 
-  KSPCreate(_mesh.mesh->comm(), &_ksp);
-  KSPSetOptionsPrefix(_ksp, _parameters.petsc_prefix.c_str());
+  ANXFSI_PETSC_CHECK(KSPCreate(_mesh.mesh->comm(), &_ksp));
+  ANXFSI_PETSC_CHECK(
+      KSPSetOptionsPrefix(_ksp, _parameters.petsc_prefix.c_str()));
   // Defaults first, so that options of the prefix override them.
-  KSPSetType(_ksp, KSPPREONLY);
+  ANXFSI_PETSC_CHECK(KSPSetType(_ksp, KSPPREONLY));
   PC pc;
-  KSPGetPC(_ksp, &pc);
-  PCSetType(pc, PCLU);
-  PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
-  KSPSetFromOptions(_ksp);
+  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
+  ANXFSI_PETSC_CHECK(PCSetType(pc, PCLU));
+  ANXFSI_PETSC_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(_ksp), _ksp);
 }
 
 void Hyperelasticity::add_bc(std::shared_ptr<fem::FunctionSpace> subspace,
@@ -437,14 +439,14 @@ void Hyperelasticity::assemble_residual()
 
 void Hyperelasticity::assemble_jacobian()
 {
-  MatZeroEntries(_A);
+  ANXFSI_PETSC_CHECK(MatZeroEntries(_A));
   fem::assemble_matrix(la::petsc::Matrix::set_block_fn(_A, ADD_VALUES),
                        *_jacobian, _bcs);
-  MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FLUSH_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FLUSH_ASSEMBLY));
   fem::set_diagonal<T>(la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_W, _bcs);
-  MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY);
+  ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY));
+  ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
 }
 
 NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
@@ -502,7 +504,7 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
       assemble_jacobian();
       // The sparsity never changes: PETSc keeps the symbolic factorisation
       // and only refactorises numerically.
-      KSPSetOperators(_ksp, _A, _A);
+      ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
       _factorised_mass = mass;
       if (_parameters.reuse_jacobian)
       {
@@ -514,9 +516,17 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
       report.time_jacobian += seconds_since(start);
     }
     start = clock::now();
-    KSPSolve(_ksp, _b_petsc, _dw_petsc);
+    if (!_options_checked)
+    {
+      // Set up as KSPSolve would (MUMPS reads its options here), then
+      // check that every option of the prefix was read.
+      ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
+      petsc::check_options_used(comm, _parameters.petsc_prefix);
+      _options_checked = true;
+    }
+    ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _dw_petsc));
     KSPConvergedReason reason;
-    KSPGetConvergedReason(_ksp, &reason);
+    ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
     if (reason < 0)
       throw std::runtime_error(label + ": linear solve failed (KSP reason " +
                                std::to_string(reason) + ")");
@@ -810,8 +820,8 @@ void Hyperelasticity::read_checkpoint(const checkpoint::Reader& in,
     _inertia->value = {1.0};
     _load_factor->value = {1.0};
     assemble_jacobian();
-    KSPSetOperators(_ksp, _A, _A);
-    KSPSetUp(_ksp);
+    ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
+    ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
     _factorised_mass = b[0] / (_dt->value[0] * _dt->value[0]);
     return current_state();
   };

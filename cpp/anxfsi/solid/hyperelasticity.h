@@ -237,6 +237,7 @@ private:
   Vec _b_petsc = nullptr, _dw_petsc = nullptr;
   Mat _A = nullptr;
   KSP _ksp = nullptr;
+  bool _options_checked = false; // all options of the prefix were read
   // The factorised Jacobian's inertia coefficient b0 / dt^2 (NaN: none):
   // a change of BDF order or dt makes it stale at once.
   double _factorised_mass = std::numeric_limits<double>::quiet_NaN();
