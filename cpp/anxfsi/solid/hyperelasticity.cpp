@@ -37,6 +37,22 @@ std::string scientific(double value)
   return s.str();
 }
 
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// The error left after a Newton increment whose largest entry is
+/// `largest`: c/(1 - c) of it for an iteration contracting by c; the
+/// increment itself until c is known and small.
+double increment_error(double largest, double contraction)
+{
+  return contraction < 0.5 ? largest * contraction / (1 - contraction)
+                           : largest;
+}
+
 /// The generated forms of one displacement degree (forms/solid.py,
 /// forms/solid_p2.py).
 struct WallForms
@@ -449,17 +465,15 @@ void Hyperelasticity::assemble_jacobian()
   ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
 }
 
-NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
-                                              double reference_residual)
+bool Hyperelasticity::monitoring() const
 {
-  using clock = std::chrono::steady_clock;
-  auto seconds_since = [](clock::time_point start)
-  { return std::chrono::duration<double>(clock::now() - start).count(); };
-  MPI_Comm comm = _mesh.mesh->comm();
-  const bool print = _parameters.newton_monitor && mpi_rank(comm) == 0;
-  NewtonReport report;
+  return _parameters.newton_monitor && mpi_rank(_mesh.mesh->comm()) == 0;
+}
 
-  auto start = clock::now();
+double Hyperelasticity::initial_residual(const std::string& label,
+                                         NewtonReport& report)
+{
+  const auto start = Clock::now();
   update_nodal_load();
   impose_bc_values();
   const double det0 = min_det_F();
@@ -467,23 +481,121 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
     throw ElementInversion(label + ": inverted element (det F = " +
                            scientific(det0) + " <= 0) in the initial iterate");
   assemble_residual();
-  double r = la::norm(*_b);
+  const double r = la::norm(*_b);
   report.time_residual += seconds_since(start);
   report.residual0 = r;
-  if (print)
+  if (monitoring())
     std::cout << label << ": Newton 0 |R| = " << scientific(r) << "\n";
+  return r;
+}
+
+double Hyperelasticity::inertia_coefficient() const
+{
+  return _inertia->value[0] * _b0->value[0] / (_dt->value[0] * _dt->value[0]);
+}
+
+void Hyperelasticity::refactorise(double mass, NewtonReport& report)
+{
+  const auto start = Clock::now();
+  assemble_jacobian();
+  // The sparsity never changes: PETSc keeps the symbolic factorisation
+  // and only refactorises numerically.
+  ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
+  _factorised_mass = mass;
+  if (_parameters.reuse_jacobian)
+  {
+    _factorised = current_state();
+    if (_analysed.w.empty())
+      _analysed = _factorised;
+  }
+  ++report.factorisations;
+  report.time_jacobian += seconds_since(start);
+}
+
+void Hyperelasticity::solve_linear_system(const std::string& label,
+                                          NewtonReport& report)
+{
+  const auto start = Clock::now();
+  if (!_options_checked)
+  {
+    // Set up as KSPSolve would (MUMPS reads its options here), then
+    // check that every option of the prefix was read.
+    ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
+    petsc::check_options_used(_mesh.mesh->comm(), _parameters.petsc_prefix);
+    _options_checked = true;
+  }
+  ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _dw_petsc));
+  KSPConvergedReason reason;
+  ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
+  if (reason < 0)
+    throw std::runtime_error(label + ": linear solve failed (KSP reason " +
+                             std::to_string(reason) + ")");
+  _dw->scatter_fwd();
+  report.time_linear_solve += seconds_since(start);
+}
+
+Hyperelasticity::LineSearch Hyperelasticity::backtrack(const std::string& label,
+                                                       double r, bool fresh,
+                                                       std::vector<T>& w0,
+                                                       NewtonReport& report)
+{
+  // Halve the step until no cell inverts and |R| drops (Armijo constant
+  // 1e-4). If |R| never drops the last admissible trial is kept, since near
+  // round-off |R| stagnates. A step of a reused Jacobian is tried at full
+  // length only: if it does not decrease |R| it is undone.
+  std::span<T> w = _w->x()->mutable_array();
+  std::copy(w.begin(), w.end(), w0.begin());
+  std::span<const T> dw = _dw->array();
+  LineSearch trial{1, r, -1, false};
+  for (int k = 0;; ++k)
+  {
+    for (std::size_t i = 0; i < w.size(); ++i)
+      w[i] = w0[i] - trial.lambda * dw[i];
+    trial.min_det_F = min_det_F();
+    if (trial.min_det_F > 0)
+    {
+      assemble_residual();
+      trial.residual = la::norm(*_b);
+      if (trial.residual <= (1 - 1e-4 * trial.lambda) * r)
+        return trial;
+    }
+    if (!fresh)
+    {
+      std::copy(w0.begin(), w0.end(), w.begin());
+      _w->x()->scatter_fwd();
+      trial.undone = true;
+      return trial;
+    }
+    if (k == _parameters.newton_max_backtracks)
+    {
+      if (trial.min_det_F > 0)
+        return trial;
+      throw ElementInversion(
+          label + ": inverted element (det F = " + scientific(trial.min_det_F) +
+          " <= 0) at Newton iteration " + std::to_string(report.iterations) +
+          " that backtracking down to step " + scientific(trial.lambda) +
+          " could not avoid");
+    }
+    trial.lambda /= 2;
+    ++report.backtracks;
+  }
+}
+
+NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
+                                              double reference_residual)
+{
+  NewtonReport report;
+  double r = initial_residual(label, report);
   const double target =
       std::max(_parameters.newton_atol,
                _parameters.newton_rtol * std::max(r, reference_residual));
 
   // A factorised Jacobian of another inertia coefficient is stale.
-  const double mass =
-      _inertia->value[0] * _b0->value[0] / (_dt->value[0] * _dt->value[0]);
+  const double mass = inertia_coefficient();
   if (!(std::abs(mass - _factorised_mass) <= 1e-12 * std::abs(mass)))
     _factorised_mass = std::numeric_limits<double>::quiet_NaN();
 
-  std::span<T> w = _w->x()->mutable_array();
-  std::vector<T> w0(w.size());
+  std::vector<T> w0(_w->x()->array().size());
   bool converged = !(r > target);
   double previous_step = 0; // |dw| of the last accepted iteration
   while (!converged)
@@ -499,121 +611,47 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
     const bool fresh =
         !_parameters.reuse_jacobian || std::isnan(_factorised_mass);
     if (fresh)
-    {
-      start = clock::now();
-      assemble_jacobian();
-      // The sparsity never changes: PETSc keeps the symbolic factorisation
-      // and only refactorises numerically.
-      ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
-      _factorised_mass = mass;
-      if (_parameters.reuse_jacobian)
-      {
-        _factorised = current_state();
-        if (_analysed.w.empty())
-          _analysed = _factorised;
-      }
-      ++report.factorisations;
-      report.time_jacobian += seconds_since(start);
-    }
-    start = clock::now();
-    if (!_options_checked)
-    {
-      // Set up as KSPSolve would (MUMPS reads its options here), then
-      // check that every option of the prefix was read.
-      ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
-      petsc::check_options_used(comm, _parameters.petsc_prefix);
-      _options_checked = true;
-    }
-    ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _dw_petsc));
-    KSPConvergedReason reason;
-    ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
-    if (reason < 0)
-      throw std::runtime_error(label + ": linear solve failed (KSP reason " +
-                               std::to_string(reason) + ")");
-    _dw->scatter_fwd();
-    report.time_linear_solve += seconds_since(start);
+      refactorise(mass, report);
+    solve_linear_system(label, report);
 
-    // Backtracking: halve the step until no cell inverts and |R| drops
-    // (Armijo constant 1e-4). If |R| never drops the last admissible
-    // trial is kept, since near round-off |R| stagnates. A step of a
-    // reused Jacobian is tried at full length only: if it does not
-    // decrease |R| it is undone and the iteration is redone with a fresh
-    // Jacobian; if it decreases |R| by less than reuse_contraction the
-    // next iteration refreshes the Jacobian.
-    start = clock::now();
-    std::copy(w.begin(), w.end(), w0.begin());
-    std::span<const T> dw = _dw->array();
-    double lambda = 1;
-    double r_trial = r;
-    double det = -1;
-    bool undone = false;
-    for (int k = 0;; ++k)
+    const auto start = Clock::now();
+    const LineSearch trial = backtrack(label, r, fresh, w0, report);
+    if (trial.undone)
     {
-      for (std::size_t i = 0; i < w.size(); ++i)
-        w[i] = w0[i] - lambda * dw[i];
-      det = min_det_F();
-      if (det > 0)
-      {
-        assemble_residual();
-        r_trial = la::norm(*_b);
-        if (r_trial <= (1 - 1e-4 * lambda) * r)
-          break;
-      }
-      if (!fresh)
-      {
-        std::copy(w0.begin(), w0.end(), w.begin());
-        _w->x()->scatter_fwd();
-        undone = true;
-        break;
-      }
-      if (k == _parameters.newton_max_backtracks)
-      {
-        if (det > 0)
-          break;
-        throw ElementInversion(
-            label + ": inverted element (det F = " + scientific(det) +
-            " <= 0) at Newton iteration " + std::to_string(report.iterations) +
-            " that backtracking down to step " + scientific(lambda) +
-            " could not avoid");
-      }
-      lambda /= 2;
-      ++report.backtracks;
-    }
-    if (undone)
-    {
-      // The residual vector holds the trial's: restore the iterate's.
+      // The reused Jacobian's step did not decrease |R|: redo the
+      // iteration with a fresh Jacobian. The residual vector holds the
+      // trial's: restore the iterate's.
       assemble_residual();
       report.time_residual += seconds_since(start);
       _factorised_mass = std::numeric_limits<double>::quiet_NaN();
-      if (print)
+      if (monitoring())
         std::cout << label << ": Newton " << report.iterations
-                  << " reused Jacobian rejected (|R| " << scientific(r_trial)
-                  << ")\n";
+                  << " reused Jacobian rejected (|R| "
+                  << scientific(trial.residual) << ")\n";
       continue;
     }
-    // Far from the solution (backtracking, or a weak contraction) the
-    // Jacobian is refreshed at every iteration: full Newton.
-    if (lambda < 1 || (!fresh && r_trial > _parameters.reuse_contraction * r))
+    // Far from the solution (backtracking, or a contraction weaker than
+    // reuse_contraction) the Jacobian is refreshed at every iteration:
+    // full Newton.
+    if (trial.lambda < 1 ||
+        (!fresh && trial.residual > _parameters.reuse_contraction * r))
       _factorised_mass = std::numeric_limits<double>::quiet_NaN();
     report.time_residual += seconds_since(start);
-    const double step = lambda * la::norm(*_dw);
+    const double step = trial.lambda * la::norm(*_dw);
     const double size = la::norm(*_w->x());
-    const double largest = lambda * la::norm(*_dw, la::Norm::linf);
-    r = r_trial;
-    report.min_det_F = det;
-    if (print)
+    const double largest = trial.lambda * la::norm(*_dw, la::Norm::linf);
+    r = trial.residual;
+    report.min_det_F = trial.min_det_F;
+    if (monitoring())
       std::cout << label << ": Newton " << report.iterations
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
-                << " lambda = " << lambda << (fresh ? "" : " (reused J)")
+                << " lambda = " << trial.lambda << (fresh ? "" : " (reused J)")
                 << "\n";
-    // The error left after this increment: c/(1 - c) |dw| for an
-    // iteration contracting by c; |dw| itself until c is known and small.
-    const double contraction = previous_step > 0 ? step / previous_step : 1;
-    const double error_estimate =
-        contraction < 0.5 ? largest * contraction / (1 - contraction) : largest;
+    const double error =
+        increment_error(largest, previous_step > 0 ? step / previous_step : 1);
     previous_step = step;
     converged = !(r > target) || step <= _parameters.newton_stol * size ||
-                error_estimate <= _parameters.newton_increment_atol;
+                error <= _parameters.newton_increment_atol;
   }
   report.residual = r;
   report.min_det_F = min_det_F();

@@ -197,8 +197,25 @@ private:
   void add_bc(std::shared_ptr<dolfinx::fem::FunctionSpace> subspace,
               std::array<std::vector<std::int32_t>, 2> dofs,
               const VectorField* value);
+  // The Newton method and its phases.
   NewtonReport solve_nonlinear(const std::string& label,
                                double reference_residual = 0);
+  bool monitoring() const; ///< print the Newton iterations here
+  /// Impose the Dirichlet values, check det F, and assemble |R|.
+  double initial_residual(const std::string& label, NewtonReport& report);
+  double inertia_coefficient() const; ///< b0 / dt^2 of the Jacobian
+  void refactorise(double mass, NewtonReport& report);
+  void solve_linear_system(const std::string& label, NewtonReport& report);
+  struct LineSearch
+  {
+    double lambda;    ///< the step length taken
+    double residual;  ///< |R| there
+    double min_det_F; ///< smallest cell det F there
+    bool undone;      ///< the reused Jacobian's step was rejected
+  };
+  /// Step along the increment from the iterate (kept in w0).
+  LineSearch backtrack(const std::string& label, double r, bool fresh,
+                       std::vector<T>& w0, NewtonReport& report);
   void assemble_residual();
   void assemble_jacobian();
   void impose_bc_values();
