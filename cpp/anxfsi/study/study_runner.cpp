@@ -53,13 +53,6 @@ std::string last_line(const fs::path& log)
   return last;
 }
 
-struct Running
-{
-  std::size_t index;
-  pid_t pid;
-  Clock::time_point start;
-};
-
 /// Start a case's process with its output in <output>/run.log (appended to
 /// by a case that continues from a checkpoint).
 pid_t spawn(const std::vector<std::string>& command, const fs::path& log,
@@ -213,170 +206,257 @@ std::vector<std::string> run_command(const Study& study, const StudyCase& c,
   return line;
 }
 
-std::vector<CaseOutcome>
-run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
+namespace
 {
+/// While a study runs, SIGINT and SIGTERM set `interrupted` (the running
+/// cases are stopped, not the runner); the handlers before are restored
+/// after.
+class InterruptGuard
+{
+public:
+  InterruptGuard()
+  {
+    struct sigaction action = {};
+    action.sa_handler = on_interrupt;
+    sigaction(SIGINT, &action, &_old_int);
+    sigaction(SIGTERM, &action, &_old_term);
+    interrupted = 0;
+  }
+  ~InterruptGuard()
+  {
+    sigaction(SIGINT, &_old_int, nullptr);
+    sigaction(SIGTERM, &_old_term, nullptr);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+private:
+  struct sigaction _old_int = {}, _old_term = {};
+};
+
+/// The cases of a study as a pool of processes: those waiting, those
+/// running, and how each ended.
+class CasePool
+{
+public:
+  /// Queues every case that is not complete (and says so).
+  CasePool(const Study& study, const RunnerOptions& options, std::ostream& out);
+
+  /// Runs the queue, options.parallel at a time, to the end or until
+  /// interrupted; @return one outcome per case
+  std::vector<CaseOutcome> run();
+
+private:
   using Status = CaseOutcome::Status;
+  struct Running
+  {
+    std::size_t index;
+    pid_t pid;
+    Clock::time_point start;
+  };
+
+  void stop_if_interrupted();
+  void start_cases();
+  void collect_finished();
+  void finish(const Running& r, int status);
+  void report(Clock::time_point now);
+  /// The steps of a case, for the study's fraction done (at least 1).
+  static long weight(const StudyCase& c) { return std::max(c.steps(), 1L); }
+
+  const Study& _study;
+  const RunnerOptions& _options;
+  std::ostream& _out;
+  std::vector<CaseOutcome> _outcomes;
+  std::vector<std::size_t> _queue; // the cases to run, in order
+  long _total_steps = 0;
+  Clock::time_point _start, _last_report;
+  std::vector<Running> _running;
+  std::size_t _next = 0, _finished = 0, _failed = 0;
+  long _finished_steps = 0;
+  bool _stopping = false;
+};
+
+CasePool::CasePool(const Study& study, const RunnerOptions& options,
+                   std::ostream& out)
+    : _study(study), _options(options), _out(out), _outcomes(study.cases.size())
+{
   const std::size_t n = study.cases.size();
-  std::vector<CaseOutcome> outcomes(n);
-  std::vector<std::size_t> queue;
-  long total_steps = 0;
   for (std::size_t i = 0; i < n; ++i)
   {
     const StudyCase& c = study.cases[i];
     const CaseState state = case_state(c);
     if (state == CaseState::complete)
     {
-      outcomes[i].status = Status::skipped;
+      _outcomes[i].status = Status::skipped;
       out << "[skip] " << c.name << ": complete in " << c.output.string()
           << "\n";
       continue;
     }
     if (state != CaseState::pending)
       out << "[rerun] " << c.name << ": " << to_string(state) << "\n";
-    queue.push_back(i);
-    total_steps += std::max(c.steps(), 1L);
+    _queue.push_back(i);
+    _total_steps += weight(c);
   }
-  out << "study " << study.name << ": " << queue.size() << " of " << n
+  out << "study " << study.name << ": " << _queue.size() << " of " << n
       << " cases to run, " << options.parallel << " at a time\n"
       << std::flush;
+}
 
-  struct sigaction action = {}, old_int = {}, old_term = {};
-  action.sa_handler = on_interrupt;
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
-  interrupted = 0;
-
-  const Clock::time_point start = Clock::now();
-  Clock::time_point last_report = start;
-  std::vector<Running> running;
-  std::size_t next = 0, finished = 0, failed = 0;
-  long finished_steps = 0;
-  bool stopping = false;
-
-  auto report = [&](Clock::time_point now)
+std::vector<CaseOutcome> CasePool::run()
+{
+  _start = _last_report = Clock::now();
+  while (_next < _queue.size() || !_running.empty())
   {
-    double done = finished_steps;
-    for (const Running& r : running)
-    {
-      const StudyCase& c = study.cases[r.index];
-      const double t = simulated_time(c.output);
-      const double f = t > 0 && c.t_end > 0 ? std::min(t / c.t_end, 1.0) : 0;
-      const double elapsed = seconds_between(r.start, now);
-      done += f * std::max(c.steps(), 1L);
-      out << "  " << std::left << std::setw(24) << c.name << std::right;
-      if (t < 0)
-        out << " starting";
-      else
-        out << " t = " << std::fixed << std::setprecision(3) << t << " / "
-            << c.t_end << " s (" << std::setprecision(0) << 100 * f << " %)"
-            << std::defaultfloat << std::setprecision(6);
-      out << "  " << format_duration(elapsed);
-      if (f > 0)
-        out << ", ETA " << format_duration(elapsed * (1 - f) / f);
-      out << "\n";
-    }
-    const double fraction = total_steps > 0 ? done / total_steps : 1;
-    const double elapsed = seconds_between(start, now);
-    out << "study " << study.name << ": " << finished << "/" << queue.size()
-        << " finished (" << failed << " failed), " << running.size()
-        << " running, " << queue.size() - next << " waiting; " << std::fixed
-        << std::setprecision(0) << 100 * fraction << " % of the steps"
-        << std::defaultfloat << std::setprecision(6) << ", elapsed "
-        << format_duration(elapsed);
-    if (fraction > 0 && fraction < 1)
-      out << ", ETA " << format_duration(elapsed * (1 - fraction) / fraction);
-    out << "\n" << std::flush;
-  };
-
-  while (next < queue.size() || !running.empty())
-  {
-    if (interrupted && !stopping)
-    {
-      stopping = true;
-      out << "study " << study.name << ": interrupted, stopping "
-          << running.size() << " running case(s)\n";
-      for (const Running& r : running)
-        kill(r.pid, SIGTERM);
-    }
-    while (!stopping && running.size() < std::size_t(options.parallel) &&
-           next < queue.size())
-    {
-      const std::size_t i = queue[next++];
-      const StudyCase& c = study.cases[i];
-      fs::create_directories(c.output);
-      fs::remove(c.output / app::completion_marker);
-      const fs::path log = c.output / "run.log";
-      const bool resumes = continues_from_checkpoint(c);
-      std::string error;
-      const pid_t pid = spawn(options.command(c), log, resumes, error);
-      if (pid < 0)
-      {
-        outcomes[i] = {Status::failed, 127, 0, error};
-        ++finished, ++failed;
-        finished_steps += std::max(c.steps(), 1L);
-        out << "[FAIL] " << c.name << ": " << error << "\n";
-        continue;
-      }
-      running.push_back({i, pid, Clock::now()});
-      out << "[start] " << c.name << " (" << c.ranks << " rank"
-          << (c.ranks > 1 ? "s" : "") << ", " << c.steps() << " steps"
-          << (resumes ? ", from its latest checkpoint" : "") << "), log "
-          << log.string() << "\n"
-          << std::flush;
-    }
-    if (stopping && next < queue.size())
-      next = queue.size(); // the rest stay not_run
-
-    for (std::size_t k = 0; k < running.size();)
-    {
-      int status = 0;
-      if (waitpid(running[k].pid, &status, WNOHANG) != running[k].pid)
-      {
-        ++k;
-        continue;
-      }
-      const Running r = running[k];
-      running.erase(running.begin() + k);
-      const StudyCase& c = study.cases[r.index];
-      CaseOutcome& o = outcomes[r.index];
-      o.exit_code = exit_code(status);
-      o.seconds = seconds_between(r.start, Clock::now());
-      ++finished;
-      finished_steps += std::max(c.steps(), 1L);
-      if (o.exit_code == 0 && fs::exists(c.output / app::completion_marker))
-      {
-        o.status = Status::succeeded;
-        out << "[done] " << c.name << " in " << format_duration(o.seconds)
-            << "\n";
-      }
-      else
-      {
-        o.status = Status::failed;
-        o.message = o.exit_code == 0 ? "exited 0 without writing " +
-                                           std::string(app::completion_marker)
-                                     : last_line(c.output / "run.log");
-        ++failed;
-        out << "[FAIL] " << c.name << ": exit code " << o.exit_code << " after "
-            << format_duration(o.seconds) << ": " << o.message << " (log "
-            << (c.output / "run.log").string() << ")\n";
-      }
-      report(Clock::now());
-      last_report = Clock::now();
-    }
+    stop_if_interrupted();
+    start_cases();
+    collect_finished();
     const Clock::time_point now = Clock::now();
-    if (!running.empty() &&
-        seconds_between(last_report, now) >= options.progress_interval)
+    if (!_running.empty() &&
+        seconds_between(_last_report, now) >= _options.progress_interval)
     {
       report(now);
-      last_report = now;
+      _last_report = now;
     }
-    if (!running.empty())
+    if (!_running.empty())
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  return outcomes;
+  return _outcomes;
+}
+
+void CasePool::stop_if_interrupted()
+{
+  if (!interrupted || _stopping)
+    return;
+  _stopping = true;
+  _out << "study " << _study.name << ": interrupted, stopping "
+       << _running.size() << " running case(s)\n";
+  for (const Running& r : _running)
+    kill(r.pid, SIGTERM);
+}
+
+/// Fill the free slots from the queue (none once stopping: the rest stay
+/// not_run).
+void CasePool::start_cases()
+{
+  while (!_stopping && _running.size() < std::size_t(_options.parallel) &&
+         _next < _queue.size())
+  {
+    const std::size_t i = _queue[_next++];
+    const StudyCase& c = _study.cases[i];
+    fs::create_directories(c.output);
+    fs::remove(c.output / app::completion_marker);
+    const fs::path log = c.output / "run.log";
+    const bool resumes = continues_from_checkpoint(c);
+    std::string error;
+    const pid_t pid = spawn(_options.command(c), log, resumes, error);
+    if (pid < 0)
+    {
+      _outcomes[i] = {Status::failed, 127, 0, error};
+      ++_finished, ++_failed;
+      _finished_steps += weight(c);
+      _out << "[FAIL] " << c.name << ": " << error << "\n";
+      continue;
+    }
+    _running.push_back({i, pid, Clock::now()});
+    _out << "[start] " << c.name << " (" << c.ranks << " rank"
+         << (c.ranks > 1 ? "s" : "") << ", " << c.steps() << " steps"
+         << (resumes ? ", from its latest checkpoint" : "") << "), log "
+         << log.string() << "\n"
+         << std::flush;
+  }
+  if (_stopping && _next < _queue.size())
+    _next = _queue.size();
+}
+
+void CasePool::collect_finished()
+{
+  for (std::size_t k = 0; k < _running.size();)
+  {
+    int status = 0;
+    if (waitpid(_running[k].pid, &status, WNOHANG) != _running[k].pid)
+    {
+      ++k;
+      continue;
+    }
+    const Running r = _running[k];
+    _running.erase(_running.begin() + k);
+    finish(r, status);
+    report(Clock::now());
+    _last_report = Clock::now();
+  }
+}
+
+/// A case's process ended with `status`: it succeeded if it exited 0 and
+/// wrote its completion marker.
+void CasePool::finish(const Running& r, int status)
+{
+  const StudyCase& c = _study.cases[r.index];
+  CaseOutcome& o = _outcomes[r.index];
+  o.exit_code = exit_code(status);
+  o.seconds = seconds_between(r.start, Clock::now());
+  ++_finished;
+  _finished_steps += weight(c);
+  if (o.exit_code == 0 && fs::exists(c.output / app::completion_marker))
+  {
+    o.status = Status::succeeded;
+    _out << "[done] " << c.name << " in " << format_duration(o.seconds) << "\n";
+    return;
+  }
+  o.status = Status::failed;
+  o.message = o.exit_code == 0 ? "exited 0 without writing " +
+                                     std::string(app::completion_marker)
+                               : last_line(c.output / "run.log");
+  ++_failed;
+  _out << "[FAIL] " << c.name << ": exit code " << o.exit_code << " after "
+       << format_duration(o.seconds) << ": " << o.message << " (log "
+       << (c.output / "run.log").string() << ")\n";
+}
+
+/// One line per running case (its simulated time and ETA), then the
+/// study's: cases finished, running and waiting, the fraction of the steps
+/// done and the ETA.
+void CasePool::report(Clock::time_point now)
+{
+  double done = _finished_steps;
+  for (const Running& r : _running)
+  {
+    const StudyCase& c = _study.cases[r.index];
+    const double t = simulated_time(c.output);
+    const double f = t > 0 && c.t_end > 0 ? std::min(t / c.t_end, 1.0) : 0;
+    const double elapsed = seconds_between(r.start, now);
+    done += f * weight(c);
+    _out << "  " << std::left << std::setw(24) << c.name << std::right;
+    if (t < 0)
+      _out << " starting";
+    else
+      _out << " t = " << std::fixed << std::setprecision(3) << t << " / "
+           << c.t_end << " s (" << std::setprecision(0) << 100 * f << " %)"
+           << std::defaultfloat << std::setprecision(6);
+    _out << "  " << format_duration(elapsed);
+    if (f > 0)
+      _out << ", ETA " << format_duration(elapsed * (1 - f) / f);
+    _out << "\n";
+  }
+  const double fraction = _total_steps > 0 ? done / _total_steps : 1;
+  const double elapsed = seconds_between(_start, now);
+  _out << "study " << _study.name << ": " << _finished << "/" << _queue.size()
+       << " finished (" << _failed << " failed), " << _running.size()
+       << " running, " << _queue.size() - _next << " waiting; " << std::fixed
+       << std::setprecision(0) << 100 * fraction << " % of the steps"
+       << std::defaultfloat << std::setprecision(6) << ", elapsed "
+       << format_duration(elapsed);
+  if (fraction > 0 && fraction < 1)
+    _out << ", ETA " << format_duration(elapsed * (1 - fraction) / fraction);
+  _out << "\n" << std::flush;
+}
+} // namespace
+
+std::vector<CaseOutcome>
+run_study(const Study& study, const RunnerOptions& options, std::ostream& out)
+{
+  CasePool pool(study, options, out);
+  const InterruptGuard guard;
+  return pool.run();
 }
 
 void print_summary(std::ostream& out, const Study& study,
