@@ -493,27 +493,36 @@ std::int64_t round_sharp_edges(LumenSurface& surface, double feature_angle_deg,
   return sharp_nodes.size();
 }
 
-TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
-                     const std::vector<CutPlane>& planes,
-                     const CellTagger& tag_cell)
+namespace
 {
-  if (!(layers.core_size > 0))
-    throw std::runtime_error("layered_mesh: core size must be positive");
+/// The extruded layers (their gmsh entities; the volumes are those of
+/// dimension 3) and the closed boundary of the core they leave.
+struct Layers
+{
+  gmsh::vectorpair solid, fluid;
+  std::vector<int> core_surfaces; ///< the core's lumen side and sections
+};
+
+/// Extrude the wall outwards (solid) and the boundary layer inwards (fluid)
+/// from the lumen surface, close the sections of the core with plane
+/// surfaces, and mesh the layers and the core's boundary in the gmsh model
+/// "anxfsi_layered".
+Layers mesh_layers(const LumenSurface& wall, const LayerSpec& layers)
+{
   gmsh::model::add("anxfsi_layered");
   // The wall as a discrete surface; classifySurfaces exports it to the
   // built-in kernel, which is where extrudeBoundaryLayer works.
-  const bool patched = !wall.patch.empty();
   add_discrete_surface(wall);
   gmsh::model::mesh::classifySurfaces(M_PI, true, false, M_PI, true);
   gmsh::option::setNumber("Geometry.ExtrudeReturnLateralEntities", 0);
   gmsh::vectorpair source;
   gmsh::model::getEntities(source, 2);
 
-  gmsh::vectorpair solid_out, fluid_out;
+  Layers out;
   if (!layers.wall_heights.empty())
   {
     std::vector<int> ones(layers.wall_heights.size(), 1);
-    gmsh::model::geo::extrudeBoundaryLayer(source, solid_out, ones,
+    gmsh::model::geo::extrudeBoundaryLayer(source, out.solid, ones,
                                            layers.wall_heights, false, false);
   }
   gmsh::vectorpair core_boundary = source;
@@ -523,10 +532,10 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     std::vector<double> inwards;
     for (double h : layers.boundary_layer_heights)
       inwards.push_back(-h);
-    gmsh::model::geo::extrudeBoundaryLayer(source, fluid_out, ones, inwards,
+    gmsh::model::geo::extrudeBoundaryLayer(source, out.fluid, ones, inwards,
                                            false, !layers.wall_heights.empty());
     core_boundary.clear();
-    for (auto dt : fluid_out)
+    for (auto dt : out.fluid)
       if (dt.first == 2)
         core_boundary.push_back(dt);
   }
@@ -539,11 +548,10 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     rim_curves.push_back(c);
   std::vector<int> loops;
   gmsh::model::geo::addCurveLoops(rim_curves, loops);
-  std::vector<int> core_surfaces;
   for (auto [d, s] : core_boundary)
-    core_surfaces.push_back(s);
+    out.core_surfaces.push_back(s);
   for (int loop : loops)
-    core_surfaces.push_back(gmsh::model::geo::addPlaneSurface({loop}));
+    out.core_surfaces.push_back(gmsh::model::geo::addPlaneSurface({loop}));
   gmsh::model::geo::synchronize();
 
   // gmsh meshes the layers (extrusion) and the core's boundary; the core
@@ -552,32 +560,62 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   gmsh::option::setNumber("Mesh.MeshSizeMax", layers.core_size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
   gmsh::model::mesh::generate(3);
+  return out;
+}
 
-  // Nodes and cells; solid cells first.
+/// The nodes of the current gmsh model: coordinates by node tag.
+struct GmshNodes
+{
+  std::vector<double> coords;
+  std::vector<std::int64_t> position; ///< of a tag in coords / 3
+  std::size_t max_tag = 0;
+
+  double x(std::size_t tag, int k) const
+  {
+    return coords[3 * position[tag] + k];
+  }
+};
+
+GmshNodes read_gmsh_nodes()
+{
+  GmshNodes nodes;
   std::vector<std::size_t> node_tags;
-  std::vector<double> coords, parametric;
-  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false,
-                              false);
-  const std::size_t max_tag =
-      *std::max_element(node_tags.begin(), node_tags.end());
-  std::vector<std::int64_t> position(max_tag + 1, -1);
+  std::vector<double> parametric;
+  gmsh::model::mesh::getNodes(node_tags, nodes.coords, parametric, -1, -1,
+                              false, false);
+  nodes.max_tag = *std::max_element(node_tags.begin(), node_tags.end());
+  nodes.position.assign(nodes.max_tag + 1, -1);
   for (std::size_t i = 0; i < node_tags.size(); ++i)
-    position[node_tags[i]] = i;
+    nodes.position[node_tags[i]] = i;
+  return nodes;
+}
 
+/// The mesh being assembled from gmsh's and TetGen's cells: nodes numbered
+/// in order of first use, and whether each cell is a wall (solid) cell.
+struct MeshAssembly
+{
+  const GmshNodes& gmsh_nodes;
   TetMesh mesh;
-  std::vector<std::int64_t> index(max_tag + 1, -1);
-  auto mesh_node = [&](std::size_t tag)
+  std::vector<std::int64_t> index; ///< of each gmsh node in mesh (-1: none)
+  std::vector<char> solid;
+
+  explicit MeshAssembly(const GmshNodes& nodes)
+      : gmsh_nodes(nodes), index(nodes.max_tag + 1, -1)
+  {
+  }
+
+  std::int64_t node(std::size_t tag)
   {
     if (index[tag] < 0)
     {
       index[tag] = mesh.num_nodes();
       for (int k = 0; k < 3; ++k)
-        mesh.x.push_back(coords[3 * position[tag] + k]);
+        mesh.x.push_back(gmsh_nodes.x(tag, k));
     }
     return index[tag];
-  };
-  std::vector<char> solid;
-  auto add_volume = [&](int volume, bool is_solid)
+  }
+
+  void add_volume(int volume, bool is_solid)
   {
     std::vector<int> types;
     std::vector<std::vector<std::size_t>> element_tags, element_nodes;
@@ -592,85 +630,121 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
                                  std::to_string(volume));
       }
       for (std::size_t t : element_nodes[i])
-        mesh.cells.push_back(mesh_node(t));
+        mesh.cells.push_back(node(t));
       solid.insert(solid.end(), element_nodes[i].size() / 4, is_solid);
     }
-  };
-  for (auto [d, v] : solid_out)
-    if (d == 3)
-      add_volume(v, true);
-  for (auto [d, v] : fluid_out)
-    if (d == 3)
-      add_volume(v, false);
-  // Patches of the wall cells, from the unprojected nodes. gmsh renumbers
-  // the lumen nodes but keeps their coordinates bit for bit.
-  std::vector<std::int32_t> cell_patch;
-  if (patched && !layers.wall_heights.empty())
-  {
-    std::map<Point, std::int64_t> lumen_index;
-    for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
-      lumen_index[node(wall.x, i)] = i;
-    std::vector<std::int64_t> lumen_node(wall.x.size() / 3, -1);
-    for (std::int64_t m = 0; m < mesh.num_nodes(); ++m)
-      if (auto it = lumen_index.find(node(mesh.x, m)); it != lumen_index.end())
-        lumen_node[it->second] = m;
-    if (std::find(lumen_node.begin(), lumen_node.end(), -1) != lumen_node.end())
-      throw std::runtime_error("layered_mesh: gmsh moved lumen nodes");
-    cell_patch =
-        wall_cell_patches(wall, layers.wall_heights, mesh, solid, lumen_node);
   }
 
-  // The core: its boundary triangles, with the nodes numbered in order of
-  // first use, and TetGen's fill.
-  std::vector<std::size_t> core_tags;
-  std::vector<std::int64_t> core_triangles;
+  /// The cells of the extruded layers; solid cells first.
+  void add_layers(const Layers& layers)
   {
-    std::vector<std::int64_t> local(max_tag + 1, -1);
-    for (int s : core_surfaces)
+    for (auto [d, v] : layers.solid)
+      if (d == 3)
+        add_volume(v, true);
+    for (auto [d, v] : layers.fluid)
+      if (d == 3)
+        add_volume(v, false);
+  }
+};
+
+/// The patch of each wall cell (-1 for fluid cells; empty if the wall has
+/// no patches or no layers), from the unprojected nodes. gmsh renumbers the
+/// lumen nodes but keeps their coordinates bit for bit.
+std::vector<std::int32_t> patches_of_cells(const LumenSurface& wall,
+                                           const LayerSpec& layers,
+                                           const MeshAssembly& m)
+{
+  if (wall.patch.empty() || layers.wall_heights.empty())
+    return {};
+  std::map<Point, std::int64_t> lumen_index;
+  for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
+    lumen_index[node(wall.x, i)] = i;
+  std::vector<std::int64_t> lumen_node(wall.x.size() / 3, -1);
+  for (std::int64_t v = 0; v < m.mesh.num_nodes(); ++v)
+    if (auto it = lumen_index.find(node(m.mesh.x, v)); it != lumen_index.end())
+      lumen_node[it->second] = v;
+  if (std::find(lumen_node.begin(), lumen_node.end(), -1) != lumen_node.end())
+    throw std::runtime_error("layered_mesh: gmsh moved lumen nodes");
+  return wall_cell_patches(wall, layers.wall_heights, m.mesh, m.solid,
+                           lumen_node);
+}
+
+/// The core's boundary triangles, with their nodes (gmsh tags) numbered in
+/// order of first use.
+struct CoreBoundary
+{
+  std::vector<std::size_t> tags;
+  std::vector<std::int64_t> triangles;
+};
+
+CoreBoundary read_core_boundary(const std::vector<int>& core_surfaces,
+                                std::size_t max_tag)
+{
+  CoreBoundary core;
+  std::vector<std::int64_t> local(max_tag + 1, -1);
+  for (int s : core_surfaces)
+  {
+    std::vector<std::size_t> element_tags, element_nodes;
+    gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, s);
+    for (std::size_t t : element_nodes)
     {
-      std::vector<std::size_t> element_tags, element_nodes;
-      gmsh::model::mesh::getElementsByType(2, element_tags, element_nodes, s);
-      for (std::size_t t : element_nodes)
+      if (local[t] < 0)
       {
-        if (local[t] < 0)
-        {
-          local[t] = core_tags.size();
-          core_tags.push_back(t);
-        }
-        core_triangles.push_back(local[t]);
+        local[t] = core.tags.size();
+        core.tags.push_back(t);
       }
+      core.triangles.push_back(local[t]);
     }
   }
-  gmsh::model::remove();
+  return core;
+}
+
+/// TetGen's fill of the core (fluid cells), its boundary nodes shared with
+/// the layers.
+void fill_core(const CoreBoundary& core, double core_size, MeshAssembly& m)
+{
   std::vector<double> core_x;
-  for (std::size_t t : core_tags)
+  for (std::size_t t : core.tags)
     for (int k = 0; k < 3; ++k)
-      core_x.push_back(coords[3 * position[t] + k]);
-  const CoreFill fill =
-      fill_closed_surface(core_x, core_triangles, layers.core_size);
-  for (std::size_t t : core_tags)
-    mesh_node(t);
+      core_x.push_back(m.gmsh_nodes.x(t, k));
+  const CoreFill fill = fill_closed_surface(core_x, core.triangles, core_size);
+  for (std::size_t t : core.tags)
+    m.node(t);
+  TetMesh& mesh = m.mesh;
   const std::int64_t first_interior = mesh.num_nodes();
   mesh.x.insert(mesh.x.end(), fill.interior_x.begin(), fill.interior_x.end());
-  const auto num_core_nodes = static_cast<std::int64_t>(core_tags.size());
+  const auto num_core_nodes = static_cast<std::int64_t>(core.tags.size());
   for (std::int64_t v : fill.cells)
     mesh.cells.push_back(v < num_core_nodes
-                             ? mesh_node(core_tags[v])
+                             ? m.node(core.tags[v])
                              : first_interior + v - num_core_nodes);
-  solid.insert(solid.end(), fill.cells.size() / 4, false);
+  m.solid.insert(m.solid.end(), fill.cells.size() / 4, false);
+}
 
+std::vector<double> signed_volumes(const TetMesh& mesh)
+{
+  std::vector<double> volume(mesh.num_cells());
+  for (std::int64_t c = 0; c < mesh.num_cells(); ++c)
+    volume[c] = signed_volume(mesh.x, &mesh.cells[4 * c]);
+  return volume;
+}
+
+/// Boundary faces (one cell) and fluid-solid faces (two cells of both
+/// kinds).
+struct MeshFaces
+{
+  std::vector<Face> boundary, interface;
+};
+
+/// From all cell faces sorted by their nodes.
+MeshFaces find_faces(const TetMesh& mesh, const std::vector<char>& solid)
+{
   const std::int64_t num_cells = mesh.num_cells();
   if (mesh.num_nodes() >= std::numeric_limits<std::int32_t>::max() ||
       4 * num_cells >= std::numeric_limits<std::int32_t>::max())
   {
     throw std::runtime_error("layered_mesh: mesh too large for 32-bit faces");
   }
-  std::vector<double> volume_before(num_cells);
-  for (std::int64_t c = 0; c < num_cells; ++c)
-    volume_before[c] = signed_volume(mesh.x, &mesh.cells[4 * c]);
-
-  // Boundary faces (one cell) and fluid-solid faces (two cells of both
-  // kinds), from all cell faces sorted by their nodes.
   std::vector<Face> faces;
   faces.reserve(4 * num_cells);
   for (std::int64_t c = 0; c < num_cells; ++c)
@@ -688,30 +762,38 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   }
   std::sort(faces.begin(), faces.end(),
             [](const Face& a, const Face& b) { return a.nodes < b.nodes; });
-  std::vector<Face> boundary, interface;
+  MeshFaces out;
   for (std::size_t i = 0; i < faces.size();)
   {
     std::size_t j = i + 1;
     while (j < faces.size() && faces[j].nodes == faces[i].nodes)
       ++j;
     if (j - i == 1)
-      boundary.push_back(faces[i]);
+      out.boundary.push_back(faces[i]);
     else if (j - i == 2)
     {
       if (solid[faces[i].cell] != solid[faces[i + 1].cell])
-        interface.push_back(faces[i]);
+        out.interface.push_back(faces[i]);
     }
     else
       throw std::runtime_error("layered_mesh: a face bounds more than two"
                                " cells (non-conforming mesh)");
     i = j;
   }
-  faces = {};
+  return out;
+}
 
+/// Project the nodes of the boundary faces on a section plane onto it
+/// exactly. @return the plane of each boundary face (-1: none)
+std::vector<int> flatten_sections(TetMesh& mesh,
+                                  const std::vector<Face>& boundary,
+                                  const std::vector<CutPlane>& planes,
+                                  double core_size)
+{
   // Faces on a section plane: all nodes close to it, normal along it, inside
   // its radius. The rims deviate from the plane by far less than the
   // distance of the first interior node row (about the core size).
-  const double plane_tolerance = 0.25 * layers.core_size;
+  const double plane_tolerance = 0.25 * core_size;
   std::vector<int> face_plane(boundary.size(), -1);
   std::vector<int> node_plane(mesh.num_nodes(), -1);
   for (std::size_t f = 0; f < boundary.size(); ++f)
@@ -750,7 +832,15 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     for (int k = 0; k < 3; ++k)
       mesh.x[3 * v + k] -= d * plane.normal[k];
   }
-  for (std::int64_t c = 0; c < num_cells; ++c)
+  return face_plane;
+}
+
+/// Positive orientation for every cell (gmsh's extruded cells may differ),
+/// after checking that flattening the sections inverted none of the cells
+/// of signed volume `volume_before`.
+void orient_cells(TetMesh& mesh, const std::vector<double>& volume_before)
+{
+  for (std::int64_t c = 0; c < mesh.num_cells(); ++c)
   {
     const double after = signed_volume(mesh.x, &mesh.cells[4 * c]);
     if (after * volume_before[c] <= 0)
@@ -759,13 +849,17 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
                                " onto their planes inverts cell " +
                                std::to_string(c));
     }
-    // Positive orientation for every cell (gmsh's extruded cells may differ).
     if (after < 0)
       std::swap(mesh.cells[4 * c + 2], mesh.cells[4 * c + 3]);
   }
+}
 
-  mesh.cell_tags.resize(num_cells);
-  for (std::int64_t c = 0; c < num_cells; ++c)
+void tag_cells(TetMesh& mesh, const std::vector<char>& solid,
+               const std::vector<std::int32_t>& cell_patch,
+               const CellTagger& tag_cell)
+{
+  mesh.cell_tags.resize(mesh.num_cells());
+  for (std::int64_t c = 0; c < mesh.num_cells(); ++c)
   {
     Point centroid{0, 0, 0};
     for (int j = 0; j < 4; ++j)
@@ -774,24 +868,62 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
     mesh.cell_tags[c] =
         tag_cell(centroid, solid[c], cell_patch.empty() ? -1 : cell_patch[c]);
   }
+}
+
+/// The fluid-solid faces fsi; boundary faces by their section plane, else
+/// exterior (solid) or fsi (fluid without a wall).
+void tag_facets(TetMesh& mesh, const MeshFaces& faces,
+                const std::vector<int>& face_plane,
+                const std::vector<char>& solid,
+                const std::vector<CutPlane>& planes)
+{
   auto add_facet = [&](const Face& f, std::int32_t tag)
   {
     mesh.facets.insert(mesh.facets.end(), f.nodes.begin(), f.nodes.end());
     mesh.facet_tags.push_back(tag);
   };
-  for (const Face& f : interface)
+  for (const Face& f : faces.interface)
     add_facet(f, tags::fsi);
-  for (std::size_t f = 0; f < boundary.size(); ++f)
+  for (std::size_t f = 0; f < faces.boundary.size(); ++f)
   {
-    const bool s = solid[boundary[f].cell];
+    const bool s = solid[faces.boundary[f].cell];
     if (face_plane[f] >= 0)
     {
       const auto& plane = planes[face_plane[f]];
-      add_facet(boundary[f], s ? plane.solid_tag : plane.fluid_tag);
+      add_facet(faces.boundary[f], s ? plane.solid_tag : plane.fluid_tag);
     }
     else
-      add_facet(boundary[f], s ? tags::exterior : tags::fsi);
+      add_facet(faces.boundary[f], s ? tags::exterior : tags::fsi);
   }
-  return mesh;
+}
+} // namespace
+
+TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
+                     const std::vector<CutPlane>& planes,
+                     const CellTagger& tag_cell)
+{
+  if (!(layers.core_size > 0))
+    throw std::runtime_error("layered_mesh: core size must be positive");
+  const Layers extruded = mesh_layers(wall, layers);
+  const GmshNodes nodes = read_gmsh_nodes();
+  MeshAssembly assembly(nodes);
+  assembly.add_layers(extruded);
+  const std::vector<std::int32_t> cell_patch =
+      patches_of_cells(wall, layers, assembly);
+  const CoreBoundary core =
+      read_core_boundary(extruded.core_surfaces, nodes.max_tag);
+  gmsh::model::remove();
+  fill_core(core, layers.core_size, assembly);
+
+  TetMesh& mesh = assembly.mesh;
+  const std::vector<char>& solid = assembly.solid;
+  const MeshFaces faces = find_faces(mesh, solid);
+  const std::vector<double> volume_before = signed_volumes(mesh);
+  const std::vector<int> face_plane =
+      flatten_sections(mesh, faces.boundary, planes, layers.core_size);
+  orient_cells(mesh, volume_before);
+  tag_cells(mesh, solid, cell_patch, tag_cell);
+  tag_facets(mesh, faces, face_plane, solid, planes);
+  return std::move(mesh);
 }
 } // namespace anxfsi::meshing
