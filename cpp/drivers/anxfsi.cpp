@@ -168,6 +168,225 @@ bool all_ranks_failed()
   }
   return done;
 }
+
+/// What the command line asks for: the subcommand and its options.
+struct Arguments
+{
+  bool dolfinx_log = false;
+  // mesh (case_file, family, level, dome, from, output, sets) and info
+  // (target, sets)
+  std::string case_file, family = "aneurysm", level, dome, from, output;
+  std::vector<std::string> sets;
+  std::string target;
+  app::RunOptions run_options;
+  bool timings = false;
+  study::StudyOptions study_options;
+  CLI::App *mesh = nullptr, *info = nullptr, *run = nullptr, *study = nullptr;
+};
+
+void add_mesh_command(CLI::App& cli, Arguments& a)
+{
+  a.mesh = cli.add_subcommand(
+      "mesh", "generate a benchmark-family mesh (or convert a gmsh .msh) to "
+              "XDMF with cell and facet tags");
+  a.mesh->add_option("case", a.case_file,
+                     "take the [mesh] section of this case file");
+  a.mesh->add_option("--family", a.family, "aneurysm or tube")
+      ->capture_default_str();
+  a.mesh->add_option(
+      "--level", a.level,
+      "aneurysm: coarse, medium, fine, paper; tube: tiny, C, M, F");
+  a.mesh->add_option("--dome", a.dome,
+                     "ellipsoid, tilted, bleb or a closed STL");
+  a.mesh->add_option("--from", a.from,
+                     "convert this gmsh .msh (physical names = "
+                     "tag names) instead of generating");
+  a.mesh->add_option("--set", a.sets,
+                     "mesh.key=value override, e.g. "
+                     "mesh.geometry.neck_fillet=0.4");
+  a.mesh->add_option("-o,--output", a.output,
+                     "output stem (default: the mesh cache)");
+}
+
+void add_info_command(CLI::App& cli, Arguments& a)
+{
+  a.info = cli.add_subcommand(
+      "info", "cells, vertices, DOFs per space, tags with their measures and "
+              "element quality of a domain");
+  a.info
+      ->add_option("target", a.target,
+                   "a domain (.xdmf), a gmsh .msh or a case file (.toml)")
+      ->required();
+  a.info->add_option("--set", a.sets,
+                     "section.key=value override (case files)");
+}
+
+void add_run_command(CLI::App& cli, Arguments& a)
+{
+  app::RunOptions& o = a.run_options;
+  a.run = cli.add_subcommand("run", "run a case file");
+  a.run->add_option("case", o.case_file, "the case file (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  a.run->add_option("-o,--output", o.output,
+                    "output folder (default: output.directory of the case)");
+  a.run->add_option("--set", o.overrides,
+                    "section.key=value override (repeatable), e.g. "
+                    "--set time.t_end=0.1");
+  a.run->add_option("--restart", o.restart,
+                    "continue from a checkpoint: 'latest' (the newest in "
+                    "<output>/checkpoints) or a checkpoint file");
+  a.run->add_flag("-d,--dry-run", o.dry_run,
+                  "validate the case, print the effective configuration and "
+                  "the physics blocks, run nothing");
+  a.run->add_flag(
+      "-v,--verbose", o.verbose,
+      "besides one line per step, its phase times and solver counts "
+      "and a line per coupling sub-iteration and Newton iteration");
+  a.run->add_flag("--timings", a.timings,
+                  "print the wall time of every phase (assembly, solves, "
+                  "coupling, output; max over ranks) at the end");
+}
+
+void add_study_command(CLI::App& cli, Arguments& a)
+{
+  study::StudyOptions& o = a.study_options;
+  a.study = cli.add_subcommand(
+      "study", "run a study file (a list or grid of cases) N at a time, "
+               "skipping complete cases, or write Slurm job scripts");
+  a.study->add_option("study", o.file, "the study file (.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  a.study->add_option("-o,--output", o.output,
+                      "output folder of the study (default: [study] "
+                      "output); each case runs into <output>/<case>");
+  a.study->add_option("-j,--parallel", o.parallel,
+                      "cases at a time (default: [study] parallel)");
+  a.study->add_option("--ranks", o.ranks,
+                      "MPI ranks of every case (default: the study's)");
+  a.study->add_option("--set", o.overrides,
+                      "section.key=value override for every case");
+  a.study->add_option("--only", o.only, "run only this case (repeatable)");
+  a.study->add_flag("-d,--dry-run", o.dry_run,
+                    "list the cases, their state and their commands");
+  a.study->add_option("--emit", o.emit, "write job scripts instead of running")
+      ->check(CLI::IsMember({"slurm"}));
+  a.study
+      ->add_option("--progress-interval", o.progress_interval,
+                   "seconds between progress reports")
+      ->capture_default_str();
+}
+
+/// PETSc after CLI11, so --help needs no MPI; PETSc options come from the
+/// case file, not the command line. False if PETSc would not start.
+bool start_petsc(char*** argv, bool dolfinx_log)
+{
+  int petsc_argc = 1;
+  if (PetscInitialize(&petsc_argc, argv, nullptr, nullptr) != 0)
+  {
+    std::cerr << "anxfsi: error: PETSc failed to initialise\n";
+    return false;
+  }
+  // PETSc errors become exceptions naming the call and PETSc's message
+  // (exit code 1, or 2 for options of the case it rejects), not a printed
+  // traceback after which the run carries on.
+  petsc::use_exceptions_for_errors();
+  loguru::g_stderr_verbosity =
+      dolfinx_log ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
+  if (!dolfinx_log)
+    H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
+  return true;
+}
+
+/// The mesh, info or run subcommand (the study runs without MPI).
+int run_subcommand(const Arguments& a)
+{
+  if (*a.mesh)
+    return mesh_command(a.case_file, a.family, a.level, a.dome, a.from, a.sets,
+                        a.output);
+  if (*a.info)
+    return info_command(a.target, a.sets);
+  if (*a.run)
+  {
+    const int code = app::run_case(MPI_COMM_WORLD, a.run_options);
+    if (a.timings)
+      dolfinx::list_timings(MPI_COMM_WORLD, {dolfinx::TimingType::wall});
+    return code;
+  }
+  return 0;
+}
+
+/// The exit code of the exception being handled (docs/exit-codes.md), its
+/// message into `error`.
+int failure_code(std::string& error)
+{
+  try
+  {
+    throw;
+  }
+  catch (const InputError& e) // includes config and checkpoint errors
+  {
+    error = e.what();
+    return 2;
+  }
+  catch (const app::NotAvailable& e)
+  {
+    error = e.what();
+    return 3;
+  }
+  catch (const coupling::CouplingNotConverged& e)
+  {
+    error = e.what();
+    return 4;
+  }
+  catch (const coupling::CouplingResidualNotFinite& e)
+  {
+    error = e.what();
+    return 5;
+  }
+  catch (const NotFinite& e)
+  {
+    error = e.what();
+    return 6;
+  }
+  catch (const ElementInversion& e)
+  {
+    error = e.what();
+    return 7;
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "out of memory";
+    return 1;
+  }
+  catch (const std::exception& e)
+  {
+    // HDF5 writers report only "failed to write"; the reason (e.g. "No
+    // space left on device") is on HDF5's error stack.
+    const std::string reason = checkpoint::hdf5_error_stack();
+    const std::string disk = app::full_output_folder_note();
+    error = e.what() + (reason.empty() ? "" : " (HDF5: " + reason + ")") +
+            (disk.empty() ? "" : ": " + disk);
+    return 1;
+  }
+}
+
+/// The error once, from rank 0; if the other ranks did not fail with this
+/// one (they are stuck in a collective call), from here, taking them down.
+void report_failure(int code, const std::string& error)
+{
+  if (code != 0 && !all_ranks_failed())
+  {
+    int rank;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    std::cerr << "anxfsi: error (rank " << rank << " only): " << error
+              << std::endl;
+    MPI_Abort(MPI_COMM_WORLD, code);
+  }
+  if (code != 0 && is_root())
+    std::cerr << "anxfsi: error: " << (error.empty() ? "unknown" : error)
+              << "\n";
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -177,94 +396,13 @@ int main(int argc, char** argv)
                "(AnXplore benchmark)"};
   cli.require_subcommand(1);
   cli.set_help_all_flag("--help-all", "help for every subcommand");
-  bool dolfinx_log = false;
-  cli.add_flag("--dolfinx-log", dolfinx_log,
+  Arguments a;
+  cli.add_flag("--dolfinx-log", a.dolfinx_log,
                "DOLFINx's own INFO log on stderr");
-
-  std::string case_file, family = "aneurysm", level, dome, from, output;
-  std::vector<std::string> sets;
-  CLI::App* mesh = cli.add_subcommand(
-      "mesh", "generate a benchmark-family mesh (or convert a gmsh .msh) to "
-              "XDMF with cell and facet tags");
-  mesh->add_option("case", case_file,
-                   "take the [mesh] section of this case file");
-  mesh->add_option("--family", family, "aneurysm or tube")
-      ->capture_default_str();
-  mesh->add_option(
-      "--level", level,
-      "aneurysm: coarse, medium, fine, paper; tube: tiny, C, M, F");
-  mesh->add_option("--dome", dome, "ellipsoid, tilted, bleb or a closed STL");
-  mesh->add_option("--from", from,
-                   "convert this gmsh .msh (physical names = "
-                   "tag names) instead of generating");
-  mesh->add_option("--set", sets,
-                   "mesh.key=value override, e.g. "
-                   "mesh.geometry.neck_fillet=0.4");
-  mesh->add_option("-o,--output", output,
-                   "output stem (default: the mesh cache)");
-
-  std::string target;
-  CLI::App* info = cli.add_subcommand(
-      "info", "cells, vertices, DOFs per space, tags with their measures and "
-              "element quality of a domain");
-  info->add_option("target", target,
-                   "a domain (.xdmf), a gmsh .msh or a case file (.toml)")
-      ->required();
-  info->add_option("--set", sets, "section.key=value override (case files)");
-
-  app::RunOptions run_options;
-  CLI::App* run = cli.add_subcommand("run", "run a case file");
-  run->add_option("case", run_options.case_file, "the case file (.toml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  run->add_option("-o,--output", run_options.output,
-                  "output folder (default: output.directory of the case)");
-  run->add_option("--set", run_options.overrides,
-                  "section.key=value override (repeatable), e.g. "
-                  "--set time.t_end=0.1");
-  run->add_option("--restart", run_options.restart,
-                  "continue from a checkpoint: 'latest' (the newest in "
-                  "<output>/checkpoints) or a checkpoint file");
-  run->add_flag("-d,--dry-run", run_options.dry_run,
-                "validate the case, print the effective configuration and "
-                "the physics blocks, run nothing");
-  bool timings = false;
-  run->add_flag("-v,--verbose", run_options.verbose,
-                "besides one line per step, its phase times and solver counts "
-                "and a line per coupling sub-iteration and Newton iteration");
-  run->add_flag("--timings", timings,
-                "print the wall time of every phase (assembly, solves, "
-                "coupling, output; max over ranks) at the end");
-
-  study::StudyOptions study_options;
-  CLI::App* study_cli = cli.add_subcommand(
-      "study", "run a study file (a list or grid of cases) N at a time, "
-               "skipping complete cases, or write Slurm job scripts");
-  study_cli->add_option("study", study_options.file, "the study file (.toml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  study_cli->add_option("-o,--output", study_options.output,
-                        "output folder of the study (default: [study] "
-                        "output); each case runs into <output>/<case>");
-  study_cli->add_option("-j,--parallel", study_options.parallel,
-                        "cases at a time (default: [study] parallel)");
-  study_cli->add_option("--ranks", study_options.ranks,
-                        "MPI ranks of every case (default: the study's)");
-  study_cli->add_option("--set", study_options.overrides,
-                        "section.key=value override for every case");
-  study_cli->add_option("--only", study_options.only,
-                        "run only this case (repeatable)");
-  study_cli->add_flag("-d,--dry-run", study_options.dry_run,
-                      "list the cases, their state and their commands");
-  study_cli
-      ->add_option("--emit", study_options.emit,
-                   "write job scripts instead of running")
-      ->check(CLI::IsMember({"slurm"}));
-  study_cli
-      ->add_option("--progress-interval", study_options.progress_interval,
-                   "seconds between progress reports")
-      ->capture_default_str();
-
+  add_mesh_command(cli, a);
+  add_info_command(cli, a);
+  add_run_command(cli, a);
+  add_study_command(cli, a);
   try
   {
     cli.parse(argc, argv);
@@ -275,99 +413,22 @@ int main(int argc, char** argv)
     return cli.exit(e) == 0 ? 0 : 2;
   }
   // A study starts its runs as processes of their own: it needs no MPI.
-  if (*study_cli)
-    return study::study_main(study_options);
-
-  // PETSc after CLI11, so --help needs no MPI; PETSc options come from the
-  // case file, not the command line.
-  int petsc_argc = 1;
-  if (PetscInitialize(&petsc_argc, &argv, nullptr, nullptr) != 0)
-  {
-    std::cerr << "anxfsi: error: PETSc failed to initialise\n";
+  if (*a.study)
+    return study::study_main(a.study_options);
+  if (!start_petsc(&argv, a.dolfinx_log))
     return 1;
-  }
-  // PETSc errors become exceptions naming the call and PETSc's message
-  // (exit code 1, or 2 for options of the case it rejects), not a printed
-  // traceback after which the run carries on.
-  petsc::use_exceptions_for_errors();
-  loguru::g_stderr_verbosity =
-      dolfinx_log ? loguru::Verbosity_INFO : loguru::Verbosity_WARNING;
-  if (!dolfinx_log)
-    H5Eset_auto(H5E_DEFAULT, nullptr, nullptr); // we report HDF5 failures
 
   int code = 0;
   std::string error;
   try
   {
-    if (*mesh)
-      code = mesh_command(case_file, family, level, dome, from, sets, output);
-    else if (*info)
-      code = info_command(target, sets);
-    else if (*run)
-    {
-      code = app::run_case(MPI_COMM_WORLD, run_options);
-      if (timings)
-        dolfinx::list_timings(MPI_COMM_WORLD, {dolfinx::TimingType::wall});
-    }
+    code = run_subcommand(a);
   }
-  catch (const InputError& e) // includes config and checkpoint errors
+  catch (...)
   {
-    error = e.what();
-    code = 2;
+    code = failure_code(error);
   }
-  catch (const app::NotAvailable& e)
-  {
-    error = e.what();
-    code = 3;
-  }
-  catch (const coupling::CouplingNotConverged& e)
-  {
-    error = e.what();
-    code = 4;
-  }
-  catch (const coupling::CouplingResidualNotFinite& e)
-  {
-    error = e.what();
-    code = 5;
-  }
-  catch (const NotFinite& e)
-  {
-    error = e.what();
-    code = 6;
-  }
-  catch (const ElementInversion& e)
-  {
-    error = e.what();
-    code = 7;
-  }
-  catch (const std::bad_alloc&)
-  {
-    error = "out of memory";
-    code = 1;
-  }
-  catch (const std::exception& e)
-  {
-    // HDF5 writers report only "failed to write"; the reason (e.g. "No
-    // space left on device") is on HDF5's error stack.
-    const std::string reason = checkpoint::hdf5_error_stack();
-    const std::string disk = app::full_output_folder_note();
-    error = e.what() + (reason.empty() ? "" : " (HDF5: " + reason + ")") +
-            (disk.empty() ? "" : ": " + disk);
-    code = 1;
-  }
-  if (code != 0 && !all_ranks_failed())
-  {
-    // The other ranks are stuck in a collective call: report from here and
-    // take them down.
-    int rank;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    std::cerr << "anxfsi: error (rank " << rank << " only): " << error
-              << std::endl;
-    MPI_Abort(MPI_COMM_WORLD, code);
-  }
-  if (code != 0 && is_root())
-    std::cerr << "anxfsi: error: " << (error.empty() ? "unknown" : error)
-              << "\n";
+  report_failure(code, error);
   ANXFSI_PETSC_WARN(PetscFinalize());
   return code;
 }
