@@ -12,6 +12,7 @@
 #include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/point_probe.h"
+#include "anxfsi/fsi/time_series_columns.h"
 #include "anxfsi/motion/mesh_motion.h"
 #include "anxfsi/output/csv_series.h"
 #include "anxfsi/output/field_series.h"
@@ -22,7 +23,6 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 namespace anxfsi::fsi
 {
@@ -91,6 +91,7 @@ struct FsiRun::Impl
   std::vector<std::int32_t> sac_cells;
   double sac_volume_reference = 0;
 
+  std::vector<TimeSeriesColumn> columns; // of series
   std::unique_ptr<output::CsvSeries> series;
   std::unique_ptr<output::FieldSeries> fluid_file, solid_file;
   std::unique_ptr<fluid::FlowQoiRecorder> qoi;
@@ -182,6 +183,120 @@ struct FsiRun::Impl
       if (file)
         file->close();
   }
+
+  void write_state(checkpoint::Writer& out) const
+  {
+    const auto nodes = velocity_map->owned_solid_nodes();
+    fluid->write_checkpoint(out, "fluid/");
+    solid->write_checkpoint(out, "solid/");
+    motion->write_checkpoint(out, "motion/");
+    loop->write_checkpoint(out, "coupling/", nodes);
+    out.add_rows("fsi/d_n", nodes, d_n, 3);
+    out.add_integer("fsi/have_d_nm1", have_d_nm1);
+    if (have_d_nm1)
+      out.add_rows("fsi/d_nm1", nodes, d_nm1, 3);
+    qoi->write_checkpoint(out, "qoi/");
+  }
+
+  void write_checkpoint(int n)
+  {
+    const double dt = settings.dt;
+    checkpoint::write_checkpoint(comm, settings.checkpoints, n, n * dt, dt,
+                                 [&](checkpoint::Writer& w)
+                                 { write_state(w); });
+    last_checkpoint = n;
+  }
+
+  /// The outputs at the first step of the run: the initial fields, or on a
+  /// restart those the files hold already.
+  void start_outputs(int first)
+  {
+    const double t_first = (first - 1) * settings.dt;
+    if (!restart)
+      write_fields(0.0);
+    else
+      t_written = t_first; // in the files already
+    save_state(t_first);
+  }
+
+  /// The step's row of time_series.csv, flushed: the file survives a
+  /// killed run.
+  void write_row(const FsiStepRecord& r)
+  {
+    if (rank == 0)
+      series->row(time_series_row(columns, r));
+  }
+
+  /// The step's line on stdout (with verbose, a second one of its phase
+  /// times and solver counts).
+  void print_step(const FsiStepRecord& r, const StepProgress& progress,
+                  double seconds) const
+  {
+    if (rank != 0)
+      return;
+    std::cout << std::setprecision(4) << progress.counter() << "  t = " << r.t
+              << " s  sub-iterations " << r.sub_iterations << "  |r| "
+              << r.residual << " m  max |u| " << r.max_displacement * 1e3
+              << " mm  dV_sac " << 100 * r.sac_volume_change << " %  "
+              << std::setprecision(3) << seconds << " s  " << progress.eta()
+              << "\n";
+    if (settings.verbose)
+      std::cout << std::setprecision(4) << "  Q_in " << r.q_in << "  P_out "
+                << r.p_out << " Pa  min det J ratio " << r.min_volume_ratio
+                << "  min shape " << r.min_shape << "  fluid/solid/motion "
+                << r.time_fluid << "/" << r.time_solid << "/" << r.time_motion
+                << " s  (solid: J " << r.time_solid_jacobian << " s, solves "
+                << r.time_solid_linear << " s, residuals "
+                << r.time_solid_residual << " s; Newton fluid "
+                << r.fluid_newton << " (" << r.fluid_jacobians
+                << " Jacobians), solid " << r.solid_newton << ", "
+                << r.solid_factorisations << " factorisations)\n";
+    std::cout << std::flush;
+  }
+
+  /// After step n (from t) failed: the last converged state into the XDMF
+  /// files and, if checkpoints are on, a checkpoint; then what failed and
+  /// where the last good state is, on rank 0.
+  void keep_failed_step(int n, double t, const std::exception& e)
+  {
+    const auto& s = settings;
+    write_last_state();
+    // The solvers' committed levels are still those of step n - 1.
+    if (s.checkpoints.enabled() && last_checkpoint != n - 1 && n > 1)
+    {
+      try
+      {
+        write_checkpoint(n - 1);
+      }
+      catch (const std::exception& ce)
+      {
+        if (rank == 0)
+          std::cerr << "anxfsi: could not checkpoint step " << n - 1 << ": "
+                    << ce.what() << "\n";
+      }
+    }
+    if (rank != 0)
+      return;
+    std::cerr << "anxfsi: coupled step " << n << " (t = " << t << " -> "
+              << t + s.dt << " s) failed: " << e.what() << "\n";
+    if (auto* c = dynamic_cast<const coupling::CouplingError*>(&e))
+    {
+      std::cerr << "anxfsi: interface residuals |r|/sqrt(N) [m] of step "
+                << c->step() << ":";
+      for (double v : c->residuals())
+        std::cerr << " " << std::setprecision(4) << v;
+      std::cerr << "\n";
+    }
+    std::cerr << "anxfsi: last converged step t = " << t_saved << " s; "
+              << (fluid_file || solid_file ? "its fields are in "
+                                           : "no fields were asked for; the "
+                                             "time series is in ")
+              << s.output_folder.string() << "\n";
+    if (last_checkpoint >= 0)
+      std::cerr << "anxfsi: last checkpoint: step " << last_checkpoint << " in "
+                << s.checkpoints.folder.string()
+                << " (anxfsi run CASE --restart latest)\n";
+  }
 };
 
 FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
@@ -261,16 +376,10 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   if (m.rank == 0)
     fs::create_directories(settings.output_folder);
   MPI_Barrier(m.comm);
-  std::ostringstream header;
-  header << "step,t,sub_iterations,residual,max_displacement,"
-            "sac_volume_change,Q_in,Q_out,P_out,min_volume_ratio,"
-            "time_fluid,time_solid,time_motion";
-  for (auto& p : settings.probes)
-    header << "," << p.name << "_ux," << p.name << "_uy," << p.name << "_uz";
-  header << ",min_shape,fluid_newton,solid_newton,solid_factorisations";
+  m.columns = time_series_columns(settings.probes);
   m.series = std::make_unique<output::CsvSeries>(
-      m.rank == 0, settings.output_folder / "time_series.csv", header.str(),
-      keep_rows);
+      m.rank == 0, settings.output_folder / "time_series.csv",
+      time_series_header(m.columns), keep_rows);
   m.qoi = std::make_unique<fluid::FlowQoiRecorder>(
       *m.fluid, settings, settings.output_folder, resume);
   if (settings.output_interval > 0)
@@ -296,17 +405,7 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
 
 void FsiRun::write_state(checkpoint::Writer& out) const
 {
-  const Impl& m = *_impl;
-  const auto nodes = m.velocity_map->owned_solid_nodes();
-  m.fluid->write_checkpoint(out, "fluid/");
-  m.solid->write_checkpoint(out, "solid/");
-  m.motion->write_checkpoint(out, "motion/");
-  m.loop->write_checkpoint(out, "coupling/", nodes);
-  out.add_rows("fsi/d_n", nodes, m.d_n, 3);
-  out.add_integer("fsi/have_d_nm1", m.have_d_nm1);
-  if (m.have_d_nm1)
-    out.add_rows("fsi/d_nm1", nodes, m.d_nm1, 3);
-  m.qoi->write_checkpoint(out, "qoi/");
+  _impl->write_state(out);
 }
 
 void FsiRun::read_state(const checkpoint::Reader& in)
@@ -435,21 +534,9 @@ std::vector<FsiStepRecord> FsiRun::run()
   Impl& m = *_impl;
   const auto& s = m.settings;
   const int steps = static_cast<int>(std::llround(s.t_end / s.dt));
-  std::vector<FsiStepRecord> records;
   const int first = m.restart ? static_cast<int>(m.restart->step) + 1 : 1;
-  const double t_first = (first - 1) * s.dt;
-  if (!m.restart)
-    m.write_fields(0.0);
-  else
-    m.t_written = t_first; // in the files already
-  m.save_state(t_first);
-  auto write_checkpoint = [&](int n)
-  {
-    checkpoint::write_checkpoint(m.comm, s.checkpoints, n, n * s.dt, s.dt,
-                                 [&](checkpoint::Writer& w)
-                                 { write_state(w); });
-    m.last_checkpoint = n;
-  };
+  m.start_outputs(first);
+  std::vector<FsiStepRecord> records;
   StepProgress progress(steps);
   for (int n = first; n <= steps; ++n)
   {
@@ -462,90 +549,20 @@ std::vector<FsiStepRecord> FsiRun::run()
     }
     catch (const std::exception& e)
     {
-      m.write_last_state();
-      // The solvers' committed levels are still those of step n - 1.
-      if (s.checkpoints.enabled() && m.last_checkpoint != n - 1 && n > 1)
-      {
-        try
-        {
-          write_checkpoint(n - 1);
-        }
-        catch (const std::exception& ce)
-        {
-          if (m.rank == 0)
-            std::cerr << "anxfsi: could not checkpoint step " << n - 1 << ": "
-                      << ce.what() << "\n";
-        }
-      }
-      if (m.rank == 0)
-      {
-        std::cerr << "anxfsi: coupled step " << n << " (t = " << t << " -> "
-                  << t + s.dt << " s) failed: " << e.what() << "\n";
-        if (auto* c = dynamic_cast<const coupling::CouplingError*>(&e))
-        {
-          std::cerr << "anxfsi: interface residuals |r|/sqrt(N) [m] of step "
-                    << c->step() << ":";
-          for (double v : c->residuals())
-            std::cerr << " " << std::setprecision(4) << v;
-          std::cerr << "\n";
-        }
-        std::cerr << "anxfsi: last converged step t = " << m.t_saved << " s; "
-                  << (m.fluid_file || m.solid_file
-                          ? "its fields are in "
-                          : "no fields were asked for; the time "
-                            "series is in ")
-                  << s.output_folder.string() << "\n";
-        if (m.last_checkpoint >= 0)
-          std::cerr << "anxfsi: last checkpoint: step " << m.last_checkpoint
-                    << " in " << s.checkpoints.folder.string()
-                    << " (anxfsi run CASE --restart latest)\n";
-      }
+      m.keep_failed_step(n, t, e);
       throw;
     }
     records.push_back(r);
     const bool output = s.output_interval > 0 && n % s.output_interval == 0;
     m.qoi->record(r.t, s.dt, output);
-    if (m.rank == 0)
-    {
-      std::ostringstream row;
-      row << std::setprecision(10) << r.step << "," << r.t << ","
-          << r.sub_iterations << "," << r.residual << "," << r.max_displacement
-          << "," << r.sac_volume_change << "," << r.q_in << "," << r.q_out
-          << "," << r.p_out << "," << r.min_volume_ratio << "," << r.time_fluid
-          << "," << r.time_solid << "," << r.time_motion;
-      for (double v : r.probe_values)
-        row << "," << v;
-      row << "," << r.min_shape << "," << r.fluid_newton << ","
-          << r.solid_newton << "," << r.solid_factorisations;
-      m.series->row(row.str()); // flushed: the file survives a killed run
-    }
+    m.write_row(r);
     const double seconds = progress.finish();
-    if (m.rank == 0)
-    {
-      std::cout << std::setprecision(4) << progress.counter() << "  t = " << r.t
-                << " s  sub-iterations " << r.sub_iterations << "  |r| "
-                << r.residual << " m  max |u| " << r.max_displacement * 1e3
-                << " mm  dV_sac " << 100 * r.sac_volume_change << " %  "
-                << std::setprecision(3) << seconds << " s  " << progress.eta()
-                << "\n";
-      if (s.verbose)
-        std::cout << std::setprecision(4) << "  Q_in " << r.q_in << "  P_out "
-                  << r.p_out << " Pa  min det J ratio " << r.min_volume_ratio
-                  << "  min shape " << r.min_shape << "  fluid/solid/motion "
-                  << r.time_fluid << "/" << r.time_solid << "/" << r.time_motion
-                  << " s  (solid: J " << r.time_solid_jacobian << " s, solves "
-                  << r.time_solid_linear << " s, residuals "
-                  << r.time_solid_residual << " s; Newton fluid "
-                  << r.fluid_newton << " (" << r.fluid_jacobians
-                  << " Jacobians), solid " << r.solid_newton << ", "
-                  << r.solid_factorisations << " factorisations)\n";
-      std::cout << std::flush;
-    }
+    m.print_step(r, progress, seconds);
     if (output)
       m.write_fields(r.t);
     m.save_state(r.t);
     if (s.checkpoints.due(n, steps))
-      write_checkpoint(n);
+      m.write_checkpoint(n);
   }
   m.qoi->finish();
   return records;

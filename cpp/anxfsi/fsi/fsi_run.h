@@ -78,15 +78,12 @@ struct FsiStepRecord
 
 /// Couples the three solvers. Construction builds them, the interface maps
 /// and the coupling loop; run() steps to t_end writing time_series.csv
-/// (one FsiStepRecord per line: step, t, sub_iterations, residual,
-/// max_displacement, sac_volume_change, Q_in, Q_out, P_out,
-/// min_volume_ratio, time_fluid, time_solid, time_motion, the probes'
-/// components, then min_shape, fluid_newton, solid_newton,
-/// solid_factorisations), fluid.xdmf (velocity, pressure, mesh
-/// displacement on the reference fluid mesh: warp by the mesh displacement
-/// in ParaView), solid.xdmf (displacement) and, as the rigid run does,
-/// wall.xdmf and probe_t<time>.csv (fluid::FlowQoiRecorder: WSS on the
-/// current wall, written on the reference mesh).
+/// (one FsiStepRecord per line, the columns of time_series_columns.h),
+/// fluid.xdmf (velocity, pressure, mesh displacement on the reference fluid
+/// mesh: warp by the mesh displacement in ParaView), solid.xdmf (displacement)
+/// and, as the rigid run does, wall.xdmf and probe_t<time>.csv
+/// (fluid::FlowQoiRecorder: WSS on the current wall, written on the reference
+/// mesh).
 class FsiRun
 {
 public:

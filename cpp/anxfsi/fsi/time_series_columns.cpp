@@ -1,0 +1,62 @@
+// The table of time_series.csv's columns and the header and rows made from
+// it.
+#include "anxfsi/fsi/time_series_columns.h"
+#include <iomanip>
+#include <sstream>
+
+namespace anxfsi::fsi
+{
+std::vector<TimeSeriesColumn>
+time_series_columns(const std::vector<DisplacementProbe>& probes)
+{
+  using R = FsiStepRecord;
+  std::vector<TimeSeriesColumn> columns = {
+      {"step", "-", [](const R& r) { return r.step; }},
+      {"t", "s", [](const R& r) { return r.t; }},
+      {"sub_iterations", "-", [](const R& r) { return r.sub_iterations; }},
+      {"residual", "m", [](const R& r) { return r.residual; }},
+      {"max_displacement", "m", [](const R& r) { return r.max_displacement; }},
+      {"sac_volume_change", "-",
+       [](const R& r) { return r.sac_volume_change; }},
+      {"Q_in", "m^3/s", [](const R& r) { return r.q_in; }},
+      {"Q_out", "m^3/s", [](const R& r) { return r.q_out; }},
+      {"P_out", "Pa", [](const R& r) { return r.p_out; }},
+      {"min_volume_ratio", "-", [](const R& r) { return r.min_volume_ratio; }},
+      {"time_fluid", "s", [](const R& r) { return r.time_fluid; }},
+      {"time_solid", "s", [](const R& r) { return r.time_solid; }},
+      {"time_motion", "s", [](const R& r) { return r.time_motion; }},
+  };
+  for (std::size_t i = 0; i < probes.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k)
+      columns.push_back({probes[i].name + "_u" + "xyz"[k], "m",
+                         [j = 3 * i + k](const R& r)
+                         { return r.probe_values.at(j); }});
+  const std::vector<TimeSeriesColumn> counts = {
+      {"min_shape", "-", [](const R& r) { return r.min_shape; }},
+      {"fluid_newton", "-", [](const R& r) { return r.fluid_newton; }},
+      {"solid_newton", "-", [](const R& r) { return r.solid_newton; }},
+      {"solid_factorisations", "-",
+       [](const R& r) { return r.solid_factorisations; }},
+  };
+  columns.insert(columns.end(), counts.begin(), counts.end());
+  return columns;
+}
+
+std::string time_series_header(const std::vector<TimeSeriesColumn>& columns)
+{
+  std::string header;
+  for (const TimeSeriesColumn& c : columns)
+    header += (header.empty() ? "" : ",") + c.name;
+  return header;
+}
+
+std::string time_series_row(const std::vector<TimeSeriesColumn>& columns,
+                            const FsiStepRecord& record)
+{
+  std::ostringstream row;
+  row << std::setprecision(10);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    row << (i ? "," : "") << columns[i].value(record);
+  return row.str();
+}
+} // namespace anxfsi::fsi
