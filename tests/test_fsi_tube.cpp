@@ -10,8 +10,9 @@
 //   times dt^2 then outweighs the fluid's added mass; with the benchmark's
 //   wall and 0.05 ms, constant relaxation at omega = 0.7 diverged, also
 //   with a 100x heavier wall), Aitken and IQN-ILS reach the fixed point of
-//   a tightly converged constant relaxation (16 sub-iterations at omega =
-//   0.7 to 1e-14 m), each with its residual below its tolerance;
+//   a tightly converged constant relaxation (omega = 0.7, to 1e-14 m;
+//   docs/reproducing.md, "Test runs"), each with its residual below its
+//   tolerance;
 // - a run out of sub-iterations throws CouplingNotConverged with the step
 //   and its residual history and leaves closed, readable files.
 #include "anxfsi/app/domain_source.h"
@@ -159,7 +160,8 @@ TEST(FsiTube, AcceleratorsReachTheConstantRelaxationFixedPoint)
 
 TEST(FsiTube, SubIterationLimitStopsCleanly)
 {
-  // Three sub-iterations cannot converge step 1 (IQN-ILS needs ~20).
+  // Three sub-iterations are far too few for step 1 (docs/reproducing.md,
+  // "Test runs").
   const config::Case c = tube_case("limit", {"coupling.method=iqn_ils",
                                              "coupling.max_iterations=3",
                                              "output.fields=[\"velocity\"]"});

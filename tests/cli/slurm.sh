@@ -203,8 +203,8 @@ submitted() { awk -v name="/$2.sbatch:" 'index($0, name) { print $NF }' "$1"; }
 
 # Two rigid R2 cases on the coarse mesh, checkpoints every 10 steps:
 # "short" (2 steps on 2 ranks: srun starts the Open MPI ranks) and "long"
-# (150 steps on 1 rank, about 2.5 min on an idle machine: over the 1-minute
-# --time, which Slurm enforces 60-90 s after the start).
+# (150 steps on 1 rank: well over the 1-minute --time, which Slurm enforces
+# 60-90 s after the start; docs/reproducing.md, "Slurm").
 long_steps=150
 short_ranks=$((cpus >= 2 ? 2 : 1))
 out=$work/out

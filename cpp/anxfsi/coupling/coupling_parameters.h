@@ -27,9 +27,8 @@ struct CouplingParameters
   /// Most evaluations of S(F(x)) per time step (>= 1).
   int max_iterations = 50;
   /// IQN-ILS: number of past time steps whose columns are kept (>= 0).
-  /// Reuse 8 with filter 1e-3 took the tiny pressure-wave tube from 16 to
-  /// 7.8 sub-iterations per step (reuse 0 / 2 / 4: 16.1 / 11.0 / 9.2; with
-  /// reuse, filter 1e-8 kept near-dependent old columns: 9.7).
+  /// Old columns save sub-iterations as long as the filter drops the
+  /// near-dependent ones (docs/reproducing.md, "IQN-ILS: reuse and filter").
   int iqn_reuse = 8;
   /// IQN-ILS: a column is dropped when its part orthogonal to the newer
   /// columns is smaller than iqn_filter times its norm (in [0, 1)).

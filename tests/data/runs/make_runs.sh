@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # How the stored run folders of tests/data/runs were made (rerun it to
-# regenerate them; about 10 s on 2 cores).
+# regenerate them; its run time: docs/reproducing.md, "Test runs").
 #   R2_rigid/           a real rigid run: cases/R2_rigid.toml, 3 steps
 #   R2/                 a real FSI run: cases/R2.toml, 3 steps (time_series.csv,
 #                       effective_case.toml, run_complete), plus a SYNTHETIC

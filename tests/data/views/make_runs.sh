@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # How the run folders of tests/data/views (the ParaView views' test data,
 # tests/postprocess/test_views.py) were made; rerun it to regenerate them
-# (about 2 min on 1 rank, most of it the tube's 20 steps).
+# (its run time: docs/reproducing.md, "Test runs").
 #   R2/                  a real coupled run: cases/R2.toml on the test mesh of
 #                        tests/data/runs (core 1.0 mm), 3 steps of 5 ms, every
 #                        field (velocity, pressure, mesh_displacement, WSS,
