@@ -267,6 +267,18 @@ set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_n
   PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# The Windkessel outlet from a case file (issue #18): each step's P_out is
+# the 0D recursion of its Q_out, in a rigid run continued from a checkpoint
+# and in a coupled one with a pressure inlet.
+foreach(t rigid fsi)
+  add_test(NAME cli_windkessel_${t}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/windkessel.sh ${cli}
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/windkessel ${t})
+endforeach()
+set_tests_properties(cli_windkessel_rigid cli_windkessel_fsi PROPERTIES
+  TIMEOUT 300
+  ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
 # Postprocessing (Debian /usr/bin/python3): the report from the stored run
 # folders of data/runs; the ParaView views (pvpython, Debian python3-paraview,
 # which scripts/bootstrap.sh installs; skipped, exit 77, only without it) of

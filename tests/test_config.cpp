@@ -93,6 +93,44 @@ TEST(Config, InheritanceAndDefaults)
   EXPECT_DOUBLE_EQ(pw.qoi.point_probes[8].x[2], 45e-3);
 }
 
+TEST(Config, WindkesselOutletKeys)
+{
+  config::Case c =
+      config::parse_case_text(rigid, "case.toml",
+                              {"boundary.outlet.type=\"windkessel\"",
+                               "boundary.outlet.proximal_resistance=1e8",
+                               "boundary.outlet.capacitance=2.5e-11",
+                               "boundary.outlet.distal_resistance=2e9",
+                               "boundary.outlet.distal_pressure=500.0"});
+  const config::BoundaryCondition* out = c.boundary("outlet");
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(out->type, "windkessel");
+  EXPECT_DOUBLE_EQ(out->proximal_resistance, 1e8);
+  EXPECT_DOUBLE_EQ(out->capacitance, 2.5e-11);
+  EXPECT_DOUBLE_EQ(out->distal_resistance, 2e9);
+  EXPECT_DOUBLE_EQ(out->distal_pressure, 500.0);
+  EXPECT_DOUBLE_EQ(out->initial_pressure, 500.0); // P_c(0) = P_d
+  // The effective configuration names every key, defaults included.
+  const std::string effective = config::to_toml(c);
+  EXPECT_NE(effective.find("initial_pressure = 500"), std::string::npos)
+      << effective;
+
+  // A case that extends R2_rigid with a Windkessel outlet keeps none of the
+  // base's resistance keys (which a Windkessel would refuse as unknown).
+  const auto dir = std::filesystem::temp_directory_path() / "anxfsi_config";
+  std::filesystem::create_directories(dir);
+  const auto child = dir / "windkessel.toml";
+  std::ofstream(child) << "[case]\nname = \"wk\"\nextends = \""
+                       << ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml"
+                       << "\"\n[boundary.outlet]\ntype = \"windkessel\"\n"
+                          "proximal_resistance = 1e8\ncapacitance = 2.5e-11\n"
+                          "distal_resistance = 2e9\n";
+  config::Case wk = config::parse_case(child);
+  EXPECT_EQ(wk.boundary("outlet")->type, "windkessel");
+  EXPECT_DOUBLE_EQ(wk.boundary("outlet")->distal_pressure, 0.0);
+  EXPECT_EQ(wk.boundary("inlet")->waveform.kind, "ica_fourier");
+}
+
 TEST(Config, OverridesApplyBeforeValidation)
 {
   config::Case c = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml",
@@ -207,6 +245,19 @@ INSTANTIATE_TEST_SUITE_P(
             rigid,
             {"boundary.fsi.type=\"fsi\""},
             "boundary.fsi.type: type \"fsi\" needs physics.coupling = true"},
+        Malformed{"Windkessel without a capacitance",
+                  rigid,
+                  {"boundary.outlet.type=\"windkessel\"",
+                   "boundary.outlet.proximal_resistance=1e8",
+                   "boundary.outlet.distal_resistance=2e9"},
+                  "boundary.outlet.capacitance: required number is missing"},
+        Malformed{"negative Windkessel capacitance",
+                  rigid,
+                  {"boundary.outlet.type=\"windkessel\"",
+                   "boundary.outlet.proximal_resistance=1e8",
+                   "boundary.outlet.distal_resistance=2e9",
+                   "boundary.outlet.capacitance=-1e-11"},
+                  "boundary.outlet.capacitance: must be > 0"},
         Malformed{"time step beyond the end",
                   rigid + "[time]\ndt = 2.0\nt_end = 1.0\n",
                   {},

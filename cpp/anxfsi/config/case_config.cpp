@@ -359,7 +359,7 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
     else if (*tag == tags::inlet)
       types = {"parabolic_inflow", "pressure"};
     else if (*tag == tags::outlet)
-      types = {"resistance", "pressure"};
+      types = {"resistance", "windkessel", "pressure"};
     else
       types = {"clamped", "traction_free"};
     bc.type = b.choice("type", "", types);
@@ -393,6 +393,20 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
       bc.p0 = b.number("p0", bc.p0);
       bc.resistance =
           b.non_negative("resistance", b.number("resistance", bc.resistance));
+      bc.p0_ramp_time = b.non_negative(
+          "p0_ramp_time", b.number("p0_ramp_time", bc.p0_ramp_time));
+    }
+    else if (bc.type == "windkessel")
+    {
+      // No defaults: a Windkessel is the user's own model of the
+      // downstream vessels.
+      bc.proximal_resistance = b.non_negative("proximal_resistance",
+                                              b.number("proximal_resistance"));
+      bc.capacitance = b.positive("capacitance", b.number("capacitance"));
+      bc.distal_resistance =
+          b.positive("distal_resistance", b.number("distal_resistance"));
+      bc.distal_pressure = b.number("distal_pressure", 0.0);
+      bc.initial_pressure = b.number("initial_pressure", bc.distal_pressure);
       bc.p0_ramp_time = b.non_negative(
           "p0_ramp_time", b.number("p0_ramp_time", bc.p0_ramp_time));
     }
@@ -603,15 +617,28 @@ toml::table parse_toml(const std::string& text, const std::string& name)
   }
 }
 
+/// The `type` of a table ("" without one).
+std::string type_of(const toml::table& t)
+{
+  return t["type"].value_or(std::string());
+}
+
 /// Move `child` over `base`: tables merge key by key, anything else
-/// replaces. Moved, not copied: a copied toml++ node loses its source, and
-/// an error in the value would no longer name its file and line.
+/// replaces. A table that changes its `type` (a boundary condition of
+/// another kind: "resistance" to "windkessel") replaces the base's, whose
+/// keys mean nothing to the new type. Moved, not copied: a copied toml++
+/// node loses its source, and an error in the value would no longer name
+/// its file and line.
 void merge_into(toml::table& base, toml::table&& child)
 {
   for (auto&& [key, value] : child)
   {
     toml::node* existing = base.get(key);
-    if (existing && existing->is_table() && value.is_table())
+    const bool same_kind =
+        existing && existing->is_table() && value.is_table() &&
+        (!value.as_table()->contains("type") ||
+         type_of(*value.as_table()) == type_of(*existing->as_table()));
+    if (same_kind)
       merge_into(*existing->as_table(), std::move(*value.as_table()));
     else
       base.insert_or_assign(key, std::move(value));

@@ -75,13 +75,21 @@ struct BoundaryCondition
 {
   std::string tag;        ///< facet tag name
   std::int32_t tag_value; ///< its number (tags::Facet)
-  /// Fluid: "parabolic_inflow", "pressure", "resistance", "no_slip", "fsi".
+  /// Fluid: "parabolic_inflow", "pressure", "resistance", "windkessel",
+  /// "no_slip", "fsi".
   /// Solid: "clamped", "traction_free", "pressure", "fsi".
   std::string type;
-  Waveform waveform;                   ///< parabolic_inflow
-  double p0 = -3683.0;                 ///< resistance: Pa
-  double resistance = 2.246e9;         ///< resistance: Pa s/m3
-  double p0_ramp_time = 0;             ///< resistance: s, p0 ramped from 0
+  Waveform waveform;           ///< parabolic_inflow
+  double p0 = -3683.0;         ///< resistance: Pa
+  double resistance = 2.246e9; ///< resistance: Pa s/m3
+  double p0_ramp_time = 0;     ///< resistance: s, p0 ramped from 0
+  /// windkessel (three-element RCR): P = P_c + R_p Q with
+  /// C dP_c/dt = Q - (P_c - P_d)/R_d; P_d ramped by p0_ramp_time.
+  double proximal_resistance = 0;      ///< windkessel R_p: Pa s/m3
+  double capacitance = 0;              ///< windkessel C: m3/Pa
+  double distal_resistance = 0;        ///< windkessel R_d: Pa s/m3
+  double distal_pressure = 0;          ///< windkessel P_d: Pa
+  double initial_pressure = 0;         ///< windkessel P_c(0): Pa (default P_d)
   double backflow_stabilisation = 1.0; ///< resistance/pressure outlets
   double pressure = 0;                 ///< pressure: Pa
   double pressure_end_time = -1;       ///< pressure: s, < 0 = for all time

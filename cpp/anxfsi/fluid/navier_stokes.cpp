@@ -109,6 +109,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   _p->name = "pressure";
   _w->name = "mesh_velocity";
   _history_levels = 1; // the initial condition (rest unless set)
+  _capacitor_n = _capacitor_nm1 = parameters.outlet_initial_pressure;
 
   create_forms();
   create_boundary_conditions();
@@ -513,6 +514,14 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
 
 void NavierStokes::advance(double dt)
 {
+  // The Windkessel's capacitor pressure of the committed level, with this
+  // step's BDF coefficients (still set).
+  if (_parameters.windkessel_outlet())
+  {
+    const double committed = capacitor_pressure(outlet_flow_rate());
+    _capacitor_nm1 = _capacitor_n;
+    _capacitor_n = committed;
+  }
   // Shift the BDF history.
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up_nm1->x()->mutable_array().begin());
@@ -529,6 +538,11 @@ void NavierStokes::write_checkpoint(checkpoint::Writer& out,
   out.add(prefix + "solution_nm1", *_up_nm1);
   out.add_integer(prefix + "history_levels", _history_levels);
   out.add_scalar(prefix + "dt_prev", _dt_prev);
+  if (_parameters.windkessel_outlet())
+  {
+    out.add_scalar(prefix + "windkessel_capacitor_n", _capacitor_n);
+    out.add_scalar(prefix + "windkessel_capacitor_nm1", _capacitor_nm1);
+  }
 }
 
 void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
@@ -538,6 +552,11 @@ void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
   in.restore(prefix + "solution_nm1", *_up_nm1);
   _history_levels = static_cast<int>(in.integer(prefix + "history_levels"));
   _dt_prev = in.scalar(prefix + "dt_prev");
+  if (_parameters.windkessel_outlet())
+  {
+    _capacitor_n = in.scalar(prefix + "windkessel_capacitor_n");
+    _capacitor_nm1 = in.scalar(prefix + "windkessel_capacitor_nm1");
+  }
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up->x()->mutable_array().begin());
   update_fields();
@@ -572,6 +591,8 @@ StepReport NavierStokes::solve_steady(double t)
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
   _history_levels = 1;
+  if (_parameters.windkessel_outlet()) // charged: P_c = P_d + R_d Q
+    _capacitor_n = _capacitor_nm1 = capacitor_pressure(outlet_flow_rate());
   return report;
 }
 
@@ -583,20 +604,39 @@ double NavierStokes::functional(const dolfinx::fem::Form<T>& form) const
   return global;
 }
 
-double NavierStokes::resistance_pressure() const
+double NavierStokes::capacitor_pressure(double q) const
+{
+  // C (b0 P_c + b1 P_c^n + b2 P_c^n-1) = Q - (P_c - P_d)/R_d with the
+  // flow's BDF coefficients b (all 0 for a steady solve: P_c = P_d + R_d Q).
+  const FluidParameters& par = _parameters;
+  const std::vector<T>& b = _bdf->value;
+  const double c = par.outlet_capacitance, r_d = par.outlet_distal_resistance;
+  const double history = b[1] * _capacitor_n + b[2] * _capacitor_nm1;
+  return (q + distal_pressure() / r_d - c * history) / (c * b[0] + 1.0 / r_d);
+}
+
+double NavierStokes::distal_pressure() const
 {
   const double ramp = _parameters.outlet_p0_ramp > 0
                           ? std::min(_t / _parameters.outlet_p0_ramp, 1.0)
                           : 1.0;
-  return ramp * _parameters.outlet_p0 +
-         _parameters.outlet_resistance * functional(*_Q_out);
+  return ramp * _parameters.outlet_p0;
+}
+
+double NavierStokes::outlet_law_pressure() const
+{
+  const double q = functional(*_Q_out);
+  const double proximal = _parameters.outlet_resistance * q;
+  if (_parameters.windkessel_outlet())
+    return capacitor_pressure(q) + proximal;
+  return distal_pressure() + proximal;
 }
 
 double NavierStokes::assemble_residual()
 {
   // Resistance law from the current iterate, so that at convergence P and
   // Q_out belong to the same solution.
-  _p_out->value[0] = resistance_pressure();
+  _p_out->value[0] = outlet_law_pressure();
   std::span<T> b = _b->mutable_array();
   std::fill(b.begin(), b.end(), 0.0);
   dolfinx::fem::assemble_vector(b, *_F);
@@ -866,7 +906,7 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
     _up->x()->scatter_fwd();
   };
   update();
-  if (_parameters.outlet_resistance != 0 && !_parameters.pressure_inlet)
+  if (_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet)
   {
     // Implicit resistance outlet. With the inlet velocity given, a change
     // dP of the outlet traction is met exactly by p + dP with the same
@@ -874,13 +914,13 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
     // grad p), so the step's Q_out does not depend on P: shift the pressure
     // to P(Q_out) of this solution.
     const double used = _p_out->value[0];
-    const double implicit = resistance_pressure();
+    const double implicit = outlet_law_pressure();
     std::span<T> up = _up->x()->mutable_array();
     for (std::int32_t d : _pressure_dofs)
       up[d] += implicit - used;
     _p_out->value[0] = implicit;
   }
-  else if (_parameters.outlet_resistance != 0)
+  else if (_parameters.flow_dependent_outlet())
   {
     // Pressure inlet: Q_out depends on P. Fixed point on P with the same
     // matrix and preconditioner until the residual meets the tolerance.
@@ -911,7 +951,7 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   PetscReal krylov_residual = 0;
   ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &krylov_residual));
   const bool iterated =
-      _parameters.outlet_resistance != 0 && _parameters.pressure_inlet;
+      _parameters.flow_dependent_outlet() && _parameters.pressure_inlet;
   report.residual_final = iterated ? r : krylov_residual;
   report.converged = true;
   update_fields();

@@ -163,6 +163,8 @@ public:
   double mean_outlet_pressure() const;
   /// The outlet pressure P [Pa] of the last solve.
   double outlet_pressure() const { return _p_out->value[0]; }
+  /// The Windkessel outlet's capacitor pressure P_c at the current level.
+  double outlet_capacitor_pressure() const { return _capacitor_n; }
 
   /// Wall shear stress [Pa] of solution() on Γ_FSI, into a P1 vector field
   /// (lumped boundary L2 projection of sigma n - (sigma n . n) n; zero off
@@ -199,8 +201,12 @@ private:
   /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
   /// iterations and times to `report`.
   void linear_solve(StepReport& report, bool new_matrix);
-  /// P = ramped p0 + R Q_out(solution()) [Pa].
-  double resistance_pressure() const;
+  /// The outlet law's P for Q_out(solution()) at the level being solved:
+  /// P_d + R Q_out (resistance), or P_c(Q_out) + R Q_out (Windkessel) [Pa].
+  double outlet_law_pressure() const;
+  /// The Windkessel's P_c at the level being solved for outflow q [Pa].
+  double capacitor_pressure(double q) const;
+  double distal_pressure() const; ///< ramped p0 at the level being solved
   double assemble_residual();
   void assemble_jacobian();
   double functional(const dolfinx::fem::Form<T>& form) const;
@@ -250,5 +256,7 @@ private:
   double _dt_prev = 0;            // spacing of _up_n and _up_nm1
   double _t = 0;                  // time of the level being solved
   double _step_residual = 0;      // |F_0| of the step's cold start
+  // Windkessel capacitor pressure at the committed levels n and n-1.
+  double _capacitor_n = 0, _capacitor_nm1 = 0;
 };
 } // namespace anxfsi::fluid
