@@ -47,23 +47,20 @@ enum class LinearSolver
 };
 
 /// Approximation of the pressure Schur complement in fieldsplit_amg.
-/// Krylov iterations per Newton iteration on rigid R2 from developed flow
-/// (t = 0.2 s, dt = 5 ms), coarse (20,884 DOFs) -> medium (108,336 DOFs):
-/// selfp 26.9 -> 49.0, cahouet_chabard 55.2 -> 65.5; pcd 56.0 at coarse
-/// (bench/bench_fluid_solvers.sh). Cahouet-Chabard's iterations are cheaper
-/// (no B diag(A)^-1 B^T product, a Laplacian AMG): the same time per step as
-/// selfp at coarse, faster from medium on. Steady solves (no reaction term)
-/// favour selfp: steady Poiseuille at 4/8/16 cells across, 12/19.5/40
-/// against 34/40/58.
+/// Cahouet-Chabard's iterations are cheaper (no B diag(A)^-1 B^T product, a
+/// Laplacian AMG) and grow more slowly under refinement than selfp's;
+/// steady solves (no reaction term) favour selfp. The iteration counts and
+/// times: docs/reproducing.md, "Fluid linear solver"
+/// (bench/bench_fluid_solvers.sh).
 enum class SchurPreconditioner
 {
   /// BoomerAMG on C - B diag(A)^-1 B^T (PETSc's "selfp"): diag(A) carries
   /// the viscous and convective terms at the mesh scale, so the
-  /// approximation degrades under refinement (iterations x1.8 per level).
+  /// approximation degrades under refinement.
   selfp,
   /// rho bdf0 AMG(K_p)^-1 + M_v^-1, M_v the lumped pressure mass weighted
   /// by 1/(mu + rho tau_C) (PressureSchurPreconditioner): Cahouet-Chabard
-  /// with the grad-div term of the stabilisation (iterations x1.2 per level).
+  /// with the grad-div term of the stabilisation.
   cahouet_chabard,
   /// cahouet_chabard plus the pressure convection term of PCD
   /// (PressureSchurPreconditioner): more iterations here.

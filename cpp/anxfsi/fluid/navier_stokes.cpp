@@ -373,12 +373,9 @@ void NavierStokes::set_up_linear_solver(bool steady)
   // their defaults, then let user options override. Velocity block of a
   // time step: block-Jacobi ILU(0). The mass term rho bdf0 M and the
   // convection dominate it at dt = 5 ms, where ILU is as good a solve as
-  // BoomerAMG inside the Schur iteration (rigid R2, developed flow, selfp:
-  // 26.9 against 26.2 Krylov iterations per Newton iteration at coarse,
-  // 49.0 against 50.7 at medium; an exact velocity solve does not do much
-  // better) at a third to a sixth of the cost (bench/bench_fluid_solvers.sh).
-  // Steady problems have no mass term: BoomerAMG. Schur block: see
-  // SchurPreconditioner.
+  // BoomerAMG inside the Schur iteration at a fraction of the cost
+  // (docs/reproducing.md, "Fluid linear solver"). Steady problems have no
+  // mass term: BoomerAMG. Schur block: see SchurPreconditioner.
   ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
   PC pc;
   ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
