@@ -228,7 +228,21 @@ void NavierStokes::create_boundary_conditions()
 
 void NavierStokes::create_linear_solver()
 {
-  const MPI_Comm comm = _domain.mesh->comm();
+  create_newton_system();
+  configure_krylov_solver();
+  PC pc;
+  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
+  PCType pc_type;
+  ANXFSI_PETSC_CHECK(PCGetType(pc, &pc_type));
+  if (std::string(pc_type) != PCFIELDSPLIT)
+    return; // direct, or the user's own choice of preconditioner
+  set_field_split_blocks(pc);
+  if (_parameters.schur_preconditioner != SchurPreconditioner::selfp)
+    create_schur_preconditioner();
+}
+
+void NavierStokes::create_newton_system()
+{
   auto map = _W->dofmap()->index_map;
   const int bs = _W->dofmap()->index_map_bs();
   _b = std::make_unique<dolfinx::la::Vector<T>>(map, bs);
@@ -236,8 +250,11 @@ void NavierStokes::create_linear_solver()
   _x_petsc = dolfinx::la::petsc::create_vector_wrap(*_up->x());
   _dx_petsc = dolfinx::la::petsc::create_vector(*map, bs);
   _A = dolfinx::fem::petsc::create_matrix(*_J, "aij");
+}
 
-  ANXFSI_PETSC_CHECK(KSPCreate(comm, &_ksp));
+void NavierStokes::configure_krylov_solver()
+{
+  ANXFSI_PETSC_CHECK(KSPCreate(_domain.mesh->comm(), &_ksp));
   ANXFSI_PETSC_CHECK(
       KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str()));
   ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
@@ -288,83 +305,84 @@ void NavierStokes::create_linear_solver()
                           "-reuse_growth",
                           &_parameters.preconditioner_reuse_growth, nullptr),
       _ksp);
+}
 
-  PCType pc_type;
-  ANXFSI_PETSC_CHECK(PCGetType(pc, &pc_type));
-  if (std::string(pc_type) == PCFIELDSPLIT)
+void NavierStokes::set_field_split_blocks(PC pc)
+{
+  const MPI_Comm comm = _domain.mesh->comm();
+  auto map = _W->dofmap()->index_map;
+  const int bs = _W->dofmap()->index_map_bs();
+  // Owned dofs of each field, in global numbering of the mixed space.
+  const std::int64_t offset = map->local_range()[0];
+  const std::int32_t size_local = map->size_local() * bs;
+  auto make_is = [&](const std::vector<std::int32_t>& dofs)
   {
-    // Owned dofs of each field, in global numbering of the mixed space.
-    const std::int64_t offset = map->local_range()[0];
-    const std::int32_t size_local = map->size_local() * bs;
-    auto make_is = [&](const std::vector<std::int32_t>& dofs)
-    {
-      std::vector<PetscInt> global;
-      for (std::int32_t d : dofs)
-        if (d < size_local)
-          global.push_back(offset + d);
-      std::sort(global.begin(), global.end());
-      IS is;
-      ANXFSI_PETSC_CHECK(ISCreateGeneral(comm, global.size(), global.data(),
-                                         PETSC_COPY_VALUES, &is));
-      return is;
-    };
-    IS is_u = make_is(_velocity_dofs), is_p = make_is(_pressure_dofs);
-    ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "u", is_u));
-    ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "p", is_p));
-    ANXFSI_PETSC_CHECK(ISDestroy(&is_u));
-    ANXFSI_PETSC_CHECK(ISDestroy(&is_p));
+    std::vector<PetscInt> global;
+    for (std::int32_t d : dofs)
+      if (d < size_local)
+        global.push_back(offset + d);
+    std::sort(global.begin(), global.end());
+    IS is;
+    ANXFSI_PETSC_CHECK(ISCreateGeneral(comm, global.size(), global.data(),
+                                       PETSC_COPY_VALUES, &is));
+    return is;
+  };
+  IS is_u = make_is(_velocity_dofs), is_p = make_is(_pressure_dofs);
+  ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "u", is_u));
+  ANXFSI_PETSC_CHECK(PCFieldSplitSetIS(pc, "p", is_p));
+  ANXFSI_PETSC_CHECK(ISDestroy(&is_u));
+  ANXFSI_PETSC_CHECK(ISDestroy(&is_p));
+}
 
-    if (_parameters.schur_preconditioner != SchurPreconditioner::selfp)
-    {
-      // The Schur vector holds the owned pressure dofs in increasing mixed
-      // index: map each entry to its dof of the collapsed pressure space.
-      const std::int32_t owned_q = _Q->dofmap()->index_map->size_local();
-      std::vector<std::int32_t> schur_to_q(owned_q);
-      std::iota(schur_to_q.begin(), schur_to_q.end(), 0);
-      std::sort(schur_to_q.begin(), schur_to_q.end(),
-                [&](std::int32_t a, std::int32_t b)
-                { return _pressure_dofs[a] < _pressure_dofs[b]; });
-      // The traction sets the pressure on the outlet (and on a pressure
-      // inlet): Dirichlet boundary of the pressure Laplacian.
-      const int fdim = _domain.mesh->topology().dim() - 1;
-      auto zero = std::make_shared<Function>(_Q);
-      std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> bcs;
-      for (std::int32_t tag : {tags::outlet, tags::inlet})
-      {
-        if (tag == tags::inlet && !_parameters.pressure_inlet)
-          continue;
-        auto dofs = dolfinx::fem::locate_dofs_topological(
-            *_Q, fdim, _domain.facet_tags->find(tag));
-        bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
-            zero, std::move(dofs)));
-      }
-      // The grad-div term (weight 1 in M_v) is what keeps the iterations
-      // nearly flat under refinement; the PSPG weight changes little
-      // (bench/bench_fluid_solvers.sh).
-      PressureSchurPreconditioner::Weights weights{0.0, 1.0, 0.0};
-      if (_parameters.schur_preconditioner == SchurPreconditioner::pcd)
-        weights.convection = 1;
-      // Experiments: -<prefix>schur_weights c_pspg,c_lsic,c_conv.
-      PetscReal w[3] = {weights.pspg, weights.lsic, weights.convection};
-      PetscInt nw = 3;
-      PetscBool set = PETSC_FALSE;
-      ANXFSI_PETSC_CHECK_OPTIONS(
-          PetscOptionsGetRealArray(nullptr, _parameters.options_prefix.c_str(),
-                                   "-schur_weights", w, &nw, &set),
-          _ksp);
-      if (set)
-        weights = {w[0], w[1], w[2]};
-      _schur_pc = std::make_unique<PressureSchurPreconditioner>(
-          _Q, _K_p, _m_p, _D_p, _m_lumped, _schur_inv_reaction, _schur_weights,
-          std::move(bcs), std::move(schur_to_q), weights);
-      PetscBool reuse = _parameters.reuse_laplacian ? PETSC_TRUE : PETSC_FALSE;
-      ANXFSI_PETSC_CHECK_OPTIONS(
-          PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
-                              "-reuse_laplacian", &reuse, nullptr),
-          _ksp);
-      _schur_pc->set_reuse_laplacian(reuse == PETSC_TRUE);
-    }
+void NavierStokes::create_schur_preconditioner()
+{
+  // The Schur vector holds the owned pressure dofs in increasing mixed
+  // index: map each entry to its dof of the collapsed pressure space.
+  const std::int32_t owned_q = _Q->dofmap()->index_map->size_local();
+  std::vector<std::int32_t> schur_to_q(owned_q);
+  std::iota(schur_to_q.begin(), schur_to_q.end(), 0);
+  std::sort(schur_to_q.begin(), schur_to_q.end(),
+            [&](std::int32_t a, std::int32_t b)
+            { return _pressure_dofs[a] < _pressure_dofs[b]; });
+  // The traction sets the pressure on the outlet (and on a pressure
+  // inlet): Dirichlet boundary of the pressure Laplacian.
+  const int fdim = _domain.mesh->topology().dim() - 1;
+  auto zero = std::make_shared<Function>(_Q);
+  std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> bcs;
+  for (std::int32_t tag : {tags::outlet, tags::inlet})
+  {
+    if (tag == tags::inlet && !_parameters.pressure_inlet)
+      continue;
+    auto dofs = dolfinx::fem::locate_dofs_topological(
+        *_Q, fdim, _domain.facet_tags->find(tag));
+    bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
+        zero, std::move(dofs)));
   }
+  // The grad-div term (weight 1 in M_v) is what keeps the iterations
+  // nearly flat under refinement; the PSPG weight changes little
+  // (bench/bench_fluid_solvers.sh).
+  PressureSchurPreconditioner::Weights weights{0.0, 1.0, 0.0};
+  if (_parameters.schur_preconditioner == SchurPreconditioner::pcd)
+    weights.convection = 1;
+  // Experiments: -<prefix>schur_weights c_pspg,c_lsic,c_conv.
+  PetscReal w[3] = {weights.pspg, weights.lsic, weights.convection};
+  PetscInt nw = 3;
+  PetscBool set = PETSC_FALSE;
+  ANXFSI_PETSC_CHECK_OPTIONS(
+      PetscOptionsGetRealArray(nullptr, _parameters.options_prefix.c_str(),
+                               "-schur_weights", w, &nw, &set),
+      _ksp);
+  if (set)
+    weights = {w[0], w[1], w[2]};
+  _schur_pc = std::make_unique<PressureSchurPreconditioner>(
+      _Q, _K_p, _m_p, _D_p, _m_lumped, _schur_inv_reaction, _schur_weights,
+      std::move(bcs), std::move(schur_to_q), weights);
+  PetscBool reuse = _parameters.reuse_laplacian ? PETSC_TRUE : PETSC_FALSE;
+  ANXFSI_PETSC_CHECK_OPTIONS(
+      PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
+                          "-reuse_laplacian", &reuse, nullptr),
+      _ksp);
+  _schur_pc->set_reuse_laplacian(reuse == PETSC_TRUE);
 }
 
 void NavierStokes::set_up_linear_solver(bool steady)

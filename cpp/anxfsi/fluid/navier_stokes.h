@@ -192,7 +192,15 @@ public:
 private:
   void create_forms();
   void create_boundary_conditions();
+  /// The Newton system and its Krylov solver, in phases: the vectors and
+  /// matrix; the KSP and its defaults (then the user's options); the
+  /// field split's velocity and pressure index sets; the pressure Schur
+  /// approximation (all but selfp).
   void create_linear_solver();
+  void create_newton_system();
+  void configure_krylov_solver();
+  void set_field_split_blocks(PC pc);
+  void create_schur_preconditioner();
   void set_up_linear_solver(bool steady);
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
