@@ -19,6 +19,16 @@ find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 # Warnings are errors for our own sources (not for FFCx-generated C).
 set(ANXFSI_WARNINGS -Wall -Wextra -Werror)
 
+# ASan + UBSan on our own C++ (scripts/bootstrap.sh sanitize, in CI). Only
+# C++ is instrumented: FFCx's generated kernels are C, compiled -O2 as usual,
+# so assembly does not slow down by the sanitizers' factor in code we neither
+# write nor index into ourselves. UBSan aborts on the first report.
+option(ANXFSI_SANITIZE "Build anxfsi's C++ with -fsanitize=address,undefined" OFF)
+if(ANXFSI_SANITIZE)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined;-fno-sanitize-recover=all;-fno-omit-frame-pointer>")
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The Debian Python that has ufl/ffcx (the pyenv one on PATH does not).
 set(ANXFSI_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with FFCx and UFL")
 

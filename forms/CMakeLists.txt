@@ -4,6 +4,9 @@
 # UFL helpers imported by the forms.
 file(GLOB helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/_*.py)
 file(GLOB forms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.py)
+# All of them, for tools that parse our sources without building them
+# (clang-tidy in scripts/lint.sh needs the generated headers).
+add_custom_target(anxfsi_forms)
 foreach(form ${forms})
   get_filename_component(name ${form} NAME_WE)
   if(name MATCHES "^_")
@@ -22,4 +25,5 @@ foreach(form ${forms})
   target_include_directories(anxfsi_form_${name} PUBLIC ${out})
   target_link_libraries(anxfsi_form_${name} PUBLIC dolfinx)
   target_compile_options(anxfsi_form_${name} PRIVATE -O2 -w)
+  add_dependencies(anxfsi_forms anxfsi_form_${name})
 endforeach()

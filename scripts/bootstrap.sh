@@ -7,10 +7,15 @@
 #   scripts/bootstrap.sh build     install and build only
 #   scripts/bootstrap.sh lint      install, run scripts/lint.sh [format]
 #                                  [python] [tidy] (default: all three)
+#   scripts/bootstrap.sh sanitize  install, Debug build with AddressSanitizer
+#                                  and UndefinedBehaviorSanitizer of the unit
+#                                  tests only (in build-sanitize/), run them
+#                                  (ctest label "unit")
 # Installing is idempotent: packages already present are not touched.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
+sanitize_build=${ANXFSI_SANITIZE_BUILD_DIR:-$here/build-sanitize}
 jobs=${ANXFSI_JOBS:-$(nproc)}
 
 # Debian packages the project needs (and nothing from any other registry).
@@ -55,11 +60,27 @@ configure_and_build() {
   cmake --build "$build" -j "$jobs"
 }
 
+# The unit tests under ASan + UBSan: our C++ at -O0 with asserts, the FFCx
+# kernels -O2 as usual (CMakeLists.txt). Only what those tests link is
+# built. The sanitizers' run-time options are set per test by
+# tests/CMakeLists.txt.
+sanitize() {
+  cmake -S "$here" -B "$sanitize_build" -DCMAKE_BUILD_TYPE=Debug \
+    -DANXFSI_SANITIZE=ON >/dev/null
+  cmake --build "$sanitize_build" --target anxfsi_unit_tests -j "$jobs"
+  cd "$sanitize_build" && ctest --output-on-failure -L unit -j "$jobs" "$@"
+}
+
 cmd=${1:-main}
 shift || true
 install_packages
 # Linting reads the sources (clang-tidy configures a build of its own).
 [ "$cmd" = lint ] && exec "$here/scripts/lint.sh" "$@"
+# The sanitizer build is a build of its own.
+if [ "$cmd" = sanitize ]; then
+  sanitize "$@"
+  exit
+fi
 configure_and_build
 case "$cmd" in
   build) ;;
@@ -72,6 +93,6 @@ case "$cmd" in
   bench)
     exec "$here/scripts/run-bench.sh" "$@" ;;
   *)
-    echo "usage: scripts/bootstrap.sh main|test|validate|bench|build|lint" >&2
+    echo "usage: scripts/bootstrap.sh main|test|validate|bench|build|lint|sanitize" >&2
     exit 2 ;;
 esac

@@ -12,6 +12,19 @@ set(ANXFSI_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe --bind-to none)
 add_library(anxfsi_test_main STATIC main.cpp)
 target_link_libraries(anxfsi_test_main PUBLIC dolfinx GTest::gtest anxfsi_core)
 
+# The unit tests: seconds each in Release, none of them meshing a fluid core.
+# They carry the label "unit" and are what the sanitizer build runs
+# (scripts/bootstrap.sh sanitize), which builds only them (target
+# anxfsi_unit_tests). Tests that fill a core with TetGen cannot run under
+# AddressSanitizer: meshing/core_fill.cpp loads libtet with RTLD_DEEPBIND
+# (against libgmsh's clashing tetgenmesh), which ASan refuses
+# (github.com/google/sanitizers/issues/611).
+set(ANXFSI_UNIT_TESTS test_checkpoint test_config test_coupling_fixed_point
+    test_solid_input test_solid_interface_load test_solid_patch test_solid_run
+    test_study)
+add_custom_target(anxfsi_unit_tests)
+add_dependencies(anxfsi_unit_tests ${ANXFSI_UNIT_TESTS})
+
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${tests})
   get_filename_component(name ${source} NAME_WE)
@@ -40,6 +53,9 @@ foreach(source ${tests})
     endif()
   endforeach()
   target_link_libraries(${name} PRIVATE anxfsi_test_main ${libs})
+  if(name IN_LIST ANXFSI_UNIT_TESTS)
+    list(APPEND labels unit)
+  endif()
   foreach(n ${ranks})
     if(n EQUAL 1)
       set(test_name ${name})
@@ -292,3 +308,17 @@ add_test(NAME postprocess_pvpython
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
 set_tests_properties(postprocess_report postprocess_pvpython PROPERTIES TIMEOUT 300)
 set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)
+
+# The sanitizer build (ANXFSI_SANITIZE): run-time options for every test.
+# Any ASan or UBSan report fails the test; so does a leak, except those
+# inside Open MPI and gmsh (tests/lsan.supp, which needs the slower full
+# unwinding and MPI's plug-ins kept loaded to name the libraries in a leak's
+# stack).
+if(ANXFSI_SANITIZE)
+  get_property(all_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${all_tests} APPEND PROPERTY ENVIRONMENT
+    "ASAN_OPTIONS=fast_unwind_on_malloc=0:detect_stack_use_after_return=1:strict_string_checks=1"
+    "OMPI_MCA_mca_base_component_disable_dlclose=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
