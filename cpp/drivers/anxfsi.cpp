@@ -63,6 +63,7 @@ mesh_section(const std::string& case_file, const std::string& family,
       text += "dome = \"" + dome + "\"\n";
   }
   std::vector<std::string> mesh_sets;
+  mesh_sets.reserve(sets.size());
   for (auto& s : sets)
     mesh_sets.push_back(s.rfind("mesh.", 0) == 0 ? s : "mesh." + s);
   return config::parse_case_text(text, "command line", mesh_sets,
@@ -389,7 +390,11 @@ void report_failure(int code, const std::string& error)
 }
 } // namespace
 
-int main(int argc, char** argv)
+// What can still throw out of main is CLI11's set-up of the options (only on
+// a programming error, a clashing option name) and writing to std::cerr:
+// std::terminate is the right end for those. Every run's exception is
+// caught below and mapped to its exit code (docs/exit-codes.md).
+int main(int argc, char** argv) // NOLINT(bugprone-exception-escape)
 {
   anxfsi::ensure_reproducible_partitioning(argv);
   CLI::App cli{"anxfsi: fluid-structure interaction in cerebral aneurysms "

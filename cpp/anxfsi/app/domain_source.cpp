@@ -169,7 +169,7 @@ fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
                               : m.family + "-" + m.level)
        << "-" << std::hex << std::setw(16) << std::setfill('0')
        << fnv1a(cache_key(m));
-  const fs::path stem = dir / name.str();
+  fs::path stem = dir / name.str();
 
   const std::string error =
       failure_on_root(comm,

@@ -354,7 +354,7 @@ std::vector<std::string> Reader::names() const
 std::string Reader::entry(const std::string& name,
                           const std::string& kind) const
 {
-  const std::string p = "/data/" + name;
+  std::string p = "/data/" + name;
   if (!has(name))
   {
     std::string list;

@@ -30,6 +30,7 @@ void sum_maps(MPI_Comm comm, std::map<std::int32_t, T>& m, MPI_Datatype type)
 {
   // Tags are few: gather all keys, then reduce a dense vector.
   std::vector<std::int32_t> keys;
+  keys.reserve(m.size());
   for (auto& [k, v] : m)
     keys.push_back(k);
   int n = keys.size(), size;

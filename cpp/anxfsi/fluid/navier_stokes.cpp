@@ -178,7 +178,7 @@ void NavierStokes::create_forms()
       compiled_forms(_parameters.viscosity_model, _parameters.scheme);
   auto make =
       [&](ufcx_form* form,
-          std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>
+          const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&
               spaces)
   {
     return std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
@@ -205,7 +205,7 @@ void NavierStokes::create_boundary_conditions()
 {
   const int fdim = _domain.mesh->topology().dim() - 1;
   auto W0 = _W->sub({0});
-  auto make_bc = [&](std::int32_t tag, std::shared_ptr<const Function> g)
+  auto make_bc = [&](std::int32_t tag, const std::shared_ptr<const Function>& g)
   {
     const std::vector<std::int32_t> facets = _domain.facet_tags->find(tag);
     auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
@@ -417,7 +417,8 @@ void NavierStokes::set_inflow_rate(std::function<double(double)> flow_rate)
   _g_inlet->x()->scatter_fwd();
   const double scale = 1.0 / functional(*_Q_in_data);
   auto inlet = _parabolic_inlet;
-  _inlet_fill = [inlet, flow_rate, scale](double t, Function& g)
+  _inlet_fill =
+      [inlet, flow_rate = std::move(flow_rate), scale](double t, Function& g)
   { inlet->fill(scale * flow_rate(t), g); };
 }
 

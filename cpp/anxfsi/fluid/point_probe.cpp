@@ -10,21 +10,22 @@ namespace anxfsi::fluid
 {
 PointProbe::PointProbe(std::shared_ptr<const dolfinx::mesh::Mesh> mesh,
                        std::vector<std::array<double, 3>> points)
-    : _mesh(mesh), _points(std::move(points)), _cells(_points.size(), -1),
-      _owner_count(_points.size(), 0)
+    : _mesh(std::move(mesh)), _points(std::move(points)),
+      _cells(_points.size(), -1), _owner_count(_points.size(), 0)
 {
-  const int tdim = mesh->topology().dim();
+  const int tdim = _mesh->topology().dim();
   // Only owned cells, so that a point is counted by the ranks that own it.
-  const std::int32_t num_owned = mesh->topology().index_map(tdim)->size_local();
+  const std::int32_t num_owned =
+      _mesh->topology().index_map(tdim)->size_local();
   std::vector<std::int32_t> owned(num_owned);
   std::iota(owned.begin(), owned.end(), 0);
-  dolfinx::geometry::BoundingBoxTree tree(*mesh, tdim, owned);
+  dolfinx::geometry::BoundingBoxTree tree(*_mesh, tdim, owned);
   std::vector<double> flat;
   for (auto& p : _points)
     flat.insert(flat.end(), p.begin(), p.end());
   auto candidates = dolfinx::geometry::compute_collisions(tree, flat);
   auto colliding =
-      dolfinx::geometry::compute_colliding_cells(*mesh, candidates, flat);
+      dolfinx::geometry::compute_colliding_cells(*_mesh, candidates, flat);
   std::vector<int> found(_points.size(), 0);
   for (std::size_t i = 0; i < _points.size(); ++i)
     if (!colliding.links(i).empty())
@@ -33,7 +34,7 @@ PointProbe::PointProbe(std::shared_ptr<const dolfinx::mesh::Mesh> mesh,
       found[i] = 1;
     }
   MPI_Allreduce(found.data(), _owner_count.data(), found.size(), MPI_INT,
-                MPI_SUM, mesh->comm());
+                MPI_SUM, _mesh->comm());
 }
 
 std::vector<double>

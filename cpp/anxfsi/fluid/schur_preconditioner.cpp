@@ -16,25 +16,26 @@ PressureSchurPreconditioner::PressureSchurPreconditioner(
     std::shared_ptr<const dolfinx::fem::Form<T>> convection,
     std::shared_ptr<const dolfinx::fem::Form<T>> mass,
     std::shared_ptr<dolfinx::fem::Constant<T>> inv_reaction,
-    std::shared_ptr<dolfinx::fem::Constant<T>> weights,
+    const std::shared_ptr<dolfinx::fem::Constant<T>>& weights,
     std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>>
         traction_bcs,
     std::vector<std::int32_t> schur_to_q, Weights w)
-    : _Q(Q), _laplacian(laplacian), _viscous_mass(viscous_mass),
-      _convection(convection), _mass(mass), _inv_reaction(inv_reaction),
-      _bcs(std::move(traction_bcs)), _schur_to_q(std::move(schur_to_q)),
-      _weights(w), _m_viscous(Q->dofmap()->index_map, 1),
-      _m(Q->dofmap()->index_map, 1)
+    : _Q(std::move(Q)), _laplacian(std::move(laplacian)),
+      _viscous_mass(std::move(viscous_mass)),
+      _convection(std::move(convection)), _mass(std::move(mass)),
+      _inv_reaction(std::move(inv_reaction)), _bcs(std::move(traction_bcs)),
+      _schur_to_q(std::move(schur_to_q)), _weights(w),
+      _m_viscous(_Q->dofmap()->index_map, 1), _m(_Q->dofmap()->index_map, 1)
 {
   if (static_cast<std::int32_t>(_schur_to_q.size()) !=
-      Q->dofmap()->index_map->size_local())
+      _Q->dofmap()->index_map->size_local())
     throw std::runtime_error("PressureSchurPreconditioner: the Schur block "
                              "must hold exactly the owned pressure dofs");
   weights->value = {w.pspg, w.lsic, w.convection};
   _K = dolfinx::fem::petsc::create_matrix(*_laplacian, "aij");
   if (w.convection != 0)
     _D = dolfinx::fem::petsc::create_matrix(*_convection, "aij");
-  _xq = dolfinx::la::petsc::create_vector(*Q->dofmap()->index_map, 1);
+  _xq = dolfinx::la::petsc::create_vector(*_Q->dofmap()->index_map, 1);
   ANXFSI_PETSC_CHECK(VecDuplicate(_xq, &_yq));
   ANXFSI_PETSC_CHECK(VecDuplicate(_xq, &_zq));
 }

@@ -60,7 +60,7 @@ public:
       std::shared_ptr<const dolfinx::fem::Form<T>> convection,
       std::shared_ptr<const dolfinx::fem::Form<T>> mass,
       std::shared_ptr<dolfinx::fem::Constant<T>> inv_reaction,
-      std::shared_ptr<dolfinx::fem::Constant<T>> weights,
+      const std::shared_ptr<dolfinx::fem::Constant<T>>& weights,
       std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>>
           traction_bcs,
       std::vector<std::int32_t> schur_to_q, Weights w);

@@ -10,25 +10,25 @@ WallShearStressStatistics::WallShearStressStatistics(
     std::shared_ptr<const dolfinx::fem::FunctionSpace> V,
     std::shared_ptr<const dolfinx::fem::FunctionSpace> Q, double t_begin,
     double t_end)
-    : _V(V), _Q(Q), _t_begin(t_begin), _t_end(t_end)
+    : _V(std::move(V)), _Q(std::move(Q)), _t_begin(t_begin), _t_end(t_end)
 {
-  const std::size_t num_nodes = V->dofmap()->index_map->size_local() +
-                                V->dofmap()->index_map->num_ghosts();
+  const std::size_t num_nodes = _V->dofmap()->index_map->size_local() +
+                                _V->dofmap()->index_map->num_ghosts();
   _magnitude.assign(num_nodes, 0.0);
   _vector.assign(3 * num_nodes, 0.0);
   // Both spaces are P1 on one mesh but number their dofs independently:
   // match them cell by cell.
-  const std::size_t num_scalar = Q->dofmap()->index_map->size_local() +
-                                 Q->dofmap()->index_map->num_ghosts();
+  const std::size_t num_scalar = _Q->dofmap()->index_map->size_local() +
+                                 _Q->dofmap()->index_map->num_ghosts();
   _scalar_to_node.assign(num_scalar, -1);
-  const int tdim = V->mesh()->topology().dim();
+  const int tdim = _V->mesh()->topology().dim();
   const std::int32_t num_cells =
-      V->mesh()->topology().index_map(tdim)->size_local() +
-      V->mesh()->topology().index_map(tdim)->num_ghosts();
+      _V->mesh()->topology().index_map(tdim)->size_local() +
+      _V->mesh()->topology().index_map(tdim)->num_ghosts();
   for (std::int32_t c = 0; c < num_cells; ++c)
   {
-    auto v = V->dofmap()->cell_dofs(c);
-    auto q = Q->dofmap()->cell_dofs(c);
+    auto v = _V->dofmap()->cell_dofs(c);
+    auto q = _Q->dofmap()->cell_dofs(c);
     for (std::size_t i = 0; i < q.size(); ++i)
       _scalar_to_node[q[i]] = v[i];
   }

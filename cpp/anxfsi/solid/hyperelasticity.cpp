@@ -331,7 +331,8 @@ void Hyperelasticity::add_bc(std::shared_ptr<fem::FunctionSpace> subspace,
     g->interpolate(*value);
   _bc_values.push_back(g);
   _bcs.push_back(std::make_shared<fem::DirichletBC<T>>(
-      std::shared_ptr<const fem::Function<T>>(g), std::move(dofs), subspace));
+      std::shared_ptr<const fem::Function<T>>(g), std::move(dofs),
+      std::move(subspace)));
 }
 
 void Hyperelasticity::prescribe_displacement(std::int32_t facet_tag,
@@ -812,7 +813,7 @@ void Hyperelasticity::write_checkpoint(checkpoint::Writer& out,
   auto add = [&](const std::string& name, const FactorisedState& state)
   {
     auto add_field = [&](const std::string& field,
-                         std::shared_ptr<const fem::FunctionSpace> space,
+                         const std::shared_ptr<const fem::FunctionSpace>& space,
                          const std::vector<T>& values)
     {
       fem::Function<T> f(space);

@@ -11,8 +11,8 @@ namespace anxfsi::solid
 namespace fem = dolfinx::fem;
 
 InterfaceLoadTransfer::InterfaceLoadTransfer(
-    std::shared_ptr<const fem::FunctionSpace> vertex_space,
-    std::shared_ptr<const fem::FunctionSpace> load_space,
+    const std::shared_ptr<const fem::FunctionSpace>& vertex_space,
+    const std::shared_ptr<const fem::FunctionSpace>& load_space,
     const dolfinx::mesh::MeshTags<std::int32_t>& facet_tags)
 {
   if (vertex_space->dofmap()->index_map_bs() != 3 ||

@@ -30,8 +30,8 @@ public:
   /// @param[in] facet_tags the mesh's facet tags (Γ_FSI = tags::fsi)
   /// Collective.
   InterfaceLoadTransfer(
-      std::shared_ptr<const dolfinx::fem::FunctionSpace> vertex_space,
-      std::shared_ptr<const dolfinx::fem::FunctionSpace> load_space,
+      const std::shared_ptr<const dolfinx::fem::FunctionSpace>& vertex_space,
+      const std::shared_ptr<const dolfinx::fem::FunctionSpace>& load_space,
       const dolfinx::mesh::MeshTags<std::int32_t>& facet_tags);
 
   /// load = the P2 load of `vertex_force` (read at owned dofs only).

@@ -59,6 +59,7 @@ pid_t spawn(const std::vector<std::string>& command, const fs::path& log,
             bool append, std::string& error)
 {
   std::vector<char*> argv;
+  argv.reserve(command.size() + 1);
   for (const std::string& a : command)
     argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
