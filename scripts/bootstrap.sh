@@ -6,7 +6,7 @@
 #   scripts/bootstrap.sh bench     install, build, run the benchmarks
 #   scripts/bootstrap.sh build     install and build only
 #   scripts/bootstrap.sh lint      install, run scripts/lint.sh [format]
-#                                  [python] [tidy] (default: all three)
+#                                  [python] [petsc] [tidy] (default: all four)
 #   scripts/bootstrap.sh sanitize  install, Debug build with AddressSanitizer
 #                                  and UndefinedBehaviorSanitizer of the unit
 #                                  tests only (in build-sanitize/), run them

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Lint the tree (CI runs it after the tests, through scripts/bootstrap.sh lint):
-#   scripts/lint.sh [format] [python] [tidy]    (default: all three)
+#   scripts/lint.sh [format] [python] [petsc] [tidy]    (default: all four)
 # format: clang-format --dry-run --Werror over our C++ (.clang-format);
-# python: pyflakes3 over our Python; tidy: clang-tidy (.clang-tidy) over the
+# python: pyflakes3 over our Python; petsc: every PETSc call of cpp/ checked
+# (below); tidy: clang-tidy (.clang-tidy, scripts/tidy.py) over the
 # library, meshing and driver sources, using $ANXFSI_BUILD_DIR (default
 # build/): configured there if needed, after generating the FFCx headers
 # our sources include. Every finding is an error. Each part reports its time.
@@ -26,31 +27,43 @@ lint_python() {
     xargs -0 pyflakes3
 }
 
+# Every PETSc call of the library and drivers has its error code checked
+# (ANXFSI_PETSC_CHECK, core/petsc_check.h; PetscCall inside PETSc's own
+# callbacks): no statement may start with a bare PETSc call. (The tests'
+# and benchmarks' set-up calls are not held to it.)
+lint_petsc() {
+  find cpp \( -name '*.cpp' -o -name '*.h' \) -print0 | xargs -0 awk '
+    FNR == 1 { prev = "" }
+    /^[ \t]*(KSP|PC|Vec|Mat|IS|SNES|Petsc)[A-Za-z]*\(/ &&
+      !/^[ \t]*Petsc(Call|Function)/ &&
+      prev !~ /(ANXFSI_PETSC_CHECK(_OPTIONS)?|PetscCall)\($/ {
+      print FILENAME ":" FNR ": PETSc error code not checked: " $0
+      bad = 1
+    }
+    { prev = $0 }
+    END { exit bad }'
+}
+
 lint_tidy() {
   if [ ! -f "$build/compile_commands.json" ]; then
     cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   fi
   cmake --build "$build" --target anxfsi_forms -j "$jobs" >/dev/null
-  # The library, meshing and driver translation units of the compile
-  # database; their own headers are checked through .clang-tidy's filter.
-  sed -n 's/^ *"file": "\(.*\)",\{0,1\}$/\1/p' "$build/compile_commands.json" |
-    grep -E "^$here/(cpp|meshing)/.*\.cpp\$" | sort -u |
-    xargs -P "$jobs" -n 1 clang-tidy --quiet -p "$build" 2>&1 |
-    grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$' |
+  # The library, meshing and driver units, grouped by target (scripts/tidy.py);
+  # their own headers are checked through .clang-tidy's filter.
+  /usr/bin/python3 "$here/scripts/tidy.py" "$build" "$here" "$jobs" 2>&1 |
     tee "$build/clang-tidy.log"
-  # xargs fails if any clang-tidy did (findings are errors, .clang-tidy).
-  local codes=("${PIPESTATUS[@]}")
-  [ "${codes[3]}" -eq 0 ]
+  [ "${PIPESTATUS[0]}" -eq 0 ]
 }
 
 parts=("$@")
-((${#parts[@]})) || parts=(format python tidy)
+((${#parts[@]})) || parts=(format python petsc tidy)
 status=0
 for part in "${parts[@]}"; do
   case "$part" in
-    format | python | tidy) ;;
+    format | python | petsc | tidy) ;;
     *)
-      echo "usage: scripts/lint.sh [format] [python] [tidy]" >&2
+      echo "usage: scripts/lint.sh [format] [python] [petsc] [tidy]" >&2
       exit 2 ;;
   esac
   start=$SECONDS

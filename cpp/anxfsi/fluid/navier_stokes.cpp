@@ -908,10 +908,11 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   PetscInt ksp_max_it = 0;
   if (keep_reference && _ksp_ready)
   {
-    KSPGetTolerances(_ksp, &ksp_rtol, &ksp_atol, &ksp_dtol, &ksp_max_it);
-    KSPSetTolerances(_ksp, ksp_rtol,
-                     std::max(ksp_atol, ksp_rtol * _step_residual), ksp_dtol,
-                     ksp_max_it);
+    ANXFSI_PETSC_CHECK(
+        KSPGetTolerances(_ksp, &ksp_rtol, &ksp_atol, &ksp_dtol, &ksp_max_it));
+    ANXFSI_PETSC_CHECK(KSPSetTolerances(
+        _ksp, ksp_rtol, std::max(ksp_atol, ksp_rtol * _step_residual), ksp_dtol,
+        ksp_max_it));
   }
   auto update = [&]
   {
@@ -961,7 +962,8 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
           std::to_string(t) + " (|F| = " + std::to_string(r) + ")");
   }
   if (keep_reference && _ksp_ready)
-    KSPSetTolerances(_ksp, ksp_rtol, ksp_atol, ksp_dtol, ksp_max_it);
+    ANXFSI_PETSC_CHECK(
+        KSPSetTolerances(_ksp, ksp_rtol, ksp_atol, ksp_dtol, ksp_max_it));
   // |F| of the solution: the fixed point's last residual, else the Krylov
   // (true, right-preconditioned) residual of the one solve.
   PetscReal krylov_residual = 0;
