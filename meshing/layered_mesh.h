@@ -114,8 +114,8 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis);
 /// lumen triangle whose prism column holds it (found from the extrusion's
 /// node columns, not from the cell's position), so the patch boundary is
 /// the ruled surface through the wall along the extrusion. Needs an
-/// initialised gmsh; leaves a model named "anxfsi_layered" as the current
-/// one.
+/// initialised gmsh; meshes the layers in a model "anxfsi_layered" of its
+/// own and removes it before filling the core.
 /// @throws std::runtime_error if gmsh creates non-tetrahedral cells, the
 /// projection onto the planes inverts a cell, or a wall cell lies in no
 /// prism column of the lumen.
