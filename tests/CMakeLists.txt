@@ -10,8 +10,8 @@ find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec REQUIRED)
 set(ANXFSI_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe --bind-to none)
 
 # ctest -j runs the longest tests first when it knows their costs, and a
-# fresh build does not: on a clean clone the two 2-minute tests ran last and
-# the suite took 1173 s for 849 s of ideal packing. So a fresh build starts
+# fresh build does not (then the long tests can run last; the measured
+# effect is in docs/reproducing.md, "1. Build"). So a fresh build starts
 # from the costs measured on an idle machine, tests/ctest_costs.txt (ctest's
 # own format; refresh it from build/Testing/Temporary/CTestCostData.txt
 # after an idle full run). ctest updates the copy as it runs.
