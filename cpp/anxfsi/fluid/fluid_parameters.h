@@ -142,11 +142,12 @@ struct FluidParameters
   double newton_stol = 1e-12;
   int newton_max_iterations = 20;
   /// A warm-started re-solve of the same step (a coupling sub-iteration)
-  /// keeps the Jacobian and preconditioner of the step's previous solve
-  /// (chord iterations), as the solid's SolidParameters::reuse_jacobian.
-  /// They are rebuilt for the next iteration when one contracts |F| by less
-  /// than reuse_contraction. The residual is always the current one, so the
-  /// tolerances are met as in full Newton.
+  /// keeps the Jacobian (semi_implicit: the system matrix) and
+  /// preconditioner of the step's previous solve (chord iterations), as
+  /// the solid's SolidParameters::reuse_jacobian. They are rebuilt for the
+  /// next iteration when one contracts |F| by less than reuse_contraction.
+  /// The residual is always the current one (current geometry and wall
+  /// velocity), so the tolerances are met as with a fresh matrix.
   bool reuse_jacobian = false;
   double reuse_contraction = 0.1;
 

@@ -648,11 +648,12 @@ double NavierStokes::outlet_law_pressure() const
   return distal_pressure() + proximal;
 }
 
-double NavierStokes::assemble_residual()
+double NavierStokes::assemble_residual(bool outlet_law)
 {
   // Resistance law from the current iterate, so that at convergence P and
   // Q_out belong to the same solution.
-  _p_out->value[0] = outlet_law_pressure();
+  if (outlet_law)
+    _p_out->value[0] = outlet_law_pressure();
   std::span<T> b = _b->mutable_array();
   std::fill(b.begin(), b.end(), 0.0);
   dolfinx::fem::assemble_vector(b, *_F);
@@ -894,10 +895,22 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
                     " (non-finite previous level, wall or inlet data)");
   if (!keep_reference)
     _step_residual = r;
-  timed(
-      "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
-      report.time_assemble);
-  ++report.jacobian_assemblies;
+  // A coupling sub-iteration moves the wall by a small increment: the
+  // matrix of the step's previous solve is then kept, and chord iterations
+  // on the true residual (current geometry) meet the step's tolerance.
+  // Assembling the matrix costs 3-4 linear solves (docs/reproducing.md).
+  const bool chord =
+      keep_reference && _parameters.reuse_jacobian && _jacobian_of_step;
+  auto fresh_matrix = [&]
+  {
+    timed(
+        "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
+        report.time_assemble);
+    ++report.jacobian_assemblies;
+    _jacobian_of_step = true;
+  };
+  if (!chord)
+    fresh_matrix();
   const double r_tol = std::max(_parameters.newton_atol,
                                 _parameters.newton_rtol * _step_residual);
   // The Krylov solver's true residual is |F| of the update (F is affine):
@@ -914,16 +927,75 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
         _ksp, ksp_rtol, std::max(ksp_atol, ksp_rtol * _step_residual), ksp_dtol,
         ksp_max_it));
   }
-  auto update = [&]
+  auto update = [&](bool new_matrix)
   {
-    linear_solve(report, report.newton_iterations == 0);
+    linear_solve(report, new_matrix);
     ++report.newton_iterations;
     mark_modified(_x_petsc);
     ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
     _up->x()->scatter_fwd();
   };
-  update();
-  if (_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet)
+  update(!chord);
+  // Iterate on the true residual when the matrix is not the operator of
+  // this geometry (chord) or misses the outlet law's dP/dQ (pressure
+  // inlet: Q_out depends on P): same matrix and preconditioner, a fresh
+  // matrix once an iteration contracts |F| by less than reuse_contraction.
+  // With a velocity inlet the chord keeps P (the shift below sets it):
+  // re-evaluating it would feed the round-off of each update's Q_out,
+  // times R, back into the outlet traction, and that loop does not
+  // contract for a resistance of the benchmark's size.
+  const bool velocity_inlet_law =
+      _parameters.flow_dependent_outlet() && !_parameters.pressure_inlet;
+  const bool iterated = chord || (_parameters.flow_dependent_outlet() &&
+                                  _parameters.pressure_inlet);
+  if (iterated)
+  {
+    int rank = 0;
+    MPI_Comm_rank(_domain.mesh->comm(), &rank);
+    const bool root = rank == 0;
+    bool matrix_of_geometry = !chord;
+    double r_previous = r;
+    timed(
+        "fluid: assemble residual",
+        [&] { r = assemble_residual(!velocity_inlet_law); },
+        report.time_assemble);
+    while (std::isfinite(r) && r > r_tol &&
+           report.newton_iterations < _parameters.newton_max_iterations)
+    {
+      const bool refresh =
+          !matrix_of_geometry && r > _parameters.reuse_contraction * r_previous;
+      if (refresh)
+      {
+        fresh_matrix();
+        matrix_of_geometry = true;
+      }
+      update(refresh);
+      r_previous = r;
+      timed(
+          "fluid: assemble residual",
+          [&] { r = assemble_residual(!velocity_inlet_law); },
+          report.time_assemble);
+      if (_parameters.verbose && root)
+        std::cout << "  fluid " << (chord ? "chord " : "resistance ")
+                  << report.newton_iterations << ": |F| = " << r
+                  << (refresh ? " (new matrix)" : "") << ", tolerance " << r_tol
+                  << std::endl;
+    }
+    if (!std::isfinite(r))
+      throw NotFinite("NavierStokes: residual is not finite at t = " +
+                      std::to_string(t));
+    if (r > r_tol)
+    {
+      std::ostringstream what;
+      what << "NavierStokes: the semi-implicit step's "
+           << (chord ? "chord" : "resistance")
+           << " iteration did not converge at t = " << t << " s (|F| = " << r
+           << ", tolerance " << r_tol << ", " << report.newton_iterations
+           << " solves)";
+      throw std::runtime_error(what.str());
+    }
+  }
+  if (velocity_inlet_law)
   {
     // Implicit resistance outlet. With the inlet velocity given, a change
     // dP of the outlet traction is met exactly by p + dP with the same
@@ -937,30 +1009,6 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
       up[d] += implicit - used;
     _p_out->value[0] = implicit;
   }
-  else if (_parameters.flow_dependent_outlet())
-  {
-    // Pressure inlet: Q_out depends on P. Fixed point on P with the same
-    // matrix and preconditioner until the residual meets the tolerance.
-    timed(
-        "fluid: assemble residual", [&] { r = assemble_residual(); },
-        report.time_assemble);
-    while (r > r_tol &&
-           report.newton_iterations < _parameters.newton_max_iterations)
-    {
-      update();
-      timed(
-          "fluid: assemble residual", [&] { r = assemble_residual(); },
-          report.time_assemble);
-      if (!std::isfinite(r))
-        throw NotFinite("NavierStokes: residual is not finite at t = " +
-                        std::to_string(t));
-    }
-    if (r > r_tol)
-      throw std::runtime_error(
-          "NavierStokes: the semi-implicit step's resistance iteration did "
-          "not converge at t = " +
-          std::to_string(t) + " (|F| = " + std::to_string(r) + ")");
-  }
   if (keep_reference && _ksp_ready)
     ANXFSI_PETSC_CHECK(
         KSPSetTolerances(_ksp, ksp_rtol, ksp_atol, ksp_dtol, ksp_max_it));
@@ -968,8 +1016,6 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   // (true, right-preconditioned) residual of the one solve.
   PetscReal krylov_residual = 0;
   ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &krylov_residual));
-  const bool iterated =
-      _parameters.flow_dependent_outlet() && _parameters.pressure_inlet;
   report.residual_final = iterated ? r : krylov_residual;
   report.converged = true;
   update_fields();

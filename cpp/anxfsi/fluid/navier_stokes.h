@@ -68,7 +68,10 @@ struct StepReport
 /// geometry changed; the field-split preconditioner (velocity-block ILU,
 /// blocks, M_v) is kept across linear solves while its Krylov iterations
 /// stay below FluidParameters::preconditioner_reuse_growth times those of
-/// its first solve (and rebuilt at once if a solve with it fails).
+/// its first solve (and rebuilt at once if a solve with it fails). A
+/// coupling sub-iteration (solve_step with warm_start) keeps the step's
+/// matrix too, with FluidParameters::reuse_jacobian: chord iterations on
+/// the residual of the moved mesh, in both schemes.
 ///
 /// The unknown is the mixed (velocity, pressure) function solution(); the
 /// collapsed velocity() and pressure() are refreshed after every solve.
@@ -215,7 +218,9 @@ private:
   /// The Windkessel's P_c at the level being solved for outflow q [Pa].
   double capacitor_pressure(double q) const;
   double distal_pressure() const; ///< ramped p0 at the level being solved
-  double assemble_residual();
+  /// |F| of solution() into _b; with outlet_law, P from its Q_out first
+  /// (else the P of the last residual is kept).
+  double assemble_residual(bool outlet_law = true);
   void assemble_jacobian();
   double functional(const dolfinx::fem::Form<T>& form) const;
 
