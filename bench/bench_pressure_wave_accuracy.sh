@@ -79,13 +79,38 @@ def read(run):
     path = os.path.join(run, "time_series.csv")
     return list(csv.DictReader(open(path))) if os.path.exists(path) else []
 
+def tetrahedra(run):
+    """{"fluid": n, "solid": n} from the run's log (RUN.log beside it)."""
+    log = run.rstrip("/") + ".log"
+    if not os.path.exists(log):
+        return {}
+    found = re.findall(r"(fluid|solid) mesh: (\d+) tetrahedra", open(log).read())
+    return {k: int(n) for k, n in found}
+
 def cells(run):
     """Fluid and solid tetrahedra from the run's log."""
-    log = run + ".log"
-    if not os.path.exists(log):
-        return "-"
-    found = re.findall(r"(fluid|solid) mesh: (\d+) tetrahedra", open(log).read())
-    return " + ".join(f"{int(n)/1e3:.1f}k" for _, n in found) or "-"
+    found = tetrahedra(run)
+    return " + ".join(f"{n/1e3:.1f}k" for n in found.values()) or "-"
+
+def richardson(levels):
+    """Limit of a value on three meshes [(h, u)] from coarse to fine, with
+    unequal refinement ratios: the order p solves
+    (u2 - u1) / (u3 - u2) = (h1^p - h2^p) / (h2^p - h3^p) (bisection on
+    0.05 < p < 8), then u_inf = u3 + (u3 - u2) h3^p / (h2^p - h3^p).
+    None when the changes are not monotone (not in the asymptotic range)."""
+    (h1, u1), (h2, u2), (h3, u3) = levels
+    if (u2 - u1) * (u3 - u2) <= 0:
+        return None
+    q = (u2 - u1) / (u3 - u2)
+    f = lambda p: (h1**p - h2**p) / (h2**p - h3**p) - q
+    lo, hi = 0.05, 8.0
+    if f(lo) * f(hi) > 0:
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
+    p = 0.5 * (lo + hi)
+    return p, u3 + (u3 - u2) * h3**p / (h2**p - h3**p)
 
 runs = []
 for run in sorted(glob.glob(f"{out}/*_dt*")):
@@ -127,4 +152,33 @@ for r in runs:
     print(f"| {r['level']} | {r['cells']} | {r['dt']:g} | {n} | {sum(its)/n:.1f} | "
           f"{r['wall']:.0f} | {r['wall']/n:.2f} | {u*1e3:.5f} | {t*1e3:.3f} | "
           f"{abs(u-ref_u)/abs(ref_u):.2e} | {abs(t-ref_t)*1e3:.3f} | {r['code']} |")
+
+# Mesh convergence at the reference's time step: tiny, mid and the given
+# reference (level C), h ~ (fluid tetrahedra)^(-1/3).
+if reference:
+    ref_dt = float(ref_rows[1]["t"]) - float(ref_rows[0]["t"])
+    sequence = []
+    for name in ("tiny", "mid"):
+        same = [r for r in runs if r["level"] == name and r["rows"] and r["code"] == "0"
+                and abs(r["dt"] * 1e-3 - ref_dt) < 1e-9]
+        if same and tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}").get("fluid"):
+            n = tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}")["fluid"]
+            sequence.append((n ** (-1 / 3), peak(same[0]["rows"])[0], name, n))
+    n_ref = tetrahedra(reference).get("fluid")
+    if len(sequence) == 2 and n_ref:
+        sequence.append((n_ref ** (-1 / 3), ref_u, "reference", n_ref))
+        fit = richardson([(h, u) for h, u, _, _ in sequence])
+        levels = ", ".join(f"{name} ({n} fluid tets) {u*1e3:.5f}" for _, u, name, n in sequence)
+        if fit is None:
+            print(f"\nRichardson at dt = {ref_dt*1e3:g} ms: {levels} mm: not monotone, "
+                  "no limit (not in the asymptotic range)")
+        else:
+            p, limit = fit
+            print(f"\nRichardson at dt = {ref_dt*1e3:g} ms: {levels} mm; observed order "
+                  f"{p:.2f} in h ~ N^(-1/3); limit {limit*1e3:.5f} mm; the reference is "
+                  f"{100*(ref_u-limit)/limit:+.1f} % from it (the time error at this dt "
+                  "is not in it)")
+    else:
+        print(f"\nRichardson: needs tiny and mid at dt = {ref_dt*1e3:g} ms and the "
+              "reference's log (REFERENCE.log, for its cell count)")
 EOF

@@ -84,7 +84,7 @@ TEST(Config, InheritanceAndDefaults)
       config::parse_case(ANXFSI_SOURCE_DIR "/cases/pressure_wave_M.toml");
   EXPECT_EQ(pw.mesh.family, "tube");
   EXPECT_EQ(pw.mesh.level, "M");
-  EXPECT_EQ(pw.fluid.bdf_order, 1);
+  EXPECT_EQ(pw.fluid.bdf_order, 2);
   EXPECT_DOUBLE_EQ(pw.boundary("inlet")->pressure_end_time, 3e-3);
   // A (the paper's point) first, then the axial stations of the wave speed.
   ASSERT_EQ(pw.qoi.point_probes.size(), 9u);

@@ -36,9 +36,10 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method,
       ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
   config::Case c = config::parse_case(
       ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
-      {"mesh.level=tiny", "time.t_end=1e-4", "coupling.method=" + method,
-       "fluid.scheme=\"" + scheme + "\"", "coupling.iqn_reuse=2",
-       "output.fields=[]",
+      // BDF1: the stored values are of the case's first fluid scheme.
+      {"mesh.level=tiny", "time.t_end=1e-4", "fluid.bdf_order=1",
+       "coupling.method=" + method, "fluid.scheme=\"" + scheme + "\"",
+       "coupling.iqn_reuse=2", "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +
            scheme + std::to_string(size) + "\"",
        "mesh.cache_dir=\"" + cache + "\""});

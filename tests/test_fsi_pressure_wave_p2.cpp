@@ -37,8 +37,9 @@ std::vector<fsi::FsiStepRecord> run()
       ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
   config::Case c = config::parse_case(
       ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
+      // BDF1 fluid: the stored values were recorded with it.
       {"mesh.level=tiny", "time.t_end=" + std::to_string(steps * 5e-5),
-       "solid.displacement_degree=2", "output.fields=[]",
+       "fluid.bdf_order=1", "solid.displacement_degree=2", "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_p2_" +
            std::to_string(size) + "\"",
        "mesh.cache_dir=\"" + cache + "\""});

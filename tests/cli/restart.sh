@@ -205,7 +205,10 @@ coupling_failure)
   # unrelaxed first iterate, a wall that overshoots (4.1 um where the
   # converged step has 1.25 um), and step 2 starts 9e-5 m or more from its
   # fixed point. Deterministic: the margins are 5x and 9x, not round-off.
-  fail=(--set checkpoint.interval=100 --set time.t_end="$(t 4)")
+  # BDF1 fluid, for which those margins were measured (from the overshot
+  # wall, the case's BDF2 inverts a solid element in step 2 instead).
+  fail=(--set checkpoint.interval=100 --set time.t_end="$(t 4)"
+    --set fluid.bdf_order=1)
   code=0
   "$cli" run "${pw[@]}" "${fail[@]}" -o failed --set coupling.max_iterations=1 \
     --set coupling.tolerance=1e-5 >failed.log 2>&1 || code=$?

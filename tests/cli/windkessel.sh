@@ -31,7 +31,7 @@ rigid)
 fsi)
   order=1
   "$cli" run "$src/cases/pressure_wave_C.toml" --set mesh.level=tiny \
-    --set time.t_end=2e-4 "${windkessel[@]}" -o run
+    --set fluid.bdf_order=1 --set time.t_end=2e-4 "${windkessel[@]}" -o run
   ;;
 *)
   echo "windkessel.sh: unknown test $test" >&2
