@@ -898,7 +898,8 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   // A coupling sub-iteration moves the wall by a small increment: the
   // matrix of the step's previous solve is then kept, and chord iterations
   // on the true residual (current geometry) meet the step's tolerance.
-  // Assembling the matrix costs 3-4 linear solves (docs/reproducing.md).
+  // That pays where assembly outweighs a solve (the tube: ~5 solves' worth;
+  // R2: less than one, no gain; docs/case-files.md, [fluid]).
   const bool chord =
       keep_reference && _parameters.reuse_jacobian && _jacobian_of_step;
   auto fresh_matrix = [&]
