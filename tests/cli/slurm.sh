@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A real Slurm: a single-node cluster (Debian slurm-wlm and munge) started in
 # a temporary folder runs a 2-case study written by `anxfsi study --emit
-# slurm -o`. The long case is first submitted with a 1-minute --time, so
-# Slurm cuts it; submit_all.sh then submits the short case, the long one
+# slurm -o`. The long case is first submitted with a 1-minute --time and
+# held (SIGSTOP) once it has written a checkpoint, so Slurm cuts it whatever
+# the machine's speed; submit_all.sh then submits the short case, the long one
 # again (it continues from its latest checkpoint) and the report job
 # (--dependency=afterok on both). Checked: the cut (TIMEOUT, a checkpoint,
 # no run_complete), the restart, every step in time_series.csv once,
@@ -203,9 +204,12 @@ submitted() { awk -v name="/$2.sbatch:" 'index($0, name) { print $NF }' "$1"; }
 
 # Two rigid R2 cases on the coarse mesh, checkpoints every 10 steps:
 # "short" (2 steps on 2 ranks: srun starts the Open MPI ranks) and "long"
-# (150 steps on 1 rank: well over the 1-minute --time, which Slurm enforces
-# 60-90 s after the start; docs/reproducing.md, "Slurm").
-long_steps=150
+# (40 steps on 1 rank). Slurm enforces the 1-minute --time 60-90 s after the
+# start (its limit check runs every 30 s), by which time a fast machine may
+# have run 150 steps: the test holds the long run once it has written its
+# checkpoint at step 20, so its first submission outlasts any limit.
+long_steps=40
+hold_after=20
 short_ranks=$((cpus >= 2 ? 2 : 1))
 out=$work/out
 cat >"$work/study.toml" <<EOF
@@ -242,6 +246,19 @@ done
 long1=$(sbatch --parsable --time=1 "$out/slurm/long.sbatch") || fail "sbatch long.sbatch"
 report1=$(sbatch --parsable --dependency=afterok:"$long1" "$out/slurm/report.sbatch") ||
   fail "sbatch report.sbatch"
+# Held with SIGSTOP (the test runs as root on the job's node): Slurm's time
+# limit sends SIGCONT, SIGTERM and, KillWait later, SIGKILL, so the job ends
+# as one cut by its limit. The running step is lost; the checkpoint stays.
+deadline=$((SECONDS + 120))
+until grep -q "^checkpoint: step $hold_after " "$out/long/slurm-$long1.log" 2>/dev/null; do
+  ((SECONDS < deadline)) || fail "long: no checkpoint at step $hold_after after 120 s"
+  [ "$(job_state "$long1")" = RUNNING ] || [ "$(job_state "$long1")" = PENDING ] ||
+    fail "long ended ($(job_state "$long1")) before its checkpoint at step $hold_after"
+  sleep 0.2
+done
+held=$(pgrep -f -- "^$anxfsi run .* -o $out/long ")
+[ -n "$held" ] || fail "long: no anxfsi process to hold"
+kill -STOP $held || fail "long: kill -STOP $held"
 wait_jobs 240 "$long1" "$report1"
 [ "$(job_state "$long1")" = COMPLETED ] &&
   fail "long ran its $long_steps steps within the 1-minute limit: this machine needs a longer case"
@@ -253,6 +270,8 @@ has "DUE TO TIME LIMIT" "$out/long/slurm-$long1.log"
 compgen -G "$out/long/checkpoints/checkpoint_*.h5" >/dev/null ||
   fail "long: no checkpoint after $(tail -n +2 "$out/long/time_series.csv" | wc -l) steps"
 cut_at=$(tail -n +2 "$out/long/time_series.csv" | wc -l)
+((cut_at >= hold_after && cut_at < long_steps)) ||
+  fail "long: $cut_at rows in time_series.csv after the cut (held after step $hold_after)"
 echo "slurm: long cut by its time limit after $cut_at of $long_steps steps, $(scontrol show job -o "$long1" | grep -o 'RunTime=[^ ]*') ($((SECONDS - start_time)) s)"
 
 # 2. submit_all.sh: short, long again (from its checkpoint), the report after
