@@ -69,6 +69,47 @@ void mark_modified(Vec v)
   ANXFSI_PETSC_CHECK(VecGetArray(v, &a));
   ANXFSI_PETSC_CHECK(VecRestoreArray(v, &a));
 }
+
+/// A coupling sub-iteration's Krylov solves stop at the step's absolute
+/// accuracy: the Krylov solver's true residual is |F| of the update (F is
+/// affine), and rtol of its own, already small, first residual would
+/// over-solve. The solver's own tolerances come back with the guard.
+class SubIterationTolerance
+{
+public:
+  SubIterationTolerance(KSP ksp, double step_residual) : _ksp(ksp)
+  {
+    if (!_ksp)
+      return;
+    ANXFSI_PETSC_CHECK(
+        KSPGetTolerances(_ksp, &_rtol, &_atol, &_dtol, &_max_it));
+    ANXFSI_PETSC_CHECK(KSPSetTolerances(
+        _ksp, _rtol, std::max(_atol, _rtol * step_residual), _dtol, _max_it));
+  }
+  /// Back to the solver's own tolerances (checked).
+  void restore()
+  {
+    if (_ksp)
+      ANXFSI_PETSC_CHECK(KSPSetTolerances(_ksp, _rtol, _atol, _dtol, _max_it));
+    _ksp = nullptr;
+  }
+  /// On an exception: restored too; a destructor must not throw, so a
+  /// PETSc error here is only reported.
+  ~SubIterationTolerance()
+  {
+    if (_ksp && KSPSetTolerances(_ksp, _rtol, _atol, _dtol, _max_it) != 0)
+      std::cerr << "NavierStokes: the Krylov tolerances of the step were not "
+                   "restored"
+                << std::endl;
+  }
+  SubIterationTolerance(const SubIterationTolerance&) = delete;
+  SubIterationTolerance& operator=(const SubIterationTolerance&) = delete;
+
+private:
+  KSP _ksp;
+  PetscReal _rtol = 0, _atol = 0, _dtol = 0;
+  PetscInt _max_it = 0;
+};
 } // namespace
 
 NavierStokes::NavierStokes(const TaggedMesh& domain,
@@ -681,27 +722,16 @@ void NavierStokes::assemble_jacobian()
   ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
 }
 
-StepReport NavierStokes::solve_newton(double t, bool keep_reference)
+double NavierStokes::begin_step(double t, bool keep_reference,
+                                StepReport& report)
 {
   _t = t;
-  dolfinx::common::Timer total_timer("fluid: step");
-  StepReport report;
   report.t = t;
   apply_inlet(t);
   // Impose the Dirichlet values on the first iterate.
   dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
   _up->x()->scatter_fwd();
-
-  auto timed = [](const std::string& name, auto&& f, double& sum)
-  {
-    dolfinx::common::Timer timer(name);
-    f();
-    sum += timer.stop();
-  };
-  double r = 0;
-  timed(
-      "fluid: assemble residual", [&] { r = assemble_residual(); },
-      report.time_assemble);
+  const double r = timed_residual(report);
   report.residual_initial = r;
   if (!std::isfinite(r))
     throw NotFinite("NavierStokes: residual of the first iterate is not "
@@ -710,51 +740,94 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
                     " (non-finite previous level, wall or inlet data)");
   if (!keep_reference)
     _step_residual = r;
-  const double r_tol = std::max(_parameters.newton_atol,
-                                _parameters.newton_rtol * _step_residual);
+  return r;
+}
+
+void NavierStokes::finish_step(StepReport& report)
+{
+  update_fields();
+  report.q_in = inlet_flow_rate();
+  report.q_out = outlet_flow_rate();
+  report.p_out = outlet_pressure();
+}
+
+double NavierStokes::step_tolerance() const
+{
+  return std::max(_parameters.newton_atol,
+                  _parameters.newton_rtol * _step_residual);
+}
+
+bool NavierStokes::contracts_poorly(double r, double r_previous) const
+{
+  return r > _parameters.reuse_contraction * r_previous;
+}
+
+double NavierStokes::timed_residual(StepReport& report, bool outlet_law)
+{
+  dolfinx::common::Timer timer("fluid: assemble residual");
+  const double r = assemble_residual(outlet_law);
+  report.time_assemble += timer.stop();
+  return r;
+}
+
+void NavierStokes::timed_jacobian(StepReport& report)
+{
+  dolfinx::common::Timer timer("fluid: assemble Jacobian");
+  assemble_jacobian();
+  report.time_assemble += timer.stop();
+  ++report.jacobian_assemblies;
+  _jacobian_of_step = true;
+}
+
+void NavierStokes::apply_update(StepReport& report, bool new_matrix)
+{
+  linear_solve(report, new_matrix);
+  ++report.newton_iterations;
+  // x was written outside PETSc since the last norm (set_bc, copies).
+  mark_modified(_x_petsc);
+  ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
+  _up->x()->scatter_fwd();
+}
+
+bool NavierStokes::is_root() const
+{
   int rank = 0;
   MPI_Comm_rank(_domain.mesh->comm(), &rank);
+  return rank == 0;
+}
+
+StepReport NavierStokes::solve_newton(double t, bool keep_reference)
+{
+  dolfinx::common::Timer total_timer("fluid: step");
+  StepReport report;
+  double r = begin_step(t, keep_reference, report);
+  const double r_tol = step_tolerance();
 
   // A coupling sub-iteration moves the wall by a small increment: the
   // Jacobian of the previous solve of this step is still a good one.
-  bool fresh_jacobian =
-      !(keep_reference && _parameters.reuse_jacobian && _jacobian_of_step);
+  const bool reuse = keep_reference && _parameters.reuse_jacobian;
+  bool fresh_jacobian = !(reuse && _jacobian_of_step);
   bool converged = r <= r_tol;
   while (!converged &&
          report.newton_iterations < _parameters.newton_max_iterations)
   {
     if (fresh_jacobian)
-    {
-      timed(
-          "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
-          report.time_assemble);
-      ++report.jacobian_assemblies;
-    }
+      timed_jacobian(report);
     const int its_before = report.krylov_iterations;
-    linear_solve(report, fresh_jacobian);
-    _jacobian_of_step = true;
+    apply_update(report, fresh_jacobian);
     const int its = report.krylov_iterations - its_before;
-    ++report.newton_iterations;
-
-    // x was written outside PETSc since the last norm (set_bc, copies).
-    mark_modified(_x_petsc);
-    ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
-    _up->x()->scatter_fwd();
     PetscReal dx_norm = 0, x_norm = 0;
     ANXFSI_PETSC_CHECK(VecNorm(_dx_petsc, NORM_2, &dx_norm));
     ANXFSI_PETSC_CHECK(VecNorm(_x_petsc, NORM_2, &x_norm));
     const double r_previous = r;
-    timed(
-        "fluid: assemble residual", [&] { r = assemble_residual(); },
-        report.time_assemble);
+    r = timed_residual(report);
     if (!std::isfinite(r))
       throw NotFinite("NavierStokes: residual is not finite at t = " +
                       std::to_string(t));
     // A chord iteration that contracts poorly: the stored Jacobian is
     // too old; a Newton iteration always gets a fresh one.
-    fresh_jacobian = !(keep_reference && _parameters.reuse_jacobian) ||
-                     r > _parameters.reuse_contraction * r_previous;
-    if (_parameters.verbose && rank == 0)
+    fresh_jacobian = !reuse || contracts_poorly(r, r_previous);
+    if (_parameters.verbose && is_root())
       std::cout << "  fluid Newton " << report.newton_iterations
                 << ": |F| = " << r << ", |dx| = " << dx_norm
                 << ", krylov = " << its << std::endl;
@@ -767,10 +840,7 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
         "NavierStokes: Newton did not converge at t = " + std::to_string(t) +
         " (|F| = " + std::to_string(r) +
         ", |F_0| = " + std::to_string(report.residual_initial) + ")");
-  update_fields();
-  report.q_in = inlet_flow_rate();
-  report.q_out = outlet_flow_rate();
-  report.p_out = outlet_pressure();
+  finish_step(report);
   report.time_total = total_timer.stop();
   return report;
 }
@@ -868,33 +938,11 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
 
 StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
 {
-  _t = t;
   dolfinx::common::Timer total_timer("fluid: step");
   StepReport report;
-  report.t = t;
-  apply_inlet(t);
-  dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
-  _up->x()->scatter_fwd();
-  auto timed = [](const std::string& name, auto&& f, double& sum)
-  {
-    dolfinx::common::Timer timer(name);
-    f();
-    sum += timer.stop();
-  };
   // F is affine in the unknown: one Newton step from any first iterate
   // solves it, to the Krylov tolerance.
-  double r = 0;
-  timed(
-      "fluid: assemble residual", [&] { r = assemble_residual(); },
-      report.time_assemble);
-  report.residual_initial = r;
-  if (!std::isfinite(r))
-    throw NotFinite("NavierStokes: residual of the first iterate is not "
-                    "finite at t = " +
-                    std::to_string(t) +
-                    " (non-finite previous level, wall or inlet data)");
-  if (!keep_reference)
-    _step_residual = r;
+  double r = begin_step(t, keep_reference, report);
   // A coupling sub-iteration moves the wall by a small increment: the
   // matrix of the step's previous solve is then kept, and chord iterations
   // on the true residual (current geometry) meet the step's tolerance.
@@ -902,132 +950,96 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   // R2: less than one, no gain; docs/case-files.md, [fluid]).
   const bool chord =
       keep_reference && _parameters.reuse_jacobian && _jacobian_of_step;
-  auto fresh_matrix = [&]
-  {
-    timed(
-        "fluid: assemble Jacobian", [&] { assemble_jacobian(); },
-        report.time_assemble);
-    ++report.jacobian_assemblies;
-    _jacobian_of_step = true;
-  };
   if (!chord)
-    fresh_matrix();
-  const double r_tol = std::max(_parameters.newton_atol,
-                                _parameters.newton_rtol * _step_residual);
-  // The Krylov solver's true residual is |F| of the update (F is affine):
-  // a sub-iteration stops at the step's absolute accuracy, not at rtol of
-  // its own, already small, first residual. The solver's own tolerances
-  // are restored after the step.
-  PetscReal ksp_rtol = 0, ksp_atol = 0, ksp_dtol = 0;
-  PetscInt ksp_max_it = 0;
-  if (keep_reference && _ksp_ready)
-  {
-    ANXFSI_PETSC_CHECK(
-        KSPGetTolerances(_ksp, &ksp_rtol, &ksp_atol, &ksp_dtol, &ksp_max_it));
-    ANXFSI_PETSC_CHECK(KSPSetTolerances(
-        _ksp, ksp_rtol, std::max(ksp_atol, ksp_rtol * _step_residual), ksp_dtol,
-        ksp_max_it));
-  }
-  auto update = [&](bool new_matrix)
-  {
-    linear_solve(report, new_matrix);
-    ++report.newton_iterations;
-    mark_modified(_x_petsc);
-    ANXFSI_PETSC_CHECK(VecAXPY(_x_petsc, -1.0, _dx_petsc));
-    _up->x()->scatter_fwd();
-  };
-  update(!chord);
+    timed_jacobian(report);
+  SubIterationTolerance tolerance(keep_reference && _ksp_ready ? _ksp : nullptr,
+                                  _step_residual);
+  apply_update(report, !chord);
   // Iterate on the true residual when the matrix is not the operator of
   // this geometry (chord) or misses the outlet law's dP/dQ (pressure
-  // inlet: Q_out depends on P): same matrix and preconditioner, a fresh
-  // matrix once an iteration contracts |F| by less than reuse_contraction.
-  // With a velocity inlet the chord keeps P (the shift below sets it):
-  // re-evaluating it would feed the round-off of each update's Q_out,
-  // times R, back into the outlet traction, and that loop does not
-  // contract for a resistance of the benchmark's size.
-  const bool velocity_inlet_law =
-      _parameters.flow_dependent_outlet() && !_parameters.pressure_inlet;
+  // inlet: Q_out depends on P).
   const bool iterated = chord || (_parameters.flow_dependent_outlet() &&
                                   _parameters.pressure_inlet);
   if (iterated)
-  {
-    int rank = 0;
-    MPI_Comm_rank(_domain.mesh->comm(), &rank);
-    const bool root = rank == 0;
-    bool matrix_of_geometry = !chord;
-    double r_previous = r;
-    timed(
-        "fluid: assemble residual",
-        [&] { r = assemble_residual(!velocity_inlet_law); },
-        report.time_assemble);
-    while (std::isfinite(r) && r > r_tol &&
-           report.newton_iterations < _parameters.newton_max_iterations)
-    {
-      const bool refresh =
-          !matrix_of_geometry && r > _parameters.reuse_contraction * r_previous;
-      if (refresh)
-      {
-        fresh_matrix();
-        matrix_of_geometry = true;
-      }
-      update(refresh);
-      r_previous = r;
-      timed(
-          "fluid: assemble residual",
-          [&] { r = assemble_residual(!velocity_inlet_law); },
-          report.time_assemble);
-      if (_parameters.verbose && root)
-        std::cout << "  fluid " << (chord ? "chord " : "resistance ")
-                  << report.newton_iterations << ": |F| = " << r
-                  << (refresh ? " (new matrix)" : "") << ", tolerance " << r_tol
-                  << std::endl;
-    }
-    if (!std::isfinite(r))
-      throw NotFinite("NavierStokes: residual is not finite at t = " +
-                      std::to_string(t));
-    if (r > r_tol)
-    {
-      std::ostringstream what;
-      what << "NavierStokes: the semi-implicit step's "
-           << (chord ? "chord" : "resistance")
-           << " iteration did not converge at t = " << t << " s (|F| = " << r
-           << ", tolerance " << r_tol << ", " << report.newton_iterations
-           << " solves)";
-      throw std::runtime_error(what.str());
-    }
-  }
-  if (velocity_inlet_law)
-  {
-    // Implicit resistance outlet. With the inlet velocity given, a change
-    // dP of the outlet traction is met exactly by p + dP with the same
-    // velocity (-int dP div v = -dP int_outlet v.n; the residual sees only
-    // grad p), so the step's Q_out does not depend on P: shift the pressure
-    // to P(Q_out) of this solution.
-    const double used = _p_out->value[0];
-    const double implicit = outlet_law_pressure();
-    std::span<T> up = _up->x()->mutable_array();
-    for (std::int32_t d : _pressure_dofs)
-      up[d] += implicit - used;
-    _p_out->value[0] = implicit;
-  }
-  if (keep_reference && _ksp_ready)
-    ANXFSI_PETSC_CHECK(
-        KSPSetTolerances(_ksp, ksp_rtol, ksp_atol, ksp_dtol, ksp_max_it));
+    r = iterate_on_residual(report, chord);
+  tolerance.restore();
+  if (_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet)
+    shift_to_outlet_law_pressure();
   // |F| of the solution: the fixed point's last residual, else the Krylov
   // (true, right-preconditioned) residual of the one solve.
   PetscReal krylov_residual = 0;
   ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &krylov_residual));
   report.residual_final = iterated ? r : krylov_residual;
   report.converged = true;
-  update_fields();
+  finish_step(report);
   if (!std::isfinite(report.residual_final))
     throw NotFinite("NavierStokes: semi-implicit step not finite at t = " +
                     std::to_string(t));
-  report.q_in = inlet_flow_rate();
-  report.q_out = outlet_flow_rate();
-  report.p_out = outlet_pressure();
   report.time_total = total_timer.stop();
   return report;
+}
+
+double NavierStokes::iterate_on_residual(StepReport& report, bool chord)
+{
+  // Same matrix and preconditioner, a fresh matrix once an iteration
+  // contracts |F| by less than reuse_contraction. With a velocity inlet
+  // the chord keeps P (shift_to_outlet_law_pressure sets it): re-evaluating
+  // it would feed the round-off of each update's Q_out, times R, back into
+  // the outlet traction, and that loop does not contract for a resistance
+  // of the benchmark's size.
+  const bool outlet_law =
+      !(_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet);
+  const double r_tol = step_tolerance();
+  bool matrix_of_geometry = !chord;
+  double r_previous = report.residual_initial;
+  double r = timed_residual(report, outlet_law);
+  while (std::isfinite(r) && r > r_tol &&
+         report.newton_iterations < _parameters.newton_max_iterations)
+  {
+    const bool refresh = !matrix_of_geometry && contracts_poorly(r, r_previous);
+    if (refresh)
+    {
+      timed_jacobian(report);
+      matrix_of_geometry = true;
+    }
+    apply_update(report, refresh);
+    r_previous = r;
+    r = timed_residual(report, outlet_law);
+    if (_parameters.verbose && is_root())
+      std::cout << "  fluid " << (chord ? "chord " : "resistance ")
+                << report.newton_iterations << ": |F| = " << r
+                << (refresh ? " (new matrix)" : "") << ", tolerance " << r_tol
+                << std::endl;
+  }
+  if (!std::isfinite(r))
+    throw NotFinite("NavierStokes: residual is not finite at t = " +
+                    std::to_string(_t));
+  if (r > r_tol)
+  {
+    std::ostringstream what;
+    what << "NavierStokes: the semi-implicit step's "
+         << (chord ? "chord" : "resistance")
+         << " iteration did not converge at t = " << _t << " s (|F| = " << r
+         << ", tolerance " << r_tol << ", " << report.newton_iterations
+         << " solves)";
+    throw std::runtime_error(what.str());
+  }
+  return r;
+}
+
+void NavierStokes::shift_to_outlet_law_pressure()
+{
+  // Implicit resistance outlet. With the inlet velocity given, a change
+  // dP of the outlet traction is met exactly by p + dP with the same
+  // velocity (-int dP div v = -dP int_outlet v.n; the residual sees only
+  // grad p), so the step's Q_out does not depend on P: shift the pressure
+  // to P(Q_out) of this solution.
+  const double used = _p_out->value[0];
+  const double implicit = outlet_law_pressure();
+  std::span<T> up = _up->x()->mutable_array();
+  for (std::int32_t d : _pressure_dofs)
+    up[d] += implicit - used;
+  _p_out->value[0] = implicit;
 }
 
 void NavierStokes::update_fields()

@@ -209,6 +209,31 @@ private:
   void apply_inlet(double t);
   StepReport solve_newton(double t, bool keep_reference);
   StepReport solve_semi_implicit(double t, bool keep_reference);
+  /// The phases of a step, shared by both schemes. begin_step: the inlet
+  /// data at t, the Dirichlet values on the first iterate and its |F|
+  /// (returned; the step's reference for step_tolerance() unless
+  /// keep_reference). finish_step: the fields, flow rates and outlet
+  /// pressure into the report.
+  double begin_step(double t, bool keep_reference, StepReport& report);
+  void finish_step(StepReport& report);
+  /// max(newton_atol, newton_rtol |F| of the step's first iterate).
+  double step_tolerance() const;
+  /// A kept matrix is too old when an iteration with it contracts |F| by
+  /// less than reuse_contraction.
+  bool contracts_poorly(double r, double r_previous) const;
+  /// assemble_residual / assemble_jacobian, timed into the report.
+  double timed_residual(StepReport& report, bool outlet_law = true);
+  void timed_jacobian(StepReport& report);
+  /// x -= dx after one linear_solve.
+  void apply_update(StepReport& report, bool new_matrix);
+  /// Semi-implicit: updates on the true residual (chord on a kept matrix,
+  /// or the pressure inlet's resistance loop) to step_tolerance(); its
+  /// last |F|.
+  double iterate_on_residual(StepReport& report, bool chord);
+  /// Semi-implicit, velocity inlet: the pressure shifted to the outlet
+  /// law's P(Q_out) of the solution.
+  void shift_to_outlet_law_pressure();
+  bool is_root() const;
   /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
   /// iterations and times to `report`.
   void linear_solve(StepReport& report, bool new_matrix);
