@@ -11,6 +11,10 @@
 # Usage: bench/bench_pressure_wave_accuracy.sh [RANKS]   (1)
 #   LEVELS="tiny mid" (mid: 1.4 mm core, 3 wall layers, set through
 #   [mesh.sizes]; C itself is the reference), DTS_tiny, DTS_mid (ms).
+#   C-2 and C-1 are level C's recipe (boundary layer 0.1 h first, h total,
+#   growth 1.2; wall layers ~2.8 mm / h) at h = 0.70 sqrt(2)^k mm: 1.40 mm
+#   with 2 wall layers, 0.99 mm with 3. With C they make one refinement
+#   family (ratio sqrt 2), e.g. LEVELS="C-2 C-1" DTS_C_2=0.05 DTS_C_1=0.05.
 # Every run goes to t = 9 ms (the peak at A is near 7 ms); finished runs are
 # kept, so LEVELS="" only prints the table of the runs already there.
 set -euo pipefail
@@ -29,14 +33,20 @@ set_level() {
     mid) level=(--set mesh.level=tiny --set mesh.sizes.core_size=1.4
       --set mesh.sizes.bl_first_layer=0.14 --set mesh.sizes.bl_total=1.4
       --set mesh.sizes.bl_growth=1.2 --set mesh.sizes.solid_layers=3) ;;
+    C-2) level=(--set mesh.level=C --set mesh.sizes.core_size=1.4
+      --set mesh.sizes.bl_first_layer=0.14 --set mesh.sizes.bl_total=1.4
+      --set mesh.sizes.solid_layers=2) ;;
+    C-1) level=(--set mesh.level=C --set mesh.sizes.core_size=0.99
+      --set mesh.sizes.bl_first_layer=0.099 --set mesh.sizes.bl_total=0.99
+      --set mesh.sizes.solid_layers=3) ;;
     C) level=(--set mesh.level=C) ;;
-    *) echo "unknown level \"$1\" (tiny, mid, C)" >&2; exit 2 ;;
+    *) echo "unknown level \"$1\" (tiny, mid, C-2, C-1, C)" >&2; exit 2 ;;
   esac
 }
 
 for name in $levels; do
   set_level "$name"
-  dts_var=DTS_$name
+  dts_var=DTS_${name//-/_}
   dts=${!dts_var:-$([ "$name" = tiny ] && echo "0.2 0.1 0.05" || echo "0.1 0.05")}
   for dt_ms in $dts; do
     run=$out/${name}_dt${dt_ms}
@@ -128,7 +138,7 @@ if reference:
     ref_name = f"{os.path.basename(reference.rstrip('/'))} (given)"
 else:
     done = [r for r in runs if r["rows"] and r["code"] == "0"]
-    order = {"tiny": 0, "mid": 1, "C": 2}
+    order = {"tiny": 0, "mid": 1, "C-2": 1, "C-1": 2, "C": 3}
     best = max(done, key=lambda r: (order.get(r["level"], 0), -r["dt"]))
     ref_rows, ref_name = best["rows"], f"{best['level']}, dt {best['dt']:g} ms (finest here)"
 ref_u, ref_t = peak(ref_rows)
@@ -153,19 +163,25 @@ for r in runs:
           f"{r['wall']:.0f} | {r['wall']/n:.2f} | {u*1e3:.5f} | {t*1e3:.3f} | "
           f"{abs(u-ref_u)/abs(ref_u):.2e} | {abs(t-ref_t)*1e3:.3f} | {r['code']} |")
 
-# Mesh convergence at the reference's time step: tiny, mid and the given
-# reference (level C), h ~ (fluid tetrahedra)^(-1/3).
+# Mesh convergence at the reference's time step, h ~ (fluid tetrahedra)^(-1/3):
+# tiny, mid and the given reference (level C), and C-2, C-1 and C (one
+# refinement family).
 if reference:
     ref_dt = float(ref_rows[1]["t"]) - float(ref_rows[0]["t"])
-    sequence = []
-    for name in ("tiny", "mid"):
-        same = [r for r in runs if r["level"] == name and r["rows"] and r["code"] == "0"
-                and abs(r["dt"] * 1e-3 - ref_dt) < 1e-9]
-        if same and tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}").get("fluid"):
-            n = tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}")["fluid"]
-            sequence.append((n ** (-1 / 3), peak(same[0]["rows"])[0], name, n))
     n_ref = tetrahedra(reference).get("fluid")
-    if len(sequence) == 2 and n_ref:
+    for coarse in (("tiny", "mid"), ("C-2", "C-1")):
+        sequence = []
+        for name in coarse:
+            same = [r for r in runs if r["level"] == name and r["rows"] and r["code"] == "0"
+                    and abs(r["dt"] * 1e-3 - ref_dt) < 1e-9]
+            n = same and tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}").get("fluid")
+            if n:
+                sequence.append((n ** (-1 / 3), peak(same[0]["rows"])[0], name, n))
+        if len(sequence) < 2 or not n_ref:
+            print(f"\nRichardson ({', '.join(coarse)}, reference): needs both at dt = "
+                  f"{ref_dt*1e3:g} ms and the reference's log (REFERENCE.log, for its "
+                  "cell count)")
+            continue
         sequence.append((n_ref ** (-1 / 3), ref_u, "reference", n_ref))
         fit = richardson([(h, u) for h, u, _, _ in sequence])
         levels = ", ".join(f"{name} ({n} fluid tets) {u*1e3:.5f}" for _, u, name, n in sequence)
@@ -178,7 +194,4 @@ if reference:
                   f"{p:.2f} in h ~ N^(-1/3); limit {limit*1e3:.5f} mm; the reference is "
                   f"{100*(ref_u-limit)/limit:+.1f} % from it (the time error at this dt "
                   "is not in it)")
-    else:
-        print(f"\nRichardson: needs tiny and mid at dt = {ref_dt*1e3:g} ms and the "
-              "reference's log (REFERENCE.log, for its cell count)")
 EOF
