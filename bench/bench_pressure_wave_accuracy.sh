@@ -97,6 +97,12 @@ def tetrahedra(run):
     found = re.findall(r"(fluid|solid) mesh: (\d+) tetrahedra", open(log).read())
     return {k: int(n) for k, n in found}
 
+def core_size(run):
+    """The mesh's core size h [mm] from the run's log (RUN.log beside it)."""
+    log = run.rstrip("/") + ".log"
+    found = os.path.exists(log) and re.search(r"core_size_mm = ([0-9.eE+-]+)", open(log).read())
+    return float(found.group(1)) if found else None
+
 def cells(run):
     """Fluid and solid tetrahedra from the run's log."""
     found = tetrahedra(run)
@@ -163,35 +169,44 @@ for r in runs:
           f"{r['wall']:.0f} | {r['wall']/n:.2f} | {u*1e3:.5f} | {t*1e3:.3f} | "
           f"{abs(u-ref_u)/abs(ref_u):.2e} | {abs(t-ref_t)*1e3:.3f} | {r['code']} |")
 
-# Mesh convergence at the reference's time step, h ~ (fluid tetrahedra)^(-1/3):
-# tiny, mid and the given reference (level C), and C-2, C-1 and C (one
-# refinement family).
+# Mesh convergence at the reference's time step: tiny, mid and the given
+# reference (level C), with h ~ (fluid tetrahedra)^(-1/3) (they are not one
+# family), and C-2, C-1 and C, one family scaled in every length (boundary
+# layer included), with h its core size: there N grows more slowly than
+# h^-3, because the boundary layer is a fixed number of cells thick.
 if reference:
     ref_dt = float(ref_rows[1]["t"]) - float(ref_rows[0]["t"])
     n_ref = tetrahedra(reference).get("fluid")
-    for coarse in (("tiny", "mid"), ("C-2", "C-1")):
+    for coarse, nominal in ((("tiny", "mid"), False), (("C-2", "C-1"), True)):
+        size = lambda run, n: core_size(run) if nominal else n ** (-1 / 3)
         sequence = []
         for name in coarse:
             same = [r for r in runs if r["level"] == name and r["rows"] and r["code"] == "0"
                     and abs(r["dt"] * 1e-3 - ref_dt) < 1e-9]
-            n = same and tetrahedra(f"{out}/{name}_dt{same[0]['dt']:g}").get("fluid")
-            if n:
-                sequence.append((n ** (-1 / 3), peak(same[0]["rows"])[0], name, n))
-        if len(sequence) < 2 or not n_ref:
+            run = same and f"{out}/{name}_dt{same[0]['dt']:g}"
+            n = run and tetrahedra(run).get("fluid")
+            if n and size(run, n):
+                sequence.append((size(run, n), peak(same[0]["rows"])[0], name, n))
+        if len(sequence) < 2 or not n_ref or not size(reference, n_ref):
             print(f"\nRichardson ({', '.join(coarse)}, reference): needs both at dt = "
                   f"{ref_dt*1e3:g} ms and the reference's log (REFERENCE.log, for its "
-                  "cell count)")
+                  "cell count and core size)")
             continue
-        sequence.append((n_ref ** (-1 / 3), ref_u, "reference", n_ref))
+        sequence.append((size(reference, n_ref), ref_u, "reference", n_ref))
         fit = richardson([(h, u) for h, u, _, _ in sequence])
         levels = ", ".join(f"{name} ({n} fluid tets) {u*1e3:.5f}" for _, u, name, n in sequence)
+        measure = "h = core size" if nominal else "h ~ N^(-1/3)"
         if fit is None:
             print(f"\nRichardson at dt = {ref_dt*1e3:g} ms: {levels} mm: not monotone, "
                   "no limit (not in the asymptotic range)")
         else:
             p, limit = fit
+            # Roache's grid convergence index of the finest level (safety
+            # factor 1.25 for three levels): its error band.
+            (_, u2, _, _), (h3, u3, _, _) = sequence[1:]
+            gci = 1.25 * abs((u3 - u2) / u3) / ((sequence[1][0] / h3) ** p - 1)
             print(f"\nRichardson at dt = {ref_dt*1e3:g} ms: {levels} mm; observed order "
-                  f"{p:.2f} in h ~ N^(-1/3); limit {limit*1e3:.5f} mm; the reference is "
-                  f"{100*(ref_u-limit)/limit:+.1f} % from it (the time error at this dt "
-                  "is not in it)")
+                  f"{p:.2f} in {measure}; limit {limit*1e3:.5f} mm; the reference is "
+                  f"{100*(ref_u-limit)/limit:+.1f} % from it, GCI {100*gci:.1f} % (the "
+                  "time error at this dt is not in it)")
 EOF
