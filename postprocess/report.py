@@ -276,7 +276,7 @@ def wave_speed(run, messages):
     clamped ends); a station whose maximum is its last sample has not seen
     the pulse pass yet. Speed: least-squares slope of z against arrival."""
     c_mk, c_mk_nu = moens_korteweg(run)
-    result = {"case": run.name, "level": run.level, "arrivals": [], "speed": math.nan,
+    result = {"case": run.label, "level": run.level, "arrivals": [], "speed": math.nan,
               "fit_rms": math.nan, "c_mk": c_mk, "c_mk_nu": c_mk_nu}
     s = run.series()
     if s is None or "t" not in s:
@@ -414,10 +414,10 @@ def plot_pressure_wave(runs, out_dir, written, messages, data):
     fig, (a, b) = figure(2)
     for r, p in tube:
         s = r.series()
-        name = f"{r.name} (level {r.level})"
+        name = r.label if r.label != r.name else f"{r.name} (level {r.level})"
         a.plot(s["t"] * 1e3, s[p + "_ux"] * 1e3, label=name)
         b.plot(s["t"] * 1e3, s[p + "_uz"] * 1e3, label=name)
-        path = f"pressure_wave_A_{r.name}.csv"
+        path = f"pressure_wave_A_{r.label}.csv"
         with open(os.path.join(out_dir, path), "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["t_ms", f"{p}_ux_mm", f"{p}_uz_mm"])
@@ -457,7 +457,7 @@ def plot_mid_sections(runs, out_dir, written, messages, data):
                     if abs(t - req) > 1e-9 * max(1.0, abs(req)):
                         say(messages, f"mid-section of {r.name}: t = {mid_section.ms(req)} "
                             f"drawn with the nearest level, {mid_section.ms(t)}")
-                stem = f"mid_section_{r.name}"
+                stem = f"mid_section_{r.label}"
                 names, _ = mid_section.write_sections(
                     fluid, out_dir, found, stem=stem, png=stem + ".png",
                     title=f"{r.name}: pressure on the middle cross-section y = 0",

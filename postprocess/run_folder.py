@@ -38,6 +38,7 @@ class RunFolder:
         with open(os.path.join(path, "effective_case.toml"), "rb") as f:
             self.case = tomllib.load(f)
         self.name = self.case.get("case", {}).get("name", os.path.basename(self.path))
+        self.label = self.name  # unique among a report's runs: label_runs
         physics = self.case.get("physics", {})
         if physics.get("coupling"):
             self.kind = "fsi"
@@ -462,7 +463,8 @@ def match_nodes(x_from, x_to, tolerance):
 
 def find_runs(paths):
     """Run folders among `paths`; a folder without effective_case.toml
-    (a study folder) contributes its sub-folders that have one."""
+    (a study folder) contributes its sub-folders that have one. Each gets
+    a `label` unique among them (see label_runs)."""
     runs = []
     for p in paths:
         if os.path.exists(os.path.join(p, "effective_case.toml")):
@@ -471,4 +473,27 @@ def find_runs(paths):
             for sub in sorted(os.listdir(p)):
                 if os.path.exists(os.path.join(p, sub, "effective_case.toml")):
                     runs.append(RunFolder(os.path.join(p, sub)))
+    label_runs(runs)
     return runs
+
+
+def label_runs(runs):
+    """run.label: the case name; for runs that share it, name_level; where
+    that is shared too (sizes set through [mesh.sizes]), name_folder. It
+    names the per-run files of a report, which must not overwrite each
+    other."""
+    def unique(key):
+        return lambda r: sum(key(o) == key(r) for o in runs) == 1
+    by_name, by_level = (lambda r: r.name), (lambda r: (r.name, r.level))
+    for r in runs:
+        if unique(by_name)(r):
+            r.label = r.name
+        elif r.level and unique(by_level)(r):
+            r.label = f"{r.name}_{r.level}"
+        else:
+            r.label = f"{r.name}_{os.path.basename(r.path)}"
+    seen = {}
+    for r in runs:  # the same folder name under two parents
+        n = seen[r.label] = seen.get(r.label, 0) + 1
+        if n > 1:
+            r.label = f"{r.label}_{n}"

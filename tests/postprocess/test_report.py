@@ -543,6 +543,31 @@ class WaveSpeed(unittest.TestCase):
                      "pressure_wave_A.png", "| pw_synthetic | synthetic | z05, z10"):
             self.assertIn(name, text)
 
+    def test_runs_of_one_case_and_level_keep_their_own_files(self):
+        # A mesh family set through [mesh.sizes]: same case name, same level.
+        family = os.path.join(WORK, "tube_family")
+        shutil.rmtree(family, ignore_errors=True)
+        scale = {"h1.4": 0.5, "h0.99": 1.0}
+        for sub, factor in scale.items():
+            shutil.copytree(self.folder, os.path.join(family, sub))
+            path = os.path.join(family, sub, "time_series.csv")
+            with open(path) as f:
+                rows = list(csv.DictReader(f))
+            with open(path, "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(rows[0]))
+                w.writeheader()
+                for r in rows:
+                    w.writerow({**r, "A_ux": repr(factor * float(r["A_ux"]))})
+        out = os.path.join(WORK, "tube_family_report")
+        shutil.rmtree(out, ignore_errors=True)
+        code, log = run_report(out, family)
+        self.assertEqual(code, 0, log)
+        for sub, factor in scale.items():
+            with open(os.path.join(out, f"pressure_wave_A_pw_synthetic_{sub}.csv")) as f:
+                peak = max(float(r["A_ux_mm"]) for r in csv.DictReader(f))
+            self.assertAlmostEqual(peak, factor * 0.1 * math.exp(-25 / 50), delta=1e-3 * peak)
+        self.assertEqual(set(wave_speeds(out)), {"pw_synthetic_h1.4", "pw_synthetic_h0.99"})
+
 
 MID_SECTION = os.path.join(SOURCE, "postprocess", "mid_section.py")
 MM = 1e-3
