@@ -50,6 +50,17 @@ def run_report(out, *folders):
     return r.returncode, r.stdout + r.stderr
 
 
+def scale_column(path, column, factor):
+    """Multiply one column of a CSV file in place."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        for r in rows:
+            w.writerow({**r, column: repr(factor * float(r[column]))})
+
+
 def table(out):
     with open(os.path.join(out, "table2.csv")) as f:
         return {row["case"]: row for row in csv.DictReader(f)}
@@ -195,15 +206,8 @@ class Report(unittest.TestCase):
             self.assertIn("level = 'coarse'", text)
             with open(path, "w") as f:
                 f.write(text.replace("level = 'coarse'", "level = 'medium'"))
-        series = os.path.join(root, "R2_medium", "time_series.csv")
-        with open(series) as f:
-            rows = list(csv.DictReader(f))
-        with open(series, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            for r in rows:
-                r["max_displacement"] = repr(2 * float(r["max_displacement"]))
-                w.writerow(r)
+        scale_column(os.path.join(root, "R2_medium", "time_series.csv"),
+                     "max_displacement", 2)
         with h5py.File(os.path.join(root, "R2_rigid_medium", "wall.h5"), "r+") as h:
             for d in h["Function/WSS_systole"].values():
                 d[...] = 1.5 * d[()]
@@ -550,14 +554,7 @@ class WaveSpeed(unittest.TestCase):
         scale = {"h1.4": 0.5, "h0.99": 1.0}
         for sub, factor in scale.items():
             shutil.copytree(self.folder, os.path.join(family, sub))
-            path = os.path.join(family, sub, "time_series.csv")
-            with open(path) as f:
-                rows = list(csv.DictReader(f))
-            with open(path, "w", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=list(rows[0]))
-                w.writeheader()
-                for r in rows:
-                    w.writerow({**r, "A_ux": repr(factor * float(r["A_ux"]))})
+            scale_column(os.path.join(family, sub, "time_series.csv"), "A_ux", factor)
         out = os.path.join(WORK, "tube_family_report")
         shutil.rmtree(out, ignore_errors=True)
         code, log = run_report(out, family)
