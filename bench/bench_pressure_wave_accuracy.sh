@@ -15,6 +15,8 @@
 #   growth 1.2; wall layers ~2.8 mm / h) at h = 0.70 sqrt(2)^k mm: 1.40 mm
 #   with 2 wall layers, 0.99 mm with 3. With C they make one refinement
 #   family (ratio sqrt 2), e.g. LEVELS="C-2 C-1" DTS_C_2=0.05 DTS_C_1=0.05.
+#   WALL (1): the wall's displacement degree. The tables in docs/ are of
+#   the P1 wall (the family above); WALL=2 names its runs LEVEL_p2_dtDT.
 # Every run goes to t = 9 ms (the peak at A is near 7 ms); finished runs are
 # kept, so LEVELS="" only prints the table of the runs already there.
 set -euo pipefail
@@ -23,6 +25,8 @@ build=${ANXFSI_BUILD_DIR:-$here/build}
 ranks=${1:-1}
 out=${ANXFSI_RESULTS:-$here/results}/bench/pressure_wave_accuracy
 levels=${LEVELS-tiny mid}
+wall=${WALL:-1}
+suffix=$([ "$wall" = 1 ] || echo "_p$wall")
 mpirun=(mpirun --allow-run-as-root --oversubscribe -n "$ranks")
 mkdir -p "$out"
 
@@ -49,7 +53,7 @@ for name in $levels; do
   dts_var=DTS_${name//-/_}
   dts=${!dts_var:-$([ "$name" = tiny ] && echo "0.2 0.1 0.05" || echo "0.1 0.05")}
   for dt_ms in $dts; do
-    run=$out/${name}_dt${dt_ms}
+    run=$out/${name}${suffix}_dt${dt_ms}
     [ -f "$run/run_complete" ] && continue # a finished run is kept
     dt=$(/usr/bin/python3 -c "print($dt_ms * 1e-3)")
     start=$(date +%s.%N)
@@ -57,6 +61,7 @@ for name in $levels; do
     "${mpirun[@]}" "$build/bin/anxfsi" run "$here/cases/pressure_wave_C.toml" \
       -o "$run" "${level[@]}" --set time.dt="$dt" \
       --set time.t_end=9e-3 --set coupling.method=iqn_ils \
+      --set solid.displacement_degree="$wall" \
       --set 'output.fields=[]' \
       --set checkpoint.interval=0 >"$run.log" 2>&1
     echo $? >"$run.exit"

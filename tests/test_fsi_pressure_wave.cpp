@@ -36,8 +36,10 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method,
       ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
   config::Case c = config::parse_case(
       ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
-      // BDF1: the stored values are of the case's first fluid scheme.
+      // BDF1 and the P1 wall: the stored values are of the case's first
+      // fluid scheme and wall (the P2 wall: test_fsi_pressure_wave_p2).
       {"mesh.level=tiny", "time.t_end=1e-4", "fluid.bdf_order=1",
+       "solid.displacement_degree=1",
        "coupling.method=" + method, "fluid.scheme=\"" + scheme + "\"",
        "coupling.iqn_reuse=2", "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +

@@ -41,7 +41,10 @@ config::Case tube_case(const std::string& name,
   // The test's own overrides come last, so they win.
   overrides.insert(
       overrides.begin(),
-      {"mesh.level=tiny", "time.t_end=5e-5", "output.fields=[]",
+      // The P1 wall: the coupling's fixed points below were measured with it
+      // (the P2 wall's coupling: test_fsi_pressure_wave_p2).
+      {"mesh.level=tiny", "time.t_end=5e-5", "solid.displacement_degree=1",
+       "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_tube_" + name + "\"",
        // One cache for the whole test: every run reads the same file.
        "mesh.cache_dir=\"" ANXFSI_BINARY_DIR "/tests/mesh-cache-fsi-tube\""});

@@ -3,11 +3,12 @@
 # pressure-wave tube (FSI) and the tiny R mesh (rigid):
 #   restart.sh ANXFSI SOURCE_DIR WORK_DIR TEST
 # TEST is one of
-#   fsi_serial  4 steps, then --restart latest to 6: the checkpoint of step 6,
+#   fsi_serial  4 steps (P1 wall), then --restart latest to 6: the checkpoint of step 6,
 #               the XDMF levels and the time series equal the uninterrupted
 #               run's bit for bit (serial runs are deterministic)
-#   fsi_p2      fsi_serial with the quadratic wall (solid.displacement_degree
-#               = 2, edge dofs in the checkpoint): bit for bit
+#   fsi_p2      fsi_serial with the case's quadratic wall
+#               (solid.displacement_degree = 2, edge dofs in the
+#               checkpoint): bit for bit
 #   fsi_np2     the same as fsi_serial on 2 ranks: fields to 1e-10 of their scale (the
 #               parallel direct solver is not bitwise reproducible; the
 #               IQN-ILS difference columns, round-off-level differences of
@@ -39,10 +40,12 @@ py=/usr/bin/python3
 compare=("$py" "$src/postprocess/compare_checkpoints.py")
 outputs=("$py" "$src/tests/cli/check_outputs.py")
 mpi=(mpirun --allow-run-as-root --oversubscribe --bind-to none)
-# IQN-ILS with reuse: its columns of past steps are part of the state.
+# IQN-ILS with reuse: its columns of past steps are part of the state. The
+# P1 wall, the cheaper one; fsi_p2 checks the case's default P2 wall.
 pw=("$src/cases/pressure_wave_C.toml" --set mesh.level=tiny
     --set checkpoint.interval=2 --set output.interval=1
-    --set coupling.method=iqn_ils --set coupling.iqn_reuse=2)
+    --set coupling.method=iqn_ils --set coupling.iqn_reuse=2
+    --set solid.displacement_degree=1)
 dt=5e-5
 t() { awk -v n="$1" -v dt="$dt" 'BEGIN { printf "%.10g", n * dt }'; } # time of step N
 ck() { printf '%s/checkpoints/checkpoint_%08d.h5' "$1" "$2"; }
