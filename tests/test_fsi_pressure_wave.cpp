@@ -39,9 +39,9 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method,
       // BDF1 and the P1 wall: the stored values are of the case's first
       // fluid scheme and wall (the P2 wall: test_fsi_pressure_wave_p2).
       {"mesh.level=tiny", "time.t_end=1e-4", "fluid.bdf_order=1",
-       "solid.displacement_degree=1",
-       "coupling.method=" + method, "fluid.scheme=\"" + scheme + "\"",
-       "coupling.iqn_reuse=2", "output.fields=[]",
+       "solid.displacement_degree=1", "coupling.method=" + method,
+       "fluid.scheme=\"" + scheme + "\"", "coupling.iqn_reuse=2",
+       "output.fields=[]",
        "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +
            scheme + std::to_string(size) + "\"",
        "mesh.cache_dir=\"" + cache + "\""});
