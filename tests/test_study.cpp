@@ -7,6 +7,7 @@
 // (tests/cli/study.sh runs real `anxfsi run` cases through `anxfsi study`.)
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/step_progress.h"
 #include "anxfsi/core/table_reader.h"
 #include "anxfsi/study/slurm_scripts.h"
 #include "anxfsi/study/study_file.h"
@@ -260,6 +261,31 @@ TEST(StudyRunner, ProgressReadsTheTimeSeries)
   EXPECT_EQ(format_duration(45), "45s");
   EXPECT_EQ(format_duration(192), "3m12s");
   EXPECT_EQ(format_duration(3720), "1h02m");
+}
+
+TEST(StepProgress, TheFirstStepLeavesTheMeanOnceThereAreOthers)
+{
+  // Steps 11-13 of 20 (a restarted run): the first takes 1000 s (set-up,
+  // or the job was paused), the next 4 s and 6 s.
+  double clock = 0;
+  StepProgress progress(20, [&clock] { return clock; });
+  const double seconds[3] = {1000, 4, 6};
+  std::vector<std::string> etas;
+  for (int k = 11; k <= 13; ++k)
+  {
+    progress.start(k);
+    clock += seconds[k - 11];
+    EXPECT_DOUBLE_EQ(progress.finish(), seconds[k - 11]);
+    etas.push_back(progress.eta());
+  }
+  EXPECT_EQ(progress.counter(), "step 13/20");
+  // 9 steps left at 1000 s; then 8 at 4 s; then 7 at the mean 5 s.
+  EXPECT_EQ(etas,
+            (std::vector<std::string>{"ETA 2h30m", "ETA 32s", "ETA 35s"}));
+  progress.start(20);
+  clock += 5;
+  progress.finish();
+  EXPECT_EQ(progress.eta(), "done");
 }
 
 TEST(SlurmScripts, OneScriptPerCaseAReportJobAndASubmitScript)

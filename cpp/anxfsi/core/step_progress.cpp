@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 namespace anxfsi
 {
@@ -32,17 +33,22 @@ std::string format_duration(double seconds)
   return out.str();
 }
 
-StepProgress::StepProgress(int last) : _last(last) {}
+StepProgress::StepProgress(int last, Clock clock)
+    : _last(last), _clock(clock ? std::move(clock) : Clock(now))
+{
+}
 
 void StepProgress::start(int k)
 {
   _step = k;
-  _start = now();
+  _start = _clock();
 }
 
 double StepProgress::finish()
 {
-  const double seconds = now() - _start;
+  const double seconds = _clock() - _start;
+  if (_done == 0)
+    _first = seconds;
   _elapsed += seconds;
   ++_done;
   return seconds;
@@ -59,6 +65,7 @@ std::string StepProgress::eta() const
     return "done";
   if (_done == 0)
     return "ETA -";
-  return "ETA " + format_duration(_elapsed / _done * (_last - _step));
+  const double mean = _done == 1 ? _first : (_elapsed - _first) / (_done - 1);
+  return "ETA " + format_duration(mean * (_last - _step));
 }
 } // namespace anxfsi
