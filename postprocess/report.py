@@ -25,6 +25,12 @@ of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
                              the rigid twin
   fundus TAWSS increase [%]  (fsi - rigid) / fsi at the fundus: the bulge
                              wall node of lowest TAWSS of the rigid twin
+  and the same two around each spot (--spot-radius, 0.5 mm): the mean of
+  each run over the bulge nodes within the radius of the spot, then the
+  ratio. A wall node's WSS on a P1 fluid mesh is a mesh-dependent point
+  value (an extreme picked among them the more so); the patch means show
+  whether a column's change with the mesh is the pick or the flow
+  (table2.csv and table2_levels.*, beside the point columns).
 Rigid twin of run N: the run named N_rigid, else a rigid run on the same
 mesh, else --twin N=RIGID_NAME. Wall nodes of the twins are matched by their
 reference coordinates, field by field: each field is read with the mesh its
@@ -70,6 +76,9 @@ COLUMNS = ("sac_volume_variation_pct", "max_displacement_mm", "wss_drop_pct",
            "tawss_increase_pct")
 HEADINGS = ("max sac volume variation [%]", "max Γ_FSI displacement [mm]",
             "systolic WSS drop at impingement [%]", "fundus TAWSS increase [%]")
+# The WSS columns again, from the means over a patch around each spot.
+PATCH_COLUMNS = ("wss_drop_patch_pct", "tawss_increase_patch_pct")
+PATCH_HEADINGS = ("WSS drop, patch mean [%]", "TAWSS increase, patch mean [%]")
 
 
 def say(messages, text):
@@ -110,11 +119,14 @@ def twin_nodes(fsi, rigid, field, messages, tell=True):
     return fr, ff, j, fr.bulge & (j >= 0)
 
 
-def table_row(fsi, rigid, messages):
-    """Our Table 2 values of one compliant run (NaN where data is missing)."""
+def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
+    """Our Table 2 values of one compliant run (NaN where data is missing);
+    the patch columns average over the bulge nodes within spot_radius [m]
+    of each spot (none: 0)."""
     row = {"case": fsi.name, "level": fsi.level, "rigid_twin": rigid.name if rigid else "",
-           "window_begin": fsi.window[0], "window_end": fsi.window[1]}
-    row.update({c: math.nan for c in COLUMNS})
+           "window_begin": fsi.window[0], "window_end": fsi.window[1],
+           "spot_radius_mm": 1e3 * spot_radius}
+    row.update({c: math.nan for c in COLUMNS + PATCH_COLUMNS})
     s, mask = fsi.series(), fsi.in_window()
     if s is None:
         say(messages, f"{fsi.name}: no time_series.csv, no volume or displacement")
@@ -135,8 +147,10 @@ def table_row(fsi, rigid, messages):
         return row
 
     def spot(field, pick):
-        """The bulge node of the rigid twin picked by `pick` and the values
-        of both runs there; a field's nodes are matched on its own."""
+        """The bulge node of the rigid twin picked by `pick`, the values of
+        both runs there and their means over the usable nodes within
+        spot_radius of it (the node itself at least); a field's nodes are
+        matched on its own."""
         twins = twin_nodes(fsi, rigid, field, messages)
         if twins is None:
             say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
@@ -144,18 +158,25 @@ def table_row(fsi, rigid, messages):
         fr, ff, j, usable = twins
         v = np.where(usable, fr.values, np.nan)
         i = int(pick(v))
-        return fr.x[i], fr.values[i], ff.values[j[i]]
+        near = usable & (np.linalg.norm(fr.x - fr.x[i], axis=1) <= spot_radius)
+        near[i] = True
+        return (fr.x[i], fr.values[i], ff.values[j[i]], np.mean(fr.values[near]),
+                np.mean(ff.values[j[near]]), int(near.sum()))
 
     hit = spot("WSS_systole", np.nanargmax)
     if hit:
-        x, r, f = hit
+        x, r, f, r_patch, f_patch, n = hit
         row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
-                   impingement_x=x[0], impingement_y=x[1], impingement_z=x[2])
+                   impingement_x=x[0], impingement_y=x[1], impingement_z=x[2],
+                   wss_drop_patch_pct=100 * (r_patch - f_patch) / f_patch,
+                   impingement_patch_nodes=n)
     hit = spot("TAWSS", np.nanargmin)
     if hit:
-        x, r, f = hit
+        x, r, f, r_patch, f_patch, n = hit
         row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
-                   fundus_x=x[0], fundus_y=x[1], fundus_z=x[2])
+                   fundus_x=x[0], fundus_y=x[1], fundus_z=x[2],
+                   tawss_increase_patch_pct=100 * (f_patch - r_patch) / f_patch,
+                   fundus_patch_nodes=n)
     return row
 
 
@@ -180,25 +201,28 @@ def write_levels(rows, out_dir):
     rows = sorted(rows, key=lambda r: (label(r["case"]), level_rank(r["level"])))
     with open(os.path.join(out_dir, "table2_levels.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["case", "level", *LEVEL_COLUMNS])
+        w.writerow(["case", "level", *LEVEL_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm"])
         for r in rows:
-            w.writerow([label(r["case"]), r["level"], *[r[c] for c in COLUMNS]])
+            w.writerow([label(r["case"]), r["level"], *[r[c] for c in COLUMNS + PATCH_COLUMNS],
+                        r["spot_radius_mm"]])
     fmt = lambda v, d: "—" if math.isnan(v) else f"{v:.{d}f}"
-    lines = ["| case | level | " + " | ".join(HEADINGS) + " |",
-             "|---" * (2 + len(COLUMNS)) + "|"]
+    lines = ["| case | level | " + " | ".join(HEADINGS + PATCH_HEADINGS) + " |",
+             "|---" * (2 + len(COLUMNS + PATCH_COLUMNS)) + "|"]
     previous = {}
     for r in rows:
         k = label(r["case"])
         cells = []
-        for c, d in zip(COLUMNS, (2, 3, 1, 1)):
+        for c, d in zip(COLUMNS + PATCH_COLUMNS, (2, 3, 1, 1, 1, 1)):
             v, p = r[c], previous.get(k, {}).get(c, math.nan)
             change = "" if math.isnan(p) or math.isnan(v) or p == 0 \
                 else f" ({100 * (v - p) / abs(p):+.1f} %)"
             cells.append(fmt(v, d) + change)
         lines.append(f"| {k} | {r['level'] or '—'} | " + " | ".join(cells) + " |")
         previous[k] = r
+    radii = sorted({r["spot_radius_mm"] for r in rows})
     text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
-            "level run of the same case.\n")
+            "level run of the same case. Patch mean: each run's mean over the bulge "
+            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot.\n")
     with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
         f.write(text)
     return text
@@ -210,7 +234,8 @@ def write_table(rows, out_dir):
     order = list(PAPER) + [k for k in ours if k not in PAPER]
     extra = ("level", "rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
              "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
-             "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
+             "tawss_fsi", "fundus_x", "fundus_y", "fundus_z", *PATCH_COLUMNS,
+             "spot_radius_mm", "impingement_patch_nodes", "fundus_patch_nodes")
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
@@ -610,7 +635,12 @@ def main(argv=None):
                         help="FSI=RIGID: the rigid twin of an FSI run")
     parser.add_argument("--views", choices=("auto", "on", "off"), default="auto",
                         help="ParaView views of the runs (auto: if pvpython is installed)")
+    parser.add_argument("--spot-radius", type=float, default=0.5, metavar="MM",
+                        help="radius of the patch around the impingement and fundus "
+                        "spots for the patch-mean WSS columns [mm] (default 0.5)")
     a = parser.parse_args(argv)
+    if not a.spot_radius >= 0:
+        parser.error(f"--spot-radius {a.spot_radius}: must be >= 0 (mm)")
 
     import matplotlib
 
@@ -631,7 +661,7 @@ def main(argv=None):
     fsi = [r for r in runs if r.kind == "fsi" and r.family == "aneurysm"]
     # By folder: a study of mesh levels has several runs of one name.
     twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
-    rows = [table_row(f, twins[f.path], messages) for f in fsi]
+    rows = [table_row(f, twins[f.path], messages, 1e-3 * a.spot_radius) for f in fsi]
     table = write_table(rows, a.output)
     levels = write_levels(rows, a.output) if rows else ""
 

@@ -2,7 +2,9 @@
 """postprocess/report.py on the stored run folders of tests/data/runs: the
 Table 2 numbers equal those recomputed here from the raw files (with code of
 its own: csv rows, h5py arrays, wall nodes matched through a dictionary of
-rounded coordinates), the paper's values stand beside ours, every figure is
+rounded coordinates), the patch means around the spots too (at 0.5 mm, at
+1.5 mm, and at 0, where they are the point values), the paper's values
+stand beside ours, every figure is
 a non-empty PNG, and missing parts skip with a message instead of failing.
 The pressure-wave speed on a synthetic tube run (a pulse delayed by z/c)
 is c, and c_MK is the one of its case. Restarted runs (wall.h5 holding the
@@ -142,6 +144,50 @@ class Report(unittest.TestCase):
             self.assertAlmostEqual(float(row["impingement_" + axis]), value, delta=1e-9)
         for axis, value in zip("xyz", fundus):
             self.assertAlmostEqual(float(row["fundus_" + axis]), value, delta=1e-9)
+
+    def test_patch_means_around_the_spots(self):
+        rigid = wall_nodes(os.path.join(RUNS, "R2_rigid", "wall.h5"))
+        fsi = wall_nodes(os.path.join(RUNS, "R2", "wall.h5"))
+        bulge = [k for k in rigid
+                 if math.hypot(math.hypot(k[0], k[1]) - 4.3e-3, k[2]) > 1.4e-3 * 1.0001
+                 and k[1] > 0]
+
+        def check(row, radius_mm):
+            self.assertEqual(float(row["spot_radius_mm"]), radius_mm)
+            sizes = []
+            for column, field, pick, nodes in (
+                    ("wss_drop_patch_pct", 0, max, "impingement_patch_nodes"),
+                    ("tawss_increase_patch_pct", 1, min, "fundus_patch_nodes")):
+                spot = pick(bulge, key=lambda k: rigid[k][field])
+                near = [k for k in bulge if math.dist(k, spot) <= 1e-3 * radius_mm]
+                r = np.mean([rigid[k][field] for k in near])
+                f = np.mean([fsi[k][field] for k in near])
+                change = 100 * ((r - f) if field == 0 else (f - r)) / f
+                self.assertEqual(int(row[nodes]), len(near), column)
+                self.assertAlmostEqual(float(row[column]), change, delta=1e-9 * abs(change))
+                sizes.append(len(near))
+            return sizes
+
+        check(table(self.out)["R2"], 0.5)  # the default
+        # The stored tube mesh is coarse (1 mm): 1.5 mm makes patches of it.
+        runs = {}
+        for radius in ("1.5", "0", "-1"):
+            out = os.path.join(WORK, "report_radius" + radius)
+            shutil.rmtree(out, ignore_errors=True)
+            runs[radius] = subprocess.run(
+                [sys.executable, REPORT, RUNS, "-o", out, "--views", "off", "--spot-radius",
+                 radius], capture_output=True, text=True)
+            if radius != "-1":
+                self.assertEqual(runs[radius].returncode, 0, runs[radius].stdout)
+                runs[radius] = table(out)["R2"]
+        self.assertTrue(all(n > 1 for n in check(runs["1.5"], 1.5)))
+        # A radius of 0 leaves the spot alone: the patch columns are the point's.
+        self.assertEqual(check(runs["0"], 0), [1, 1])
+        self.assertEqual(runs["0"]["wss_drop_patch_pct"], runs["0"]["wss_drop_pct"])
+        self.assertEqual(runs["0"]["tawss_increase_patch_pct"],
+                         runs["0"]["tawss_increase_pct"])
+        self.assertEqual(runs["-1"].returncode, 2)
+        self.assertIn("--spot-radius -1.0: must be >= 0", runs["-1"].stderr)
 
     def test_twin_files_order_their_nodes_differently(self):
         # The matching by coordinates is what the numbers above rely on.
