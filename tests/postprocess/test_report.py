@@ -92,6 +92,17 @@ def wall_nodes(path):
     return nodes
 
 
+def r2_wall_nodes():
+    """wall_nodes() of the stored R2_rigid and R2 runs, and the rigid
+    run's bulge nodes (outside the torus lumen, y > 0)."""
+    rigid = wall_nodes(os.path.join(RUNS, "R2_rigid", "wall.h5"))
+    fsi = wall_nodes(os.path.join(RUNS, "R2", "wall.h5"))
+    bulge = [k for k in rigid
+             if math.hypot(math.hypot(k[0], k[1]) - 4.3e-3, k[2]) > 1.4e-3 * 1.0001
+             and k[1] > 0]
+    return rigid, fsi, bulge
+
+
 class Report(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -125,11 +136,7 @@ class Report(unittest.TestCase):
                                delta=1e-12 * displacement)
 
     def test_wss_and_tawss_at_the_rigid_spots(self):
-        rigid = wall_nodes(os.path.join(RUNS, "R2_rigid", "wall.h5"))
-        fsi = wall_nodes(os.path.join(RUNS, "R2", "wall.h5"))
-        bulge = [k for k in rigid
-                 if math.hypot(math.hypot(k[0], k[1]) - 4.3e-3, k[2]) > 1.4e-3 * 1.0001
-                 and k[1] > 0]
+        rigid, fsi, bulge = r2_wall_nodes()
         self.assertGreater(len(bulge), 20)
         spot = max(bulge, key=lambda k: rigid[k][0])
         fundus = min(bulge, key=lambda k: rigid[k][1])
@@ -146,11 +153,7 @@ class Report(unittest.TestCase):
             self.assertAlmostEqual(float(row["fundus_" + axis]), value, delta=1e-9)
 
     def test_patch_means_around_the_spots(self):
-        rigid = wall_nodes(os.path.join(RUNS, "R2_rigid", "wall.h5"))
-        fsi = wall_nodes(os.path.join(RUNS, "R2", "wall.h5"))
-        bulge = [k for k in rigid
-                 if math.hypot(math.hypot(k[0], k[1]) - 4.3e-3, k[2]) > 1.4e-3 * 1.0001
-                 and k[1] > 0]
+        rigid, fsi, bulge = r2_wall_nodes()
 
         def check(row, radius_mm):
             self.assertEqual(float(row["spot_radius_mm"]), radius_mm)
