@@ -4,10 +4,15 @@ the paper's values beside ours) and the figures as PNG.
 
 Usage: postprocess/report.py RUN_OR_STUDY_FOLDER... -o REPORT_DIR
                              [--twin FSI=RIGID ...] [--views auto|on|off]
+                             [--spot-radius MM] [--keep EARLIER_REPORT_DIR]
 A folder without effective_case.toml (a study folder) stands for its run
 sub-folders. Writes REPORT_DIR/table2.md, table2.csv (a case's finest mesh
 level), table2_levels.md, table2_levels.csv (every level), report.md (tables,
-figures and what was skipped) and the PNGs. Missing parts (no wall.h5, no
+figures and what was skipped) and the PNGs. --keep: the tables also hold
+the rows of an earlier report (its table2_levels.csv) for each case and
+level not run in this one, so that runs made over several sessions or
+machines add up to one Table 2 without keeping every run folder; report.md
+lists the kept rows (the figures are of this report's runs only). Missing parts (no wall.h5, no
 probes, no pressure-wave run) skip their figure or column with a message.
 
 ParaView views (--views auto, the default: when pvpython is installed, Debian
@@ -195,16 +200,26 @@ def level_rank(level):
     return LEVELS.index(level) if level in LEVELS else -1
 
 
+# Per row, after the Table 2 columns: where its numbers come from.
+EXTRA = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
+         "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
+         "tawss_fsi", "fundus_x", "fundus_y", "fundus_z", "impingement_patch_nodes",
+         "fundus_patch_nodes")
+
+
 def write_levels(rows, out_dir):
     """table2_levels.csv / .md: every compliant run by case and mesh level,
-    with the change from the next coarser level of the same case."""
+    with the change from the next coarser level of the same case. The CSV
+    holds whole rows (the spots and the twins' values too), so that a later
+    report can --keep them."""
     rows = sorted(rows, key=lambda r: (label(r["case"]), level_rank(r["level"])))
     with open(os.path.join(out_dir, "table2_levels.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["case", "level", *LEVEL_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm"])
+        w.writerow(["case", "level", *LEVEL_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm",
+                    *EXTRA])
         for r in rows:
             w.writerow([label(r["case"]), r["level"], *[r[c] for c in COLUMNS + PATCH_COLUMNS],
-                        r["spot_radius_mm"]])
+                        r["spot_radius_mm"], *[r.get(e, "") for e in EXTRA]])
     fmt = lambda v, d: "—" if math.isnan(v) else f"{v:.{d}f}"
     lines = ["| case | level | " + " | ".join(HEADINGS + PATCH_HEADINGS) + " |",
              "|---" * (2 + len(COLUMNS + PATCH_COLUMNS)) + "|"]
@@ -228,14 +243,73 @@ def write_levels(rows, out_dir):
     return text
 
 
+def kept_rows(folder):
+    """The rows of an earlier report's table2_levels.csv (FOLDER/), as
+    table_row makes them. Columns a row lacks there (a report written before
+    the levels CSV held whole rows) are taken from FOLDER/table2.csv where
+    its case and level match, else left empty."""
+    path = os.path.join(folder, "table2_levels.csv")
+    try:
+        with open(path, newline="") as f:
+            levels = list(csv.DictReader(f))
+    except OSError as e:
+        raise SystemExit(f"report: --keep {folder}: cannot read {path} ({e.strerror})")
+    missing = {"case", "level", *LEVEL_COLUMNS} - set(levels[0] if levels else ())
+    if missing:
+        raise SystemExit(f"report: --keep {folder}: {path} has no column "
+                         + ", ".join(sorted(missing)))
+    finest = {}
+    if os.path.isfile(os.path.join(folder, "table2.csv")):
+        with open(os.path.join(folder, "table2.csv"), newline="") as f:
+            finest = {(r["case"], r.get("level", "")): r for r in csv.DictReader(f)}
+
+    def number(text, what):
+        try:
+            return float(text) if text not in ("", None) else math.nan
+        except ValueError:
+            raise SystemExit(f"report: --keep {folder}: {path}: {what} is '{text}', "
+                             "not a number")
+
+    rows = []
+    for n, r in enumerate(levels, start=2):
+        both = {**finest.get((r["case"], r["level"]), {}),
+                **{k: v for k, v in r.items() if v not in ("", None)}}
+        row = {"case": r["case"], "level": r["level"], "kept_from": path}
+        for ours, theirs in zip(COLUMNS, LEVEL_COLUMNS):
+            row[ours] = number(both.get(theirs, both.get(ours)), f"line {n}, {theirs}")
+        for c in PATCH_COLUMNS + ("spot_radius_mm",):
+            row[c] = number(both.get(c), f"line {n}, {c}")
+        for e in EXTRA:
+            v = both.get(e, "")
+            if v != "" and e != "rigid_twin":
+                v = number(v, f"line {n}, {e}")
+                v = int(v) if e.endswith("_nodes") else v
+            row[e] = v
+        rows.append(row)
+    return rows
+
+
+def merge_kept(rows, kept, spot_radius_mm, messages):
+    """This report's rows, and the kept ones of every (case, level) it has
+    not run; a kept row of another spot radius is kept with a message (its
+    patch columns are of its own radius, the spot_radius_mm column says
+    which)."""
+    ours = {(label(r["case"]), r["level"]) for r in rows}
+    added = [k for k in kept if (label(k["case"]), k["level"]) not in ours]
+    for k in added:
+        say(messages, f"{k['case']} {k['level'] or '(no level)'}: kept from "
+            f"{k['kept_from']} (not run in this report)")
+        if not math.isclose(k["spot_radius_mm"], spot_radius_mm):
+            say(messages, f"{k['case']} {k['level']}: its patch columns are over "
+                f"{k['spot_radius_mm']:g} mm, not {spot_radius_mm:g} mm")
+    return rows + added
+
+
 def write_table(rows, out_dir):
     finest = sorted(rows, key=lambda r: level_rank(r["level"]))
     ours = {label(r["case"]): r for r in finest}
     order = list(PAPER) + [k for k in ours if k not in PAPER]
-    extra = ("level", "rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
-             "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
-             "tawss_fsi", "fundus_x", "fundus_y", "fundus_z", *PATCH_COLUMNS,
-             "spot_radius_mm", "impingement_patch_nodes", "fundus_patch_nodes")
+    extra = ("level", *EXTRA[:-2], *PATCH_COLUMNS, "spot_radius_mm", *EXTRA[-2:])
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
@@ -638,6 +712,9 @@ def main(argv=None):
     parser.add_argument("--spot-radius", type=float, default=0.5, metavar="MM",
                         help="radius of the patch around the impingement and fundus "
                         "spots for the patch-mean WSS columns [mm] (default 0.5)")
+    parser.add_argument("--keep", metavar="REPORT_DIR",
+                        help="also show the Table 2 rows of an earlier report "
+                        "(its table2_levels.csv) for each case and level not run here")
     a = parser.parse_args(argv)
     if not a.spot_radius >= 0:
         parser.error(f"--spot-radius {a.spot_radius}: must be >= 0 (mm)")
@@ -662,6 +739,8 @@ def main(argv=None):
     # By folder: a study of mesh levels has several runs of one name.
     twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
     rows = [table_row(f, twins[f.path], messages, 1e-3 * a.spot_radius) for f in fsi]
+    if a.keep:
+        rows = merge_kept(rows, kept_rows(a.keep), a.spot_radius, messages)
     table = write_table(rows, a.output)
     levels = write_levels(rows, a.output) if rows else ""
 

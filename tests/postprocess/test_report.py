@@ -6,6 +6,10 @@ rounded coordinates), the patch means around the spots too (at 0.5 mm, at
 1.5 mm, and at 0, where they are the point values), the paper's values
 stand beside ours, every figure is
 a non-empty PNG, and missing parts skip with a message instead of failing.
+--keep: a report of new runs keeps an earlier report's rows of the other
+levels column for column (from a whole-row levels CSV, or from an older
+six-column one and its table2.csv); a kept value that is not a number is
+refused, naming the file, line and column.
 The pressure-wave speed on a synthetic tube run (a pulse delayed by z/c)
 is c, and c_MK is the one of its case. Restarted runs (wall.h5 holding the
 mesh twice, nodes in two orders, the .xdmf saying which level is on which):
@@ -222,13 +226,7 @@ class Report(unittest.TestCase):
         # R2_rigid through their identical [mesh] sections.
         folder = os.path.join(WORK, "renamed", "R1")
         shutil.rmtree(folder, ignore_errors=True)
-        shutil.copytree(os.path.join(RUNS, "R2"), folder)
-        path = os.path.join(folder, "effective_case.toml")
-        with open(path) as f:
-            text = f.read()
-        self.assertIn("name = 'R2'", text)
-        with open(path, "w") as f:
-            f.write(text.replace("name = 'R2'", "name = 'R1'"))
+        self.copy_run("R2", folder, "name = 'R2'", "name = 'R1'")
         out = os.path.join(WORK, "renamed_report")
         code, log = run_report(out, folder, os.path.join(RUNS, "R2_rigid"))
         self.assertEqual(code, 0, log)
@@ -236,6 +234,79 @@ class Report(unittest.TestCase):
         self.assertEqual(r1["rigid_twin"], "R2_rigid")
         self.assertEqual(r1["wss_drop_pct"], r2["wss_drop_pct"])
         self.assertEqual(r1["paper_wss_drop_pct"], "4.1")
+
+    def copy_run(self, name, folder, old, new):
+        """The stored run `name` copied to folder, with the line `old` of
+        its effective case replaced by `new`."""
+        shutil.copytree(os.path.join(RUNS, name), folder)
+        path = os.path.join(folder, "effective_case.toml")
+        with open(path) as f:
+            text = f.read()
+        self.assertIn(old, text)
+        with open(path, "w") as f:
+            f.write(text.replace(old, new))
+
+    def copy_as_medium(self, name, folder):
+        self.copy_run(name, folder, "level = 'coarse'", "level = 'medium'")
+
+    def test_an_earlier_reports_rows_are_kept(self):
+        # The stored runs' report (self.out: R2 at coarse) is the earlier
+        # one; a report of R2 and R2_rigid relabelled medium, with the
+        # displacement doubled, keeps its coarse row: table2_levels holds
+        # both levels, the coarse row equal to the earlier one column by
+        # column, table2 the medium one, and report.md says what was kept.
+        root = os.path.join(WORK, "keep")
+        shutil.rmtree(root, ignore_errors=True)
+        for name in ("R2", "R2_rigid"):
+            self.copy_as_medium(name, os.path.join(root, name))
+        scale_column(os.path.join(root, "R2", "time_series.csv"), "max_displacement", 2)
+        out = os.path.join(WORK, "keep_report")
+        r = subprocess.run([sys.executable, REPORT, root, "-o", out, "--views", "off",
+                            "--keep", self.out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+        def levels(folder):
+            with open(os.path.join(folder, "table2_levels.csv")) as f:
+                return {row["level"]: row for row in csv.DictReader(f)}
+
+        earlier, merged = levels(self.out)["coarse"], levels(out)
+        self.assertEqual(sorted(merged), ["coarse", "medium"])
+        self.assertEqual(merged["coarse"], earlier)
+        self.assertNotEqual(earlier["impingement_x"], "")  # whole rows are kept
+        self.assertAlmostEqual(float(merged["medium"]["max_displacement_mm"]),
+                               2 * float(earlier["max_displacement_mm"]), delta=1e-12)
+        self.assertEqual(table(out)["R2"]["level"], "medium")
+        with open(os.path.join(out, "report.md")) as f:
+            self.assertIn("R2 coarse: kept from", f.read())
+        with open(os.path.join(out, "table2_levels.md")) as f:
+            self.assertIn("(+100.0 %)", f.read())
+
+        # A levels CSV of before this option (the six Table 2 columns only):
+        # the rest of the row comes from its table2.csv.
+        old = os.path.join(WORK, "keep_old_format")
+        shutil.rmtree(old, ignore_errors=True)
+        shutil.copytree(self.out, old)
+        short = ["case", "level", "sac_volume_pct", "max_displacement_mm", "wss_drop_pct",
+                 "tawss_increase_pct"]
+        with open(os.path.join(old, "table2_levels.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=short, extrasaction="ignore")
+            w.writeheader()
+            w.writerow(earlier)
+        out_old = os.path.join(WORK, "keep_old_report")
+        r = subprocess.run([sys.executable, REPORT, root, "-o", out_old, "--views", "off",
+                            "--keep", old], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertEqual(levels(out_old)["coarse"], earlier)
+
+        # A value that is not a number: refused, naming the file and line.
+        with open(os.path.join(old, "table2_levels.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=short, extrasaction="ignore")
+            w.writeheader()
+            w.writerow({**earlier, "max_displacement_mm": "0.2mm"})
+        r = subprocess.run([sys.executable, REPORT, root, "-o", out_old, "--views", "off",
+                            "--keep", old], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("table2_levels.csv: line 2, max_displacement_mm is '0.2mm'", r.stderr)
 
     def test_levels_pair_with_their_own_rigid_twin(self):
         # A study of two levels: R2 and R2_rigid at "coarse" (the stored runs)
@@ -247,14 +318,7 @@ class Report(unittest.TestCase):
         shutil.rmtree(root, ignore_errors=True)
         for name in ("R2", "R2_rigid"):
             shutil.copytree(os.path.join(RUNS, name), os.path.join(root, name + "_coarse"))
-            medium = os.path.join(root, name + "_medium")
-            shutil.copytree(os.path.join(RUNS, name), medium)
-            path = os.path.join(medium, "effective_case.toml")
-            with open(path) as f:
-                text = f.read()
-            self.assertIn("level = 'coarse'", text)
-            with open(path, "w") as f:
-                f.write(text.replace("level = 'coarse'", "level = 'medium'"))
+            self.copy_as_medium(name, os.path.join(root, name + "_medium"))
         scale_column(os.path.join(root, "R2_medium", "time_series.csv"),
                      "max_displacement", 2)
         with h5py.File(os.path.join(root, "R2_rigid_medium", "wall.h5"), "r+") as h:

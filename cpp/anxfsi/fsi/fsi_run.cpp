@@ -237,8 +237,11 @@ struct FsiRun::Impl
     std::cout << std::setprecision(4) << progress.counter() << "  t = " << r.t
               << " s  sub-iterations " << r.sub_iterations << "  |r| "
               << r.residual << " m  max |u| " << r.max_displacement * 1e3
-              << " mm  dV_sac " << 100 * r.sac_volume_change << " %  "
-              << std::setprecision(3) << seconds << " s  " << progress.eta()
+              << " mm  ";
+    if (sac_volume_reference >
+        0) // a case without sac cells (the tube) has none
+      std::cout << "dV_sac " << 100 * r.sac_volume_change << " %  ";
+    std::cout << std::setprecision(3) << seconds << " s  " << progress.eta()
               << "\n";
     if (settings.verbose)
       std::cout << std::setprecision(4) << "  Q_in " << r.q_in << "  P_out "
