@@ -290,19 +290,18 @@ def kept_rows(folder):
 
 
 def merge_kept(rows, kept, spot_radius_mm, messages):
-    """This report's rows, and the kept ones of every (case, level) it has
-    not run; a kept row of another spot radius is kept with a message (its
-    patch columns are of its own radius, the spot_radius_mm column says
-    which)."""
+    """The kept rows of every (case, level) this report's rows do not have;
+    a kept row of another spot radius is kept with a message (its patch
+    columns are of its own radius, the spot_radius_mm column says which)."""
     ours = {(label(r["case"]), r["level"]) for r in rows}
     added = [k for k in kept if (label(k["case"]), k["level"]) not in ours]
     for k in added:
-        say(messages, f"{k['case']} {k['level'] or '(no level)'}: kept from "
-            f"{k['kept_from']} (not run in this report)")
+        print(f"report: {k['case']} {k['level'] or '(no level)'}: kept from "
+              f"{k['kept_from']}")
         if not math.isclose(k["spot_radius_mm"], spot_radius_mm):
             say(messages, f"{k['case']} {k['level']}: its patch columns are over "
                 f"{k['spot_radius_mm']:g} mm, not {spot_radius_mm:g} mm")
-    return rows + added
+    return added
 
 
 def write_table(rows, out_dir):
@@ -739,8 +738,8 @@ def main(argv=None):
     # By folder: a study of mesh levels has several runs of one name.
     twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
     rows = [table_row(f, twins[f.path], messages, 1e-3 * a.spot_radius) for f in fsi]
-    if a.keep:
-        rows = merge_kept(rows, kept_rows(a.keep), a.spot_radius, messages)
+    kept = merge_kept(rows, kept_rows(a.keep), a.spot_radius, messages) if a.keep else []
+    rows += kept
     table = write_table(rows, a.output)
     levels = write_levels(rows, a.output) if rows else ""
 
@@ -774,6 +773,10 @@ def main(argv=None):
         if levels:
             out.write("## Table 2 by mesh level\n\n" + levels
                       + "\n(data: table2_levels.csv)\n\n")
+        if kept:
+            out.write(f"Kept from `{kept[0]['kept_from']}` (not run in this report): "
+                      + ", ".join(f"{k['case']} {k['level'] or '(no level)'}" for k in kept)
+                      + "\n\n")
         out.write("## Figures\n\n")
         out.writelines(f"![{p}]({p})\n\n" for p in written)
         if data:

@@ -277,7 +277,7 @@ class Report(unittest.TestCase):
                                2 * float(earlier["max_displacement_mm"]), delta=1e-12)
         self.assertEqual(table(out)["R2"]["level"], "medium")
         with open(os.path.join(out, "report.md")) as f:
-            self.assertIn("R2 coarse: kept from", f.read())
+            self.assertIn("(not run in this report): R2 coarse\n", f.read())
         with open(os.path.join(out, "table2_levels.md")) as f:
             self.assertIn("(+100.0 %)", f.read())
 
