@@ -91,6 +91,8 @@ fsi_serial)
   "${outputs[@]}" same full part 0
   progress full.log 1 6 "sub-iterations [0-9]+"
   progress part.restart.log 5 6 "sub-iterations [0-9]+"
+  # The tube has no sac: its lines print no sac volume change.
+  ! grep -q "dV_sac" full.log || { echo "full.log: dV_sac without a sac"; exit 1; }
   # --verbose: the step's phases, and the sub-iterations' solver lines.
   "$cli" run "${pw[@]}" -o verbose --set time.t_end="$(t 1)" -v >verbose.log 2>&1
   for line in "^step 1/1  t = " "^  Q_in .*fluid/solid/motion" "^mesh_motion: " \
