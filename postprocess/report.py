@@ -200,11 +200,14 @@ def level_rank(level):
     return LEVELS.index(level) if level in LEVELS else -1
 
 
-# Per row, after the Table 2 columns: where its numbers come from.
-EXTRA = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
-         "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
-         "tawss_fsi", "fundus_x", "fundus_y", "fundus_z", "impingement_patch_nodes",
-         "fundus_patch_nodes")
+# Per row, after the Table 2 columns: where its numbers come from (the
+# twin, the window, the spots and both runs' values there) and how many
+# nodes each patch mean has.
+SPOT_COLUMNS = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fsi",
+                "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
+                "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
+PATCH_NODE_COLUMNS = ("impingement_patch_nodes", "fundus_patch_nodes")
+EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS
 
 
 def write_levels(rows, out_dir):
@@ -283,7 +286,7 @@ def kept_rows(folder):
             v = both.get(e, "")
             if v != "" and e != "rigid_twin":
                 v = number(v, f"line {n}, {e}")
-                v = int(v) if e.endswith("_nodes") else v
+                v = int(v) if e in PATCH_NODE_COLUMNS else v
             row[e] = v
         rows.append(row)
     return rows
@@ -308,7 +311,7 @@ def write_table(rows, out_dir):
     finest = sorted(rows, key=lambda r: level_rank(r["level"]))
     ours = {label(r["case"]): r for r in finest}
     order = list(PAPER) + [k for k in ours if k not in PAPER]
-    extra = ("level", *EXTRA[:-2], *PATCH_COLUMNS, "spot_radius_mm", *EXTRA[-2:])
+    extra = ("level", *SPOT_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm", *PATCH_NODE_COLUMNS)
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:

@@ -238,8 +238,8 @@ struct FsiRun::Impl
               << " s  sub-iterations " << r.sub_iterations << "  |r| "
               << r.residual << " m  max |u| " << r.max_displacement * 1e3
               << " mm  ";
-    if (sac_volume_reference >
-        0) // a case without sac cells (the tube) has none
+    // A case without sac cells (the tube) has no sac volume change.
+    if (sac_volume_reference > 0)
       std::cout << "dV_sac " << 100 * r.sac_volume_change << " %  ";
     std::cout << std::setprecision(3) << seconds << " s  " << progress.eta()
               << "\n";
