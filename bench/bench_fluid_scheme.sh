@@ -154,15 +154,24 @@ fine = min(dts, key=float)
 ref = os.path.join(out, f"r2_newton_dt{fine}")
 if len(dts) > 1 and os.path.isdir(ref):
     print(f"\nthe same runs against newton at the smallest dt ({fine} s): the "
-          "bulge fields (as above; the time series differ in their sampling)\n")
-    print("| dt [s] | scheme | bulge WSS | bulge TAWSS | bulge OSI (max OSI) |")
-    print("|---|---|---|---|---|")
+          "time series at the coarser run's times, the bulge fields, as above\n")
+    print("| dt [s] | scheme | P_out | Q_out | mean inlet p | bulge WSS | bulge TAWSS | bulge OSI (max OSI) |")
+    print("|---|---|---|---|---|---|---|---|")
+    sr = series(ref)
     for dt in sorted(dts, key=float, reverse=True):
         for name in ["newton", "semi_implicit"]:
             run = os.path.join(out, f"r2_{name}_dt{dt}")
-            if os.path.isdir(run) and run != ref:
-                print(f"| {dt} | {name} | " + " | ".join(
-                    field_difference(ref, run, f) for f in ("WSS_systole", "TAWSS", "OSI")) + " |")
+            if not os.path.isdir(run) or run == ref:
+                continue
+            s = series(run)
+            # Every step of the coarser run is a step of the finer one.
+            j = np.searchsorted(sr["t"], s["t"] - 1e-9)
+            j = np.minimum(j, len(sr["t"]) - 1)
+            same = np.abs(sr["t"][j] - s["t"]) < 1e-9
+            cols = [f"{100 * np.abs(s[c][same] - sr[c][j[same]]).max() / np.abs(sr[c]).max():.3f} %"
+                    if same.all() else "-" for c in ("P_out", "Q_out", "p_in_mean")]
+            print(f"| {dt} | {name} | " + " | ".join(cols + [
+                field_difference(ref, run, f) for f in ("WSS_systole", "TAWSS", "OSI")]) + " |")
 EOF
 fi
 
