@@ -246,14 +246,27 @@ add_test(NAME cli_petsc_valid_fsi COMMAND ${expect} 0
          --set "petsc.mesh_motion_.pc_hypre_boomeramg_strong_threshold=\"0.6\""
          --set "petsc.solid_.ksp_converged_reason=\"\""
          --set "petsc.solid_.mat_mumps_icntl_14=\"40\"")
+# A linear solve that fails names why: the KSP's reason by name, and for a
+# MUMPS factorisation its INFOG(1) and what to change (here a memory limit
+# of 1 MB per rank, on 2 ranks: INFOG is read on every rank).
+add_test(NAME cli_petsc_solid_factorisation_fails_np2 COMMAND ${expect} 1
+         "^anxfsi: error: solid step 1 .*linear solve failed: DIVERGED_PC_FAILED .reason -11.: preconditioner FACTOR_OTHER; MUMPS INFOG.1. = -19, .*mat_mumps_icntl_23 .MB per rank. is too small"
+         ${mpirun2} ${cli} run ${tiny_tube} -o ${petsc_out}/mumps_memory
+         --set "petsc.solid_.mat_mumps_icntl_23=\"1\"")
+add_test(NAME cli_petsc_fluid_solve_fails COMMAND ${expect} 1
+         "^anxfsi: error: NavierStokes: linear solve failed at t = 0.005.*: DIVERGED_ITS .reason -3.$"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/fluid_max_it
+         --set "petsc.fluid_.ksp_max_it=\"2\"")
 set(petsc_tests cli_petsc_bad_type cli_petsc_bad_type_np2 cli_petsc_bad_value
   cli_petsc_misspelt cli_petsc_misspelt_np2 cli_petsc_misspelt_inner
   cli_petsc_other_type cli_petsc_no_solver cli_petsc_rank_only_np2
-  cli_petsc_valid_rigid cli_petsc_valid_rigid_np2 cli_petsc_valid_fsi)
+  cli_petsc_valid_rigid cli_petsc_valid_rigid_np2 cli_petsc_valid_fsi
+  cli_petsc_solid_factorisation_fails_np2 cli_petsc_fluid_solve_fails)
 set_tests_properties(${petsc_tests} PROPERTIES TIMEOUT 120
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 set_tests_properties(cli_petsc_bad_type_np2 cli_petsc_misspelt_np2
-  cli_petsc_rank_only_np2 cli_petsc_valid_rigid_np2 PROPERTIES PROCESSORS 2)
+  cli_petsc_rank_only_np2 cli_petsc_valid_rigid_np2
+  cli_petsc_solid_factorisation_fails_np2 PROPERTIES PROCESSORS 2)
 
 # output.fields chooses the fields a run writes (rigid, coupled, solid-only).
 add_test(NAME cli_output_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_fields.sh

@@ -3,6 +3,7 @@
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/petsc_check.h"
+#include "anxfsi/core/solve_failure.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
@@ -922,9 +923,9 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
     return;
   }
   if (reason < 0)
-    throw std::runtime_error("NavierStokes: linear solver diverged (reason " +
-                             std::to_string(reason) +
-                             ") at t = " + std::to_string(_t));
+    throw std::runtime_error(
+        "NavierStokes: linear solve failed at t = " + std::to_string(_t) +
+        ": " + petsc::solve_failure(_ksp));
   if (rebuild)
   {
     _pc_current = true;

@@ -5,6 +5,7 @@
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "anxfsi/core/petsc_check.h"
+#include "anxfsi/core/solve_failure.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
 #include "anxfsi/motion/interface_distance.h"
@@ -330,10 +331,9 @@ MotionSolveReport MeshMotion::solve()
   ANXFSI_PETSC_CHECK(KSPGetIterationNumber(_ksp, &report.iterations));
   ANXFSI_PETSC_CHECK(KSPGetResidualNorm(_ksp, &report.residual_norm));
   if (reason < 0)
-    throw std::runtime_error("mesh motion: linear solve failed (KSP reason " +
-                             std::to_string(static_cast<int>(reason)) +
-                             " after " + std::to_string(report.iterations) +
-                             " iterations)");
+    throw std::runtime_error("mesh motion: linear solve failed after " +
+                             std::to_string(report.iterations) +
+                             " iterations: " + petsc::solve_failure(_ksp));
   // Boundary values exactly as given, not to solver tolerance.
   fem::set_bc<T>(_u->x()->mutable_array(), bcs);
   _u->x()->scatter_fwd();

@@ -5,6 +5,7 @@
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "anxfsi/core/petsc_check.h"
+#include "anxfsi/core/solve_failure.h"
 #include "solid.h"
 #include "solid_p2.h"
 #include <algorithm>
@@ -529,8 +530,8 @@ void Hyperelasticity::solve_linear_system(const std::string& label,
   KSPConvergedReason reason;
   ANXFSI_PETSC_CHECK(KSPGetConvergedReason(_ksp, &reason));
   if (reason < 0)
-    throw std::runtime_error(label + ": linear solve failed (KSP reason " +
-                             std::to_string(reason) + ")");
+    throw std::runtime_error(
+        label + ": linear solve failed: " + petsc::solve_failure(_ksp));
   _dw->scatter_fwd();
   report.time_linear_solve += seconds_since(start);
 }
