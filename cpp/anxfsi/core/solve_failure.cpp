@@ -63,10 +63,8 @@ std::string solve_failure(KSP ksp)
   PetscInt infog1 = 0, infog2 = 0; // the same on every rank
   ANXFSI_PETSC_CHECK(MatMumpsGetInfog(F, 1, &infog1));
   ANXFSI_PETSC_CHECK(MatMumpsGetInfog(F, 2, &infog2));
-  what += "; MUMPS INFOG(1) = " + std::to_string(infog1) +
-          ", INFOG(2) = " + std::to_string(infog2);
-  if (const std::string hint = mumps_error_hint(infog1); !hint.empty())
-    what += ": " + hint;
-  return what;
+  return what + "; MUMPS INFOG(1) = " + std::to_string(infog1) +
+         ", INFOG(2) = " + std::to_string(infog2) + ": " +
+         mumps_error_hint(infog1);
 }
 } // namespace anxfsi::petsc
