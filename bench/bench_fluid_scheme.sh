@@ -16,7 +16,8 @@
 # Environment: RANKS (2), DTS ("0.005"), T_DEV (0.2), T_END (0.3),
 # REUSE_STEPS (8), ROUNDS (2), BASELINE (another anxfsi binary, e.g. one built before
 # the set-up reuse: its newton joins the r2 table as "newton (BASELINE)").
-# Runs already complete are kept (delete results/bench/fluid_scheme to redo).
+# Runs already complete are kept, interrupted ones resume from their latest
+# checkpoint (delete results/bench/fluid_scheme to redo).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
@@ -38,16 +39,31 @@ if want womersley; then
   "${mpirun[@]}" "$build/bench/bench_fluid" womersley | tee "$out/womersley.md"
 fi
 
-# run_r2 BINARY SCHEME DT DIR
+# Checkpoints every ~0.1 s of simulated time, on a step count that divides
+# T_DEV's so that the reuse part finds the state at T_DEV, all of them kept:
+# an interrupted run resumes from its latest (coarse mesh, ~1 MB each).
+ck_every() { $py -c "n=round($1/$2); print(max(k for k in range(1, n+1) if n % k == 0 and k <= max(1, round(0.1/$2))))"; }
+ck_keep() { $py -c "print(round($t_end / $2) // $1 + 1)"; } # EVERY DT
+
+# run_r2 BINARY SCHEME DT DIR: SCHEME "" for BASELINE (an older binary that
+# knows no fluid.scheme: its runs are newton).
 run_r2() {
   [ -f "$4/run_complete" ] && return 0
-  rm -rf "$4"
-  echo "rigid R2 coarse, $2, dt $3 s, 0 to $t_end s ($1) ..." >&2
+  local every restart=() scheme_set=()
+  every=$(ck_every "$t_dev" "$3")
+  [ -n "$2" ] && scheme_set=(--set fluid.scheme="\"$2\"")
+  if compgen -G "$4/checkpoints/checkpoint_*.h5" >/dev/null; then
+    restart=(--restart latest)
+  else
+    rm -rf "$4"
+    : >"$4.log"
+  fi
+  echo "rigid R2 coarse, ${2:-baseline newton}, dt $3 s, to $t_end s ($1) ${restart[*]} ..." >&2
   set +e
   "${mpirun[@]}" "$1" run "$case" -o "$4" --set time.dt="$3" \
-    --set time.t_end="$t_end" --set fluid.scheme="\"$2\"" \
-    --set checkpoint.interval="$(steps_of "$t_dev" "$3")" \
-    --set checkpoint.keep=10 "${quiet[@]}" >"$4.log" 2>&1
+    --set time.t_end="$t_end" "${scheme_set[@]}" \
+    --set checkpoint.interval="$every" \
+    --set checkpoint.keep="$(ck_keep "$every" "$3")" "${quiet[@]}" "${restart[@]}" >>"$4.log" 2>&1
   echo $? >"$4.exit"
   set -e
 }
@@ -57,21 +73,7 @@ if want r2 || want reuse; then
     for scheme in newton semi_implicit; do
       run_r2 "$build/bin/anxfsi" $scheme "$dt" "$out/r2_${scheme}_dt$dt"
     done
-    if [ -n "$baseline" ]; then
-      # An older binary knows no fluid.scheme: its runs are newton.
-      d=$out/r2_baseline_dt$dt
-      if [ ! -f "$d/run_complete" ]; then
-        rm -rf "$d"
-        echo "rigid R2 coarse, baseline newton, dt $dt s ..." >&2
-        set +e
-        "${mpirun[@]}" "$baseline" run "$case" -o "$d" --set time.dt="$dt" \
-          --set time.t_end="$t_end" \
-          --set checkpoint.interval="$(steps_of "$t_dev" "$dt")" \
-          --set checkpoint.keep=10 "${quiet[@]}" >"$d.log" 2>&1
-        echo $? >"$d.exit"
-        set -e
-      fi
-    fi
+    [ -z "$baseline" ] || run_r2 "$baseline" "" "$dt" "$out/r2_baseline_dt$dt"
   done
 fi
 
