@@ -12,7 +12,7 @@
 // Both fluid schemes, against the same stored (Newton) values and
 // tolerances.
 #include "anxfsi/app/domain_source.h"
-#include "anxfsi/app/solver_settings.h"
+#include "anxfsi/app/run_case.h"
 #include "anxfsi/fsi/fsi_run.h"
 #include <cmath>
 #include <cstdio>
@@ -46,11 +46,7 @@ std::vector<fsi::FsiStepRecord> run(const std::string& method,
            scheme + std::to_string(size) + "\"",
        "mesh.cache_dir=\"" + cache + "\""});
   Domain d = app::load_domain(MPI_COMM_WORLD, c);
-  fsi::FsiRun fsi(*d.fluid, *d.solid, d.num_interface_nodes,
-                  app::fluid_parameters(c), app::solid_parameters(c),
-                  app::mesh_motion_parameters(c), app::coupling_parameters(c),
-                  app::fsi_settings(c));
-  return fsi.run();
+  return app::run_coupled(d, c);
 }
 } // namespace
 

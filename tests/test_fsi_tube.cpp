@@ -16,7 +16,7 @@
 // - a run out of sub-iterations throws CouplingNotConverged with the step
 //   and its residual history and leaves closed, readable files.
 #include "anxfsi/app/domain_source.h"
-#include "anxfsi/app/solver_settings.h"
+#include "anxfsi/app/run_case.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/fsi/fsi_run.h"
 #include <cmath>
@@ -55,11 +55,7 @@ config::Case tube_case(const std::string& name,
 std::vector<fsi::FsiStepRecord> run(MPI_Comm comm, const config::Case& c)
 {
   Domain d = app::load_domain(comm, c);
-  fsi::FsiRun fsi(*d.fluid, *d.solid, d.num_interface_nodes,
-                  app::fluid_parameters(c), app::solid_parameters(c),
-                  app::mesh_motion_parameters(c), app::coupling_parameters(c),
-                  app::fsi_settings(c));
-  return fsi.run();
+  return app::run_coupled(d, c);
 }
 } // namespace
 
@@ -169,13 +165,9 @@ TEST(FsiTube, SubIterationLimitStopsCleanly)
                                              "coupling.max_iterations=3",
                                              "output.fields=[\"velocity\"]"});
   Domain d = app::load_domain(MPI_COMM_WORLD, c);
-  fsi::FsiRun fsi(*d.fluid, *d.solid, d.num_interface_nodes,
-                  app::fluid_parameters(c), app::solid_parameters(c),
-                  app::mesh_motion_parameters(c), app::coupling_parameters(c),
-                  app::fsi_settings(c));
   try
   {
-    fsi.run();
+    app::run_coupled(d, c);
     FAIL() << "the run should have stopped at step 1";
   }
   catch (const coupling::CouplingNotConverged& e)

@@ -189,22 +189,28 @@ int run_case(MPI_Comm comm, const RunOptions& options)
           run.run();
           return;
         }
-        fsi::FsiSettings settings = fsi_settings(c);
-        settings.checkpoints.restart = restart;
-        settings.verbose = options.verbose;
-        fluid::FluidParameters flow = fluid_parameters(c);
-        flow.verbose = options.verbose;
-        solid::SolidParameters wall = solid_parameters(c);
-        wall.newton_monitor = options.verbose;
-        motion::MeshMotionParameters motion = mesh_motion_parameters(c);
-        motion.monitor = options.verbose;
-        fsi::FsiRun run(*domain.fluid, *domain.solid,
-                        domain.num_interface_nodes, flow, wall, motion,
-                        coupling_parameters(c), settings);
-        run.run();
+        run_coupled(domain, c, restart, options.verbose);
       });
   if (rank == 0)
     report_results(c.output.directory);
   return 0;
+}
+
+std::vector<fsi::FsiStepRecord>
+run_coupled(const Domain& domain, const config::Case& c,
+            const std::filesystem::path& restart, bool verbose)
+{
+  fsi::FsiSettings settings = fsi_settings(c);
+  settings.checkpoints.restart = restart;
+  settings.verbose = verbose;
+  fluid::FluidParameters flow = fluid_parameters(c);
+  flow.verbose = verbose;
+  solid::SolidParameters wall = solid_parameters(c);
+  wall.newton_monitor = verbose;
+  motion::MeshMotionParameters motion = mesh_motion_parameters(c);
+  motion.monitor = verbose;
+  fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
+                  flow, wall, motion, coupling_parameters(c), settings);
+  return run.run();
 }
 } // namespace anxfsi::app

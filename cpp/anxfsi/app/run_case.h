@@ -2,6 +2,9 @@
 // output folder, load only the meshes the physics needs, run the solvers.
 #pragma once
 
+#include "anxfsi/config/case_config.h"
+#include "anxfsi/core/mesh_io.h"
+#include "anxfsi/fsi/fsi_run.h"
 #include <filesystem>
 #include <mpi.h>
 #include <stdexcept>
@@ -39,4 +42,12 @@ struct RunOptions
 /// Run (or with dry_run, only validate and describe) a case. Collective.
 /// @return the process exit code
 int run_case(MPI_Comm comm, const RunOptions& options);
+
+/// The coupled run a case describes, on its loaded domain, from rest or
+/// from the checkpoint file `restart`; `verbose` turns on the monitors of
+/// the coupling loop and of every solver. Collective.
+/// @return one record per step
+std::vector<fsi::FsiStepRecord>
+run_coupled(const Domain& domain, const config::Case& c,
+            const std::filesystem::path& restart = {}, bool verbose = false);
 } // namespace anxfsi::app
