@@ -210,6 +210,15 @@ PATCH_NODE_COLUMNS = ("impingement_patch_nodes", "fundus_patch_nodes")
 EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS
 
 
+def level_change(v, p, relative):
+    """' (+x %)' relative to the coarser value p, or, for the WSS columns
+    (themselves percentages of a difference, often near zero, where a
+    relative change says nothing), ' (+x pp)' in percentage points."""
+    if math.isnan(p) or math.isnan(v) or (relative and p == 0):
+        return ""
+    return f" ({100 * (v - p) / abs(p):+.1f} %)" if relative else f" ({v - p:+.1f} pp)"
+
+
 def write_levels(rows, out_dir):
     """table2_levels.csv / .md: every compliant run by case and mesh level,
     with the change from the next coarser level of the same case. The CSV
@@ -230,16 +239,16 @@ def write_levels(rows, out_dir):
     for r in rows:
         k = label(r["case"])
         cells = []
-        for c, d in zip(COLUMNS + PATCH_COLUMNS, (2, 3, 1, 1, 1, 1)):
+        for i, (c, d) in enumerate(zip(COLUMNS + PATCH_COLUMNS, (2, 3, 1, 1, 1, 1))):
             v, p = r[c], previous.get(k, {}).get(c, math.nan)
-            change = "" if math.isnan(p) or math.isnan(v) or p == 0 \
-                else f" ({100 * (v - p) / abs(p):+.1f} %)"
-            cells.append(fmt(v, d) + change)
+            cells.append(fmt(v, d) + level_change(v, p, relative=i < 2))
         lines.append(f"| {k} | {r['level'] or '—'} | " + " | ".join(cells) + " |")
         previous[k] = r
     radii = sorted({r["spot_radius_mm"] for r in rows})
     text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
-            "level run of the same case. Patch mean: each run's mean over the bulge "
+            "level run of the same case, relative for the sac volume and the "
+            "displacement, in percentage points (pp) for the WSS columns. "
+            "Patch mean: each run's mean over the bulge "
             f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot.\n")
     with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
         f.write(text)

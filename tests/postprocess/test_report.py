@@ -347,8 +347,14 @@ class Report(unittest.TestCase):
         finest = table(out)["R2"]
         self.assertEqual(finest["level"], "medium")
         self.assertEqual(finest["max_displacement_mm"], medium["max_displacement_mm"])
+        # The WSS columns change in percentage points, not relative to a
+        # ratio that may be near zero.
+        points = float(medium["wss_drop_pct"]) - float(coarse["wss_drop_pct"])
         with open(os.path.join(out, "table2_levels.md")) as f:
-            self.assertIn("(+100.0 %)", f.read())
+            text = f.read()
+        self.assertIn("(+100.0 %)", text)
+        self.assertIn(f"({points:+.1f} pp)", text)
+        self.assertIn("(+0.0 pp)", text)  # the TAWSS increase, unchanged
         for level in ("coarse", "medium"):  # one map per level, none overwritten
             self.assertTrue(os.path.isfile(os.path.join(out, f"tawss_difference_R2_{level}.png")))
 
