@@ -319,7 +319,7 @@ def merge_kept(rows, kept, spot_radius_mm, messages):
 def write_table(rows, out_dir):
     finest = sorted(rows, key=lambda r: level_rank(r["level"]))
     ours = {label(r["case"]): r for r in finest}
-    order = list(PAPER) + [k for k in ours if k not in PAPER]
+    order = list(PAPER) + sorted(k for k in ours if k not in PAPER)
     extra = ("level", *SPOT_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm", *PATCH_NODE_COLUMNS)
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
