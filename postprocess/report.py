@@ -64,6 +64,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import mid_section  # noqa: E402
+import spots  # noqa: E402
 from run_folder import find_runs, match_nodes  # noqa: E402
 
 MMHG = 133.322
@@ -105,29 +106,31 @@ def rigid_twin(fsi, rigid_runs, explicit):
     return same_mesh[0] if same_mesh else None
 
 
-def twin_nodes(fsi, rigid, field, messages, tell=True):
+def twin_nodes(fsi, rigid, field, messages, tell=True, region=None):
     """(rigid WallField, FSI WallField, j, usable) of one field, or None if
     either run lacks it: j[i] is the FSI node at the rigid node i's
-    reference position (-1: none), usable the rigid bulge nodes that have
-    one. Matched per field: each field is on the wall nodes of the mesh it
-    was written on (a restarted run writes on a copy of the mesh whose
-    nodes are in another order). tell: say how many bulge nodes have no
-    twin (Table 2 does; the maps, on the same nodes, do not repeat it)."""
+    reference position (-1: none), usable the rigid nodes of `region`
+    (default: the bulge) that have one. Matched per field: each field is on
+    the wall nodes of the mesh it was written on (a restarted run writes on
+    a copy of the mesh whose nodes are in another order). tell: say how
+    many region nodes have no twin (Table 2 does; the maps, on the same
+    nodes, do not repeat it)."""
     fr, ff = rigid.wall().fields.get(field), fsi.wall().fields.get(field)
     if fr is None or ff is None:
         return None
+    region = fr.bulge if region is None else region(fr)
     size = np.linalg.norm(fr.x.max(axis=0) - fr.x.min(axis=0))
     j = match_nodes(fr.x, ff.x, 1e-6 * size)
-    if tell and np.any(j[fr.bulge] < 0):
-        say(messages, f"{fsi.name}: {np.sum(j[fr.bulge] < 0)} bulge nodes of "
+    if tell and np.any(j[region] < 0):
+        say(messages, f"{fsi.name}: {np.sum(j[region] < 0)} dome nodes of "
             f"{rigid.name} ({field}) have no twin node; they are left out")
-    return fr, ff, j, fr.bulge & (j >= 0)
+    return fr, ff, j, region & (j >= 0)
 
 
 def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     """Our Table 2 values of one compliant run (NaN where data is missing);
-    the patch columns average over the bulge nodes within spot_radius [m]
-    of each spot (none: 0)."""
+    the patch columns average over the dome nodes within spot_radius [m]
+    of each spot or its mirror point (none: 0)."""
     row = {"case": fsi.name, "level": fsi.level, "rigid_twin": rigid.name if rigid else "",
            "window_begin": fsi.window[0], "window_end": fsi.window[1],
            "spot_radius_mm": 1e3 * spot_radius}
@@ -150,39 +153,66 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
         say(messages, f"{fsi.name}: wall.h5 missing in "
             f"{rigid.name if wr is None else fsi.name}, no WSS/TAWSS columns")
         return row
+    geometry = spots.Geometry(rigid)
 
     def spot(field, pick):
-        """The bulge node of the rigid twin picked by `pick`, the values of
-        both runs there and their means over the usable nodes within
-        spot_radius of it (the node itself at least); a field's nodes are
-        matched on its own."""
-        twins = twin_nodes(fsi, rigid, field, messages)
+        """The Spot of the rigid twin that `pick` (spots.impingement or
+        spots.fundus) finds among its dome nodes with an FSI twin node, the
+        values of both runs there (mirror-averaged where the spot has a
+        mirror point) and their means over the usable nodes within
+        spot_radius of the spot or its mirror (the node itself at least); a
+        field's nodes are matched on its own."""
+        twins = twin_nodes(fsi, rigid, field, messages,
+                           region=lambda w: spots.dome_mask(w.x, geometry))
         if twins is None:
             say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
             return None
         fr, ff, j, usable = twins
-        v = np.where(usable, fr.values, np.nan)
-        i = int(pick(v))
-        near = usable & (np.linalg.norm(fr.x - fr.x[i], axis=1) <= spot_radius)
+        try:
+            hit = pick(fr, geometry, usable)
+        except ValueError as e:
+            say(messages, f"{fsi.name}: {field} column skipped: {rigid.name}: {e}")
+            return None
+        i = hit.index
+        if hit.mirror is None:
+            r, f = fr.values[i], ff.values[j[i]]
+        else:
+            points = fr.x[i][None]
+            r = spots.mirror_mean(fr, spots.WallSurface(fr.x, fr.triangles), points)[0]
+            f = spots.mirror_mean(ff, spots.WallSurface(ff.x, ff.triangles), points)[0]
+        near = np.linalg.norm(fr.x - fr.x[i], axis=1) <= spot_radius
+        if hit.mirror is not None:
+            near |= np.linalg.norm(fr.x - hit.mirror, axis=1) <= spot_radius
+        near = usable & near
         near[i] = True
-        return (fr.x[i], fr.values[i], ff.values[j[i]], np.mean(fr.values[near]),
-                np.mean(ff.values[j[near]]), int(near.sum()))
+        say(messages, f"{fsi.name}: {hit.kind} spot of {rigid.name} at {hit.where()}: "
+            f"{hit.rule}" + "".join(f"; {n}" for n in hit.notes))
+        return hit, r, f, np.mean(fr.values[near]), np.mean(ff.values[j[near]]), \
+            int(near.sum())
 
-    hit = spot("WSS_systole", np.nanargmax)
+    hit = spot("WSS_systole", spots.impingement)
     if hit:
-        x, r, f, r_patch, f_patch, n = hit
+        p, r, f, r_patch, f_patch, n = hit
         row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
-                   impingement_x=x[0], impingement_y=x[1], impingement_z=x[2],
                    wss_drop_patch_pct=100 * (r_patch - f_patch) / f_patch,
-                   impingement_patch_nodes=n)
-    hit = spot("TAWSS", np.nanargmin)
+                   impingement_patch_nodes=n, **spot_columns("impingement", p))
+    hit = spot("TAWSS", spots.fundus)
     if hit:
-        x, r, f, r_patch, f_patch, n = hit
+        p, r, f, r_patch, f_patch, n = hit
         row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
-                   fundus_x=x[0], fundus_y=x[1], fundus_z=x[2],
                    tawss_increase_patch_pct=100 * (f_patch - r_patch) / f_patch,
-                   fundus_patch_nodes=n)
+                   fundus_patch_nodes=n, **spot_columns("fundus", p))
     return row
+
+
+def spot_columns(kind, hit):
+    """The CSV columns of a Spot: where it is, its mirror point, its
+    centreline distance [m] and which rule picked it."""
+    m = hit.mirror if hit.mirror is not None else (math.nan,) * 3
+    return {f"{kind}_x": hit.x[0], f"{kind}_y": hit.x[1], f"{kind}_z": hit.x[2],
+            f"{kind}_mirror_x": m[0], f"{kind}_mirror_y": m[1], f"{kind}_mirror_z": m[2],
+            f"{kind}_centreline_distance": hit.centreline_distance,
+            f"{kind}_rule": hit.rule}
 
 
 def label(name):
@@ -207,7 +237,14 @@ SPOT_COLUMNS = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fs
                 "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
                 "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
 PATCH_NODE_COLUMNS = ("impingement_patch_nodes", "fundus_patch_nodes")
-EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS
+# Where each spot is beyond its coordinates (spot_columns): the mirror
+# point (empty without one), the distance from the torus centreline [m],
+# the rule that picked it.
+PLACE_COLUMNS = tuple(f"{k}_{c}" for k in ("impingement", "fundus")
+                      for c in ("mirror_x", "mirror_y", "mirror_z",
+                                "centreline_distance", "rule"))
+TEXT_COLUMNS = ("rigid_twin", "impingement_rule", "fundus_rule")
+EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS + PLACE_COLUMNS
 
 
 def level_change(v, p, relative):
@@ -248,8 +285,9 @@ def write_levels(rows, out_dir):
     text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
             "level run of the same case, relative for the sac volume and the "
             "displacement, in percentage points (pp) for the WSS columns. "
-            "Patch mean: each run's mean over the bulge "
-            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot.\n")
+            "Patch mean: each run's mean over the dome "
+            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot or its mirror point.\n\n"
+            + spot_table(rows))
     with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
         f.write(text)
     return text
@@ -293,7 +331,7 @@ def kept_rows(folder):
             row[c] = number(both.get(c), f"line {n}, {c}")
         for e in EXTRA:
             v = both.get(e, "")
-            if v != "" and e != "rigid_twin":
+            if v != "" and e not in TEXT_COLUMNS:
                 v = number(v, f"line {n}, {e}")
                 v = int(v) if e in PATCH_NODE_COLUMNS else v
             row[e] = v
@@ -316,11 +354,51 @@ def merge_kept(rows, kept, spot_radius_mm, messages):
     return added
 
 
+def spot_table(rows):
+    """Where each row's spots are (Markdown), and the rules that picked
+    them; "" if no row has a spot."""
+    def number(r, key):
+        v = r.get(key, "")
+        return math.nan if v in ("", None) else float(v)
+
+    def point(r, kind, prefix=""):
+        v = [number(r, f"{kind}_{prefix}{c}") for c in "xyz"]
+        return "—" if any(math.isnan(c) for c in v) else \
+            "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ")"
+
+    def distance(r, kind):
+        d = number(r, f"{kind}_centreline_distance")
+        return "—" if math.isnan(d) else f"{1e3 * d:.2f}"
+
+    rows = [r for r in rows if r.get("impingement_x", "") != "" or r.get("fundus_x", "") != ""]
+    if not rows:
+        return ""
+    lines = ["Spots, picked on the rigid twin (coordinates in mm; d: distance from the "
+             "torus centreline [mm]; mirror: the point (x, y, -z) whose value is "
+             "averaged with the spot's):", "",
+             "| case | level | impingement | d | mirror | fundus | d | mirror |",
+             "|---" * 8 + "|"]
+    rules = []
+    for r in rows:
+        lines.append(f"| {label(r['case'])} | {r['level'] or '—'} | "
+                     + " | ".join(f"{point(r, k)} | {distance(r, k)} | "
+                                  f"{point(r, k, 'mirror_')}"
+                                  for k in ("impingement", "fundus")) + " |")
+        for k in ("impingement", "fundus"):
+            if r.get(f"{k}_rule") and (k, r[f"{k}_rule"]) not in rules:
+                rules.append((k, r[f"{k}_rule"]))
+    lines += [""] + [f"- {k}: {rule}" for k, rule in rules]
+    lines += ["", "(rows kept from an earlier report without these columns show —; the "
+              "rules: postprocess/spots.py)"] if any(r.get("kept_from") for r in rows) else []
+    return "\n".join(lines) + "\n"
+
+
 def write_table(rows, out_dir):
     finest = sorted(rows, key=lambda r: level_rank(r["level"]))
     ours = {label(r["case"]): r for r in finest}
     order = list(PAPER) + sorted(k for k in ours if k not in PAPER)
-    extra = ("level", *SPOT_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm", *PATCH_NODE_COLUMNS)
+    extra = ("level", *SPOT_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm", *PATCH_NODE_COLUMNS,
+             *PLACE_COLUMNS)
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
@@ -340,7 +418,7 @@ def write_table(rows, out_dir):
         for c, pv, d in zip(COLUMNS, p, (1, 2, 1, 1)):
             cells += [fmt(r.get(c), d + 1), fmt(pv, d)]
         lines.append(f"| {k} | " + " | ".join(cells) + f" | {r.get('rigid_twin') or '—'} |")
-    text = "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n\n" + spot_table([ours[k] for k in order if k in ours])
     with open(os.path.join(out_dir, "table2.md"), "w") as f:
         f.write(text)
     return text

@@ -62,7 +62,7 @@ def main():
     for name in ("WSS_systole", "TAWSS"):
         if name not in fields:
             continue
-        x, v, mesh, _ = fields[name]
+        x, v, mesh = fields[name][:3]
         rho = np.hypot(np.hypot(x[:, 0], x[:, 1]) - a.torus_radius, x[:, 2])
         bulge = (rho > a.lumen_radius * 1.0001) & (x[:, 1] > 0)
         if not counted:

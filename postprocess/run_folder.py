@@ -159,6 +159,12 @@ class XdmfMesh:
             self._cells = c.reshape(len(c), -1)[:, :4].astype(np.int64)
         return self._cells
 
+    def connectivity(self):
+        """The topology's connectivity array as written (None without one)."""
+        if self._topology is None or self._topology.find("DataItem") is None:
+            return None
+        return np.asarray(self.xdmf.data(self._topology.find("DataItem")))
+
     def topology_shape(self):
         """Shape of the connectivity array (cells, nodes per cell), or None."""
         if self._topology is None or self._topology.find("DataItem") is None:
@@ -325,10 +331,33 @@ class Xdmf:
         raise ValueError(f"{self.path}: DataItem Format {fmt} is not supported")
 
 
+def wall_triangles(topology, on_wall):
+    """The wall triangles (K, 3), as indices into the wall nodes (those
+    where on_wall), of a mesh's topology: of a surface mesh its triangles,
+    of a tetrahedral one its boundary faces whose nodes are all on the wall
+    (the inlet and outlet caps have nodes off the wall)."""
+    cells = np.asarray(topology, dtype=np.int64)
+    cells = cells.reshape(len(cells), -1)
+    if cells.shape[1] == 3:
+        faces = cells
+    else:
+        cells = cells[:, :4]
+        faces = np.concatenate([cells[:, [1, 2, 3]], cells[:, [0, 2, 3]],
+                                cells[:, [0, 1, 3]], cells[:, [0, 1, 2]]])
+        key = np.sort(faces, axis=1)
+        _, first, count = np.unique(key, axis=0, return_index=True, return_counts=True)
+        faces = faces[first[count == 1]]  # a boundary face belongs to one cell
+    faces = faces[on_wall[faces].all(axis=1)]
+    index = np.cumsum(on_wall) - 1  # mesh node -> wall node
+    return index[faces]
+
+
 def point_fields(xdmf_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
     """The last write of every node-centred Attribute of a wall XDMF file,
     on the wall nodes of its own mesh: {name: (x (N, 3), values (N,) or
-    (N, k), mesh name, time)}, and {name: sorted times}.
+    (N, k), mesh name, time, wall triangles (K, 3) or None)}, and {name:
+    sorted times}. The triangles (wall_triangles) index the wall nodes;
+    None where the mesh has no topology.
 
     Wall nodes, per mesh: all of a surface mesh (triangles); on a volume
     mesh the nodes where a `wall_from` field written on that mesh is
@@ -366,13 +395,17 @@ def point_fields(xdmf_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
                     j = match_nodes(x, f.meshes[k].x, 1e-6 * size)
                     mask |= (j >= 0) & on_wall[k][np.maximum(j, 0)]
                 on_wall[key] = mask
-        fields = {}
+        fields, triangles = {}, {}
         for name, a in last.items():
             v, mask = a.values(), on_wall[a.mesh.key]
             if len(v) != len(mask):
                 raise ValueError(f"{xdmf_path}: {name} at t = {a.time}: {len(v)} values "
                                  f"on mesh {a.mesh.name} of {len(mask)} nodes")
-            fields[name] = (a.mesh.x[mask], v[mask], a.mesh.name, a.time)
+            if a.mesh.key not in triangles:
+                c = a.mesh.connectivity()
+                triangles[a.mesh.key] = None if c is None else wall_triangles(c, mask)
+            fields[name] = (a.mesh.x[mask], v[mask], a.mesh.name, a.time,
+                            triangles[a.mesh.key])
     return fields, times
 
 
@@ -388,7 +421,8 @@ def h5_point_fields(h5_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
                              "no .xdmf beside it to tell which one each field is on")
         mesh = h5["Mesh"][meshes[0]]
         x = np.asarray(mesh["geometry"], dtype=float)
-        topology_shape = mesh["topology"].shape
+        topology = np.asarray(mesh["topology"])
+        topology_shape = topology.shape
         functions = {}
         for name in h5.get("Function", {}):
             group = h5["Function"][name]
@@ -401,8 +435,9 @@ def h5_point_fields(h5_path, wall_from=("WSS_systole", "WSS", "TAWSS")):
             for v in functions.get(name, {}).values():
                 mag = np.linalg.norm(v.reshape(len(v), -1), axis=1)
                 on_wall |= mag > 1e-9 * max(mag.max(), 1e-300)
-    fields = {n: (x[on_wall], by_time[max(by_time)][on_wall], meshes[0], max(by_time))
-              for n, by_time in functions.items() if by_time}
+    triangles = wall_triangles(topology, on_wall)
+    fields = {n: (x[on_wall], by_time[max(by_time)][on_wall], meshes[0], max(by_time),
+                  triangles) for n, by_time in functions.items() if by_time}
     return fields, {n: sorted(v) for n, v in functions.items()}
 
 
@@ -414,10 +449,12 @@ def magnitude(v):
 class WallField:
     """One wall quantity at its last write, on the wall nodes of the mesh it
     was written on: x (N, 3) [m], values (N,) (|v| of a vector field), bulge
-    (N,) mask, mesh (its name in the XDMF file), time."""
+    (N,) mask, mesh (its name in the XDMF file), time, triangles (K, 3) of
+    the wall surface over these nodes (None if the file has no topology)."""
 
-    def __init__(self, name, x, values, mesh, time, run):
+    def __init__(self, name, x, values, mesh, time, triangles, run):
         self.name, self.x, self.values, self.mesh, self.time = name, x, values, mesh, time
+        self.triangles = triangles
         rho = np.hypot(np.hypot(x[:, 0], x[:, 1])
                        - run.geometry_m("torus_radius", TORUS_RADIUS_MM), x[:, 2])
         # The bulge: wall nodes outside the torus lumen, on the dome side.
@@ -439,8 +476,8 @@ class WallData:
         xdmf = os.path.splitext(path)[0] + ".xdmf"
         fields, self.times = point_fields(xdmf) if os.path.exists(xdmf) \
             else h5_point_fields(path)
-        self.fields = {n: WallField(n, x, magnitude(v), mesh, t, run)
-                       for n, (x, v, mesh, t) in fields.items()}
+        self.fields = {n: WallField(n, x, magnitude(v), mesh, t, tri, run)
+                       for n, (x, v, mesh, t, tri) in fields.items()}
 
 
 def match_nodes(x_from, x_to, tolerance):

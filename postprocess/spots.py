@@ -1,0 +1,324 @@
+"""Table 2's spots on a rigid run's wall: the dome region, the impingement
+spot and the fundus. One definition, used by report.py (the WSS columns)
+and render_views.py (the spots marked on the wall views).
+
+Dome (the sac wall the spots are picked on), lengths in mm:
+  geometry R (the sphere, meshing/benchmark_family.h): the wall nodes on
+  the sphere (centre (0, sphere_height, 0), radius r_s) beyond the neck
+  fillet (radius rho). The fillet is a ball of radius rho rolled between
+  the torus tube (centreline circle R_t, lumen radius r_t) and the sphere:
+  where it touches the sphere at p its centre is c + (r_s + rho) (p - c) /
+  r_s, and it touches the sphere, not the torus, while that centre is at
+  least r_t + rho from the centreline circle. So a node p is dome if
+    | |p - c| - r_s | <= tol  and  d(c + (r_s + rho) (p - c) / |p - c|) >= r_t + rho - tol
+  (d: distance from the centreline circle). The fillet's far edge is the
+  curve of equality: 1.968 mm from the centreline in the plane z = 0
+  (points (+-1.939, 5.961, 0)), 1.786 mm in the plane x = 0 ((0, 5.345,
+  +-1.449)); the fillet band spans 1.4 ... 1.97 mm, so no single
+  centreline distance separates it from the dome. tol = 0.01 rho (5 um):
+  the mesh's nodes on the fillet's edge miss the exact tangent curve by up
+  to 3.4 um (OpenCASCADE's fillet is an approximation), nodes inside the
+  fillet are a surface cell (>= 0.05 mm) or more from it. rho = 0 (a sharp
+  neck) leaves the sphere outside the torus lumen.
+  STL domes (mesh.dome, meshing/domes.cpp): no fillet; the neck is rounded
+  on the surface mesh by moving the nodes within rho (neck_fillet, 0.5) of
+  the sharp neck edge (meshing/layered_mesh.cpp round_sharp_edges). The
+  neck edge lies on the torus (r_t from the centreline), so a node farther
+  than r_t + rho from the centreline was not moved: dome = d > r_t + rho,
+  y > 0.
+Impingement: the wall node of the largest systolic WSS on the dome
+  (IMPINGEMENT_RULE below says which maximum).
+Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
+  in z (R; the ellipsoid and tilted domes, built symmetric in
+  meshing/domes.cpp) TAWSS is first mirror-averaged, f_sym(x) = (f(x) +
+  f(Mx)) / 2 with M: z -> -z, f(Mx) linear on the wall triangle nearest to
+  Mx (a mesh has no node at Mx in general, and a nearest node's value would
+  be a mesh-dependent point value again); the minimum is taken over the
+  nodes with z >= 0, so that of the mirror pair the pick is always the
+  point with z >= 0, and its mirror Mx is reported beside it. Without the
+  symmetry (the bleb dome, other STL): the plain minimum on the dome.
+Runs with Debian's /usr/bin/python3 and with pvpython (numpy only).
+"""
+import math
+import os
+
+import numpy as np
+
+from run_folder import LUMEN_RADIUS_MM, TORUS_RADIUS_MM
+
+SYMMETRIC_DOMES = ("", "ellipsoid", "tilted")  # mirror-symmetric in z by construction
+
+
+class Geometry:
+    """What the rules need of a run's mesh geometry, in m."""
+
+    def __init__(self, run):
+        g = run.geometry_m
+        self.torus_radius = g("torus_radius", TORUS_RADIUS_MM)
+        self.lumen_radius = g("lumen_radius", LUMEN_RADIUS_MM)
+        self.sphere_centre = np.array([0.0, g("sphere_height", 7.0), 0.0])
+        self.sphere_radius = g("sphere_radius", 2.2)
+        self.fillet = g("neck_fillet", 0.5)
+        self.dome = run.case.get("mesh", {}).get("dome", "")
+        self.symmetric = self.dome in SYMMETRIC_DOMES
+
+    def centreline_distance(self, x):
+        return np.hypot(np.hypot(x[:, 0], x[:, 1]) - self.torus_radius, x[:, 2])
+
+    def describe(self):
+        mm = lambda v: f"{1e3 * v:g}"
+        if not self.dome:
+            return (f"sphere dome (centre (0, {mm(self.sphere_centre[1])}, 0) mm, radius "
+                    f"{mm(self.sphere_radius)} mm) beyond the {mm(self.fillet)} mm neck "
+                    "fillet")
+        return (f"STL dome '{self.dome}': wall nodes farther than "
+                f"{mm(self.lumen_radius + self.fillet)} mm (lumen radius + neck "
+                "smoothing band) from the torus centreline")
+
+
+def dome_mask(x, geometry):
+    """The dome nodes of wall nodes x (N, 3) [m] (module docstring)."""
+    g = geometry
+    if g.dome:
+        d = g.centreline_distance(x)
+        return (d > g.lumen_radius + g.fillet) & (x[:, 1] > 0)
+    tol = 0.02 * g.fillet if g.fillet > 0 else 1e-4 * g.lumen_radius
+    r = np.linalg.norm(x - g.sphere_centre, axis=1)
+    ball = g.sphere_centre + (x - g.sphere_centre) * ((g.sphere_radius + g.fillet)
+                                                       / np.maximum(r, 1e-300))[:, None]
+    return (np.abs(r - g.sphere_radius) <= tol) \
+        & (g.centreline_distance(ball) >= g.lumen_radius + g.fillet - tol)
+
+
+class WallSurface:
+    """The wall triangles over the nodes x (N, 3): node neighbours and
+    linear interpolation at points near the surface."""
+
+    def __init__(self, x, triangles):
+        if triangles is None or len(triangles) == 0:
+            raise ValueError("the wall file has no wall triangles (no mesh topology)")
+        self.x, self.triangles = x, np.asarray(triangles, dtype=np.int64)
+        t = self.triangles
+        e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [0, 2]]]), axis=1)
+        self.edges = np.unique(e, axis=0)
+        # node -> its triangles, padded with -1
+        owner = np.repeat(np.arange(len(t)), 3)
+        node = t.ravel()
+        order = np.argsort(node, kind="stable")
+        node, owner = node[order], owner[order]
+        count = np.bincount(node, minlength=len(x))
+        start = np.concatenate([[0], np.cumsum(count)[:-1]])
+        self.node_triangles = np.full((len(x), max(count.max(), 1)), -1, dtype=np.int64)
+        self.node_triangles[node, np.arange(len(node)) - start[node]] = owner
+
+    def neighbour_max(self, values):
+        """Per node, the largest value of its edge neighbours."""
+        out = np.full(len(self.x), -np.inf)
+        a, b = self.edges[:, 0], self.edges[:, 1]
+        np.maximum.at(out, a, values[b])
+        np.maximum.at(out, b, values[a])
+        return out
+
+    def closest(self, points, k=8):
+        """The wall point nearest to each of points (Q, 3): (its triangle
+        (Q,), barycentric coordinates (Q, 3), distance (Q,)). Searched among
+        the triangles of the k wall nodes nearest to the point."""
+        knn = nearest_nodes(points, self.x, min(k, len(self.x)))
+        cand = self.node_triangles[knn].reshape(len(points), -1)  # (Q, C), -1 padded
+        valid = cand >= 0
+        tri = self.triangles[np.maximum(cand, 0)]  # (Q, C, 3)
+        a, b, c = (self.x[tri[..., i]] for i in range(3))
+        p = points[:, None, :]
+        best = np.full(cand.shape, np.inf)
+        bary = np.zeros(cand.shape + (3,))
+        # inside: the projection onto the triangle's plane
+        ab, ac, ap = b - a, c - a, p - a
+        d00, d01, d11 = (ab * ab).sum(-1), (ab * ac).sum(-1), (ac * ac).sum(-1)
+        d20, d21 = (ap * ab).sum(-1), (ap * ac).sum(-1)
+        den = np.where(d00 * d11 - d01 ** 2 > 0, d00 * d11 - d01 ** 2, np.inf)
+        v, w = (d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den
+        u = 1 - v - w
+        inside = (u >= 0) & (v >= 0) & (w >= 0)
+        q = a + v[..., None] * ab + w[..., None] * ac
+        dist = np.where(inside, np.linalg.norm(p - q, axis=-1), np.inf)
+        take = dist < best
+        best = np.where(take, dist, best)
+        bary = np.where(take[..., None], np.stack([u, v, w], -1), bary)
+        # else the nearest point of an edge
+        for i, j in ((0, 1), (1, 2), (2, 0)):
+            s, e = (a, b, c)[i], (a, b, c)[j]
+            se = e - s
+            t = np.clip(((p - s) * se).sum(-1) / np.maximum((se * se).sum(-1), 1e-300), 0, 1)
+            dist = np.linalg.norm(p - (s + t[..., None] * se), axis=-1)
+            take = dist < best
+            best = np.where(take, dist, best)
+            lam = np.zeros(cand.shape + (3,))
+            lam[..., i], lam[..., j] = 1 - t, t
+            bary = np.where(take[..., None], lam, bary)
+        best = np.where(valid, best, np.inf)
+        pick = np.argmin(best, axis=1)
+        rows = np.arange(len(points))
+        return cand[rows, pick], bary[rows, pick], best[rows, pick]
+
+    def interpolate(self, values, points):
+        """values (N,) on the nodes, linear on the nearest triangle at each
+        point; and the points' distances from the wall."""
+        t, lam, dist = self.closest(points)
+        return (values[self.triangles[t]] * lam).sum(axis=1), dist
+
+
+def nearest_nodes(points, x, k):
+    """The k nodes of x nearest to each point (Q, k), nearest first."""
+    try:
+        from scipy.spatial import cKDTree
+
+        _, j = cKDTree(x).query(points, k=k)
+        return j.reshape(len(points), k)
+    except ImportError:  # brute force in blocks of ~4 M distances
+        out = np.empty((len(points), k), dtype=np.int64)
+        step = max(1, (1 << 22) // max(len(x), 1))
+        for s in range(0, len(points), step):
+            d = np.linalg.norm(points[s:s + step, None, :] - x[None, :, :], axis=2)
+            j = np.argpartition(d, k - 1, axis=1)[:, :k] if k < len(x) \
+                else np.tile(np.arange(len(x)), (len(d), 1))
+            order = np.argsort(np.take_along_axis(d, j, axis=1), axis=1)
+            out[s:s + step] = np.take_along_axis(j, order, axis=1)
+        return out
+
+
+MIRROR = np.array([1.0, 1.0, -1.0])
+
+
+class Spot:
+    """A picked spot: x (3,) [m], the wall node it is (index into the
+    field's nodes), the value the pick compared (value), the rule that
+    picked it, mirror (the other point of a mirror pair, or None), on the
+    dome's edge or not, notes (what a reader should know)."""
+
+    def __init__(self, kind, field, index, value, rule, geometry, mirror=None,
+                 on_edge=False, notes=()):
+        self.kind, self.field, self.index, self.value = kind, field.name, int(index), value
+        self.x = field.x[index].copy()
+        self.rule, self.mirror, self.on_edge, self.notes = rule, mirror, on_edge, list(notes)
+        self.centreline_distance = float(geometry.centreline_distance(self.x[None])[0])
+
+    def where(self):
+        """'(x, y, z) mm, d mm from the centreline' (and the mirror point)."""
+        p = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
+        text = f"{p(self.x)}, {1e3 * self.centreline_distance:.2f} mm from the centreline"
+        if self.mirror is not None:
+            text += f", mirror point {p(self.mirror)}"
+        return text
+
+    def as_dict(self):
+        return {"kind": self.kind, "field": self.field, "x": self.x.tolist(),
+                "value": float(self.value), "rule": self.rule,
+                "mirror": None if self.mirror is None else self.mirror.tolist(),
+                "on_edge": bool(self.on_edge),
+                "centreline_distance": self.centreline_distance, "notes": self.notes}
+
+
+def mirror_mean(field, surface, points):
+    """(f(x) + f(Mx)) / 2 at wall points, f linear on the wall triangles."""
+    f, _ = surface.interpolate(field.values, points)
+    g, _ = surface.interpolate(field.values, points * MIRROR)
+    return (f + g) / 2
+
+
+def fundus(field, geometry, usable=None):
+    """The fundus Spot of a TAWSS WallField (module docstring); usable: the
+    nodes that may be picked (default: all dome nodes)."""
+    dome = dome_mask(field.x, geometry)
+    pool = dome if usable is None else dome & usable
+    if not pool.any():
+        raise ValueError(f"no {field.name} node on the dome ({geometry.describe()})")
+    if not geometry.symmetric:
+        i = int(np.argmin(np.where(pool, field.values, np.inf)))
+        return Spot("fundus", field, i, field.values[i], f"lowest {field.name} on the "
+                    f"dome (the dome is not symmetric in z: '{geometry.dome}')", geometry)
+    surface = WallSurface(field.x, field.triangles)
+    half = pool & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius)
+    idx = np.flatnonzero(half)
+    f_sym = mirror_mean(field, surface, field.x[idx])
+    _, gap = surface.interpolate(field.values, field.x[idx] * MIRROR)
+    k = int(np.argmin(f_sym))
+    i = idx[k]
+    notes = [f"the mirrored dome nodes are up to {1e6 * gap.max():.3g} um off the wall"]
+    return Spot("fundus", field, i, f_sym[k], f"lowest mirror-averaged {field.name} "
+                "(f(x) + f(x, y, -z)) / 2 on the dome, of the mirror pair the point "
+                "with z >= 0", geometry, mirror=field.x[i] * MIRROR, notes=notes)
+
+
+def nodal_areas(surface):
+    """A third of the area of each node's wall triangles (m^2)."""
+    x, t = surface.x, surface.triangles
+    area = np.linalg.norm(np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]]), axis=1) / 2
+    out = np.zeros(len(x))
+    np.add.at(out, t.ravel(), np.repeat(area / 3, 3))
+    return out
+
+
+def edge_of(region, surface):
+    """The nodes of a region with a wall neighbour outside it."""
+    a, b = surface.edges[:, 0], surface.edges[:, 1]
+    out = np.zeros(len(region), dtype=bool)
+    np.logical_or.at(out, a, ~region[b])
+    np.logical_or.at(out, b, ~region[a])
+    return region & out
+
+
+def connected(seed, region, surface):
+    """The nodes of region connected to node seed through wall edges
+    between region nodes."""
+    a, b = surface.edges[:, 0], surface.edges[:, 1]
+    inside = region[a] & region[b]
+    a, b = a[inside], b[inside]
+    reached = np.zeros(len(region), dtype=bool)
+    reached[seed] = True
+    while True:
+        grown = reached.copy()
+        grown[b[reached[a]]] = True
+        grown[a[reached[b]]] = True
+        if (grown == reached).all():
+            return reached
+        reached = grown
+
+
+FOOTPRINT_LEVEL = 0.5  # of the dome's largest systolic WSS
+
+
+def impingement(field, geometry, usable=None):
+    """The impingement Spot of a WSS_systole WallField (module docstring);
+    usable: the nodes that may be picked (default: all dome nodes)."""
+    dome = dome_mask(field.x, geometry)
+    pool = dome if usable is None else dome & usable
+    if not pool.any():
+        raise ValueError(f"no {field.name} node on the dome ({geometry.describe()})")
+    surface = WallSurface(field.x, field.triangles)
+    values, what = field.values, f"{field.name}"
+    if geometry.symmetric:
+        values, what = mirror_mean(field, surface, field.x), f"mirror-averaged {field.name}"
+    edge = edge_of(dome, surface)
+    top = int(np.argmax(np.where(pool, values, -np.inf)))
+    notes = []
+    # The footprint: the dome around the largest value where WSS is at
+    # least FOOTPRINT_LEVEL of it; the spot is its node nearest to its
+    # WSS-weighted centroid.
+    footprint = connected(top, pool & (values >= FOOTPRINT_LEVEL * values[top]), surface)
+    w = values * nodal_areas(surface) * footprint
+    centre = (field.x * w[:, None]).sum(axis=0) / w.sum()
+    half = footprint & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius) \
+        if geometry.symmetric else footprint
+    idx = np.flatnonzero(half if half.any() else footprint)
+    i = int(idx[np.argmin(np.linalg.norm(field.x[idx] - centre, axis=1))])
+    mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
+    notes.append(f"the dome's largest {what}, {values[top]:.4g} Pa, is at {mm(field.x[top])}"
+                 + (", on the dome's edge (the fillet's far edge): the footprint runs "
+                    "on from the neck" if edge[top] else ""))
+    notes.append(f"footprint (>= {FOOTPRINT_LEVEL:g} of it): {footprint.sum()} nodes, "
+                 f"{1e6 * nodal_areas(surface)[footprint].sum():.3g} mm2, WSS-weighted "
+                 f"centroid {mm(centre)}")
+    return Spot("impingement", field, i, values[i],
+                f"node nearest the centroid of the {what} footprint on the dome",
+                geometry, mirror=field.x[i] * MIRROR if geometry.symmetric else None,
+                on_edge=bool(edge[i]), notes=notes)
