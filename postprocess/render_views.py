@@ -2,6 +2,7 @@
 ParaView, and a ParaView state file that opens the same views interactively.
 
 Usage: pvpython postprocess/render_views.py RUN... [-o OUT] [--warp-scale S]
+                                           [--spots SPOTS.json]
 Needs pvpython from Debian's python3-paraview (the `paraview` package has the
 GUI only). Debian's ParaView renders through X only (no EGL or OSMesa
 build): without $DISPLAY the script runs itself again inside Xvfb
@@ -26,6 +27,11 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
                            decade or two below the parent artery's
     <run>_tawss.png        TAWSS [Pa], the same
     <run>_osi.png          OSI [-], linear over its range 0 ... 0.5
+  with Table 2's spots marked on each (postprocess/spots.py): the
+  impingement spot a black sphere, the fundus a magenta one, each labelled,
+  and their mirror points (x, y, -z) as smaller spheres; the spots of
+  --spots FILE (report.py writes the rigid twin's for an FSI run), else
+  those of the run's own fields
   tube runs (pressure wave): <run>_mid_section.png, pressure [kPa] on the
     middle section y = 0 (deformed if fluid.xdmf has mesh_displacement) at
     the paper's 4, 6, 8, 10 ms (those the run has; else its last level),
@@ -51,6 +57,10 @@ import tomllib
 import xml.etree.ElementTree as ET
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import spots as table2_spots  # noqa: E402
+from run_folder import RunFolder  # noqa: E402
 
 try:
     from paraview import simple as pv
@@ -383,7 +393,38 @@ WALL_FIELDS = (  # view, array, component, colour bar label, what, preset
 )
 
 
-def wall_views(run, wall, out, info):
+SPOT_COLOURS = {"impingement": BLACK, "fundus": [1.0, 0.0, 1.0]}  # not in the maps
+
+
+def mark_spots(view, camera, marks, size):
+    """Spheres at the spots (radius 2 % of the wall's size `size`; mirror
+    points half as large) and a label beside each, facing the camera;
+    drawn unlit so that they keep their colour."""
+    for spot in marks:
+        rgb = SPOT_COLOURS[spot["kind"]]
+        points = [(spot["x"], 0.02 * size)]
+        if spot["mirror"] is not None and abs(spot["x"][2]) > 1e-9:
+            points.append((spot["mirror"], 0.01 * size))
+        for k, (x, radius) in enumerate(points):
+            ball = pv.Sphere(registrationName=f"{spot['kind']} spot" + (" mirror" if k else ""),
+                             Center=list(x), Radius=radius, ThetaResolution=24,
+                             PhiResolution=24)
+            rep = pv.Show(ball, view)
+            plain(rep, rgb)
+            rep.Ambient, rep.Diffuse = 1.0, 0.0
+        text = pv.a3DText(registrationName=f"{spot['kind']} label", Text=spot["kind"])
+        rep = pv.Show(text, view)
+        plain(rep, rgb)
+        rep.Ambient, rep.Diffuse = 1.0, 0.0
+        d, up = (np.array(v, float) for v in camera)
+        right = np.cross(-d, up) / np.linalg.norm(np.cross(-d, up))
+        rep.Scale = [0.04 * size] * 3
+        rep.Position = list(np.array(spot["x"]) + 0.03 * size * (right + up) + 0.1 * size * d)
+        # a3DText lies in the x-y plane reading along +x: turned to face the camera
+        rep.Orientation = [0, 0, 0] if camera is FRONT else [-90, 0, 0]
+
+
+def wall_views(run, wall, out, info, marks=()):
     """WSS at systole, TAWSS, OSI on the lumen wall. WSS and TAWSS span two
     decades between the sac and the parent artery: a logarithmic colour
     scale over [max / 100, max] (lower values take the lowest colour), so
@@ -413,10 +454,17 @@ def wall_views(run, wall, out, info):
             if log:
                 lut.UseLogScale = 1
                 lut.RescaleTransferFunction(*crange)
-            place_camera(view, camera, bounds(lumen, t))
+            b = bounds(lumen, t)
+            mark_spots(view, camera, marks, math.dist(b[0::2], b[1::2]))
+            place_camera(view, camera, b)
             views.append(view)
         text = (f"{run}: {what} on the lumen wall, left from +z (x right, y up), "
                 "right from the dome (+y: x right, z down)")
+        for spot in marks:
+            text += (f"\n{spot['kind']} ({'black' if spot['kind'] == 'impingement' else 'magenta'}"
+                     f", picked on {spot['picked_on']}): ("
+                     + ", ".join(f"{1e3 * c:.2f}" for c in spot["x"]) + ") mm, "
+                     f"{1e3 * spot['centreline_distance']:.2f} mm from the centreline")
         if log:
             text += (f"\nlogarithmic colour scale, {crange[0]:.3g} ... {crange[1]:.3g} Pa "
                      "(the largest value / 100 ... the largest)")
@@ -424,6 +472,7 @@ def wall_views(run, wall, out, info):
         png = os.path.join(out, f"{run}_{name}.png")
         save(views, name, png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
         info[name] = {"png": png, "time": t, "title": text, "label": label,
+                      "spots": list(marks),
                       "field_range": rng, "colour_range": crange, "log_scale": log,
                       "colours": end_colours(array),
                       "bounds": bounds(lumen, t)}
@@ -508,7 +557,21 @@ def mid_section(run, fluid, solid, out, info):
 
 # --- per run -------------------------------------------------------------------
 
-def render_run(folder, run, out, warp_scale):
+def spots_of(folder, given):
+    """The spots to mark on a run's wall views (dicts of Spot.as_dict with
+    picked_on): those `given` for the folder (--spots), else the run's own."""
+    if folder in given:
+        return given[folder]["spots"]
+    try:
+        run = RunFolder(folder)
+        marks = table2_spots.pick(run)
+    except (OSError, ValueError) as e:
+        say(f"{folder}: no spots marked: {e}")
+        return []
+    return [{**m.as_dict(), "picked_on": f"{run.name} itself"} for m in marks]
+
+
+def render_run(folder, run, out, warp_scale, given_spots=None):
     """The views of one run folder, named `run` in file names and titles."""
     start = time.time()
     with open(os.path.join(folder, "effective_case.toml"), "rb") as f:
@@ -539,7 +602,7 @@ def render_run(folder, run, out, warp_scale):
         else:
             say(f"{run}: warped wall skipped, no displacement in solid.xdmf (rigid run?)")
         if wall:
-            written += wall_views(run, wall, out, views)
+            written += wall_views(run, wall, out, views, spots_of(folder, given_spots or {}))
         else:
             say(f"{run}: WSS, TAWSS, OSI skipped, no wall.xdmf")
     written = [w for w in written if w]
@@ -590,14 +653,20 @@ def main():
     parser.add_argument("--warp-scale", type=float, default=None,
                         help="factor of the warped wall (default: the largest of "
                         "1, 2, 5, 10, ... moving it by at most 5 %% of its size)")
+    parser.add_argument("--spots", help="JSON {run folder: {'spots': [...]}} of the spots "
+                        "to mark (report.py: the rigid twin's); default: each run's own")
     a = parser.parse_args()
     in_x_server(sys.argv[1:])
     folders = [os.path.abspath(f).rstrip("/") for f in a.runs]
+    given = {}
+    if a.spots:
+        with open(a.spots) as f:
+            given = {os.path.abspath(k).rstrip("/"): v for k, v in json.load(f).items()}
     failed, index = 0, []
     for folder, run in zip(folders, names(folders)):
         out = os.path.abspath(a.output or os.path.join(folder, "views"))
         try:
-            render_run(folder, run, out, a.warp_scale)
+            render_run(folder, run, out, a.warp_scale, given)
             index.append({"run": run, "folder": folder,
                           "json": os.path.join(out, f"{run}_views.json")})
         except Exception as e:  # report every run, then fail

@@ -131,7 +131,8 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     """Our Table 2 values of one compliant run (NaN where data is missing);
     the patch columns average over the dome nodes within spot_radius [m]
     of each spot or its mirror point (none: 0)."""
-    row = {"case": fsi.name, "level": fsi.level, "rigid_twin": rigid.name if rigid else "",
+    row = {"case": fsi.name, "path": fsi.path, "level": fsi.level,
+           "rigid_twin": rigid.name if rigid else "",
            "window_begin": fsi.window[0], "window_end": fsi.window[1],
            "spot_radius_mm": 1e3 * spot_radius}
     row.update({c: math.nan for c in COLUMNS + PATCH_COLUMNS})
@@ -185,19 +186,26 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
             near |= np.linalg.norm(fr.x - hit.mirror, axis=1) <= spot_radius
         near = usable & near
         near[i] = True
-        say(messages, f"{fsi.name}: {hit.kind} spot of {rigid.name} at {hit.where()}: "
-            f"{hit.rule}" + "".join(f"; {n}" for n in hit.notes))
+        text = f"{hit.kind} of {rigid.name} at {hit.where()}: {hit.rule}"
+        print(f"report: {fsi.name}: {text}" + "".join(f"; {n}" for n in hit.notes))
+        row.setdefault("spot_notes", []).append(
+            f"{text}" + "".join(f"; {n}" for n in hit.notes + hit.warnings))
+        for w in hit.warnings:
+            say(messages, f"{fsi.name}: {hit.kind}: {w}")
         return hit, r, f, np.mean(fr.values[near]), np.mean(ff.values[j[near]]), \
             int(near.sum())
 
+    row["spots"] = []  # the Spot objects, for the views (not a CSV column)
     hit = spot("WSS_systole", spots.impingement)
     if hit:
+        row["spots"].append(hit[0])
         p, r, f, r_patch, f_patch, n = hit
         row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
                    wss_drop_patch_pct=100 * (r_patch - f_patch) / f_patch,
                    impingement_patch_nodes=n, **spot_columns("impingement", p))
     hit = spot("TAWSS", spots.fundus)
     if hit:
+        row["spots"].append(hit[0])
         p, r, f, r_patch, f_patch, n = hit
         row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
                    tawss_increase_patch_pct=100 * (f_patch - r_patch) / f_patch,
@@ -738,10 +746,29 @@ def plot_difference_maps(fsi, rigid, stem, out_dir, written, messages):
 
 # --- ParaView views -------------------------------------------------------------
 
-def paraview_views(runs, out_dir, mode, messages):
+def view_spots(runs, rows, twins):
+    """{run folder: {"spots": [...]}} for render_views.py --spots: an FSI
+    run's Table 2 spots (picked on its rigid twin), a rigid twin's the same,
+    another rigid run its own (spots.pick)."""
+    out = {}
+    for r in rows:
+        twin = twins.get(r.get("path"))
+        if twin is not None and r.get("spots"):
+            marks = [{**p.as_dict(), "picked_on": twin.name} for p in r["spots"]]
+            out[r["path"]] = {"spots": marks}
+            out.setdefault(twin.path, {"spots": marks})
+    for run in runs:
+        if run.kind == "rigid" and run.path not in out and run.family == "aneurysm":
+            out[run.path] = {"spots": [{**p.as_dict(), "picked_on": run.name}
+                                       for p in spots.pick(run)]}
+    return out
+
+
+def paraview_views(runs, out_dir, mode, messages, marks=None):
     """Render the runs' views with pvpython (render_views.py) into
     out_dir/views; the Markdown that shows them, "" if none. Returns
-    without rendering when mode is off, or auto without pvpython."""
+    without rendering when mode is off, or auto without pvpython. marks:
+    the spots to draw on each run's wall (view_spots)."""
     import json
     import shutil
     import subprocess
@@ -757,8 +784,12 @@ def paraview_views(runs, out_dir, mode, messages):
         return ""
     folder = os.path.join(out_dir, "views")
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "render_views.py")
-    r = subprocess.run([pvpython, script, *[run.path for run in runs], "-o", folder],
-                       capture_output=True, text=True)
+    os.makedirs(folder, exist_ok=True)
+    spots_file = os.path.join(folder, "spots.json")
+    with open(spots_file, "w") as f:
+        json.dump(marks or {}, f, indent=1)
+    r = subprocess.run([pvpython, script, *[run.path for run in runs], "-o", folder,
+                        "--spots", spots_file], capture_output=True, text=True)
     log = [line for line in (r.stdout + r.stderr).splitlines()
            if line.startswith("render_views:")]
     for line in log:
@@ -853,7 +884,8 @@ def main(argv=None):
             stem = f"{f.name}_{f.level}" if several and f.level else f.name
             plot_difference_maps(f, twins[f.path], stem, a.output, written, messages)
 
-    views = paraview_views(runs, a.output, a.views, messages)
+    views = paraview_views(runs, a.output, a.views, messages,
+                           view_spots(runs, rows, {f.path: twins[f.path] for f in fsi}))
 
     with open(os.path.join(a.output, "report.md"), "w") as out:
         out.write("# Benchmark report\n\nRuns: " + ", ".join(
@@ -863,6 +895,14 @@ def main(argv=None):
         if levels:
             out.write("## Table 2 by mesh level\n\n" + levels
                       + "\n(data: table2_levels.csv)\n\n")
+        noted = [r for r in rows if r.get("spot_notes")]
+        if noted:
+            out.write("## Spots\n\nPicked on the rigid twin (postprocess/spots.py: the "
+                      "dome, the impingement footprint, the mirror-averaged fundus):\n\n")
+            for r in noted:
+                out.writelines(f"- {r['case']} {r['level'] or ''}: {n}\n"
+                               for n in r["spot_notes"])
+            out.write("\n")
         if kept:
             out.write(f"Kept from `{kept[0]['kept_from']}` (not run in this report): "
                       + ", ".join(f"{k['case']} {k['level'] or '(no level)'}" for k in kept)

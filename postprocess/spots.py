@@ -192,14 +192,16 @@ MIRROR = np.array([1.0, 1.0, -1.0])
 class Spot:
     """A picked spot: x (3,) [m], the wall node it is (index into the
     field's nodes), the value the pick compared (value), the rule that
-    picked it, mirror (the other point of a mirror pair, or None), on the
-    dome's edge or not, notes (what a reader should know)."""
+    picked it, mirror (the other point of a mirror pair, or None), on_edge
+    (a dome node next to a non-dome one), notes (what a reader should
+    know), warnings (what makes the pick doubtful)."""
 
     def __init__(self, kind, field, index, value, rule, geometry, mirror=None,
-                 on_edge=False, notes=()):
+                 on_edge=False, notes=(), warnings=()):
         self.kind, self.field, self.index, self.value = kind, field.name, int(index), value
         self.x = field.x[index].copy()
         self.rule, self.mirror, self.on_edge, self.notes = rule, mirror, on_edge, list(notes)
+        self.warnings = list(warnings)
         self.centreline_distance = float(geometry.centreline_distance(self.x[None])[0])
 
     def where(self):
@@ -215,7 +217,8 @@ class Spot:
                 "value": float(self.value), "rule": self.rule,
                 "mirror": None if self.mirror is None else self.mirror.tolist(),
                 "on_edge": bool(self.on_edge),
-                "centreline_distance": self.centreline_distance, "notes": self.notes}
+                "centreline_distance": self.centreline_distance, "notes": self.notes,
+                "warnings": self.warnings}
 
 
 def mirror_mean(field, surface, points):
@@ -299,7 +302,10 @@ def impingement(field, geometry, usable=None):
     if geometry.symmetric:
         values, what = mirror_mean(field, surface, field.x), f"mirror-averaged {field.name}"
     edge = edge_of(dome, surface)
-    top = int(np.argmax(np.where(pool, values, -np.inf)))
+    # of a mirror pair the z >= 0 point, as for the fundus
+    half = pool & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius) \
+        if geometry.symmetric else pool
+    top = int(np.argmax(np.where(half, values, -np.inf)))
     notes = []
     # The footprint: the dome around the largest value where WSS is at
     # least FOOTPRINT_LEVEL of it; the spot is its node nearest to its
@@ -307,9 +313,7 @@ def impingement(field, geometry, usable=None):
     footprint = connected(top, pool & (values >= FOOTPRINT_LEVEL * values[top]), surface)
     w = values * nodal_areas(surface) * footprint
     centre = (field.x * w[:, None]).sum(axis=0) / w.sum()
-    half = footprint & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius) \
-        if geometry.symmetric else footprint
-    idx = np.flatnonzero(half if half.any() else footprint)
+    idx = np.flatnonzero(footprint & half)
     i = int(idx[np.argmin(np.linalg.norm(field.x[idx] - centre, axis=1))])
     mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
     notes.append(f"the dome's largest {what}, {values[top]:.4g} Pa, is at {mm(field.x[top])}"
@@ -322,3 +326,21 @@ def impingement(field, geometry, usable=None):
                 f"node nearest the centroid of the {what} footprint on the dome",
                 geometry, mirror=field.x[i] * MIRROR if geometry.symmetric else None,
                 on_edge=bool(edge[i]), notes=notes)
+
+
+def pick(run, usable=None):
+    """The impingement and fundus Spots of a run's own wall fields (the
+    Table 2 spots when the run is a rigid twin); a kind whose field the run
+    lacks, or whose dome is empty, is left out. usable: {field: mask}."""
+    wall = run.wall()
+    if wall is None:
+        return []
+    geometry, found = Geometry(run), []
+    for name, rule in (("WSS_systole", impingement), ("TAWSS", fundus)):
+        field = wall.fields.get(name)
+        if field is not None:
+            try:
+                found.append(rule(field, geometry, (usable or {}).get(name)))
+            except ValueError:
+                pass
+    return found

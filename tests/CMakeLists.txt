@@ -320,17 +320,22 @@ set_tests_properties(cli_windkessel_rigid cli_windkessel_fsi PROPERTIES
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Postprocessing (Debian /usr/bin/python3): the report from the stored run
-# folders of data/runs; the ParaView views (pvpython, Debian python3-paraview,
-# which scripts/bootstrap.sh installs; skipped, exit 77, only without it) of
+# folders of data/runs; the Table 2 spots on the wall of data/runs/R2_rigid;
+# the ParaView views (pvpython, Debian python3-paraview, which
+# scripts/bootstrap.sh installs; skipped, exit 77, only without it) of
 # data/views and data/runs/R2_rigid, checked against the runs' files.
 set(ANXFSI_PYTHON /usr/bin/python3)
 add_test(NAME postprocess_report
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_report.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess)
+add_test(NAME postprocess_spots
+         COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_spots.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/postprocess/spots)
 add_test(NAME postprocess_pvpython
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_views.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
-set_tests_properties(postprocess_report postprocess_pvpython PROPERTIES TIMEOUT 300)
+set_tests_properties(postprocess_report postprocess_spots postprocess_pvpython
+                     PROPERTIES TIMEOUT 300)
 set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)
 
 # The sanitizer build (ANXFSI_SANITIZE): run-time options for every test.

@@ -1,0 +1,250 @@
+#!/usr/bin/python3
+"""postprocess/spots.py, the Table 2 spots, on the real wall of the stored
+R2_rigid run (tests/data/runs: the benchmark geometry with its 0.5 mm neck
+fillet, a 1 mm mesh) with synthetic fields:
+  - the dome: the fillet's far edge found here from the rolling ball in the
+    planes z = 0 and x = 0 (a 2-D solve of our own) lies on mesh nodes, which
+    are dome; nodes on the fillet (on neither the torus nor the sphere) and on
+    the torus never are; sphere nodes beyond the edge's largest centreline
+    distance always are. An STL dome's rule is d > r_t + neck_fillet;
+  - wall interpolation: a linear field is reproduced exactly at points on the
+    wall triangles, and at the mirrored nodes to |grad f| times their gap;
+  - impingement: a jet footprint (a Gaussian bump) on the dome is picked at
+    the dome node nearest its centre, also beside a larger, narrow maximum on
+    the neck fillet that the old bulge rule picks; off the symmetry plane the
+    pick is the bump on the z >= 0 side with the other as its mirror;
+  - fundus: a z-symmetric TAWSS with its minimum at a mirror pair gives the
+    z >= 0 point of the pair and the other as its mirror, the same node under
+    a small asymmetric perturbation of either sign, one that makes the plain
+    minimum jump across the dome; on an STL dome (no symmetry) the plain
+    minimum.
+
+Usage: test_spots.py [WORK_DIR]   (ctest passes a folder in the build tree)
+"""
+import math
+import os
+import shutil
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
+import spots  # noqa: E402
+from run_folder import RunFolder, WallField  # noqa: E402
+
+RIGID = os.path.join(SOURCE, "tests", "data", "runs", "R2_rigid")
+WORK = sys.argv.pop(1) if len(sys.argv) > 1 else tempfile.mkdtemp()
+MM = 1e-3
+# Benchmark geometry R (mm): torus, lumen, sphere centre height and radius, fillet.
+R_T, R_L, H, R_S, RHO = 4.3, 1.4, 7.0, 2.2, 0.5
+
+
+def centreline(x):
+    """Distance from the torus centreline circle (mm, x in mm)."""
+    return np.hypot(np.hypot(x[:, 0], x[:, 1]) - R_T, x[:, 2])
+
+
+def fillet_edge_points():
+    """Where the fillet meets the sphere in the planes z = 0 and x = 0 (mm):
+    the ball of radius RHO touching both lies at R_L + RHO from the
+    centreline and R_S + RHO from the sphere centre; its contact with the
+    sphere is R_S / (R_S + RHO) of the way from the centre to it."""
+    # z = 0: |b| = R_T + R_L + RHO, |b - (0, H)| = R_S + RHO
+    a, c = R_T + R_L + RHO, R_S + RHO
+    y = (a * a - c * c + H * H) / (2 * H)
+    b = np.array([math.sqrt(a * a - y * y), y, 0.0])
+    # x = 0: (y - R_T)^2 + z^2 = (R_L + RHO)^2, (y - H)^2 + z^2 = c^2
+    a = R_L + RHO
+    y2 = (a * a - c * c + H * H - R_T * R_T) / (2 * (H - R_T))
+    b2 = np.array([0.0, y2, math.sqrt(a * a - (y2 - R_T) ** 2)])
+    centre = np.array([0.0, H, 0.0])
+    touch = lambda b: centre + (b - centre) * R_S / c
+    p, q = touch(b), touch(b2)
+    return [p, p * [-1, 1, 1], q, q * [1, 1, -1]]
+
+
+class Wall:
+    """The stored rigid run's wall: x [m], triangles, a field maker."""
+    run = RunFolder(RIGID)
+    base = run.wall().fields["TAWSS"]
+    x, triangles = base.x, base.triangles
+    geometry = spots.Geometry(run)
+
+    @classmethod
+    def field(cls, name, values, run=None):
+        return WallField(name, cls.x, np.asarray(values, float), "fluid", 0.0,
+                         cls.triangles, run or cls.run)
+
+
+def gaussian(x, centre_mm, sigma_mm):
+    return np.exp(-np.sum((x / MM - np.asarray(centre_mm)) ** 2, axis=1) / (2 * sigma_mm ** 2))
+
+
+def edge_length_mm():
+    e = spots.WallSurface(Wall.x, Wall.triangles).edges
+    return np.linalg.norm(Wall.x[e[:, 0]] - Wall.x[e[:, 1]], axis=1).max() / MM
+
+
+class Dome(unittest.TestCase):
+    def test_fillet_edge_points_are_dome_nodes(self):
+        dome = spots.dome_mask(Wall.x, Wall.geometry)
+        x = Wall.x / MM
+        for p in fillet_edge_points():
+            d = np.linalg.norm(x - p, axis=1)
+            i = int(np.argmin(d))
+            print(f"fillet edge at ({', '.join(f'{c:.4f}' for c in p)}) mm, "
+                  f"{centreline(p[None])[0]:.4f} mm from the centreline: node "
+                  f"{d[i]:.1e} mm from it")
+            self.assertLess(d[i], 1e-6)  # the edge is a curve of the mesh
+            self.assertTrue(dome[i], p)
+        d = [centreline(p[None])[0] for p in fillet_edge_points()]
+        self.assertAlmostEqual(d[0], 1.968, delta=1e-3)
+        self.assertAlmostEqual(d[2], 1.786, delta=1e-3)
+
+    def test_fillet_and_torus_nodes_are_not_dome(self):
+        dome = spots.dome_mask(Wall.x, Wall.geometry)
+        x = Wall.x / MM
+        on_sphere = np.abs(np.linalg.norm(x - [0, H, 0], axis=1) - R_S) < 1e-9
+        on_torus = np.abs(centreline(x) - R_L) < 1e-9
+        fillet = ~on_sphere & ~on_torus & (x[:, 1] > 1e-9)
+        print(f"wall nodes {len(x)}: sphere {on_sphere.sum()}, torus {on_torus.sum()}, "
+              f"neither (fillet and its edges) {fillet.sum()}; dome {dome.sum()}")
+        self.assertGreater(fillet.sum(), 10)
+        self.assertFalse(np.any(dome & on_torus))
+        # fillet nodes off the sphere by more than the CAD edge's 3.4 um
+        off = fillet & (np.abs(np.linalg.norm(x - [0, H, 0], axis=1) - R_S) > 1e-3)
+        self.assertFalse(np.any(dome & off))
+        beyond = on_sphere & (centreline(x) > max(centreline(np.array(fillet_edge_points()))))
+        self.assertTrue(np.all(dome[beyond]))
+        # every dome node is on the sphere (to the CAD edge's deviation)
+        self.assertLess(np.abs(np.linalg.norm(x[dome] - [0, H, 0], axis=1) - R_S).max(), 1e-5)
+
+    def test_stl_dome_rule(self):
+        folder = os.path.join(WORK, "S_bleb_rigid")
+        shutil.rmtree(folder, ignore_errors=True)
+        os.makedirs(folder)
+        with open(os.path.join(RIGID, "effective_case.toml")) as f:
+            text = f.read()
+        self.assertIn("dome = ''", text)
+        with open(os.path.join(folder, "effective_case.toml"), "w") as f:
+            f.write(text.replace("dome = ''", "dome = 'bleb'"))
+        g = spots.Geometry(RunFolder(folder))
+        self.assertFalse(g.symmetric)
+        expected = (centreline(Wall.x / MM) > R_L + RHO) & (Wall.x[:, 1] > 0)
+        np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), expected)
+        # no symmetry: the plain minimum on the dome
+        values = 1 + Wall.x[:, 0] / MM
+        fundus = spots.fundus(Wall.field("TAWSS", values), g)
+        i = np.flatnonzero(expected)[np.argmin(values[expected])]
+        self.assertEqual(fundus.index, i)
+        self.assertIsNone(fundus.mirror)
+        self.assertIn("not symmetric", fundus.rule)
+
+
+class Interpolation(unittest.TestCase):
+    def test_linear_fields_are_exact_on_the_wall(self):
+        s = spots.WallSurface(Wall.x, Wall.triangles)
+        f = 3.0 + Wall.x @ np.array([200.0, -50.0, 120.0])
+        t = Wall.triangles
+        rng = np.random.default_rng(1)
+        lam = rng.dirichlet([1, 1, 1], len(t))
+        points = np.einsum("tk,tkd->td", lam, Wall.x[t])
+        exact = 3.0 + points @ np.array([200.0, -50.0, 120.0])
+        got, gap = s.interpolate(f, points)
+        print(f"linear field at {len(points)} points on the wall: largest error "
+              f"{np.abs(got - exact).max():.2e}, largest distance {gap.max():.2e} m")
+        self.assertLess(gap.max(), 1e-12)
+        np.testing.assert_allclose(got, exact, rtol=0, atol=1e-12 * np.abs(exact).max())
+
+    def test_mirrored_nodes_to_their_gap(self):
+        s = spots.WallSurface(Wall.x, Wall.triangles)
+        grad = np.array([200.0, -50.0, 0.0])  # independent of z: symmetric
+        f = 3.0 + Wall.x @ grad
+        got, gap = s.interpolate(f, Wall.x * spots.MIRROR)
+        print(f"mirrored nodes: largest gap {1e6 * gap.max():.1f} um, largest error "
+              f"{np.abs(got - f).max():.2e} (|grad f| gap {np.linalg.norm(grad) * gap.max():.2e})")
+        self.assertTrue(np.all(np.abs(got - f) <= np.linalg.norm(grad) * gap * (1 + 1e-9)
+                               + 1e-12))
+
+
+class Impingement(unittest.TestCase):
+    def dome_node_nearest(self, p_mm):
+        dome = spots.dome_mask(Wall.x, Wall.geometry)
+        idx = np.flatnonzero(dome)
+        return idx[np.argmin(np.linalg.norm(Wall.x[idx] / MM - p_mm, axis=1))]
+
+    def test_a_jet_footprint_is_picked_at_its_centre(self):
+        # on the distal dome, on the symmetry plane, inside the dome
+        centre = Wall.x[self.dome_node_nearest([2.0, 7.3, 0.0])] / MM
+        wss = 0.5 + 20 * gaussian(Wall.x, centre, 0.6)
+        spot = spots.impingement(Wall.field("WSS_systole", wss), Wall.geometry)
+        print(f"bump at {np.round(centre, 3)} mm: picked {spot.where()}")
+        self.assertLess(np.linalg.norm(spot.x / MM - centre), 1e-9)
+        self.assertFalse(spot.on_edge)
+
+    def test_a_larger_maximum_on_the_fillet_is_not_picked(self):
+        centre = Wall.x[self.dome_node_nearest([2.0, 7.3, 0.0])] / MM
+        x = Wall.x / MM
+        on_sphere = np.abs(np.linalg.norm(x - [0, H, 0], axis=1) - R_S) < 1e-9
+        on_torus = np.abs(centreline(x) - R_L) < 1e-9
+        fillet = np.flatnonzero(~on_sphere & ~on_torus & (x[:, 1] > 1e-9) & (x[:, 0] > 0))
+        lip = x[fillet[np.argmin(np.linalg.norm(x[fillet] - [2.05, 5.35, 0], axis=1))]]
+        wss = 0.5 + 20 * gaussian(Wall.x, centre, 0.6) + 40 * gaussian(Wall.x, lip, 0.3)
+        old = np.argmax(np.where(Wall.base.bulge, wss, -np.inf))  # the former rule
+        self.assertLess(np.linalg.norm(x[old] - lip), 1e-9)
+        spot = spots.impingement(Wall.field("WSS_systole", wss), Wall.geometry)
+        print(f"fillet maximum {wss.max():.1f} at {np.round(lip, 3)} mm, dome bump at "
+              f"{np.round(centre, 3)} mm: picked {spot.where()}")
+        self.assertLess(np.linalg.norm(spot.x / MM - centre), 1e-9)
+
+    def test_off_the_symmetry_plane_the_z_positive_bump(self):
+        centre = Wall.x[self.dome_node_nearest([1.2, 7.6, 1.6])] / MM
+        mirror = centre * [1, 1, -1]
+        for sign in (1, -1):  # the bump on either side: a mirror-symmetric field
+            c = centre * [1, 1, sign]
+            wss = 0.5 + 20 * gaussian(Wall.x, c, 0.6) + 19.99 * gaussian(Wall.x, c * [1, 1, -1], 0.6)
+            spot = spots.impingement(Wall.field("WSS_systole", wss), Wall.geometry)
+            print(f"bumps at {np.round(c, 3)} (20) and its mirror (19.99): picked {spot.where()}")
+            self.assertGreaterEqual(spot.x[2], 0)
+            self.assertLess(np.linalg.norm(spot.x / MM - centre), edge_length_mm())
+            self.assertLess(np.linalg.norm(spot.mirror / MM - mirror), edge_length_mm())
+
+
+class Fundus(unittest.TestCase):
+    def test_a_mirror_pair_gives_its_z_positive_point(self):
+        dome = spots.dome_mask(Wall.x, Wall.geometry)
+        idx = np.flatnonzero(dome)
+        # q: a dome node whose mirror is a node too, so that the sampled
+        # field is exactly symmetric there and a tiny asymmetry decides
+        # which of the two is the plain minimum
+        twin = np.array([np.linalg.norm(Wall.x[idx] - Wall.x[i] * [1, 1, -1], axis=1).min()
+                         for i in idx]) < 1e-12
+        pairs = idx[twin & (Wall.x[idx, 2] > 0.5 * MM)]
+        self.assertGreater(len(pairs), 1)
+        q = Wall.x[pairs[np.argmin(np.linalg.norm(Wall.x[pairs] / MM - [0.5, 7.5, 1.9],
+                                                  axis=1))]] / MM
+        low = 1.0 - 0.8 * (gaussian(Wall.x, q, 0.7) + gaussian(Wall.x, q * [1, 1, -1], 0.7))
+        picks, plain = [], []
+        for eps in (0.0, 1e-3, -1e-3):  # a tiny asymmetry of either sign
+            tawss = low * (1 + eps * Wall.x[:, 2] / MM)
+            spot = spots.fundus(Wall.field("TAWSS", tawss), Wall.geometry)
+            picks.append(spot.index)
+            plain.append(idx[np.argmin(tawss[idx])])
+            print(f"eps {eps:+g}: fundus {spot.where()}; plain minimum at "
+                  f"{np.round(Wall.x[plain[-1]] / MM, 2)} mm")
+            self.assertGreaterEqual(spot.x[2], 0)
+            self.assertLess(np.linalg.norm(spot.x / MM - q), edge_length_mm())
+            self.assertLess(np.linalg.norm(spot.mirror / MM - q * [1, 1, -1]), edge_length_mm())
+            self.assertIn("mirror-averaged", spot.rule)
+        self.assertEqual(len(set(picks)), 1, "the pick moved under a tiny asymmetry")
+        # the plain minimum jumps between the mirror points 2 z apart
+        jump = np.linalg.norm(Wall.x[plain[1]] - Wall.x[plain[2]]) / MM
+        self.assertGreater(jump, 2 * q[2] - edge_length_mm())
+
+
+if __name__ == "__main__":
+    unittest.main()
