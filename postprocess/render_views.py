@@ -28,7 +28,8 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
     <run>_tawss.png        TAWSS [Pa], the same
     <run>_osi.png          OSI [-], linear over its range 0 ... 0.5
   with Table 2's spots marked on each (postprocess/spots.py): the
-  impingement spot a black sphere, the fundus a magenta one, each labelled,
+  impingement spot a black sphere, the fundus a magenta one, each labelled
+  (the label darker),
   and their mirror points (x, y, -z) as smaller spheres; the spots of
   --spots FILE (report.py writes the rigid twin's for an FSI run), else
   those of the run's own fields
@@ -414,12 +415,12 @@ def mark_spots(view, camera, marks, size):
             rep.Ambient, rep.Diffuse = 1.0, 0.0
         text = pv.a3DText(registrationName=f"{spot['kind']} label", Text=spot["kind"])
         rep = pv.Show(text, view)
-        plain(rep, rgb)
+        plain(rep, [0.6 * c for c in rgb])  # darker: the sphere's colour is its own
         rep.Ambient, rep.Diffuse = 1.0, 0.0
         d, up = (np.array(v, float) for v in camera)
         right = np.cross(-d, up) / np.linalg.norm(np.cross(-d, up))
-        rep.Scale = [0.04 * size] * 3
-        rep.Position = list(np.array(spot["x"]) + 0.03 * size * (right + up) + 0.1 * size * d)
+        rep.Scale = [0.025 * size] * 3
+        rep.Position = list(np.array(spot["x"]) + 0.025 * size * (right + up) + 0.1 * size * d)
         # a3DText lies in the x-y plane reading along +x: turned to face the camera
         rep.Orientation = [0, 0, 0] if camera is FRONT else [-90, 0, 0]
 

@@ -159,10 +159,11 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     def spot(field, pick):
         """The Spot of the rigid twin that `pick` (spots.impingement or
         spots.fundus) finds among its dome nodes with an FSI twin node, the
-        values of both runs there (mirror-averaged where the spot has a
-        mirror point) and their means over the usable nodes within
-        spot_radius of the spot or its mirror (the node itself at least); a
-        field's nodes are matched on its own."""
+        values of both runs there and their means over the usable nodes
+        within spot_radius of it (the node itself at least), both averaged
+        with the mirror point's where the spot has one (each run's field
+        linear on its own wall triangles there); a field's nodes are matched
+        on its own."""
         twins = twin_nodes(fsi, rigid, field, messages,
                            region=lambda w: spots.dome_mask(w.x, geometry))
         if twins is None:
@@ -174,26 +175,37 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
         except ValueError as e:
             say(messages, f"{fsi.name}: {field} column skipped: {rigid.name}: {e}")
             return None
-        i = hit.index
-        if hit.mirror is None:
-            r, f = fr.values[i], ff.values[j[i]]
-        else:
-            points = fr.x[i][None]
-            r = spots.mirror_mean(fr, spots.WallSurface(fr.x, fr.triangles), points)[0]
-            f = spots.mirror_mean(ff, spots.WallSurface(ff.x, ff.triangles), points)[0]
-        near = np.linalg.norm(fr.x - fr.x[i], axis=1) <= spot_radius
-        if hit.mirror is not None:
-            near |= np.linalg.norm(fr.x - hit.mirror, axis=1) <= spot_radius
-        near = usable & near
-        near[i] = True
+        i, x = hit.index, fr.x
+
+        def patch(v, points, interpolated):
+            """The mean of v over the usable nodes within spot_radius of
+            each point (the spot node itself at least; about a mirror point
+            without nodes so near, the value interpolated there), averaged
+            over the points; and the number of nodes."""
+            means, count = [], 0
+            for k, p in enumerate(points):
+                near = usable & (np.linalg.norm(x - p, axis=1) <= spot_radius)
+                if k == 0:
+                    near[i] = True
+                means.append(np.mean(v(near)) if near.any() else interpolated[k])
+                count += int(near.sum())
+            return np.mean(means), count
+
+        points = [x[i]] if hit.mirror is None else [x[i], hit.mirror]
+        values = []
+        for w, take in ((fr, lambda near: fr.values[near]),
+                        (ff, lambda near: ff.values[j[near]])):
+            at = spots.WallSurface(w.x, w.triangles).interpolate(w.values, np.array(points))[0] \
+                if hit.mirror is not None else [w.values[i if w is fr else j[i]]]
+            values.append((np.mean(at), *patch(take, points, at)))
+        (r, r_patch, n), (f, f_patch, _) = values
         text = f"{hit.kind} of {rigid.name} at {hit.where()}: {hit.rule}"
         print(f"report: {fsi.name}: {text}" + "".join(f"; {n}" for n in hit.notes))
         row.setdefault("spot_notes", []).append(
             f"{text}" + "".join(f"; {n}" for n in hit.notes + hit.warnings))
         for w in hit.warnings:
             say(messages, f"{fsi.name}: {hit.kind}: {w}")
-        return hit, r, f, np.mean(fr.values[near]), np.mean(ff.values[j[near]]), \
-            int(near.sum())
+        return hit, r, f, r_patch, f_patch, n
 
     row["spots"] = []  # the Spot objects, for the views (not a CSV column)
     hit = spot("WSS_systole", spots.impingement)

@@ -2,9 +2,13 @@
 """postprocess/report.py on the stored run folders of tests/data/runs: the
 Table 2 numbers equal those recomputed here from the raw files (with code of
 its own: csv rows, h5py arrays, wall nodes matched through a dictionary of
-rounded coordinates), the patch means around the spots too (at 0.5 mm, at
-1.5 mm, and at 0, where they are the point values), the paper's values
-stand beside ours, every figure is
+rounded coordinates, the dome by the fillet ball's own formula, values at
+the spots' mirror points interpolated on wall triangles found here from
+the tetrahedra); the spots are spots.py's picks (test_spots.py tests the
+rules), dome nodes with z >= 0 whose mirror values are averaged in, listed
+in table2.md and passed to the views as the rigid twin's; the patch means
+around the spots too (at 0.5 mm, at 1.5 mm, and at 0, where they are the
+point values), the paper's values stand beside ours, every figure is
 a non-empty PNG, and missing parts skip with a message instead of failing.
 --keep: a report of new runs keeps an earlier report's rows of the other
 levels column for column (from a whole-row levels CSV, or from an older
@@ -43,6 +47,10 @@ RUNS = os.path.join(SOURCE, "tests", "data", "runs")
 REPORT = os.path.join(SOURCE, "postprocess", "report.py")
 SUMMARY = os.path.join(SOURCE, "postprocess", "rigid_summary.py")
 RESTARTED = os.path.join(RUNS, "restarted", "R2_rigid_2to1")
+sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
+import report  # noqa: E402
+import spots  # noqa: E402
+from run_folder import RunFolder, find_runs  # noqa: E402
 WORK = sys.argv.pop(1) if len(sys.argv) > 1 else tempfile.mkdtemp()
 FIGURES = ("inflow_outlet_pressure.png", "pressure_wave_A.png", "velocity_profiles.png",
            "sac_volume.png", "coupling_iterations.png", "tawss_difference_R2.png",
@@ -96,15 +104,69 @@ def wall_nodes(path):
     return nodes
 
 
+def on_dome(k):
+    """A node (m) on the benchmark's dome: on the sphere (centre (0, 7, 0) mm,
+    radius 2.2) where the 0.5 mm fillet ball touching it there, centred
+    2.7 mm from the sphere centre, clears the torus tube (1.4 mm about the
+    4.3 mm centreline circle) by its radius; 10 um for the CAD's edge."""
+    p = np.array(k) * 1e3 - [0, 7, 0]
+    r = np.linalg.norm(p)
+    b = p * 2.7 / r + [0, 7, 0]
+    clear = math.hypot(math.hypot(b[0], b[1]) - 4.3, b[2]) - 1.9
+    return abs(r - 2.2) < 1e-2 and clear >= -1e-2
+
+
 def r2_wall_nodes():
     """wall_nodes() of the stored R2_rigid and R2 runs, and the rigid
-    run's bulge nodes (outside the torus lumen, y > 0)."""
+    run's dome nodes."""
     rigid = wall_nodes(os.path.join(RUNS, "R2_rigid", "wall.h5"))
     fsi = wall_nodes(os.path.join(RUNS, "R2", "wall.h5"))
-    bulge = [k for k in rigid
-             if math.hypot(math.hypot(k[0], k[1]) - 4.3e-3, k[2]) > 1.4e-3 * 1.0001
-             and k[1] > 0]
-    return rigid, fsi, bulge
+    return rigid, fsi, [k for k in rigid if on_dome(k)]
+
+
+def at_point(path, point):
+    """(|WSS_systole|, TAWSS) linear on the wall triangle of a wall.h5 that
+    the point (m) projects into, nearest first: the wall triangles are the
+    boundary faces of the tetrahedra with all nodes on the wall."""
+    with h5py.File(path, "r") as h5:
+        mesh = list(h5["Mesh"].values())[0]
+        x, cells = mesh["geometry"][()], mesh["topology"][()]
+        last = lambda g: g[max(g, key=lambda k: float(k.replace("_", ".")))][()]
+        wss = np.sqrt((last(h5["Function/WSS_systole"]) ** 2).sum(axis=1))
+        tawss = last(h5["Function/TAWSS"]).ravel()
+    count = {}
+    for c in cells:
+        for face in ((c[1], c[2], c[3]), (c[0], c[2], c[3]), (c[0], c[1], c[3]),
+                     (c[0], c[1], c[2])):
+            key = tuple(sorted(face))
+            count[key] = count.get(key, 0) + 1
+    wall = wss > 1e-9 * wss.max()
+    best = None
+    for face in (f for f, n in count.items() if n == 1 and all(wall[list(f)])):
+        a, b, c = x[list(face)]
+        m = np.column_stack([b - a, c - a])
+        (v, w), *_ = np.linalg.lstsq(m, point - a, rcond=None)
+        if min(v, w, 1 - v - w) >= -1e-12:
+            gap = np.linalg.norm(a + m @ [v, w] - point)
+            if best is None or gap < best[0]:
+                best = (gap, face, np.array([1 - v - w, v, w]))
+    assert best is not None and best[0] < 2e-4, (point, best)
+    _, face, lam = best
+    return lam @ wss[list(face)], lam @ tawss[list(face)]
+
+
+def spot_values(row, kind, field, rigid, fsi):
+    """(the spot node, its mirror point, both runs' mirror-averaged values
+    there) of a table row's spot; field 0: |WSS_systole|, 1: TAWSS."""
+    spot = tuple(float(row[f"{kind}_{a}"]) for a in "xyz")
+    mirror = np.array([float(row[f"{kind}_mirror_{a}"]) for a in "xyz"])
+    key = min(rigid, key=lambda k: math.dist(k, spot))
+    assert math.dist(key, spot) < 1e-9, spot
+    values = []
+    for nodes, run in ((rigid, "R2_rigid"), (fsi, "R2")):
+        far = at_point(os.path.join(RUNS, run, "wall.h5"), mirror)[field]
+        values.append((nodes[key][field] + far) / 2)
+    return key, mirror, values
 
 
 class Report(unittest.TestCase):
@@ -140,39 +202,78 @@ class Report(unittest.TestCase):
                                delta=1e-12 * displacement)
 
     def test_wss_and_tawss_at_the_rigid_spots(self):
-        rigid, fsi, bulge = r2_wall_nodes()
-        self.assertGreater(len(bulge), 20)
-        spot = max(bulge, key=lambda k: rigid[k][0])
-        fundus = min(bulge, key=lambda k: rigid[k][1])
-        self.assertNotEqual(spot, fundus)
-        drop = 100 * (rigid[spot][0] - fsi[spot][0]) / fsi[spot][0]
-        rise = 100 * (fsi[fundus][1] - rigid[fundus][1]) / fsi[fundus][1]
+        rigid, fsi, dome = r2_wall_nodes()
+        self.assertGreater(len(dome), 20)
         row = table(self.out)["R2"]
         self.assertEqual(row["rigid_twin"], "R2_rigid")
-        self.assertAlmostEqual(float(row["wss_drop_pct"]), drop, delta=1e-9 * abs(drop))
-        self.assertAlmostEqual(float(row["tawss_increase_pct"]), rise, delta=1e-9 * abs(rise))
-        for axis, value in zip("xyz", spot):
-            self.assertAlmostEqual(float(row["impingement_" + axis]), value, delta=1e-9)
-        for axis, value in zip("xyz", fundus):
-            self.assertAlmostEqual(float(row["fundus_" + axis]), value, delta=1e-9)
+        # The picks are spots.py's (tests/postprocess/test_spots.py tests its
+        # rules); here: dome nodes with z >= 0, their mirrors, the values.
+        wall = RunFolder(os.path.join(RUNS, "R2_rigid")).wall().fields
+        geometry = spots.Geometry(RunFolder(os.path.join(RUNS, "R2_rigid")))
+        for kind, field, name, rule in (("impingement", 0, "WSS_systole", spots.impingement),
+                                        ("fundus", 1, "TAWSS", spots.fundus)):
+            key, mirror, (r, f) = spot_values(row, kind, field, rigid, fsi)
+            self.assertIn(key, dome)
+            self.assertGreaterEqual(key[2], 0)
+            x = np.array([float(row[f"{kind}_{a}"]) for a in "xyz"])
+            np.testing.assert_allclose(mirror, x * [1, 1, -1], rtol=0, atol=1e-18)
+            np.testing.assert_allclose(rule(wall[name], geometry).x, x, rtol=0, atol=1e-18)
+            d = math.hypot(math.hypot(x[0], x[1]) - 4.3e-3, x[2])
+            self.assertAlmostEqual(float(row[f"{kind}_centreline_distance"]), d, delta=1e-15)
+            self.assertIn("mirror-averaged", row[f"{kind}_rule"])
+            change = 100 * ((r - f) if field == 0 else (f - r)) / f
+            column = ("wss_drop_pct", "tawss_increase_pct")[field]
+            self.assertAlmostEqual(float(row[column]), change, delta=1e-9 * abs(change))
+            print(f"{kind}: ({', '.join(f'{1e3 * c:.3f}' for c in key)}) mm, {1e3 * d:.3f} mm "
+                  f"from the centreline, rigid {r:.5g}, FSI {f:.5g}: {change:+.3f} %")
+        with open(os.path.join(self.out, "table2.md")) as f:
+            text = f.read()
+        self.assertIn("| R2 | coarse | (" + ", ".join(
+            f"{1e3 * float(row['impingement_' + a]):.2f}" for a in "xyz") + ")", text)
+
+    def test_the_views_get_the_twins_spots(self):
+        # report.py passes render_views.py the Table 2 spots (one place):
+        # the FSI run's are its rigid twin's, the same as table2.csv's.
+        runs = find_runs([RUNS])
+        by_name = {r.name: r for r in runs}
+        fsi, rigid = by_name["R2"], by_name["R2_rigid"]
+        row = report.table_row(fsi, rigid, [])
+        marks = report.view_spots(runs, [row], {fsi.path: rigid})
+        stored = table(self.out)["R2"]
+        for folder in (fsi.path, rigid.path):
+            got = {m["kind"]: m for m in marks[folder]["spots"]}
+            self.assertEqual(set(got), {"impingement", "fundus"})
+            for kind, m in got.items():
+                self.assertEqual(m["picked_on"], "R2_rigid")
+                np.testing.assert_allclose(m["x"], [float(stored[f"{kind}_{a}"]) for a in "xyz"],
+                                           rtol=0, atol=1e-15)
 
     def test_patch_means_around_the_spots(self):
-        rigid, fsi, bulge = r2_wall_nodes()
+        rigid, fsi, dome = r2_wall_nodes()
 
         def check(row, radius_mm):
             self.assertEqual(float(row["spot_radius_mm"]), radius_mm)
             sizes = []
-            for column, field, pick, nodes in (
-                    ("wss_drop_patch_pct", 0, max, "impingement_patch_nodes"),
-                    ("tawss_increase_patch_pct", 1, min, "fundus_patch_nodes")):
-                spot = pick(bulge, key=lambda k: rigid[k][field])
-                near = [k for k in bulge if math.dist(k, spot) <= 1e-3 * radius_mm]
-                r = np.mean([rigid[k][field] for k in near])
-                f = np.mean([fsi[k][field] for k in near])
+            for column, kind, field, nodes in (
+                    ("wss_drop_patch_pct", "impingement", 0, "impingement_patch_nodes"),
+                    ("tawss_increase_patch_pct", "fundus", 1, "fundus_patch_nodes")):
+                spot, mirror, _ = spot_values(row, kind, field, rigid, fsi)
+                means, count = [], 0
+                for centre in (spot, mirror):
+                    near = [k for k in dome if math.dist(k, centre) <= 1e-3 * radius_mm]
+                    if centre is spot and spot not in near:
+                        near.append(spot)
+                    count += len(near)
+                    if near:
+                        means.append([np.mean([n[k][field] for k in near]) for n in (rigid, fsi)])
+                    else:  # no node that near the mirror point: its interpolated value
+                        means.append([at_point(os.path.join(RUNS, run, "wall.h5"), mirror)[field]
+                                      for run in ("R2_rigid", "R2")])
+                r, f = np.mean(means, axis=0)
                 change = 100 * ((r - f) if field == 0 else (f - r)) / f
-                self.assertEqual(int(row[nodes]), len(near), column)
+                self.assertEqual(int(row[nodes]), count, column)
                 self.assertAlmostEqual(float(row[column]), change, delta=1e-9 * abs(change))
-                sizes.append(len(near))
+                sizes.append(count)
             return sizes
 
         check(table(self.out)["R2"], 0.5)  # the default
@@ -187,8 +288,9 @@ class Report(unittest.TestCase):
             if radius != "-1":
                 self.assertEqual(runs[radius].returncode, 0, runs[radius].stdout)
                 runs[radius] = table(out)["R2"]
-        self.assertTrue(all(n > 1 for n in check(runs["1.5"], 1.5)))
-        # A radius of 0 leaves the spot alone: the patch columns are the point's.
+        self.assertTrue(all(n > 2 for n in check(runs["1.5"], 1.5)))
+        # A radius of 0 leaves the spot (and its mirror point) alone: the
+        # patch columns are the point's.
         self.assertEqual(check(runs["0"], 0), [1, 1])
         self.assertEqual(runs["0"]["wss_drop_patch_pct"], runs["0"]["wss_drop_pct"])
         self.assertEqual(runs["0"]["tawss_increase_patch_pct"],
@@ -521,9 +623,6 @@ class Restarted(unittest.TestCase):
             self.assertEqual(real[c], plain[c])
 
     def test_each_field_on_its_own_mesh(self):
-        sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
-        from run_folder import RunFolder
-
         wall = RunFolder(RESTARTED).wall()
         self.assertEqual({n: f.mesh for n, f in wall.fields.items()},
                          {"WSS": "fluid_restart1", "WSS_systole": "fluid",

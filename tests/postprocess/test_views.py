@@ -14,6 +14,9 @@ checked against the run's own files, read here with h5py:
   - WSS at systole, TAWSS, OSI: the largest value on the wall, the colour
     ranges (log max/100 ... max in Pa; OSI 0 ... 0.5), the units on the bars,
     the caps at y = 0 cut away;
+  - Table 2's spots on the wall views: those of postprocess/spots.py for the
+    run (report.py passes them), listed in the title, the fundus (z >= 0 by
+    its rule, so facing the +z camera) drawn in its magenta in the view from +z;
   - mid-section: the pressure range [kPa] at the level shown equals that of
     mid_section.py's section y = 0 (deformed);
   - images: the size of their layout, the data drawn over a good part of
@@ -41,7 +44,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
 import mid_section  # noqa: E402
-from run_folder import Xdmf  # noqa: E402
+import spots  # noqa: E402
+from run_folder import RunFolder, Xdmf  # noqa: E402
 
 DATA = os.path.join(SOURCE, "tests", "data")
 RUNS = {"R2": os.path.join(DATA, "views", "R2"),
@@ -160,6 +164,26 @@ class Views(unittest.TestCase):
                 wall = tawss[:, 0] > 0  # the wall nodes (same mesh in these runs)
                 np.testing.assert_allclose(np.array(b)[[0, 1, 3, 4, 5]],
                                            box(x[wall])[[0, 1, 3, 4, 5]], atol=1e-9)
+
+    def test_spots_on_the_wall_views(self):
+        for run in ("R2", "R2_rigid"):
+            # no FSI run here has a rigid twin on its mesh: each its own spots
+            want = {p.kind: p for p in spots.pick(RunFolder(RUNS[run]))}
+            self.assertEqual(set(want), {"impingement", "fundus"})
+            for name in ("wss_systole", "tawss", "osi"):
+                v = info(run)["views"][name]
+                got = {p["kind"]: p for p in v["spots"]}
+                self.assertEqual(set(got), set(want), f"{run} {name}")
+                for kind, p in want.items():
+                    np.testing.assert_allclose(got[kind]["x"], p.x, rtol=0, atol=1e-15)
+                    self.assertIn(f"{kind} (", v["title"])
+                    self.assertIn("(" + ", ".join(f"{1e3 * c:.2f}" for c in p.x) + ") mm",
+                                  v["title"])
+                self.assertGreaterEqual(got["fundus"]["x"][2], 0)
+                image = png(v["png"])
+                left = image[:, : image.shape[1] // 2]
+                magenta = np.all(np.abs(left - [255, 0, 255]) <= 6, axis=2)
+                self.assertGreater(magenta.sum(), 50, f"{run} {name}: no fundus marker")
 
     def test_mid_section(self):
         v = info("pressure_wave_tiny")["views"]["mid_section"]
