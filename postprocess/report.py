@@ -25,15 +25,33 @@ Table 2, per compliant aneurysm run (benchmark spec §7), over the QoI window
 of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
   sac volume variation [%]   max |V/V0 - 1| (time_series sac_volume_change)
   max Γ_FSI displacement     max of time_series max_displacement [mm]
-  systolic WSS drop [%]      (rigid - fsi) / fsi at the impingement spot:
-                             the bulge wall node of highest systolic WSS of
-                             the rigid twin
-  fundus TAWSS increase [%]  (fsi - rigid) / fsi at the fundus: the bulge
-                             wall node of lowest TAWSS of the rigid twin
-  and the same two around each spot (--spot-radius, 0.5 mm): the mean of
-  each run over the bulge nodes within the radius of the spot, then the
-  ratio. A wall node's WSS on a P1 fluid mesh is a mesh-dependent point
-  value (an extreme picked among them the more so); the patch means show
+  systolic WSS drop [%]      (rigid - fsi) / fsi at the impingement spot
+  fundus TAWSS increase [%]  (fsi - rigid) / fsi at the fundus
+  Both spots are picked on the rigid twin's dome by postprocess/spots.py
+  (its docstring has the rules and their numbers), which render_views.py
+  uses too to mark them:
+    dome: geometry R, the wall nodes on the sphere beyond the 0.5 mm neck
+      fillet (its far edge is 1.79-1.97 mm from the torus centreline,
+      so no centreline distance separates it); STL domes, the nodes
+      farther than lumen radius + 1.2 neck_fillet (2.0 mm) from it,
+      beyond the band the neck smoothing moves;
+    impingement: the dome node nearest the WSS-weighted centroid of the
+      jet footprint, the dome around its largest systolic WSS where WSS is
+      at least half of that (the largest itself lies at the fillet's edge
+      on our meshes);
+    fundus: the dome node of lowest TAWSS;
+    where the geometry is symmetric in z (R, the ellipsoid and tilted
+    domes) both fields are first mirror-averaged, f(x) + f(x, y, -z) over
+    2 with f linear on the wall triangles, the pick is the point with
+    z >= 0 of its mirror pair, and both runs' values at a spot are
+    mirror-averaged too. report.md ("Spots"), table2.md and
+    table2_levels.md say where each spot is (coordinates, mirror point,
+    distance from the centreline) and by which rule; the CSVs hold the
+    same (impingement_x ... fundus_rule).
+  And the same two around each spot (--spot-radius, 0.5 mm): the mean of
+  each run over the dome nodes within the radius of the spot (and of its
+  mirror point, the two means averaged), then the ratio. A wall node's WSS
+  on a P1 fluid mesh is a mesh-dependent point value; the patch means show
   whether a column's change with the mesh is the pick or the flow
   (table2.csv and table2_levels.*, beside the point columns).
 Rigid twin of run N: the run named N_rigid, else a rigid run on the same

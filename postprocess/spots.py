@@ -23,9 +23,12 @@ Dome (the sac wall the spots are picked on), lengths in mm:
   STL domes (mesh.dome, meshing/domes.cpp): no fillet; the neck is rounded
   on the surface mesh by moving the nodes within rho (neck_fillet, 0.5) of
   the sharp neck edge (meshing/layered_mesh.cpp round_sharp_edges). The
-  neck edge lies on the torus (r_t from the centreline), so a node farther
-  than r_t + rho from the centreline was not moved: dome = d > r_t + rho,
-  y > 0.
+  neck edge lies on the torus (r_t from the centreline), so the band
+  starts within r_t + rho of it, and the smoothing moves some of its nodes
+  a little outwards: measured on the bleb, ellipsoid and tilted domes at
+  coarse and the bleb at medium, nodes off both the STL and the torus
+  (by 4-52 um) reach 1.924 mm, and beyond 2.0 mm every node is on the STL.
+  Dome = d > r_t + 1.2 rho (2.0 mm), y > 0.
 Impingement: the wall node of the largest systolic WSS on the dome
   (IMPINGEMENT_RULE below says which maximum).
 Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
@@ -47,6 +50,7 @@ import numpy as np
 from run_folder import LUMEN_RADIUS_MM, TORUS_RADIUS_MM
 
 SYMMETRIC_DOMES = ("", "ellipsoid", "tilted")  # mirror-symmetric in z by construction
+STL_BAND = 1.2  # an STL dome's neck band: out to r_t + STL_BAND neck_fillet
 
 
 class Geometry:
@@ -72,8 +76,8 @@ class Geometry:
                     f"{mm(self.sphere_radius)} mm) beyond the {mm(self.fillet)} mm neck "
                     "fillet")
         return (f"STL dome '{self.dome}': wall nodes farther than "
-                f"{mm(self.lumen_radius + self.fillet)} mm (lumen radius + neck "
-                "smoothing band) from the torus centreline")
+                f"{mm(self.lumen_radius + STL_BAND * self.fillet)} mm (lumen radius + "
+                "the neck smoothing's band) from the torus centreline")
 
 
 def dome_mask(x, geometry):
@@ -81,7 +85,7 @@ def dome_mask(x, geometry):
     g = geometry
     if g.dome:
         d = g.centreline_distance(x)
-        return (d > g.lumen_radius + g.fillet) & (x[:, 1] > 0)
+        return (d > g.lumen_radius + STL_BAND * g.fillet) & (x[:, 1] > 0)
     tol = 0.02 * g.fillet if g.fillet > 0 else 1e-4 * g.lumen_radius
     r = np.linalg.norm(x - g.sphere_centre, axis=1)
     ball = g.sphere_centre + (x - g.sphere_centre) * ((g.sphere_radius + g.fillet)

@@ -6,7 +6,8 @@ fillet, a 1 mm mesh) with synthetic fields:
     planes z = 0 and x = 0 (a 2-D solve of our own) lies on mesh nodes, which
     are dome; nodes on the fillet (on neither the torus nor the sphere) and on
     the torus never are; sphere nodes beyond the edge's largest centreline
-    distance always are. An STL dome's rule is d > r_t + neck_fillet;
+    distance always are. An STL dome's rule is d > 2.0 mm (r_t + 1.2
+    neck_fillet);
   - wall interpolation: a linear field is reproduced exactly at points on the
     wall triangles, and at the mirrored nodes to |grad f| times their gap;
   - impingement: a jet footprint (a Gaussian bump) on the dome is picked at
@@ -134,7 +135,8 @@ class Dome(unittest.TestCase):
             f.write(text.replace("dome = ''", "dome = 'bleb'"))
         g = spots.Geometry(RunFolder(folder))
         self.assertFalse(g.symmetric)
-        expected = (centreline(Wall.x / MM) > R_L + RHO) & (Wall.x[:, 1] > 0)
+        # beyond the neck band: r_t + 1.2 neck_fillet = 2.0 mm
+        expected = (centreline(Wall.x / MM) > 2.0) & (Wall.x[:, 1] > 0)
         np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), expected)
         # no symmetry: the plain minimum on the dome
         values = 1 + Wall.x[:, 0] / MM
