@@ -123,10 +123,15 @@ class WallSurface:
         np.maximum.at(out, b, values[a])
         return out
 
-    def closest(self, points, k=8):
+    def closest(self, points, k=8, block=4096):
         """The wall point nearest to each of points (Q, 3): (its triangle
         (Q,), barycentric coordinates (Q, 3), distance (Q,)). Searched among
-        the triangles of the k wall nodes nearest to the point."""
+        the triangles of the k wall nodes nearest to the point, `block`
+        points at a time."""
+        if len(points) > block:
+            parts = [self.closest(points[s:s + block], k, block)
+                     for s in range(0, len(points), block)]
+            return tuple(np.concatenate(p) for p in zip(*parts))
         knn = nearest_nodes(points, self.x, min(k, len(self.x)))
         cand = self.node_triangles[knn].reshape(len(points), -1)  # (Q, C), -1 padded
         valid = cand >= 0
@@ -303,8 +308,10 @@ def impingement(field, geometry, usable=None):
         raise ValueError(f"no {field.name} node on the dome ({geometry.describe()})")
     surface = WallSurface(field.x, field.triangles)
     values, what = field.values, f"{field.name}"
-    if geometry.symmetric:
-        values, what = mirror_mean(field, surface, field.x), f"mirror-averaged {field.name}"
+    if geometry.symmetric:  # on the dome only (the rest is not compared)
+        values = np.full(len(field.x), -np.inf)
+        values[dome] = mirror_mean(field, surface, field.x[dome])
+        what = f"mirror-averaged {field.name}"
     edge = edge_of(dome, surface)
     # of a mirror pair the z >= 0 point, as for the fundus
     half = pool & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius) \
@@ -315,7 +322,7 @@ def impingement(field, geometry, usable=None):
     # least FOOTPRINT_LEVEL of it; the spot is its node nearest to its
     # WSS-weighted centroid.
     footprint = connected(top, pool & (values >= FOOTPRINT_LEVEL * values[top]), surface)
-    w = values * nodal_areas(surface) * footprint
+    w = np.where(footprint, values * nodal_areas(surface), 0.0)
     centre = (field.x * w[:, None]).sum(axis=0) / w.sum()
     idx = np.flatnonzero(footprint & half)
     i = int(idx[np.argmin(np.linalg.norm(field.x[idx] - centre, axis=1))])

@@ -161,6 +161,9 @@ class Interpolation(unittest.TestCase):
               f"{np.abs(got - exact).max():.2e}, largest distance {gap.max():.2e} m")
         self.assertLess(gap.max(), 1e-12)
         np.testing.assert_allclose(got, exact, rtol=0, atol=1e-12 * np.abs(exact).max())
+        # in blocks of points: the same
+        for a, b in zip(s.closest(points, block=7), s.closest(points)):
+            np.testing.assert_array_equal(a, b)
 
     def test_mirrored_nodes_to_their_gap(self):
         s = spots.WallSurface(Wall.x, Wall.triangles)
