@@ -29,8 +29,24 @@ Dome (the sac wall the spots are picked on), lengths in mm:
   coarse and the bleb at medium, nodes off both the STL and the torus
   (by 4-52 um) reach 1.924 mm, and beyond 2.0 mm every node is on the STL.
   Dome = d > r_t + 1.2 rho (2.0 mm), y > 0.
-Impingement: the wall node of the largest systolic WSS on the dome
-  (IMPINGEMENT_RULE below says which maximum).
+Impingement: the jet footprint's centre. The footprint is the dome around
+  its largest systolic WSS (mirror-averaged where symmetric, below) where
+  WSS is at least FOOTPRINT_LEVEL (1/2) of it, connected through wall
+  edges; the spot is its node (z >= 0 where symmetric) nearest to its
+  centroid weighted by WSS times nodal area. Why not the largest value:
+  on R2_rigid it sits on the dome's edge, the fillet's far edge, at every
+  level (coarse (1.87, 5.92, -0.42) mm, medium (1.92, 5.95, 0.24) mm,
+  1.96-1.97 mm from the centreline): the jet's WSS falls monotonically
+  from the neck lip over the fillet into the dome, so the largest dome
+  value marks where the dome region is cut, not the jet, and it moves
+  along the edge between meshes. A largest interior local maximum does
+  not exist on the distal dome (coarse: only a 3 Pa one on the proximal
+  side; medium: none). The footprint centre is stable: coarse centroid
+  (2.02, 6.52, -0.03) mm -> node (2.10, 6.35, 0.00) mm, medium (1.99,
+  6.45, 0.01) mm -> node (2.11, 6.38, 0.01) mm, 2.39 / 2.42 mm from the
+  centreline, 0.04 mm apart (levels 0.3-0.7 of the maximum move it by at
+  most 0.26 mm). The report says where the dome's largest value is and
+  whether it is on the edge.
 Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
   in z (R; the ellipsoid and tilted domes, built symmetric in
   meshing/domes.cpp) TAWSS is first mirror-averaged, f_sym(x) = (f(x) +
@@ -327,16 +343,25 @@ def impingement(field, geometry, usable=None):
     idx = np.flatnonzero(footprint & half)
     i = int(idx[np.argmin(np.linalg.norm(field.x[idx] - centre, axis=1))])
     mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
-    notes.append(f"the dome's largest {what}, {values[top]:.4g} Pa, is at {mm(field.x[top])}"
-                 + (", on the dome's edge (the fillet's far edge): the footprint runs "
-                    "on from the neck" if edge[top] else ""))
-    notes.append(f"footprint (>= {FOOTPRINT_LEVEL:g} of it): {footprint.sum()} nodes, "
-                 f"{1e6 * nodal_areas(surface)[footprint].sum():.3g} mm2, WSS-weighted "
-                 f"centroid {mm(centre)}")
+    d_top = 1e3 * geometry.centreline_distance(field.x[top][None])[0]
+    largest = (f"the dome's largest {what}, {values[top]:.4g} Pa, is at {mm(field.x[top])}, "
+               f"{d_top:.2f} mm from the centreline")
+    notes.append(f"footprint (>= {FOOTPRINT_LEVEL:g} of the largest): {footprint.sum()} "
+                 f"nodes, {1e6 * nodal_areas(surface)[footprint].sum():.3g} mm2, "
+                 f"WSS-weighted centroid {mm(centre)}")
+    warnings = []
+    if edge[top]:  # the largest value marks the dome's cut, not the jet
+        warnings.append(largest + ", on the dome's edge (where the dome region is cut): "
+                        "its footprint's centre is the spot instead")
+    else:
+        notes.insert(0, largest)
+    if edge[i]:
+        warnings.append("the footprint's centre is itself on the dome's edge: the "
+                        "footprint lies mostly off the dome")
     return Spot("impingement", field, i, values[i],
                 f"node nearest the centroid of the {what} footprint on the dome",
                 geometry, mirror=field.x[i] * MIRROR if geometry.symmetric else None,
-                on_edge=bool(edge[i]), notes=notes)
+                on_edge=bool(edge[i]), notes=notes, warnings=warnings)
 
 
 def pick(run, usable=None):

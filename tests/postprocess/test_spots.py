@@ -13,7 +13,8 @@ fillet, a 1 mm mesh) with synthetic fields:
   - impingement: a jet footprint (a Gaussian bump) on the dome is picked at
     the dome node nearest its centre, also beside a larger, narrow maximum on
     the neck fillet that the old bulge rule picks; off the symmetry plane the
-    pick is the bump on the z >= 0 side with the other as its mirror;
+    pick is the bump on the z >= 0 side with the other as its mirror; a
+    dome maximum on the dome's edge (a jet on the neck lip) is said;
   - fundus: a z-symmetric TAWSS with its minimum at a mirror pair gives the
     z >= 0 point of the pair and the other as its mirror, the same node under
     a small asymmetric perturbation of either sign, one that makes the plain
@@ -190,6 +191,20 @@ class Impingement(unittest.TestCase):
         print(f"bump at {np.round(centre, 3)} mm: picked {spot.where()}")
         self.assertLess(np.linalg.norm(spot.x / MM - centre), 1e-9)
         self.assertFalse(spot.on_edge)
+        self.assertEqual(spot.warnings, [])
+
+    def test_a_maximum_at_the_dome_edge_is_said(self):
+        # a jet on the neck lip whose WSS falls into the dome, as in the runs
+        x = Wall.x / MM
+        wss = 40 * gaussian(Wall.x, [2.05, 5.35, 0.0], 1.0)
+        dome = spots.dome_mask(Wall.x, Wall.geometry)
+        spot = spots.impingement(Wall.field("WSS_systole", wss), Wall.geometry)
+        top = np.flatnonzero(dome)[np.argmax(wss[dome])]
+        print(f"jet on the lip: dome maximum at {np.round(x[top], 2)} mm "
+              f"({centreline(x[top][None])[0]:.3f} mm from the centreline); picked "
+              f"{spot.where()}; {spot.warnings[0]}")
+        self.assertIn("on the dome's edge", spot.warnings[0])
+        self.assertLess(np.hypot(centreline(x[top][None])[0] - 1.968, x[top, 2]), 1.0)
 
     def test_a_larger_maximum_on_the_fillet_is_not_picked(self):
         centre = Wall.x[self.dome_node_nearest([2.0, 7.3, 0.0])] / MM
