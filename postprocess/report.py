@@ -324,7 +324,8 @@ def write_levels(rows, out_dir):
             "level run of the same case, relative for the sac volume and the "
             "displacement, in percentage points (pp) for the WSS columns. "
             "Patch mean: each run's mean over the dome "
-            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot or its mirror point.\n\n"
+            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot or its "
+            "mirror point.\n\n"
             + spot_table(rows))
     with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
         f.write(text)

@@ -58,9 +58,6 @@ Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
   symmetry (the bleb dome, other STL): the plain minimum on the dome.
 Runs with Debian's /usr/bin/python3 and with pvpython (numpy only).
 """
-import math
-import os
-
 import numpy as np
 
 from run_folder import LUMEN_RADIUS_MM, TORUS_RADIUS_MM

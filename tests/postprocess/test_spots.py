@@ -226,7 +226,8 @@ class Impingement(unittest.TestCase):
         mirror = centre * [1, 1, -1]
         for sign in (1, -1):  # the bump on either side: a mirror-symmetric field
             c = centre * [1, 1, sign]
-            wss = 0.5 + 20 * gaussian(Wall.x, c, 0.6) + 19.99 * gaussian(Wall.x, c * [1, 1, -1], 0.6)
+            wss = 0.5 + 20 * gaussian(Wall.x, c, 0.6) \
+                + 19.99 * gaussian(Wall.x, c * [1, 1, -1], 0.6)
             spot = spots.impingement(Wall.field("WSS_systole", wss), Wall.geometry)
             print(f"bumps at {np.round(c, 3)} (20) and its mirror (19.99): picked {spot.where()}")
             self.assertGreaterEqual(spot.x[2], 0)
