@@ -166,6 +166,22 @@ class Interpolation(unittest.TestCase):
         for a, b in zip(s.closest(points, block=7), s.closest(points)):
             np.testing.assert_array_equal(a, b)
 
+    def test_nearest_nodes_without_scipy(self):
+        # scipy is optional: the brute-force search finds the same nodes
+        points = Wall.x[::3] * spots.MIRROR + 1e-5
+        d = np.linalg.norm(points[:, None, :] - Wall.x[None, :, :], axis=2)
+        expected = np.argsort(d, axis=1, kind="stable")[:, :8]
+        saved = sys.modules.get("scipy.spatial")
+        sys.modules["scipy.spatial"] = None  # import fails
+        try:
+            got = spots.nearest_nodes(points, Wall.x, 8)
+        finally:
+            if saved is None:
+                del sys.modules["scipy.spatial"]
+            else:
+                sys.modules["scipy.spatial"] = saved
+        np.testing.assert_array_equal(got, expected)
+
     def test_mirrored_nodes_to_their_gap(self):
         s = spots.WallSurface(Wall.x, Wall.triangles)
         grad = np.array([200.0, -50.0, 0.0])  # independent of z: symmetric
