@@ -29,7 +29,7 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
     <run>_osi.png          OSI [-], linear over its range 0 ... 0.5
   with Table 2's spots marked on each (postprocess/spots.py): the
   impingement spot a black sphere, the fundus a magenta one, each labelled
-  (the label darker; the impingement's to the left, the fundus' right),
+  (the label darker; the impingement's to the right, the fundus' left),
   and their mirror points (x, y, -z) as smaller spheres; the spots of
   --spots FILE (report.py writes the rigid twin's for an FSI run), else
   those of the run's own fields
@@ -421,10 +421,11 @@ def mark_spots(view, camera, marks, size):
         right = np.cross(-d, up) / np.linalg.norm(np.cross(-d, up))
         scale = 0.025 * size
         rep.Scale = [scale] * 3
-        # the impingement label left of its spot, the fundus' right: apart
-        # where the two spots are close on screen (a3DText: ~0.62 per letter)
-        shift = -(0.025 * size + 0.62 * scale * len(spot["kind"])) \
-            if spot["kind"] == "impingement" else 0.025 * size
+        # the impingement label right of its spot (the jet's spot is on the
+        # distal, right side of the dome), the fundus' left: apart where the
+        # two spots are close on screen (a3DText: ~0.62 per letter)
+        shift = 0.025 * size if spot["kind"] == "impingement" \
+            else -(0.025 * size + 0.62 * scale * len(spot["kind"]))
         rep.Position = list(np.array(spot["x"]) + shift * right + 0.025 * size * up
                             + 0.1 * size * d)
         # a3DText lies in the x-y plane reading along +x: turned to face the camera
