@@ -15,11 +15,14 @@ Dome (the sac wall the spots are picked on), lengths in mm:
   curve of equality: 1.968 mm from the centreline in the plane z = 0
   (points (+-1.939, 5.961, 0)), 1.786 mm in the plane x = 0 ((0, 5.345,
   +-1.449)); the fillet band spans 1.4 ... 1.97 mm, so no single
-  centreline distance separates it from the dome. tol = 0.01 rho (5 um):
-  the mesh's nodes on the fillet's edge miss the exact tangent curve by up
-  to 3.4 um (OpenCASCADE's fillet is an approximation), nodes inside the
-  fillet are a surface cell (>= 0.05 mm) or more from it. rho = 0 (a sharp
-  neck) leaves the sphere outside the torus lumen.
+  centreline distance separates it from the dome (the fillet's edge is a
+  curve of the mesh: nodes lie on it). tol = 0.02 rho (10 um): the nodes
+  on the fillet's edge miss the exact tangent curve by up to 4.25 um
+  (OpenCASCADE's fillet is an approximation; measured on the R2 meshes
+  of tests/data/runs and of the coarse and medium levels: 12, 26 and 46
+  edge nodes, all within 4.25 um, and within 3.3 um of the sphere), the
+  nearest node inside the fillet fails the ball test by 0.15 mm. rho = 0
+  (a sharp neck) leaves the sphere outside the torus lumen.
   STL domes (mesh.dome, meshing/domes.cpp): no fillet; the neck is rounded
   on the surface mesh by moving the nodes within rho (neck_fillet, 0.5) of
   the sharp neck edge (meshing/layered_mesh.cpp round_sharp_edges). The
@@ -56,6 +59,13 @@ Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
   nodes with z >= 0, so that of the mirror pair the pick is always the
   point with z >= 0, and its mirror Mx is reported beside it. Without the
   symmetry (the bleb dome, other STL): the plain minimum on the dome.
+  On R2_rigid the plain minimum jumped across the dome between levels
+  (coarse (0.43, 7.00, 2.16) mm, medium (-0.12, 7.21, -2.19) mm: 4.4 mm);
+  the mirror-averaged one is at (0.61, 6.65, 2.09) / (0.12, 7.21, 2.19)
+  mm, 0.75 mm apart on the same side of the dome (TAWSS there 0.21 /
+  0.57 Pa: the sac flow itself is not mesh-converged). A valley centre
+  (the centroid of the region below 1.1-2 times the minimum) was not more
+  stable (0.1-2.7 mm between levels depending on the threshold).
 Runs with Debian's /usr/bin/python3 and with pvpython (numpy only).
 """
 import numpy as np
