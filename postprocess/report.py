@@ -23,7 +23,12 @@ state file per run, and report.md shows them under "ParaView views".
 
 Table 2, per compliant aneurysm run (benchmark spec §7), over the QoI window
 of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
-  sac volume variation [%]   max |V/V0 - 1| (time_series sac_volume_change)
+  sac volume variation [%]   max |V/V0 - 1| (time_series sac_volume_change:
+                             the fluid cells tagged sac on the moved mesh)
+  dome volume variation [%]  the same of the dome (dome_volume_change: the
+                             aneurysm wall's lumen patch closed by a cone
+                             across the neck, docs/results/sac_volume);
+                             '—' for runs without the column
   max Γ_FSI displacement     max of time_series max_displacement [mm]
   systolic WSS drop [%]      (rigid - fsi) / fsi at the impingement spot:
                              the bulge wall node of highest systolic WSS of
@@ -81,6 +86,10 @@ COLUMNS = ("sac_volume_variation_pct", "max_displacement_mm", "wss_drop_pct",
            "tawss_increase_pct")
 HEADINGS = ("max sac volume variation [%]", "max Γ_FSI displacement [mm]",
             "systolic WSS drop at impingement [%]", "fundus TAWSS increase [%]")
+# The sac volume by the geometric definition, beside the cell-tag one (the
+# paper's single value stands beside both).
+DOME_COLUMN, DOME_HEADING = "dome_volume_variation_pct", "max dome volume variation [%]"
+DOME_LEVEL_COLUMN = "dome_volume_pct"
 # The WSS columns again, from the means over a patch around each spot.
 PATCH_COLUMNS = ("wss_drop_patch_pct", "tawss_increase_patch_pct")
 PATCH_HEADINGS = ("WSS drop, patch mean [%]", "TAWSS increase, patch mean [%]")
@@ -131,7 +140,7 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     row = {"case": fsi.name, "level": fsi.level, "rigid_twin": rigid.name if rigid else "",
            "window_begin": fsi.window[0], "window_end": fsi.window[1],
            "spot_radius_mm": 1e3 * spot_radius}
-    row.update({c: math.nan for c in COLUMNS + PATCH_COLUMNS})
+    row.update({c: math.nan for c in COLUMNS + PATCH_COLUMNS + (DOME_COLUMN,)})
     s, mask = fsi.series(), fsi.in_window()
     if s is None:
         say(messages, f"{fsi.name}: no time_series.csv, no volume or displacement")
@@ -140,6 +149,11 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     else:
         if "sac_volume_change" in s:
             row[COLUMNS[0]] = 100 * np.max(np.abs(s["sac_volume_change"][mask]))
+        if "dome_volume_change" in s:
+            row[DOME_COLUMN] = 100 * np.max(np.abs(s["dome_volume_change"][mask]))
+        else:
+            say(messages, f"{fsi.name}: no dome_volume_change in time_series.csv "
+                "(a run made before that column), no dome volume")
         if "max_displacement" in s:
             row[COLUMNS[1]] = 1e3 * np.max(s["max_displacement"][mask])
     if rigid is None:
@@ -225,28 +239,31 @@ def write_levels(rows, out_dir):
     holds whole rows (the spots and the twins' values too), so that a later
     report can --keep them."""
     rows = sorted(rows, key=lambda r: (label(r["case"]), level_rank(r["level"])))
+    shown = (COLUMNS[0], DOME_COLUMN, *COLUMNS[1:], *PATCH_COLUMNS)
     with open(os.path.join(out_dir, "table2_levels.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["case", "level", *LEVEL_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm",
-                    *EXTRA])
+        w.writerow(["case", "level", LEVEL_COLUMNS[0], DOME_LEVEL_COLUMN, *LEVEL_COLUMNS[1:],
+                    *PATCH_COLUMNS, "spot_radius_mm", *EXTRA])
         for r in rows:
-            w.writerow([label(r["case"]), r["level"], *[r[c] for c in COLUMNS + PATCH_COLUMNS],
-                        r["spot_radius_mm"], *[r.get(e, "") for e in EXTRA]])
+            w.writerow([label(r["case"]), r["level"],
+                        *[r.get(c, math.nan) for c in shown], r["spot_radius_mm"],
+                        *[r.get(e, "") for e in EXTRA]])
     fmt = lambda v, d: "—" if math.isnan(v) else f"{v:.{d}f}"
-    lines = ["| case | level | " + " | ".join(HEADINGS + PATCH_HEADINGS) + " |",
-             "|---" * (2 + len(COLUMNS + PATCH_COLUMNS)) + "|"]
+    lines = ["| case | level | " + " | ".join((HEADINGS[0], DOME_HEADING, *HEADINGS[1:],
+                                               *PATCH_HEADINGS)) + " |",
+             "|---" * (2 + len(shown)) + "|"]
     previous = {}
     for r in rows:
         k = label(r["case"])
         cells = []
-        for i, (c, d) in enumerate(zip(COLUMNS + PATCH_COLUMNS, (2, 3, 1, 1, 1, 1))):
-            v, p = r[c], previous.get(k, {}).get(c, math.nan)
-            cells.append(fmt(v, d) + level_change(v, p, relative=i < 2))
+        for i, (c, d) in enumerate(zip(shown, (2, 2, 3, 1, 1, 1, 1))):
+            v, p = r.get(c, math.nan), previous.get(k, {}).get(c, math.nan)
+            cells.append(fmt(v, d) + level_change(v, p, relative=i < 3))
         lines.append(f"| {k} | {r['level'] or '—'} | " + " | ".join(cells) + " |")
         previous[k] = r
     radii = sorted({r["spot_radius_mm"] for r in rows})
     text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
-            "level run of the same case, relative for the sac volume and the "
+            "level run of the same case, relative for the sac volumes and the "
             "displacement, in percentage points (pp) for the WSS columns. "
             "Patch mean: each run's mean over the bulge "
             f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot.\n")
@@ -291,6 +308,9 @@ def kept_rows(folder):
             row[ours] = number(both.get(theirs, both.get(ours)), f"line {n}, {theirs}")
         for c in PATCH_COLUMNS + ("spot_radius_mm",):
             row[c] = number(both.get(c), f"line {n}, {c}")
+        # A report from before the dome column: NaN.
+        row[DOME_COLUMN] = number(both.get(DOME_LEVEL_COLUMN, both.get(DOME_COLUMN)),
+                                  f"line {n}, {DOME_LEVEL_COLUMN}")
         for e in EXTRA:
             v = both.get(e, "")
             if v != "" and e != "rigid_twin":
@@ -325,20 +345,25 @@ def write_table(rows, out_dir):
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["case", *[h for c in COLUMNS for h in (c, "paper_" + c)], *extra])
+        w.writerow(["case", *[h for c in COLUMNS for h in (c, "paper_" + c)
+                              + ((DOME_COLUMN,) if c == COLUMNS[0] else ())], *extra])
         for k in order:
             r, p = ours.get(k, {}), PAPER.get(k, (None,) * 4)
             w.writerow([k, *[x for c, pv in zip(COLUMNS, p)
-                             for x in (r.get(c, ""), "" if pv is None else pv)],
+                             for x in (r.get(c, ""), "" if pv is None else pv)
+                             + ((r.get(DOME_COLUMN, ""),) if c == COLUMNS[0] else ())],
                         *[r.get(e, "") for e in extra]])
-    lines = ["| case | " + " | ".join(f"{h} ours | paper" for h in HEADINGS)
-             + " | rigid twin |",
-             "|---" * (2 + 2 * len(COLUMNS)) + "|"]
+    lines = ["| case | " + " | ".join(f"{h} ours | paper" for h in HEADINGS[:1])
+             + f" | {DOME_HEADING} | "
+             + " | ".join(f"{h} ours | paper" for h in HEADINGS[1:]) + " | rigid twin |",
+             "|---" * (3 + 2 * len(COLUMNS)) + "|"]
     for k in order:
         r, p = ours.get(k, {}), PAPER.get(k, (None,) * 4)
         cells = []
         for c, pv, d in zip(COLUMNS, p, (1, 2, 1, 1)):
             cells += [fmt(r.get(c), d + 1), fmt(pv, d)]
+            if c == COLUMNS[0]:
+                cells.append(fmt(r.get(DOME_COLUMN), d + 1))
         lines.append(f"| {k} | " + " | ".join(cells) + f" | {r.get('rigid_twin') or '—'} |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out_dir, "table2.md"), "w") as f:

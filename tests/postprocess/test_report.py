@@ -205,6 +205,45 @@ class Report(unittest.TestCase):
         self.assertEqual(xa.shape, xb.shape)
         self.assertFalse(np.array_equal(xa, xb))
 
+    def test_dome_volume_column(self):
+        # The stored runs predate dome_volume_change: '—' with a message. A
+        # copy of R2 with the column (0.8 of the cell-tag sac's change) gets
+        # its maximum over the window, beside the sac one, in both tables.
+        self.assertEqual(table(self.out)["R2"]["dome_volume_variation_pct"], "nan")
+        with open(os.path.join(self.out, "report.md")) as f:
+            self.assertIn("R2: no dome_volume_change in time_series.csv", f.read())
+        folder = os.path.join(WORK, "dome", "R2")
+        shutil.rmtree(os.path.dirname(folder), ignore_errors=True)
+        shutil.copytree(os.path.join(RUNS, "R2"), folder)
+        path = os.path.join(folder, "time_series.csv")
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=[*rows[0], "dome_volume_change"])
+            w.writeheader()
+            for r in rows:
+                w.writerow({**r, "dome_volume_change":
+                            repr(0.8 * float(r["sac_volume_change"]))})
+        out = os.path.join(WORK, "dome_report")
+        code, log = run_report(out, folder, os.path.join(RUNS, "R2_rigid"))
+        self.assertEqual(code, 0, log)
+        row = table(out)["R2"]
+        sac = float(row["sac_volume_variation_pct"])
+        self.assertAlmostEqual(float(row["dome_volume_variation_pct"]), 0.8 * sac,
+                               delta=1e-12 * sac)
+        with open(os.path.join(out, "table2.csv")) as f:
+            header = next(csv.reader(f))
+        self.assertEqual(header[1:4], ["sac_volume_variation_pct",
+                                       "paper_sac_volume_variation_pct",
+                                       "dome_volume_variation_pct"])
+        with open(os.path.join(out, "table2_levels.csv")) as f:
+            level = next(csv.DictReader(f))
+        self.assertAlmostEqual(float(level["dome_volume_pct"]), 0.8 * sac, delta=1e-12 * sac)
+        with open(os.path.join(out, "table2.md")) as f:
+            text = f.read()
+        self.assertIn("max dome volume variation [%]", text)
+        self.assertIn(f"| {sac:.2f} | 11.5 | {0.8 * sac:.2f} |", text)
+
     def test_paper_values_beside_ours(self):
         rows = table(self.out)
         paper = {"R1": (6.8, 0.20, 4.1, 8.9), "R2": (11.5, 0.26, 9.8, 15.7),

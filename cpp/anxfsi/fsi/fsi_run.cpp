@@ -16,6 +16,7 @@
 #include "anxfsi/motion/mesh_motion.h"
 #include "anxfsi/output/csv_series.h"
 #include "anxfsi/output/field_series.h"
+#include "anxfsi/solid/dome_volume.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include <algorithm>
 #include <chrono>
@@ -90,6 +91,7 @@ struct FsiRun::Impl
   bool have_d_nm1 = false;        // (on every rank: d_nm1 may be empty)
   std::vector<std::int32_t> sac_cells;
   double sac_volume_reference = 0;
+  std::unique_ptr<solid::DomeVolume> dome;
 
   std::vector<TimeSeriesColumn> columns; // of series
   std::unique_ptr<output::CsvSeries> series;
@@ -241,6 +243,8 @@ struct FsiRun::Impl
     // A case without sac cells (the tube) has no sac volume change.
     if (sac_volume_reference > 0)
       std::cout << "dV_sac " << 100 * r.sac_volume_change << " %  ";
+    if (!dome->empty())
+      std::cout << "dV_dome " << 100 * r.dome_volume_change << " %  ";
     std::cout << std::setprecision(3) << seconds << " s  " << progress.eta()
               << "\n";
     if (settings.verbose)
@@ -358,6 +362,8 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
     if (values[i] == tags::sac && cells[i] < owned)
       m.sac_cells.push_back(cells[i]);
   m.sac_volume_reference = m.sac_volume();
+  m.dome =
+      std::make_unique<solid::DomeVolume>(solid_mesh, m.solid->vertex_space());
 
   if (!settings.probes.empty())
   {
@@ -522,6 +528,11 @@ FsiStepRecord FsiRun::step(int n, double t)
                 m.comm);
   if (m.sac_volume_reference > 0)
     record.sac_volume_change = m.sac_volume() / m.sac_volume_reference - 1;
+  if (!m.dome->empty())
+    record.dome_volume_change =
+        m.dome->volume(*m.solid->vertex_displacement()) /
+            m.dome->reference_volume() -
+        1;
   record.min_volume_ratio = quality.min_volume_ratio;
   record.min_shape = quality.min_shape;
   record.time_fluid = t_fluid;

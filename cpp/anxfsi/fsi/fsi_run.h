@@ -62,6 +62,9 @@ struct FsiStepRecord
   double residual = 0;          ///< final |r| / sqrt(N) [m]
   double max_displacement = 0;  ///< max |u| on Γ_FSI [m]
   double sac_volume_change = 0; ///< (V - V0) / V0 of the sac cells
+  /// (V - V0) / V0 of the dome: the aneurysm wall's Γ_FSI patch closed
+  /// across the neck (solid::DomeVolume)
+  double dome_volume_change = 0;
   double q_in = 0, q_out = 0, p_out = 0;
   double min_volume_ratio = 1; ///< fluid cells, current over reference
   double min_shape = 1;        ///< fluid cells, min mean-ratio shape measure

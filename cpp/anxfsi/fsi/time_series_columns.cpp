@@ -37,6 +37,8 @@ time_series_columns(const std::vector<DisplacementProbe>& probes)
       {"solid_newton", "-", [](const R& r) { return r.solid_newton; }},
       {"solid_factorisations", "-",
        [](const R& r) { return r.solid_factorisations; }},
+      {"dome_volume_change", "-",
+       [](const R& r) { return r.dome_volume_change; }},
   };
   columns.insert(columns.end(), counts.begin(), counts.end());
   return columns;

@@ -3,6 +3,7 @@
 #include "anxfsi/core/parameter_error.h"
 #include "anxfsi/core/step_progress.h"
 #include "anxfsi/core/table_reader.h"
+#include "anxfsi/solid/dome_volume.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/solid/wall_quantities.h"
 #include <cmath>
@@ -76,6 +77,7 @@ std::vector<SolidRunRecord> SolidRun::run()
   for (int axis : _settings.symmetry_planes)
     wall.add_symmetry_plane(axis);
   WallQuantities quantities(wall);
+  const DomeVolume dome(_mesh, wall.vertex_space());
 
   const std::filesystem::path& out = _settings.output_directory;
   if (rank == 0)
@@ -106,14 +108,15 @@ std::vector<SolidRunRecord> SolidRun::run()
     csv.open(out / "history.csv");
     csv << (dynamic ? "step,time_s" : "step,load_factor")
         << ",pressure_Pa,newton_iterations,max_displacement_m,"
-           "lumen_volume_m3,seconds\n";
+           "lumen_volume_m3,seconds,dome_volume_m3\n";
     // Row 0: the unloaded reference, so volume changes need no other file.
   }
   {
     const double reference_volume = quantities.lumen_volume();
     if (rank == 0)
       csv << 0 << "," << 0 << "," << 0 << "," << 0 << "," << 0 << ","
-          << std::setprecision(10) << reference_volume << "," << 0 << std::endl;
+          << std::setprecision(10) << reference_volume << "," << 0 << ","
+          << dome.reference_volume() << std::endl;
   }
 
   std::vector<SolidRunRecord> history;
@@ -148,20 +151,27 @@ std::vector<SolidRunRecord> SolidRun::run()
     record.seconds = progress.finish();
     record.max_displacement = quantities.max_displacement();
     record.lumen_volume = quantities.lumen_volume();
+    record.dome_volume = dome.volume(*wall.vertex_displacement());
     history.push_back(record);
     if (rank == 0)
       std::cout << std::setprecision(4) << progress.counter()
                 << (dynamic ? "  t = " : "  load ") << record.time
                 << (dynamic ? " s" : "") << "  p " << record.pressure
                 << " Pa  Newton " << record.newton_iterations << "  max |u| "
-                << record.max_displacement * 1e3 << " mm  "
-                << std::setprecision(3) << record.seconds << " s  "
+                << record.max_displacement * 1e3 << " mm  ";
+    // A wall without an aneurysm patch (the tube) has no dome.
+    if (rank == 0 && !dome.empty())
+      std::cout << "dV_dome "
+                << 100 * (record.dome_volume / dome.reference_volume() - 1)
+                << " %  ";
+    if (rank == 0)
+      std::cout << std::setprecision(3) << record.seconds << " s  "
                 << progress.eta() << std::endl;
     if (rank == 0)
       csv << record.step << "," << std::setprecision(10) << record.time << ","
           << record.pressure << "," << record.newton_iterations << ","
           << record.max_displacement << "," << record.lumen_volume << ","
-          << record.seconds << std::endl;
+          << record.seconds << "," << record.dome_volume << std::endl;
     if (xdmf && (n % _settings.output_interval == 0 || n == steps))
       write_fields(record.time);
   }

@@ -58,6 +58,9 @@ struct SolidRunRecord
   double max_displacement = 0; ///< m
   double lumen_volume = 0;     ///< m^3 enclosed by Γ_FSI (see WallQuantities)
   double seconds = 0;          ///< wall-clock time of the solve
+  /// m^3 enclosed by the aneurysm's Γ_FSI patch closed across the neck
+  /// (DomeVolume; 0 without an aneurysm wall)
+  double dome_volume = 0;
 };
 
 /// A solid-only run: builds the solver, applies the pressure programme,
