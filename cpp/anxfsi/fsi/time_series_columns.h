@@ -21,8 +21,9 @@ struct TimeSeriesColumn
 
 /// The columns in file order: step, t, the coupling, the wall motion, the
 /// flow, the mesh and the phase times; the three displacement components of
-/// every probe (<name>_ux, _uy, _uz); then min_shape and the solver counts
-/// (added after the probes, so older files keep their column positions).
+/// every probe (<name>_ux, _uy, _uz); then min_shape, the solver counts and
+/// dome_volume_change (added after the probes, so older files keep their
+/// column positions).
 std::vector<TimeSeriesColumn>
 time_series_columns(const std::vector<DisplacementProbe>& probes);
 
