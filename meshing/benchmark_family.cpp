@@ -44,6 +44,34 @@ void set_surface_size(double h)
   gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
 }
 
+// gmsh's surface mesh sizes from a size field for as long as it lives:
+// between the field's smallest value `h_min` and `h_max`, not extended
+// from the curves (the field already holds there).
+class SurfaceSizeField
+{
+public:
+  SurfaceSizeField(const SizeField& field, double h_min, double h_max)
+  {
+    gmsh::option::setNumber("Mesh.MeshSizeMin", h_min);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", h_max);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    gmsh::model::mesh::setSizeCallback(
+        [field](int, int, double x, double y, double z)
+        {
+          const double p[3] = {x, y, z};
+          return field(p);
+        });
+  }
+  ~SurfaceSizeField()
+  {
+    gmsh::model::mesh::removeSizeCallback();
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  }
+  SurfaceSizeField(const SurfaceSizeField&) = delete;
+  SurfaceSizeField& operator=(const SurfaceSizeField&) = delete;
+};
+
 // True if surface `s` lies in the plane x[axis] = value.
 bool in_plane(int s, int axis, double value, double tol)
 {
@@ -80,12 +108,28 @@ MeshSizes aneurysm_sizes(std::string_view level)
       {"fine", {"fine", 0.17, 0.015, 0.30, 1.2, 4}},
       {"paper", {"paper", 0.12, 0.010, 0.30, 1.2, 6}},
   };
-  auto it = levels.find(level);
-  if (it == levels.end())
-    throw std::runtime_error("unknown aneurysm mesh level \"" +
-                             std::string(level) +
-                             "\" (coarse, medium, fine, paper)");
-  return it->second;
+  if (auto it = levels.find(level); it != levels.end())
+    return it->second;
+  // The graded family: L1's lengths, divided by ratio^(k-1) at Lk.
+  if (level.size() == 2 && level[0] == 'L' && level[1] >= '1' &&
+      level[1] <= '4')
+  {
+    const double s = std::pow(graded_level_ratio, -(level[1] - '1'));
+    MeshSizes m;
+    m.level = std::string(level);
+    m.core_size = 0.72 * s;
+    m.sac_size = 0.48 * s;
+    m.neck_size = 0.24 * s;
+    m.size_grading = 0.40 * s;
+    m.bl_first_layer = 0.048 * s;
+    m.bl_growth = 1 + 0.40 * s;
+    m.bl_total = 0.30;
+    m.solid_layers = static_cast<int>(std::lround(2 / s));
+    return m;
+  }
+  throw std::runtime_error("unknown aneurysm mesh level \"" +
+                           std::string(level) +
+                           "\" (coarse, medium, fine, paper, L1, L2, L3, L4)");
 }
 
 MeshSizes tube_sizes(std::string_view level)
@@ -113,7 +157,7 @@ MeshSizes fluid_tube_sizes(double h)
 
 std::vector<std::string> aneurysm_levels()
 {
-  return {"coarse", "medium", "fine", "paper"};
+  return {"coarse", "medium", "fine", "paper", "L1", "L2", "L3", "L4"};
 }
 
 std::vector<std::string> tube_levels() { return {"tiny", "C", "M", "F"}; }
@@ -122,6 +166,23 @@ double centreline_distance(const AneurysmGeometry& g, const double* p)
 {
   const double in_plane = std::hypot(p[0], p[1]) - g.torus_radius;
   return std::hypot(in_plane, p[2]);
+}
+
+double aneurysm_size_at(const AneurysmGeometry& g, const MeshSizes& sizes,
+                        const double* p)
+{
+  if (!sizes.graded())
+    return sizes.core_size;
+  const double to_centre =
+      std::hypot(p[0], p[1] - g.sphere_height, p[2]) - g.sphere_radius;
+  const double to_torus = centreline_distance(g, p) - g.lumen_radius;
+  const double to_neck = std::max(std::abs(to_centre), std::abs(to_torus));
+  const double sac =
+      sizes.sac_size + sizes.size_grading * std::max(0.0, to_centre);
+  const double neck =
+      sizes.neck_size +
+      sizes.size_grading * std::max(0.0, to_neck - 0.5 * g.neck_fillet);
+  return std::min({sizes.core_size, sac, neck});
 }
 
 namespace
@@ -296,10 +357,30 @@ std::vector<int> split_lumen(const AneurysmGeometry& g, int volume,
   return wall;
 }
 
+// Refuse graded sizes that are not a refinement of the core size.
+void check_graded(const AneurysmGeometry& g, const MeshSizes& sizes)
+{
+  if (!sizes.graded())
+    return;
+  const std::string level = "mesh sizes \"" + sizes.level + "\": ";
+  if (!g.dome_stl.empty())
+    throw std::runtime_error(level + "graded sizes need the sphere dome (the"
+                                     " sac field is the sphere's ball)");
+  if (!(sizes.neck_size > 0) || !(sizes.neck_size <= sizes.sac_size) ||
+      !(sizes.sac_size <= sizes.core_size) || !(sizes.size_grading > 0))
+    throw std::runtime_error(level + "need 0 < neck_size <= sac_size <="
+                                     " core_size and size_grading > 0");
+}
+
 TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
                  const GmshOptions& options)
 {
-  const LayerSpec spec = layer_spec(sizes, g.wall);
+  check_graded(g, sizes);
+  LayerSpec spec = layer_spec(sizes, g.wall);
+  const SizeField size_field = [g, sizes](const double* p)
+  { return aneurysm_size_at(g, sizes, p); };
+  if (sizes.graded())
+    spec.core_size_field = size_field;
   GmshSession session(options);
   const bool stl_dome = !g.dome_stl.empty();
   const bool conforming = g.weak_region == WeakRegionRule::conforming;
@@ -313,8 +394,16 @@ TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
     wall_faces = split_lumen(g, lumen, g.weak_region_distance, face_patch);
   else
     wall_faces = wall_surfaces(1, {0});
-  set_surface_size(sizes.core_size);
-  gmsh::model::mesh::generate(2);
+  if (sizes.graded())
+  {
+    const SurfaceSizeField field(size_field, sizes.neck_size, sizes.core_size);
+    gmsh::model::mesh::generate(2);
+  }
+  else
+  {
+    set_surface_size(sizes.core_size);
+    gmsh::model::mesh::generate(2);
+  }
   LumenSurface wall = lumen_surface_from_model(wall_faces, face_patch);
   gmsh::model::remove();
   // OpenCASCADE numbers the faces of a fused faceted dome differently from

@@ -21,14 +21,34 @@ struct MeshSizes
   double bl_total = 0;       ///< total fluid boundary layer thickness
   double bl_growth = 1.2;    ///< target growth ratio between layers
   int solid_layers = 2;      ///< equal layers across the wall
+  /// Aneurysm only (0: the mesh is uniform at core_size): edge length on
+  /// and inside the sac, and at the neck; see aneurysm_size_at.
+  double sac_size = 0;
+  double neck_size = 0;
+  /// Growth of the edge length per unit distance away from the sac and
+  /// the neck (mm per mm) until it reaches core_size.
+  double size_grading = 0;
+  bool graded() const { return sac_size > 0; }
 };
 
-/// Levels of the aneurysm family: "coarse", "medium", "fine", "paper".
-/// "paper" is the paper's mesh (core 0.12, first layer 0.010, growth 1.2,
-/// BL 0.3, 6 wall layers); the others scale it, keeping a boundary layer
-/// and at least 2 wall layers.
+/// Levels of the aneurysm family.
+///
+/// "coarse", "medium", "fine", "paper": uniform core size; "paper" is the
+/// paper's mesh (core 0.12, first layer 0.010, growth 1.2, BL 0.3, 6 wall
+/// layers); the others scale it, keeping a boundary layer and at least 2
+/// wall layers (ratios between them not constant).
+///
+/// "L1" ... "L4": the graded family for convergence studies. Level Lk is
+/// L1 with every length divided by graded_level_ratio^(k-1): core, sac and
+/// neck sizes, the size grading, the first boundary layer (and growth - 1,
+/// so the layer thickness as a function of wall distance, first + (growth
+/// - 1) d, scales too; the layer count grows); the total boundary layer
+/// (0.3 mm) is geometry and stays. Wall layers: 2 ratio^(k-1), rounded.
 /// @throws std::runtime_error for an unknown level
 MeshSizes aneurysm_sizes(std::string_view level);
+
+/// Length ratio between consecutive graded levels Lk and Lk+1.
+constexpr double graded_level_ratio = 1.4142135623730951; // sqrt(2)
 
 /// Levels of the pressure-wave tube: "C", "M", "F" (paper Table 1: 4/6/8
 /// wall layers, core 0.70/0.48/0.35) and "tiny" for tests.
@@ -114,6 +134,17 @@ struct TubeGeometry
 
 /// Distance from `p` to the aneurysm's torus centreline circle.
 double centreline_distance(const AneurysmGeometry& g, const double* p);
+
+/// Target edge length at `p` for graded sizes (core_size if not graded):
+/// the smallest of core_size, sac_size + grading * (distance outside the
+/// dome sphere), and neck_size + grading * (distance beyond a band of one
+/// fillet radius about the neck), where the distance from the neck is the
+/// larger of the distances from the torus and from the sphere surface
+/// (zero on the curve where they meet, which the fillet rounds). The
+/// sphere's ball holds the whole sac and the neck orifice, where the jet
+/// enters. Used for the lumen surface (gmsh) and the fluid core (TetGen).
+double aneurysm_size_at(const AneurysmGeometry& g, const MeshSizes& sizes,
+                        const double* p);
 
 /// Exact measures of the aneurysm lumen's CAD model (with its fillet).
 struct CadMeasures

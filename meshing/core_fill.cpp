@@ -35,11 +35,39 @@ Tetrahedralize tetgen()
   }();
   return function;
 }
+
+// Twice the volume of the regular tetrahedron of edge h: the bound on a
+// cell's volume (see the switches below).
+double volume_bound(double h) { return 2 * h * h * h / (6 * std::sqrt(2.0)); }
+
+// The size field of the fill running on this thread: TetGen's callback is
+// a plain function pointer.
+thread_local const SizeField* active_field = nullptr;
+
+// TetGen's tetunsuitable callback: split a tetrahedron whose volume
+// exceeds the bound of the size at its centroid.
+bool too_big(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
+{
+  double centroid[3], e[3][3];
+  for (int k = 0; k < 3; ++k)
+  {
+    centroid[k] = 0.25 * (a[k] + b[k] + c[k] + d[k]);
+    e[0][k] = b[k] - a[k];
+    e[1][k] = c[k] - a[k];
+    e[2][k] = d[k] - a[k];
+  }
+  const double volume =
+      std::abs(e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+               e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+               e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+      6;
+  return volume > volume_bound((*active_field)(centroid));
+}
 } // namespace
 
 CoreFill fill_closed_surface(const std::vector<double>& x,
                              const std::vector<std::int64_t>& triangles,
-                             double size)
+                             double size, const SizeField& size_field)
 {
   if (!(size > 0))
     throw std::runtime_error("core fill: size must be positive");
@@ -76,7 +104,13 @@ CoreFill fill_closed_surface(const std::vector<double>& x,
   // but the fluid-only tubes of the Poiseuille and Womersley tests were
   // coarser than gmsh's and missed their bounds; 2 passes them and gives
   // tube C 209.6k fluid cells (paper ~176k).
-  const double max_volume = 2 * size * size * size / (6 * std::sqrt(2.0));
+  // A size field adds TetGen's callback, checked for every cell it
+  // considers for refinement (in its Delaunay refinement, after the
+  // volume bound).
+  const double max_volume = volume_bound(size);
+  if (size_field)
+    in.tetunsuitable = too_big;
+  active_field = &size_field;
   char switches[64];
   std::snprintf(switches, sizeof switches, "pYq1.4/12o/150a%.17gzQ",
                 max_volume);
@@ -86,10 +120,12 @@ CoreFill fill_closed_surface(const std::vector<double>& x,
   }
   catch (int code) // how TetGen reports its errors
   {
+    active_field = nullptr;
     throw std::runtime_error("core fill: TetGen failed with code " +
                              std::to_string(code) +
                              " (3: self-intersecting surface)");
   }
+  active_field = nullptr;
   // The surface nodes must come out first and unchanged (-Y, and none is
   // unused).
   if (out.numberofpoints < in.numberofpoints || out.numberofcorners != 4 ||

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace anxfsi::meshing
@@ -15,10 +16,15 @@ struct CoreFill
   std::vector<std::int64_t> cells; ///< 4 node indices per tetrahedron
 };
 
+/// A target edge length at a point (3 coordinates).
+using SizeField = std::function<double(const double*)>;
+
 /// Fill the closed, manifold surface (`x`, `triangles`) with quality
 /// tetrahedra of edge length about `size` (TetGen: radius-edge ratio and
-/// minimum dihedral angle bounded, volume at most that of the regular
-/// tetrahedron of edge `size`). The surface triangles are kept as they are
+/// minimum dihedral angle bounded, volume at most twice that of the regular
+/// tetrahedron of edge `size`). With a `size_field` (values <= `size`) the
+/// same volume bound holds with the field's value at each tetrahedron's
+/// centroid, so the fill is graded. The surface triangles are kept as they are
 /// (no nodes are added on them), so the fill conforms to whatever meshes
 /// share the surface.
 ///
@@ -29,5 +35,5 @@ struct CoreFill
 /// self-intersects)
 CoreFill fill_closed_surface(const std::vector<double>& x,
                              const std::vector<std::int64_t>& triangles,
-                             double size);
+                             double size, const SizeField& size_field = {});
 } // namespace anxfsi::meshing

@@ -701,13 +701,15 @@ CoreBoundary read_core_boundary(const std::vector<int>& core_surfaces,
 
 /// TetGen's fill of the core (fluid cells), its boundary nodes shared with
 /// the layers.
-void fill_core(const CoreBoundary& core, double core_size, MeshAssembly& m)
+void fill_core(const CoreBoundary& core, const LayerSpec& layers,
+               MeshAssembly& m)
 {
   std::vector<double> core_x;
   for (std::size_t t : core.tags)
     for (int k = 0; k < 3; ++k)
       core_x.push_back(m.gmsh_nodes.x(t, k));
-  const CoreFill fill = fill_closed_surface(core_x, core.triangles, core_size);
+  const CoreFill fill = fill_closed_surface(
+      core_x, core.triangles, layers.core_size, layers.core_size_field);
   for (std::size_t t : core.tags)
     m.node(t);
   TetMesh& mesh = m.mesh;
@@ -913,7 +915,7 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
   const CoreBoundary core =
       read_core_boundary(extruded.core_surfaces, nodes.max_tag);
   gmsh::model::remove();
-  fill_core(core, layers.core_size, assembly);
+  fill_core(core, layers, assembly);
 
   TetMesh& mesh = assembly.mesh;
   const std::vector<char>& solid = assembly.solid;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "anxfsi/core/tet_mesh.h"
+#include "meshing/core_fill.h"
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -45,6 +46,9 @@ struct LayerSpec
   std::vector<double> boundary_layer_heights;
   /// Target edge length of the isotropic fluid core and of the section discs.
   double core_size = 0;
+  /// Optional graded edge length of the fluid core (values <= core_size);
+  /// empty: core_size everywhere.
+  SizeField core_size_field;
 };
 
 /// Tag of a cell from its centroid, whether it is a wall (solid) cell and,

@@ -3,6 +3,9 @@
 #pragma once
 
 #include "anxfsi/core/tet_mesh.h"
+#include "meshing/benchmark_family.h"
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <ostream>
 
@@ -41,4 +44,34 @@ MeshStatistics mesh_statistics(const TetMesh& mesh);
 
 /// Print the statistics as a table with tag names.
 void print_statistics(std::ostream& out, const MeshStatistics& stats);
+
+/// Mean edge length of the cells whose centroid satisfies `select`.
+/// @return 0 if no cell does
+double mean_edge_length(const TetMesh& mesh,
+                        const std::function<bool(const double*)>& select);
+
+/// Facets of one CAD face of the aneurysm lumen.
+struct LumenFace
+{
+  std::int64_t facets = 0;
+  double area = 0;
+  double mean_edge = 0; ///< mean edge length of its facets
+};
+
+/// The aneurysm lumen (fsi facets) by the CAD face they mesh, told apart
+/// by their nodes, which gmsh puts on the faces to rounding: the sphere's
+/// (dome), the torus's, and those with nodes on neither, the neck fillet.
+struct LumenFaces
+{
+  LumenFace dome, fillet, torus;
+  /// Facets across the fillet: its area over the neck's length (the
+  /// fillet's torus-side rim) and the fillet's mean edge length.
+  double fillet_across = 0;
+};
+LumenFaces aneurysm_lumen_faces(const TetMesh& mesh,
+                                const AneurysmGeometry& geometry);
+
+/// FNV-1a hash of every array of the mesh, bit for bit: equal for
+/// bit-identical meshes, different (all but surely) otherwise.
+std::uint64_t mesh_fingerprint(const TetMesh& mesh);
 } // namespace anxfsi::meshing

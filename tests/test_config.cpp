@@ -140,6 +140,11 @@ TEST(Config, OverridesApplyBeforeValidation)
                                        "qoi.window=[0.0, 0.1]"});
   EXPECT_DOUBLE_EQ(c.time.t_end, 0.1);
   EXPECT_EQ(c.mesh.level, "medium");
+  // The graded family's levels are accepted like the others.
+  EXPECT_EQ(config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml",
+                               {"mesh.level=\"L3\""})
+                .mesh.level,
+            "L3");
   EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at(tags::aneurysm), 1e6);
   EXPECT_EQ(c.coupling.method, "iqn_ils");
   EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
@@ -287,6 +292,15 @@ INSTANTIATE_TEST_SUITE_P(
                           "weak_region = \"conforming\"\n",
                   {},
                   "mesh.weak_region: \"conforming\" needs the sphere dome"},
+        Malformed{"graded level on a dome",
+                  rigid + "[mesh]\nlevel = \"L2\"\ndome = \"bleb\"\n",
+                  {},
+                  "mesh.dome: the graded levels (L1-L4, sac_size) refine"},
+        Malformed{"sac size on the tube",
+                  rigid + "[mesh]\nfamily = \"tube\"\n"
+                          "[mesh.sizes]\nsac_size = 0.2\n",
+                  {},
+                  "mesh.sizes.sac_size: unknown key"},
         Malformed{"weak region inside the tube",
                   rigid + "[mesh.geometry]\nweak_region_distance = 1.2\n",
                   {},

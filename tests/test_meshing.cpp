@@ -384,6 +384,119 @@ TEST(Meshing, AneurysmCoarseMatchesAnalyticShape)
             << v_sharp - M_PI * M_PI * rt * rt * g.torus_radius << "\n";
 }
 
+// The graded family: one length ratio between levels in every size, and
+// at L1 the refinement where the size field asks for it, on the lumen
+// faces and inside the sac, with the mesh as sound as the uniform levels.
+TEST(Meshing, GradedLevelsRefineSacAndNeck)
+{
+  const double r = graded_level_ratio;
+  std::cout << "  level  core    sac     neck    grading bl_1st  growth  "
+               "layers wall\n";
+  for (int k = 1; k <= 4; ++k)
+  {
+    const MeshSizes a = aneurysm_sizes("L" + std::to_string(k));
+    std::cout
+        << "  L" << k << std::fixed << std::setprecision(4) << std::setw(9)
+        << a.core_size << std::setw(8) << a.sac_size << std::setw(8)
+        << a.neck_size << std::setw(8) << a.size_grading << std::setw(8)
+        << a.bl_first_layer << std::setw(8) << a.bl_growth << std::setw(6)
+        << geometric_layers(a.bl_first_layer, a.bl_total, a.bl_growth).size()
+        << std::setw(6) << a.solid_layers << "\n"
+        << std::defaultfloat;
+    EXPECT_TRUE(a.graded());
+    EXPECT_EQ(a.bl_total, 0.3);
+    EXPECT_EQ(a.solid_layers, std::lround(2 * std::pow(r, k - 1)));
+    if (k == 1)
+      continue;
+    const MeshSizes b = aneurysm_sizes("L" + std::to_string(k - 1));
+    for (auto [coarser, finer] : {std::pair{b.core_size, a.core_size},
+                                  {b.sac_size, a.sac_size},
+                                  {b.neck_size, a.neck_size},
+                                  {b.size_grading, a.size_grading},
+                                  {b.bl_first_layer, a.bl_first_layer},
+                                  {b.bl_growth - 1, a.bl_growth - 1}})
+      EXPECT_NEAR(coarser / finer, r, 1e-12);
+  }
+  EXPECT_THROW(aneurysm_sizes("L5"), std::runtime_error);
+  EXPECT_THROW(aneurysm_sizes("L0"), std::runtime_error);
+
+  const AneurysmGeometry g;
+  const MeshSizes sizes = aneurysm_sizes("L1");
+  // The field: neck size on the fillet, sac size in the sphere, core size
+  // far down the artery.
+  const double on_neck[3] = {
+      0, g.sphere_height - std::sqrt(2.2 * 2.2 - 1.1 * 1.1), 1.1};
+  const double in_sac[3] = {0, g.sphere_height, 0};
+  const double in_artery[3] = {-g.torus_radius, 0.5, 0};
+  EXPECT_DOUBLE_EQ(aneurysm_size_at(g, sizes, in_sac), sizes.sac_size);
+  EXPECT_DOUBLE_EQ(aneurysm_size_at(g, sizes, in_artery), sizes.core_size);
+  EXPECT_DOUBLE_EQ(aneurysm_size_at(g, sizes, on_neck), sizes.neck_size);
+
+  const TetMesh m = mesh_aneurysm(g, sizes);
+  const MeshStatistics s = mesh_statistics(m);
+  std::cout << "R, level L1:\n";
+  print_statistics(std::cout, s);
+  for (auto t : {tags::fluid, tags::sac, tags::artery, tags::aneurysm})
+    EXPECT_GT(s.cells.count(t) ? s.cells.at(t) : 0, 0)
+        << tags::name_of(tags::cell_names, t);
+  expect_closed_boundaries(m);
+  expect_valid_cells(s, 2.0);
+  for (auto& [tag, q] : s.quality)
+    EXPECT_GT(q.min_mean_ratio, 0.1) << tags::name_of(tags::cell_names, tag);
+  // Inscribed polygons lose volume O((h/r)^2), h the torus facets' edge
+  // (its coarsest): the level coarse loses 0.11 (h/r)^2 (1.06 % at h =
+  // 0.436); the bound allows 0.15 (h/r)^2.
+  const LumenFaces faces = aneurysm_lumen_faces(m, g);
+  const double h_r = faces.torus.mean_edge / g.lumen_radius;
+  const CadMeasures cad = aneurysm_cad_measures(g);
+  const double fluid = tag_volume(s, tags::fluid) + tag_volume(s, tags::sac);
+  print_row("mesh lumen volume / CAD", fluid, cad.lumen_volume);
+  print_row("mesh fsi area / CAD", s.area.at(tags::fsi), cad.wall_area);
+  std::cout << "  volume loss / (h/r)^2: "
+            << (1 - fluid / cad.lumen_volume) / (h_r * h_r) << "\n";
+  EXPECT_NEAR(fluid / cad.lumen_volume, 1, 0.15 * h_r * h_r);
+  EXPECT_NEAR(s.area.at(tags::fsi) / cad.wall_area, 1, 0.15 * h_r * h_r);
+
+  // Edge lengths against the field's value: gmsh's and TetGen's meshes
+  // come within about a third of their target.
+  const double sac_core = mean_edge_length(
+      m,
+      [&](const double* c)
+      {
+        return std::hypot(c[0], c[1] - g.sphere_height, c[2]) <
+                   g.sphere_radius - sizes.bl_total - 0.1 &&
+               centreline_distance(g, c) > g.lumen_radius + 0.5;
+      });
+  const double artery_core = mean_edge_length(
+      m,
+      [&](const double* c)
+      {
+        return c[0] < -3.0 && c[1] > 1.0 &&
+               centreline_distance(g, c) < g.lumen_radius - sizes.bl_total;
+      });
+  std::cout << "  mean edge   measured   target\n"
+            << "  fillet   " << std::setw(10) << faces.fillet.mean_edge
+            << std::setw(9) << sizes.neck_size << "  (" << faces.fillet.facets
+            << " facets, " << faces.fillet_across << " across)\n"
+            << "  dome     " << std::setw(10) << faces.dome.mean_edge
+            << std::setw(9) << sizes.sac_size << "\n"
+            << "  sac core " << std::setw(10) << sac_core << std::setw(9)
+            << sizes.sac_size << "\n"
+            << "  artery   " << std::setw(10) << artery_core << std::setw(9)
+            << sizes.core_size << "\n";
+  for (auto [measured, target] :
+       {std::pair{faces.fillet.mean_edge, sizes.neck_size},
+        {faces.dome.mean_edge, sizes.sac_size},
+        {sac_core, sizes.sac_size},
+        {artery_core, sizes.core_size}})
+  {
+    EXPECT_GT(measured, 0.65 * target);
+    EXPECT_LT(measured, 1.35 * target);
+  }
+  // The graded sac is finer than the artery, not only on its wall.
+  EXPECT_LT(sac_core, 0.85 * artery_core);
+}
+
 TEST(Meshing, TubeTinyMatchesAnalyticShape)
 {
   const TubeGeometry g;
@@ -484,13 +597,26 @@ void expect_identical(const TetMesh& a, const TetMesh& b)
 TEST(Meshing, RegenerationIsBitIdentical)
 {
   const TetMesh tube = mesh_tube({}, tube_sizes("tiny"));
+  const TetMesh coarse = mesh_aneurysm({}, aneurysm_sizes("coarse"));
+  const TetMesh graded = mesh_aneurysm({}, aneurysm_sizes("L1"));
+  // Two empty meshes would compare equal: each must be a whole mesh, and
+  // the graded level not the uniform one.
+  for (const TetMesh* m : {&tube, &coarse, &graded})
+  {
+    ASSERT_GT(m->num_cells(), 1000);
+    ASSERT_GT(m->num_facets(), 100);
+    ASSERT_EQ(m->cell_tags.size(), static_cast<std::size_t>(m->num_cells()));
+  }
+  ASSERT_NE(mesh_fingerprint(coarse), mesh_fingerprint(graded));
   expect_identical(tube, mesh_tube({}, tube_sizes("tiny")));
-  const TetMesh aneurysm = mesh_aneurysm({}, aneurysm_sizes("coarse"));
-  expect_identical(aneurysm, mesh_aneurysm({}, aneurysm_sizes("coarse")));
-  std::cout << "  tube tiny: " << tube.num_nodes() << " nodes, "
-            << tube.num_cells()
-            << " cells; aneurysm coarse: " << aneurysm.num_nodes() << " nodes, "
-            << aneurysm.num_cells() << " cells, each generated twice\n";
+  expect_identical(coarse, mesh_aneurysm({}, aneurysm_sizes("coarse")));
+  expect_identical(graded, mesh_aneurysm({}, aneurysm_sizes("L1")));
+  for (auto [name, m] :
+       {std::pair{"tube tiny", &tube}, std::pair{"aneurysm coarse", &coarse},
+        std::pair{"aneurysm L1", &graded}})
+    std::cout << "  " << name << ": " << m->num_nodes() << " nodes, "
+              << m->num_cells() << " cells, fingerprint " << std::hex
+              << mesh_fingerprint(*m) << std::dec << ", generated twice\n";
 }
 
 TEST(Meshing, GmshFileRoundTripAndMissingGroup)

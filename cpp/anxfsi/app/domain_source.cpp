@@ -67,6 +67,9 @@ meshing::MeshSizes sizes_for(const config::MeshSection& m)
   set("bl_total", s.bl_total);
   set("bl_growth", s.bl_growth);
   set("solid_layers", s.solid_layers);
+  set("sac_size", s.sac_size);
+  set("neck_size", s.neck_size);
+  set("size_grading", s.size_grading);
   return s;
 }
 } // namespace
@@ -146,6 +149,12 @@ DomainMeshes generate_domain(const config::MeshSection& m)
     meta["bl_total_mm"] = std::to_string(sizes.bl_total);
     meta["bl_growth"] = std::to_string(sizes.bl_growth);
     meta["solid_layers"] = std::to_string(sizes.solid_layers);
+    if (sizes.graded())
+    {
+      meta["sac_size_mm"] = std::to_string(sizes.sac_size);
+      meta["neck_size_mm"] = std::to_string(sizes.neck_size);
+      meta["size_grading"] = std::to_string(sizes.size_grading);
+    }
     if (!m.dome.empty())
       meta["dome"] = m.dome;
     if (m.family == "aneurysm")

@@ -13,8 +13,9 @@ namespace
 {
 namespace fs = std::filesystem;
 
-const std::vector<std::string> aneurysm_levels{"coarse", "medium", "fine",
-                                               "paper"};
+// meshing::aneurysm_levels(); L1-L4 are the graded family.
+const std::vector<std::string> aneurysm_levels{
+    "coarse", "medium", "fine", "paper", "L1", "L2", "L3", "L4"};
 const std::vector<std::string> tube_levels{"tiny", "C", "M", "F"};
 const std::vector<std::string> aneurysm_geometry{
     "torus_radius",           "lumen_radius",  "wall_thickness",
@@ -24,6 +25,10 @@ const std::vector<std::string> tube_geometry{"radius", "length",
                                              "wall_thickness"};
 const std::vector<std::string> size_keys{
     "core_size", "bl_first_layer", "bl_total", "bl_growth", "solid_layers"};
+// The graded aneurysm levels' fields (meshing::MeshSizes).
+const std::vector<std::string> graded_size_keys{
+    "core_size",    "bl_first_layer", "bl_total",  "bl_growth",
+    "solid_layers", "sac_size",       "neck_size", "size_grading"};
 const std::vector<std::string> output_fields{
     "velocity", "pressure", "displacement", "mesh_displacement", "wss"};
 
@@ -225,7 +230,9 @@ MeshSection read_mesh(TableReader r, const fs::path& base)
     m.geometry =
         named_numbers(r.table("geometry"),
                       m.family == "tube" ? tube_geometry : aneurysm_geometry);
-    m.sizes = named_numbers(r.table("sizes"), size_keys);
+    m.sizes =
+        named_numbers(r.table("sizes"),
+                      m.family == "aneurysm" ? graded_size_keys : size_keys);
     if (m.sizes.count("bl_growth") && m.sizes["bl_growth"] < 1)
       r.table("sizes").fail("bl_growth", "must be >= 1");
     if (m.sizes.count("solid_layers") &&
@@ -254,6 +261,10 @@ MeshSection read_mesh(TableReader r, const fs::path& base)
       if (!m.dome.empty() && m.weak_region == "conforming")
         r.fail("weak_region", "\"conforming\" needs the sphere dome; domes"
                               " use \"centroid\"");
+      const bool graded = m.level.front() == 'L' || m.sizes.count("sac_size");
+      if (!m.dome.empty() && graded)
+        r.fail("dome", "the graded levels (L1-L4, sac_size) refine the"
+                       " sphere's ball: they need the sphere dome");
       const double lumen_radius = m.geometry.count("lumen_radius")
                                       ? m.geometry.at("lumen_radius")
                                       : 1.4;
