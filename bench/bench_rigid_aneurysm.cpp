@@ -11,6 +11,7 @@
 #include "anxfsi/fluid/inflow_waveform.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "meshing/benchmark_family.h"
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -66,7 +67,8 @@ int main(int argc, char** argv)
         p.linear_solver = LinearSolver::direct;
         solver_name = "MUMPS";
       }
-      else if (a == "coarse" || a == "medium" || a == "fine" || a == "paper")
+      else if (const auto known = meshing::aneurysm_levels();
+               std::find(known.begin(), known.end(), a) != known.end())
         levels.push_back(a); // anything else: PETSc options
     }
     if (levels.empty())
