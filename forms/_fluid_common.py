@@ -149,6 +149,9 @@ def navier_stokes_forms(viscosity, semi_implicit=False):
     wss = -(traction - dot(traction, n) * n)
     L_wss = inner(wss, vw) * ds(FSI)
     M_wall = inner(as_vector((1.0, 1.0, 1.0)), vw) * ds(FSI)
+    # Area-weighted nodal normals of the wall (the boundary-flux WSS removes
+    # the force's part along them).
+    N_wall = inner(n, vw) * ds(FSI)
 
     # Functionals: flow rates [m^3/s] (positive into / out of the domain),
     # integrated inlet pressure [Pa m^2] and inlet area [m^2].
@@ -180,11 +183,11 @@ def navier_stokes_forms(viscosity, semi_implicit=False):
            - c_conv * dot(a, n) * pt * qt * ds(INLET))
     m_lumped = qt * dx
 
-    forms = [F, J, L_wss, M_wall, Q_in, Q_out, p_in, area_in, p_outlet,
+    forms = [F, J, L_wss, M_wall, N_wall, Q_in, Q_out, p_in, area_in, p_outlet,
              area_out, Q_in_data, K_p, m_p, D_p, m_lumped]
     return dict(forms=forms, **extra, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
                 tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
-                L_wss=L_wss, M_wall=M_wall, Q_in=Q_in, Q_out=Q_out,
+                L_wss=L_wss, M_wall=M_wall, N_wall=N_wall, Q_in=Q_in, Q_out=Q_out,
                 p_in=p_in, area_in=area_in, p_outlet=p_outlet,
                 area_out=area_out, g_in=g_in, Q_in_data=Q_in_data, K_p=K_p,
                 m_p=m_p, D_p=D_p, m_lumped=m_lumped,

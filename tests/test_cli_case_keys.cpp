@@ -133,6 +133,7 @@ const std::vector<Bad>& bad_values()
       {"fluid.bdf_order", "tube", "fluid.bdf_order=4294967297"},
       {"fluid.scheme", "rigid", "fluid.scheme=implicit"},
       {"fluid.schur_preconditioner", "rigid", "fluid.schur_preconditioner=lsc"},
+      {"fluid.wss_recovery", "rigid", "fluid.wss_recovery=lumped"},
       // [solid]: SolidParameters::read, SolidAnalysis::read
       {"solid.density", "wall", "solid.density=0"},
       {"solid.poisson_ratio", "wall", "solid.poisson_ratio=0.5"},

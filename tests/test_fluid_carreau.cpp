@@ -52,7 +52,7 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
     PointProbe centre(tube.mesh, {{0.0, 0.0, 0.5 * length}});
     const double u_c = centre.evaluate(*solver.velocity())[2];
     NavierStokes::Function wss(solver.velocity_space());
-    solver.compute_wall_shear_stress(wss);
+    solver.compute_wall_shear_stress(wss, WssRecovery::projection);
     e_centre.push_back(std::abs(u_c / reference.centreline_velocity() - 1));
     e_wss.push_back(relative_wss_error(wss, *tube.facet_tags,
                                        {0, 0, reference.wall_shear_stress()}));

@@ -52,7 +52,7 @@ TEST(FluidPoiseuille, ConvergenceOfVelocityAndWallShearStress)
 
     auto wss =
         std::make_shared<NavierStokes::Function>(solver.velocity_space());
-    solver.compute_wall_shear_stress(*wss);
+    solver.compute_wall_shear_stress(*wss, WssRecovery::projection);
     h.push_back(2 * radius / n);
     e_u.push_back(relative_velocity_error(
         *solver.velocity(),

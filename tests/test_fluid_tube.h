@@ -26,4 +26,24 @@ inline TaggedMesh fluid_tube(double radius, double length, double h)
                                  meshing::fluid_tube_sizes(h * 1e3));
   return distribute(MPI_COMM_WORLD, on_root, 1e-3);
 }
+
+/// First layer and total thickness of fluid_tube_with_layer's boundary
+/// layer, in units of h: fixed ratios, so halving h halves every length of
+/// the mesh (same layer count and growth at every level).
+constexpr double layer_first = 0.2, layer_total = 1.0;
+
+/// fluid_tube with a geometric boundary layer on the wall: first layer
+/// layer_first h, total layer_total h, growth ~1.2 (4 layers).
+inline TaggedMesh fluid_tube_with_layer(double radius, double length, double h)
+{
+  TetMesh on_root;
+  if (root())
+  {
+    meshing::MeshSizes sizes = meshing::fluid_tube_sizes(h * 1e3);
+    sizes.bl_first_layer = layer_first * h * 1e3;
+    sizes.bl_total = layer_total * h * 1e3;
+    on_root = meshing::mesh_tube({radius * 1e3, length * 1e3, 0.0}, sizes);
+  }
+  return distribute(MPI_COMM_WORLD, on_root, 1e-3);
+}
 } // namespace anxfsi::fluid

@@ -799,7 +799,11 @@ std::string restart_identity(const Case& c)
   if (toml::table* mesh = solution["mesh"].as_table())
     mesh->erase("cache_dir");
   if (toml::table* fluid = solution["fluid"].as_table())
+  {
+    // Neither changes the solution: a restart may choose them anew.
     fluid->erase("schur_preconditioner");
+    fluid->erase("wss_recovery");
+  }
   std::ostringstream s;
   s << toml::toml_formatter(solution,
                             toml::toml_formatter::default_flags |

@@ -57,7 +57,7 @@ double PoiseuilleFlow::pressure_drop(double length) const
 
 WomersleyFlow::WomersleyFlow(double radius, double rho, double mu,
                              double period, double amplitude)
-    : _radius(radius), _rho(rho), _omega(2 * pi / period),
+    : _radius(radius), _rho(rho), _mu(mu), _omega(2 * pi / period),
       _amplitude(amplitude), _alpha(radius * std::sqrt(_omega * rho / mu))
 {
 }
@@ -80,6 +80,16 @@ double WomersleyFlow::flow_rate(double t) const
       1.0 - 2.0 * bessel_j(1, beta) / (beta * bessel_j(0, beta));
   return std::real(_amplitude * pi * _radius * _radius / (i * _omega * _rho) *
                    shape * std::exp(i * _omega * t));
+}
+
+double WomersleyFlow::wall_shear_stress(double t) const
+{
+  // d/dr [1 - J0(beta r/R)/J0(beta)] = (beta/R) J1(beta r/R)/J0(beta).
+  const complex i(0, 1);
+  const complex beta = std::pow(i, 1.5) * _alpha;
+  const complex dudr = _amplitude / (i * _omega * _rho) * beta / _radius *
+                       bessel_j(1, beta) / bessel_j(0, beta);
+  return -_mu * std::real(dudr * std::exp(i * _omega * t));
 }
 
 double WomersleyFlow::pressure_gradient(double t) const

@@ -42,9 +42,12 @@ public:
   double womersley_number() const { return _alpha; }
   /// -dp/dz [Pa/m] at time t.
   double pressure_gradient(double t) const;
+  /// Axial WSS [Pa] at time t, -mu du/dr at r = R (the fluid's shear on
+  /// the wall, positive along +z).
+  double wall_shear_stress(double t) const;
 
 private:
-  double _radius, _rho, _omega, _amplitude, _alpha;
+  double _radius, _rho, _mu, _omega, _amplitude, _alpha;
 };
 
 /// Fully developed Carreau-Yasuda tube flow carrying flow rate Q, solved in

@@ -20,6 +20,9 @@ const std::vector<std::pair<std::string, SchurPreconditioner>> schurs{
     {"cahouet_chabard", SchurPreconditioner::cahouet_chabard},
     {"selfp", SchurPreconditioner::selfp},
     {"pcd", SchurPreconditioner::pcd}};
+const std::vector<std::pair<std::string, WssRecovery>> wss_recoveries{
+    {"projection", WssRecovery::projection},
+    {"boundary_flux", WssRecovery::boundary_flux}};
 
 template <typename E>
 const char* name_of(const std::vector<std::pair<std::string, E>>& names,
@@ -41,6 +44,10 @@ const char* to_string(SchurPreconditioner schur)
 {
   return name_of(schurs, schur);
 }
+const char* to_string(WssRecovery recovery)
+{
+  return name_of(wss_recoveries, recovery);
+}
 
 FluidParameters FluidParameters::read(config::TableReader& r)
 {
@@ -61,6 +68,7 @@ FluidParameters FluidParameters::read(config::TableReader& r)
   p.scheme = r.choice("scheme", p.scheme, schemes);
   p.schur_preconditioner =
       r.choice("schur_preconditioner", p.schur_preconditioner, schurs);
+  p.wss_recovery = r.choice("wss_recovery", p.wss_recovery, wss_recoveries);
   r.check(p);
   return p;
 }

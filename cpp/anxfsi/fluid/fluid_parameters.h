@@ -82,6 +82,20 @@ enum class FluidScheme
   semi_implicit,
 };
 
+/// How NavierStokes::compute_wall_shear_stress recovers the WSS on Γ_FSI.
+enum class WssRecovery
+{
+  /// Lumped boundary L2 projection of the tangential viscous traction of
+  /// each wall facet's cell (cellwise-constant P1 gradient).
+  projection,
+  /// Boundary flux (variationally consistent): the nodal wall force (minus
+  /// the momentum residual at the wall dofs, as NavierStokes::wall_force)
+  /// over the lumped nodal wall area, its part along the nodal normal
+  /// removed (Brunatova, Dokken, Valen-Sendstad and Hron, IJNMBE 41 (2025)
+  /// e70086). Nodes on the inlet/outlet rims keep the projected value.
+  boundary_flux,
+};
+
 /// Parameters of NavierStokes. All SI. The defaults are those of a case
 /// file (docs/case-files.md): members named by a case key in their comment
 /// are read from [fluid] by read(); the others are set by the program
@@ -161,6 +175,10 @@ struct FluidParameters
   /// Experiments: -<prefix>reuse_laplacian 0.
   bool reuse_laplacian = true;
 
+  /// Key `wss_recovery`: "projection" or "boundary_flux". The default and
+  /// its measurements: tests/test_fluid_wss_recovery.cpp.
+  WssRecovery wss_recovery = WssRecovery::boundary_flux;
+
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
   /// Key `schur_preconditioner`: "cahouet_chabard", "selfp" or "pcd".
   SchurPreconditioner schur_preconditioner =
@@ -185,4 +203,5 @@ struct FluidParameters
 const char* to_string(ViscosityModel model);
 const char* to_string(FluidScheme scheme);
 const char* to_string(SchurPreconditioner schur);
+const char* to_string(WssRecovery recovery);
 } // namespace anxfsi::fluid

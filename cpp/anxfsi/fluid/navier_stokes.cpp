@@ -35,8 +35,8 @@ using T = PetscScalar;
 /// semi-implicit ones also use the constant "extrap").
 struct CompiledForms
 {
-  ufcx_form *F, *J, *L_wss, *M_wall, *Q_in, *Q_out, *p_in, *area_in, *p_outlet,
-      *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped;
+  ufcx_form *F, *J, *L_wss, *M_wall, *N_wall, *Q_in, *Q_out, *p_in, *area_in,
+      *p_outlet, *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped;
   ufcx_function_space* (*space)(const char*);
 };
 
@@ -45,7 +45,7 @@ struct CompiledForms
   CompiledForms                                                                \
   {                                                                            \
     form_##f##_F, form_##f##_J, form_##f##_L_wss, form_##f##_M_wall,           \
-        form_##f##_Q_in, form_##f##_Q_out, form_##f##_p_in,                    \
+        form_##f##_N_wall, form_##f##_Q_in, form_##f##_Q_out, form_##f##_p_in, \
         form_##f##_area_in, form_##f##_p_outlet, form_##f##_area_out,          \
         form_##f##_Q_in_data, form_##f##_K_p, form_##f##_m_p, form_##f##_D_p,  \
         form_##f##_m_lumped, functionspace_form_##f##_F                        \
@@ -141,6 +141,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   _up = std::make_shared<Function>(_W);
   _up_n = std::make_shared<Function>(_W);
   _up_nm1 = std::make_shared<Function>(_W);
+  _up_nm2 = std::make_shared<Function>(_W);
   _w = std::make_shared<Function>(_V);
   _u = std::make_shared<Function>(_V);
   _p = std::make_shared<Function>(_Q);
@@ -227,9 +228,19 @@ void NavierStokes::create_forms()
         *form, spaces, coefficients, constants, subdomains, _domain.mesh));
   };
   _F = make(compiled.F, {_W});
+  {
+    std::map<std::string, std::shared_ptr<const Function>> committed =
+        coefficients;
+    committed["up_n"] = _up_nm1;
+    committed["up_nm1"] = _up_nm2;
+    _F_committed =
+        std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
+            *compiled.F, {_W}, committed, constants, subdomains, _domain.mesh));
+  }
   _J = make(compiled.J, {_W, _W});
   _L_wss = make(compiled.L_wss, {_V});
   _M_wall = make(compiled.M_wall, {_V});
+  _N_wall = make(compiled.N_wall, {_V});
   _Q_in = make(compiled.Q_in, {});
   _Q_out = make(compiled.Q_out, {});
   _p_in = make(compiled.p_in, {});
@@ -263,6 +274,17 @@ void NavierStokes::create_boundary_conditions()
     auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
     _wall_dofs_W = std::move(dofs[0]);
     _wall_dofs_V = std::move(dofs[1]);
+  }
+  _on_section_V.assign(_V->dofmap()->index_map->size_local() +
+                           _V->dofmap()->index_map->num_ghosts(),
+                       0);
+  _on_section_V.resize(_on_section_V.size() * _V->dofmap()->index_map_bs(), 0);
+  for (std::int32_t tag : {tags::inlet, tags::outlet})
+  {
+    const std::vector<std::int32_t> facets = _domain.facet_tags->find(tag);
+    auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
+    for (std::int32_t i : dofs[1])
+      _on_section_V[i] = 1;
   }
   if (!_parameters.pressure_inlet)
     make_bc(tags::inlet, _g_inlet);
@@ -580,13 +602,16 @@ void NavierStokes::advance(double dt)
     _capacitor_nm1 = _capacitor_n;
     _capacitor_n = committed;
   }
-  // Shift the BDF history.
+  // Shift the BDF history (the dropped level kept for _F_committed).
+  std::copy(_up_nm1->x()->array().begin(), _up_nm1->x()->array().end(),
+            _up_nm2->x()->mutable_array().begin());
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up_nm1->x()->mutable_array().begin());
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
   _history_levels = std::min(_history_levels + 1, 2);
   _dt_prev = dt;
+  _level = _level == Level::solved ? Level::committed : Level::unsolved;
 }
 
 void NavierStokes::write_checkpoint(checkpoint::Writer& out,
@@ -617,16 +642,23 @@ void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
   }
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up->x()->mutable_array().begin());
+  _level = Level::unsolved;
   update_fields();
 }
 
 void NavierStokes::wall_force(Function& force) const
 {
+  wall_reaction(*_F, force);
+}
+
+void NavierStokes::wall_reaction(const dolfinx::fem::Form<T>& residual,
+                                 Function& force) const
+{
   // The residual with no Dirichlet rows: at the wall dofs it is the
   // integral of sigma n against the nodal basis function, i.e. the force
   // of the wall on the fluid; the fluid pushes the wall with its opposite.
   dolfinx::la::Vector<T> r(_b->map(), _b->bs());
-  dolfinx::fem::assemble_vector(r.mutable_array(), *_F);
+  dolfinx::fem::assemble_vector(r.mutable_array(), residual);
   r.scatter_rev(std::plus<T>());
   std::span<T> f = force.x()->mutable_array();
   std::fill(f.begin(), f.end(), 0.0);
@@ -649,6 +681,7 @@ StepReport NavierStokes::solve_steady(double t)
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
   _history_levels = 1;
+  _level = Level::solved; // steady: no time derivative, any history fits
   if (_parameters.windkessel_outlet()) // charged: P_c = P_d + R_d Q
     _capacitor_n = _capacitor_nm1 = capacitor_pressure(outlet_flow_rate());
   return report;
@@ -728,6 +761,7 @@ double NavierStokes::begin_step(double t, bool keep_reference,
 {
   _t = t;
   report.t = t;
+  _level = Level::unsolved; // until the solve succeeds
   apply_inlet(t);
   // Impose the Dirichlet values on the first iterate.
   dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
@@ -746,6 +780,7 @@ double NavierStokes::begin_step(double t, bool keep_reference,
 
 void NavierStokes::finish_step(StepReport& report)
 {
+  _level = Level::solved;
   update_fields();
   report.q_in = inlet_flow_rate();
   report.q_out = outlet_flow_rate();
@@ -1062,6 +1097,7 @@ void NavierStokes::set_velocity(const Function& u)
     for (std::size_t i = 0; i < _velocity_dofs.size(); ++i)
       up[_velocity_dofs[i]] = values[i];
   }
+  _level = Level::unsolved;
   update_fields();
 }
 
@@ -1078,7 +1114,21 @@ double NavierStokes::mean_outlet_pressure() const
 
 void NavierStokes::compute_wall_shear_stress(Function& wss) const
 {
+  compute_wall_shear_stress(wss, _parameters.wss_recovery);
+}
+
+void NavierStokes::compute_wall_shear_stress(Function& wss,
+                                             WssRecovery recovery) const
+{
   dolfinx::common::Timer timer("fluid: wall shear stress");
+  if (recovery == WssRecovery::boundary_flux)
+    boundary_flux_wall_shear_stress(wss);
+  else
+    project_wall_shear_stress(wss);
+}
+
+void NavierStokes::project_wall_shear_stress(Function& wss) const
+{
   // Lumped facet mass: recomputed because the wall may move (ALE).
   dolfinx::la::Vector<T> mass(_V->dofmap()->index_map,
                               _V->dofmap()->index_map_bs());
@@ -1093,6 +1143,52 @@ void NavierStokes::compute_wall_shear_stress(Function& wss) const
       _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
   for (std::size_t i = 0; i < owned; ++i)
     w[i] = m[i] > 0 ? w[i] / m[i] : 0.0;
+  wss.x()->scatter_fwd();
+}
+
+void NavierStokes::boundary_flux_wall_shear_stress(Function& wss) const
+{
+  if (_level == Level::unsolved)
+    throw std::runtime_error(
+        "NavierStokes: the boundary-flux wall shear stress is the residual "
+        "of a solved step, and none was solved since the initial data, "
+        "set_velocity or the restart (use wss_recovery = \"projection\")");
+  // After advance() the history has moved on by one level: the committed
+  // step's residual is _F_committed (same constants, the previous history).
+  wall_reaction(_level == Level::committed ? *_F_committed : *_F, wss);
+  // The rims get the projected value; it costs a facet assembly only.
+  Function projected(_V);
+  project_wall_shear_stress(projected);
+  // Lumped areas and area-weighted normals of the current geometry.
+  auto map = _V->dofmap()->index_map;
+  const int bs = _V->dofmap()->index_map_bs();
+  dolfinx::la::Vector<T> area(map, bs), normal(map, bs);
+  dolfinx::fem::assemble_vector(area.mutable_array(), *_M_wall);
+  dolfinx::fem::assemble_vector(normal.mutable_array(), *_N_wall);
+  area.scatter_rev(std::plus<T>());
+  normal.scatter_rev(std::plus<T>());
+  std::span<T> w = wss.x()->mutable_array();
+  std::span<const T> a = area.array(), nv = normal.array(),
+                     pr = projected.x()->array();
+  for (std::int32_t node = 0; node < map->size_local(); ++node)
+  {
+    T* f = &w[bs * node];
+    const T* n = &nv[bs * node];
+    const double area_i = a[bs * node];
+    if (!(area_i > 0))
+      continue; // off the wall (the reaction is zero there)
+    if (_on_section_V[bs * node])
+    {
+      std::copy_n(&pr[bs * node], bs, f);
+      continue;
+    }
+    const double n_norm = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    double fn = 0;
+    for (int k = 0; k < 3; ++k)
+      fn += f[k] * n[k] / n_norm;
+    for (int k = 0; k < 3; ++k)
+      f[k] = (f[k] - fn * n[k] / n_norm) / area_i;
+  }
   wss.x()->scatter_fwd();
 }
 

@@ -170,9 +170,21 @@ public:
   double outlet_capacitor_pressure() const { return _capacitor_n; }
 
   /// Wall shear stress [Pa] of solution() on Γ_FSI, into a P1 vector field
-  /// (lumped boundary L2 projection of sigma n - (sigma n . n) n; zero off
-  /// the wall).
+  /// (zero off the wall; owned and ghost values set), recovered as
+  /// parameters().wss_recovery says. WssRecovery::projection: the lumped
+  /// boundary L2 projection of -(t - (t.n) n), t = 2 mu D(u) n.
+  /// WssRecovery::boundary_flux: the nodal force of wall_force() over the
+  /// lumped nodal wall area, minus its part along the normalised
+  /// area-weighted nodal normal; it is the residual of the step solution()
+  /// solved (after advance() too: the committed history is rebound), and
+  /// on the inlet/outlet rims (where the reaction also carries the
+  /// section's traction, tangential to the wall) the projection's value.
+  /// Areas and normals are those of the current geometry (ALE).
+  /// @throws std::runtime_error for boundary_flux if no step was solved
+  /// since construction, set_velocity() or read_checkpoint()
   void compute_wall_shear_stress(Function& wss) const;
+  /// The same with the recovery given (comparisons, benchmarks).
+  void compute_wall_shear_stress(Function& wss, WssRecovery recovery) const;
 
   /// Spaces: mixed, velocity (P1 vector), pressure (P1 scalar).
   std::shared_ptr<const dolfinx::fem::FunctionSpace> mixed_space() const
@@ -248,6 +260,12 @@ private:
   double assemble_residual(bool outlet_law = true);
   void assemble_jacobian();
   double functional(const dolfinx::fem::Form<T>& form) const;
+  /// Minus the residual `residual` at the Γ_FSI velocity dofs into `force`
+  /// (zero elsewhere; owned and ghost values).
+  void wall_reaction(const dolfinx::fem::Form<T>& residual,
+                     Function& force) const;
+  void project_wall_shear_stress(Function& wss) const;
+  void boundary_flux_wall_shear_stress(Function& wss) const;
 
   TaggedMesh _domain;
   FluidParameters _parameters;
@@ -256,19 +274,32 @@ private:
   std::vector<std::int32_t> _velocity_dofs, _pressure_dofs;
 
   std::shared_ptr<Function> _up, _up_n, _up_nm1, _w, _u, _p;
+  // The level advance() dropped from the history: with it _F_committed is
+  // the residual of the committed step (up_n, up_nm1 -> _up_nm1, _up_nm2).
+  std::shared_ptr<Function> _up_nm2;
+  // What solution() is: no solved step (initial or restart data), the
+  // step just solved, or that step committed by advance().
+  enum class Level
+  {
+    unsolved,
+    solved,
+    committed
+  } _level = Level::unsolved;
   std::shared_ptr<Function> _g_inlet, _g_wall;
   std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _mu, _bdf, _extrap, _tau_dt,
       _p_out, _beta;
   std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
 
-  std::shared_ptr<dolfinx::fem::Form<T>> _F, _J, _L_wss, _M_wall, _Q_in, _Q_out,
-      _p_in, _area_in, _p_outlet, _area_out, _Q_in_data, _K_p, _m_p, _D_p,
-      _m_lumped;
+  std::shared_ptr<dolfinx::fem::Form<T>> _F, _F_committed, _J, _L_wss, _M_wall,
+      _N_wall, _Q_in, _Q_out, _p_in, _area_in, _p_outlet, _area_out, _Q_in_data,
+      _K_p, _m_p, _D_p, _m_lumped;
   std::shared_ptr<dolfinx::fem::Constant<T>> _p_inlet, _schur_inv_reaction,
       _schur_weights;
   std::function<double(double)> _inlet_pressure;
   // Γ_FSI velocity dofs: in the mixed space and in velocity_space().
   std::vector<std::int32_t> _wall_dofs_W, _wall_dofs_V;
+  // Per velocity_space() dof (unrolled): on an inlet or outlet facet.
+  std::vector<char> _on_section_V;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
 
   std::function<void(double, Function&)> _inlet_fill;
