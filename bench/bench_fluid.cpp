@@ -60,7 +60,8 @@ void poiseuille_table(int finest, int rank)
     ns.set_inflow_rate([&](double) { return flow_rate; });
     const StepReport r = ns.solve_steady();
     NavierStokes::Function wss(ns.velocity_space());
-    ns.compute_wall_shear_stress(wss);
+    // The projection: test_fluid_poiseuille quotes these rates.
+    ns.compute_wall_shear_stress(wss, WssRecovery::projection);
     const double e_u = relative_velocity_error(
         *ns.velocity(),
         [&](double x, double y, double) {

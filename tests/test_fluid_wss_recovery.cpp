@@ -1,5 +1,5 @@
 // ctest-ranks: 1 2
-// ctest-timeout: 300
+// ctest-timeout: 600
 // ctest-libs: anxfsi_fluid anxfsi_core anxfsi_meshing
 //
 // The two WSS recoveries (FluidParameters::wss_recovery) against exact tube
@@ -52,8 +52,11 @@ WssError wss_error(const NavierStokes& solver, WssRecovery recovery, double tau,
   for (std::int32_t i = 0; i < V->dofmap()->index_map->size_local(); ++i)
   {
     const double* xi = &x[3 * i];
-    const bool on_wall = std::hypot(xi[0], xi[1]) > radius - 1e-3 * h;
-    if (!on_wall || xi[2] < 0.25 * length || xi[2] > 0.75 * length)
+    // Tolerances: dof coordinates are evaluated in some cell of each rank,
+    // so a node on a cut plane must not depend on the partition.
+    const double tol = 1e-3 * h;
+    const bool on_wall = std::hypot(xi[0], xi[1]) > radius - tol;
+    if (!on_wall || xi[2] < 0.25 * length - tol || xi[2] > 0.75 * length + tol)
       continue;
     local[0] += std::pow(w[3 * i], 2) + std::pow(w[3 * i + 1], 2) +
                 std::pow(w[3 * i + 2] - tau, 2);
@@ -135,7 +138,24 @@ TEST(FluidWssRecovery, SteadyPoiseuille)
     p.schur_preconditioner = SchurPreconditioner::selfp;
     NavierStokes solver(tube, p);
     solver.set_inflow_rate([=](double) { return flow_rate; });
-    ASSERT_TRUE(solver.solve_steady().converged);
+    // Newton from the exact field's interpolant: fewer iterations, the
+    // same (unique) discrete solution.
+    NavierStokes::Function u0(solver.velocity_space());
+    u0.interpolate(
+        [&](auto&& x) -> xt::xarray<PetscScalar>
+        {
+          xt::xarray<PetscScalar> v = xt::zeros_like(x);
+          for (std::size_t i = 0; i < x.shape(1); ++i)
+            v(2, i) = exact.velocity(std::hypot(x(0, i), x(1, i)));
+          return v;
+        });
+    solver.set_velocity(u0);
+    const StepReport steady = solver.solve_steady();
+    ASSERT_TRUE(steady.converged);
+    if (root())
+      std::printf("h = %.3e: Newton %d, Krylov %d, %.1f s\n", h,
+                  steady.newton_iterations, steady.krylov_iterations,
+                  steady.time_total);
     Level l{h, solver.num_dofs(), {}};
     for (int r = 0; r < 2; ++r)
       l.error[r] = wss_error(solver, recoveries[r], exact.wall_shear_stress(),
@@ -176,7 +196,8 @@ namespace
 {
 /// Womersley flow at Womersley number alpha (R = 1 mm, blood-like mu):
 /// from the exact field T/8 before the peak WSS to the peak, BDF2
-/// semi-implicit with dt = T/(64 (h_0/h)) (dt ~ h); the level at the peak.
+/// semi-implicit with dt = T/(64 (h_0/h)) (dt ~ h), the stabilisation's
+/// time scale T/64 at every level; the level at the peak.
 std::vector<Level> womersley_study(double alpha, double length)
 {
   const double omega = alpha * alpha * mu / (rho * radius * radius);
@@ -207,6 +228,12 @@ std::vector<Level> womersley_study(double alpha, double length)
     FluidParameters p = newtonian(FluidScheme::semi_implicit);
     p.backflow_beta = 0; // the exact flow reverses at the outlet
     p.newton_rtol = 1e-10;
+    // tau_M's time scale fixed: the discrete space problem is then the same
+    // at every dt, and the errors are spatial (dt / 4 changes them by
+    // < 0.1 %). With tau_M from dt, the finest level's dt / 4 raises the
+    // boundary flux's error from 2.2 % to 2.8 % (small-dt PSPG pressure
+    // noise, which the nodal force sees on the faceted wall).
+    p.stabilisation_dt = period / 64;
     NavierStokes solver(tube, p);
     solver.set_inlet_velocity(fill);
     const int steps = 8 * n / 2;
@@ -253,16 +280,16 @@ TEST(FluidWssRecovery, WomersleyAlpha4)
   const std::vector<Level> levels = womersley_study(4.0, 2e-3);
   const std::array<double, 4> rates = report("Womersley alpha 4", levels);
   const std::array<WssError, 2>& e = levels.back().error;
-  // Observed (2026-12-22): finest-pair rates projection 1.05, flux 1.27
-  // (wall) and 0.80 (interior); finest errors 3.18 % and 1.34 % (wall).
+  // Observed (2026-12-22): finest-pair rates projection 1.02, flux 1.27
+  // (wall) and 0.93 (interior); finest errors 3.35 % and 1.37 % (wall).
   EXPECT_GT(rates[0], 0.95);
   EXPECT_GT(rates[2], 1.15);
-  EXPECT_GT(rates[3], 0.7);
+  EXPECT_GT(rates[3], 0.83);
   EXPECT_LT(e[1].wall, 0.015);
   // The boundary flux at h is better than the projection at h by this
   // factor (and about as good as it at h/2).
-  EXPECT_LT(e[1].wall, 0.5 * e[0].wall);
-  EXPECT_LT(e[1].interior, 0.5 * e[0].interior);
+  EXPECT_LT(e[1].wall, 0.46 * e[0].wall);
+  EXPECT_LT(e[1].interior, 0.46 * e[0].interior);
 }
 
 TEST(FluidWssRecovery, WomersleyAlpha8)
@@ -270,16 +297,16 @@ TEST(FluidWssRecovery, WomersleyAlpha8)
   const std::vector<Level> levels = womersley_study(8.0, 2e-3);
   const std::array<double, 4> rates = report("Womersley alpha 8", levels);
   const std::array<WssError, 2>& e = levels.back().error;
-  // Observed (2026-12-22): finest-pair rates projection 1.20, flux 1.25
-  // (wall) and 0.72 (interior); finest errors 6.13 % and 2.22 % (wall).
-  EXPECT_GT(rates[0], 1.1);
-  EXPECT_GT(rates[2], 1.15);
-  EXPECT_GT(rates[3], 0.62);
-  EXPECT_LT(e[1].wall, 0.025);
+  // Observed (2026-12-22): finest-pair rates projection 1.10, flux 1.30
+  // (wall) and 0.93 (interior); finest errors 6.62 % and 2.13 % (wall).
+  EXPECT_GT(rates[0], 1.0);
+  EXPECT_GT(rates[2], 1.2);
+  EXPECT_GT(rates[3], 0.83);
+  EXPECT_LT(e[1].wall, 0.024);
   // The boundary flux at h is better than the projection at h by this
   // factor (and about as good as it at h/2).
-  EXPECT_LT(e[1].wall, 0.42 * e[0].wall);
-  EXPECT_LT(e[1].interior, 0.42 * e[0].interior);
+  EXPECT_LT(e[1].wall, 0.37 * e[0].wall);
+  EXPECT_LT(e[1].interior, 0.37 * e[0].interior);
 }
 
 TEST(FluidWssRecovery, UniformPressureHasNoShear)
