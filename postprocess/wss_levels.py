@@ -23,6 +23,7 @@ Runs with Debian's /usr/bin/python3 (numpy, h5py).
 import argparse
 import math
 import os
+import re
 import sys
 
 import h5py
@@ -43,15 +44,23 @@ PATCH_RADIUS = 0.5e-3  # m
 
 
 def fluid_dofs(run):
-    """Velocity and pressure unknowns of the run's fluid mesh (P1-P1: 4 per
-    node; P2 velocity: 3 per P2 node, counted from the written field)."""
+    """Velocity and pressure unknowns of the run's fluid mesh, P1-P1: 4 per
+    mesh node, from fluid.h5's mesh, or else from the run's log (RUN.log
+    beside the folder, as bench/bench_wss_levels.sh writes it: the line
+    "DOFs: velocity ..., total N")."""
     path = os.path.join(run.path, "fluid.h5")
-    if not os.path.exists(path):
-        return math.nan
-    with h5py.File(path, "r") as f:
-        meshes = list(f["Mesh"].keys())
-        nodes = f["Mesh"][meshes[0]]["geometry"].shape[0]
-    return 4 * nodes
+    if os.path.exists(path):
+        with h5py.File(path, "r") as f:
+            meshes = list(f["Mesh"].keys())
+            return 4 * f["Mesh"][meshes[0]]["geometry"].shape[0]
+    log = run.path.rstrip("/") + ".log"
+    if os.path.exists(log):
+        with open(log) as f:
+            for line in f:
+                m = re.search(r"DOFs: .*total (\d+)", line)
+                if m:
+                    return int(m.group(1))
+    return math.nan
 
 
 def wall_time(run):
@@ -105,6 +114,8 @@ def row_of(run):
 def richardson(h, f):
     """(f*, p) from f_i = f* + C h_i^p at three levels h (coarse to fine),
     or None if the differences change sign or p is outside (0.25, 8)."""
+    if not all(map(math.isfinite, [*h, *f])):
+        return None
     (h1, h2, h3), (f1, f2, f3) = h, f
     d12, d23 = f1 - f2, f2 - f3
     if d23 == 0 or d12 * d23 <= 0:
@@ -143,7 +154,7 @@ def table(rows):
         head = ["level", "fluid DOFs", "wall time [s]"] + [HEADINGS[q] for q in QOIS]
         out.append("| " + " | ".join(head) + " |")
         out.append("|" + "---|" * len(head))
-        estimates = {}
+        estimates, fine = {}, []
         if len(members) >= 3:
             fine = members[-3:]
             h = [r["dofs"] ** (-1 / 3) for r in fine]
@@ -154,14 +165,20 @@ def table(rows):
             cells = [r["level"], f"{r['dofs']:,.0f}", f"{r['time_s']:.0f}"]
             for q in QOIS:
                 v, est = r[q], estimates.get(q)
-                err = f" ({100 * abs(v - est[0]) / abs(est[0]):.1f} %)" if est else ""
+                err = f" ({100 * abs(v - est[0]) / abs(est[0]):.1f} %)" \
+                    if est and r in fine else ""
                 cells.append(f"{v:.4g}{err}" if not math.isnan(v) else "-")
             out.append("| " + " | ".join(cells) + " |")
         if len(members) >= 3:
             cells = ["Richardson (finest 3)", "", ""]
             for q in QOIS:
                 est = estimates[q]
-                cells.append(f"{est[0]:.4g} (p = {est[1]:.2f})" if est else "not monotone")
+                if est:
+                    cells.append(f"{est[0]:.4g} (p = {est[1]:.2f})")
+                elif not all(math.isfinite(r[q]) for r in fine):
+                    cells.append("incomplete")
+                else:
+                    cells.append("not monotone")
             out.append("| " + " | ".join(cells) + " |")
         else:
             out.append(f"\n({len(members)} level(s): no Richardson estimate; it needs 3)")
