@@ -113,6 +113,9 @@ const std::vector<Bad>& bad_values()
       {"mesh.sizes.bl_total", "rigid", "mesh.sizes.bl_total=0"},
       {"mesh.sizes.bl_growth", "rigid", "mesh.sizes.bl_growth=0.5"},
       {"mesh.sizes.solid_layers", "rigid", "mesh.sizes.solid_layers=1.5"},
+      {"mesh.sizes.sac_size", "rigid", "mesh.sizes.sac_size=0"},
+      {"mesh.sizes.neck_size", "rigid", "mesh.sizes.neck_size=-0.1"},
+      {"mesh.sizes.size_grading", "rigid", "mesh.sizes.size_grading=nan"},
       // [physics]
       {"physics.fluid", "rigid", "physics.fluid=false"},
       {"physics.solid", "rigid", "physics.solid=1"},
