@@ -5,7 +5,7 @@
 # the largest dome TAWSS and the mean dome OSI, and their Richardson
 # estimates over the finest three levels with each level's error.
 # Usage: bench/bench_wss_levels.sh
-# Environment: LEVELS ("coarse medium fine"), RECOVERIES ("projection
+# Environment: LEVELS ("L1 L2 L3", the graded family), RECOVERIES ("projection
 # boundary_flux"), RANKS (2), T_END (1.8; the QoI window is [1.0, T_END]).
 # Runs already complete are kept, interrupted ones resume from their latest
 # checkpoint (delete results/bench/wss_levels to redo).
@@ -13,7 +13,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ANXFSI_BUILD_DIR:-$here/build}
 out=${ANXFSI_RESULTS:-$here/results}/bench/wss_levels
-levels=(${LEVELS:-coarse medium fine})
+levels=(${LEVELS:-L1 L2 L3})
 recoveries=(${RECOVERIES:-projection boundary_flux})
 ranks=${RANKS:-2} t_end=${T_END:-1.8}
 mpirun=(mpirun --allow-run-as-root --oversubscribe --bind-to none -n "$ranks")

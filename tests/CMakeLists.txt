@@ -321,6 +321,7 @@ set_tests_properties(cli_windkessel_rigid cli_windkessel_fsi PROPERTIES
 
 # Postprocessing (Debian /usr/bin/python3): the report from the stored run
 # folders of data/runs; the Table 2 spots on the wall of data/runs/R2_rigid;
+# the Richardson estimate of postprocess/wss_levels.py;
 # the ParaView views (pvpython, Debian python3-paraview, which
 # scripts/bootstrap.sh installs; skipped, exit 77, only without it) of
 # data/views and data/runs/R2_rigid, checked against the runs' files.
@@ -331,10 +332,13 @@ add_test(NAME postprocess_report
 add_test(NAME postprocess_spots
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_spots.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/spots)
+add_test(NAME postprocess_wss_levels
+         COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_wss_levels.py)
 add_test(NAME postprocess_pvpython
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_views.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
-set_tests_properties(postprocess_report postprocess_spots postprocess_pvpython
+set_tests_properties(postprocess_report postprocess_spots postprocess_wss_levels
+                     postprocess_pvpython
                      PROPERTIES TIMEOUT 300)
 set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)
 

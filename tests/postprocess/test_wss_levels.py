@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""postprocess/wss_levels.py's Richardson estimate and levels table:
+  - f_h = f* + C h^p sampled at three levels of non-constant ratio gives
+    f* and p back to round-off, for p = 1, 2 and 1.3 and both signs of C;
+  - a series whose differences change sign, or one with a missing value,
+    has no estimate;
+  - the table of three synthetic rows (sampled from f* + C h^p with
+    h = DOFs^(-1/3)) prints f* and each level's error |f - f*| / |f*|,
+    and two rows say that three are needed.
+
+Usage: test_wss_levels.py
+"""
+import math
+import os
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "postprocess"))
+import wss_levels  # noqa: E402
+
+
+def sampled(f_star, c, p, hs):
+    return [f_star + c * h ** p for h in hs]
+
+
+class Richardson(unittest.TestCase):
+    def test_recovers_limit_and_order(self):
+        hs = [0.8, 0.5, 0.3]  # ratios 1.6 and 1.67
+        for p in (1.0, 2.0, 1.3):
+            for c in (3.0, -0.7):
+                est = wss_levels.richardson(hs, sampled(31.5, c, p, hs))
+                self.assertIsNotNone(est)
+                self.assertAlmostEqual(est[0], 31.5, places=9)
+                self.assertAlmostEqual(est[1], p, places=6)
+
+    def test_no_estimate_outside_the_asymptotic_range(self):
+        self.assertIsNone(wss_levels.richardson([0.8, 0.5, 0.3], [44.9, 35.0, 40.2]))
+        self.assertIsNone(wss_levels.richardson([0.8, 0.5, 0.3], [1.0, 1.0, 1.0]))
+        self.assertIsNone(wss_levels.richardson([0.8, 0.5, 0.3], [1.0, math.nan, 2.0]))
+
+
+class Table(unittest.TestCase):
+    def rows(self, dofs):
+        out = []
+        for level, n in zip(("L1", "L2", "L3"), dofs):
+            h = n ** (-1 / 3)
+            row = {"run": "R2_rigid", "level": level, "recovery": "boundary_flux",
+                   "degree": 1, "dofs": n, "time_s": 10.0}
+            for i, q in enumerate(wss_levels.QOIS):
+                row[q] = 10.0 * (i + 1) + 500.0 * h ** 2
+            out.append(row)
+        return out
+
+    def test_three_levels_give_the_limit(self):
+        text = wss_levels.table(self.rows([18120, 43556, 116748]))
+        self.assertIn("Richardson (finest 3)", text)
+        self.assertIn("10 (p = 2.00)", text)
+        self.assertIn("50 (p = 2.00)", text)
+        finest = 10.0 + 500.0 * 116748 ** (-2 / 3)
+        self.assertIn(f"{finest:.4g} ({100 * (finest - 10) / 10:.1f} %)", text)
+
+    def test_two_levels_say_so(self):
+        text = wss_levels.table(self.rows([18120, 43556]))
+        self.assertIn("no Richardson estimate; it needs 3", text)
+
+
+if __name__ == "__main__":
+    unittest.main()
