@@ -252,8 +252,10 @@ report1=$(sbatch --parsable --dependency=afterok:"$long1" "$out/slurm/report.sba
 deadline=$((SECONDS + 120))
 until grep -q "^checkpoint: step $hold_after " "$out/long/slurm-$long1.log" 2>/dev/null; do
   ((SECONDS < deadline)) || fail "long: no checkpoint at step $hold_after after 120 s"
-  [ "$(job_state "$long1")" = RUNNING ] || [ "$(job_state "$long1")" = PENDING ] ||
-    fail "long ended ($(job_state "$long1")) before its checkpoint at step $hold_after"
+  # One reading: two could straddle the job's start (PENDING, then RUNNING).
+  state=$(job_state "$long1")
+  [ "$state" = RUNNING ] || [ "$state" = PENDING ] ||
+    fail "long ended ($state) before its checkpoint at step $hold_after"
   sleep 0.2
 done
 held=$(pgrep -f -- "^$anxfsi run .* -o $out/long ")
