@@ -24,7 +24,7 @@ constexpr int steps = 3;
 // max |u| over the Γ_FSI vertices [m] after each step (dt = 0.05 ms,
 // IQN-ILS, tolerance 1e-12 m), serial, default fluid scheme
 // (semi_implicit). Recorded again when the P2 wall's stress terms went
-// from quadrature degree 4 to 2 (session 8): the values moved by 8e-6
+// from quadrature degree 4 to 2 (b84dbdf, 2026-12-17): the values moved by 8e-6
 // relative (from 1.194720870e-06, 3.014324862e-06, 5.420689429e-06).
 constexpr double stored_max_displacement[steps] = {
     1.194730422e-06, 3.014353612e-06, 5.420732793e-06};
