@@ -1,18 +1,24 @@
-# Shared UFL for the fluid forms: P1-P1 incompressible Navier-Stokes in ALE
-# form with residual-based VMS stabilisation, BDF1/BDF2 in time, resistance
-# outlet with backflow stabilisation, and the wall-shear-stress and flux
-# functionals. fluid.py (Newtonian) and fluid_carreau.py (Carreau-Yasuda)
-# only differ in the viscosity they pass to navier_stokes_forms();
-# fluid_semi_implicit.py and fluid_carreau_semi_implicit.py are the same
-# forms with the nonlinearities extrapolated in time (semi_implicit=True).
+# Shared UFL of the fluid: P1-P1 incompressible Navier-Stokes in ALE form
+# with residual-based VMS stabilisation, BDF1/BDF2 in time, resistance
+# outlet with backflow stabilisation, the wall-shear-stress and flux
+# functionals and the Schur-complement approximation of the preconditioner.
+# The form files choose the viscosity law (fluid.py Newtonian,
+# fluid_carreau.py Carreau-Yasuda) and the scheme (the *_semi_implicit.py
+# twins), call navier_stokes_forms() and bind what it returns to
+# module-level names: FFCx names the generated kernels, coefficients and
+# constants after those names, and the solver
+# (cpp/anxfsi/fluid/navier_stokes.cpp) looks them up by them.
+from dataclasses import dataclass
+from types import SimpleNamespace
+
 import ufl
 from ufl import (Coefficient, Constant, FacetNormal, FiniteElement,
                  FunctionSpace, JacobianInverse, Measure, Mesh, MixedElement,
-                 SpatialCoordinate, TestFunction, TestFunctions, TrialFunction,
-                 VectorElement, as_vector, derivative, div, dot, grad, inner,
-                 split, sqrt, sym, tr)
+                 TestFunction, TestFunctions, TrialFunction, VectorElement,
+                 as_vector, derivative, div, dot, grad, inner, split, sqrt,
+                 sym, tr)
 
-from _tags import FSI, INLET, OUTLET  # noqa: F401 (cpp/anxfsi/core/tags.h)
+from _tags import FSI, INLET, OUTLET  # cpp/anxfsi/core/tags.h
 
 # P1 fields make D(u) and mu cellwise constant, so degree 2 integrates the
 # Galerkin terms exactly; without it UFL estimates absurd degrees for the
@@ -43,152 +49,197 @@ def shear_rate(u, floor):
     return sqrt(2 * inner(D, D) + floor**2)
 
 
-def carreau_yasuda_law():
-    """The Carreau-Yasuda law
+@dataclass
+class CarreauYasuda:
+    """The Carreau-Yasuda law, called as viscosity(u) [Pa s]:
         mu = mu_inf + (mu_0 - mu_inf) (1 + (lambda g)^a)^((n - 1)/a),
-    g the regularised shear rate, as (viscosity(u), its constants by name)."""
-    c = dict(mu_0=Constant(mesh),         # zero-shear viscosity [Pa s]
-             mu_inf=Constant(mesh),       # infinite-shear viscosity [Pa s]
-             cy_lambda=Constant(mesh),    # relaxation time [s]
-             cy_n=Constant(mesh),         # power-law index [-]
-             cy_a=Constant(mesh),         # Yasuda transition exponent [-]
-             shear_floor=Constant(mesh))  # shear-rate regularisation [1/s]
+    g the regularised shear rate."""
+    mu_0: Constant         # zero-shear viscosity [Pa s]
+    mu_inf: Constant       # infinite-shear viscosity [Pa s]
+    cy_lambda: Constant    # relaxation time [s]
+    cy_n: Constant         # power-law index [-]
+    cy_a: Constant         # Yasuda transition exponent [-]
+    shear_floor: Constant  # shear-rate regularisation [1/s]
 
-    def viscosity(u):
-        g = shear_rate(u, c["shear_floor"])
-        return c["mu_inf"] + (c["mu_0"] - c["mu_inf"]) * (
-            1 + (c["cy_lambda"] * g)**c["cy_a"])**((c["cy_n"] - 1) / c["cy_a"])
-    return viscosity, c
+    def __call__(self, u):
+        g = shear_rate(u, self.shear_floor)
+        return self.mu_inf + (self.mu_0 - self.mu_inf) * (
+            1 + (self.cy_lambda * g)**self.cy_a)**(
+                (self.cy_n - 1) / self.cy_a)
+
+
+def carreau_yasuda_law():
+    """A CarreauYasuda law with its constants (set by the solver)."""
+    return CarreauYasuda(mu_0=Constant(mesh), mu_inf=Constant(mesh),
+                         cy_lambda=Constant(mesh), cy_n=Constant(mesh),
+                         cy_a=Constant(mesh), shear_floor=Constant(mesh))
+
+
+@dataclass
+class FluidData:
+    """The unknowns and the data of the fluid forms, set by the solver."""
+    up: Coefficient      # (velocity [m/s], pressure [Pa]) at t^{n+1}
+    up_n: Coefficient    # at t^n
+    up_nm1: Coefficient  # at t^{n-1} (BDF2 only)
+    w: Coefficient       # mesh velocity [m/s] (zero for rigid walls)
+    g_in: Coefficient    # inlet Dirichlet data [m/s]
+    rho: Constant        # density [kg/m^3]
+    bdf: Constant        # BDF weights / dt, shape (3,) [1/s]
+    tau_dt: Constant     # transient part of tau_M^-2 [1/s^2]
+    p_out: Constant      # outlet pressure [Pa]
+    p_inlet: Constant    # inlet pressure [Pa] (pressure-driven inflow)
+    beta: Constant       # backflow stabilisation coefficient [-]
+    extrap: Constant     # semi-implicit: extrapolation weights, shape (2,)
+
+
+def fluid_data(semi_implicit):
+    return FluidData(
+        up=Coefficient(W), up_n=Coefficient(W), up_nm1=Coefficient(W),
+        w=Coefficient(V), g_in=Coefficient(V), rho=Constant(mesh),
+        bdf=Constant(mesh, shape=(3,)), tau_dt=Constant(mesh),
+        p_out=Constant(mesh), p_inlet=Constant(mesh), beta=Constant(mesh),
+        extrap=Constant(mesh, shape=(2,)) if semi_implicit else None)
+
+
+def flow(d, viscosity):
+    """The fields of the weak form. u_adv is the velocity the
+    nonlinearities (convection, viscosity, VMS parameters, backflow switch)
+    are evaluated at: u itself (Newton), or semi-implicitly the
+    extrapolation u* = extrap[0] u_n + extrap[1] u_nm1, which makes the
+    residual affine in up."""
+    u, p = split(d.up)
+    u_n, u_nm1 = split(d.up_n)[0], split(d.up_nm1)[0]
+    v, q = TestFunctions(W)
+    if d.extrap is None:
+        u_adv = u
+    else:
+        u_adv = d.extrap[0] * u_n + d.extrap[1] * u_nm1
+    return SimpleNamespace(
+        u=u, p=p, v=v, q=q, n=FacetNormal(mesh), u_adv=u_adv,
+        mu=viscosity(u_adv),
+        a=u_adv - d.w,  # ALE convective velocity
+        dudt=d.bdf[0] * u + d.bdf[1] * u_n + d.bdf[2] * u_nm1)
+
+
+def vms_parameters(d, f):
+    """Metric-tensor stabilisation parameters (Hachem et al. 2010, Bazilevs
+    et al. 2007): tau_M [s], tau_C [m^2/s]."""
+    K = JacobianInverse(mesh)
+    G = K.T * K
+    nu = f.mu / d.rho
+    tau_m = 1 / sqrt(d.tau_dt + dot(f.a, G * f.a)
+                     + C_INVERSE * nu**2 * inner(G, G))
+    tau_c = 1 / (tau_m * tr(G))
+    return tau_m, tau_c
+
+
+def navier_stokes_residual(d, f, tau_m, tau_c):
+    """The weak form F(up; v, q) = 0 of momentum and mass."""
+    u, p, v, q, n, a, mu, rho = f.u, f.p, f.v, f.q, f.n, f.a, f.mu, d.rho
+    galerkin = (rho * inner(f.dudt + grad(u) * a, v) * dx
+                + inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
+                - p * div(v) * dx + q * div(u) * dx)
+    # Strong residuals; the viscous term vanishes for P1 (D(u) and mu are
+    # cellwise constant). Velocity subscale u' = -tau_M r_m / rho, pressure
+    # subscale p' = -rho tau_C div u.
+    r_m = rho * (f.dudt + grad(u) * a) + grad(p)
+    r_c = div(u)
+    vms = (tau_m * inner(grad(v) * a + grad(q) / rho, r_m) * dx
+           + rho * tau_c * r_c * div(v) * dx)
+    # Outlet: (mu grad(u) - p I) n = -P n (the "do-nothing" form, which
+    # fully developed flow satisfies; the symmetric traction would force
+    # zero tangential traction on the outlet section).
+    outlet = (d.p_out * inner(n, v) * ds(OUTLET)
+              - mu * inner(grad(u).T * n, v) * ds(OUTLET))
+    # Pressure-driven inlet, the same condition with P_in. With a velocity
+    # inlet these rows are Dirichlet rows and drop out.
+    inlet = (d.p_inlet * inner(n, v) * ds(INLET)
+             - mu * inner(grad(u).T * n, v) * ds(INLET))
+    # Backflow: -beta rho / 2 (u.n)_- u . v removes the kinetic energy that
+    # inflow through the outlet brings in; (u.n)_- = (u.n - |u.n|) / 2.
+    un_adv = dot(f.u_adv, n)
+    backflow = -(0.5 * d.beta * rho * 0.5 * (un_adv - abs(un_adv))
+                 * inner(u, v) * ds(OUTLET))
+    return galerkin + vms + outlet + inlet + backflow
+
+
+def wall_shear_stress_forms(f, viscosity):
+    """The wall shear stress, projected onto P1 on the wall with the lumped
+    facet mass M_wall, at the viscosity of the solution itself in both
+    schemes. Pressure has no tangential part, so only the viscous traction
+    enters. N_wall: area-weighted nodal normals (the boundary-flux WSS
+    removes the force's part along them)."""
+    u, n = f.u, f.n
+    vw = TestFunction(V)
+    traction = 2 * viscosity(u) * sym(grad(u)) * n
+    # Sign: the shear force of the fluid on the wall (points downstream).
+    wss = -(traction - dot(traction, n) * n)
+    return SimpleNamespace(
+        L_wss=inner(wss, vw) * ds(FSI),
+        M_wall=inner(as_vector((1.0, 1.0, 1.0)), vw) * ds(FSI),
+        N_wall=inner(n, vw) * ds(FSI))
+
+
+def section_functionals(d, f):
+    """Flow rates [m^3/s] (positive into / out of the domain), integrated
+    pressures [Pa m^2] and areas [m^2] of the inlet and outlet sections."""
+    un = dot(f.u, f.n)
+    return SimpleNamespace(
+        Q_in=-un * ds(INLET), Q_out=un * ds(OUTLET),
+        p_in=f.p * ds(INLET), area_in=1.0 * ds(INLET),
+        p_outlet=f.p * ds(OUTLET), area_out=1.0 * ds(OUTLET),
+        # the flow rate the inlet data carries
+        Q_in_data=-dot(d.g_in, f.n) * ds(INLET))
+
+
+def schur_complement_forms(d, f, tau_m, tau_c):
+    """Pressure-space approximation of the Schur complement
+    (schur_preconditioner.h):
+        S^-1 ~ K_w^-1 + M_v^-1 + c_conv M^-1 D_w K_w^-1,
+    K_w the Laplacian weighted by 1/(rho bdf0) + c_pspg tau_M / rho
+    (reaction, and the PSPG block C), M_v the pressure mass weighted by
+    1/(mu + c_lsic rho tau_C) (viscosity, and the grad-div term), D_w the
+    convection on the pressure space (PCD, Kay, Loghin and Wathen 2002), M
+    the plain pressure mass; masses lumped (row sums)."""
+    rho, a = d.rho, f.a
+    inv_reaction = Constant(mesh)  # 1 / (rho bdf0) [m^3 s/kg], 0 if steady
+    schur_weights = Constant(mesh, shape=(3,))  # c_pspg, c_lsic, c_conv [-]
+    pt, qt = TrialFunction(Q), TestFunction(Q)
+    w_r = inv_reaction + schur_weights[0] * tau_m / rho
+    c_conv = schur_weights[2] * rho * w_r
+    return SimpleNamespace(
+        inv_reaction=inv_reaction, schur_weights=schur_weights,
+        K_p=w_r * inner(grad(pt), grad(qt)) * dx,
+        m_p=qt / (f.mu + schur_weights[1] * rho * tau_c) * dx,
+        D_p=(c_conv * dot(a, grad(pt)) * qt * dx
+             - c_conv * dot(a, f.n) * pt * qt * ds(INLET)),
+        m_lumped=qt * dx)
 
 
 def navier_stokes_forms(viscosity, semi_implicit=False):
     """All fluid forms for a viscosity law mu = viscosity(u) [Pa s].
 
     semi_implicit=False: the fully implicit residual F(up) and its Jacobian
-    (Newton). semi_implicit=True: the convective velocity, the viscosity,
-    the VMS parameters and the backflow switch are taken from the velocity
-    extrapolated from the two previous levels,
-        u* = extrap[0] u_n + extrap[1] u_nm1,
-    (ALE convective velocity u* - w), so F is affine in up and J is the
+    J (Newton). semi_implicit=True: the nonlinearities are evaluated at the
+    extrapolated velocity (flow()), so F is affine in up and J is the
     matrix of one linear solve per step. The outlet pressure p_out stays a
     constant of the form either way (the solver makes it implicit).
 
-    Returns a dict of names -> UFL objects; the form files put them in their
-    namespace so FFCx names the kernels and coefficients after them."""
-    up = Coefficient(W)          # (velocity [m/s], pressure [Pa]) at t^{n+1}
-    up_n = Coefficient(W)        # at t^n
-    up_nm1 = Coefficient(W)      # at t^{n-1} (BDF2 only)
-    w = Coefficient(V)           # mesh velocity [m/s] (zero for rigid walls)
-    g_in = Coefficient(V)        # inlet Dirichlet data [m/s]
-    rho = Constant(mesh)         # density [kg/m^3]
-    bdf = Constant(mesh, shape=(3,))  # BDF weights / dt [1/s]
-    tau_dt = Constant(mesh)      # transient part of tau_M^-2 [1/s^2]
-    p_out = Constant(mesh)       # outlet pressure [Pa]
-    p_inlet = Constant(mesh)     # inlet pressure [Pa] (pressure-driven inflow)
-    beta = Constant(mesh)        # backflow stabilisation coefficient [-]
-
-    u, p = split(up)
-    u_n, u_nm1 = split(up_n)[0], split(up_nm1)[0]
-    v, q = TestFunctions(W)
-    n = FacetNormal(mesh)
-
-    extra = {}
-    if semi_implicit:
-        extrap = Constant(mesh, shape=(2,))  # extrapolation weights [-]
-        extra["extrap"] = extrap
-        u_adv = extrap[0] * u_n + extrap[1] * u_nm1
-    else:
-        u_adv = u
-    mu = viscosity(u_adv)
-    a = u_adv - w  # ALE convective velocity
-    dudt = bdf[0] * u + bdf[1] * u_n + bdf[2] * u_nm1
-
-    # Strong momentum residual; the viscous term vanishes for P1 (D(u) and
-    # mu are cellwise constant).
-    r_m = rho * (dudt + grad(u) * a) + grad(p)
-    r_c = div(u)
-
-    # Metric-tensor stabilisation parameters (Hachem et al. 2010, Bazilevs
-    # et al. 2007): tau_M [s], tau_C [m^2/s].
-    K = JacobianInverse(mesh)
-    G = K.T * K
-    nu = mu / rho
-    tau_m = 1 / sqrt(tau_dt + dot(a, G * a) + C_INVERSE * nu**2 * inner(G, G))
-    tau_c = 1 / (tau_m * tr(G))
-
-    # Velocity subscale u' = -tau_M r_m / rho, pressure subscale
-    # p' = -rho tau_C div u.
-    un = dot(u, n)
-    un_adv = dot(u_adv, n)
-    F = (rho * inner(dudt + grad(u) * a, v) * dx
-         + inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
-         - p * div(v) * dx + q * r_c * dx
-         + tau_m * inner(grad(v) * a + grad(q) / rho, r_m) * dx
-         + rho * tau_c * r_c * div(v) * dx
-         # Outlet: (mu grad(u) - p I) n = -P n (the "do-nothing" form, which
-         # fully developed flow satisfies; the symmetric traction would
-         # force zero tangential traction on the outlet section).
-         + p_out * inner(n, v) * ds(OUTLET)
-         - mu * inner(grad(u).T * n, v) * ds(OUTLET)
-         # Pressure-driven inlet, the same condition with P_in. With a
-         # velocity inlet these rows are Dirichlet rows and drop out.
-         + p_inlet * inner(n, v) * ds(INLET)
-         - mu * inner(grad(u).T * n, v) * ds(INLET)
-         # backflow: removes the kinetic energy that inflow brings in
-         - 0.5 * beta * rho * 0.5 * (un_adv - abs(un_adv)) * inner(u, v)
-         * ds(OUTLET))
-    J = derivative(F, up, TrialFunction(W))
-
-    # Wall shear stress, projected onto P1 on the wall with the lumped facet
-    # mass (M_wall). Pressure has no tangential part, so only the viscous
-    # traction enters.
-    # The viscosity of the solution itself, in both schemes.
-    vw = TestFunction(V)
-    traction = 2 * viscosity(u) * sym(grad(u)) * n
-    # Sign: the shear force of the fluid on the wall (points downstream).
-    wss = -(traction - dot(traction, n) * n)
-    L_wss = inner(wss, vw) * ds(FSI)
-    M_wall = inner(as_vector((1.0, 1.0, 1.0)), vw) * ds(FSI)
-    # Area-weighted nodal normals of the wall (the boundary-flux WSS removes
-    # the force's part along them).
-    N_wall = inner(n, vw) * ds(FSI)
-
-    # Functionals: flow rates [m^3/s] (positive into / out of the domain),
-    # integrated inlet pressure [Pa m^2] and inlet area [m^2].
-    x = SpatialCoordinate(mesh)
-    Q_in = -un * ds(INLET)
-    Q_out = un * ds(OUTLET)
-    p_in = p * ds(INLET)
-    area_in = (1.0 + 0 * x[0]) * ds(INLET)
-    Q_in_data = -dot(g_in, n) * ds(INLET)  # flow rate the inlet data carries
-    p_outlet = p * ds(OUTLET)
-    area_out = (1.0 + 0 * x[0]) * ds(OUTLET)
-
-    # Pressure-space approximation of the Schur complement
-    # (schur_preconditioner.h):
-    #   S^-1 ~ K_w^-1 + M_v^-1 + c_conv M^-1 D_w K_w^-1,
-    # K_w the Laplacian weighted by 1/(rho bdf0) + c_pspg tau_M / rho
-    # (reaction, and the PSPG block C), M_v the pressure mass weighted by
-    # 1/(mu + c_lsic rho tau_C) (viscosity, and the grad-div term), D_w the
-    # convection on the pressure space (PCD, Kay, Loghin and Wathen 2002),
-    # M the plain pressure mass; masses lumped (row sums).
-    inv_reaction = Constant(mesh)          # 1 / (rho bdf0) [m^3 s/kg], 0 if steady
-    schur_weights = Constant(mesh, shape=(3,))  # c_pspg, c_lsic, c_conv [-]
-    pt, qt = TrialFunction(Q), TestFunction(Q)
-    w_r = inv_reaction + schur_weights[0] * tau_m / rho
-    K_p = w_r * inner(grad(pt), grad(qt)) * dx
-    m_p = qt / (mu + schur_weights[1] * rho * tau_c) * dx
-    c_conv = schur_weights[2] * rho * w_r
-    D_p = (c_conv * dot(a, grad(pt)) * qt * dx
-           - c_conv * dot(a, n) * pt * qt * ds(INLET))
-    m_lumped = qt * dx
-
-    forms = [F, J, L_wss, M_wall, N_wall, Q_in, Q_out, p_in, area_in, p_outlet,
-             area_out, Q_in_data, K_p, m_p, D_p, m_lumped]
-    return dict(forms=forms, **extra, up=up, up_n=up_n, up_nm1=up_nm1, w=w, rho=rho, bdf=bdf,
-                tau_dt=tau_dt, p_out=p_out, p_inlet=p_inlet, beta=beta, F=F, J=J,
-                L_wss=L_wss, M_wall=M_wall, N_wall=N_wall, Q_in=Q_in, Q_out=Q_out,
-                p_in=p_in, area_in=area_in, p_outlet=p_outlet,
-                area_out=area_out, g_in=g_in, Q_in_data=Q_in_data, K_p=K_p,
-                m_p=m_p, D_p=D_p, m_lumped=m_lumped,
-                inv_reaction=inv_reaction, schur_weights=schur_weights)
+    Returns a namespace with the fields of FluidData, the residual F and
+    Jacobian J, the fields of wall_shear_stress_forms(),
+    section_functionals() and schur_complement_forms(), and `forms`, the
+    list FFCx compiles."""
+    d = fluid_data(semi_implicit)
+    f = flow(d, viscosity)
+    tau_m, tau_c = vms_parameters(d, f)
+    F = navier_stokes_residual(d, f, tau_m, tau_c)
+    J = derivative(F, d.up, TrialFunction(W))
+    wss = wall_shear_stress_forms(f, viscosity)
+    section = section_functionals(d, f)
+    schur = schur_complement_forms(d, f, tau_m, tau_c)
+    forms = [F, J, wss.L_wss, wss.M_wall, wss.N_wall, section.Q_in,
+             section.Q_out, section.p_in, section.area_in, section.p_outlet,
+             section.area_out, section.Q_in_data, schur.K_p, schur.m_p,
+             schur.D_p, schur.m_lumped]
+    return SimpleNamespace(**vars(d), F=F, J=J, **vars(wss), **vars(section),
+                           **vars(schur), forms=forms)

@@ -1,6 +1,25 @@
-# Fluid forms, Newtonian viscosity (constant mu): see _fluid_common.py.
-from _fluid_common import Constant, mesh, navier_stokes_forms
+# Fluid forms, Newtonian viscosity (constant mu), fully implicit (Newton).
+# The weak form and its terms: _fluid_common.py.
+from ufl import Constant
+
+from _fluid_common import mesh, navier_stokes_forms
 
 mu = Constant(mesh)  # dynamic viscosity [Pa s]
+fluid = navier_stokes_forms(viscosity=lambda u: mu)
 
-globals().update(navier_stokes_forms(lambda u: mu))
+# Module-level names are the interface to the solver: FFCx names the
+# generated kernels (form_<file>_F, ...), coefficients and constants after
+# them, and cpp/anxfsi/fluid/navier_stokes.cpp looks them up by these names.
+up, up_n, up_nm1 = fluid.up, fluid.up_n, fluid.up_nm1
+w, g_in = fluid.w, fluid.g_in
+rho, bdf, tau_dt, beta = fluid.rho, fluid.bdf, fluid.tau_dt, fluid.beta
+p_out, p_inlet = fluid.p_out, fluid.p_inlet
+inv_reaction, schur_weights = fluid.inv_reaction, fluid.schur_weights
+
+F, J = fluid.F, fluid.J
+L_wss, M_wall, N_wall = fluid.L_wss, fluid.M_wall, fluid.N_wall
+Q_in, Q_out, Q_in_data = fluid.Q_in, fluid.Q_out, fluid.Q_in_data
+p_in, area_in = fluid.p_in, fluid.area_in
+p_outlet, area_out = fluid.p_outlet, fluid.area_out
+K_p, m_p, D_p, m_lumped = fluid.K_p, fluid.m_p, fluid.D_p, fluid.m_lumped
+forms = fluid.forms
