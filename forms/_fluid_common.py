@@ -93,6 +93,9 @@ class FluidData:
 
 
 def fluid_data(semi_implicit):
+    # Created in the order of the fields (after the viscosity law's
+    # constants): FFCx numbers a form's coefficients and constants in
+    # creation order, so this order keeps the generated code as it was.
     return FluidData(
         up=Coefficient(W), up_n=Coefficient(W), up_nm1=Coefficient(W),
         w=Coefficient(V), g_in=Coefficient(V), rho=Constant(mesh),
@@ -156,7 +159,9 @@ def navier_stokes_residual(d, f, tau_m, tau_c):
     inlet = (d.p_inlet * inner(n, v) * ds(INLET)
              - mu * inner(grad(u).T * n, v) * ds(INLET))
     # Backflow: -beta rho / 2 (u.n)_- u . v removes the kinetic energy that
-    # inflow through the outlet brings in; (u.n)_- = (u.n - |u.n|) / 2.
+    # inflow through the outlet brings in; the second 0.5 is that of
+    # (u.n)_- = (u.n - |u.n|) / 2 = min(u.n, 0), written unfactored (naming
+    # it regroups the product and changes the generated kernel).
     un_adv = dot(f.u_adv, n)
     backflow = -(0.5 * d.beta * rho * 0.5 * (un_adv - abs(un_adv))
                  * inner(u, v) * ds(OUTLET))

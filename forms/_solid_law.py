@@ -12,6 +12,8 @@ def lame(E, nu):
 
 
 def deformation_gradient(u):
+    """F = I + Grad u, a UFL variable so that the energies can be
+    differentiated with respect to it (first_piola)."""
     return ufl.variable(ufl.Identity(len(u)) + ufl.grad(u))
 
 

@@ -1,11 +1,15 @@
 # Scalar quantities of the wall for tests, energy bookkeeping and QoIs:
 # areas, mean radial displacement, enclosed lumen volume, energies; written
 # once for every displacement degree (solid_functionals.py,
-# solid_p2_functionals.py).
+# solid_p2_functionals.py bind what wall_functionals() returns to the
+# module-level names FFCx names the kernels after).
+from types import SimpleNamespace
+
 import ufl
 from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Mesh,
-                 SpatialCoordinate, det, dot, grad, inv, sqrt)
-from _solid_law import isochoric_energy, lame, volumetric_energy
+                 SpatialCoordinate, det, dot, inv, sqrt)
+from _solid_law import (deformation_gradient, isochoric_energy, lame,
+                        volumetric_energy)
 from _tags import FSI
 from _wall_model import quadrature_degree
 
@@ -16,11 +20,11 @@ def wall_functionals(degree):
     V = FunctionSpace(domain, ufl.VectorElement("Lagrange", cell, degree))
     Q0 = FunctionSpace(domain, ufl.FiniteElement("DG", cell, 0))
 
-    u = Coefficient(V)
-    velocity = Coefficient(V)
-    E = Coefficient(Q0)
-    nu = Constant(domain)
-    rho_s = Constant(domain)
+    u = Coefficient(V)         # displacement [m]
+    velocity = Coefficient(V)  # [m/s]
+    E = Coefficient(Q0)        # Young's modulus per cell [Pa]
+    nu = Constant(domain)      # Poisson's ratio [-]
+    rho_s = Constant(domain)   # density [kg/m^3]
     mu, kappa = lame(E, nu)
 
     metadata = {"quadrature_degree": quadrature_degree(degree)}
@@ -28,27 +32,21 @@ def wall_functionals(degree):
     ds = ufl.ds(domain=domain, metadata=metadata)
     X = SpatialCoordinate(domain)
     N = FacetNormal(domain)
-    F = ufl.variable(ufl.Identity(3) + grad(u))
+    F = deformation_gradient(u)
     J = det(F)
     x = X + u
 
-    # Reference area of Γ_FSI and the integral of u . X/|X| over it (mean
-    # radial displacement of a lumen centred at the origin = their ratio).
-    fsi_area = 1.0 * ds(FSI)
-    fsi_radial_displacement = dot(u, X) / sqrt(dot(X, X)) * ds(FSI)
-
-    # Volume enclosed by the deformed Γ_FSI and planes through the origin
-    # (x . n = 0 there): V = 1/3 \int x . n_lumen da, n_lumen = -n_solid.
-    lumen_volume = -1.0 / 3.0 * dot(x, J * inv(F).T * N) * ds(FSI)
-
-    strain_energy = (volumetric_energy(J, kappa)
-                     + isochoric_energy(F, mu)) * dx
-    kinetic_energy = 0.5 * rho_s * dot(velocity, velocity) * dx
-
-    return dict(domain=domain, V=V, Q0=Q0, u=u, velocity=velocity, E=E,
-                nu=nu, rho_s=rho_s, fsi_area=fsi_area,
-                fsi_radial_displacement=fsi_radial_displacement,
-                lumen_volume=lumen_volume, strain_energy=strain_energy,
-                kinetic_energy=kinetic_energy,
-                forms=[fsi_area, fsi_radial_displacement, lumen_volume,
-                       strain_energy, kinetic_energy])
+    return SimpleNamespace(
+        u=u, velocity=velocity, E=E, nu=nu, rho_s=rho_s,
+        # Reference area of Γ_FSI and the integral of u . X/|X| over it
+        # (mean radial displacement of a lumen centred at the origin = their
+        # ratio).
+        fsi_area=1.0 * ds(FSI),
+        fsi_radial_displacement=dot(u, X) / sqrt(dot(X, X)) * ds(FSI),
+        # Volume enclosed by the deformed Γ_FSI and planes through the
+        # origin (x . n = 0 there): V = 1/3 \int x . n_lumen da,
+        # n_lumen = -n_solid.
+        lumen_volume=-1.0 / 3.0 * dot(x, J * inv(F).T * N) * ds(FSI),
+        strain_energy=(volumetric_energy(J, kappa)
+                       + isochoric_energy(F, mu)) * dx,
+        kinetic_energy=0.5 * rho_s * dot(velocity, velocity) * dx)

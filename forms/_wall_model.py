@@ -2,16 +2,31 @@
 # finite-strain, nearly incompressible hyperelasticity in the total
 # Lagrangian form (all integrals over the reference configuration), mixed
 # displacement / P1 pressure, BDF1/BDF2 inertia, follower pressure and
-# interface traction on Γ_FSI. solid.py (P1-P1, pressure-stabilised: the
-# paper's method) and solid_p2.py (P2-P1 Taylor-Hood, inf-sup stable, no
-# stabilisation) instantiate it.
+# interface traction on Γ_FSI. The material law is _solid_law.py.
+# solid.py (P1-P1, pressure-stabilised: the paper's method) and solid_p2.py
+# (P2-P1 Taylor-Hood, inf-sup stable, no stabilisation) call wall_forms()
+# and bind what it returns to module-level names: FFCx names the generated
+# kernels, coefficients and constants after those names, and the solver
+# (cpp/anxfsi/solid/hyperelasticity.cpp) looks them up by them.
+from dataclasses import dataclass
+from types import SimpleNamespace
+
 import numpy as np
 import ufl
 from ufl import (CellDiameter, Coefficient, Constant, FacetNormal,
                  FunctionSpace, Mesh, TestFunction, TestFunctions,
                  TrialFunction, derivative, det, dot, grad, inner, inv, sqrt)
-from _solid_law import first_piola, lame, volumetric_stress
+from _solid_law import (deformation_gradient, first_piola, lame,
+                        volumetric_stress)
 from _tags import FSI
+
+# Of the stress and mass-conservation terms, at both degrees. P1: grad u is
+# cellwise constant and the mass equation's p q quadratic. P2: 2k - 2 = 2
+# (grad u and grad v linear) integrates the linearised stiffness exactly
+# and keeps the optimal order of the element (Ciarlet's quadrature
+# condition); the 11 points of degree 4 cost 2.75x the 4 of degree 2 in the
+# kernel's most expensive part (the Piola stress).
+STRESS_QUADRATURE_DEGREE = 2
 
 
 def quadrature_degree(degree):
@@ -21,126 +36,157 @@ def quadrature_degree(degree):
     return 2 if degree == 1 else 4
 
 
-def stress_quadrature_degree(degree):
-    """Of the stress and mass-conservation terms: 2k - 2 = 2 for P2 (grad u
-    and grad v linear) integrates the linearised stiffness exactly and keeps
-    the optimal order of the element (Ciarlet's quadrature condition); the
-    11 points of degree 4 cost 2.75x the 4 of degree 2 in the kernel's most
-    expensive part (the Piola stress)."""
-    return 2
-
-
-def wall_forms(degree):
-    """The forms, spaces and coefficients of the wall, keyed by the names
-    the C++ solver uses (FFCx names generated code after them)."""
+def wall_spaces(degree):
     cell = ufl.tetrahedron
     domain = Mesh(ufl.VectorElement("Lagrange", cell, 1))
     Pu = ufl.VectorElement("Lagrange", cell, degree)
     P1v = ufl.VectorElement("Lagrange", cell, 1)
     P1 = ufl.FiniteElement("Lagrange", cell, 1)
     DG0 = ufl.FiniteElement("DG", cell, 0)
-    W = FunctionSpace(domain, ufl.MixedElement([Pu, P1]))
-    V = FunctionSpace(domain, Pu)
-    # Vertex fields (the interface traction) are P1 at every degree: the
-    # fluid they come from is P1.
-    V1 = FunctionSpace(domain, P1v)
-    Q0 = FunctionSpace(domain, DG0)
     metadata = {"quadrature_degree": quadrature_degree(degree)}
-    dx = ufl.dx(domain=domain, metadata=metadata)
-    ds = ufl.ds(domain=domain, metadata=metadata)
-    dx_stress = ufl.dx(domain=domain,
-                       metadata={"quadrature_degree": stress_quadrature_degree(degree)})
+    return SimpleNamespace(
+        domain=domain, W=FunctionSpace(domain, ufl.MixedElement([Pu, P1])),
+        V=FunctionSpace(domain, Pu),
+        # Vertex fields (the interface traction) are P1 at every degree: the
+        # fluid they come from is P1.
+        V1=FunctionSpace(domain, P1v), Q0=FunctionSpace(domain, DG0),
+        dx=ufl.dx(domain=domain, metadata=metadata),
+        ds=ufl.ds(domain=domain, metadata=metadata),
+        dx_stress=ufl.dx(domain=domain, metadata={
+            "quadrature_degree": STRESS_QUADRATURE_DEGREE}))
 
-    w = Coefficient(W)  # current iterate (u, p / pressure_scale)
-    u, p_scaled = ufl.split(w)
+
+@dataclass
+class WallData:
+    """The unknowns and the data of the wall forms, set by the solver."""
+    w: Coefficient              # current iterate (u, p / pressure_scale)
     # The pressure unknown is stored divided by `pressure_scale` (~ mu / h,
     # set by the solver) and the mass equation is multiplied by it: all
     # unknowns are then lengths and all residual rows forces, of comparable
     # size. In SI the unscaled pressure rows are ~1e-16 and defeat pivot
     # tolerances and residual norms.
-    pressure_scale = Constant(domain)
-    p = pressure_scale * p_scaled
-    v, q = TestFunctions(W)
-    dw = TrialFunction(W)
-
-    # Material: E per cell (DG0, so artery/aneurysm need no tagged dx).
-    E = Coefficient(Q0)
-    nu = Constant(domain)
-    rho_s = Constant(domain)
-    mu, kappa = lame(E, nu)
-
+    pressure_scale: Constant
+    E: Coefficient              # Young's modulus per cell (DG0) [Pa]
+    nu: Constant                # Poisson's ratio [-]
+    rho_s: Constant             # density [kg/m^3]
     # Time discretisation. With v^{n+1} = (b0 u + b1 u_n + b2 u_nm1)/dt and
     # a^{n+1} = (b0 v^{n+1} + b1 v_n + b2 v_nm1)/dt, BDF1 is (1, -1, 0) and
     # BDF2 (3/2, -2, 1/2). `inertia` is 0 for quasi-static solves.
-    u_n = Coefficient(V)
-    u_nm1 = Coefficient(V)
-    v_n = Coefficient(V)
-    v_nm1 = Coefficient(V)
-    b0, b1, b2 = Constant(domain), Constant(domain), Constant(domain)
-    dt = Constant(domain)
-    inertia = Constant(domain)
-    velocity = (b0 * u + b1 * u_n + b2 * u_nm1) / dt
-    acceleration = inertia * (b0 * velocity + b1 * v_n + b2 * v_nm1) / dt
-
+    u_n: Coefficient
+    u_nm1: Coefficient
+    v_n: Coefficient
+    v_nm1: Coefficient
+    b0: Constant
+    b1: Constant
+    b2: Constant
+    dt: Constant                # [s]
+    inertia: Constant
     # Loads on Γ_FSI, scaled by `load_factor` (quasi-static ramps):
-    # follower pressure (Pa, pushes the wall away from the lumen) and an
-    # interface traction (N/m^2 per *current* area, as the fluid computes
-    # sigma_f n on the deformed interface).
-    pressure = Constant(domain)
-    traction = Coefficient(V1)
-    load_factor = Constant(domain)
+    # follower pressure (pushes the wall away from the lumen) and an
+    # interface traction per *current* area, as the fluid computes
+    # sigma_f n on the deformed interface.
+    pressure: Constant          # [Pa]
+    traction: Coefficient       # P1 [N/m^2]
+    load_factor: Constant
 
-    F = ufl.variable(ufl.Identity(3) + grad(u))
-    J = det(F)
-    Finv = inv(F)
-    N = FacetNormal(domain)
-    cof_N = J * Finv.T * N  # Nanson: n da = J F^-T N dA
-    P = first_piola(F, p, mu)
 
-    R_momentum = inner(P, grad(v)) * dx_stress + rho_s * dot(acceleration, v) * dx \
-        + load_factor * pressure * dot(cof_N, v) * ds(FSI) \
-        - load_factor * dot(traction, v) * sqrt(dot(cof_N, cof_N)) * ds(FSI)
-    # Mass: p = U'(J), divided by kappa so the nu -> 1/2 limit reads J = 1.
-    mass = (volumetric_stress(J, kappa) - p) / kappa * q
-    names = {}
-    if degree == 1:
-        # Residual-based (VMS-type) pressure stabilisation: the subscale
-        # u' = tau R_momentum enters the mass equation as
-        # -tau grad_x q . R_momentum, tau = alpha h^2 / (2 mu) (h =
-        # reference cell diameter), the PSPG / Brezzi-Pitkaranta scaling
-        # for equal-order P1-P1. In a P1 cell div(dev sigma) = 0, so only
-        # grad_x p and inertia are left of the residual (grad_x = F^-T
-        # Grad, rho = rho_s / J).
-        alpha = Constant(domain)
-        h = CellDiameter(domain)
-        tau = alpha * h**2 / (2 * mu)
-        momentum_residual = Finv.T * grad(p) - rho_s / J * acceleration
-        mass = mass - tau * J * dot(Finv.T * grad(q), momentum_residual)
-        names["alpha"] = alpha
-    R_mass = pressure_scale * mass * dx_stress
+def wall_data(s):
+    # Created in the order of the fields. FFCx numbers a form's coefficients
+    # and constants in creation order (their slots in the kernel's w[] and
+    # c[]); the solver binds them by name, so a new order would work, but
+    # this one keeps the generated code as it was.
+    def c():
+        return Constant(s.domain)
+    return WallData(
+        w=Coefficient(s.W), pressure_scale=c(), E=Coefficient(s.Q0), nu=c(),
+        rho_s=c(), u_n=Coefficient(s.V), u_nm1=Coefficient(s.V),
+        v_n=Coefficient(s.V), v_nm1=Coefficient(s.V), b0=c(), b1=c(), b2=c(),
+        dt=c(), inertia=c(), pressure=c(), traction=Coefficient(s.V1),
+        load_factor=c())
 
-    residual = R_momentum + R_mass
-    jacobian = derivative(residual, w, dw)
 
-    # det F at points of the reference cell to detect inversion: the
-    # midpoint (constant for P1); for P2 (det F cubic) also the vertices
-    # and edge midpoints.
+def kinematics(s, d):
+    """Displacement, pressure, test functions, moduli, BDF acceleration and
+    the deformation gradient of the weak form."""
+    u, p_scaled = ufl.split(d.w)
+    v, q = TestFunctions(s.W)
+    mu, kappa = lame(d.E, d.nu)
+    velocity = (d.b0 * u + d.b1 * d.u_n + d.b2 * d.u_nm1) / d.dt
+    acceleration = d.inertia * (d.b0 * velocity + d.b1 * d.v_n
+                                + d.b2 * d.v_nm1) / d.dt
+    F = deformation_gradient(u)
+    return SimpleNamespace(u=u, p=d.pressure_scale * p_scaled, v=v, q=q,
+                           mu=mu, kappa=kappa, acceleration=acceleration,
+                           F=F, J=det(F), Finv=inv(F))
+
+
+def momentum_residual(s, d, k):
+    """Stress and inertia in the wall, pressure and traction on Γ_FSI."""
+    # Nanson: n da = J F^-T N dA
+    cof_N = k.J * k.Finv.T * FacetNormal(s.domain)
+    stress = inner(first_piola(k.F, k.p, k.mu), grad(k.v)) * s.dx_stress
+    inertia = d.rho_s * dot(k.acceleration, k.v) * s.dx
+    follower_pressure = (d.load_factor * d.pressure * dot(cof_N, k.v)
+                         * s.ds(FSI))
+    interface_traction = (d.load_factor * dot(d.traction, k.v)
+                          * sqrt(dot(cof_N, cof_N)) * s.ds(FSI))
+    return stress + inertia + follower_pressure - interface_traction
+
+
+def mass_equation(k):
+    """p = U'(J), divided by kappa so the nu -> 1/2 limit reads J = 1 (an
+    integrand: wall_forms() scales and integrates it)."""
+    return (volumetric_stress(k.J, k.kappa) - k.p) / k.kappa * k.q
+
+
+def pressure_stabilisation(s, d, k):
+    """Residual-based (VMS-type) pressure stabilisation of P1-P1: the
+    subscale u' = tau R_momentum enters the mass equation as
+    -tau grad_x q . R_momentum, tau = alpha h^2 / (2 mu) (h = reference
+    cell diameter), the PSPG / Brezzi-Pitkaranta scaling for equal order.
+    In a P1 cell div(dev sigma) = 0, so only grad_x p and inertia are left
+    of the residual (grad_x = F^-T Grad, rho = rho_s / J). Returns alpha
+    (set by the solver) and the term of the mass integrand."""
+    alpha = Constant(s.domain)
+    tau = alpha * CellDiameter(s.domain)**2 / (2 * k.mu)
+    residual = k.Finv.T * grad(k.p) - d.rho_s / k.J * k.acceleration
+    return alpha, tau * k.J * dot(k.Finv.T * grad(k.q), residual)
+
+
+def inversion_check(k, degree):
+    """det F and the points of the reference cell where the solver checks
+    it for inversion: the midpoint (constant for P1); for P2 (det F cubic)
+    also the vertices and edge midpoints."""
     points = [[0.25, 0.25, 0.25]]
     if degree > 1:
         points += [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1],
                    [0.5, 0, 0], [0, 0.5, 0], [0, 0, 0.5],
                    [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]]
-    detF = ufl.det(ufl.Identity(3) + grad(u))
+    detF = det(ufl.Identity(3) + grad(k.u))
+    return detF, np.array(points, dtype=np.float64)
 
-    names.update(dict(
-        domain=domain, W=W, V=V, V1=V1, Q0=Q0, w=w, dw=dw, E=E, nu=nu,
-        rho_s=rho_s, u_n=u_n, u_nm1=u_nm1, v_n=v_n, v_nm1=v_nm1, b0=b0, b1=b1,
-        b2=b2, dt=dt, inertia=inertia, pressure=pressure, traction=traction,
-        load_factor=load_factor, pressure_scale=pressure_scale,
-        residual=residual, jacobian=jacobian, detF=detF,
-        forms=[residual, jacobian],
-        expressions=[(detF, np.array(points, dtype=np.float64))]))
-    return names
+
+def wall_forms(degree):
+    """The wall at displacement degree 1 (stabilised) or 2. Returns a
+    namespace with the fields of WallData, the trial function dw, alpha
+    (degree 1 only), the residual and its Jacobian, and detF with its
+    check points detF_points."""
+    s = wall_spaces(degree)
+    d = wall_data(s)
+    k = kinematics(s, d)
+    mass = mass_equation(k)
+    alpha = None
+    if degree == 1:
+        alpha, stabilisation = pressure_stabilisation(s, d, k)
+        mass = mass - stabilisation
+    R_mass = d.pressure_scale * mass * s.dx_stress
+    residual = momentum_residual(s, d, k) + R_mass
+    dw = TrialFunction(s.W)
+    detF, detF_points = inversion_check(k, degree)
+    return SimpleNamespace(
+        **vars(d), dw=dw, alpha=alpha, residual=residual,
+        jacobian=derivative(residual, d.w, dw), detF=detF,
+        detF_points=detF_points)
 
 
 def interface_load_forms():
@@ -158,7 +204,9 @@ def interface_load_forms():
     vertex_traction = Coefficient(V1)
     v = TestFunction(V)
     v1 = TestFunction(V1)
-    interface_load = dot(vertex_traction, v) * ds(FSI)
-    lumped_area = (v1[0] + v1[1] + v1[2]) * ds(FSI)
-    return dict(vertex_traction=vertex_traction, interface_load=interface_load,
-                lumped_area=lumped_area)
+    # The components' sum gives every component's row of vertex i the same
+    # lumped area int phi_i dA.
+    return SimpleNamespace(
+        vertex_traction=vertex_traction,
+        interface_load=dot(vertex_traction, v) * ds(FSI),
+        lumped_area=(v1[0] + v1[1] + v1[2]) * ds(FSI))
