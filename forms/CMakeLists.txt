@@ -1,7 +1,10 @@
 # Every forms/<name>.py is a UFL file compiled by FFCx into C kernels at build
 # time, into its own static library anxfsi_form_<name> (so one component's
 # forms never block another's build). Files starting with "_" are shared
-# UFL helpers imported by the forms.
+# UFL helpers imported by the forms. FFCx names the generated code after a
+# form file's module-level names (form_<file>_<name>, and the coefficient
+# and constant names the C++ binds by), so a form file assigns each form,
+# coefficient and constant the solver uses to a module-level name.
 file(GLOB helpers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/_*.py)
 file(GLOB forms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.py)
 # All of them, for tools that parse our sources without building them

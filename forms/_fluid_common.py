@@ -139,12 +139,14 @@ def vms_parameters(d, f):
 def navier_stokes_residual(d, f, tau_m, tau_c):
     """The weak form F(up; v, q) = 0 of momentum and mass."""
     u, p, v, q, n, a, mu, rho = f.u, f.p, f.v, f.q, f.n, f.a, f.mu, d.rho
-    galerkin = (rho * inner(f.dudt + grad(u) * a, v) * dx
-                + inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
-                - p * div(v) * dx + q * div(u) * dx)
-    # Strong residuals; the viscous term vanishes for P1 (D(u) and mu are
-    # cellwise constant). Velocity subscale u' = -tau_M r_m / rho, pressure
-    # subscale p' = -rho tau_C div u.
+    # Galerkin terms; the convection is relative to the moving mesh.
+    inertia = rho * inner(f.dudt + grad(u) * a, v) * dx
+    viscous = inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
+    pressure = p * div(v) * dx
+    continuity = q * div(u) * dx
+    # VMS: the velocity subscale u' = -tau_M r_m / rho and the pressure
+    # subscale p' = -rho tau_C r_c, from the strong residuals (the viscous
+    # term of r_m vanishes for P1: D(u) and mu are cellwise constant).
     r_m = rho * (f.dudt + grad(u) * a) + grad(p)
     r_c = div(u)
     vms = (tau_m * inner(grad(v) * a + grad(q) / rho, r_m) * dx
@@ -159,13 +161,14 @@ def navier_stokes_residual(d, f, tau_m, tau_c):
     inlet = (d.p_inlet * inner(n, v) * ds(INLET)
              - mu * inner(grad(u).T * n, v) * ds(INLET))
     # Backflow: -beta rho / 2 (u.n)_- u . v removes the kinetic energy that
-    # inflow through the outlet brings in; the second 0.5 is that of
-    # (u.n)_- = (u.n - |u.n|) / 2 = min(u.n, 0), written unfactored (naming
-    # it regroups the product and changes the generated kernel).
+    # inflow through the outlet brings in. The second 0.5 is that of
+    # (u.n)_- = (u.n - |u.n|) / 2 = min(u.n, 0); factoring it out would
+    # regroup the product and change the generated kernel.
     un_adv = dot(f.u_adv, n)
     backflow = -(0.5 * d.beta * rho * 0.5 * (un_adv - abs(un_adv))
                  * inner(u, v) * ds(OUTLET))
-    return galerkin + vms + outlet + inlet + backflow
+    return (inertia + viscous - pressure + continuity + vms + outlet + inlet
+            + backflow)
 
 
 def wall_shear_stress_forms(f, viscosity):
