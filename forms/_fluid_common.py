@@ -184,6 +184,8 @@ def wall_shear_stress_forms(f, viscosity):
     wss = -(traction - dot(traction, n) * n)
     return SimpleNamespace(
         L_wss=inner(wss, vw) * ds(FSI),
+        # (1, 1, 1) . vw: every component's row of vertex i gets the same
+        # lumped area int phi_i dA.
         M_wall=inner(as_vector((1.0, 1.0, 1.0)), vw) * ds(FSI),
         N_wall=inner(n, vw) * ds(FSI))
 
