@@ -163,6 +163,22 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
            "window_begin": fsi.window[0], "window_end": fsi.window[1],
            "spot_radius_mm": 1e3 * spot_radius}
     row.update({c: math.nan for c in COLUMNS + PATCH_COLUMNS + (DOME_COLUMN,)})
+    add_series_columns(row, fsi, messages)
+    if rigid is None:
+        say(messages, f"{fsi.name}: no rigid twin, no WSS/TAWSS columns")
+        return row
+    wr, wf = rigid.wall(), fsi.wall()
+    if wr is None or wf is None:
+        say(messages, f"{fsi.name}: wall.h5 missing in "
+            f"{rigid.name if wr is None else fsi.name}, no WSS/TAWSS columns")
+        return row
+    add_spot_columns(row, fsi, rigid, messages, spot_radius)
+    return row
+
+
+def add_series_columns(row, fsi, messages):
+    """The sac and dome volume variations and the maximum displacement over
+    the QoI window, from the run's time_series.csv."""
     s, mask = fsi.series(), fsi.in_window()
     if s is None:
         say(messages, f"{fsi.name}: no time_series.csv, no volume or displacement")
@@ -178,83 +194,84 @@ def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
                 "(a run made before that column), no dome volume")
         if "max_displacement" in s:
             row[COLUMNS[1]] = 1e3 * np.max(s["max_displacement"][mask])
-    if rigid is None:
-        say(messages, f"{fsi.name}: no rigid twin, no WSS/TAWSS columns")
-        return row
-    wr, wf = rigid.wall(), fsi.wall()
-    if wr is None or wf is None:
-        say(messages, f"{fsi.name}: wall.h5 missing in "
-            f"{rigid.name if wr is None else fsi.name}, no WSS/TAWSS columns")
-        return row
+
+
+def add_spot_columns(row, fsi, rigid, messages, spot_radius):
+    """The WSS drop at the impingement spot and the TAWSS increase at the
+    fundus, at the spot and as patch means, and the spots themselves
+    (row["spots"], for the views; not a CSV column)."""
     geometry = spots.Geometry(rigid)
-
-    def spot(field, pick):
-        """The Spot of the rigid twin that `pick` (spots.impingement or
-        spots.fundus) finds among its dome nodes with an FSI twin node, the
-        values of both runs there and their means over the usable nodes
-        within spot_radius of it (the node itself at least), both averaged
-        with the mirror point's where the spot has one (each run's field
-        linear on its own wall triangles there); a field's nodes are matched
-        on its own."""
-        twins = twin_nodes(fsi, rigid, field, messages,
-                           region=lambda w: spots.dome_mask(w.x, geometry))
-        if twins is None:
-            say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
-            return None
-        fr, ff, j, usable = twins
-        try:
-            hit = pick(fr, geometry, usable)
-        except ValueError as e:
-            say(messages, f"{fsi.name}: {field} column skipped: {rigid.name}: {e}")
-            return None
-        i, x = hit.index, fr.x
-
-        def patch(v, points, interpolated):
-            """The mean of v over the usable nodes within spot_radius of
-            each point (the spot node itself at least; about a mirror point
-            without nodes so near, the value interpolated there), averaged
-            over the points; and the number of nodes."""
-            means, count = [], 0
-            for k, p in enumerate(points):
-                near = usable & (np.linalg.norm(x - p, axis=1) <= spot_radius)
-                if k == 0:
-                    near[i] = True
-                means.append(np.mean(v(near)) if near.any() else interpolated[k])
-                count += int(near.sum())
-            return np.mean(means), count
-
-        points = [x[i]] if hit.mirror is None else [x[i], hit.mirror]
-        values = []
-        for w, take in ((fr, lambda near: fr.values[near]),
-                        (ff, lambda near: ff.values[j[near]])):
-            at = spots.WallSurface(w.x, w.triangles).interpolate(w.values, np.array(points))[0] \
-                if hit.mirror is not None else [w.values[i if w is fr else j[i]]]
-            values.append((np.mean(at), *patch(take, points, at)))
-        (r, r_patch, n), (f, f_patch, _) = values
-        text = f"{hit.kind} of {rigid.name} at {hit.where()}: {hit.rule}"
-        print(f"report: {fsi.name}: {text}" + "".join(f"; {n}" for n in hit.notes))
-        row.setdefault("spot_notes", []).append(
-            f"{text}" + "".join(f"; {n}" for n in hit.notes + hit.warnings))
-        for w in hit.warnings:
-            say(messages, f"{fsi.name}: {hit.kind}: {w}")
-        return hit, r, f, r_patch, f_patch, n
-
-    row["spots"] = []  # the Spot objects, for the views (not a CSV column)
-    hit = spot("WSS_systole", spots.impingement)
+    row["spots"] = []
+    hit = spot_values(row, fsi, rigid, geometry, "WSS_systole", spots.impingement,
+                      messages, spot_radius)
     if hit:
         row["spots"].append(hit[0])
         p, r, f, r_patch, f_patch, n = hit
         row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
                    wss_drop_patch_pct=100 * (r_patch - f_patch) / f_patch,
                    impingement_patch_nodes=n, **spot_columns("impingement", p))
-    hit = spot("TAWSS", spots.fundus)
+    hit = spot_values(row, fsi, rigid, geometry, "TAWSS", spots.fundus,
+                      messages, spot_radius)
     if hit:
         row["spots"].append(hit[0])
         p, r, f, r_patch, f_patch, n = hit
         row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
                    tawss_increase_patch_pct=100 * (f_patch - r_patch) / f_patch,
                    fundus_patch_nodes=n, **spot_columns("fundus", p))
-    return row
+
+
+def spot_values(row, fsi, rigid, geometry, field, pick, messages, spot_radius):
+    """(Spot, rigid value, FSI value, rigid patch mean, FSI patch mean,
+    patch nodes), or None: the Spot of the rigid twin that `pick`
+    (spots.impingement or spots.fundus) finds among its dome nodes with an
+    FSI twin node, the values of both runs there and their means over the
+    usable nodes within spot_radius of it (the node itself at least), both
+    averaged with the mirror point's where the spot has one (each run's
+    field linear on its own wall triangles there); a field's nodes are
+    matched on its own. The spot's notes go into row["spot_notes"]."""
+    twins = twin_nodes(fsi, rigid, field, messages,
+                       region=lambda w: spots.dome_mask(w.x, geometry))
+    if twins is None:
+        say(messages, f"{fsi.name}: no {field} in both wall.h5, column skipped")
+        return None
+    fr, ff, j, usable = twins
+    try:
+        hit = pick(fr, geometry, usable)
+    except ValueError as e:
+        say(messages, f"{fsi.name}: {field} column skipped: {rigid.name}: {e}")
+        return None
+    i, x = hit.index, fr.x
+    points = [x[i]] if hit.mirror is None else [x[i], hit.mirror]
+    values = []
+    for w, take in ((fr, lambda near: fr.values[near]),
+                    (ff, lambda near: ff.values[j[near]])):
+        at = spots.WallSurface(w.x, w.triangles).interpolate(w.values, np.array(points))[0] \
+            if hit.mirror is not None else [w.values[i if w is fr else j[i]]]
+        values.append((np.mean(at), *patch_mean(take, points, at, x, i, usable,
+                                                spot_radius)))
+    (r, r_patch, n), (f, f_patch, _) = values
+    text = f"{hit.kind} of {rigid.name} at {hit.where()}: {hit.rule}"
+    print(f"report: {fsi.name}: {text}" + "".join(f"; {n}" for n in hit.notes))
+    row.setdefault("spot_notes", []).append(
+        f"{text}" + "".join(f"; {n}" for n in hit.notes + hit.warnings))
+    for w in hit.warnings:
+        say(messages, f"{fsi.name}: {hit.kind}: {w}")
+    return hit, r, f, r_patch, f_patch, n
+
+
+def patch_mean(v, points, interpolated, x, i, usable, spot_radius):
+    """The mean of v(near) over the usable nodes (positions x) within
+    spot_radius of each point (the spot node i itself at least; about a
+    mirror point without nodes so near, the value interpolated there),
+    averaged over the points; and the number of nodes."""
+    means, count = [], 0
+    for k, p in enumerate(points):
+        near = usable & (np.linalg.norm(x - p, axis=1) <= spot_radius)
+        if k == 0:
+            near[i] = True
+        means.append(np.mean(v(near)) if near.any() else interpolated[k])
+        count += int(near.sum())
+    return np.mean(means), count
 
 
 def spot_columns(kind, hit):
@@ -877,7 +894,7 @@ def paraview_views(runs, out_dir, mode, messages, marks=None):
     return "\n".join(text) + "\n" if text else ""
 
 
-def main(argv=None):
+def parse_arguments(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", help="run folders or study folders")
     parser.add_argument("-o", "--output", required=True, help="report folder")
@@ -894,56 +911,39 @@ def main(argv=None):
     a = parser.parse_args(argv)
     if not a.spot_radius >= 0:
         parser.error(f"--spot-radius {a.spot_radius}: must be >= 0 (mm)")
+    return a
 
-    import matplotlib
 
-    matplotlib.use("Agg")
-    runs = find_runs(a.runs)
-    if not runs:
-        print(f"report: no run folder (with effective_case.toml) in {a.runs}")
-        return 2
-    os.makedirs(a.output, exist_ok=True)
-    explicit = dict(t.split("=", 1) for t in a.twin)
-    messages, written, data = [], [], []  # data: CSV files beside the figures
-    print(f"report: {len(runs)} runs: " + ", ".join(f"{r.name} ({r.kind})" for r in runs))
-    for r in runs:
-        if not r.complete:
-            say(messages, f"{r.name}: no run_complete marker (unfinished run?)")
-
-    rigid = [r for r in runs if r.kind == "rigid"]
-    fsi = [r for r in runs if r.kind == "fsi" and r.family == "aneurysm"]
-    # By folder: a study of mesh levels has several runs of one name.
-    twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
-    rows = [table_row(f, twins[f.path], messages, 1e-3 * a.spot_radius) for f in fsi]
-    kept = merge_kept(rows, kept_rows(a.keep), a.spot_radius, messages) if a.keep else []
-    rows += kept
-    table = write_table(rows, a.output)
-    levels = write_levels(rows, a.output) if rows else ""
-
-    plot_inflow_pressure(runs, a.output, written, messages)
-    plot_pressure_wave(runs, a.output, written, messages, data)
-    plot_mid_sections(runs, a.output, written, messages, data)
+def plot_figures(runs, fsi, twins, out_dir, written, messages, data):
+    """Every figure of the report; the pressure-wave speed section ("" without
+    a tube run)."""
+    plot_inflow_pressure(runs, out_dir, written, messages)
+    plot_pressure_wave(runs, out_dir, written, messages, data)
+    plot_mid_sections(runs, out_dir, written, messages, data)
     tube, speeds = [r for r in runs if r.family == "tube"], ""
     if tube:
-        speeds = write_wave_speeds([wave_speed(r, messages) for r in tube], a.output)
+        speeds = write_wave_speeds([wave_speed(r, messages) for r in tube], out_dir)
     else:
         say(messages, "pressure-wave speed: no tube run")
-    plot_velocity_profiles(runs, a.output, written, messages)
-    plot_fsi_series(runs, a.output, written, messages, "sac_volume_change",
+    plot_velocity_profiles(runs, out_dir, written, messages)
+    plot_fsi_series(runs, out_dir, written, messages, "sac_volume_change",
                     "V_sac / V_sac,0 − 1 [%]", 100, "sac_volume.png", "sac volume")
-    plot_fsi_series(runs, a.output, written, messages, "sub_iterations",
+    plot_fsi_series(runs, out_dir, written, messages, "sub_iterations",
                     "coupling sub-iterations", 1, "coupling_iterations.png",
                     "coupling sub-iterations per step", families=("aneurysm", "tube"))
     for f in fsi:
         if twins[f.path]:
             several = sum(g.name == f.name for g in fsi) > 1
             stem = f"{f.name}_{f.level}" if several and f.level else f.name
-            plot_difference_maps(f, twins[f.path], stem, a.output, written, messages)
+            plot_difference_maps(f, twins[f.path], stem, out_dir, written, messages)
+    return speeds
 
-    views = paraview_views(runs, a.output, a.views, messages,
-                           view_spots(runs, rows, {f.path: twins[f.path] for f in fsi}))
 
-    with open(os.path.join(a.output, "report.md"), "w") as out:
+def write_report_md(out_dir, runs, sections, rows, kept, written, data, messages):
+    """report.md: the tables, spots, figures, views, wave speed and what was
+    skipped; `sections` the texts of table, levels, views and speeds."""
+    table, levels, views, speeds = sections
+    with open(os.path.join(out_dir, "report.md"), "w") as out:
         out.write("# Benchmark report\n\nRuns: " + ", ".join(
             f"`{r.name}` ({r.kind}, {r.path})" for r in runs) + "\n\n## Table 2\n\n")
         out.write(table + "\n(data: table2.csv; a case run at several mesh levels "
@@ -975,6 +975,40 @@ def main(argv=None):
         if messages:
             out.write("## Skipped or incomplete\n\n")
             out.writelines(f"- {m}\n" for m in messages)
+
+
+def main(argv=None):
+    a = parse_arguments(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    runs = find_runs(a.runs)
+    if not runs:
+        print(f"report: no run folder (with effective_case.toml) in {a.runs}")
+        return 2
+    os.makedirs(a.output, exist_ok=True)
+    explicit = dict(t.split("=", 1) for t in a.twin)
+    messages, written, data = [], [], []  # data: CSV files beside the figures
+    print(f"report: {len(runs)} runs: " + ", ".join(f"{r.name} ({r.kind})" for r in runs))
+    for r in runs:
+        if not r.complete:
+            say(messages, f"{r.name}: no run_complete marker (unfinished run?)")
+
+    rigid = [r for r in runs if r.kind == "rigid"]
+    fsi = [r for r in runs if r.kind == "fsi" and r.family == "aneurysm"]
+    # By folder: a study of mesh levels has several runs of one name.
+    twins = {f.path: rigid_twin(f, rigid, explicit) for f in fsi}
+    rows = [table_row(f, twins[f.path], messages, 1e-3 * a.spot_radius) for f in fsi]
+    kept = merge_kept(rows, kept_rows(a.keep), a.spot_radius, messages) if a.keep else []
+    rows += kept
+    table = write_table(rows, a.output)
+    levels = write_levels(rows, a.output) if rows else ""
+
+    speeds = plot_figures(runs, fsi, twins, a.output, written, messages, data)
+    views = paraview_views(runs, a.output, a.views, messages,
+                           view_spots(runs, rows, {f.path: twins[f.path] for f in fsi}))
+    write_report_md(a.output, runs, (table, levels, views, speeds), rows, kept,
+                    written, data, messages)
     print(f"report: wrote {a.output}/report.md, table2.md, table2.csv, table2_levels.csv, "
           + "".join(f"{p}, " for p in data) + ("pressure_wave_speed.md, .csv, " if speeds else "")
           + f"and {len(written)} figures")

@@ -5,11 +5,13 @@
 // solid Γ_FSI nodes coincide node for node (the interface map).
 #include "anxfsi/core/mesh_io.h"
 #include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "meshing/benchmark_family.h"
 #include "meshing/mesh_quality.h"
 #include <array>
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 #include <iostream>
 
@@ -29,15 +31,7 @@ interface_nodes(const dolfinx::mesh::Mesh& mesh, std::int64_t num_interface)
     if (input[i] < num_interface)
       local.insert(local.end(),
                    {double(input[i]), x[3 * i], x[3 * i + 1], x[3 * i + 2]});
-  int n = local.size(), size;
-  MPI_Comm_size(mesh.comm(), &size);
-  std::vector<int> counts(size), displs(size + 1, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, mesh.comm());
-  for (int r = 0; r < size; ++r)
-    displs[r + 1] = displs[r] + counts[r];
-  std::vector<double> all(displs[size]);
-  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(),
-                 displs.data(), MPI_DOUBLE, mesh.comm());
+  const std::vector<double> all = all_gather(mesh.comm(), local);
   std::map<std::int64_t, std::array<double, 3>> nodes;
   for (std::size_t i = 0; i < all.size(); i += 4)
     nodes[static_cast<std::int64_t>(all[i])] = {all[i + 1], all[i + 2],
@@ -45,35 +39,133 @@ interface_nodes(const dolfinx::mesh::Mesh& mesh, std::int64_t num_interface)
   return nodes;
 }
 
-void check_domain(const std::string& name, const TetMesh& whole)
+/// What the serial TetMesh arrays of one part say (no DOLFINx involved).
+struct PartReference
+{
+  std::int64_t num_cells = 0, num_nodes = 0;
+  std::map<std::int32_t, std::int64_t> cells, facets; ///< per tag
+  std::map<std::int32_t, double> volume, area;        ///< per tag
+};
+
+struct DomainReference
+{
+  std::int64_t num_interface_nodes = 0;
+  std::array<PartReference, 2> parts; ///< fluid, solid
+};
+
+PartReference part_reference(const TetMesh& part)
+{
+  const meshing::MeshStatistics s = meshing::mesh_statistics(part);
+  EXPECT_EQ(s.nodes, part.num_nodes());
+  std::map<std::int32_t, double> volume;
+  for (auto& [tag, v] : s.volume)
+    volume[tag] = std::abs(v);
+  return {part.num_cells(), part.num_nodes(), s.cells,
+          s.facets,         volume,           s.area};
+}
+
+/// The reference of rank 0, on every rank, through one flat array of
+/// doubles (counts are exact below 2^53). Collective.
+DomainReference broadcast(const DomainReference& on_root)
+{
+  std::vector<double> flat{double(on_root.num_interface_nodes)};
+  auto put_map = [&](const auto& m)
+  {
+    flat.push_back(double(m.size()));
+    for (auto& [tag, v] : m)
+      flat.insert(flat.end(), {double(tag), double(v)});
+  };
+  for (const PartReference& p : on_root.parts)
+  {
+    flat.insert(flat.end(), {double(p.num_cells), double(p.num_nodes)});
+    put_map(p.cells);
+    put_map(p.facets);
+    put_map(p.volume);
+    put_map(p.area);
+  }
+  int n = flat.size();
+  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  flat.resize(n);
+  MPI_Bcast(flat.data(), n, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+
+  std::size_t at = 0;
+  auto take = [&] { return flat.at(at++); };
+  auto get_map = [&](auto& m)
+  {
+    m.clear();
+    for (std::int64_t k = 0, size = take(); k < size; ++k)
+    {
+      const auto tag = static_cast<std::int32_t>(take());
+      m[tag] =
+          static_cast<typename std::decay_t<decltype(m)>::mapped_type>(take());
+    }
+  };
+  DomainReference r;
+  r.num_interface_nodes = take();
+  for (PartReference& p : r.parts)
+  {
+    p.num_cells = take();
+    p.num_nodes = take();
+    get_map(p.cells);
+    get_map(p.facets);
+    get_map(p.volume);
+    get_map(p.area);
+  }
+  return r;
+}
+
+/// Builds the mesh on rank 0 only (as `anxfsi mesh` does), writes the
+/// domain there and returns the serial reference on every rank; the other
+/// ranks never see the TetMesh. Collective.
+DomainReference write_on_root(const std::function<TetMesh()>& make,
+                              const fs::path& stem)
+{
+  DomainReference reference;
+  const std::string error =
+      failure_on_root(MPI_COMM_WORLD,
+                      [&]
+                      {
+                        const DomainMeshes serial = split_fluid_solid(make());
+                        write_domain(stem, serial);
+                        reference.num_interface_nodes =
+                            serial.num_interface_nodes;
+                        reference.parts = {part_reference(serial.fluid),
+                                           part_reference(serial.solid)};
+                      });
+  if (!error.empty())
+    throw std::runtime_error("rank 0 could not write the domain: " + error);
+  return broadcast(reference);
+}
+
+void check_domain(const std::string& name, const std::function<TetMesh()>& make)
 {
   int rank, size;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const fs::path stem = fs::path(ANXFSI_BINARY_DIR) / "tests" / "domains" /
                         (name + "_np" + std::to_string(size));
-  DomainMeshes serial = split_fluid_solid(whole);
-  if (rank == 0)
-    write_domain(stem, serial);
-  MPI_Barrier(MPI_COMM_WORLD);
+  const DomainReference serial = write_on_root(make, stem);
+  // A reference that lost its way to this rank would compare empty with
+  // empty.
+  ASSERT_GT(serial.parts[0].num_cells, 100);
+  ASSERT_GT(serial.parts[1].num_cells, 100);
+  ASSERT_GT(serial.num_interface_nodes, 10);
+  ASSERT_FALSE(serial.parts[0].area.empty());
 
   Domain d = read_domain(MPI_COMM_WORLD, stem, {}, 1.0);
   ASSERT_EQ(d.num_interface_nodes, serial.num_interface_nodes);
-  for (auto [part, ref_mesh] : {std::pair{&*d.fluid, &serial.fluid},
-                                std::pair{&*d.solid, &serial.solid}})
+  for (auto [part, ref] : {std::pair{&*d.fluid, &serial.parts[0]},
+                           std::pair{&*d.solid, &serial.parts[1]}})
   {
-    // The serial reference, from the TetMesh arrays (no DOLFINx involved).
-    const meshing::MeshStatistics ref = meshing::mesh_statistics(*ref_mesh);
     const MeshMeasures got = measure(*part);
-    EXPECT_EQ(got.num_cells, ref_mesh->num_cells());
-    EXPECT_EQ(got.num_vertices, ref_mesh->num_nodes());
-    EXPECT_EQ(got.cells_per_tag, ref.cells);
-    EXPECT_EQ(got.num_vertices, ref.nodes);
-    EXPECT_EQ(got.facets_per_tag, ref.facets);
-    for (auto& [tag, v] : ref.volume)
-      EXPECT_NEAR(got.volume_per_tag.at(tag), std::abs(v), 1e-12 * std::abs(v))
+    EXPECT_EQ(got.num_cells, ref->num_cells);
+    EXPECT_EQ(got.num_vertices, ref->num_nodes);
+    EXPECT_EQ(got.cells_per_tag, ref->cells);
+    EXPECT_EQ(got.facets_per_tag, ref->facets);
+    for (auto& [tag, v] : ref->volume)
+      EXPECT_NEAR(got.volume_per_tag.at(tag), v, 1e-12 * v)
           << "cell tag " << tag;
-    for (auto& [tag, a] : ref.area)
+    for (auto& [tag, a] : ref->area)
       EXPECT_NEAR(got.area_per_tag.at(tag), a, 1e-12 * a)
           << "facet tag " << tag;
     EXPECT_EQ(got.quality.num_inverted, 0);
@@ -101,32 +193,21 @@ void check_domain(const std::string& name, const TetMesh& whole)
               << " mm\n";
   EXPECT_LT(worst, 1e-12);
 }
-
-TetMesh on_root(const std::function<TetMesh()>& make)
-{
-  int rank;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  // Every rank builds the same serial reference (gmsh is deterministic with
-  // one thread), so each can compare against it.
-  (void)rank;
-  return make();
-}
 } // namespace
 
 TEST(DomainIO, AneurysmCoarseLoadsTheSameEverywhere)
 {
-  TetMesh whole = on_root(
-      [] {
-        return meshing::mesh_aneurysm({}, meshing::aneurysm_sizes("coarse"));
-      });
-  check_domain("aneurysm_coarse", whole);
+  check_domain("aneurysm_coarse",
+               [] {
+                 return meshing::mesh_aneurysm(
+                     {}, meshing::aneurysm_sizes("coarse"));
+               });
 }
 
 TEST(DomainIO, PressureWaveTubeLoadsTheSameEverywhere)
 {
-  TetMesh whole = on_root(
-      [] { return meshing::mesh_tube({}, meshing::tube_sizes("tiny")); });
-  check_domain("tube_tiny", whole);
+  check_domain("tube_tiny", []
+               { return meshing::mesh_tube({}, meshing::tube_sizes("tiny")); });
 }
 
 TEST(DomainIO, MissingFilesAreNamed)

@@ -72,6 +72,86 @@ meshing::MeshSizes sizes_for(const config::MeshSection& m)
   set("size_grading", s.size_grading);
   return s;
 }
+
+/// The value of geometry key `key` of the case into `field`, if given.
+void set_geometry(const config::MeshSection& m, const char* key, double& field)
+{
+  if (auto it = m.geometry.find(key); it != m.geometry.end())
+    field = it->second;
+}
+
+TetMesh mesh_tube_family(const config::MeshSection& m,
+                         const meshing::MeshSizes& sizes)
+{
+  meshing::TubeGeometry g;
+  set_geometry(m, "radius", g.radius);
+  set_geometry(m, "length", g.length);
+  set_geometry(m, "wall_thickness", g.wall);
+  return meshing::mesh_tube(g, sizes);
+}
+
+/// The STL file of the dome `dome`: a synthetic dome's name is written to
+/// a temporary file first; anything else is the file itself.
+std::string dome_surface_file(const std::string& dome)
+{
+  for (auto shape : {meshing::DomeShape::ellipsoid, meshing::DomeShape::tilted,
+                     meshing::DomeShape::bleb})
+    if (dome == meshing::dome_name(shape))
+    {
+      fs::path dir = fs::temp_directory_path() / "anxfsi-domes";
+      fs::create_directories(dir);
+      const std::string file = (dir / (dome + ".stl")).string();
+      meshing::write_stl(meshing::synthetic_dome(shape), file, dome);
+      return file;
+    }
+  return dome;
+}
+
+TetMesh mesh_aneurysm_family(const config::MeshSection& m,
+                             const meshing::MeshSizes& sizes)
+{
+  meshing::AneurysmGeometry g;
+  set_geometry(m, "torus_radius", g.torus_radius);
+  set_geometry(m, "lumen_radius", g.lumen_radius);
+  set_geometry(m, "wall_thickness", g.wall);
+  set_geometry(m, "sphere_radius", g.sphere_radius);
+  set_geometry(m, "sphere_height", g.sphere_height);
+  set_geometry(m, "neck_fillet", g.neck_fillet);
+  set_geometry(m, "aneurysm_wall_distance", g.aneurysm_wall_distance);
+  set_geometry(m, "sac_distance", g.sac_distance);
+  set_geometry(m, "weak_region_distance", g.weak_region_distance);
+  g.weak_region = m.weak_region == "centroid"
+                      ? meshing::WeakRegionRule::centroid
+                      : meshing::WeakRegionRule::conforming;
+  if (!m.dome.empty())
+    g.dome_stl = dome_surface_file(m.dome);
+  return meshing::mesh_aneurysm(g, sizes);
+}
+
+/// What a generated mesh was made from, for its metadata.
+std::map<std::string, std::string>
+generator_inputs(const config::MeshSection& m, const meshing::MeshSizes& sizes)
+{
+  std::map<std::string, std::string> meta;
+  meta["family"] = m.family;
+  meta["level"] = m.level;
+  meta["core_size_mm"] = std::to_string(sizes.core_size);
+  meta["bl_first_layer_mm"] = std::to_string(sizes.bl_first_layer);
+  meta["bl_total_mm"] = std::to_string(sizes.bl_total);
+  meta["bl_growth"] = std::to_string(sizes.bl_growth);
+  meta["solid_layers"] = std::to_string(sizes.solid_layers);
+  if (sizes.graded())
+  {
+    meta["sac_size_mm"] = std::to_string(sizes.sac_size);
+    meta["neck_size_mm"] = std::to_string(sizes.neck_size);
+    meta["size_grading"] = std::to_string(sizes.size_grading);
+  }
+  if (!m.dome.empty())
+    meta["dome"] = m.dome;
+  if (m.family == "aneurysm")
+    meta["weak_region"] = m.weak_region;
+  return meta;
+}
 } // namespace
 
 fs::path default_mesh_cache()
@@ -97,68 +177,9 @@ DomainMeshes generate_domain(const config::MeshSection& m)
   else
   {
     const meshing::MeshSizes sizes = sizes_for(m);
-    auto set = [&](const char* key, double& field)
-    {
-      if (auto it = m.geometry.find(key); it != m.geometry.end())
-        field = it->second;
-    };
-    if (m.family == "tube")
-    {
-      meshing::TubeGeometry g;
-      set("radius", g.radius);
-      set("length", g.length);
-      set("wall_thickness", g.wall);
-      whole = meshing::mesh_tube(g, sizes);
-    }
-    else
-    {
-      meshing::AneurysmGeometry g;
-      set("torus_radius", g.torus_radius);
-      set("lumen_radius", g.lumen_radius);
-      set("wall_thickness", g.wall);
-      set("sphere_radius", g.sphere_radius);
-      set("sphere_height", g.sphere_height);
-      set("neck_fillet", g.neck_fillet);
-      set("aneurysm_wall_distance", g.aneurysm_wall_distance);
-      set("sac_distance", g.sac_distance);
-      set("weak_region_distance", g.weak_region_distance);
-      g.weak_region = m.weak_region == "centroid"
-                          ? meshing::WeakRegionRule::centroid
-                          : meshing::WeakRegionRule::conforming;
-      if (!m.dome.empty())
-      {
-        g.dome_stl = m.dome;
-        for (auto shape :
-             {meshing::DomeShape::ellipsoid, meshing::DomeShape::tilted,
-              meshing::DomeShape::bleb})
-          if (m.dome == meshing::dome_name(shape))
-          {
-            fs::path dir = fs::temp_directory_path() / "anxfsi-domes";
-            fs::create_directories(dir);
-            g.dome_stl = (dir / (m.dome + ".stl")).string();
-            meshing::write_stl(meshing::synthetic_dome(shape), g.dome_stl,
-                               m.dome);
-          }
-      }
-      whole = meshing::mesh_aneurysm(g, sizes);
-    }
-    meta["family"] = m.family;
-    meta["level"] = m.level;
-    meta["core_size_mm"] = std::to_string(sizes.core_size);
-    meta["bl_first_layer_mm"] = std::to_string(sizes.bl_first_layer);
-    meta["bl_total_mm"] = std::to_string(sizes.bl_total);
-    meta["bl_growth"] = std::to_string(sizes.bl_growth);
-    meta["solid_layers"] = std::to_string(sizes.solid_layers);
-    if (sizes.graded())
-    {
-      meta["sac_size_mm"] = std::to_string(sizes.sac_size);
-      meta["neck_size_mm"] = std::to_string(sizes.neck_size);
-      meta["size_grading"] = std::to_string(sizes.size_grading);
-    }
-    if (!m.dome.empty())
-      meta["dome"] = m.dome;
-    if (m.family == "aneurysm")
-      meta["weak_region"] = m.weak_region;
+    whole = m.family == "tube" ? mesh_tube_family(m, sizes)
+                               : mesh_aneurysm_family(m, sizes);
+    meta = generator_inputs(m, sizes);
   }
   DomainMeshes domain = split_fluid_solid(whole);
   meta["length_unit"] = m.length_unit;

@@ -39,18 +39,17 @@ int dofs_per_edge(const dolfinx::fem::ElementDofLayout& layout)
   }
   return n;
 }
-} // namespace
 
-FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
-                           bool owned_only)
+/// Throws unless every dof of V is on a vertex, on an edge (one per scalar
+/// element) or inside a cell.
+void check_supported(const dolfinx::fem::FunctionSpace& V)
 {
   if (!V.component().empty())
     throw CheckpointError("cannot checkpoint a subspace view: collapse it or "
                           "store the whole Function");
-  const dolfinx::mesh::Mesh& mesh = *V.mesh();
-  const dolfinx::fem::DofMap& dofmap = *V.dofmap();
-  const dolfinx::fem::ElementDofLayout& layout = dofmap.element_dof_layout();
-  const int tdim = mesh.topology().dim();
+  const dolfinx::fem::ElementDofLayout& layout =
+      V.dofmap()->element_dof_layout();
+  const int tdim = V.mesh()->topology().dim();
   for (int d = 2; d < tdim; ++d)
     if (layout.num_entity_dofs(d) > 0)
       throw CheckpointError("cannot checkpoint element " +
@@ -64,9 +63,59 @@ FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
     throw CheckpointError("cannot checkpoint element " +
                           V.element()->signature() +
                           ": it has several dofs per edge");
+}
 
+/// Collects the rows, one per entity: an entity met again through another
+/// cell is skipped, and (owned_only) so is one whose dofs are ghosts here.
+class RowCollector
+{
+public:
+  RowCollector(const dolfinx::fem::DofMap& dofmap, bool owned_only)
+      : _bs(dofmap.bs()), _owned_blocks(dofmap.index_map->size_local()),
+        _owned_only(owned_only),
+        _seen(dofmap.index_map->size_local() + dofmap.index_map->num_ghosts(),
+              0)
+  {
+  }
+
+  /// The row of the entity `key` whose dofs are `entity_dofs` of the
+  /// cell's `cell_dofs`. Its dofs must be all owned or all ghosts here.
+  void add(DofRows& rows, std::int64_t key,
+           std::span<const std::int32_t> cell_dofs,
+           const std::vector<int>& entity_dofs)
+  {
+    const std::int32_t first = cell_dofs[entity_dofs.front()];
+    if (_seen[first] || (_owned_only && first >= _owned_blocks))
+      return;
+    _seen[first] = 1;
+    rows.keys.push_back(key);
+    for (int j : entity_dofs)
+    {
+      const std::int32_t block = cell_dofs[j];
+      if ((block < _owned_blocks) != (first < _owned_blocks))
+        throw CheckpointError("dofs of one entity have different owners");
+      for (int k = 0; k < _bs; ++k)
+        rows.positions.push_back(block * _bs + k);
+    }
+  }
+
+private:
+  int _bs;
+  std::int32_t _owned_blocks;
+  bool _owned_only;
+  std::vector<char> _seen;
+};
+} // namespace
+
+FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
+                           bool owned_only)
+{
+  check_supported(V);
+  const dolfinx::mesh::Mesh& mesh = *V.mesh();
+  const dolfinx::fem::DofMap& dofmap = *V.dofmap();
+  const dolfinx::fem::ElementDofLayout& layout = dofmap.element_dof_layout();
+  const int tdim = mesh.topology().dim();
   const int bs = dofmap.bs();
-  const std::int32_t owned_blocks = dofmap.index_map->size_local();
   const int num_vertices =
       dolfinx::mesh::cell_num_entities(mesh.topology().cell_type(), 0);
   const std::vector<int> node_at = vertex_nodes(mesh, num_vertices);
@@ -87,50 +136,30 @@ FunctionKeys function_keys(const dolfinx::fem::FunctionSpace& V,
   keys.vertices.width = layout.num_entity_dofs(0) * bs;
   keys.edges.width = tdim > 1 ? layout.num_entity_dofs(1) * bs : 0;
   keys.cells.width = layout.num_entity_dofs(tdim) * bs;
-  std::vector<char> seen(
-      dofmap.index_map->size_local() + dofmap.index_map->num_ghosts(), 0);
-  // One row per entity: its dofs must be all owned or all ghosts here.
-  auto add_row = [&](DofRows& rows, std::int64_t key,
-                     std::span<const std::int32_t> cell_dofs,
-                     const std::vector<int>& entity_dofs)
-  {
-    const std::int32_t first = cell_dofs[entity_dofs.front()];
-    if (seen[first] || (owned_only && first >= owned_blocks))
-      return;
-    seen[first] = 1;
-    rows.keys.push_back(key);
-    for (int j : entity_dofs)
-    {
-      const std::int32_t block = cell_dofs[j];
-      if ((block < owned_blocks) != (first < owned_blocks))
-        throw CheckpointError("dofs of one entity have different owners");
-      for (int k = 0; k < bs; ++k)
-        rows.positions.push_back(block * bs + k);
-    }
-  };
+  RowCollector rows(dofmap, owned_only);
   for (std::int32_t c = 0; c < num_cells; ++c)
   {
     auto cell_dofs = dofmap.cell_dofs(c);
     auto nodes = x_dofmap.links(c);
     if (keys.vertices.width > 0)
       for (int v = 0; v < num_vertices; ++v)
-        add_row(keys.vertices, input_index[nodes[node_at[v]]], cell_dofs,
-                layout.entity_dofs(0, v));
+        rows.add(keys.vertices, input_index[nodes[node_at[v]]], cell_dofs,
+                 layout.entity_dofs(0, v));
     if (keys.edges.width > 0)
       for (int e = 0; e < edge_vertices.num_nodes(); ++e)
       {
         auto ends = edge_vertices.links(e);
         std::int64_t a = input_index[nodes[node_at[ends[0]]]];
         std::int64_t b = input_index[nodes[node_at[ends[1]]]];
-        add_row(keys.edges, std::min(a, b) * num_nodes + std::max(a, b),
-                cell_dofs, layout.entity_dofs(1, e));
+        rows.add(keys.edges, std::min(a, b) * num_nodes + std::max(a, b),
+                 cell_dofs, layout.entity_dofs(1, e));
       }
     // Ghost cells may lack an original index; their dofs are ghosts, filled
     // by a forward scatter after reading.
     if (keys.cells.width > 0 &&
         c < static_cast<std::int32_t>(original_cell.size()))
-      add_row(keys.cells, original_cell[c], cell_dofs,
-              layout.entity_dofs(tdim, 0));
+      rows.add(keys.cells, original_cell[c], cell_dofs,
+               layout.entity_dofs(tdim, 0));
   }
   return keys;
 }

@@ -2,6 +2,7 @@
 #include "anxfsi/checkpoint/keyed_rows.h"
 #include "anxfsi/checkpoint/errors.h"
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <dolfinx/common/MPI.h>
 #include <limits>
@@ -51,6 +52,101 @@ std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t h)
     h *= 1099511628211ull;
   }
   return h;
+}
+
+/// No key: above every key, so that min() over ranks finds a real one.
+constexpr std::int64_t no_key = std::numeric_limits<std::int64_t>::max();
+
+/// Which rank's block holds a key, from every rank's key range.
+class BlockHolders
+{
+public:
+  /// Collective.
+  BlockHolders(MPI_Comm comm, const KeyedRows& block)
+  {
+    int size;
+    MPI_Comm_size(comm, &size);
+    // Every rank's key range; empty blocks get an empty range.
+    std::array<std::int64_t, 2> range = {no_key, -1};
+    if (!block.keys.empty())
+      range = {block.keys.front(), block.keys.back()};
+    _ranges.resize(2 * size);
+    MPI_Allgather(range.data(), 2, MPI_INT64_T, _ranges.data(), 2, MPI_INT64_T,
+                  comm);
+    for (int r = 0; r < size; ++r)
+      if (_ranges[2 * r + 1] >= 0)
+      {
+        _holders.push_back(r);
+        _starts.push_back(_ranges[2 * r]);
+      }
+  }
+
+  /// The rank whose block holds `key`, -1 if none. The blocks are in key
+  /// order: the holder of a key is the last non-empty block starting at or
+  /// before it, if the key is within that block.
+  int holder(std::int64_t key) const
+  {
+    auto it = std::upper_bound(_starts.begin(), _starts.end(), key);
+    if (it == _starts.begin())
+      return -1;
+    const int r = _holders[it - _starts.begin() - 1];
+    return key <= _ranges[2 * r + 1] ? r : -1;
+  }
+
+private:
+  std::vector<std::int64_t> _ranges; ///< first and last key of each rank
+  std::vector<int> _holders;         ///< the ranks with a non-empty block
+  std::vector<std::int64_t> _starts; ///< their first keys
+};
+
+/// The rows of `block` for the keys `asked` (counts[r] of them from rank r,
+/// in rank order), one list per asking rank; a key not in the block gets
+/// a row of zeros and lowers `missing` to it.
+std::vector<std::vector<double>> answers(const KeyedRows& block, int width,
+                                         const std::vector<std::int64_t>& asked,
+                                         const std::vector<int>& counts,
+                                         std::int64_t& missing)
+{
+  std::vector<std::vector<double>> out(counts.size());
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r)
+    for (int j = 0; j < counts[r]; ++j, ++at)
+    {
+      auto it =
+          std::lower_bound(block.keys.begin(), block.keys.end(), asked[at]);
+      if (it == block.keys.end() || *it != asked[at])
+      {
+        missing = std::min(missing, asked[at]);
+        out[r].insert(out[r].end(), width, 0.0);
+        continue;
+      }
+      const std::size_t row = it - block.keys.begin();
+      out[r].insert(out[r].end(), block.values.begin() + row * width,
+                    block.values.begin() + (row + 1) * width);
+    }
+  return out;
+}
+
+/// The replies (counts[r] values from rank r, in rank order, each rank's
+/// in the order it was asked) as the rows of the wanted keys, key i asked
+/// of rank asked_of[i].
+std::vector<double> in_wanted_order(const std::vector<double>& replies,
+                                    const std::vector<int>& counts,
+                                    const std::vector<int>& asked_of, int width)
+{
+  const std::size_t size = counts.size();
+  std::vector<int> reply_offsets(size + 1, 0);
+  for (std::size_t r = 0; r < size; ++r)
+    reply_offsets[r + 1] = reply_offsets[r] + counts[r];
+  std::vector<int> next(size, 0);
+  std::vector<double> out(asked_of.size() * width);
+  for (std::size_t i = 0; i < asked_of.size(); ++i)
+  {
+    const int r = asked_of[i];
+    const int row = reply_offsets[r] / width + next[r]++;
+    std::copy_n(replies.begin() + row * width, width, out.begin() + i * width);
+  }
+  return out;
 }
 } // namespace
 
@@ -113,39 +209,13 @@ std::vector<double> look_up(MPI_Comm comm, const KeyedRows& block, int width,
 {
   int size;
   MPI_Comm_size(comm, &size);
-  // Every rank's key range; empty blocks get an empty range.
-  constexpr std::int64_t none = std::numeric_limits<std::int64_t>::max();
-  std::array<std::int64_t, 2> range = {none, -1};
-  if (!block.keys.empty())
-    range = {block.keys.front(), block.keys.back()};
-  std::vector<std::int64_t> ranges(2 * size);
-  MPI_Allgather(range.data(), 2, MPI_INT64_T, ranges.data(), 2, MPI_INT64_T,
-                comm);
-
-  // The blocks are in key order: the holder of a key is the last non-empty
-  // block starting at or before it, if the key is within that block.
-  std::vector<int> holders;
-  std::vector<std::int64_t> starts;
-  for (int r = 0; r < size; ++r)
-    if (ranges[2 * r + 1] >= 0)
-    {
-      holders.push_back(r);
-      starts.push_back(ranges[2 * r]);
-    }
-  auto holder = [&](std::int64_t key)
-  {
-    auto it = std::upper_bound(starts.begin(), starts.end(), key);
-    if (it == starts.begin())
-      return -1;
-    const int r = holders[it - starts.begin() - 1];
-    return key <= ranges[2 * r + 1] ? r : -1;
-  };
-  std::int64_t missing = none;
+  const BlockHolders holders(comm, block);
+  std::int64_t missing = no_key;
   std::vector<std::vector<std::int64_t>> requests(size);
   std::vector<int> asked_of(wanted.size());
   for (std::size_t i = 0; i < wanted.size(); ++i)
   {
-    const int r = holder(wanted[i]);
+    const int r = holders.holder(wanted[i]);
     asked_of[i] = r;
     if (r < 0)
       missing = std::min(missing, wanted[i]);
@@ -153,46 +223,18 @@ std::vector<double> look_up(MPI_Comm comm, const KeyedRows& block, int width,
       requests[r].push_back(wanted[i]);
   }
 
-  // Answer the requests from the local block (NaN rows for absent keys).
-  std::vector<int> counts;
-  const std::vector<std::int64_t> asked = exchange(comm, requests, counts);
-  std::vector<std::vector<double>> answers(size);
-  std::size_t at = 0;
-  for (int r = 0; r < size; ++r)
-    for (int j = 0; j < counts[r]; ++j, ++at)
-    {
-      auto it =
-          std::lower_bound(block.keys.begin(), block.keys.end(), asked[at]);
-      if (it == block.keys.end() || *it != asked[at])
-      {
-        missing = std::min(missing, asked[at]);
-        answers[r].insert(answers[r].end(), width, 0.0);
-        continue;
-      }
-      const std::size_t row = it - block.keys.begin();
-      answers[r].insert(answers[r].end(), block.values.begin() + row * width,
-                        block.values.begin() + (row + 1) * width);
-    }
-  const std::vector<double> replies = exchange(comm, answers, counts);
+  // Answer the requests from the local block (zero rows for absent keys).
+  std::vector<int> asked_counts, reply_counts;
+  const std::vector<std::int64_t> asked =
+      exchange(comm, requests, asked_counts);
+  const std::vector<double> replies = exchange(
+      comm, answers(block, width, asked, asked_counts, missing), reply_counts);
   std::int64_t first_missing;
   MPI_Allreduce(&missing, &first_missing, 1, MPI_INT64_T, MPI_MIN, comm);
-  if (first_missing != none)
+  if (first_missing != no_key)
     throw CheckpointError(what + ": key " + std::to_string(first_missing) +
                           " is missing");
-
-  // Replies from rank r come in the order of requests[r].
-  std::vector<int> reply_offsets(size + 1, 0);
-  for (int r = 0; r < size; ++r)
-    reply_offsets[r + 1] = reply_offsets[r] + counts[r];
-  std::vector<int> next(size, 0);
-  std::vector<double> out(wanted.size() * width);
-  for (std::size_t i = 0; i < wanted.size(); ++i)
-  {
-    const int r = asked_of[i];
-    const int row = reply_offsets[r] / width + next[r]++;
-    std::copy_n(replies.begin() + row * width, width, out.begin() + i * width);
-  }
-  return out;
+  return in_wanted_order(replies, reply_counts, asked_of, width);
 }
 
 std::uint64_t row_checksum(std::span<const std::int64_t> keys,

@@ -1,5 +1,6 @@
 // Counts, tagged measures and element quality of tetrahedral meshes.
 #include "anxfsi/core/mesh_measures.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tet_geometry.h"
 #include <array>
 #include <cmath>
@@ -33,15 +34,7 @@ void sum_maps(MPI_Comm comm, std::map<std::int32_t, T>& m, MPI_Datatype type)
   keys.reserve(m.size());
   for (auto& [k, v] : m)
     keys.push_back(k);
-  int n = keys.size(), size;
-  MPI_Comm_size(comm, &size);
-  std::vector<int> counts(size), displs(size + 1, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 0; r < size; ++r)
-    displs[r + 1] = displs[r] + counts[r];
-  std::vector<std::int32_t> all(displs[size]);
-  MPI_Allgatherv(keys.data(), n, MPI_INT32_T, all.data(), counts.data(),
-                 displs.data(), MPI_INT32_T, comm);
+  std::vector<std::int32_t> all = all_gather(comm, keys);
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
   std::vector<T> local(all.size(), T(0)), global(all.size());

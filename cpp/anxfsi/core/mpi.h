@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cmath>
+#include <dolfinx/common/MPI.h>
 #include <exception>
 #include <mpi.h>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace anxfsi
 {
@@ -48,6 +50,25 @@ std::string failure_on_root(MPI_Comm comm, F&& work)
     }
   }
   return broadcast_string(comm, std::move(error));
+}
+
+/// Every rank's `mine`, concatenated in rank order, on every rank.
+/// Collective. T: an arithmetic type with an MPI datatype.
+template <typename T>
+std::vector<T> all_gather(MPI_Comm comm, const std::vector<T>& mine)
+{
+  int size = 0;
+  MPI_Comm_size(comm, &size);
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), offsets(size + 1, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 0; r < size; ++r)
+    offsets[r + 1] = offsets[r] + counts[r];
+  std::vector<T> all(offsets[size]);
+  MPI_Allgatherv(mine.data(), count, dolfinx::MPI::mpi_type<T>(), all.data(),
+                 counts.data(), offsets.data(), dolfinx::MPI::mpi_type<T>(),
+                 comm);
+  return all;
 }
 
 /// True if every value on every rank is finite (collective).

@@ -1,5 +1,6 @@
 // Distributing a serial TetMesh into a DOLFINx mesh with tags.
 #include "anxfsi/core/tagged_mesh.h"
+#include <dolfinx/common/IndexMap.h>
 #include <dolfinx/fem/CoordinateElement.h>
 #include <dolfinx/graph/AdjacencyList.h>
 #include <dolfinx/io/xdmf_utils.h>
@@ -19,6 +20,21 @@ dolfinx::graph::AdjacencyList<T> rows_of(std::vector<T> data, int width)
   return dolfinx::graph::AdjacencyList<T>(std::move(data), std::move(offsets));
 }
 } // namespace
+
+std::vector<std::int32_t> owned_facets(const TaggedMesh& m,
+                                       std::int32_t facet_tag)
+{
+  std::vector<std::int32_t> facets;
+  if (!m.facet_tags)
+    return facets;
+  const std::int32_t num_owned = m.mesh->topology().index_map(2)->size_local();
+  auto indices = m.facet_tags->indices();
+  auto values = m.facet_tags->values();
+  for (std::size_t k = 0; k < indices.size(); ++k)
+    if (values[k] == facet_tag && indices[k] < num_owned)
+      facets.push_back(indices[k]);
+  return facets;
+}
 
 std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>>
 make_tags(const std::shared_ptr<dolfinx::mesh::Mesh>& mesh, int dim,

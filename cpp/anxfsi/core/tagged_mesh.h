@@ -7,6 +7,7 @@
 #include <dolfinx/mesh/MeshTags.h>
 #include <memory>
 #include <mpi.h>
+#include <vector>
 
 namespace anxfsi
 {
@@ -18,6 +19,12 @@ struct TaggedMesh
   std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> cell_tags;
   std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>> facet_tags;
 };
+
+/// This rank's owned facets tagged `facet_tag`, in the facet tags' order
+/// (none without facet tags). Owned only, so that a sum over them counts
+/// each facet once across ranks.
+std::vector<std::int32_t> owned_facets(const TaggedMesh& m,
+                                       std::int32_t facet_tag);
 
 /// Distribute a mesh held on rank 0 over `comm` (other ranks pass an empty
 /// TetMesh). Node i of the input keeps input index i

@@ -170,7 +170,7 @@ NavierStokes::~NavierStokes()
       ANXFSI_PETSC_WARN(VecDestroy(v));
 }
 
-void NavierStokes::create_forms()
+void NavierStokes::create_constants()
 {
   using dolfinx::fem::Constant;
   const FluidParameters& par = _parameters;
@@ -188,7 +188,12 @@ void NavierStokes::create_forms()
   for (double value :
        {cy.mu_0, cy.mu_inf, cy.lambda, cy.n, cy.a, cy.shear_rate_floor})
     _carreau.push_back(std::make_shared<Constant<T>>(value));
+}
 
+void NavierStokes::create_forms()
+{
+  using dolfinx::fem::Constant;
+  create_constants();
   const std::map<std::string, std::shared_ptr<const Function>> coefficients = {
       {"up", _up},
       {"up_n", _up_n},
@@ -881,6 +886,52 @@ StepReport NavierStokes::solve_newton(double t, bool keep_reference)
   return report;
 }
 
+void NavierStokes::set_up_preconditioner(StepReport& report, bool rebuild)
+{
+  dolfinx::common::Timer setup("fluid: preconditioner set-up");
+  // The first set-up is where the inner solvers read their options: a
+  // PETSc error there is the options' fault.
+  const bool first = !_options_checked;
+  auto set_up = [first](KSP ksp)
+  {
+    if (first)
+      ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(ksp), ksp);
+    else
+      ANXFSI_PETSC_CHECK(KSPSetUp(ksp));
+  };
+  if (_schur_pc && rebuild &&
+      _schur_pc->update(_parameters.rho * _bdf->value[0]))
+    ++report.laplacian_setups;
+  ANXFSI_PETSC_CHECK(
+      KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE));
+  set_up(_ksp);
+  if (rebuild || first)
+  {
+    // Field split sets its blocks' solvers up lazily, in the first
+    // application: do it here, so that set-up time is counted as such
+    // and every inner solver has read its options before the check.
+    PC pc;
+    ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
+    PCType type;
+    ANXFSI_PETSC_CHECK(PCGetType(pc, &type));
+    if (std::string(type) == PCFIELDSPLIT)
+    {
+      PetscInt n = 0;
+      KSP* sub = nullptr;
+      ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
+      for (PetscInt i = 0; i < n; ++i)
+        set_up(sub[i]);
+      ANXFSI_PETSC_CHECK(PetscFree(sub));
+    }
+  }
+  report.time_setup += setup.stop();
+  if (!_options_checked)
+  {
+    petsc::check_options_used(_domain.mesh->comm(), _parameters.options_prefix);
+    _options_checked = true;
+  }
+}
+
 void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
 {
   dolfinx::common::Timer timer("fluid: linear solve");
@@ -893,50 +944,7 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
   const bool rebuild =
       new_matrix &&
       !(_pc_current && _parameters.preconditioner_reuse_growth > 0);
-  {
-    dolfinx::common::Timer setup("fluid: preconditioner set-up");
-    // The first set-up is where the inner solvers read their options: a
-    // PETSc error there is the options' fault.
-    const bool first = !_options_checked;
-    auto set_up = [first](KSP ksp)
-    {
-      if (first)
-        ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(ksp), ksp);
-      else
-        ANXFSI_PETSC_CHECK(KSPSetUp(ksp));
-    };
-    if (_schur_pc && rebuild &&
-        _schur_pc->update(_parameters.rho * _bdf->value[0]))
-      ++report.laplacian_setups;
-    ANXFSI_PETSC_CHECK(
-        KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE));
-    set_up(_ksp);
-    if (rebuild || first)
-    {
-      // Field split sets its blocks' solvers up lazily, in the first
-      // application: do it here, so that set-up time is counted as such
-      // and every inner solver has read its options before the check.
-      PC pc;
-      ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
-      PCType type;
-      ANXFSI_PETSC_CHECK(PCGetType(pc, &type));
-      if (std::string(type) == PCFIELDSPLIT)
-      {
-        PetscInt n = 0;
-        KSP* sub = nullptr;
-        ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
-        for (PetscInt i = 0; i < n; ++i)
-          set_up(sub[i]);
-        ANXFSI_PETSC_CHECK(PetscFree(sub));
-      }
-    }
-    report.time_setup += setup.stop();
-  }
-  if (!_options_checked)
-  {
-    petsc::check_options_used(_domain.mesh->comm(), _parameters.options_prefix);
-    _options_checked = true;
-  }
+  set_up_preconditioner(report, rebuild);
   if (rebuild)
     ++report.preconditioner_setups;
   ANXFSI_PETSC_CHECK(KSPSolve(_ksp, _b_petsc, _dx_petsc));
@@ -961,15 +969,20 @@ void NavierStokes::linear_solve(StepReport& report, bool new_matrix)
     throw std::runtime_error(
         "NavierStokes: linear solve failed at t = " + std::to_string(_t) +
         ": " + petsc::solve_failure(_ksp));
-  if (rebuild)
+  keep_or_retire_preconditioner(rebuild, static_cast<int>(its));
+  report.time_solve += total.stop();
+}
+
+void NavierStokes::keep_or_retire_preconditioner(bool rebuilt, int iterations)
+{
+  if (rebuilt)
   {
     _pc_current = true;
-    _pc_fresh_iterations = static_cast<int>(its);
+    _pc_fresh_iterations = iterations;
   }
-  else if (its > _parameters.preconditioner_reuse_growth *
-                     std::max(_pc_fresh_iterations, 1))
+  else if (iterations > _parameters.preconditioner_reuse_growth *
+                            std::max(_pc_fresh_iterations, 1))
     _pc_current = false; // too slow now: rebuild for the next matrix
-  report.time_solve += total.stop();
 }
 
 StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)

@@ -205,6 +205,8 @@ public:
   std::int64_t num_dofs() const;
 
 private:
+  /// The forms' constants (their values set per step), then the forms.
+  void create_constants();
   void create_forms();
   void create_boundary_conditions();
   /// The Newton system and its Krylov solver, in phases: the vectors and
@@ -249,6 +251,14 @@ private:
   /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
   /// iterations and times to `report`.
   void linear_solve(StepReport& report, bool new_matrix);
+  /// The KSP's set-up, a new preconditioner if `rebuild` (field split's
+  /// blocks included), timed into the report; after the first, the check
+  /// that every option given was used.
+  void set_up_preconditioner(StepReport& report, bool rebuild);
+  /// After a converged solve: a rebuilt preconditioner's iterations are the
+  /// mark; a kept one that needs more than reuse_growth times those is
+  /// retired for the next matrix.
+  void keep_or_retire_preconditioner(bool rebuilt, int iterations);
   /// The outlet law's P for Q_out(solution()) at the level being solved:
   /// P_d + R Q_out (resistance), or P_c(Q_out) + R Q_out (Windkessel) [Pa].
   double outlet_law_pressure() const;

@@ -1,6 +1,7 @@
 // Node-to-surface distance by gathering the (small) tagged surface on every
 // rank and searching it with a bounding-box tree.
 #include "anxfsi/motion/interface_distance.h"
+#include "anxfsi/core/mpi.h"
 #include <algorithm>
 #include <cmath>
 #include <dolfinx/common/IndexMap.h>
@@ -68,21 +69,6 @@ SurfaceTriangles owned_tagged_triangles(const TaggedMesh& m,
   return s;
 }
 
-template <typename T>
-std::vector<T> all_gather(MPI_Comm comm, const std::vector<T>& local,
-                          MPI_Datatype type)
-{
-  int size = 0;
-  MPI_Comm_size(comm, &size);
-  const int n = static_cast<int>(local.size());
-  std::vector<int> counts(size), displs(size + 1, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  std::partial_sum(counts.begin(), counts.end(), displs.begin() + 1);
-  std::vector<T> all(displs.back());
-  MPI_Allgatherv(local.data(), n, type, all.data(), counts.data(),
-                 displs.data(), type, comm);
-  return all;
-}
 } // namespace
 
 std::vector<double> distance_to_tagged_facets(const TaggedMesh& m,
@@ -93,9 +79,8 @@ std::vector<double> distance_to_tagged_facets(const TaggedMesh& m,
                              "facet tags");
   MPI_Comm comm = m.mesh->comm();
   const SurfaceTriangles local = owned_tagged_triangles(m, facet_tag);
-  const std::vector<std::int64_t> ids =
-      all_gather(comm, local.nodes, MPI_INT64_T);
-  const std::vector<double> coords = all_gather(comm, local.x, MPI_DOUBLE);
+  const std::vector<std::int64_t> ids = all_gather(comm, local.nodes);
+  const std::vector<double> coords = all_gather(comm, local.x);
   if (ids.empty())
     throw std::runtime_error("distance_to_tagged_facets: no facet is tagged " +
                              std::to_string(facet_tag));

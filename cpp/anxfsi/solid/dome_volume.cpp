@@ -1,5 +1,7 @@
 // The dome's patch, its loop and the cone-closed volume.
 #include "anxfsi/solid/dome_volume.h"
+#include "anxfsi/core/geometry_nodes.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tet_geometry.h"
 #include <algorithm>
 #include <dolfinx/common/IndexMap.h>
@@ -26,16 +28,7 @@ std::vector<Edge> on_one_rank(MPI_Comm comm, const std::vector<Edge>& mine)
   std::vector<std::int64_t> flat;
   for (const Edge& e : mine)
     flat.insert(flat.end(), {e.first, e.second});
-  int size = 0;
-  MPI_Comm_size(comm, &size);
-  const int count = static_cast<int>(flat.size());
-  std::vector<int> counts(size), offsets(size + 1, 0);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 0; r < size; ++r)
-    offsets[r + 1] = offsets[r] + counts[r];
-  std::vector<std::int64_t> all(offsets[size]);
-  MPI_Allgatherv(flat.data(), count, MPI_INT64_T, all.data(), counts.data(),
-                 offsets.data(), MPI_INT64_T, comm);
+  const std::vector<std::int64_t> all = all_gather(comm, flat);
   std::map<Edge, int> seen;
   for (std::size_t i = 0; i + 1 < all.size(); i += 2)
     ++seen[{all[i], all[i + 1]}];
@@ -44,6 +37,115 @@ std::vector<Edge> on_one_rank(MPI_Comm comm, const std::vector<Edge>& mine)
     if (seen.at(e) == 1)
       once.push_back(e);
   return once;
+}
+
+/// The global vertex index of each geometry node.
+std::vector<std::int64_t>
+global_vertex_of_nodes(const dolfinx::mesh::Mesh& mesh)
+{
+  auto cell_vertex = mesh.topology().connectivity(3, 0);
+  const std::vector<std::int32_t> node_vertex = at_geometry_nodes(
+      mesh, [&](std::int32_t c) { return cell_vertex->links(c); });
+  std::vector<std::int64_t> global_vertex(node_vertex.size());
+  mesh.topology().index_map(0)->local_to_global(node_vertex, global_vertex);
+  return global_vertex;
+}
+
+/// The owned Γ_FSI facets whose (single) cell has the tag `patch_tag`.
+std::vector<std::int32_t> patch_facets(const TaggedMesh& m,
+                                       std::int32_t patch_tag)
+{
+  const auto& topology = m.mesh->topology();
+  auto facet_cell = topology.connectivity(2, 3);
+  std::vector<std::int32_t> cell_tag(topology.index_map(3)->size_local() +
+                                         topology.index_map(3)->num_ghosts(),
+                                     -1);
+  if (m.cell_tags)
+    for (std::size_t k = 0; k < m.cell_tags->indices().size(); ++k)
+      cell_tag[m.cell_tags->indices()[k]] = m.cell_tags->values()[k];
+  std::vector<std::int32_t> facets;
+  for (std::int32_t f : owned_facets(m, tags::fsi))
+    if (cell_tag[facet_cell->links(f)[0]] == patch_tag)
+      facets.push_back(f);
+  return facets;
+}
+
+/// The patch edges by their global vertices, each with the node pairs of
+/// the (one or two) triangles of this rank that have it.
+using PatchEdges = std::map<Edge, std::vector<std::int32_t>>;
+
+/// The loop edges' node pairs: the edges of one patch facet. An edge of
+/// two of this rank's facets is inside the patch; one of a single facet
+/// is on the loop unless another rank holds its other facet. Collective.
+std::vector<std::int32_t> loop_edges(MPI_Comm comm, const PatchEdges& edges)
+{
+  std::vector<Edge> single;
+  for (const auto& [e, pairs] : edges)
+  {
+    if (pairs.size() > 4)
+      throw std::runtime_error("DomeVolume: the Γ_FSI patch is not a manifold "
+                               "surface (an edge of three facets)");
+    if (pairs.size() == 2)
+      single.push_back(e);
+  }
+  std::vector<std::int32_t> loop;
+  for (const Edge& e : on_one_rank(comm, single))
+    loop.insert(loop.end(), edges.at(e).begin(), edges.at(e).end());
+  return loop;
+}
+
+/// The patch's triangles (3 geometry nodes each), oriented out of the
+/// lumen: the normal (b - a) x (d - a) points into the facet's wall cell;
+/// and its edges.
+struct OrientedPatch
+{
+  std::vector<std::int32_t> triangles;
+  PatchEdges edges;
+};
+
+OrientedPatch orient_triangles(const dolfinx::mesh::Mesh& mesh,
+                               const std::vector<std::int32_t>& facets,
+                               const std::vector<std::int64_t>& global_vertex)
+{
+  auto facet_cell = mesh.topology().connectivity(2, 3);
+  const std::vector<std::int32_t> facet_nodes =
+      dolfinx::mesh::entities_to_geometry(mesh, 2, facets, false);
+  std::span<const double> x = mesh.geometry().x();
+  OrientedPatch patch;
+  for (std::size_t f = 0; f < facets.size(); ++f)
+  {
+    std::array<std::int32_t, 3> n{facet_nodes[3 * f], facet_nodes[3 * f + 1],
+                                  facet_nodes[3 * f + 2]};
+    const geometry::Point inside =
+        cell_centroid(mesh, facet_cell->links(facets[f])[0]);
+    if (geometry::signed_volume({inside, node_point(x, n[0]),
+                                 node_point(x, n[1]), node_point(x, n[2])}) > 0)
+      std::swap(n[1], n[2]); // the normal pointed away
+    patch.triangles.insert(patch.triangles.end(), n.begin(), n.end());
+    for (int i = 0; i < 3; ++i)
+    {
+      const std::int32_t p = n[i], q = n[(i + 1) % 3];
+      auto& pairs = patch.edges[make_edge(global_vertex[p], global_vertex[q])];
+      pairs.insert(pairs.end(), {p, q});
+    }
+  }
+  return patch;
+}
+
+/// The area of `triangles` (3 geometry nodes each) over all ranks.
+/// Collective.
+double patch_area(const dolfinx::mesh::Mesh& mesh,
+                  const std::vector<std::int32_t>& triangles)
+{
+  std::span<const double> x = mesh.geometry().x();
+  double area = 0;
+  for (std::size_t t = 0; t < triangles.size(); t += 3)
+    area += geometry::triangle_area(node_point(x, triangles[t]),
+                                    node_point(x, triangles[t + 1]),
+                                    node_point(x, triangles[t + 2]));
+  double total = 0;
+  MPI_Allreduce(&area, &total, 1, MPI_DOUBLE, MPI_SUM, mesh.comm());
+  return total;
 }
 } // namespace
 
@@ -58,94 +160,15 @@ DomeVolume::DomeVolume(
       _space->element()->space_dimension() != 12)
     throw std::runtime_error("DomeVolume: the displacement space must be the "
                              "P1 vector space of the solid mesh");
-  auto& topology = mesh.topology_mutable();
-  topology.create_connectivity(2, 3);
-  auto facet_cell = topology.connectivity(2, 3);
-  auto cell_vertex = topology.connectivity(3, 0);
-  const auto& x_dofmap = mesh.geometry().dofmap();
+  mesh.topology_mutable().create_connectivity(2, 3);
   const auto& u_dofmap = *_space->dofmap();
-  const std::int32_t num_nodes =
-      static_cast<std::int32_t>(mesh.geometry().x().size() / 3);
-
-  // Affine tetrahedra: a cell's geometry nodes, vertices and P1 dofs all
-  // follow its vertex order.
-  _node_dof.assign(num_nodes, -1);
-  std::vector<std::int32_t> node_vertex(num_nodes, -1);
-  for (std::int32_t c = 0; c < x_dofmap.num_nodes(); ++c)
-  {
-    auto nodes = x_dofmap.links(c);
-    auto dofs = u_dofmap.cell_dofs(c);
-    auto vertices = cell_vertex->links(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i)
-    {
-      _node_dof[nodes[i]] = dofs[i];
-      node_vertex[nodes[i]] = vertices[i];
-    }
-  }
-  const auto vertex_map = topology.index_map(0);
-  std::vector<std::int32_t> local(node_vertex.begin(), node_vertex.end());
-  std::vector<std::int64_t> global_vertex(local.size());
-  vertex_map->local_to_global(local, global_vertex);
-
-  std::vector<std::int32_t> cell_tag(topology.index_map(3)->size_local() +
-                                         topology.index_map(3)->num_ghosts(),
-                                     -1);
-  if (m.cell_tags)
-    for (std::size_t k = 0; k < m.cell_tags->indices().size(); ++k)
-      cell_tag[m.cell_tags->indices()[k]] = m.cell_tags->values()[k];
-
-  const std::int32_t num_owned_facets = topology.index_map(2)->size_local();
-  std::vector<std::int32_t> facets;
-  for (std::size_t k = 0; m.facet_tags && k < m.facet_tags->indices().size();
-       ++k)
-  {
-    const std::int32_t f = m.facet_tags->indices()[k];
-    if (m.facet_tags->values()[k] == tags::fsi && f < num_owned_facets &&
-        cell_tag[facet_cell->links(f)[0]] == patch_tag)
-      facets.push_back(f);
-  }
-  const std::vector<std::int32_t> facet_nodes =
-      dolfinx::mesh::entities_to_geometry(mesh, 2, facets, false);
-  std::span<const double> x = mesh.geometry().x();
-  auto at = [&](std::int32_t node) {
-    return Point{x[3 * node], x[3 * node + 1], x[3 * node + 2]};
-  };
-
-  // Oriented out of the lumen: the normal points into the facet's wall
-  // cell. Each facet's edges counted: an edge of two of this rank's
-  // facets is inside the patch; one of a single facet is on the loop
-  // unless another rank holds its other facet.
-  std::map<Edge, std::vector<std::int32_t>> edges; // -> its node pairs
-  for (std::size_t f = 0; f < facets.size(); ++f)
-  {
-    std::array<std::int32_t, 3> n{facet_nodes[3 * f], facet_nodes[3 * f + 1],
-                                  facet_nodes[3 * f + 2]};
-    const Point a = at(n[0]), b = at(n[1]), d = at(n[2]);
-    Point inside{0, 0, 0};
-    for (std::int32_t node : x_dofmap.links(facet_cell->links(facets[f])[0]))
-      for (int i = 0; i < 3; ++i)
-        inside[i] += x[3 * node + i] / 4;
-    if (geometry::signed_volume({inside, a, b, d}) > 0)
-      std::swap(n[1], n[2]); // the normal (b - a) x (d - a) pointed away
-    _triangles.insert(_triangles.end(), n.begin(), n.end());
-    for (int i = 0; i < 3; ++i)
-    {
-      const std::int32_t p = n[i], q = n[(i + 1) % 3];
-      auto& pairs = edges[make_edge(global_vertex[p], global_vertex[q])];
-      pairs.insert(pairs.end(), {p, q});
-    }
-  }
-  std::vector<Edge> single;
-  for (const auto& [e, pairs] : edges)
-  {
-    if (pairs.size() > 4)
-      throw std::runtime_error("DomeVolume: the Γ_FSI patch is not a manifold "
-                               "surface (an edge of three facets)");
-    if (pairs.size() == 2)
-      single.push_back(e);
-  }
-  for (const Edge& e : on_one_rank(mesh.comm(), single))
-    _loop_edges.insert(_loop_edges.end(), edges[e].begin(), edges[e].end());
+  _node_dof = at_geometry_nodes(mesh, [&](std::int32_t c)
+                                { return u_dofmap.cell_dofs(c); });
+  const std::vector<std::int32_t> facets = patch_facets(m, patch_tag);
+  OrientedPatch patch =
+      orient_triangles(mesh, facets, global_vertex_of_nodes(mesh));
+  _triangles = std::move(patch.triangles);
+  _loop_edges = loop_edges(mesh.comm(), patch.edges);
 
   const std::int64_t counts[2] = {
       static_cast<std::int64_t>(facets.size()),
@@ -156,11 +179,7 @@ DomeVolume::DomeVolume(
   _num_loop_edges = totals[1];
   dolfinx::fem::Function<double> zero(_space);
   _reference_volume = volume(zero);
-  double area = 0;
-  for (std::size_t t = 0; t < _triangles.size(); t += 3)
-    area += geometry::triangle_area(at(_triangles[t]), at(_triangles[t + 1]),
-                                    at(_triangles[t + 2]));
-  MPI_Allreduce(&area, &_reference_area, 1, MPI_DOUBLE, MPI_SUM, mesh.comm());
+  _reference_area = patch_area(mesh, _triangles);
 }
 
 double DomeVolume::linearised_change(

@@ -1,5 +1,6 @@
 // Assembly of the wall's scalar quantities.
 #include "anxfsi/solid/wall_quantities.h"
+#include "anxfsi/core/geometry_nodes.h"
 #include "anxfsi/core/tags.h"
 #include "solid_functionals.h"
 #include "solid_p2_functionals.h"
@@ -84,31 +85,56 @@ double WallQuantities::kinetic_energy() const
   return assemble(*_kinetic_energy);
 }
 
+namespace
+{
+using geometry::Point;
+
+/// Half the cross product of a triangle's edges: its area vector.
+Point area_vector(const std::array<Point, 3>& p)
+{
+  const Point n =
+      geometry::cross(geometry::sub(p[1], p[0]), geometry::sub(p[2], p[0]));
+  return {0.5 * n[0], 0.5 * n[1], 0.5 * n[2]};
+}
+
+/// Adds to `volume` `sign` times the volume a triangle sweeps as its
+/// nodes move straight from `X` by `d`, positive along the area vector of
+/// X: Simpson in the path parameter s, the area vector of X + s d being
+/// quadratic in s. (Added term by term: the sum's rounding is that of the
+/// whole patch's loop.)
+void add_swept_volume(const std::array<Point, 3>& X,
+                      const std::array<Point, 3>& d, double sign,
+                      double& volume)
+{
+  auto moved = [&](double s)
+  {
+    std::array<Point, 3> p;
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i)
+        p[k][i] = X[k][i] + s * d[k][i];
+    return p;
+  };
+  const Point N0 = area_vector(moved(0)), Nh = area_vector(moved(0.5)),
+              N1 = area_vector(moved(1));
+  for (int i = 0; i < 3; ++i)
+  {
+    const double mean_d = (d[0][i] + d[1][i] + d[2][i]) / 3;
+    volume += sign * mean_d * (N0[i] + 4 * Nh[i] + N1[i]) / 6;
+  }
+}
+} // namespace
+
 double WallQuantities::fsi_swept_volume(
     const std::function<bool(const std::array<double, 3>&)>& in_region) const
 {
   const dolfinx::mesh::Mesh& mesh = *_wall.mesh().mesh;
-  const auto& tags = *_wall.mesh().facet_tags;
-  const std::int32_t num_owned_facets =
-      mesh.topology().index_map(2)->size_local();
-  std::vector<std::int32_t> facets;
-  for (std::size_t k = 0; k < tags.indices().size(); ++k)
-    if (tags.values()[k] == tags::fsi && tags.indices()[k] < num_owned_facets)
-      facets.push_back(tags.indices()[k]);
-
-  // Geometry node -> vertex displacement dof: both follow the cell's
-  // vertex order. (A P2 wall's facets are swept as straight triangles
-  // through their vertices.)
-  const auto& x_dofmap = mesh.geometry().dofmap();
+  const std::vector<std::int32_t> facets =
+      owned_facets(_wall.mesh(), tags::fsi);
+  // A P2 wall's facets are swept as straight triangles through their
+  // vertices.
   const auto& u_dofmap = *_wall.vertex_space()->dofmap();
-  std::vector<std::int32_t> node_dof(mesh.geometry().x().size() / 3, -1);
-  for (std::int32_t c = 0; c < x_dofmap.num_nodes(); ++c)
-  {
-    auto nodes = x_dofmap.links(c);
-    auto dofs = u_dofmap.cell_dofs(c);
-    for (std::size_t i = 0; i < nodes.size(); ++i)
-      node_dof[nodes[i]] = dofs[i];
-  }
+  const std::vector<std::int32_t> node_dof = at_geometry_nodes(
+      mesh, [&](std::int32_t c) { return u_dofmap.cell_dofs(c); });
   auto facet_cell = mesh.topology().connectivity(2, 3);
   if (!facet_cell)
     throw std::runtime_error("fsi_swept_volume: facet-cell connectivity "
@@ -118,53 +144,26 @@ double WallQuantities::fsi_swept_volume(
       dolfinx::mesh::entities_to_geometry(mesh, 2, facets, false);
   std::span<const double> x = mesh.geometry().x();
   std::span<const T> u = _wall.vertex_displacement()->x()->array();
-  using Vec3 = std::array<double, 3>;
-  auto at = [&](std::int32_t node, double s)
-  {
-    const std::int32_t dof = node_dof[node];
-    return Vec3{x[3 * node] + s * u[3 * dof],
-                x[3 * node + 1] + s * u[3 * dof + 1],
-                x[3 * node + 2] + s * u[3 * dof + 2]};
-  };
-  auto area_vector = [&](const std::int32_t* n, double s)
-  {
-    const Vec3 a = at(n[0], s), b = at(n[1], s), c = at(n[2], s);
-    const Vec3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const Vec3 e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    return Vec3{0.5 * (e1[1] * e2[2] - e1[2] * e2[1]),
-                0.5 * (e1[2] * e2[0] - e1[0] * e2[2]),
-                0.5 * (e1[0] * e2[1] - e1[1] * e2[0])};
-  };
   double local = 0;
   for (std::size_t f = 0; f < facets.size(); ++f)
   {
-    const std::int32_t* n = &facet_nodes[3 * f];
-    const Vec3 X0 = at(n[0], 0), X1 = at(n[1], 0), X2 = at(n[2], 0);
-    const Vec3 centroid{(X0[0] + X1[0] + X2[0]) / 3,
-                        (X0[1] + X1[1] + X2[1]) / 3,
-                        (X0[2] + X1[2] + X2[2]) / 3};
+    std::array<Point, 3> X, d;
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int32_t node = facet_nodes[3 * f + k];
+      X[k] = node_point(x, node);
+      d[k] = node_point(u, node_dof[node]);
+    }
+    const Point centroid{(X[0][0] + X[1][0] + X[2][0]) / 3,
+                         (X[0][1] + X[1][1] + X[2][1]) / 3,
+                         (X[0][2] + X[1][2] + X[2][2]) / 3};
     if (in_region && !in_region(centroid))
       continue;
-    // Orientation: out of the lumen = into the solid cell of the facet.
-    const std::int32_t cell = facet_cell->links(facets[f])[0];
-    Vec3 inside{0, 0, 0};
-    for (std::int32_t node : x_dofmap.links(cell))
-      for (int i = 0; i < 3; ++i)
-        inside[i] += x[3 * node + i] / 4;
-    const Vec3 N0 = area_vector(n, 0);
-    const double side = N0[0] * (inside[0] - centroid[0]) +
-                        N0[1] * (inside[1] - centroid[1]) +
-                        N0[2] * (inside[2] - centroid[2]);
-    const double sign = side > 0 ? 1.0 : -1.0;
-    const Vec3 Nh = area_vector(n, 0.5), N1 = area_vector(n, 1);
-    for (int i = 0; i < 3; ++i)
-    {
-      const double mean_u =
-          (u[3 * node_dof[n[0]] + i] + u[3 * node_dof[n[1]] + i] +
-           u[3 * node_dof[n[2]] + i]) /
-          3;
-      local += sign * mean_u * (N0[i] + 4 * Nh[i] + N1[i]) / 6;
-    }
+    // Out of the lumen: into the solid cell of the facet.
+    const Point inside = cell_centroid(mesh, facet_cell->links(facets[f])[0]);
+    const double side =
+        geometry::dot(area_vector(X), geometry::sub(inside, centroid));
+    add_swept_volume(X, d, side > 0 ? 1.0 : -1.0, local);
   }
   double global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, mesh.comm());

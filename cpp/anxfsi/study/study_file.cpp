@@ -186,6 +186,128 @@ private:
   std::vector<std::string> _common;
   std::set<std::string> _names;
 };
+
+/// [study]: the name, output, parallel and launcher into `s`; the default
+/// ranks and the common overrides returned.
+struct StudyHead
+{
+  int ranks = 1;
+  std::vector<std::string> common;
+};
+
+StudyHead read_head(TableReader& r, const fs::path& file, Study& s)
+{
+  TableReader head = r.table("study");
+  s.name = head.string("name", file.stem().string());
+  s.output = fs::absolute(head.string("output", "results/" + s.name));
+  StudyHead h;
+  h.ranks = positive_integer(head, "ranks", 1);
+  s.parallel = positive_integer(head, "parallel", 1);
+  s.launcher = head.strings("launcher", {});
+  h.common = head.strings("set", {});
+  head.finish();
+  return h;
+}
+
+/// The [[case]] entries.
+void add_listed_cases(TableReader& r, StudyBuilder& builder, int ranks)
+{
+  for (TableReader e : r.tables("case"))
+  {
+    const std::string case_file = e.string("file");
+    const std::string name = e.string("name", "");
+    const std::vector<std::string> sets = e.strings("set", {});
+    const int case_ranks = positive_integer(e, "ranks", ranks);
+    e.finish();
+    builder.add(e, "file", case_file, sets, name, "", case_ranks);
+  }
+}
+
+/// The varied keys of one [[grid]] (`grid`, its TOML table), in the
+/// file's order.
+std::vector<Variation> grid_variations(TableReader& g, const toml::table& grid,
+                                       const fs::path& file)
+{
+  std::vector<Variation> vary;
+  if (!g.has("vary"))
+    return vary;
+  const toml::node* v = grid.get("vary");
+  if (!v->is_table())
+    g.fail("vary", "expected a table of key = [values]");
+  read_variations(*v->as_table(), "", file.string(), vary);
+  // toml++ tables iterate in key order; the file's order is the user's.
+  std::sort(vary.begin(), vary.end(),
+            [](const Variation& a, const Variation& b) { return a.at < b.at; });
+  return vary;
+}
+
+/// Every combination of the variations, the last key varying fastest:
+/// `add(overrides, case-name suffix)` for each.
+template <typename Add>
+void for_each_combination(const std::vector<Variation>& vary,
+                          const std::vector<std::string>& sets, Add add)
+{
+  std::vector<std::size_t> at(vary.size(), 0);
+  while (true)
+  {
+    std::vector<std::string> o = sets;
+    std::string suffix;
+    for (std::size_t k = 0; k < vary.size(); ++k)
+    {
+      o.push_back(vary[k].key + "=" + vary[k].values[at[k]]);
+      const std::string& key = vary[k].key;
+      suffix += '_';
+      suffix += key.substr(key.rfind('.') + 1);
+      suffix += '-';
+      suffix += vary[k].labels[at[k]];
+    }
+    add(o, suffix);
+    std::size_t k = vary.size();
+    while (k > 0 && ++at[k - 1] == vary[k - 1].values.size())
+      at[--k] = 0;
+    if (k == 0)
+      break;
+  }
+}
+
+/// The [[grid]] entries (`grids`, their TOML array; null if none): each
+/// file with every combination of the varied values.
+void add_grid_cases(TableReader& r, const toml::array* grids,
+                    const fs::path& file, StudyBuilder& builder, int ranks)
+{
+  std::size_t g_index = 0;
+  for (TableReader g : r.tables("grid"))
+  {
+    const std::vector<std::string> files = g.strings("files", {});
+    if (files.empty())
+      g.fail("files", "a [[grid]] needs a non-empty files = [...]");
+    const std::vector<std::string> sets = g.strings("set", {});
+    const int grid_ranks = positive_integer(g, "ranks", ranks);
+    const std::vector<Variation> vary =
+        grid_variations(g, *grids->get(g_index)->as_table(), file);
+    g.finish();
+    ++g_index;
+    for (const std::string& f : files)
+      for_each_combination(
+          vary, sets,
+          [&](const std::vector<std::string>& o, const std::string& suffix)
+          { builder.add(g, "files", f, o, "", suffix, grid_ranks); });
+  }
+}
+
+/// [slurm]: the settings of `anxfsi study --emit slurm`.
+void read_slurm(TableReader& r, SlurmSettings& slurm)
+{
+  TableReader t = r.table("slurm");
+  slurm.partition = t.string("partition", slurm.partition);
+  slurm.time = t.string("time", slurm.time);
+  slurm.account = t.string("account", slurm.account);
+  slurm.launcher = t.strings("launcher", slurm.launcher);
+  slurm.directives = t.strings("directives", {});
+  slurm.setup = t.strings("setup", {});
+  slurm.python = t.string("python", slurm.python);
+  t.finish();
+}
 } // namespace
 
 long StudyCase::steps() const { return dt > 0 ? std::lround(t_end / dt) : 0; }
@@ -197,89 +319,13 @@ Study read_study(const fs::path& file,
   Study s;
   s.file = fs::absolute(file);
   TableReader r(&root, "", file.string());
-
-  TableReader head = r.table("study");
-  s.name = head.string("name", file.stem().string());
-  s.output = fs::absolute(head.string("output", "results/" + s.name));
-  const int ranks = positive_integer(head, "ranks", 1);
-  s.parallel = positive_integer(head, "parallel", 1);
-  s.launcher = head.strings("launcher", {});
-  std::vector<std::string> common = head.strings("set", {});
-  head.finish();
+  const StudyHead head = read_head(r, file, s);
+  std::vector<std::string> common = head.common;
   common.insert(common.end(), overrides.begin(), overrides.end());
-
   StudyBuilder builder(s, common);
-  for (TableReader e : r.tables("case"))
-  {
-    const std::string case_file = e.string("file");
-    const std::string name = e.string("name", "");
-    const std::vector<std::string> sets = e.strings("set", {});
-    const int case_ranks = positive_integer(e, "ranks", ranks);
-    e.finish();
-    builder.add(e, "file", case_file, sets, name, "", case_ranks);
-  }
-
-  const toml::array* grids = root["grid"].as_array();
-  std::size_t g_index = 0;
-  for (TableReader g : r.tables("grid"))
-  {
-    const std::vector<std::string> files = g.strings("files", {});
-    if (files.empty())
-      g.fail("files", "a [[grid]] needs a non-empty files = [...]");
-    const std::vector<std::string> sets = g.strings("set", {});
-    const int grid_ranks = positive_integer(g, "ranks", ranks);
-    std::vector<Variation> vary;
-    if (g.has("vary"))
-    {
-      const toml::node* v = grids->get(g_index)->as_table()->get("vary");
-      if (!v->is_table())
-        g.fail("vary", "expected a table of key = [values]");
-      read_variations(*v->as_table(), "", file.string(), vary);
-      // toml++ tables iterate in key order; the file's order is the user's.
-      std::sort(vary.begin(), vary.end(),
-                [](const Variation& a, const Variation& b)
-                { return a.at < b.at; });
-    }
-    g.finish();
-    ++g_index;
-
-    // Every combination, the last key varying fastest.
-    std::vector<std::size_t> at(vary.size(), 0);
-    for (const std::string& f : files)
-    {
-      while (true)
-      {
-        std::vector<std::string> o = sets;
-        std::string suffix;
-        for (std::size_t k = 0; k < vary.size(); ++k)
-        {
-          o.push_back(vary[k].key + "=" + vary[k].values[at[k]]);
-          const std::string& key = vary[k].key;
-          suffix += '_';
-          suffix += key.substr(key.rfind('.') + 1);
-          suffix += '-';
-          suffix += vary[k].labels[at[k]];
-        }
-        builder.add(g, "files", f, o, "", suffix, grid_ranks);
-        std::size_t k = vary.size();
-        while (k > 0 && ++at[k - 1] == vary[k - 1].values.size())
-          at[--k] = 0;
-        if (k == 0)
-          break;
-      }
-    }
-  }
-
-  TableReader slurm = r.table("slurm");
-  s.slurm.partition = slurm.string("partition", s.slurm.partition);
-  s.slurm.time = slurm.string("time", s.slurm.time);
-  s.slurm.account = slurm.string("account", s.slurm.account);
-  s.slurm.launcher = slurm.strings("launcher", s.slurm.launcher);
-  s.slurm.directives = slurm.strings("directives", {});
-  s.slurm.setup = slurm.strings("setup", {});
-  s.slurm.python = slurm.string("python", s.slurm.python);
-  slurm.finish();
-
+  add_listed_cases(r, builder, head.ranks);
+  add_grid_cases(r, root["grid"].as_array(), file, builder, head.ranks);
+  read_slurm(r, s.slurm);
   r.finish();
   if (s.cases.empty())
     throw ConfigError(file.string() +
