@@ -112,6 +112,11 @@ DOME_LEVEL_COLUMN = "dome_volume_pct"
 # The WSS columns again, from the means over a patch around each spot.
 PATCH_COLUMNS = ("wss_drop_patch_pct", "tawss_increase_patch_pct")
 PATCH_HEADINGS = ("WSS drop, patch mean [%]", "TAWSS increase, patch mean [%]")
+# The spot columns: the wall field, the spot (its picker in spots.py), the
+# prefix of the two runs' values, the column, and its sign of FSI - rigid
+# (the systolic WSS drops where the wall gives way, the TAWSS rises).
+SPOT_QUANTITIES = (("WSS_systole", "impingement", "wss", "wss_drop", -1),
+                   ("TAWSS", "fundus", "tawss", "tawss_increase", 1))
 
 
 def say(messages, text):
@@ -202,22 +207,16 @@ def add_spot_columns(row, fsi, rigid, messages, spot_radius):
     (row["spots"], for the views; not a CSV column)."""
     geometry = spots.Geometry(rigid)
     row["spots"] = []
-    hit = spot_values(row, fsi, rigid, geometry, "WSS_systole", spots.impingement,
-                      messages, spot_radius)
-    if hit:
-        row["spots"].append(hit[0])
-        p, r, f, r_patch, f_patch, n = hit
-        row.update(wss_drop_pct=100 * (r - f) / f, wss_rigid=r, wss_fsi=f,
-                   wss_drop_patch_pct=100 * (r_patch - f_patch) / f_patch,
-                   impingement_patch_nodes=n, **spot_columns("impingement", p))
-    hit = spot_values(row, fsi, rigid, geometry, "TAWSS", spots.fundus,
-                      messages, spot_radius)
-    if hit:
-        row["spots"].append(hit[0])
-        p, r, f, r_patch, f_patch, n = hit
-        row.update(tawss_increase_pct=100 * (f - r) / f, tawss_rigid=r, tawss_fsi=f,
-                   tawss_increase_patch_pct=100 * (f_patch - r_patch) / f_patch,
-                   fundus_patch_nodes=n, **spot_columns("fundus", p))
+    for field, kind, value, column, sign in SPOT_QUANTITIES:
+        hit = spot_values(row, fsi, rigid, geometry, field, getattr(spots, kind),
+                          messages, spot_radius)
+        if hit:
+            row["spots"].append(hit[0])
+            p, r, f, r_patch, f_patch, n = hit
+            row.update({f"{column}_pct": sign * 100 * (f - r) / f,
+                        f"{value}_rigid": r, f"{value}_fsi": f,
+                        f"{column}_patch_pct": sign * 100 * (f_patch - r_patch) / f_patch,
+                        f"{kind}_patch_nodes": n, **spot_columns(kind, p)})
 
 
 def spot_values(row, fsi, rigid, geometry, field, pick, messages, spot_radius):

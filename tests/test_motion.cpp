@@ -5,6 +5,7 @@
 // for translations (any gamma) and rotations (gamma = 1 only), refusal of
 // inverting displacements, BDF2 mesh velocity, and the size of the
 // geometric-conservation defect of assembling on the end-of-step geometry.
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
 #include "anxfsi/motion/interface_distance.h"
@@ -17,6 +18,7 @@
 #include <iostream>
 #include <map>
 #include <petscsys.h>
+#include <set>
 #include <xtensor/xview.hpp>
 
 using namespace anxfsi;
@@ -307,26 +309,31 @@ TEST(MeshMotion, DistanceIsPartitionIndependent)
   TaggedMesh m = tube();
   const std::vector<double> local =
       keyed(m, distance_to_tagged_facets(m, tags::fsi));
-  int size = 1, n = local.size();
+  const std::vector<double> all = all_gather(MPI_COMM_WORLD, local);
+  int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  std::vector<int> counts(size), displs(size + 1, 0);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  for (int r = 0; r < size; ++r)
-    displs[r + 1] = displs[r] + counts[r];
-  std::vector<double> all(displs[size]);
-  MPI_Gatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(),
-              displs.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
   if (rank() != 0)
     return;
   TaggedMesh serial = distribute(MPI_COMM_SELF, tube_on_root(), 1e-3);
   const std::vector<double> reference =
       keyed(serial, distance_to_tagged_facets(serial, tags::fsi));
   std::map<std::int64_t, double> by_input;
+  double farthest = 0;
   for (std::size_t i = 0; i < reference.size(); i += 2)
+  {
     by_input[std::int64_t(reference[i])] = reference[i + 1];
+    farthest = std::max(farthest, reference[i + 1]);
+  }
+  // Every node compared (ghosts twice), and distances that are not all 0.
+  ASSERT_GT(farthest, 0.1 * radius);
+  std::set<std::int64_t> compared;
   double e = 0;
   for (std::size_t i = 0; i < all.size(); i += 2)
+  {
     e = std::max(e, std::abs(all[i + 1] - by_input.at(std::int64_t(all[i]))));
+    compared.insert(std::int64_t(all[i]));
+  }
+  EXPECT_EQ(compared.size(), by_input.size());
   EXPECT_LE(e, 1e-15 * radius) << size << " ranks vs serial";
 }
 

@@ -71,6 +71,25 @@ void mark_modified(Vec v)
   ANXFSI_PETSC_CHECK(VecRestoreArray(v, &a));
 }
 
+/// Calls `f(i, sub)` for the i-th block solver of `ksp`'s field split, if
+/// its preconditioner is one (the blocks exist after its first set-up).
+template <typename F>
+void for_each_split_solver(KSP ksp, F f)
+{
+  PC pc;
+  ANXFSI_PETSC_CHECK(KSPGetPC(ksp, &pc));
+  PCType type;
+  ANXFSI_PETSC_CHECK(PCGetType(pc, &type));
+  if (std::string(type) != PCFIELDSPLIT)
+    return;
+  PetscInt n = 0;
+  KSP* sub = nullptr;
+  ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
+  for (PetscInt i = 0; i < n; ++i)
+    f(i, sub[i]);
+  ANXFSI_PETSC_CHECK(PetscFree(sub));
+}
+
 /// A coupling sub-iteration's Krylov solves stop at the step's absolute
 /// accuracy: the Krylov solver's true residual is |F| of the update (F is
 /// affine), and rtol of its own, already small, first residual would
@@ -464,30 +483,21 @@ void NavierStokes::set_up_linear_solver(bool steady)
   // (docs/reproducing.md, "Fluid linear solver"). Steady problems have no
   // mass term: BoomerAMG. Schur block: see SchurPreconditioner.
   ANXFSI_PETSC_CHECK_OPTIONS(KSPSetUp(_ksp), _ksp);
-  PC pc;
-  ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
-  PCType pc_type;
-  ANXFSI_PETSC_CHECK(PCGetType(pc, &pc_type));
-  if (std::string(pc_type) == PCFIELDSPLIT)
-  {
-    PetscInt n = 0;
-    KSP* sub = nullptr;
-    ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
-    for (PetscInt i = 0; i < n; ++i)
-    {
-      ANXFSI_PETSC_CHECK(KSPSetType(sub[i], KSPPREONLY));
-      PC sub_pc;
-      ANXFSI_PETSC_CHECK(KSPGetPC(sub[i], &sub_pc));
-      if (i == 0)
-        ANXFSI_PETSC_CHECK(PCSetType(sub_pc, steady ? PCHYPRE : PCBJACOBI));
-      else if (_schur_pc)
-        _schur_pc->attach(sub_pc);
-      else
-        ANXFSI_PETSC_CHECK(PCSetType(sub_pc, PCHYPRE));
-      ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(sub[i]), sub[i]);
-    }
-    ANXFSI_PETSC_CHECK(PetscFree(sub));
-  }
+  for_each_split_solver(
+      _ksp,
+      [&](PetscInt i, KSP sub)
+      {
+        ANXFSI_PETSC_CHECK(KSPSetType(sub, KSPPREONLY));
+        PC sub_pc;
+        ANXFSI_PETSC_CHECK(KSPGetPC(sub, &sub_pc));
+        if (i == 0)
+          ANXFSI_PETSC_CHECK(PCSetType(sub_pc, steady ? PCHYPRE : PCBJACOBI));
+        else if (_schur_pc)
+          _schur_pc->attach(sub_pc);
+        else
+          ANXFSI_PETSC_CHECK(PCSetType(sub_pc, PCHYPRE));
+        ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(sub), sub);
+      });
   _ksp_ready = true;
 }
 
@@ -905,25 +915,11 @@ void NavierStokes::set_up_preconditioner(StepReport& report, bool rebuild)
   ANXFSI_PETSC_CHECK(
       KSPSetReusePreconditioner(_ksp, rebuild ? PETSC_FALSE : PETSC_TRUE));
   set_up(_ksp);
+  // Field split sets its blocks' solvers up lazily, in the first
+  // application: do it here, so that set-up time is counted as such and
+  // every inner solver has read its options before the check.
   if (rebuild || first)
-  {
-    // Field split sets its blocks' solvers up lazily, in the first
-    // application: do it here, so that set-up time is counted as such
-    // and every inner solver has read its options before the check.
-    PC pc;
-    ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
-    PCType type;
-    ANXFSI_PETSC_CHECK(PCGetType(pc, &type));
-    if (std::string(type) == PCFIELDSPLIT)
-    {
-      PetscInt n = 0;
-      KSP* sub = nullptr;
-      ANXFSI_PETSC_CHECK(PCFieldSplitGetSubKSP(pc, &n, &sub));
-      for (PetscInt i = 0; i < n; ++i)
-        set_up(sub[i]);
-      ANXFSI_PETSC_CHECK(PetscFree(sub));
-    }
-  }
+    for_each_split_solver(_ksp, [&](PetscInt, KSP sub) { set_up(sub); });
   report.time_setup += setup.stop();
   if (!_options_checked)
   {
