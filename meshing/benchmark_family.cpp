@@ -372,25 +372,17 @@ void check_graded(const AneurysmGeometry& g, const MeshSizes& sizes)
                                      " core_size and size_grading > 0");
 }
 
-TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
-                 const GmshOptions& options)
+/// The lumen wall of the aneurysm, meshed and oriented out of the lumen;
+/// in a conforming weak region its triangles' patch is 1 on the dome.
+/// Needs a gmsh session.
+LumenSurface aneurysm_lumen_wall(const AneurysmGeometry& g,
+                                 const MeshSizes& sizes,
+                                 const SizeField& size_field)
 {
-  check_graded(g, sizes);
-  LayerSpec spec = layer_spec(sizes, g.wall);
-  const SizeField size_field = [g, sizes](const double* p)
-  { return aneurysm_size_at(g, sizes, p); };
-  if (sizes.graded())
-    spec.core_size_field = size_field;
-  GmshSession session(options);
   const bool stl_dome = !g.dome_stl.empty();
-  const bool conforming = g.weak_region == WeakRegionRule::conforming;
-  if (stl_dome && conforming)
-    throw std::runtime_error(
-        "aneurysm: the conforming weak region needs the sphere dome (STL"
-        " domes are remeshed triangulations): use the centroid rule");
   const int lumen = build_lumen(g);
   std::vector<int> wall_faces, face_patch;
-  if (conforming)
+  if (g.weak_region == WeakRegionRule::conforming)
     wall_faces = split_lumen(g, lumen, g.weak_region_distance, face_patch);
   else
     wall_faces = wall_surfaces(1, {0});
@@ -427,34 +419,65 @@ TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
       round_sharp_edges(wall, 30, g.neck_fillet);
   }
   orient_outward(wall, {0, 1, 0});
+  return wall;
+}
 
+/// The inlet and outlet sections: planes normal to y through the torus's
+/// ends.
+std::vector<CutPlane> aneurysm_sections(const AneurysmGeometry& g)
+{
   const double section = 1.5 * (g.lumen_radius + g.wall);
-  const std::vector<CutPlane> planes{{{-g.torus_radius, 0, 0},
-                                      {0, -1, 0},
-                                      section,
-                                      tags::inlet,
-                                      tags::clamp_inlet},
-                                     {{g.torus_radius, 0, 0},
-                                      {0, -1, 0},
-                                      section,
-                                      tags::outlet,
-                                      tags::clamp_outlet}};
+  return {{{-g.torus_radius, 0, 0},
+           {0, -1, 0},
+           section,
+           tags::inlet,
+           tags::clamp_inlet},
+          {{g.torus_radius, 0, 0},
+           {0, -1, 0},
+           section,
+           tags::outlet,
+           tags::clamp_outlet}};
+}
+
+/// Cell tags: the wall's aneurysm region (the dome patch of a conforming
+/// weak region, else beyond aneurysm_wall_distance of the centreline) and
+/// the fluid's sac (beyond sac_distance).
+CellTagger aneurysm_cell_tags(const AneurysmGeometry& g)
+{
+  const bool conforming = g.weak_region == WeakRegionRule::conforming;
   const double wall_distance = g.aneurysm_wall_distance >= 0
                                    ? g.aneurysm_wall_distance
                                    : g.lumen_radius + g.wall;
   const double sac_distance =
       g.sac_distance >= 0 ? g.sac_distance : g.lumen_radius;
-  return layered_mesh(wall, spec, planes,
-                      [&](const Point& c, bool solid, std::int32_t patch)
-                      {
-                        const double d = centreline_distance(g, c.data());
-                        if (solid && conforming)
-                          return patch == 1 ? tags::aneurysm : tags::artery;
-                        if (solid)
-                          return d > wall_distance ? tags::aneurysm
-                                                   : tags::artery;
-                        return d > sac_distance ? tags::sac : tags::fluid;
-                      });
+  return [g, conforming, wall_distance,
+          sac_distance](const Point& c, bool solid, std::int32_t patch)
+  {
+    const double d = centreline_distance(g, c.data());
+    if (solid && conforming)
+      return patch == 1 ? tags::aneurysm : tags::artery;
+    if (solid)
+      return d > wall_distance ? tags::aneurysm : tags::artery;
+    return d > sac_distance ? tags::sac : tags::fluid;
+  };
+}
+
+TetMesh aneurysm(const AneurysmGeometry& g, const MeshSizes& sizes,
+                 const GmshOptions& options)
+{
+  check_graded(g, sizes);
+  LayerSpec spec = layer_spec(sizes, g.wall);
+  const SizeField size_field = [g, sizes](const double* p)
+  { return aneurysm_size_at(g, sizes, p); };
+  if (sizes.graded())
+    spec.core_size_field = size_field;
+  GmshSession session(options);
+  if (!g.dome_stl.empty() && g.weak_region == WeakRegionRule::conforming)
+    throw std::runtime_error(
+        "aneurysm: the conforming weak region needs the sphere dome (STL"
+        " domes are remeshed triangulations): use the centroid rule");
+  const LumenSurface wall = aneurysm_lumen_wall(g, sizes, size_field);
+  return layered_mesh(wall, spec, aneurysm_sections(g), aneurysm_cell_tags(g));
 }
 } // namespace
 

@@ -165,9 +165,19 @@ void canonical_order(LumenSurface& surface)
   }
 }
 
-void orient_outward(LumenSurface& wall, const Point& cut_axis)
+namespace
 {
-  auto& tri = wall.triangles;
+/// Triangles by their connected components, each component's triangles
+/// made to traverse every shared edge in opposite directions (flipping
+/// them in `tri`): the component of each triangle, and their number.
+struct Components
+{
+  std::vector<std::size_t> of_triangle;
+  std::size_t count = 0;
+};
+
+Components orient_coherently(std::vector<std::int64_t>& tri)
+{
   const std::size_t num_triangles = tri.size() / 3;
   // Edge -> the triangles that use it.
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>>
@@ -187,17 +197,16 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis)
         return true;
     return false;
   };
-  // Make neighbours traverse each shared edge in opposite directions.
   std::vector<int> state(num_triangles, 0); // 0 unseen, 1 seen
-  std::vector<std::size_t> component(num_triangles);
-  std::size_t num_components = 0;
+  Components components;
+  components.of_triangle.resize(num_triangles);
   for (std::size_t seed = 0; seed < num_triangles; ++seed)
   {
     if (state[seed])
       continue;
     std::deque<std::size_t> queue{seed};
     state[seed] = 1;
-    component[seed] = num_components;
+    components.of_triangle[seed] = components.count;
     while (!queue.empty())
     {
       const std::size_t t = queue.front();
@@ -222,18 +231,27 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis)
           if (same_direction)
             std::swap(tri[3 * u + 1], tri[3 * u + 2]);
           state[u] = 1;
-          component[u] = num_components;
+          components.of_triangle[u] = components.count;
           queue.push_back(u);
         }
       }
     }
-    ++num_components;
+    ++components.count;
   }
-  // Enclosed volume by the divergence theorem with F = (x - (x.a) a) / 2,
-  // which has div F = 1 and no flux through planes normal to a: positive
-  // when the normals point out of the lumen.
-  std::vector<double> volume(num_components, 0.0);
-  for (std::size_t t = 0; t < num_triangles; ++t)
+  return components;
+}
+
+/// The volume each component encloses, by the divergence theorem with
+/// F = (x - (x.a) a) / 2, which has div F = 1 and no flux through planes
+/// normal to a (the cut axis): positive when the normals point out of the
+/// lumen.
+std::vector<double> enclosed_volumes(const LumenSurface& wall,
+                                     const Components& components,
+                                     const Point& cut_axis)
+{
+  const auto& tri = wall.triangles;
+  std::vector<double> volume(components.count, 0.0);
+  for (std::size_t t = 0; t < tri.size() / 3; ++t)
   {
     const Point p0 = node(wall.x, tri[3 * t]),
                 p1 = node(wall.x, tri[3 * t + 1]),
@@ -245,10 +263,21 @@ void orient_outward(LumenSurface& wall, const Point& cut_axis)
     Point f;
     for (int k = 0; k < 3; ++k)
       f[k] = 0.5 * (c[k] - ca * cut_axis[k]);
-    volume[component[t]] += 0.5 * dot(f, cross(sub(p1, p0), sub(p2, p0)));
+    volume[components.of_triangle[t]] +=
+        0.5 * dot(f, cross(sub(p1, p0), sub(p2, p0)));
   }
-  for (std::size_t t = 0; t < num_triangles; ++t)
-    if (volume[component[t]] < 0)
+  return volume;
+}
+} // namespace
+
+void orient_outward(LumenSurface& wall, const Point& cut_axis)
+{
+  const Components components = orient_coherently(wall.triangles);
+  const std::vector<double> volume =
+      enclosed_volumes(wall, components, cut_axis);
+  auto& tri = wall.triangles;
+  for (std::size_t t = 0; t < tri.size() / 3; ++t)
+    if (volume[components.of_triangle[t]] < 0)
       std::swap(tri[3 * t + 1], tri[3 * t + 2]);
 }
 
@@ -270,87 +299,47 @@ void add_discrete_surface(const LumenSurface& surface)
   gmsh::model::mesh::addElementsByType(1, 2, {}, nodes);
 }
 
-} // namespace
-
-namespace
+/// The lumen node whose prism column holds a wall node. gmsh's
+/// boundary-layer extrusion puts the layer-k node above lumen node v at
+/// x_v + h_k n_v with a unit normal n_v, so the column of a wall node is
+/// the lumen node at a layer height from it to rounding, along a
+/// direction close to the surface normal there (which rules out
+/// coincidences).
+class LumenColumns
 {
-// The patch of each wall cell of `mesh` (-1 for the others): that of the
-// lumen triangle whose prism column holds it. gmsh's boundary-layer
-// extrusion puts the layer-k node above lumen node v at x_v + h_k n_v with
-// a unit normal n_v, so the column of a wall node is the lumen node at a
-// layer height from it to rounding, along a direction close to the
-// surface normal there (which rules out coincidences); and every cell of a
-// split prism has nodes in all three columns of its triangle. Both are
-// checked: a wall cell whose columns are not a lumen triangle throws.
-// `lumen_node[i]` is the mesh node of wall node i.
-std::vector<std::int32_t>
-wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
-                  const TetMesh& mesh, const std::vector<char>& solid,
-                  const std::vector<std::int64_t>& lumen_node)
-{
-  const std::size_t num_lumen = wall.x.size() / 3;
-  const std::size_t num_triangles = wall.triangles.size() / 3;
-  const double thickness = heights.back();
-  // Unit (area-weighted) vertex normals of the lumen, up to sign.
-  std::vector<Point> normal(num_lumen, Point{0, 0, 0});
-  std::map<std::array<std::int64_t, 3>, std::int32_t> triangle_patch;
-  for (std::size_t t = 0; t < num_triangles; ++t)
+public:
+  LumenColumns(const LumenSurface& wall, const std::vector<double>& heights)
+      : _wall(wall), _heights(heights), _thickness(heights.back()),
+        _normal(vertex_normals(wall)),
+        // A loose tolerance against rounding (gmsh works in double
+        // precision on coordinates of order 10 mm), far below any real
+        // height difference.
+        _tolerance(1e-9 * (1 + _thickness))
   {
-    const std::int64_t* v = &wall.triangles[3 * t];
-    const Point p0 = node(wall.x, v[0]);
-    const Point n =
-        cross(sub(node(wall.x, v[1]), p0), sub(node(wall.x, v[2]), p0));
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 3; ++j)
-        normal[v[k]][j] += n[j];
-    std::array<std::int64_t, 3> key{v[0], v[1], v[2]};
-    std::sort(key.begin(), key.end());
-    triangle_patch[key] = wall.patch[t];
+    for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
+      _grid[cell_of(node(wall.x, i))].push_back(i);
   }
-  for (Point& n : normal)
-  {
-    const double l = std::sqrt(dot(n, n));
-    for (double& c : n)
-      c /= l;
-  }
-  // Lumen nodes bucketed on a grid of the wall thickness.
-  auto cell_of = [&](const Point& p)
-  {
-    std::array<std::int64_t, 3> c;
-    for (int k = 0; k < 3; ++k)
-      c[k] = static_cast<std::int64_t>(std::floor(p[k] / thickness));
-    return c;
-  };
-  std::map<std::array<std::int64_t, 3>, std::vector<std::int64_t>> grid;
-  for (std::size_t i = 0; i < num_lumen; ++i)
-    grid[cell_of(node(wall.x, i))].push_back(i);
 
-  std::vector<std::int64_t> column(mesh.num_nodes(), -1);
-  for (std::size_t i = 0; i < num_lumen; ++i)
-    column[lumen_node[i]] = i;
-  // A loose tolerance against rounding (gmsh works in double precision on
-  // coordinates of order 10 mm), far below any real height difference.
-  const double tolerance = 1e-9 * (1 + thickness);
-  auto find_column = [&](std::int64_t m)
+  /// The lumen node below point y (wall node m, for the message).
+  std::int64_t below(const Point& y, std::int64_t m) const
   {
-    const Point y = node(mesh.x, m);
     const auto c = cell_of(y);
     std::int64_t best = -1;
-    double best_residual = tolerance;
+    double best_residual = _tolerance;
     for (std::int64_t i = -1; i <= 1; ++i)
       for (std::int64_t j = -1; j <= 1; ++j)
         for (std::int64_t k = -1; k <= 1; ++k)
         {
-          auto it = grid.find({c[0] + i, c[1] + j, c[2] + k});
-          if (it == grid.end())
+          auto it = _grid.find({c[0] + i, c[1] + j, c[2] + k});
+          if (it == _grid.end())
             continue;
           for (std::int64_t v : it->second)
           {
-            const Point d = sub(y, node(wall.x, v));
+            const Point d = sub(y, node(_wall.x, v));
             const double r = std::sqrt(dot(d, d));
-            if (std::abs(dot(d, normal[v])) < 0.5 * r)
+            if (std::abs(dot(d, _normal[v])) < 0.5 * r)
               continue;
-            for (double h : heights)
+            for (double h : _heights)
               if (std::abs(r - h) < best_residual)
               {
                 best_residual = std::abs(r - h);
@@ -362,7 +351,71 @@ wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
       throw std::runtime_error("layered_mesh: wall node " + std::to_string(m) +
                                " is above no lumen node");
     return best;
-  };
+  }
+
+private:
+  /// Unit (area-weighted) vertex normals of the lumen, up to sign.
+  static std::vector<Point> vertex_normals(const LumenSurface& wall)
+  {
+    std::vector<Point> normal(wall.x.size() / 3, Point{0, 0, 0});
+    for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
+    {
+      const std::int64_t* v = &wall.triangles[3 * t];
+      const Point p0 = node(wall.x, v[0]);
+      const Point n =
+          cross(sub(node(wall.x, v[1]), p0), sub(node(wall.x, v[2]), p0));
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j)
+          normal[v[k]][j] += n[j];
+    }
+    for (Point& n : normal)
+    {
+      const double l = std::sqrt(dot(n, n));
+      for (double& c : n)
+        c /= l;
+    }
+    return normal;
+  }
+
+  /// Lumen nodes are bucketed on a grid of the wall thickness.
+  std::array<std::int64_t, 3> cell_of(const Point& p) const
+  {
+    std::array<std::int64_t, 3> c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::int64_t>(std::floor(p[k] / _thickness));
+    return c;
+  }
+
+  const LumenSurface& _wall;
+  const std::vector<double>& _heights;
+  double _thickness;
+  std::vector<Point> _normal;
+  double _tolerance;
+  std::map<std::array<std::int64_t, 3>, std::vector<std::int64_t>> _grid;
+};
+
+// The patch of each wall cell of `mesh` (-1 for the others): that of the
+// lumen triangle whose prism column (LumenColumns) holds it; every cell of
+// a split prism has nodes in all three columns of its triangle. Checked: a
+// wall cell whose columns are not a lumen triangle throws.
+// `lumen_node[i]` is the mesh node of wall node i.
+std::vector<std::int32_t>
+wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
+                  const TetMesh& mesh, const std::vector<char>& solid,
+                  const std::vector<std::int64_t>& lumen_node)
+{
+  std::map<std::array<std::int64_t, 3>, std::int32_t> triangle_patch;
+  for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
+  {
+    const std::int64_t* v = &wall.triangles[3 * t];
+    std::array<std::int64_t, 3> key{v[0], v[1], v[2]};
+    std::sort(key.begin(), key.end());
+    triangle_patch[key] = wall.patch[t];
+  }
+  const LumenColumns columns(wall, heights);
+  std::vector<std::int64_t> column(mesh.num_nodes(), -1);
+  for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
+    column[lumen_node[i]] = i;
 
   std::vector<std::int32_t> patch(mesh.num_cells(), -1);
   for (std::int64_t c = 0; c < mesh.num_cells(); ++c)
@@ -374,7 +427,7 @@ wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
     {
       const std::int64_t m = mesh.cells[4 * c + j];
       if (column[m] < 0)
-        column[m] = find_column(m);
+        column[m] = columns.below(node(mesh.x, m), m);
       cols[j] = column[m];
     }
     std::sort(cols.begin(), cols.end());
