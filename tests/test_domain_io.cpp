@@ -145,12 +145,18 @@ void check_domain(const std::string& name, const std::function<TetMesh()>& make)
   const fs::path stem = fs::path(ANXFSI_BINARY_DIR) / "tests" / "domains" /
                         (name + "_np" + std::to_string(size));
   const DomainReference serial = write_on_root(make, stem);
-  // A reference that lost its way to this rank would compare empty with
-  // empty.
-  ASSERT_GT(serial.parts[0].num_cells, 100);
-  ASSERT_GT(serial.parts[1].num_cells, 100);
-  ASSERT_GT(serial.num_interface_nodes, 10);
-  ASSERT_FALSE(serial.parts[0].area.empty());
+  // A reference that lost its way to a rank would compare empty with
+  // empty. Decided together, so that no rank goes on alone into the
+  // collective read.
+  const int whole =
+      serial.parts[0].num_cells > 1000 && serial.parts[1].num_cells > 1000 &&
+      serial.num_interface_nodes > 100 && !serial.parts[0].area.empty() &&
+      !serial.parts[1].volume.empty();
+  int on_every_rank = 0;
+  MPI_Allreduce(&whole, &on_every_rank, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  ASSERT_EQ(on_every_rank, 1)
+      << "this rank's reference: " << serial.parts[0].num_cells
+      << " fluid cells, " << serial.num_interface_nodes << " interface nodes";
 
   Domain d = read_domain(MPI_COMM_WORLD, stem, {}, 1.0);
   ASSERT_EQ(d.num_interface_nodes, serial.num_interface_nodes);
