@@ -102,6 +102,8 @@ TEST(FsiTube, SerialAndTwoRanksAgree)
     // below max|u| early on, so its own size is no yardstick for round-off
     // (1e-7 of u_z(A) failed in one of four clean-clone runs).
     const double scale = std::abs(s[1]);
+    // The wall moves (about 1.2e-6 m): equal zeros would prove nothing.
+    EXPECT_GT(scale, 1e-7);
     auto near = [same_path, scale](double a, double b)
     { return std::abs(a - b) <= (same_path ? 1e-7 * scale : 5e-12); };
     EXPECT_TRUE(near(p.max_displacement, s[1]));
@@ -145,6 +147,8 @@ TEST(FsiTube, AcceleratorsReachTheConstantRelaxationFixedPoint)
                   k + 1, c.sub_iterations, a.sub_iterations, q.sub_iterations,
                   c.max_displacement, a.max_displacement, q.max_displacement);
     EXPECT_LT(c.residual, 1e-14);
+    // The wall moves (about 1.1e-6 m), far more than the 5e-12 m below.
+    EXPECT_GT(c.max_displacement, 1e-7);
     EXPECT_LT(a.residual, 1e-12);
     EXPECT_LT(q.residual, 1e-12);
     // Within a few tolerances (1e-12 m RMS) of the reference.

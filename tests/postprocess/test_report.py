@@ -196,7 +196,10 @@ class Report(unittest.TestCase):
         volume = max(abs(float(r["sac_volume_change"])) for r in rows) * 100
         displacement = max(float(r["max_displacement"]) for r in rows) * 1e3
         row = table(self.out)["R2"]
+        # Both nonzero, so that the relative deltas below are not exactness
+        # tests of zeros.
         self.assertGreater(displacement, 0)
+        self.assertGreater(volume, 0)
         self.assertAlmostEqual(float(row["sac_volume_variation_pct"]), volume, delta=1e-12 * volume)
         self.assertAlmostEqual(float(row["max_displacement_mm"]), displacement,
                                delta=1e-12 * displacement)
