@@ -8,6 +8,7 @@
 #include "meshing/gmsh_model.h"
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -73,20 +74,23 @@ meshing::MeshSizes sizes_for(const config::MeshSection& m)
   return s;
 }
 
-/// The value of geometry key `key` of the case into `field`, if given.
-void set_geometry(const config::MeshSection& m, const char* key, double& field)
+/// The case's values of the given geometry keys into their fields (a
+/// key not given keeps the field's default).
+void set_geometry(const config::MeshSection& m,
+                  std::initializer_list<std::pair<const char*, double*>> fields)
 {
-  if (auto it = m.geometry.find(key); it != m.geometry.end())
-    field = it->second;
+  for (auto [key, field] : fields)
+    if (auto it = m.geometry.find(key); it != m.geometry.end())
+      *field = it->second;
 }
 
 TetMesh mesh_tube_family(const config::MeshSection& m,
                          const meshing::MeshSizes& sizes)
 {
   meshing::TubeGeometry g;
-  set_geometry(m, "radius", g.radius);
-  set_geometry(m, "length", g.length);
-  set_geometry(m, "wall_thickness", g.wall);
+  set_geometry(m, {{"radius", &g.radius},
+                   {"length", &g.length},
+                   {"wall_thickness", &g.wall}});
   return meshing::mesh_tube(g, sizes);
 }
 
@@ -111,15 +115,15 @@ TetMesh mesh_aneurysm_family(const config::MeshSection& m,
                              const meshing::MeshSizes& sizes)
 {
   meshing::AneurysmGeometry g;
-  set_geometry(m, "torus_radius", g.torus_radius);
-  set_geometry(m, "lumen_radius", g.lumen_radius);
-  set_geometry(m, "wall_thickness", g.wall);
-  set_geometry(m, "sphere_radius", g.sphere_radius);
-  set_geometry(m, "sphere_height", g.sphere_height);
-  set_geometry(m, "neck_fillet", g.neck_fillet);
-  set_geometry(m, "aneurysm_wall_distance", g.aneurysm_wall_distance);
-  set_geometry(m, "sac_distance", g.sac_distance);
-  set_geometry(m, "weak_region_distance", g.weak_region_distance);
+  set_geometry(m, {{"torus_radius", &g.torus_radius},
+                   {"lumen_radius", &g.lumen_radius},
+                   {"wall_thickness", &g.wall},
+                   {"sphere_radius", &g.sphere_radius},
+                   {"sphere_height", &g.sphere_height},
+                   {"neck_fillet", &g.neck_fillet},
+                   {"aneurysm_wall_distance", &g.aneurysm_wall_distance},
+                   {"sac_distance", &g.sac_distance},
+                   {"weak_region_distance", &g.weak_region_distance}});
   g.weak_region = m.weak_region == "centroid"
                       ? meshing::WeakRegionRule::centroid
                       : meshing::WeakRegionRule::conforming;
