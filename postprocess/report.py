@@ -10,7 +10,7 @@ sub-folders. Writes REPORT_DIR/table2.md, table2.csv (a case's finest mesh
 level), table2_levels.md, table2_levels.csv (every level), report.md (tables,
 figures and what was skipped) and the PNGs. --keep: the tables also hold
 the rows of an earlier report (its table2_levels.csv) for each case and
-level not run in this one, so that runs made over several sessions or
+level not run in this one, so that runs made at different times or on different
 machines add up to one Table 2 without keeping every run folder; report.md
 lists the kept rows (the figures are of this report's runs only). Missing parts (no wall.h5, no
 probes, no pressure-wave run) skip their figure or column with a message.
