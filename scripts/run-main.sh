@@ -53,7 +53,7 @@ if ! $short; then
 fi
 # IQN-ILS instead of the paper's Aitken: the same fixed point to the same
 # tolerance (Table 2's columns agree to 0.1 %, docs/reproducing.md), in
-# 1.90 sub-iterations per step against Aitken's 2.38 (docs/reproducing.md, 96f7645).
+# 1.90 sub-iterations per step (96f7645) against Aitken's 2.38 (30b9533).
 run R2 "$results/R2" --set time.t_end=$t_end --set coupling.method=iqn_ils
 /usr/bin/python3 "$here/postprocess/report.py" "${runs[@]}" -o "$results/report"
 
