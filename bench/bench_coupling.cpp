@@ -125,7 +125,7 @@ std::string iterations(const coupling::ModelFixedPoint& model,
                        const std::string& method, double omega)
 {
   coupling::CouplingParameters p;
-  p.method = method;
+  p.method = coupling::coupling_method(method);
   p.omega = omega;
   p.tolerance = 1e-8;
   p.max_iterations = 1000;

@@ -139,7 +139,7 @@ void womersley_table(int rank)
   p.rho = rho;
   p.mu = mu;
   p.bdf_order = 2;
-  p.backflow_beta = 0;
+  p.outlet.backflow_beta = 0;
   if (rank == 0)
     std::printf(
         "\nWomersley alpha = %.2f, one period from the exact field, BDF2, "

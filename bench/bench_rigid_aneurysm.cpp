@@ -49,8 +49,8 @@ int main(int argc, char** argv)
     FluidParameters p;
     p.bdf_order = 2;
     p.scheme = FluidScheme::newton;
-    p.outlet_p0 = -3683.0;
-    p.outlet_resistance = 2.246e9;
+    p.outlet.p0 = -3683.0;
+    p.outlet.resistance = 2.246e9;
     std::string solver_name = "GMRES + fieldsplit(Schur selfp, BoomerAMG)";
     for (int i = 1; i < argc; ++i)
     {

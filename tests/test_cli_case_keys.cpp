@@ -210,6 +210,7 @@ const std::vector<Bad>& bad_values()
       {"coupling.max_iterations", "aneurysm", "coupling.max_iterations=0"},
       {"coupling.iqn_reuse", "aneurysm", "coupling.iqn_reuse=-1"},
       {"coupling.iqn_filter", "aneurysm", "coupling.iqn_filter=1"},
+      {"coupling.iqn_max_columns", "aneurysm", "coupling.iqn_max_columns=0"},
       {"coupling.predictor", "aneurysm", "coupling.predictor=quadratic"},
       // [mesh_motion]: MeshMotionParameters::read
       {"mesh_motion.distance_regularisation", "tube",

@@ -69,7 +69,7 @@ TEST(Config, InheritanceAndDefaults)
   EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
   EXPECT_DOUBLE_EQ(r2.coupling.tolerance, 1e-7);
   EXPECT_EQ(r2.boundary("inlet")->waveform.kind, "ica_fourier");
-  EXPECT_EQ(r2.boundary("outlet")->resistance, 2.246e9);
+  EXPECT_EQ(r2.boundary("outlet")->outlet_law.resistance, 2.246e9);
 
   config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
   EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at(tags::aneurysm), 0.345e6);
@@ -105,11 +105,14 @@ TEST(Config, WindkesselOutletKeys)
   const config::BoundaryCondition* out = c.boundary("outlet");
   ASSERT_NE(out, nullptr);
   EXPECT_EQ(out->type, "windkessel");
-  EXPECT_DOUBLE_EQ(out->proximal_resistance, 1e8);
-  EXPECT_DOUBLE_EQ(out->capacitance, 2.5e-11);
-  EXPECT_DOUBLE_EQ(out->distal_resistance, 2e9);
-  EXPECT_DOUBLE_EQ(out->distal_pressure, 500.0);
-  EXPECT_DOUBLE_EQ(out->initial_pressure, 500.0); // P_c(0) = P_d
+  // The fluid's law: R is the proximal resistance, p0 the distal pressure.
+  const fluid::OutletLaw& law = out->outlet_law;
+  EXPECT_DOUBLE_EQ(law.resistance, 1e8);
+  EXPECT_DOUBLE_EQ(law.capacitance, 2.5e-11);
+  EXPECT_DOUBLE_EQ(law.distal_resistance, 2e9);
+  EXPECT_DOUBLE_EQ(law.p0, 500.0);
+  EXPECT_DOUBLE_EQ(law.initial_pressure, 500.0); // P_c(0) = P_d
+  EXPECT_TRUE(law.windkessel());
   // The effective configuration names every key, defaults included.
   const std::string effective = config::to_toml(c);
   EXPECT_NE(effective.find("initial_pressure = 500"), std::string::npos)
@@ -127,7 +130,7 @@ TEST(Config, WindkesselOutletKeys)
                           "distal_resistance = 2e9\n";
   config::Case wk = config::parse_case(child);
   EXPECT_EQ(wk.boundary("outlet")->type, "windkessel");
-  EXPECT_DOUBLE_EQ(wk.boundary("outlet")->distal_pressure, 0.0);
+  EXPECT_DOUBLE_EQ(wk.boundary("outlet")->outlet_law.p0, 0.0);
   EXPECT_EQ(wk.boundary("inlet")->waveform.kind, "ica_fourier");
 }
 
@@ -146,7 +149,7 @@ TEST(Config, OverridesApplyBeforeValidation)
                 .mesh.level,
             "L3");
   EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at(tags::aneurysm), 1e6);
-  EXPECT_EQ(c.coupling.method, "iqn_ils");
+  EXPECT_EQ(c.coupling.method, coupling::CouplingMethod::iqn_ils);
   EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
   // An override is validated like the file and named as coming from --set.
   std::string e = error_of(rigid, {"fluid.density=-3"});

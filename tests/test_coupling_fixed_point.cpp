@@ -1,17 +1,21 @@
 // ctest-ranks: 1 2
-// ctest-libs: anxfsi_coupling
+// ctest-libs: anxfsi_coupling anxfsi_checkpoint
 // ctest-timeout: 120
 // The interface fixed-point machinery on model maps with a chosen spectrum
 // (ModelFixedPoint), the vector split over the ranks: all accelerators find
 // the same fixed point; IQN-ILS needs at most n + 1 updates on an
 // n-dimensional affine map; Aitken converges where plain iteration
-// diverges; failures throw with the documented messages; a restored state
-// continues exactly.
+// diverges; failures throw with the documented messages; a loop read back
+// from a checkpoint continues exactly; IQN-ILS keeps at most its column
+// cap, the oldest dropped first, and warns on near-dependent columns.
+#include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
+#include "anxfsi/coupling/iqn_ils.h"
 #include "anxfsi/coupling/model_fixed_point.h"
 #include "anxfsi/coupling/utils.h"
 #include <cmath>
+#include <filesystem>
 #include <gtest/gtest.h>
 #include <iomanip>
 #include <iostream>
@@ -33,7 +37,7 @@ int rank()
 CouplingParameters parameters(const std::string& method, double omega = 0.1)
 {
   CouplingParameters p;
-  p.method = method;
+  p.method = coupling_method(method);
   p.omega = omega;
   p.tolerance = 1e-10;
   p.max_iterations = 400;
@@ -301,9 +305,15 @@ TEST(CouplingFixedPoint, NonFiniteResidualThrowsAtOnceOnEveryRank)
 TEST(CouplingFixedPoint, IqnIlsReuseAndExactRestart)
 {
   // Five "time steps" with a new load each: reusing past columns pays off,
-  // and a loop restored from a checkpoint after step 2 continues exactly.
-  ModelFixedPoint model(MPI_COMM_WORLD, ModelFixedPoint::added_mass(30, 0.95));
+  // and a loop read back from a checkpoint written after step 2 continues
+  // exactly. (36 unknowns: whole nodes on each of 1 or 2 ranks.)
+  ModelFixedPoint model(MPI_COMM_WORLD, ModelFixedPoint::added_mass(36, 0.95));
   auto apply = [&model](auto x, auto y) { model.apply(x, y); };
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("anxfsi_iqn_restart_np" + std::to_string(size) + ".h5");
+  const std::vector<std::int64_t> nodes = model.local_nodes();
   std::map<int, std::vector<int>> iterations;
   std::vector<double> final_x;
   for (int reuse : {0, 2})
@@ -312,22 +322,28 @@ TEST(CouplingFixedPoint, IqnIlsReuseAndExactRestart)
     p.iqn_reuse = reuse;
     CouplingLoop loop(MPI_COMM_WORLD, p, model.num_nodes());
     std::vector<double> x(model.local_size(), 0.0);
-    AcceleratorState checkpoint;
     std::vector<double> x_checkpoint;
     for (int step = 1; step <= 5; ++step)
     {
       model.set_load(step);
       iterations[reuse].push_back(loop.solve(step, x, apply).iterations);
-      if (step == 2)
+      if (step == 2 && reuse == 2)
       {
-        checkpoint = loop.accelerator().state();
+        anxfsi::checkpoint::Writer w(MPI_COMM_WORLD, file, "iqn");
+        loop.write_checkpoint(w, "coupling/", nodes);
+        w.commit();
         x_checkpoint = x;
       }
     }
     if (reuse == 2)
     {
+      anxfsi::checkpoint::Reader in(MPI_COMM_WORLD, file);
+      // Another method does not take the history.
+      CouplingLoop aitken(MPI_COMM_WORLD, parameters("aitken"),
+                          model.num_nodes());
+      EXPECT_FALSE(aitken.read_checkpoint(in, "coupling/", nodes));
       CouplingLoop restarted(MPI_COMM_WORLD, p, model.num_nodes());
-      restarted.accelerator().restore(checkpoint);
+      ASSERT_TRUE(restarted.read_checkpoint(in, "coupling/", nodes));
       for (int step = 3; step <= 5; ++step)
       {
         model.set_load(step);
@@ -339,6 +355,7 @@ TEST(CouplingFixedPoint, IqnIlsReuseAndExactRestart)
   }
   if (rank() == 0)
   {
+    std::filesystem::remove(file);
     std::cout << "IQN-ILS iterations per step, reuse 0 / 2:";
     for (int s = 0; s < 5; ++s)
       std::cout << " " << iterations[0][s] << "/" << iterations[2][s];
@@ -347,16 +364,132 @@ TEST(CouplingFixedPoint, IqnIlsReuseAndExactRestart)
   EXPECT_LT(iterations[2][4], iterations[0][4]);
 }
 
+namespace
+{
+/// The local part of a global vector split as ModelFixedPoint splits it.
+std::vector<double> local_part(const std::vector<double>& global)
+{
+  int r = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::size_t n = global.size();
+  return {global.begin() + n * r / size, global.begin() + n * (r + 1) / size};
+}
+
+/// A deterministic global vector of n entries, different per seed.
+std::vector<double> pattern(std::size_t n, int seed)
+{
+  std::vector<double> v(n);
+  for (std::size_t j = 0; j < n; ++j)
+    v[j] = std::sin(0.7 * (j + 1) * (seed + 1) + seed);
+  return v;
+}
+} // namespace
+
+TEST(CouplingFixedPoint, IqnIlsColumnCapDropsOldestFirst)
+{
+  // No filter, so only the cap removes columns: step 1 adds 5 (6 updates),
+  // of which the cap keeps 4; step 2 adds 2, which push out the 2 oldest
+  // of step 1.
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 0.95));
+  IqnIls iqn(MPI_COMM_WORLD, 0.1, 1, 0.0, 4);
+  std::vector<double> x(model.local_size(), 0.0), y(x.size()), r(x.size());
+  auto updates = [&](int count)
+  {
+    for (int k = 0; k < count; ++k)
+    {
+      model.apply(x, y);
+      for (std::size_t j = 0; j < x.size(); ++j)
+        r[j] = y[j] - x[j];
+      x = iqn.next(x, r);
+      EXPECT_LE(iqn.columns(), 4);
+      EXPECT_LE(iqn.info().columns, 4);
+    }
+  };
+  iqn.start_step();
+  updates(6);
+  EXPECT_EQ(iqn.columns_per_step(), (std::vector<int>{4}));
+  iqn.start_step();
+  updates(3);
+  EXPECT_EQ(iqn.columns_per_step(), (std::vector<int>{2, 2}));
+  updates(3);
+  EXPECT_EQ(iqn.columns_per_step(), (std::vector<int>{4, 0}));
+  EXPECT_EQ(iqn.info().columns, 4);
+}
+
+TEST(CouplingFixedPoint, IqnIlsWarnsOnIllConditionedColumns)
+{
+  const std::size_t n = 30;
+  const std::vector<double> x(local_part(std::vector<double>(n, 0.0)));
+  const std::vector<double> u = pattern(n, 0), v = pattern(n, 1),
+                            w = pattern(n, 2);
+  // Residuals r0 = u, r1 = u + v, r2 = r1 + v + eps w: the columns
+  // r1 - r0 = v and r2 - r1 = v + eps w are independent to eps only.
+  auto third_warning = [&](double eps)
+  {
+    IqnIls iqn(MPI_COMM_WORLD, 0.1, 0, 0.0, 100);
+    iqn.start_step();
+    std::vector<double> r = u;
+    for (int k = 0; k < 3; ++k)
+    {
+      iqn.next(x, local_part(r));
+      if (k < 2)
+      {
+        EXPECT_EQ(iqn.info().warning, "") << "k = " << k;
+      }
+      for (std::size_t j = 0; j < n; ++j)
+        r[j] += v[j] + (k == 1 ? eps * w[j] : 0.0);
+    }
+    return iqn.info().warning;
+  };
+  const std::string near = third_warning(1e-11), well = third_warning(1.0);
+  if (rank() == 0)
+    std::cout << "eps 1e-11: \"" << near << "\"\n";
+  EXPECT_NE(near.find("ill-conditioned"), std::string::npos) << near;
+  EXPECT_NE(near.find("coupling.iqn_filter"), std::string::npos) << near;
+  EXPECT_EQ(well, "");
+
+  // Independent columns up to half the 30 unknowns: the 15th warns, once
+  // per step.
+  IqnIls iqn(MPI_COMM_WORLD, 0.1, 1, 0.0, 100);
+  iqn.start_step();
+  std::vector<double> r = u;
+  std::vector<std::string> warnings;
+  for (int k = 0; k < 17; ++k)
+  {
+    iqn.next(x, local_part(r));
+    warnings.push_back(iqn.info().warning);
+    // Unit vectors, slightly mixed: well-conditioned columns.
+    const std::vector<double> d = pattern(n, 3 + k);
+    for (std::size_t j = 0; j < n; ++j)
+      r[j] += (int(j) == 2 * k % 29 ? 1.0 : 0.0) + 0.1 * d[j];
+  }
+  for (int k = 0; k < 17; ++k)
+    EXPECT_EQ(warnings[k].empty(), k != 15)
+        << "k = " << k << ": " << warnings[k];
+  EXPECT_NE(warnings[15].find("15 least-squares columns for 30 interface "
+                              "unknowns"),
+            std::string::npos)
+      << warnings[15];
+  iqn.start_step(); // a new step may warn again
+  iqn.next(x, local_part(r));
+  EXPECT_NE(iqn.info().warning, "");
+}
+
 TEST(CouplingFixedPoint, PredictorsAndParameterChecks)
 {
   const std::vector<double> d_n{1, 2, 3}, d_nm1{0, 1, 5};
-  EXPECT_EQ(predict_displacement("linear", d_n, d_nm1),
+  EXPECT_EQ(predict_displacement(Predictor::linear, d_n, d_nm1),
             (std::vector<double>{2, 3, 1}));
-  EXPECT_EQ(predict_displacement("constant", d_n, d_nm1), d_n);
-  EXPECT_EQ(predict_displacement("linear", d_n, {}), d_n);
+  EXPECT_EQ(predict_displacement(Predictor::constant, d_n, d_nm1), d_n);
+  EXPECT_EQ(predict_displacement(Predictor::linear, d_n, {}), d_n);
+  EXPECT_EQ(coupling_method("iqn_ils"), CouplingMethod::iqn_ils);
+  EXPECT_STREQ(to_string(CouplingMethod::aitken), "aitken");
+  EXPECT_THROW(coupling_method("newton"), std::runtime_error);
   CouplingParameters p;
   EXPECT_NO_THROW(p.validate());
-  p.method = "newton";
+  p.iqn_max_columns = 0;
   EXPECT_THROW(
       {
         try
@@ -365,7 +498,9 @@ TEST(CouplingFixedPoint, PredictorsAndParameterChecks)
         }
         catch (const std::runtime_error& e)
         {
-          EXPECT_EQ(std::string(e.what()).rfind("[coupling] method:", 0), 0u);
+          EXPECT_EQ(
+              std::string(e.what()).rfind("[coupling] iqn_max_columns:", 0),
+              0u);
           throw;
         }
       },

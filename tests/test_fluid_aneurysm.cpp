@@ -28,8 +28,8 @@ TEST(FluidAneurysm, MassConservationAndResistanceLaw)
   FluidParameters p; // Carreau-Yasuda blood, benchmark outlet
   p.bdf_order = 2;
   p.scheme = FluidScheme::newton;
-  p.outlet_p0 = -3683.0;
-  p.outlet_resistance = 2.246e9;
+  p.outlet.p0 = -3683.0;
+  p.outlet.resistance = 2.246e9;
   NavierStokes solver(fluid, p);
   // A short ramp, so that a few steps reach the periodic regime.
   InflowWaveform::Fourier f;
@@ -44,7 +44,7 @@ TEST(FluidAneurysm, MassConservationAndResistanceLaw)
     const double t = n * dt;
     const StepReport r = solver.step(t, dt);
     ASSERT_TRUE(r.converged) << "step " << n;
-    const double law = p.outlet_p0 + p.outlet_resistance * r.q_out;
+    const double law = p.outlet.p0 + p.outlet.resistance * r.q_out;
     EXPECT_NEAR(r.p_out, law, 1e-9 * std::abs(law));
     EXPECT_NEAR(r.q_in, inflow(t), 1e-9 * inflow(t));
     const double imbalance = std::abs(r.q_in - r.q_out) / r.q_in;

@@ -66,7 +66,7 @@ TEST(FluidChord, KeptMatrixMeetsTheFreshSolveOnAMovedWall)
   fp.mu = 3.5e-3;
   fp.bdf_order = 2;
   fp.scheme = fluid::FluidScheme::semi_implicit;
-  fp.outlet_resistance = resistance;
+  fp.outlet.resistance = resistance;
   // Two solvers on the same mesh: one keeps its matrix over the re-solve
   // (what a coupled run does), one assembles a fresh one.
   fluid::FluidParameters fresh_parameters = fp;

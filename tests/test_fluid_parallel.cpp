@@ -35,8 +35,8 @@ run(MPI_Comm comm, const TetMesh& on_root, FluidScheme scheme)
   FluidParameters p; // Carreau-Yasuda blood
   p.bdf_order = 2;
   p.scheme = scheme;
-  p.outlet_p0 = -3683.0;
-  p.outlet_resistance = 2.246e9;
+  p.outlet.p0 = -3683.0;
+  p.outlet.resistance = 2.246e9;
   // Tight enough that the partition-dependent Krylov error is far below the
   // tolerance. Both fluid schemes.
   p.newton_rtol = 1e-11;

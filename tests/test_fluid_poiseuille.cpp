@@ -108,12 +108,12 @@ TEST(FluidPoiseuille, ResistanceOutletHoldsAtTheEndOfTheSolve)
 {
   TaggedMesh tube = fluid_tube(radius, length, radius / 3);
   FluidParameters p = newtonian();
-  p.outlet_p0 = -3683.0;         // benchmark P0 [Pa]
-  p.outlet_resistance = 2.246e9; // benchmark R_d [Pa s/m^3]
+  p.outlet.p0 = -3683.0;         // benchmark P0 [Pa]
+  p.outlet.resistance = 2.246e9; // benchmark R_d [Pa s/m^3]
   NavierStokes solver(tube, p);
   solver.set_inflow_rate([](double) { return flow_rate; });
   const StepReport report = solver.solve_steady();
-  const double law = p.outlet_p0 + p.outlet_resistance * report.q_out;
+  const double law = p.outlet.p0 + p.outlet.resistance * report.q_out;
   const double mismatch = std::abs(report.p_out - law) / std::abs(law);
   const double conservation =
       std::abs(report.q_out - report.q_in) / report.q_in;
@@ -130,7 +130,7 @@ TEST(FluidPoiseuille, ResistanceOutletHoldsAtTheEndOfTheSolve)
   EXPECT_LT(mismatch, 1e-6);
   EXPECT_LT(conservation, 1e-3);
   // Against the prescribed inflow (equal to Q_out up to mass conservation).
-  EXPECT_NEAR(report.p_out, p.outlet_p0 + p.outlet_resistance * flow_rate,
+  EXPECT_NEAR(report.p_out, p.outlet.p0 + p.outlet.resistance * flow_rate,
               2e-3 * std::abs(law));
   EXPECT_LT(std::abs(p_mean_out - report.p_out), 1e-3 * std::abs(law));
 }

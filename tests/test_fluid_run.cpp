@@ -54,8 +54,8 @@ TEST(FluidRun, ShortRigidRunWritesConsistentQuantities)
   FluidParameters p; // Carreau-Yasuda blood
   p.bdf_order = 1;
   p.scheme = FluidScheme::newton;
-  p.outlet_p0 = -3683.0;
-  p.outlet_resistance = 2.246e9;
+  p.outlet.p0 = -3683.0;
+  p.outlet.resistance = 2.246e9;
   FluidRunSettings s;
   s.t_end = 0.03;
   s.dt = 5e-3;
@@ -76,7 +76,7 @@ TEST(FluidRun, ShortRigidRunWritesConsistentQuantities)
   const double q_in = ns.inlet_flow_rate(), q_out = ns.outlet_flow_rate();
   EXPECT_NEAR(q_in, 1e-7 * 1.6, 1e-12);
   EXPECT_LT(std::abs(q_out - q_in) / q_in, 1e-8);
-  EXPECT_NEAR(ns.outlet_pressure(), p.outlet_p0 + p.outlet_resistance * q_out,
+  EXPECT_NEAR(ns.outlet_pressure(), p.outlet.p0 + p.outlet.resistance * q_out,
               1e-9 * std::abs(ns.outlet_pressure()));
   if (root())
   {

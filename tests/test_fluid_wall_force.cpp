@@ -25,7 +25,7 @@ TEST(FluidWallForce, UniformPressureIsExact)
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = 0.004;
   p.pressure_inlet = true;
-  p.outlet_p0 = pressure; // P = p0 + 0 * Q_out
+  p.outlet.p0 = pressure; // P = p0 + 0 * Q_out
   p.linear_solver = LinearSolver::direct;
   NavierStokes solver(tube, p);
   solver.set_inlet_pressure([](double) { return pressure; });

@@ -37,11 +37,11 @@ FluidParameters windkessel()
   FluidParameters p;
   p.viscosity_model = ViscosityModel::newtonian;
   p.mu = 0.004;
-  p.outlet_resistance = r_p;
-  p.outlet_p0 = p_d;
-  p.outlet_capacitance = capacitance;
-  p.outlet_distal_resistance = r_d;
-  p.outlet_initial_pressure = p_d; // discharged
+  p.outlet.resistance = r_p;
+  p.outlet.p0 = p_d;
+  p.outlet.capacitance = capacitance;
+  p.outlet.distal_resistance = r_d;
+  p.outlet.initial_pressure = p_d; // discharged
   return p;
 }
 

@@ -46,7 +46,7 @@ FluidParameters parameters(int bdf_order,
   p.bdf_order = bdf_order;
   // The exact solution reverses at the outlet: backflow stabilisation
   // would make it inexact, and u.grad u = 0 needs none.
-  p.backflow_beta = 0;
+  p.outlet.backflow_beta = 0;
   p.newton_rtol = 1e-10;
   return p;
 }

@@ -226,7 +226,7 @@ std::vector<Level> womersley_study(double alpha, double length)
     const double h = radius / n;
     TaggedMesh tube = fluid_tube_with_layer(radius, length, h);
     FluidParameters p = newtonian(FluidScheme::semi_implicit);
-    p.backflow_beta = 0; // the exact flow reverses at the outlet
+    p.outlet.backflow_beta = 0; // the exact flow reverses at the outlet
     p.newton_rtol = 1e-10;
     // tau_M's time scale fixed: the discrete space problem is then the same
     // at every dt, and the errors are spatial (dt / 4 changes them by
@@ -318,7 +318,7 @@ TEST(FluidWssRecovery, UniformPressureHasNoShear)
   FluidParameters p = newtonian(FluidScheme::newton);
   p.bdf_order = 1;
   p.pressure_inlet = true;
-  p.outlet_p0 = pressure;
+  p.outlet.p0 = pressure;
   p.linear_solver = LinearSolver::direct;
   NavierStokes solver(tube, p);
   solver.set_inlet_pressure([](double) { return pressure; });

@@ -76,7 +76,7 @@ TEST_P(AleFluid, RestStaysAtRestInAMovingMesh)
   fp.mu = 3.5e-3;
   fp.bdf_order = 2;
   fp.scheme = GetParam();
-  fp.outlet_p0 = p0;
+  fp.outlet.p0 = p0;
   fp.linear_solver = fluid::LinearSolver::direct; // u to round-off
   fluid::NavierStokes ns(tube, fp);
   ns.set_inflow_rate([](double) { return 0.0; });

@@ -15,28 +15,7 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   // the Jacobian of the last solve serves them (chord iterations).
   p.reuse_jacobian = c.physics.coupling;
   if (const config::BoundaryCondition* out = c.boundary("outlet"))
-  {
-    p.backflow_beta = out->backflow_stabilisation;
-    if (out->type == "resistance")
-    {
-      p.outlet_p0 = out->p0;
-      p.outlet_resistance = out->resistance;
-      p.outlet_p0_ramp = out->p0_ramp_time;
-    }
-    else if (out->type == "windkessel")
-    {
-      // P_c -> P_d + R_d Q as C -> 0: the resistance outlet's p0 and R
-      // are the Windkessel's P_d and R_p.
-      p.outlet_p0 = out->distal_pressure;
-      p.outlet_resistance = out->proximal_resistance;
-      p.outlet_p0_ramp = out->p0_ramp_time;
-      p.outlet_capacitance = out->capacitance;
-      p.outlet_distal_resistance = out->distal_resistance;
-      p.outlet_initial_pressure = out->initial_pressure;
-    }
-    else if (out->type == "pressure")
-      p.outlet_p0 = out->pressure;
-  }
+    p.outlet = out->outlet_law;
   if (const config::BoundaryCondition* in = c.boundary("inlet"))
     p.pressure_inlet = in->type == "pressure";
   return p;

@@ -18,7 +18,7 @@
 
 namespace anxfsi::app
 {
-/// [fluid] of a case, the outlet law from [boundary.outlet] and, coupled,
+/// [fluid] of a case, the outlet law of [boundary.outlet] and, coupled,
 /// the chord Newton of sub-iterations.
 fluid::FluidParameters fluid_parameters(const config::Case& c);
 

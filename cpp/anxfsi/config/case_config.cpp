@@ -342,103 +342,92 @@ Waveform read_waveform(TableReader r, const fs::path& base)
   return w;
 }
 
+/// The conditions the solvers implement on each facet: the fluid's inflow
+/// is its inlet and its outlet law its outlet (fluid_parameters), and the
+/// wall is loaded on Γ_FSI only (solid_run_settings, FsiRun).
+std::vector<std::string> condition_types(std::int32_t tag)
+{
+  if (tag == tags::fsi)
+    return {"fsi", "no_slip", "pressure", "traction_free"};
+  if (tag == tags::inlet)
+    return {"parabolic_inflow", "pressure"};
+  if (tag == tags::outlet)
+    return {"resistance", "windkessel", "pressure"};
+  return {"clamped", "traction_free"};
+}
+
+/// Γ_FSI's condition must be the one of the enabled physics.
+void check_fsi_type(TableReader& b, const std::string& type,
+                    const PhysicsSection& physics)
+{
+  const bool coupled = type == "fsi";
+  if (coupled != physics.coupling)
+    b.fail("type", physics.coupling
+                       ? "a coupled case needs type = \"fsi\" on Γ_FSI"
+                       : "type \"fsi\" needs physics.coupling = true");
+  if (type == "no_slip" && !physics.fluid)
+    b.fail("type", "\"no_slip\" is a fluid condition but physics.fluid "
+                   "is false");
+  if ((type == "pressure" || type == "traction_free") && !physics.solid)
+    b.fail("type", "\"" + type +
+                       "\" on fsi is a solid load but physics.solid is "
+                       "false");
+  if (type != "fsi" && physics.fluid && physics.solid)
+    b.fail("type", "unexpected for a coupled case");
+}
+
+/// The values of a condition of type bc.type on facet bc.tag_value.
+void read_condition_values(TableReader& b, BoundaryCondition& bc,
+                           const fs::path& base)
+{
+  if (bc.tag_value == tags::outlet)
+    bc.outlet_law = fluid::OutletLaw::read(b, bc.type); // the fluid's keys
+  else if (bc.type == "parabolic_inflow")
+  {
+    TableReader w = b.table("waveform");
+    bc.waveform = read_waveform(w, base);
+  }
+  else if (bc.type == "pressure")
+  {
+    bc.pressure = b.number("pressure", bc.pressure);
+    // Only the inlet pressure is switched off (FsiRun's inlet pressure);
+    // the outlet's and the wall's hold for all time.
+    if (bc.tag_value == tags::inlet)
+      bc.pressure_end_time = b.number("end_time", bc.pressure_end_time);
+  }
+}
+
+/// [boundary.<name>].
+BoundaryCondition read_boundary(TableReader& r, const std::string& name,
+                                const PhysicsSection& physics,
+                                const fs::path& base)
+{
+  auto tag = tags::lookup(tags::facet_names, name);
+  if (!tag)
+    r.fail(name, "no facet tag of that name (known: inlet, outlet, fsi, "
+                 "exterior, clamp_inlet, clamp_outlet)");
+  TableReader b = r.table(name);
+  if (!b.present())
+    r.fail(name, "expected a table [boundary." + name + "]");
+  BoundaryCondition bc;
+  bc.tag = name;
+  bc.tag_value = *tag;
+  bc.where = b.file();
+  bc.type = b.choice("type", "", condition_types(*tag));
+  if (*tag == tags::fsi)
+    check_fsi_type(b, bc.type, physics);
+  read_condition_values(b, bc, base);
+  b.finish();
+  return bc;
+}
+
 std::vector<BoundaryCondition> read_boundaries(TableReader r,
                                                const PhysicsSection& physics,
                                                const fs::path& base)
 {
   std::vector<BoundaryCondition> out;
   for (const std::string& name : r.keys())
-  {
-    auto tag = tags::lookup(tags::facet_names, name);
-    if (!tag)
-      r.fail(name, "no facet tag of that name (known: inlet, outlet, fsi, "
-                   "exterior, clamp_inlet, clamp_outlet)");
-    TableReader b = r.table(name);
-    if (!b.present())
-      r.fail(name, "expected a table [boundary." + name + "]");
-    BoundaryCondition bc;
-    bc.tag = name;
-    bc.tag_value = *tag;
-    bc.where = b.file();
-
-    // The conditions the solvers implement on each facet: the fluid's
-    // inflow is its inlet and its outlet law its outlet (fluid_parameters),
-    // and the wall is loaded on Γ_FSI only (solid_run_settings, FsiRun).
-    std::vector<std::string> types;
-    if (*tag == tags::fsi)
-      types = {"fsi", "no_slip", "pressure", "traction_free"};
-    else if (*tag == tags::inlet)
-      types = {"parabolic_inflow", "pressure"};
-    else if (*tag == tags::outlet)
-      types = {"resistance", "windkessel", "pressure"};
-    else
-      types = {"clamped", "traction_free"};
-    bc.type = b.choice("type", "", types);
-
-    if (*tag == tags::fsi)
-    {
-      const bool coupled = bc.type == "fsi";
-      if (coupled != physics.coupling)
-        b.fail("type", physics.coupling
-                           ? "a coupled case needs type = \"fsi\" on Γ_FSI"
-                           : "type \"fsi\" needs physics.coupling = true");
-      if (bc.type == "no_slip" && !physics.fluid)
-        b.fail("type", "\"no_slip\" is a fluid condition but physics.fluid "
-                       "is false");
-      if ((bc.type == "pressure" || bc.type == "traction_free") &&
-          !physics.solid)
-        b.fail("type", "\"" + bc.type +
-                           "\" on fsi is a solid load but physics.solid is "
-                           "false");
-      if (bc.type != "fsi" && physics.fluid && physics.solid)
-        b.fail("type", "unexpected for a coupled case");
-    }
-
-    if (bc.type == "parabolic_inflow")
-    {
-      TableReader w = b.table("waveform");
-      bc.waveform = read_waveform(w, base);
-    }
-    else if (bc.type == "resistance")
-    {
-      bc.p0 = b.number("p0", bc.p0);
-      bc.resistance =
-          b.non_negative("resistance", b.number("resistance", bc.resistance));
-      bc.p0_ramp_time = b.non_negative(
-          "p0_ramp_time", b.number("p0_ramp_time", bc.p0_ramp_time));
-    }
-    else if (bc.type == "windkessel")
-    {
-      // No defaults: a Windkessel is the user's own model of the
-      // downstream vessels.
-      bc.proximal_resistance = b.non_negative("proximal_resistance",
-                                              b.number("proximal_resistance"));
-      bc.capacitance = b.positive("capacitance", b.number("capacitance"));
-      bc.distal_resistance =
-          b.positive("distal_resistance", b.number("distal_resistance"));
-      bc.distal_pressure = b.number("distal_pressure", 0.0);
-      bc.initial_pressure = b.number("initial_pressure", bc.distal_pressure);
-      bc.p0_ramp_time = b.non_negative(
-          "p0_ramp_time", b.number("p0_ramp_time", bc.p0_ramp_time));
-    }
-    else if (bc.type == "pressure")
-    {
-      bc.pressure = b.number("pressure", bc.pressure);
-      // Only the inlet pressure is switched off (FsiRun's inlet pressure);
-      // the outlet's and the wall's hold for all time.
-      if (*tag == tags::inlet)
-        bc.pressure_end_time = b.number("end_time", bc.pressure_end_time);
-    }
-    // The outlet's law, where backflow can enter (fluid_parameters).
-    if (*tag == tags::outlet)
-    {
-      bc.backflow_stabilisation = b.non_negative(
-          "backflow_stabilisation",
-          b.number("backflow_stabilisation", bc.backflow_stabilisation));
-    }
-    b.finish();
-    out.push_back(bc);
-  }
+    out.push_back(read_boundary(r, name, physics, base));
   return out;
 }
 
@@ -493,23 +482,18 @@ QoiSection read_qoi(TableReader r, const PhysicsSection& physics)
   return q;
 }
 
-Case parse_tree(toml::table& root, const std::string& name,
-                const std::vector<std::string>& overrides, const fs::path& base)
+/// [case]: name (default: the file's stem) and description.
+void read_head(TableReader r, Case& c, const std::string& name)
 {
-  for (const std::string& o : overrides)
-    apply_override(root, o);
+  c.name = r.string("name", fs::path(name).stem().string());
+  c.description = r.string("description", "");
+  r.finish();
+}
 
-  Case c;
-  TableReader r(&root, "", name, &c.effective, &c.keys);
-  TableReader head = r.table("case");
-  c.name = head.string("name", fs::path(name).stem().string());
-  c.description = head.string("description", "");
-  head.finish();
-
-  c.physics = read_physics(r.table("physics"));
-  c.mesh = read_mesh(r.table("mesh"), base);
-  // The solvers' sections: each parameter type reads, defaults and checks
-  // its own keys.
+/// [fluid] and [solid]: each parameter type reads, defaults and checks its
+/// own keys.
+void read_material_sections(TableReader& r, Case& c)
+{
   TableReader fluid = r.table("fluid");
   c.fluid = fluid::FluidParameters::read(fluid);
   fluid.finish();
@@ -517,30 +501,39 @@ Case parse_tree(toml::table& root, const std::string& name,
   c.solid = solid::SolidParameters::read(solid);
   c.solid_analysis = solid::SolidAnalysis::read(solid);
   solid.finish();
-  c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
+}
 
-  TableReader t = r.table("time");
-  c.time.dt = t.positive("dt", t.number("dt", c.time.dt));
-  c.time.t_end = t.positive("t_end", t.number("t_end", c.time.t_end));
-  if (c.time.dt > c.time.t_end)
+TimeSection read_time(TableReader t)
+{
+  TimeSection time;
+  time.dt = t.positive("dt", t.number("dt", time.dt));
+  time.t_end = t.positive("t_end", t.number("t_end", time.t_end));
+  if (time.dt > time.t_end)
     t.fail("dt", "is larger than time.t_end");
   t.finish();
+  return time;
+}
 
+/// [coupling] and [mesh_motion], read by their parameter types.
+void read_coupling_sections(TableReader& r, Case& c)
+{
   TableReader coupling = r.table("coupling");
   c.coupling = coupling::CouplingParameters::read(coupling);
   coupling.finish();
   TableReader mesh_motion = r.table("mesh_motion");
   c.mesh_motion = motion::MeshMotionParameters::read(mesh_motion);
   mesh_motion.finish();
+}
 
-  TableReader o = r.table("output");
-  c.output.directory = o.string("directory", "results/" + c.name);
-  c.output.interval =
-      static_cast<int>(o.integer("interval", c.output.interval));
-  if (c.output.interval < 1)
+OutputSection read_output(TableReader o, const std::string& case_name)
+{
+  OutputSection out;
+  out.directory = o.string("directory", "results/" + case_name);
+  out.interval = static_cast<int>(o.integer("interval", out.interval));
+  if (out.interval < 1)
     o.fail("interval", "must be >= 1");
-  c.output.fields = o.strings("fields", c.output.fields);
-  for (const std::string& f : c.output.fields)
+  out.fields = o.strings("fields", out.fields);
+  for (const std::string& f : out.fields)
   {
     // Window QoIs, not fields of every output step: say where they are.
     if (f == "tawss" || f == "osi")
@@ -554,20 +547,27 @@ Case parse_tree(toml::table& root, const std::string& name,
                            "mesh_displacement, wss)");
   }
   o.finish();
+  return out;
+}
 
-  TableReader ck = r.table("checkpoint");
-  c.checkpoint.interval =
-      static_cast<int>(ck.integer("interval", c.checkpoint.interval));
-  if (c.checkpoint.interval < 0)
+CheckpointSection read_checkpoint(TableReader ck)
+{
+  CheckpointSection c;
+  c.interval = static_cast<int>(ck.integer("interval", c.interval));
+  if (c.interval < 0)
     ck.fail("interval", "must be >= 0 (0: no checkpoints)");
-  c.checkpoint.keep = static_cast<int>(ck.integer("keep", c.checkpoint.keep));
-  if (c.checkpoint.keep < 1)
+  c.keep = static_cast<int>(ck.integer("keep", c.keep));
+  if (c.keep < 1)
     ck.fail("keep", "must be >= 1");
   ck.finish();
+  return c;
+}
 
-  c.qoi = read_qoi(r.table("qoi"), c.physics);
-
-  TableReader petsc = r.table("petsc");
+/// [petsc.<prefix>] tables of options.
+std::map<std::string, std::map<std::string, std::string>>
+read_petsc(TableReader petsc)
+{
+  std::map<std::string, std::map<std::string, std::string>> options;
   for (const std::string& prefix : petsc.keys())
   {
     TableReader p = petsc.table(prefix);
@@ -575,11 +575,15 @@ Case parse_tree(toml::table& root, const std::string& name,
       petsc.fail(prefix,
                  "expected a table of options for prefix '" + prefix + "'");
     for (const std::string& k : p.keys())
-      c.petsc[prefix][k] = p.has(k) ? p.string(k) : "";
+      options[prefix][k] = p.has(k) ? p.string(k) : "";
     p.finish();
   }
+  return options;
+}
 
-  // Every boundary the enabled physics needs must be given.
+/// Every boundary the enabled physics needs must be given.
+void require_boundaries(TableReader& r, const Case& c)
+{
   auto need = [&](const char* tag, const char* why)
   {
     if (!c.boundary(tag))
@@ -594,6 +598,29 @@ Case parse_tree(toml::table& root, const std::string& name,
   }
   if (c.physics.solid)
     need("fsi", "the solid needs a load on Γ_FSI");
+}
+
+Case parse_tree(toml::table& root, const std::string& name,
+                const std::vector<std::string>& overrides, const fs::path& base)
+{
+  for (const std::string& o : overrides)
+    apply_override(root, o);
+
+  // Section by section; the first bad value fails at its source.
+  Case c;
+  TableReader r(&root, "", name, &c.effective, &c.keys);
+  read_head(r.table("case"), c, name);
+  c.physics = read_physics(r.table("physics"));
+  c.mesh = read_mesh(r.table("mesh"), base);
+  read_material_sections(r, c);
+  c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
+  c.time = read_time(r.table("time"));
+  read_coupling_sections(r, c);
+  c.output = read_output(r.table("output"), c.name);
+  c.checkpoint = read_checkpoint(r.table("checkpoint"));
+  c.qoi = read_qoi(r.table("qoi"), c.physics);
+  c.petsc = read_petsc(r.table("petsc"));
+  require_boundaries(r, c);
   r.finish();
   return c;
 }

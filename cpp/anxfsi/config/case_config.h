@@ -11,6 +11,7 @@
 #include "anxfsi/coupling/coupling_parameters.h"
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/fluid/inflow_waveform.h"
+#include "anxfsi/fluid/outlet_law.h"
 #include "anxfsi/motion/mesh_motion_parameters.h"
 #include "anxfsi/solid/solid_parameters.h"
 #include "anxfsi/solid/solid_run.h"
@@ -79,21 +80,15 @@ struct BoundaryCondition
   /// "no_slip", "fsi".
   /// Solid: "clamped", "traction_free", "pressure", "fsi".
   std::string type;
-  Waveform waveform;           ///< parabolic_inflow
-  double p0 = -3683.0;         ///< resistance: Pa
-  double resistance = 2.246e9; ///< resistance: Pa s/m3
-  double p0_ramp_time = 0;     ///< resistance: s, p0 ramped from 0
-  /// windkessel (three-element RCR): P = P_c + R_p Q with
-  /// C dP_c/dt = Q - (P_c - P_d)/R_d; P_d ramped by p0_ramp_time.
-  double proximal_resistance = 0;      ///< windkessel R_p: Pa s/m3
-  double capacitance = 0;              ///< windkessel C: m3/Pa
-  double distal_resistance = 0;        ///< windkessel R_d: Pa s/m3
-  double distal_pressure = 0;          ///< windkessel P_d: Pa
-  double initial_pressure = 0;         ///< windkessel P_c(0): Pa (default P_d)
-  double backflow_stabilisation = 1.0; ///< resistance/pressure outlets
-  double pressure = 0;                 ///< pressure: Pa
-  double pressure_end_time = -1;       ///< pressure: s, < 0 = for all time
-  std::string where;                   ///< file:line of the section
+  Waveform waveform; ///< parabolic_inflow
+  /// The outlet (types resistance, windkessel, pressure): the fluid's law
+  /// as [boundary.outlet] gives it.
+  fluid::OutletLaw outlet_law;
+  /// pressure (inlet and fsi): Pa, and (inlet) until end_time s (< 0: for
+  /// all time).
+  double pressure = 0;
+  double pressure_end_time = -1;
+  std::string where; ///< file:line of the section
 };
 
 /// [time]

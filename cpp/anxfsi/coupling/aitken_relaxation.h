@@ -19,18 +19,29 @@ public:
   /// @param[in] bound largest |omega| allowed (0: unbounded)
   AitkenRelaxation(MPI_Comm comm, double omega_0, double bound = 0);
 
-  std::string name() const override { return "aitken"; }
+  CouplingMethod method() const override { return CouplingMethod::aitken; }
   void start_step() override;
   std::vector<double> next(std::span<const double> x,
                            std::span<const double> r) override;
-  AcceleratorInfo info() const override { return {_omega, -1}; }
-  AcceleratorState state() const override;
-  void restore(const AcceleratorState& state) override;
+  AcceleratorInfo info() const override { return {_state.omega, -1, {}}; }
+  void commit() override { _committed = _state; }
+  void write_checkpoint(checkpoint::Writer& out, const std::string& prefix,
+                        std::span<const std::int64_t> nodes) const override;
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix,
+                       std::span<const std::int64_t> nodes) override;
 
 private:
+  /// What a step iterates on; a new step keeps none of it (start_step), so
+  /// checkpoints hold only the counters.
+  struct State
+  {
+    int iteration = 0;                     ///< next() calls in this step
+    double omega = 0;                      ///< last relaxation factor
+    std::vector<double> previous_residual; ///< r^(k-1)
+  };
+
   MPI_Comm _comm;
-  double _omega_0, _bound, _omega;
-  int _iteration = 0;
-  std::vector<double> _previous_residual;
+  double _omega_0, _bound;
+  State _state, _committed;
 };
 } // namespace anxfsi::coupling

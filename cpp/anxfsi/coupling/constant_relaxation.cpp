@@ -1,36 +1,39 @@
 // Constant relaxation.
 #include "anxfsi/coupling/constant_relaxation.h"
-#include <stdexcept>
+#include "anxfsi/checkpoint/checkpoint.h"
 
 namespace anxfsi::coupling
 {
-ConstantRelaxation::ConstantRelaxation(double omega) : _omega(omega) {}
+ConstantRelaxation::ConstantRelaxation(double omega)
+    : _state{0, omega}, _committed(_state)
+{
+}
 
 std::vector<double> ConstantRelaxation::next(std::span<const double> x,
                                              std::span<const double> r)
 {
   std::vector<double> out(x.size());
   for (std::size_t j = 0; j < x.size(); ++j)
-    out[j] = x[j] + _omega * r[j];
-  ++_iteration;
+    out[j] = x[j] + _state.omega * r[j];
+  ++_state.iteration;
   return out;
 }
 
-AcceleratorState ConstantRelaxation::state() const
+void ConstantRelaxation::write_checkpoint(checkpoint::Writer& out,
+                                          const std::string& prefix,
+                                          std::span<const std::int64_t>) const
 {
-  AcceleratorState s;
-  s.method = name();
-  s.iteration = _iteration;
-  s.omega = _omega;
-  return s;
+  out.add_integer(prefix + "iteration", _committed.iteration);
+  out.add_scalar(prefix + "omega", _committed.omega);
 }
 
-void ConstantRelaxation::restore(const AcceleratorState& state)
+void ConstantRelaxation::read_checkpoint(const checkpoint::Reader& in,
+                                         const std::string& prefix,
+                                         std::span<const std::int64_t>)
 {
-  if (state.method != name())
-    throw std::runtime_error("ConstantRelaxation: cannot restore a \"" +
-                             state.method + "\" state");
-  _iteration = state.iteration;
-  _omega = state.omega;
+  // The checkpoint's omega, not the case's: the restart continues the run.
+  _state.iteration = static_cast<int>(in.integer(prefix + "iteration"));
+  _state.omega = in.scalar(prefix + "omega");
+  _committed = _state;
 }
 } // namespace anxfsi::coupling

@@ -15,16 +15,23 @@ public:
   /// @param[in] omega relaxation factor (1: plain fixed-point iteration)
   explicit ConstantRelaxation(double omega);
 
-  std::string name() const override { return "constant"; }
-  void start_step() override { _iteration = 0; }
+  CouplingMethod method() const override { return CouplingMethod::constant; }
+  void start_step() override { _state.iteration = 0; }
   std::vector<double> next(std::span<const double> x,
                            std::span<const double> r) override;
-  AcceleratorInfo info() const override { return {_omega, -1}; }
-  AcceleratorState state() const override;
-  void restore(const AcceleratorState& state) override;
+  AcceleratorInfo info() const override { return {_state.omega, -1, {}}; }
+  void commit() override { _committed = _state; }
+  void write_checkpoint(checkpoint::Writer& out, const std::string& prefix,
+                        std::span<const std::int64_t> nodes) const override;
+  void read_checkpoint(const checkpoint::Reader& in, const std::string& prefix,
+                       std::span<const std::int64_t> nodes) override;
 
 private:
-  double _omega;
-  int _iteration = 0;
+  struct State
+  {
+    int iteration = 0; ///< next() calls in the current step
+    double omega = 0;  ///< the relaxation factor
+  };
+  State _state, _committed;
 };
 } // namespace anxfsi::coupling

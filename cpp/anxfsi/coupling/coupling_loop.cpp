@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <dolfinx/common/log.h>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,10 +26,8 @@ CouplingLoop::CouplingLoop(MPI_Comm comm, const CouplingParameters& parameters,
       _num_interface_nodes(num_interface_nodes),
       _accelerator(create_accelerator(comm, parameters))
 {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  const std::string method = parameters.method;
-  _monitor = [rank, method](int step, const IterationRecord& record)
+  MPI_Comm_rank(comm, &_rank);
+  _monitor = [rank = _rank](int step, const IterationRecord& record)
   {
     if (rank != 0)
       return;
@@ -101,7 +100,7 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
       summary.history.back().omega = std::nan("");
       _monitor(step, summary.history.back());
       x = y;
-      _committed = _accelerator->state();
+      _accelerator->commit();
       return summary;
     }
     if (k == _parameters.max_iterations)
@@ -113,6 +112,9 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
     const AcceleratorInfo info = _accelerator->info();
     summary.history.back().omega = info.omega;
     summary.history.back().columns = info.columns;
+    if (!info.warning.empty() && _rank == 0)
+      std::cerr << "anxfsi: warning: coupling step " << step << ": "
+                << info.warning << "\n";
     _monitor(step, summary.history.back());
   }
   std::ostringstream message;
@@ -126,61 +128,19 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
 
 namespace
 {
-const std::vector<std::string> method_names{"constant", "aitken", "iqn_ils"};
-
-/// Interface vectors (3 values per node) side by side: row i holds the
-/// values of node i of each vector.
-std::vector<double> pack(const std::vector<std::vector<double>>& columns,
-                         std::size_t nodes)
-{
-  std::vector<double> rows(3 * nodes * columns.size());
-  for (std::size_t i = 0; i < nodes; ++i)
-    for (std::size_t c = 0; c < columns.size(); ++c)
-      for (int k = 0; k < 3; ++k)
-        rows[(i * columns.size() + c) * 3 + k] = columns[c][3 * i + k];
-  return rows;
-}
-
-std::vector<std::vector<double>> unpack(std::span<const double> rows,
-                                        std::size_t nodes, std::size_t count)
-{
-  std::vector<std::vector<double>> columns(count,
-                                           std::vector<double>(3 * nodes));
-  for (std::size_t i = 0; i < nodes; ++i)
-    for (std::size_t c = 0; c < count; ++c)
-      for (int k = 0; k < 3; ++k)
-        columns[c][3 * i + k] = rows[(i * count + c) * 3 + k];
-  return columns;
-}
+/// The checkpoint's numbering of the methods (its "method" entry).
+const std::vector<CouplingMethod> checkpoint_methods{
+    CouplingMethod::constant, CouplingMethod::aitken, CouplingMethod::iqn_ils};
 } // namespace
 
 void CouplingLoop::write_checkpoint(checkpoint::Writer& out,
                                     const std::string& prefix,
                                     std::span<const std::int64_t> nodes) const
 {
-  const AcceleratorState& s = _committed;
-  const auto method =
-      std::find(method_names.begin(), method_names.end(), _accelerator->name());
-  out.add_integer(prefix + "method", method - method_names.begin());
-  out.add_integer(prefix + "iteration", s.iteration);
-  out.add_scalar(prefix + "omega", s.omega);
-  // (An empty dataset cannot be written: only IQN-ILS has columns.)
-  out.add_integer(prefix + "steps_kept", s.columns_per_step.size());
-  if (!s.columns_per_step.empty())
-    out.add_vector(prefix + "columns_per_step",
-                   std::vector<double>(s.columns_per_step.begin(),
-                                       s.columns_per_step.end()));
-  // Sizes agree on all ranks (a rank without interface nodes has empty
-  // vectors but the same number of columns).
-  std::int64_t columns = s.residual_differences.size();
-  out.add_integer(prefix + "columns", columns);
-  if (columns > 0)
-  {
-    out.add_rows(prefix + "residual_differences", nodes,
-                 pack(s.residual_differences, nodes.size()), 3 * columns);
-    out.add_rows(prefix + "output_differences", nodes,
-                 pack(s.output_differences, nodes.size()), 3 * columns);
-  }
+  const auto method = std::find(checkpoint_methods.begin(),
+                                checkpoint_methods.end(), _parameters.method);
+  out.add_integer(prefix + "method", method - checkpoint_methods.begin());
+  _accelerator->write_checkpoint(out, prefix, nodes);
 }
 
 bool CouplingLoop::read_checkpoint(const checkpoint::Reader& in,
@@ -188,26 +148,10 @@ bool CouplingLoop::read_checkpoint(const checkpoint::Reader& in,
                                    std::span<const std::int64_t> nodes)
 {
   const std::int64_t method = in.integer(prefix + "method");
-  if (method < 0 || method >= std::int64_t(method_names.size()) ||
-      method_names[method] != _accelerator->name())
+  if (method < 0 || method >= std::int64_t(checkpoint_methods.size()) ||
+      checkpoint_methods[method] != _parameters.method)
     return false;
-  AcceleratorState s;
-  s.method = _accelerator->name();
-  s.iteration = static_cast<int>(in.integer(prefix + "iteration"));
-  s.omega = in.scalar(prefix + "omega");
-  if (in.integer(prefix + "steps_kept") > 0)
-    for (double c : in.vector(prefix + "columns_per_step"))
-      s.columns_per_step.push_back(static_cast<int>(c));
-  const std::int64_t columns = in.integer(prefix + "columns");
-  if (columns > 0)
-  {
-    s.residual_differences = unpack(
-        in.rows(prefix + "residual_differences", nodes), nodes.size(), columns);
-    s.output_differences = unpack(in.rows(prefix + "output_differences", nodes),
-                                  nodes.size(), columns);
-  }
-  _accelerator->restore(s);
-  _committed = s;
+  _accelerator->read_checkpoint(in, prefix, nodes);
   return true;
 }
 } // namespace anxfsi::coupling

@@ -55,7 +55,8 @@ public:
   /// displacement into y (same layout as x). Collective.
   using Operator =
       std::function<void(std::span<const double> x, std::span<double> y)>;
-  /// Called on every rank after each sub-iteration.
+  /// Called on every rank after each sub-iteration. (An accelerator's
+  /// warning goes to stderr on rank 0 whatever the monitor.)
   using Monitor = std::function<void(int step, const IterationRecord&)>;
 
   /// @param[in] comm communicator of the interface vector
@@ -81,10 +82,8 @@ public:
   /// Replace the default monitor (an INFO log line on rank 0).
   void set_monitor(Monitor monitor) { _monitor = std::move(monitor); }
 
-  /// The accelerator's state after the last converged step under
-  /// `prefix` (collective). Interface vectors are stored as rows keyed by
-  /// interface node (`nodes`: InterfaceMap::owned_solid_nodes(), 3 values
-  /// each), so any partition reads them back.
+  /// The method and the accelerator's state after the last converged step
+  /// under `prefix` (collective; InterfaceAccelerator::write_checkpoint).
   void write_checkpoint(checkpoint::Writer& out, const std::string& prefix,
                         std::span<const std::int64_t> nodes) const;
   /// Continue with a checkpointed accelerator state. A state of another
@@ -92,7 +91,7 @@ public:
   bool read_checkpoint(const checkpoint::Reader& in, const std::string& prefix,
                        std::span<const std::int64_t> nodes);
 
-  /// The accelerator, e.g. for state() and restore() at checkpoints.
+  /// The accelerator (its method, its columns).
   InterfaceAccelerator& accelerator() { return *_accelerator; }
   const CouplingParameters& parameters() const { return _parameters; }
 
@@ -101,7 +100,7 @@ private:
   CouplingParameters _parameters;
   std::int64_t _num_interface_nodes;
   std::unique_ptr<InterfaceAccelerator> _accelerator;
-  AcceleratorState _committed; ///< state() after the last converged step
+  int _rank = 0;
   Monitor _monitor;
 };
 } // namespace anxfsi::coupling

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace anxfsi::config
 {
@@ -12,12 +14,36 @@ class TableReader;
 
 namespace anxfsi::coupling
 {
+/// The interface fixed-point accelerator (InterfaceAccelerator).
+enum class CouplingMethod
+{
+  aitken,   ///< Aitken dynamic relaxation, the paper's (AitkenRelaxation)
+  iqn_ils,  ///< interface quasi-Newton, least squares (IqnIls)
+  constant, ///< constant under-relaxation (ConstantRelaxation)
+};
+
+/// First guess of a step's interface displacement (predict_displacement).
+enum class Predictor
+{
+  linear,   ///< 2 d^n - d^(n-1)
+  constant, ///< d^n
+};
+
+/// The case-file names of the choices, in the order messages list them.
+const std::vector<std::pair<std::string, CouplingMethod>>& coupling_methods();
+const std::vector<std::pair<std::string, Predictor>>& predictors();
+const char* to_string(CouplingMethod method);
+const char* to_string(Predictor predictor);
+/// The method of a case-file name.
+/// @throws std::runtime_error for a name that is none
+CouplingMethod coupling_method(const std::string& name);
+
 /// The interface fixed-point settings. Every member but `aitken_bound` is
 /// the case key of its name in [coupling], with these defaults.
 struct CouplingParameters
 {
   /// "aitken", "iqn_ils" or "constant".
-  std::string method = "aitken";
+  CouplingMethod method = CouplingMethod::aitken;
   /// Relaxation of the first sub-iteration of a step (all of them for
   /// "constant"), in (0, 1].
   double omega = 0.1;
@@ -33,8 +59,13 @@ struct CouplingParameters
   /// IQN-ILS: a column is dropped when its part orthogonal to the newer
   /// columns is smaller than iqn_filter times its norm (in [0, 1)).
   double iqn_filter = 1e-3;
+  /// IQN-ILS: most columns kept (>= 1); beyond it the oldest go first
+  /// (preCICE's max-used-iterations). Above what the runs of
+  /// docs/reproducing.md keep with the default reuse and filter, so it
+  /// guards against the reuse of many long steps, not changing those.
+  int iqn_max_columns = 100;
   /// First guess of a step: "linear" (2 d^n - d^(n-1)) or "constant" (d^n).
-  std::string predictor = "linear";
+  Predictor predictor = Predictor::linear;
   /// Aitken: |omega| is clipped to this value (0: unbounded, as the paper).
   /// Not a case key.
   double aitken_bound = 0;

@@ -1,34 +1,23 @@
 // The common face of the interface fixed-point accelerators (constant
-// relaxation, Aitken, IQN-ILS) and the plain state they checkpoint.
+// relaxation, Aitken, IQN-ILS): each owns the state it iterates on and
+// checkpoints it itself.
 #pragma once
 
+#include "anxfsi/coupling/coupling_parameters.h"
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
 #include <vector>
 
+namespace anxfsi::checkpoint
+{
+class Writer;
+class Reader;
+} // namespace anxfsi::checkpoint
+
 namespace anxfsi::coupling
 {
-/// Everything an accelerator needs to continue exactly after a restart. All
-/// vectors are local parts of interface vectors (the layout of
-/// InterfaceMap::owned_solid_dofs), so a restart must use the same
-/// partition, or permute them through InterfaceMap::owned_solid_nodes.
-/// Unused fields stay empty.
-struct AcceleratorState
-{
-  std::string method;                    ///< "constant", "aitken" or "iqn_ils"
-  int iteration = 0;                     ///< next() calls in the current step
-  double omega = 0;                      ///< last relaxation factor used
-  std::vector<double> previous_residual; ///< r^(k-1), this step only
-  std::vector<double> previous_output;   ///< S(F(x^(k-1))) (IQN-ILS)
-  /// IQN-ILS columns, newest first: residual differences V and output
-  /// differences W, r^(j+1) - r^j and S(F(x^(j+1))) - S(F(x^j)).
-  std::vector<std::vector<double>> residual_differences;
-  std::vector<std::vector<double>> output_differences;
-  /// How many of those columns each step contributed, current step first.
-  std::vector<int> columns_per_step;
-};
-
 /// What an accelerator did at its last next(), for the iteration log.
 struct AcceleratorInfo
 {
@@ -36,18 +25,28 @@ struct AcceleratorInfo
   double omega = std::numeric_limits<double>::quiet_NaN();
   /// Least-squares columns used (-1 for relaxation methods).
   int columns = -1;
+  /// A warning on the update (IQN-ILS: columns near the interface size or
+  /// an ill-conditioned least-squares system), at most once per step;
+  /// empty if none.
+  std::string warning;
 };
 
 /// Maps the current iterate x^k and residual r^k = S(F(x^k)) - x^k of the
 /// interface fixed point to the next iterate x^(k+1). Implementations hold a
 /// communicator and reduce over it, so next() is collective.
+///
+/// Checkpoints hold the state commit() saved (that of the last converged
+/// step), interface vectors as rows keyed by interface node (`nodes`:
+/// InterfaceMap::owned_solid_nodes(), 3 values each), so any partition
+/// reads them back.
 class InterfaceAccelerator
 {
 public:
   virtual ~InterfaceAccelerator() = default;
 
+  virtual CouplingMethod method() const = 0;
   /// The method's case-file name.
-  virtual std::string name() const = 0;
+  std::string name() const { return to_string(method()); }
 
   /// Begin a time step: forget this step's history (and, for IQN-ILS,
   /// steps older than the reuse window).
@@ -60,11 +59,20 @@ public:
   /// What the last next() did.
   virtual AcceleratorInfo info() const = 0;
 
-  /// A copy of the state, for checkpoints.
-  virtual AcceleratorState state() const = 0;
+  /// Keep the current state as the one checkpoints write (called when a
+  /// step has converged).
+  virtual void commit() = 0;
 
-  /// Continue from a checkpointed state.
-  /// @throws std::runtime_error if it was written by another method
-  virtual void restore(const AcceleratorState& state) = 0;
+  /// The committed state under `prefix`. Collective.
+  virtual void write_checkpoint(checkpoint::Writer& out,
+                                const std::string& prefix,
+                                std::span<const std::int64_t> nodes) const = 0;
+
+  /// Continue from a checkpoint written by the same method (the caller
+  /// checks the method); the read state is also the committed one.
+  /// Collective.
+  virtual void read_checkpoint(const checkpoint::Reader& in,
+                               const std::string& prefix,
+                               std::span<const std::int64_t> nodes) = 0;
 };
 } // namespace anxfsi::coupling

@@ -6,6 +6,7 @@
 #include <dolfinx/fem/DofMap.h>
 #include <dolfinx/mesh/Mesh.h>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -104,75 +105,37 @@ void group_by_peer(std::vector<Entry>& entries, std::vector<int>& peers,
   for (std::size_t p = 0; p < counts.size(); ++p)
     offsets[p + 1] = offsets[p] + counts[p];
 }
-} // namespace
-
-InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
-                           const dolfinx::fem::FunctionSpace& solid_space,
-                           std::int64_t num_interface_nodes)
-    : _comm(fluid_space.mesh()->comm()),
-      _num_interface_nodes(num_interface_nodes)
+/// One posted Γ_FSI node at its post office.
+struct Holder
 {
-  dolfinx::common::Timer timer("InterfaceMap: set-up");
-  MPI_Comm comm = _comm.comm();
+  std::int64_t node;
+  int side;
+  int not_owned; // owners sort first
+  int rank;
+  std::int32_t dof;
+  auto key() const { return std::tie(node, side, not_owned, rank); }
+};
+
+void check_communicators(const dolfinx::fem::FunctionSpace& fluid_space,
+                         const dolfinx::fem::FunctionSpace& solid_space,
+                         std::int64_t num_interface_nodes)
+{
   int same = MPI_UNEQUAL;
-  MPI_Comm_compare(comm, solid_space.mesh()->comm(), &same);
+  MPI_Comm_compare(fluid_space.mesh()->comm(), solid_space.mesh()->comm(),
+                   &same);
   if (same != MPI_IDENT && same != MPI_CONGRUENT)
     throw std::runtime_error(
         "InterfaceMap: fluid and solid meshes live on different processes");
   if (num_interface_nodes <= 0)
     throw std::runtime_error("InterfaceMap: no interface nodes");
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
+}
 
-  // 1. Each side posts (node, dof, side + 2 owned) for its local Γ_FSI nodes.
-  const std::array<const dolfinx::fem::FunctionSpace*, 2> spaces{&fluid_space,
-                                                                 &solid_space};
-  std::array<std::int32_t, 2> num_owned{};
-  std::vector<std::vector<std::int64_t>> to_office(size);
-  for (int side : {fluid, solid})
-  {
-    const dolfinx::fem::FunctionSpace& V = *spaces[side];
-    const auto& input = V.mesh()->geometry().input_global_indices();
-    const std::vector<std::int32_t> dof_of = node_to_dof(V);
-    const auto index_map = V.dofmap()->index_map;
-    num_owned[side] = index_map->size_local();
-    _num_blocks[side] = index_map->size_local() + index_map->num_ghosts();
-    std::vector<std::pair<std::int64_t, std::int32_t>> owned;
-    for (std::size_t n = 0; n < input.size(); ++n)
-    {
-      const std::int64_t i = input[n];
-      if (i < 0 || i >= num_interface_nodes)
-        continue;
-      const bool is_owned = dof_of[n] < num_owned[side];
-      if (is_owned)
-        owned.emplace_back(i, dof_of[n]);
-      to_office[post_office(i, num_interface_nodes, size)].insert(
-          to_office[post_office(i, num_interface_nodes, size)].end(),
-          {i, dof_of[n], side + 2 * std::int64_t(is_owned)});
-    }
-    std::sort(owned.begin(), owned.end());
-    for (const auto& [i, dof] : owned)
-    {
-      _owned_nodes[side].push_back(i);
-      _owned_dofs[side].push_back(dof);
-    }
-  }
-  const auto [posted, posted_offsets] = exchange_records(comm, to_office);
-  to_office.clear();
-
-  // 2. The post office matches each node's owners and holders and tells
-  //    both ends of every edge: (pattern, role 0 send / 1 recv, node,
-  //    local dof, peer).
-  struct Holder
-  {
-    std::int64_t node;
-    int side;
-    int not_owned; // owners sort first
-    int rank;
-    std::int32_t dof;
-    auto key() const { return std::tie(node, side, not_owned, rank); }
-  };
+/// The posted (node, dof, side + 2 owned) records as holders, sorted by
+/// node, side, owners first, rank.
+std::vector<Holder> collect_holders(std::span<const std::int64_t> posted,
+                                    std::span<const int> posted_offsets,
+                                    int size)
+{
   std::vector<Holder> holders;
   holders.reserve(posted.size() / 3);
   for (int r = 0; r < size; ++r)
@@ -182,10 +145,20 @@ InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
                          static_cast<std::int32_t>(posted[k + 1])});
   std::sort(holders.begin(), holders.end(),
             [](const Holder& a, const Holder& b) { return a.key() < b.key(); });
+  return holders;
+}
 
+/// The post office's replies: for each node with exactly one owner per
+/// side, both ends of every edge of each pattern get (pattern, role 0 send
+/// / 1 recv, node, local dof, peer). Counts the matched nodes and keeps
+/// the smallest node without unique owners.
+std::vector<std::vector<std::int64_t>>
+match_holders(const std::vector<Holder>& holders, int size,
+              std::int64_t& matched, std::int64_t& bad_node)
+{
   std::vector<std::vector<std::int64_t>> replies(size);
-  std::int64_t matched = 0;
-  std::int64_t bad_node = std::numeric_limits<std::int64_t>::max();
+  matched = 0;
+  bad_node = std::numeric_limits<std::int64_t>::max();
   for (std::size_t begin = 0; begin < holders.size();)
   {
     std::size_t end = begin;
@@ -222,6 +195,13 @@ InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
     }
     begin = end;
   }
+  return replies;
+}
+
+/// Every interface node found once on each side, on all ranks.
+void check_matches(MPI_Comm comm, std::int64_t matched, std::int64_t bad_node,
+                   std::int64_t num_interface_nodes)
+{
   std::int64_t total_matched = 0, first_bad = 0;
   MPI_Allreduce(&matched, &total_matched, 1, MPI_INT64_T, MPI_SUM, comm);
   MPI_Allreduce(&bad_node, &first_bad, 1, MPI_INT64_T, MPI_MIN, comm);
@@ -234,11 +214,77 @@ InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
     throw std::runtime_error("InterfaceMap: " + std::to_string(total_matched) +
                              " of " + std::to_string(num_interface_nodes) +
                              " interface nodes found on both meshes");
-  holders.clear();
+}
+} // namespace
+
+InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
+                           const dolfinx::fem::FunctionSpace& solid_space,
+                           std::int64_t num_interface_nodes)
+    : _comm(fluid_space.mesh()->comm()),
+      _num_interface_nodes(num_interface_nodes)
+{
+  dolfinx::common::Timer timer("InterfaceMap: set-up");
+  check_communicators(fluid_space, solid_space, num_interface_nodes);
+  MPI_Comm comm = _comm.comm();
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+
+  // 1. Each side posts its local Γ_FSI nodes to their post offices.
+  const auto [posted, posted_offsets] =
+      exchange_records(comm, post_local_nodes({&fluid_space, &solid_space}));
+
+  // 2. The post office matches each node's owners and holders and tells
+  //    both ends of every edge.
+  std::int64_t matched = 0, bad_node = 0;
+  const std::vector<std::vector<std::int64_t>> replies = match_holders(
+      collect_holders(posted, posted_offsets, size), size, matched, bad_node);
+  check_matches(comm, matched, bad_node, num_interface_nodes);
   const auto [edges, edge_offsets] = exchange_records(comm, replies);
-  replies.clear();
 
   // 3. Each rank turns its edges into neighbourhood exchanges.
+  build_exchanges(edges);
+  build_interface_views();
+}
+
+std::vector<std::vector<std::int64_t>> InterfaceMap::post_local_nodes(
+    const std::array<const dolfinx::fem::FunctionSpace*, 2>& spaces)
+{
+  const int size = dolfinx::MPI::size(_comm.comm());
+  std::vector<std::vector<std::int64_t>> to_office(size);
+  for (int side : {fluid, solid})
+  {
+    const dolfinx::fem::FunctionSpace& V = *spaces[side];
+    const auto& input = V.mesh()->geometry().input_global_indices();
+    const std::vector<std::int32_t> dof_of = node_to_dof(V);
+    const auto index_map = V.dofmap()->index_map;
+    const std::int32_t num_owned = index_map->size_local();
+    _num_blocks[side] = index_map->size_local() + index_map->num_ghosts();
+    std::vector<std::pair<std::int64_t, std::int32_t>> owned;
+    for (std::size_t n = 0; n < input.size(); ++n)
+    {
+      const std::int64_t i = input[n];
+      if (i < 0 || i >= _num_interface_nodes)
+        continue;
+      const bool is_owned = dof_of[n] < num_owned;
+      if (is_owned)
+        owned.emplace_back(i, dof_of[n]);
+      std::vector<std::int64_t>& office =
+          to_office[post_office(i, _num_interface_nodes, size)];
+      office.insert(office.end(),
+                    {i, dof_of[n], side + 2 * std::int64_t(is_owned)});
+    }
+    std::sort(owned.begin(), owned.end());
+    for (const auto& [i, dof] : owned)
+    {
+      _owned_nodes[side].push_back(i);
+      _owned_dofs[side].push_back(dof);
+    }
+  }
+  return to_office;
+}
+
+void InterfaceMap::build_exchanges(std::span<const std::int64_t> edges)
+{
   std::array<std::array<std::vector<Entry>, 2>, patterns.size()> entries;
   for (std::size_t k = 0; k < edges.size(); k += 5)
     entries[edges[k]][edges[k + 1]].emplace_back(
@@ -255,14 +301,17 @@ InterfaceMap::InterfaceMap(const dolfinx::fem::FunctionSpace& fluid_space,
     group_by_peer(entries[p][1], sources, e.recv_counts, e.recv_offsets,
                   e.recv_index);
     MPI_Comm graph;
-    MPI_Dist_graph_create_adjacent(comm, sources.size(), sources.data(),
+    MPI_Dist_graph_create_adjacent(_comm.comm(), sources.size(), sources.data(),
                                    MPI_UNWEIGHTED, destinations.size(),
                                    destinations.data(), MPI_UNWEIGHTED,
                                    MPI_INFO_NULL, false, &graph);
     e.comm = dolfinx::MPI::Comm(graph, false);
   }
+}
 
-  // Solid owned dof -> interface vector position, for the interface views.
+void InterfaceMap::build_interface_views()
+{
+  // Solid owned dof -> interface vector position.
   std::vector<std::int32_t> position(_num_blocks[solid], -1);
   for (std::size_t j = 0; j < _owned_dofs[solid].size(); ++j)
     position[_owned_dofs[solid][j]] = j;

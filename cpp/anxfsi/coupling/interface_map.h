@@ -124,6 +124,17 @@ private:
              std::span<const std::int32_t> recv) const;
   };
 
+  /// Set-up phase 1: the (node, dof, side + 2 owned) records of the local
+  /// Γ_FSI nodes of both sides, by post office (rank); fills _num_blocks,
+  /// _owned_dofs and _owned_nodes.
+  std::vector<std::vector<std::int64_t>> post_local_nodes(
+      const std::array<const dolfinx::fem::FunctionSpace*, 2>& spaces);
+  /// Set-up phase 3: the three exchanges from this rank's edges
+  /// (pattern, role, node, local dof, peer; 5 values each).
+  void build_exchanges(std::span<const std::int64_t> edges);
+  /// The exchanges' solid dofs as interface vector positions.
+  void build_interface_views();
+
   dolfinx::MPI::Comm _comm;
   std::int64_t _num_interface_nodes;
   std::array<std::size_t, 2> _num_blocks; ///< owned + ghost, fluid, solid

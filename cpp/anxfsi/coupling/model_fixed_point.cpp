@@ -28,6 +28,16 @@ ModelFixedPoint::ModelFixedPoint(MPI_Comm comm, std::vector<double> eigenvalues,
   set_load(seed);
 }
 
+std::vector<std::int64_t> ModelFixedPoint::local_nodes() const
+{
+  if (_local_begin % 3 != 0 || _local_end % 3 != 0)
+    throw std::runtime_error("ModelFixedPoint: the local part splits a node");
+  std::vector<std::int64_t> nodes;
+  for (std::int64_t i = _local_begin / 3; i < _local_end / 3; ++i)
+    nodes.push_back(i);
+  return nodes;
+}
+
 std::vector<double> ModelFixedPoint::spread(int n, double lo, double hi)
 {
   std::vector<double> lambda(n);

@@ -41,6 +41,10 @@ public:
 
   std::size_t local_size() const { return _local_end - _local_begin; }
   std::int64_t num_nodes() const { return _n / 3; }
+  /// The global indices of the local nodes (3 values each), as
+  /// InterfaceMap::owned_solid_nodes for checkpoints.
+  /// @throws std::runtime_error if the local part splits a node
+  std::vector<std::int64_t> local_nodes() const;
 
 private:
   std::vector<double> gather(std::span<const double> x) const;

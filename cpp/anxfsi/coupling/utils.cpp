@@ -53,15 +53,12 @@ double interface_rms_norm(MPI_Comm comm, std::span<const double> r,
                    static_cast<double>(num_interface_nodes));
 }
 
-std::vector<double> predict_displacement(const std::string& predictor,
+std::vector<double> predict_displacement(Predictor predictor,
                                          std::span<const double> d_n,
                                          std::span<const double> d_nm1)
 {
-  if (predictor != "linear" && predictor != "constant")
-    throw std::runtime_error("predict_displacement: unknown predictor \"" +
-                             predictor + "\"");
   std::vector<double> guess(d_n.begin(), d_n.end());
-  if (predictor == "constant" || d_nm1.empty())
+  if (predictor == Predictor::constant || d_nm1.empty())
     return guess;
   if (d_nm1.size() != d_n.size())
     throw std::runtime_error("predict_displacement: local sizes differ");
@@ -74,10 +71,16 @@ std::unique_ptr<InterfaceAccelerator>
 create_accelerator(MPI_Comm comm, const CouplingParameters& p)
 {
   p.validate();
-  if (p.method == "constant")
+  switch (p.method)
+  {
+  case CouplingMethod::constant:
     return std::make_unique<ConstantRelaxation>(p.omega);
-  if (p.method == "aitken")
+  case CouplingMethod::aitken:
     return std::make_unique<AitkenRelaxation>(comm, p.omega, p.aitken_bound);
-  return std::make_unique<IqnIls>(comm, p.omega, p.iqn_reuse, p.iqn_filter);
+  case CouplingMethod::iqn_ils:
+    break;
+  }
+  return std::make_unique<IqnIls>(comm, p.omega, p.iqn_reuse, p.iqn_filter,
+                                  p.iqn_max_columns);
 }
 } // namespace anxfsi::coupling

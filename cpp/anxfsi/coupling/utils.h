@@ -41,10 +41,10 @@ double interface_rms_norm(MPI_Comm comm, std::span<const double> r,
                           std::int64_t num_interface_nodes);
 
 /// First guess of a step's interface displacement from the converged ones
-/// of the two previous steps: "linear" gives 2 d^n - d^(n-1), "constant"
-/// (or an empty d^(n-1), at the first step) gives d^n.
-/// @throws std::runtime_error for an unknown predictor or unequal sizes
-std::vector<double> predict_displacement(const std::string& predictor,
+/// of the two previous steps: Predictor::linear gives 2 d^n - d^(n-1),
+/// Predictor::constant (or an empty d^(n-1), at the first step) gives d^n.
+/// @throws std::runtime_error for unequal sizes
+std::vector<double> predict_displacement(Predictor predictor,
                                          std::span<const double> d_n,
                                          std::span<const double> d_nm1);
 

@@ -89,13 +89,6 @@ void FluidParameters::validate() const
   check.positive("carreau_yasuda.shear_rate_floor", c.shear_rate_floor);
   check.one_or_two("bdf_order", bdf_order);
   check.non_negative("stabilisation_dt", stabilisation_dt);
-  // The outlet's keys are [boundary.outlet]'s, checked where they are read.
-  const ParameterChecks outlet("boundary.outlet");
-  outlet.non_negative("capacitance", outlet_capacitance);
-  if (windkessel_outlet())
-  {
-    outlet.non_negative("proximal_resistance", outlet_resistance);
-    outlet.positive("distal_resistance", outlet_distal_resistance);
-  }
+  outlet.validate(); // [boundary.outlet]'s keys
 }
 } // namespace anxfsi::fluid

@@ -3,6 +3,7 @@
 // checks in this one place).
 #pragma once
 
+#include "anxfsi/fluid/outlet_law.h"
 #include <string>
 
 namespace anxfsi::config
@@ -99,7 +100,7 @@ enum class WssRecovery
 /// Parameters of NavierStokes. All SI. The defaults are those of a case
 /// file (docs/case-files.md): members named by a case key in their comment
 /// are read from [fluid] by read(); the others are set by the program
-/// (app/solver_settings.cpp: the outlet law from [boundary.outlet], the
+/// (app/solver_settings.cpp: the outlet law [boundary.outlet] read, the
 /// Newton settings of a coupled run).
 struct FluidParameters
 {
@@ -122,27 +123,11 @@ struct FluidParameters
   /// independent of dt (time-order studies).
   double stabilisation_dt = 0.0;
 
-  double backflow_beta = 1.0;     ///< outlet backflow stabilisation [-]
-  double outlet_p0 = 0.0;         ///< resistance outlet P = p0 + R Q_out [Pa]
-  double outlet_resistance = 0.0; ///< R [Pa s/m^3]
-  /// p0 ramped linearly from 0 over [0, outlet_p0_ramp] s (0: no ramp).
-  double outlet_p0_ramp = 0.0;
-  /// Three-element Windkessel outlet when outlet_capacitance > 0:
-  /// P = P_c + R Q_out, C dP_c/dt = Q_out - (P_c - p0)/R_d, with R =
-  /// outlet_resistance (proximal), p0 (distal pressure, ramped as above),
-  /// C = outlet_capacitance [m^3/Pa], R_d = outlet_distal_resistance and
-  /// P_c(0) = outlet_initial_pressure. P_c is integrated with the flow's
-  /// BDF coefficients, so the step's P is affine in its Q_out and is met
-  /// implicitly as the resistance is (NavierStokes::outlet_law_pressure).
-  double outlet_capacitance = 0.0;
-  double outlet_distal_resistance = 0.0;
-  double outlet_initial_pressure = 0.0;
-  bool windkessel_outlet() const { return outlet_capacitance > 0; }
-  /// The outlet pressure depends on the outflow (resistance or Windkessel).
-  bool flow_dependent_outlet() const
-  {
-    return outlet_resistance != 0 || windkessel_outlet();
-  }
+  /// The outlet's pressure law and backflow stabilisation (from
+  /// [boundary.outlet]).
+  OutletLaw outlet;
+  bool windkessel_outlet() const { return outlet.windkessel(); }
+  bool flow_dependent_outlet() const { return outlet.flow_dependent(); }
   /// Inflow driven by a pressure (set_inlet_pressure) instead of a
   /// Dirichlet velocity: the inlet gets (mu grad u - p I) n = -P_in n.
   bool pressure_inlet = false;

@@ -152,7 +152,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   _p->name = "pressure";
   _w->name = "mesh_velocity";
   _history_levels = 1; // the initial condition (rest unless set)
-  _capacitor_n = _capacitor_nm1 = parameters.outlet_initial_pressure;
+  _capacitor_n = _capacitor_nm1 = parameters.outlet.initial_pressure;
 
   create_forms();
   create_boundary_conditions();
@@ -179,8 +179,8 @@ void NavierStokes::create_forms()
   _bdf = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
   _extrap = std::make_shared<Constant<T>>(std::vector<T>{1.0, 0.0});
   _tau_dt = std::make_shared<Constant<T>>(0.0);
-  _p_out = std::make_shared<Constant<T>>(par.outlet_p0);
-  _beta = std::make_shared<Constant<T>>(par.backflow_beta);
+  _p_out = std::make_shared<Constant<T>>(par.outlet.p0);
+  _beta = std::make_shared<Constant<T>>(par.outlet.backflow_beta);
   _p_inlet = std::make_shared<Constant<T>>(0.0);
   _schur_inv_reaction = std::make_shared<Constant<T>>(0.0);
   _schur_weights = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
@@ -701,23 +701,23 @@ double NavierStokes::capacitor_pressure(double q) const
   // flow's BDF coefficients b (all 0 for a steady solve: P_c = P_d + R_d Q).
   const FluidParameters& par = _parameters;
   const std::vector<T>& b = _bdf->value;
-  const double c = par.outlet_capacitance, r_d = par.outlet_distal_resistance;
+  const double c = par.outlet.capacitance, r_d = par.outlet.distal_resistance;
   const double history = b[1] * _capacitor_n + b[2] * _capacitor_nm1;
   return (q + distal_pressure() / r_d - c * history) / (c * b[0] + 1.0 / r_d);
 }
 
 double NavierStokes::distal_pressure() const
 {
-  const double ramp = _parameters.outlet_p0_ramp > 0
-                          ? std::min(_t / _parameters.outlet_p0_ramp, 1.0)
+  const double ramp = _parameters.outlet.p0_ramp > 0
+                          ? std::min(_t / _parameters.outlet.p0_ramp, 1.0)
                           : 1.0;
-  return ramp * _parameters.outlet_p0;
+  return ramp * _parameters.outlet.p0;
 }
 
 double NavierStokes::outlet_law_pressure() const
 {
   const double q = functional(*_Q_out);
-  const double proximal = _parameters.outlet_resistance * q;
+  const double proximal = _parameters.outlet.resistance * q;
   if (_parameters.windkessel_outlet())
     return capacitor_pressure(q) + proximal;
   return distal_pressure() + proximal;
