@@ -1,6 +1,8 @@
 // Benchmark of the coupling component: set-up and transfer times of the
-// Γ_FSI map on the aneurysm meshes, and sub-iterations of the accelerators
-// on model maps over a sweep of the added-mass strength.
+// Γ_FSI map on the aneurysm meshes, the cost of an IQN-ILS update (its QR
+// rebuilt from all kept columns) at their interface sizes, and
+// sub-iterations of the accelerators on model maps over a sweep of the
+// added-mass strength.
 //
 // Run: mpirun -n <ranks> build/bench/bench_coupling [level ...]
 // (levels of meshing::aneurysm_sizes; default: coarse medium).
@@ -9,6 +11,7 @@
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
 #include "anxfsi/coupling/interface_map.h"
+#include "anxfsi/coupling/iqn_ils.h"
 #include "anxfsi/coupling/model_fixed_point.h"
 #include "meshing/benchmark_family.h"
 #include <basix/finite-element.h>
@@ -49,6 +52,28 @@ double time_max(F&& f, int calls, int repeats = 10)
     best = std::min(best, slowest);
   }
   return best;
+}
+
+/// Seconds per IQN-ILS update (slowest rank, best of 10) with `columns`
+/// kept columns on an interface vector of `local` entries per rank: every
+/// next() adds a column and drops the oldest, so each timed call rebuilds
+/// the QR of `columns` columns (no filter: the columns are independent).
+double iqn_update_time(std::size_t local, int columns)
+{
+  coupling::IqnIls iqn(MPI_COMM_WORLD, 0.1, 1000, 0.0, columns);
+  iqn.start_step();
+  std::vector<double> x(local, 0.0), r(local);
+  int call = 0;
+  auto update = [&]
+  {
+    ++call;
+    for (std::size_t j = 0; j < local; ++j)
+      r[j] = std::sin(0.37 * j * call + rank() + call);
+    x = iqn.next(x, r);
+  };
+  for (int k = 0; k <= columns; ++k)
+    update();
+  return time_max(update, 3);
 }
 
 std::shared_ptr<dolfinx::fem::FunctionSpace> p1_vector(const TaggedMesh& m)
@@ -120,6 +145,41 @@ void interface_map_table(const std::vector<std::string>& levels)
   }
 }
 
+/// IQN-ILS update times at the interface sizes of the tiny tube, R2 coarse
+/// and R2 medium (Γ_FSI nodes of their meshes), against the fluid + wall
+/// solve of a sub-iteration (0.07 s on the tiny tube, ~0.3 s on R2 coarse,
+/// 2 ranks: docs/reproducing.md, "IQN-ILS: cost of the QR rebuild").
+void iqn_update_table()
+{
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::vector<int> all_columns{10, 25, 50, 100, 200};
+  if (rank() == 0)
+  {
+    std::cout << "\nIQN-ILS update ms (QR of all kept columns rebuilt; " << size
+              << " ranks, slowest, best of 10)\n"
+              << std::left << std::setw(22) << "interface" << std::right
+              << std::setw(8) << "3N";
+    for (int columns : all_columns)
+      std::cout << std::setw(9) << columns;
+    std::cout << "\n";
+  }
+  const std::vector<std::pair<std::string, std::int64_t>> interfaces{
+      {"tube tiny", 321}, {"R2 coarse", 1065}, {"R2 medium", 3365}};
+  for (const auto& [name, nodes] : interfaces)
+  {
+    const std::int64_t begin = nodes * rank() / size,
+                       end = nodes * (rank() + 1) / size;
+    std::ostringstream line;
+    line << std::left << std::setw(22) << name << std::right << std::setw(8)
+         << 3 * nodes << std::fixed << std::setprecision(2);
+    for (int columns : all_columns)
+      line << std::setw(9) << 1e3 * iqn_update_time(3 * (end - begin), columns);
+    if (rank() == 0)
+      std::cout << line.str() << "\n";
+  }
+}
+
 /// Sub-iterations to |r|/sqrt(N) < 1e-8, or "div" / "max" on failure.
 std::string iterations(const coupling::ModelFixedPoint& model,
                        const std::string& method, double omega)
@@ -184,6 +244,7 @@ int main(int argc, char** argv)
     if (levels.empty())
       levels = {"coarse", "medium"};
     interface_map_table(levels);
+    iqn_update_table();
     accelerator_table(0.0);
     accelerator_table(0.05);
   }

@@ -60,10 +60,11 @@ struct CouplingParameters
   /// columns is smaller than iqn_filter times its norm (in [0, 1)).
   double iqn_filter = 1e-3;
   /// IQN-ILS: most columns kept (>= 1); beyond it the oldest go first
-  /// (preCICE's max-used-iterations). Above what the runs of
-  /// docs/reproducing.md keep with the default reuse and filter, so it
-  /// guards against the reuse of many long steps, not changing those.
-  int iqn_max_columns = 100;
+  /// (preCICE's max-used-iterations). Above the most any documented run
+  /// keeps (127: the tiny pressure-wave tube with reuse 16; 89 with the
+  /// defaults), so it changes none of them: it bounds the QR's cost
+  /// (~ columns^2 N) and memory when many long steps are reused.
+  int iqn_max_columns = 200;
   /// First guess of a step: "linear" (2 d^n - d^(n-1)) or "constant" (d^n).
   Predictor predictor = Predictor::linear;
   /// Aitken: |omega| is clipped to this value (0: unbounded, as the paper).
