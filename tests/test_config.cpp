@@ -134,6 +134,33 @@ TEST(Config, WindkesselOutletKeys)
   EXPECT_EQ(wk.boundary("inlet")->waveform.kind, "ica_fourier");
 }
 
+TEST(Config, OutletLawOfEachType)
+{
+  // The reader fills the fluid's law: a resistance outlet with the
+  // benchmark's defaults, a prescribed pressure as p0 with R = 0.
+  const fluid::OutletLaw resistance =
+      config::parse_case_text(rigid, "case.toml",
+                              {"boundary.outlet.type=\"resistance\"",
+                               "boundary.outlet.backflow_stabilisation=0.5"})
+          .boundary("outlet")
+          ->outlet_law;
+  EXPECT_DOUBLE_EQ(resistance.p0, -3683.0);
+  EXPECT_DOUBLE_EQ(resistance.resistance, 2.246e9);
+  EXPECT_DOUBLE_EQ(resistance.backflow_beta, 0.5);
+  EXPECT_TRUE(resistance.flow_dependent());
+  EXPECT_FALSE(resistance.windkessel());
+  const fluid::OutletLaw pressure =
+      config::parse_case_text(rigid, "case.toml",
+                              {"boundary.outlet={type=\"pressure\","
+                               "pressure=250.0}"})
+          .boundary("outlet")
+          ->outlet_law;
+  EXPECT_DOUBLE_EQ(pressure.p0, 250.0);
+  EXPECT_DOUBLE_EQ(pressure.resistance, 0.0);
+  EXPECT_DOUBLE_EQ(pressure.backflow_beta, 1.0);
+  EXPECT_FALSE(pressure.flow_dependent());
+}
+
 TEST(Config, OverridesApplyBeforeValidation)
 {
   config::Case c = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml",
