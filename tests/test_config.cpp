@@ -69,7 +69,7 @@ TEST(Config, InheritanceAndDefaults)
   EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
   EXPECT_DOUBLE_EQ(r2.coupling.tolerance, 1e-7);
   EXPECT_EQ(r2.boundary("inlet")->waveform.kind, "ica_fourier");
-  EXPECT_EQ(r2.boundary("outlet")->resistance, 2.246e9);
+  EXPECT_EQ(r2.boundary("outlet")->outlet_law.resistance, 2.246e9);
 
   config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
   EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at(tags::aneurysm), 0.345e6);
@@ -105,11 +105,14 @@ TEST(Config, WindkesselOutletKeys)
   const config::BoundaryCondition* out = c.boundary("outlet");
   ASSERT_NE(out, nullptr);
   EXPECT_EQ(out->type, "windkessel");
-  EXPECT_DOUBLE_EQ(out->proximal_resistance, 1e8);
-  EXPECT_DOUBLE_EQ(out->capacitance, 2.5e-11);
-  EXPECT_DOUBLE_EQ(out->distal_resistance, 2e9);
-  EXPECT_DOUBLE_EQ(out->distal_pressure, 500.0);
-  EXPECT_DOUBLE_EQ(out->initial_pressure, 500.0); // P_c(0) = P_d
+  // The fluid's law: R is the proximal resistance, p0 the distal pressure.
+  const fluid::OutletLaw& law = out->outlet_law;
+  EXPECT_DOUBLE_EQ(law.resistance, 1e8);
+  EXPECT_DOUBLE_EQ(law.capacitance, 2.5e-11);
+  EXPECT_DOUBLE_EQ(law.distal_resistance, 2e9);
+  EXPECT_DOUBLE_EQ(law.p0, 500.0);
+  EXPECT_DOUBLE_EQ(law.initial_pressure, 500.0); // P_c(0) = P_d
+  EXPECT_TRUE(law.windkessel());
   // The effective configuration names every key, defaults included.
   const std::string effective = config::to_toml(c);
   EXPECT_NE(effective.find("initial_pressure = 500"), std::string::npos)
@@ -127,8 +130,35 @@ TEST(Config, WindkesselOutletKeys)
                           "distal_resistance = 2e9\n";
   config::Case wk = config::parse_case(child);
   EXPECT_EQ(wk.boundary("outlet")->type, "windkessel");
-  EXPECT_DOUBLE_EQ(wk.boundary("outlet")->distal_pressure, 0.0);
+  EXPECT_DOUBLE_EQ(wk.boundary("outlet")->outlet_law.p0, 0.0);
   EXPECT_EQ(wk.boundary("inlet")->waveform.kind, "ica_fourier");
+}
+
+TEST(Config, OutletLawOfEachType)
+{
+  // The reader fills the fluid's law: a resistance outlet with the
+  // benchmark's defaults, a prescribed pressure as p0 with R = 0.
+  const fluid::OutletLaw resistance =
+      config::parse_case_text(rigid, "case.toml",
+                              {"boundary.outlet.type=\"resistance\"",
+                               "boundary.outlet.backflow_stabilisation=0.5"})
+          .boundary("outlet")
+          ->outlet_law;
+  EXPECT_DOUBLE_EQ(resistance.p0, -3683.0);
+  EXPECT_DOUBLE_EQ(resistance.resistance, 2.246e9);
+  EXPECT_DOUBLE_EQ(resistance.backflow_beta, 0.5);
+  EXPECT_TRUE(resistance.flow_dependent());
+  EXPECT_FALSE(resistance.windkessel());
+  const fluid::OutletLaw pressure =
+      config::parse_case_text(rigid, "case.toml",
+                              {"boundary.outlet={type=\"pressure\","
+                               "pressure=250.0}"})
+          .boundary("outlet")
+          ->outlet_law;
+  EXPECT_DOUBLE_EQ(pressure.p0, 250.0);
+  EXPECT_DOUBLE_EQ(pressure.resistance, 0.0);
+  EXPECT_DOUBLE_EQ(pressure.backflow_beta, 1.0);
+  EXPECT_FALSE(pressure.flow_dependent());
 }
 
 TEST(Config, OverridesApplyBeforeValidation)
@@ -146,7 +176,7 @@ TEST(Config, OverridesApplyBeforeValidation)
                 .mesh.level,
             "L3");
   EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at(tags::aneurysm), 1e6);
-  EXPECT_EQ(c.coupling.method, "iqn_ils");
+  EXPECT_EQ(c.coupling.method, coupling::CouplingMethod::iqn_ils);
   EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
   // An override is validated like the file and named as coming from --set.
   std::string e = error_of(rigid, {"fluid.density=-3"});
