@@ -147,7 +147,7 @@ add_test(NAME cli_output_not_writable COMMAND ${expect} 2
          "cannot write into output folder /proc/self "
          ${cli} run ${cases}/R2_rigid.toml -o /proc/self)
 add_test(NAME cli_output_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_full.sh
-         ${cli} ${cases}/R2_rigid.toml)
+         ${cli} ${cases}/R2_rigid.toml ${cases}/pressure_wave_C.toml)
 add_test(NAME cli_unknown_option COMMAND ${expect} 2 "--frobnicate"
          ${cli} run ${cases}/R2_rigid.toml --frobnicate)
 set_tests_properties(cli_output_not_creatable_np2 PROPERTIES PROCESSORS 2)

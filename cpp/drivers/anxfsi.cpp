@@ -6,7 +6,8 @@
 // Run any of them with --help. Exit codes (docs/exit-codes.md): 0 success,
 // 1 run failure, 2 bad input (options, case file, mesh, checkpoint, output
 // folder), 3 capability not built yet, 4 coupling not converged, 5 coupling
-// residual not finite (NaN/Inf).
+// residual not finite (NaN/Inf), 6 field not finite, 7 inverted element,
+// 8 stopped by SIGTERM/SIGUSR1 after a checkpoint (--restart latest).
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/output_folder.h"
 #include "anxfsi/app/run_case.h"
@@ -15,6 +16,7 @@
 #include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/process.h"
 #include "anxfsi/coupling/coupling_errors.h"
+#include "anxfsi/run/run_loop.h"
 #include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -355,6 +357,11 @@ int failure_code(std::string& error)
     error = e.what();
     return 7;
   }
+  catch (const run::Stopped& e)
+  {
+    error = e.what();
+    return 8;
+  }
   catch (const std::bad_alloc&)
   {
     error = "out of memory";
@@ -384,9 +391,10 @@ void report_failure(int code, const std::string& error)
               << std::endl;
     MPI_Abort(MPI_COMM_WORLD, code);
   }
+  // A stop on SIGTERM/SIGUSR1 (8) is no error: the run can be continued.
   if (code != 0 && is_root())
-    std::cerr << "anxfsi: error: " << (error.empty() ? "unknown" : error)
-              << "\n";
+    std::cerr << (code == 8 ? "anxfsi: " : "anxfsi: error: ")
+              << (error.empty() ? "unknown" : error) << "\n";
 }
 } // namespace
 

@@ -67,8 +67,8 @@ private:
 /// folder or a mesh is touched, and by --dry-run too (exit code 3).
 void check_available(const config::Case& c, const RunOptions& options)
 {
-  const config::PhysicsSection& p = c.physics;
-  if (p.fluid && !p.solid)
+  const RunKind kind = run_kind(c);
+  if (kind == RunKind::rigid)
   {
     const config::BoundaryCondition* inlet = c.boundary("inlet");
     if (inlet->type != "parabolic_inflow")
@@ -76,7 +76,7 @@ void check_available(const config::Case& c, const RunOptions& options)
                          "(boundary.inlet.type = \"" +
                          inlet->type + "\")");
   }
-  if (p.solid && !p.fluid && !options.restart.empty())
+  if (kind == RunKind::solid_only && !options.restart.empty())
     throw NotAvailable("solid-only runs cannot restart (--restart)");
 }
 
@@ -87,22 +87,44 @@ void check_available(const config::Case& c, const RunOptions& options)
 /// coupled run's Newton settings, the run's times and QoIs, the inflow).
 void check_run_settings(const config::Case& c)
 {
-  const config::PhysicsSection& p = c.physics;
-  if (p.fluid && !p.solid)
+  switch (run_kind(c))
   {
+  case RunKind::rigid:
     fluid_parameters(c).validate();
     rigid_run_settings(c).validate();
     inflow_rate(*c.boundary("inlet"));
-  }
-  else if (p.solid && !p.fluid)
+    break;
+  case RunKind::solid_only:
     solid_run_settings(c).validate();
-  else
-  {
+    break;
+  case RunKind::coupled:
     fluid_parameters(c).validate();
     solid_parameters(c).validate();
     mesh_motion_parameters(c).validate();
     coupling_parameters(c).validate();
     fsi_settings(c).validate(); // builds the inflow too
+    break;
+  }
+}
+
+/// The run the case describes, on its loaded domain (collective).
+void run_solvers(const Domain& domain, const config::Case& c,
+                 const run::RunFlags& flags)
+{
+  switch (run_kind(c))
+  {
+  case RunKind::rigid:
+    fluid::RigidFlowRun(*domain.fluid, fluid_parameters(c),
+                        rigid_run_settings(c),
+                        inflow_rate(*c.boundary("inlet")), flags)
+        .run();
+    break;
+  case RunKind::solid_only:
+    solid::SolidRun(*domain.solid, solid_run_settings(c), flags).run();
+    break;
+  case RunKind::coupled:
+    run_coupled(domain, c, flags);
+    break;
   }
 }
 
@@ -152,65 +174,43 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     print_case_plan(std::cout, c);
   apply_petsc_options(c, prefixes);
   // Found before the mesh is read, so a missing checkpoint costs nothing.
-  std::filesystem::path restart;
+  run::RunFlags flags;
+  flags.verbose = options.verbose;
   if (options.restart == "latest")
-    restart = checkpoint::latest(comm, c.output.directory / "checkpoints");
+    flags.restart =
+        checkpoint::latest(comm, c.output.directory / "checkpoints");
   else if (!options.restart.empty())
-    restart = options.restart;
-  if (!restart.empty() && rank == 0)
-    std::cout << "restart: from " << restart.string() << "\n";
+    flags.restart = options.restart;
+  if (!flags.restart.empty() && rank == 0)
+    std::cout << "restart: from " << flags.restart.string() << "\n";
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain, c.solid.displacement_degree);
 
-  const config::PhysicsSection& p = c.physics;
   // The solvers check their [petsc.PREFIX] options once they are set up.
-  name_petsc_option_errors(
-      c,
-      [&]
-      {
-        if (p.fluid && !p.solid)
-        {
-          const config::BoundaryCondition* inlet = c.boundary("inlet");
-          fluid::FluidRunSettings settings = rigid_run_settings(c);
-          settings.checkpoints.restart = restart;
-          settings.verbose = options.verbose;
-          fluid::FluidParameters flow = fluid_parameters(c);
-          flow.verbose = options.verbose;
-          fluid::RigidFlowRun run(*domain.fluid, flow, settings,
-                                  inflow_rate(*inlet));
-          run.run();
-          return;
-        }
-        if (p.solid && !p.fluid)
-        {
-          solid::SolidRunSettings settings = solid_run_settings(c);
-          settings.solid.newton_monitor = options.verbose;
-          solid::SolidRun run(*domain.solid, settings);
-          run.run();
-          return;
-        }
-        run_coupled(domain, c, restart, options.verbose);
-      });
+  name_petsc_option_errors(c, [&] { run_solvers(domain, c, flags); });
   if (rank == 0)
     report_results(c.output.directory);
   return 0;
 }
 
-std::vector<fsi::FsiStepRecord>
-run_coupled(const Domain& domain, const config::Case& c,
-            const std::filesystem::path& restart, bool verbose)
+RunKind run_kind(const config::Case& c)
 {
-  fsi::FsiSettings settings = fsi_settings(c);
-  settings.checkpoints.restart = restart;
-  settings.verbose = verbose;
-  fluid::FluidParameters flow = fluid_parameters(c);
-  flow.verbose = verbose;
-  solid::SolidParameters wall = solid_parameters(c);
-  wall.newton_monitor = verbose;
-  motion::MeshMotionParameters motion = mesh_motion_parameters(c);
-  motion.monitor = verbose;
+  const config::PhysicsSection& p = c.physics;
+  if (p.fluid && !p.solid)
+    return RunKind::rigid;
+  if (p.solid && !p.fluid)
+    return RunKind::solid_only;
+  return RunKind::coupled;
+}
+
+std::vector<fsi::FsiStepRecord> run_coupled(const Domain& domain,
+                                            const config::Case& c,
+                                            const run::RunFlags& flags)
+{
   fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
-                  flow, wall, motion, coupling_parameters(c), settings);
+                  fluid_parameters(c), solid_parameters(c),
+                  mesh_motion_parameters(c), coupling_parameters(c),
+                  fsi_settings(c), flags);
   return run.run();
 }
 } // namespace anxfsi::app

@@ -5,6 +5,7 @@
 #include "anxfsi/config/case_config.h"
 #include "anxfsi/core/mesh_io.h"
 #include "anxfsi/fsi/fsi_run.h"
+#include "anxfsi/run/run_loop.h"
 #include <filesystem>
 #include <mpi.h>
 #include <stdexcept>
@@ -39,15 +40,25 @@ struct RunOptions
   bool verbose = false;
 };
 
+/// What a case runs, from its [physics] switches (the case reader has
+/// refused a case with neither).
+enum class RunKind
+{
+  rigid,      ///< fluid only: fluid::RigidFlowRun
+  solid_only, ///< solid only: solid::SolidRun
+  coupled     ///< fluid and solid: fsi::FsiRun
+};
+RunKind run_kind(const config::Case& c);
+
 /// Run (or with dry_run, only validate and describe) a case. Collective.
 /// @return the process exit code
 int run_case(MPI_Comm comm, const RunOptions& options);
 
 /// The coupled run a case describes, on its loaded domain, from rest or
-/// from the checkpoint file `restart`; `verbose` turns on the monitors of
-/// the coupling loop and of every solver. Collective.
+/// from the checkpoint flags.restart; flags.verbose turns on the monitors
+/// of the coupling loop and of every solver. Collective.
 /// @return one record per step
-std::vector<fsi::FsiStepRecord>
-run_coupled(const Domain& domain, const config::Case& c,
-            const std::filesystem::path& restart = {}, bool verbose = false);
+std::vector<fsi::FsiStepRecord> run_coupled(const Domain& domain,
+                                            const config::Case& c,
+                                            const run::RunFlags& flags = {});
 } // namespace anxfsi::app

@@ -106,7 +106,8 @@ Writer::~Writer()
 {
   if (_committed)
     return;
-  _file.reset();
+  if (_file)
+    _file->discard();
   if (rank_of(_comm) == 0)
   {
     std::error_code ignored;

@@ -2,6 +2,7 @@
 #include "anxfsi/checkpoint/hdf5_file.h"
 #include "anxfsi/checkpoint/errors.h"
 #include <algorithm>
+#include <unistd.h>
 
 namespace anxfsi::checkpoint
 {
@@ -146,10 +147,36 @@ void Hdf5File::close()
   Quiet quiet;
   if (_id < 0)
     return;
+  // Flushed first: a close that fails leaves a dangling id (discard()).
+  if (H5Fflush(_id, H5F_SCOPE_GLOBAL) < 0)
+  {
+    const std::string stack = hdf5_error_stack();
+    discard();
+    throw CheckpointError(_path.string() +
+                          ": closing failed, the file is incomplete (disk "
+                          "full?)" +
+                          (stack.empty() ? "" : " (HDF5: " + stack + ")"));
+  }
   const herr_t status = H5Fclose(_id);
   _id = -1;
   if (status < 0)
     fail("closing failed, the file is incomplete (disk full?)");
+}
+
+void Hdf5File::discard() noexcept
+{
+  Quiet quiet;
+  if (_id < 0)
+    return;
+  int rank = 0;
+  MPI_Comm_rank(_comm, &rank);
+  if (rank == 0 && ::truncate(_path.c_str(), 0) != 0)
+  {
+    // Closing may still find room; the caller removes the file.
+  }
+  MPI_Barrier(_comm);
+  H5Fclose(_id);
+  _id = -1;
 }
 
 template <typename T>

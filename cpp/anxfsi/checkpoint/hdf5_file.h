@@ -30,8 +30,18 @@ public:
   Hdf5File(const Hdf5File&) = delete;
   ~Hdf5File(); ///< closes without reporting (use close() to see failures)
 
-  /// Flush and close; throws if HDF5 could not write everything.
+  /// Flush and close; throws if HDF5 could not write everything (a file
+  /// that could not be flushed is discarded, as by discard()).
   void close();
+
+  /// Close a file whose contents are thrown away (a checkpoint that failed
+  /// half-way), without reporting: rank 0 first truncates it to nothing so
+  /// that on a full disk the metadata HDF5 writes while closing find room.
+  /// A close that fails would leave a dangling file id behind: HDF5 1.10
+  /// frees the file's structure but keeps its id (HDFFV-11052), and its
+  /// clean-up at MPI_Finalize then reads freed memory (a segmentation fault
+  /// after the run has reported its error).
+  void discard() noexcept;
 
   /// Write this rank's rows [offset, offset + rows) of a dataset of global
   /// shape (global_rows, width), creating its groups. `values` holds rows x

@@ -47,6 +47,8 @@ std::optional<RestartPoint> open_restart(MPI_Comm comm,
 /// Write checkpoint `step` (time t, time step dt): `fill` adds the solver
 /// state, then commit; older checkpoints beyond schedule.keep are deleted.
 /// Collective. Prints one line on rank 0.
+/// @throws CheckpointWriteError if it cannot be written (the temporary file
+/// is removed; the earlier checkpoints stay)
 void write_checkpoint(MPI_Comm comm, const Schedule& schedule,
                       std::int64_t step, double t, double dt,
                       const std::function<void(Writer&)>& fill);

@@ -7,6 +7,7 @@
 #include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/fluid/navier_stokes.h"
+#include "anxfsi/run/run_loop.h"
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -27,10 +28,9 @@ struct FluidRunSettings : FlowQoiSettings
   bool write_velocity = true, write_pressure = true; ///< into fluid.xdmf
   bool write_time_series = true;                     ///< time_series.csv
   /// One line per step on rank 0 (step k/N, t, Newton iterations, P_out,
-  /// wall time, ETA); with verbose also its residuals, Krylov iterations
-  /// and phase times.
+  /// wall time, ETA); with run::RunFlags::verbose also its residuals,
+  /// Krylov iterations and phase times.
   bool log_steps = true;
-  bool verbose = false;
   /// Checkpoints every `interval` steps and at the last; restart from one.
   checkpoint::Schedule checkpoints;
 
@@ -52,20 +52,24 @@ public:
   /// @param[in] parameters fluid solver parameters
   /// @param[in] settings run settings (validated here)
   /// @param[in] inflow Q(t) [m^3/s], e.g. an InflowWaveform
+  /// @param[in] flags the checkpoint to restart from; verbose sets the
+  /// solver's monitor (parameters.verbose)
   /// @throws std::runtime_error for invalid settings
   RigidFlowRun(const TaggedMesh& fluid, const FluidParameters& parameters,
                const FluidRunSettings& settings,
-               std::function<double(double)> inflow);
+               std::function<double(double)> inflow,
+               const run::RunFlags& flags = {});
 
-  /// Run the time loop to t_end (collective): from rest, or from the
-  /// checkpoint settings.checkpoints.restart, continuing the output files
-  /// after its time.
+  /// Run the time loop to t_end (collective, run::RunLoop): from rest, or
+  /// from the checkpoint flags.restart, continuing the output files after
+  /// its time.
   void run();
 
   NavierStokes& solver() { return *_solver; }
 
 private:
   FluidRunSettings _settings;
+  run::RunFlags _flags;
   std::unique_ptr<NavierStokes> _solver;
 };
 } // namespace anxfsi::fluid

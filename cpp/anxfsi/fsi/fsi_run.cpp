@@ -4,7 +4,6 @@
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/mpi.h"
-#include "anxfsi/core/step_progress.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
@@ -69,7 +68,7 @@ void copy_blocks(const Function& from, Function& to,
 }
 } // namespace
 
-struct FsiRun::Impl
+struct FsiRun::Impl : run::Stepper
 {
   TaggedMesh fluid_mesh, solid_mesh;
   std::int64_t num_interface_nodes;
@@ -97,8 +96,10 @@ struct FsiRun::Impl
   std::unique_ptr<output::CsvSeries> series;
   std::unique_ptr<output::FieldSeries> fluid_file, solid_file;
   std::unique_ptr<fluid::FlowQoiRecorder> qoi;
-  std::optional<checkpoint::RestartPoint> restart;
-  int last_checkpoint = -1; // step of the last checkpoint written
+  run::RunFlags flags;
+  std::unique_ptr<run::RunLoop> run_loop;
+  std::vector<FsiStepRecord> records;
+  FsiStepRecord last; // of the last step
 
   // The last converged state, for the XDMF files after a failed step
   // (the failed sub-iterations have overwritten the solvers' fields).
@@ -186,7 +187,7 @@ struct FsiRun::Impl
         file->close();
   }
 
-  void write_state(checkpoint::Writer& out) const
+  void write_state(checkpoint::Writer& out) const override
   {
     const auto nodes = velocity_map->owned_solid_nodes();
     fluid->write_checkpoint(out, "fluid/");
@@ -200,21 +201,12 @@ struct FsiRun::Impl
     qoi->write_checkpoint(out, "qoi/");
   }
 
-  void write_checkpoint(int n)
-  {
-    const double dt = settings.dt;
-    checkpoint::write_checkpoint(comm, settings.checkpoints, n, n * dt, dt,
-                                 [&](checkpoint::Writer& w)
-                                 { write_state(w); });
-    last_checkpoint = n;
-  }
-
   /// The outputs at the first step of the run: the initial fields, or on a
   /// restart those the files hold already.
-  void start_outputs(int first)
+  void start_outputs()
   {
-    const double t_first = (first - 1) * settings.dt;
-    if (!restart)
+    const double t_first = (run_loop->first_step() - 1) * settings.dt;
+    if (!run_loop->resume_time())
       write_fields(0.0);
     else
       t_written = t_first; // in the files already
@@ -231,8 +223,8 @@ struct FsiRun::Impl
 
   /// The step's line on stdout (with verbose, a second one of its phase
   /// times and solver counts).
-  void print_step(const FsiStepRecord& r, const StepProgress& progress,
-                  double seconds) const
+  void print_record(const FsiStepRecord& r, const StepProgress& progress,
+                    double seconds) const
   {
     if (rank != 0)
       return;
@@ -247,7 +239,7 @@ struct FsiRun::Impl
       std::cout << "dV_dome " << 100 * r.dome_volume_change << " %  ";
     std::cout << std::setprecision(3) << seconds << " s  " << progress.eta()
               << "\n";
-    if (settings.verbose)
+    if (flags.verbose)
       std::cout << std::setprecision(4) << "  Q_in " << r.q_in << "  P_out "
                 << r.p_out << " Pa  min det J ratio " << r.min_volume_ratio
                 << "  min shape " << r.min_shape << "  fluid/solid/motion "
@@ -261,29 +253,38 @@ struct FsiRun::Impl
     std::cout << std::flush;
   }
 
-  /// After step n (from t) failed: the last converged state into the XDMF
-  /// files and, if checkpoints are on, a checkpoint; then what failed and
-  /// where the last good state is, on rank 0.
-  void keep_failed_step(int n, double t, const std::exception& e)
+  // run::Stepper: the loop's phases.
+  void step(int n) override { last = solve_step(n, (n - 1) * settings.dt); }
+
+  void write_outputs(int n) override
+  {
+    const FsiStepRecord& r = last;
+    records.push_back(r);
+    const bool output =
+        settings.output_interval > 0 && n % settings.output_interval == 0;
+    qoi->record(r.t, settings.dt, output);
+    write_row(r);
+    if (output)
+      write_fields(r.t);
+    save_state(r.t);
+  }
+
+  void print_step(int, const StepProgress& progress, double seconds) override
+  {
+    print_record(last, progress, seconds);
+  }
+
+  void keep_last_state(int) override { write_last_state(); }
+
+  /// After step n failed: what failed and where the last good state is,
+  /// on rank 0.
+  void report_failure(int n, const std::exception& e,
+                      int last_checkpoint) override
   {
     const auto& s = settings;
-    write_last_state();
-    // The solvers' committed levels are still those of step n - 1.
-    if (s.checkpoints.enabled() && last_checkpoint != n - 1 && n > 1)
-    {
-      try
-      {
-        write_checkpoint(n - 1);
-      }
-      catch (const std::exception& ce)
-      {
-        if (rank == 0)
-          std::cerr << "anxfsi: could not checkpoint step " << n - 1 << ": "
-                    << ce.what() << "\n";
-      }
-    }
     if (rank != 0)
       return;
+    const double t = (n - 1) * s.dt;
     std::cerr << "anxfsi: coupled step " << n << " (t = " << t << " -> "
               << t + s.dt << " s) failed: " << e.what() << "\n";
     if (auto* c = dynamic_cast<const coupling::CouplingError*>(&e))
@@ -304,6 +305,26 @@ struct FsiRun::Impl
                 << s.checkpoints.folder.string()
                 << " (anxfsi run CASE --restart latest)\n";
   }
+
+  void finish() override { qoi->finish(); }
+
+  void read_state(const checkpoint::Reader& in) override;
+
+  // The phases of construction and of a step.
+  void build_solvers(const fluid::FluidParameters& fluid_parameters,
+                     const solid::SolidParameters& solid_parameters,
+                     const motion::MeshMotionParameters& motion_parameters,
+                     const coupling::CouplingParameters& coupling_parameters);
+  void find_sac_and_probes();
+  void open_outputs();
+  FsiStepRecord solve_step(int n, double t);
+  motion::MotionQuality move_mesh(std::span<const double> xk);
+  void solve_fluid(int n, double t1, bool again, FsiStepRecord& record);
+  void solve_solid(double t, std::span<double> y, FsiStepRecord& record);
+  void check_finite(int n, double t1) const;
+  void commit(const std::vector<double>& x);
+  void measure(FsiStepRecord& record, const std::vector<double>& x,
+               const motion::MotionQuality& quality) const;
 };
 
 FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
@@ -312,7 +333,7 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
                const solid::SolidParameters& solid_parameters,
                const motion::MeshMotionParameters& motion_parameters,
                const coupling::CouplingParameters& coupling_parameters,
-               const FsiSettings& settings)
+               const FsiSettings& settings, const run::RunFlags& flags)
     : _impl(std::make_unique<Impl>())
 {
   Impl& m = *_impl;
@@ -320,96 +341,104 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
   m.solid_mesh = solid_mesh;
   m.num_interface_nodes = num_interface_nodes;
   m.settings = settings;
+  m.flags = flags;
   m.bdf_order = fluid_parameters.bdf_order;
   m.comm = fluid_mesh.mesh->comm();
   MPI_Comm_rank(m.comm, &m.rank);
+  m.build_solvers(fluid_parameters, solid_parameters, motion_parameters,
+                  coupling_parameters);
+  m.find_sac_and_probes();
+  // A restart continues the output files after the checkpoint's time.
+  m.run_loop = std::make_unique<run::RunLoop>(
+      m.comm, static_cast<int>(std::llround(settings.t_end / settings.dt)),
+      settings.dt, settings.output_folder, settings.checkpoints, flags);
+  m.open_outputs();
+  m.run_loop->restore(m);
+}
 
-  m.fluid = std::make_unique<fluid::NavierStokes>(fluid_mesh, fluid_parameters);
+/// The three solvers (their monitors as flags.verbose says), the interface
+/// maps between them and the coupling loop.
+void FsiRun::Impl::build_solvers(
+    const fluid::FluidParameters& fluid_parameters,
+    const solid::SolidParameters& solid_parameters,
+    const motion::MeshMotionParameters& motion_parameters,
+    const coupling::CouplingParameters& coupling_parameters)
+{
+  fluid::FluidParameters flow = fluid_parameters;
+  flow.verbose = flags.verbose;
+  fluid = std::make_unique<fluid::NavierStokes>(fluid_mesh, flow);
   if (settings.inlet_pressure)
-    m.fluid->set_inlet_pressure(settings.inlet_pressure);
+    fluid->set_inlet_pressure(settings.inlet_pressure);
   else if (settings.inflow_rate)
-    m.fluid->set_inflow_rate(settings.inflow_rate);
+    fluid->set_inflow_rate(settings.inflow_rate);
   else
     throw std::runtime_error("FsiRun: neither an inflow rate nor an inlet "
                              "pressure was given");
-  m.solid =
-      std::make_unique<solid::Hyperelasticity>(solid_mesh, solid_parameters);
-  m.motion =
-      std::make_unique<motion::MeshMotion>(fluid_mesh, motion_parameters);
+  solid::SolidParameters wall = solid_parameters;
+  wall.newton_monitor = flags.verbose;
+  solid = std::make_unique<solid::Hyperelasticity>(solid_mesh, wall);
+  motion::MeshMotionParameters mesh_motion = motion_parameters;
+  mesh_motion.monitor = flags.verbose;
+  motion = std::make_unique<motion::MeshMotion>(fluid_mesh, mesh_motion);
 
   // The fluid and the mesh motion are P1: they meet the wall at its
   // vertices, whatever the wall's degree.
-  m.motion_map = std::make_unique<coupling::InterfaceMap>(
-      *m.motion->space(), *m.solid->vertex_space(), num_interface_nodes);
-  m.velocity_map = std::make_unique<coupling::InterfaceMap>(
-      *m.fluid->velocity_space(), *m.solid->vertex_space(),
-      num_interface_nodes);
-  m.loop = std::make_unique<coupling::CouplingLoop>(m.comm, coupling_parameters,
-                                                    num_interface_nodes);
-  m.motion_to_velocity =
-      block_dof_map(*m.motion->space(), *m.fluid->velocity_space());
-  m.interface_displacement = std::make_shared<Function>(m.motion->space());
-  m.wall_force = std::make_shared<Function>(m.fluid->velocity_space());
+  motion_map = std::make_unique<coupling::InterfaceMap>(
+      *motion->space(), *solid->vertex_space(), num_interface_nodes);
+  velocity_map = std::make_unique<coupling::InterfaceMap>(
+      *fluid->velocity_space(), *solid->vertex_space(), num_interface_nodes);
+  loop = std::make_unique<coupling::CouplingLoop>(comm, coupling_parameters,
+                                                  num_interface_nodes);
+  motion_to_velocity =
+      block_dof_map(*motion->space(), *fluid->velocity_space());
+  interface_displacement = std::make_shared<Function>(motion->space());
+  wall_force = std::make_shared<Function>(fluid->velocity_space());
+  d_n.assign(3 * velocity_map->owned_solid_dofs().size(), 0.0);
+}
 
-  const std::size_t n = 3 * m.velocity_map->owned_solid_dofs().size();
-  m.d_n.assign(n, 0.0);
-
+/// The sac cells and their reference volume, the dome, the displacement
+/// probes.
+void FsiRun::Impl::find_sac_and_probes()
+{
   const auto cells = fluid_mesh.cell_tags->indices();
   const auto values = fluid_mesh.cell_tags->values();
   const std::int32_t owned =
       fluid_mesh.mesh->topology().index_map(3)->size_local();
   for (std::size_t i = 0; i < cells.size(); ++i)
     if (values[i] == tags::sac && cells[i] < owned)
-      m.sac_cells.push_back(cells[i]);
-  m.sac_volume_reference = m.sac_volume();
-  m.dome =
-      std::make_unique<solid::DomeVolume>(solid_mesh, m.solid->vertex_space());
-
+      sac_cells.push_back(cells[i]);
+  sac_volume_reference = sac_volume();
+  dome = std::make_unique<solid::DomeVolume>(solid_mesh, solid->vertex_space());
   if (!settings.probes.empty())
   {
     std::vector<std::array<double, 3>> points;
     for (auto& p : settings.probes)
       points.push_back(p.x);
-    m.probe = std::make_unique<fluid::PointProbe>(solid_mesh.mesh, points);
+    probe = std::make_unique<fluid::PointProbe>(solid_mesh.mesh, points);
   }
+}
 
-  // A restart continues the output files after the checkpoint's time.
-  m.restart = checkpoint::open_restart(m.comm, settings.checkpoints);
-  std::optional<double> resume;
-  std::optional<std::size_t> keep_rows;
-  if (m.restart)
-  {
-    resume = m.restart->time;
-    keep_rows = m.restart->step;
-  }
-  if (m.rank == 0)
-    fs::create_directories(settings.output_folder);
-  MPI_Barrier(m.comm);
-  m.columns = time_series_columns(settings.probes);
-  m.series = std::make_unique<output::CsvSeries>(
-      m.rank == 0, settings.output_folder / "time_series.csv",
-      time_series_header(m.columns), keep_rows);
-  m.qoi = std::make_unique<fluid::FlowQoiRecorder>(
-      *m.fluid, settings, settings.output_folder, resume);
-  if (settings.output_interval > 0)
-  {
-    // Written on the reference geometry (warp by the mesh displacement).
-    if (settings.write_velocity || settings.write_pressure ||
-        settings.write_mesh_displacement)
-      m.fluid_file = std::make_unique<output::FieldSeries>(
-          m.comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh,
-          resume);
-    if (settings.write_displacement)
-      m.solid_file = std::make_unique<output::FieldSeries>(
-          m.comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh,
-          resume);
-  }
-  if (m.restart)
-  {
-    read_state(*m.restart->reader);
-    m.last_checkpoint = static_cast<int>(m.restart->step);
-    m.restart->reader.reset(); // close the file
-  }
+/// time_series.csv, the QoI recorder and the XDMF files, continued after
+/// the checkpoint's time on a restart.
+void FsiRun::Impl::open_outputs()
+{
+  const std::optional<double> resume = run_loop->resume_time();
+  columns = time_series_columns(settings.probes);
+  series = std::make_unique<output::CsvSeries>(
+      rank == 0, settings.output_folder / "time_series.csv",
+      time_series_header(columns), run_loop->kept_rows());
+  qoi = std::make_unique<fluid::FlowQoiRecorder>(
+      *fluid, settings, settings.output_folder, resume);
+  if (settings.output_interval <= 0)
+    return;
+  // Written on the reference geometry (warp by the mesh displacement).
+  if (settings.write_velocity || settings.write_pressure ||
+      settings.write_mesh_displacement)
+    fluid_file = std::make_unique<output::FieldSeries>(
+        comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh, resume);
+  if (settings.write_displacement)
+    solid_file = std::make_unique<output::FieldSeries>(
+        comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh, resume);
 }
 
 void FsiRun::write_state(checkpoint::Writer& out) const
@@ -417,168 +446,173 @@ void FsiRun::write_state(checkpoint::Writer& out) const
   _impl->write_state(out);
 }
 
-void FsiRun::read_state(const checkpoint::Reader& in)
+void FsiRun::read_state(const checkpoint::Reader& in) { _impl->read_state(in); }
+
+void FsiRun::Impl::read_state(const checkpoint::Reader& in)
 {
-  Impl& m = *_impl;
-  const auto nodes = m.velocity_map->owned_solid_nodes();
-  m.fluid->read_checkpoint(in, "fluid/");
-  m.solid->read_checkpoint(in, "solid/");
-  m.motion->read_checkpoint(in, "motion/");
-  m.motion->update_geometry();
-  if (!m.loop->read_checkpoint(in, "coupling/", nodes) && m.rank == 0)
+  const auto nodes = velocity_map->owned_solid_nodes();
+  fluid->read_checkpoint(in, "fluid/");
+  solid->read_checkpoint(in, "solid/");
+  motion->read_checkpoint(in, "motion/");
+  motion->update_geometry();
+  if (!loop->read_checkpoint(in, "coupling/", nodes) && rank == 0)
     std::cerr << "anxfsi: warning: the checkpoint's coupling history is of "
                  "another method; "
-              << m.loop->accelerator().name() << " starts afresh\n";
-  m.d_n = in.rows("fsi/d_n", nodes);
-  m.have_d_nm1 = in.integer("fsi/have_d_nm1") != 0;
-  m.d_nm1.clear();
-  if (m.have_d_nm1)
-    m.d_nm1 = in.rows("fsi/d_nm1", nodes);
-  m.qoi->read_checkpoint(in, "qoi/");
+              << loop->accelerator().name() << " starts afresh\n";
+  d_n = in.rows("fsi/d_n", nodes);
+  have_d_nm1 = in.integer("fsi/have_d_nm1") != 0;
+  d_nm1.clear();
+  if (have_d_nm1)
+    d_nm1 = in.rows("fsi/d_nm1", nodes);
+  qoi->read_checkpoint(in, "qoi/");
 }
 
 FsiRun::~FsiRun() = default;
 
-FsiStepRecord FsiRun::step(int n, double t)
+FsiStepRecord FsiRun::step(int n, double t) { return _impl->solve_step(n, t); }
+
+/// One coupled step: the fixed point on the interface displacement, each
+/// sub-iteration mesh motion -> fluid -> solid; then the checks, the
+/// commit and the step's quantities.
+FsiStepRecord FsiRun::Impl::solve_step(int n, double t)
 {
-  Impl& m = *_impl;
-  const double dt = m.settings.dt, t1 = t + dt;
+  const double dt = settings.dt, t1 = t + dt;
   FsiStepRecord record;
   record.step = n;
   record.t = t1;
-  double t_fluid = 0, t_solid = 0, t_motion = 0;
   motion::MotionQuality quality;
-
-  std::vector<double> x = m.loop->predict(m.d_n, m.d_nm1);
+  std::vector<double> x = loop->predict(d_n, d_nm1);
   int k = 0;
   auto fluid_then_solid = [&](std::span<const double> xk, std::span<double> y)
   {
     // Γ_FSI displacement -> mesh motion -> mesh velocity; the wall moves
     // with the mesh, so the fluid's wall velocity is the mesh velocity.
     auto start = std::chrono::steady_clock::now();
-    std::span<double> d = m.interface_displacement->x()->mutable_array();
-    std::fill(d.begin(), d.end(), 0.0);
-    m.motion_map->interface_to_fluid(xk, d, 3);
-    m.motion->set_interface_displacement(*m.interface_displacement);
-    m.motion->solve();
-    quality = m.motion->update_geometry();
-    auto w = m.motion->compute_mesh_velocity(dt, m.bdf_order);
-    copy_blocks(*w, *m.fluid->mesh_velocity(), m.motion_to_velocity, 3);
-    copy_blocks(*w, *m.fluid->wall_velocity(), m.motion_to_velocity, 3);
-    m.fluid->mesh_velocity()->x()->scatter_fwd();
-    m.fluid->wall_velocity()->x()->scatter_fwd();
-    t_motion += seconds_since(start);
+    quality = move_mesh(xk);
+    record.time_motion += seconds_since(start);
 
     start = std::chrono::steady_clock::now();
-    const fluid::StepReport fr = m.fluid->solve_step(t1, dt, k > 0);
-    if (!fr.converged)
-      throw std::runtime_error("fluid Newton did not converge in coupling "
-                               "step " +
-                               std::to_string(n));
-    record.fluid_newton += fr.newton_iterations;
-    record.fluid_jacobians += fr.jacobian_assemblies;
-    record.q_in = fr.q_in;
-    record.q_out = fr.q_out;
-    record.p_out = fr.p_out;
-    m.fluid->wall_force(*m.wall_force);
-    t_fluid += seconds_since(start);
+    solve_fluid(n, t1, k > 0, record);
+    record.time_fluid += seconds_since(start);
 
     start = std::chrono::steady_clock::now();
-    auto f = m.solid->nodal_force();
-    std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
-              0.0);
-    m.velocity_map->fluid_to_solid(*m.wall_force, *f);
-    const solid::NewtonReport sr = m.solid->solve_step(t, dt);
-    record.solid_newton += sr.iterations;
-    record.solid_factorisations += sr.factorisations;
-    record.time_solid_jacobian += sr.time_jacobian;
-    record.time_solid_linear += sr.time_linear_solve;
-    record.time_solid_residual += sr.time_residual;
-    m.velocity_map->solid_to_interface(
-        m.solid->vertex_displacement()->x()->array(), y, 3);
-    t_solid += seconds_since(start);
+    solve_solid(t, y, record);
+    record.time_solid += seconds_since(start);
     ++k;
   };
-  const coupling::CouplingSummary summary =
-      m.loop->solve(n, x, fluid_then_solid);
+  const coupling::CouplingSummary summary = loop->solve(n, x, fluid_then_solid);
+  check_finite(n, t1);
+  commit(x);
+  record.sub_iterations = summary.iterations;
+  record.residual = summary.residual;
+  measure(record, x, quality);
+  return record;
+}
 
-  // No NaN reaches a checkpoint or an output file unnoticed.
+/// The mesh moved to the interface displacement xk, its velocity the
+/// fluid's mesh and wall velocity.
+motion::MotionQuality FsiRun::Impl::move_mesh(std::span<const double> xk)
+{
+  std::span<double> d = interface_displacement->x()->mutable_array();
+  std::fill(d.begin(), d.end(), 0.0);
+  motion_map->interface_to_fluid(xk, d, 3);
+  motion->set_interface_displacement(*interface_displacement);
+  motion->solve();
+  const motion::MotionQuality quality = motion->update_geometry();
+  auto w = motion->compute_mesh_velocity(settings.dt, bdf_order);
+  copy_blocks(*w, *fluid->mesh_velocity(), motion_to_velocity, 3);
+  copy_blocks(*w, *fluid->wall_velocity(), motion_to_velocity, 3);
+  fluid->mesh_velocity()->x()->scatter_fwd();
+  fluid->wall_velocity()->x()->scatter_fwd();
+  return quality;
+}
+
+/// The fluid on the moved mesh, then its force on the wall.
+void FsiRun::Impl::solve_fluid(int n, double t1, bool again,
+                               FsiStepRecord& record)
+{
+  const fluid::StepReport fr = fluid->solve_step(t1, settings.dt, again);
+  if (!fr.converged)
+    throw std::runtime_error("fluid Newton did not converge in coupling "
+                             "step " +
+                             std::to_string(n));
+  record.fluid_newton += fr.newton_iterations;
+  record.fluid_jacobians += fr.jacobian_assemblies;
+  record.q_in = fr.q_in;
+  record.q_out = fr.q_out;
+  record.p_out = fr.p_out;
+  fluid->wall_force(*wall_force);
+}
+
+/// The wall under the fluid's force; its interface displacement into y.
+void FsiRun::Impl::solve_solid(double t, std::span<double> y,
+                               FsiStepRecord& record)
+{
+  auto f = solid->nodal_force();
+  std::fill(f->x()->mutable_array().begin(), f->x()->mutable_array().end(),
+            0.0);
+  velocity_map->fluid_to_solid(*wall_force, *f);
+  const solid::NewtonReport sr = solid->solve_step(t, settings.dt);
+  record.solid_newton += sr.iterations;
+  record.solid_factorisations += sr.factorisations;
+  record.time_solid_jacobian += sr.time_jacobian;
+  record.time_solid_linear += sr.time_linear_solve;
+  record.time_solid_residual += sr.time_residual;
+  velocity_map->solid_to_interface(solid->vertex_displacement()->x()->array(),
+                                   y, 3);
+}
+
+/// No NaN reaches a checkpoint or an output file unnoticed.
+void FsiRun::Impl::check_finite(int n, double t1) const
+{
   using Field = std::pair<const char*, std::shared_ptr<const Function>>;
   for (const auto& [name, field] :
-       {Field{"fluid velocity and pressure", m.fluid->solution()},
-        Field{"solid displacement", m.solid->displacement()},
-        Field{"mesh displacement", m.motion->displacement()}})
-    if (!all_finite(m.comm, field->x()->array()))
+       {Field{"fluid velocity and pressure", fluid->solution()},
+        Field{"solid displacement", solid->displacement()},
+        Field{"mesh displacement", motion->displacement()}})
+    if (!all_finite(comm, field->x()->array()))
       throw NotFinite("coupled step " + std::to_string(n) +
                       " (t = " + std::to_string(t1) + " s): the " + name +
                       " has NaN or Inf values");
-  m.fluid->advance(dt);
-  m.solid->advance();
-  m.motion->advance();
-  m.d_nm1 = std::move(m.d_n);
-  m.d_n = x;
-  m.have_d_nm1 = true;
+}
 
-  record.sub_iterations = summary.iterations;
-  record.residual = summary.residual;
+/// The converged step becomes the solvers' previous level.
+void FsiRun::Impl::commit(const std::vector<double>& x)
+{
+  fluid->advance(settings.dt);
+  solid->advance();
+  motion->advance();
+  d_nm1 = std::move(d_n);
+  d_n = x;
+  have_d_nm1 = true;
+}
+
+/// The wall motion, the sac and dome volumes, the mesh quality and the
+/// probes after the step.
+void FsiRun::Impl::measure(FsiStepRecord& record, const std::vector<double>& x,
+                           const motion::MotionQuality& quality) const
+{
   double local = 0;
   for (std::size_t i = 0; i < x.size(); i += 3)
     local = std::max(local, std::hypot(x[i], x[i + 1], x[i + 2]));
-  MPI_Allreduce(&local, &record.max_displacement, 1, MPI_DOUBLE, MPI_MAX,
-                m.comm);
-  if (m.sac_volume_reference > 0)
-    record.sac_volume_change = m.sac_volume() / m.sac_volume_reference - 1;
-  if (!m.dome->empty())
+  MPI_Allreduce(&local, &record.max_displacement, 1, MPI_DOUBLE, MPI_MAX, comm);
+  if (sac_volume_reference > 0)
+    record.sac_volume_change = sac_volume() / sac_volume_reference - 1;
+  if (!dome->empty())
     record.dome_volume_change =
-        m.dome->volume(*m.solid->vertex_displacement()) /
-            m.dome->reference_volume() -
+        dome->volume(*solid->vertex_displacement()) / dome->reference_volume() -
         1;
   record.min_volume_ratio = quality.min_volume_ratio;
   record.min_shape = quality.min_shape;
-  record.time_fluid = t_fluid;
-  record.time_solid = t_solid;
-  record.time_motion = t_motion;
-  if (m.probe)
-    record.probe_values = m.probe->evaluate(*m.solid->displacement());
-  return record;
+  if (probe)
+    record.probe_values = probe->evaluate(*solid->displacement());
 }
 
 std::vector<FsiStepRecord> FsiRun::run()
 {
   Impl& m = *_impl;
-  const auto& s = m.settings;
-  const int steps = static_cast<int>(std::llround(s.t_end / s.dt));
-  const int first = m.restart ? static_cast<int>(m.restart->step) + 1 : 1;
-  m.start_outputs(first);
-  std::vector<FsiStepRecord> records;
-  StepProgress progress(steps);
-  for (int n = first; n <= steps; ++n)
-  {
-    const double t = (n - 1) * s.dt;
-    FsiStepRecord r;
-    progress.start(n);
-    try
-    {
-      r = step(n, t);
-    }
-    catch (const std::exception& e)
-    {
-      m.keep_failed_step(n, t, e);
-      throw;
-    }
-    records.push_back(r);
-    const bool output = s.output_interval > 0 && n % s.output_interval == 0;
-    m.qoi->record(r.t, s.dt, output);
-    m.write_row(r);
-    const double seconds = progress.finish();
-    m.print_step(r, progress, seconds);
-    if (output)
-      m.write_fields(r.t);
-    m.save_state(r.t);
-    if (s.checkpoints.due(n, steps))
-      m.write_checkpoint(n);
-  }
-  m.qoi->finish();
-  return records;
+  m.start_outputs();
+  m.run_loop->run(m);
+  return m.records;
 }
 } // namespace anxfsi::fsi

@@ -9,6 +9,7 @@
 #include "anxfsi/fluid/flow_qoi_recorder.h"
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/motion/mesh_motion_parameters.h"
+#include "anxfsi/run/run_loop.h"
 #include "anxfsi/solid/solid_parameters.h"
 #include <array>
 #include <filesystem>
@@ -45,12 +46,9 @@ struct FsiSettings : fluid::FlowQoiSettings
   /// an inlet pressure P(t) [Pa] (fluid::FluidParameters::pressure_inlet).
   std::function<double(double)> inflow_rate;
   std::function<double(double)> inlet_pressure;
-  /// Checkpoints: every `interval` steps, at the last step and, when a
-  /// step fails, of the last converged step; restart from one.
+  /// Checkpoints: every `interval` steps, at the last step, when a step
+  /// fails of the last converged step, and on a stop (run::RunLoop).
   checkpoint::Schedule checkpoints;
-  /// One line per step (step k/N, t, sub-iterations, |r|, wall motion,
-  /// wall time, ETA); with verbose also its phase times and Newton counts.
-  bool verbose = false;
 };
 
 /// What one coupled step did.
@@ -92,17 +90,21 @@ class FsiRun
 public:
   /// @param[in] num_interface_nodes the domain's interface size (the fluid
   /// and solid meshes number their Γ_FSI nodes identically)
+  /// @param[in] flags the checkpoint to restart from (restored here);
+  /// verbose sets every solver's monitor and adds each step's phase times
+  /// and Newton counts to its line (step k/N, t, sub-iterations, |r|, wall
+  /// motion, wall time, ETA)
   FsiRun(const TaggedMesh& fluid, const TaggedMesh& solid,
          std::int64_t num_interface_nodes,
          const fluid::FluidParameters& fluid_parameters,
          const solid::SolidParameters& solid_parameters,
          const motion::MeshMotionParameters& motion_parameters,
          const coupling::CouplingParameters& coupling_parameters,
-         const FsiSettings& settings);
+         const FsiSettings& settings, const run::RunFlags& flags = {});
   ~FsiRun();
 
-  /// Run to t_end (collective), from the start or from the checkpoint of
-  /// settings.checkpoints.restart (restored at construction; the output
+  /// Run to t_end (collective, run::RunLoop), from the start or from the
+  /// checkpoint flags.restart (restored at construction; the output
   /// files are continued after its time). A coupling failure (no
   /// convergence, NaN) or an inverting mesh writes the last converged state
   /// into the XDMF files and, if checkpoints are on, a checkpoint of it,

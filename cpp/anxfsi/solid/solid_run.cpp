@@ -1,11 +1,11 @@
 // The loop of a solid-only run and its output.
 #include "anxfsi/solid/solid_run.h"
 #include "anxfsi/core/parameter_error.h"
-#include "anxfsi/core/step_progress.h"
 #include "anxfsi/core/table_reader.h"
 #include "anxfsi/solid/dome_volume.h"
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/solid/wall_quantities.h"
+#include <chrono>
 #include <cmath>
 #include <dolfinx/io/XDMFFile.h>
 #include <fstream>
@@ -59,124 +59,177 @@ void SolidRunSettings::validate() const
     reject("output_interval", "must be >= 0");
 }
 
-SolidRun::SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings)
-    : _mesh(mesh), _settings(settings)
+SolidRun::SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings,
+                   const run::RunFlags& flags)
+    : _mesh(mesh), _settings(settings), _flags(flags)
 {
   _settings.validate();
+  if (!flags.restart.empty())
+    throw std::runtime_error("solid-only runs cannot restart");
 }
 
-std::vector<SolidRunRecord> SolidRun::run()
+namespace
 {
-  MPI_Comm comm = _mesh.mesh->comm();
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  const bool dynamic = _settings.analysis == "dynamic";
-  SolidParameters parameters = _settings.solid;
-  parameters.quasi_static = !dynamic;
-  Hyperelasticity wall(_mesh, parameters);
-  for (int axis : _settings.symmetry_planes)
-    wall.add_symmetry_plane(axis);
-  WallQuantities quantities(wall);
-  const DomeVolume dome(_mesh, wall.vertex_space());
-
-  const std::filesystem::path& out = _settings.output_directory;
-  if (rank == 0)
-    std::filesystem::create_directories(out);
-  MPI_Barrier(comm);
-  std::vector<std::shared_ptr<const dolfinx::fem::Function<double>>> fields;
-  // The wall at its vertices: XDMF shows fields of the mesh's degree.
-  if (_settings.write_displacement)
-    fields.push_back(wall.vertex_displacement());
-  if (_settings.write_velocity)
-    fields.push_back(wall.vertex_velocity());
-  std::unique_ptr<dolfinx::io::XDMFFile> xdmf;
-  auto write_fields = [&](double t)
+/// A solid-only run's part of the loop: a pressure step (dynamic) or a
+/// load increment (quasi-static), the wall's quantities, history.csv and
+/// displacement.xdmf. No checkpoints: solid-only runs cannot restart.
+class SolidSteps : public run::Stepper
+{
+public:
+  SolidSteps(const TaggedMesh& mesh, const SolidRunSettings& s,
+             const SolidParameters& parameters, int steps)
+      : _s(s), _comm(mesh.mesh->comm()), _dynamic(s.analysis == "dynamic"),
+        _steps(steps), _wall(mesh, parameters), _quantities(_wall),
+        _dome(mesh, _wall.vertex_space())
   {
-    for (auto& f : fields)
-      xdmf->write_function(*f, t);
-  };
-  if (_settings.output_interval > 0 && !fields.empty())
-  {
-    xdmf = std::make_unique<dolfinx::io::XDMFFile>(
-        comm, out / "displacement.xdmf", "w");
-    xdmf->write_mesh(*_mesh.mesh);
-    write_fields(0.0);
-  }
-  std::ofstream csv;
-  if (rank == 0)
-  {
-    csv.open(out / "history.csv");
-    csv << (dynamic ? "step,time_s" : "step,load_factor")
-        << ",pressure_Pa,newton_iterations,max_displacement_m,"
-           "lumen_volume_m3,seconds,dome_volume_m3\n";
-    // Row 0: the unloaded reference, so volume changes need no other file.
-  }
-  {
-    const double reference_volume = quantities.lumen_volume();
-    if (rank == 0)
-      csv << 0 << "," << 0 << "," << 0 << "," << 0 << "," << 0 << ","
-          << std::setprecision(10) << reference_volume << "," << 0 << ","
-          << dome.reference_volume() << std::endl;
+    MPI_Comm_rank(_comm, &_rank);
+    for (int axis : s.symmetry_planes)
+      _wall.add_symmetry_plane(axis);
+    open_outputs(*mesh.mesh);
   }
 
-  std::vector<SolidRunRecord> history;
-  const int steps =
-      dynamic ? static_cast<int>(std::lround(_settings.t_end / _settings.dt))
-              : _settings.load_steps;
-  StepProgress progress(steps);
-  for (int n = 1; n <= steps; ++n)
+  void step(int n) override
   {
-    SolidRunRecord record;
+    const auto start = std::chrono::steady_clock::now();
+    SolidRunRecord& record = _record;
+    record = SolidRunRecord{};
     record.step = n;
-    progress.start(n);
-    if (dynamic)
+    if (_dynamic)
     {
-      record.time = n * _settings.dt;
+      record.time = n * _s.dt;
       const double ramp =
-          _settings.pressure_ramp_time > 0
-              ? std::min(1.0, record.time / _settings.pressure_ramp_time)
+          _s.pressure_ramp_time > 0
+              ? std::min(1.0, record.time / _s.pressure_ramp_time)
               : 1.0;
-      record.pressure = ramp * _settings.pressure;
-      wall.set_pressure(record.pressure);
+      record.pressure = ramp * _s.pressure;
+      _wall.set_pressure(record.pressure);
       record.newton_iterations =
-          wall.step(record.time - _settings.dt, _settings.dt).iterations;
+          _wall.step(record.time - _s.dt, _s.dt).iterations;
     }
     else
     {
-      record.time = double(n) / steps;
-      record.pressure = record.time * _settings.pressure;
-      wall.set_pressure(_settings.pressure);
-      record.newton_iterations = wall.solve_static(record.time).iterations;
+      record.time = double(n) / _steps;
+      record.pressure = record.time * _s.pressure;
+      _wall.set_pressure(_s.pressure);
+      record.newton_iterations = _wall.solve_static(record.time).iterations;
     }
-    record.seconds = progress.finish();
-    record.max_displacement = quantities.max_displacement();
-    record.lumen_volume = quantities.lumen_volume();
-    record.dome_volume = dome.volume(*wall.vertex_displacement());
-    history.push_back(record);
-    if (rank == 0)
-      std::cout << std::setprecision(4) << progress.counter()
-                << (dynamic ? "  t = " : "  load ") << record.time
-                << (dynamic ? " s" : "") << "  p " << record.pressure
-                << " Pa  Newton " << record.newton_iterations << "  max |u| "
-                << record.max_displacement * 1e3 << " mm  ";
-    // A wall without an aneurysm patch (the tube) has no dome.
-    if (rank == 0 && !dome.empty())
-      std::cout << "dV_dome "
-                << 100 * (record.dome_volume / dome.reference_volume() - 1)
-                << " %  ";
-    if (rank == 0)
-      std::cout << std::setprecision(3) << record.seconds << " s  "
-                << progress.eta() << std::endl;
-    if (rank == 0)
-      csv << record.step << "," << std::setprecision(10) << record.time << ","
-          << record.pressure << "," << record.newton_iterations << ","
-          << record.max_displacement << "," << record.lumen_volume << ","
-          << record.seconds << "," << record.dome_volume << std::endl;
-    if (xdmf && (n % _settings.output_interval == 0 || n == steps))
+    record.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+  }
+
+  void write_outputs(int n) override
+  {
+    SolidRunRecord& record = _record;
+    record.max_displacement = _quantities.max_displacement();
+    record.lumen_volume = _quantities.lumen_volume();
+    record.dome_volume = _dome.volume(*_wall.vertex_displacement());
+    _history.push_back(record);
+    if (_rank == 0)
+      _csv << record.step << "," << std::setprecision(10) << record.time << ","
+           << record.pressure << "," << record.newton_iterations << ","
+           << record.max_displacement << "," << record.lumen_volume << ","
+           << record.seconds << "," << record.dome_volume << std::endl;
+    if (_xdmf && (n % _s.output_interval == 0 || n == _steps))
       write_fields(record.time);
   }
-  if (xdmf)
-    xdmf->close();
-  return history;
+
+  void print_step(int, const StepProgress& progress, double seconds) override
+  {
+    if (_rank != 0)
+      return;
+    const SolidRunRecord& record = _record;
+    std::cout << std::setprecision(4) << progress.counter()
+              << (_dynamic ? "  t = " : "  load ") << record.time
+              << (_dynamic ? " s" : "") << "  p " << record.pressure
+              << " Pa  Newton " << record.newton_iterations << "  max |u| "
+              << record.max_displacement * 1e3 << " mm  ";
+    // A wall without an aneurysm patch (the tube) has no dome.
+    if (!_dome.empty())
+      std::cout << "dV_dome "
+                << 100 * (record.dome_volume / _dome.reference_volume() - 1)
+                << " %  ";
+    std::cout << std::setprecision(3) << seconds << " s  " << progress.eta()
+              << std::endl;
+  }
+
+  bool has_state() const override { return false; }
+
+  void finish() override
+  {
+    if (_xdmf)
+      _xdmf->close();
+  }
+
+  std::vector<SolidRunRecord> history() const { return _history; }
+
+private:
+  /// displacement.xdmf with the unloaded wall, history.csv with row 0, the
+  /// unloaded reference, so volume changes need no other file.
+  void open_outputs(const dolfinx::mesh::Mesh& mesh)
+  {
+    const std::filesystem::path& out = _s.output_directory;
+    // The wall at its vertices: XDMF shows fields of the mesh's degree.
+    if (_s.write_displacement)
+      _fields.push_back(_wall.vertex_displacement());
+    if (_s.write_velocity)
+      _fields.push_back(_wall.vertex_velocity());
+    if (_s.output_interval > 0 && !_fields.empty())
+    {
+      _xdmf = std::make_unique<dolfinx::io::XDMFFile>(
+          _comm, out / "displacement.xdmf", "w");
+      _xdmf->write_mesh(mesh);
+      write_fields(0.0);
+    }
+    if (_rank == 0)
+    {
+      _csv.open(out / "history.csv");
+      _csv << (_dynamic ? "step,time_s" : "step,load_factor")
+           << ",pressure_Pa,newton_iterations,max_displacement_m,"
+              "lumen_volume_m3,seconds,dome_volume_m3\n";
+    }
+    const double reference_volume = _quantities.lumen_volume();
+    if (_rank == 0)
+      _csv << 0 << "," << 0 << "," << 0 << "," << 0 << "," << 0 << ","
+           << std::setprecision(10) << reference_volume << "," << 0 << ","
+           << _dome.reference_volume() << std::endl;
+  }
+
+  void write_fields(double t)
+  {
+    for (auto& f : _fields)
+      _xdmf->write_function(*f, t);
+  }
+
+  const SolidRunSettings& _s;
+  MPI_Comm _comm;
+  int _rank = 0;
+  bool _dynamic;
+  int _steps;
+  Hyperelasticity _wall;
+  WallQuantities _quantities;
+  const DomeVolume _dome;
+  std::vector<std::shared_ptr<const dolfinx::fem::Function<double>>> _fields;
+  std::unique_ptr<dolfinx::io::XDMFFile> _xdmf;
+  std::ofstream _csv;
+  std::vector<SolidRunRecord> _history;
+  SolidRunRecord _record; // of the step being done
+};
+} // namespace
+
+std::vector<SolidRunRecord> SolidRun::run()
+{
+  const bool dynamic = _settings.analysis == "dynamic";
+  SolidParameters parameters = _settings.solid;
+  parameters.quasi_static = !dynamic;
+  parameters.newton_monitor = _flags.verbose;
+  const int steps =
+      dynamic ? static_cast<int>(std::lround(_settings.t_end / _settings.dt))
+              : _settings.load_steps;
+  run::RunLoop loop(_mesh.mesh->comm(), steps, dynamic ? _settings.dt : 0.0,
+                    _settings.output_directory, {}, _flags);
+  SolidSteps solid(_mesh, _settings, parameters, steps);
+  loop.run(solid);
+  return solid.history();
 }
 } // namespace anxfsi::solid

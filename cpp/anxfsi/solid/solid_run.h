@@ -3,6 +3,7 @@
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/run/run_loop.h"
 #include "anxfsi/solid/solid_parameters.h"
 #include <filesystem>
 #include <string>
@@ -69,14 +70,19 @@ struct SolidRunRecord
 class SolidRun
 {
 public:
-  /// @throws std::runtime_error on invalid settings
-  SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings);
+  /// @param[in] flags verbose sets the solver's Newton monitor
+  /// (settings.solid.newton_monitor); a restart is refused
+  /// @throws std::runtime_error on invalid settings or a restart
+  SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings,
+           const run::RunFlags& flags = {});
 
-  /// Run to the end; returns the history (identical on all ranks).
+  /// Run to the end (run::RunLoop); returns the history (identical on all
+  /// ranks).
   std::vector<SolidRunRecord> run();
 
 private:
   TaggedMesh _mesh;
   SolidRunSettings _settings;
+  run::RunFlags _flags;
 };
 } // namespace anxfsi::solid
