@@ -294,16 +294,17 @@ set_tests_properties(cli_slurm PROPERTIES PROCESSORS 2 TIMEOUT 900 SKIP_RETURN_C
 # failure checkpoints of a diverging rigid run and of a coupled run whose
 # coupling fails after step 2 (issue #17), and the restart from the latter.
 foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures
-        coupling_failure fsi_serial_newton rigid_newton)
+        coupling_failure fsi_serial_newton rigid_newton stop_serial stop_np2)
   add_test(NAME cli_restart_${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh ${cli}
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/restart ${t})
 endforeach()
 set_tests_properties(cli_restart_fsi_np2 cli_restart_fsi_ranks cli_restart_kill
-  PROPERTIES PROCESSORS 2)
+  cli_restart_stop_np2 PROPERTIES PROCESSORS 2)
 set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_np2 cli_restart_fsi_ranks
   cli_restart_kill cli_restart_rigid cli_restart_errors cli_restart_failures
   cli_restart_coupling_failure cli_restart_fsi_serial_newton cli_restart_rigid_newton
+  cli_restart_stop_serial cli_restart_stop_np2
   PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 

@@ -93,7 +93,7 @@ TEST(SolidRun, DynamicRunAndSettingChecks)
   s.output_interval = 2;
   // verbose: the log shows Newton's convergence
   const auto history =
-      solid::SolidRun(coarse_shell(), s, run::RunFlags{{}, true}).run();
+      solid::SolidRun(coarse_shell(), s, RunFlags{{}, true}).run();
   ASSERT_EQ(history.size(), 5u);
   EXPECT_DOUBLE_EQ(history[0].pressure, 0.5 * 5332.9);
   EXPECT_DOUBLE_EQ(history[4].pressure, 5332.9);

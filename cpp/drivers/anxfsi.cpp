@@ -357,7 +357,7 @@ int failure_code(std::string& error)
     error = e.what();
     return 7;
   }
-  catch (const run::Stopped& e)
+  catch (const RunStopped& e)
   {
     error = e.what();
     return 8;

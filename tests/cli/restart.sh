@@ -34,6 +34,20 @@
 #               1 (no regular one is due); its outputs stay readable;
 #               `--restart latest` with the case's coupling settings
 #               continues from step 1 and completes
+#   stop_serial a coupled run sent SIGTERM once it has done two steps
+#               finishes its step K, checkpoints it, says so and exits with
+#               code 8; `--restart latest` continues from K and ends with
+#               the uninterrupted run's checkpoint, XDMF levels and time
+#               series bit for bit. The same for a rigid run (SIGUSR1).
+#   stop_np2    a 2-rank coupled run whose mpirun gets SIGUSR1 (mpirun
+#               forwards it to the ranks; what Slurm sends with
+#               --signal=USR1@...): all ranks stop after the same step
+#               (exit code 8 through mpirun), and the restart on 2 ranks
+#               matches the uninterrupted run to 1e-9 of the field scale
+#               (measured on 2026-12-22: two uninterrupted 2-rank runs of 10
+#               steps differ by 4e-11, the run stopped after step 3 and
+#               continued by 1.8e-10, in the wall velocity, a difference
+#               quotient of the displacement)
 set -euo pipefail
 cli=$1 src=$2 work=$3 test=$4
 py=/usr/bin/python3
@@ -81,6 +95,39 @@ progress() {
   ! grep -E "^mesh_motion:|Newton [0-9]+ \|R\||fluid/solid/motion|Krylov" "$1" ||
     { echo "$1: detail lines without --verbose"; exit 1; }
   echo "ok: $1 has one progress line per step, $2 to $3"
+}
+
+# stop_and_continue LAUNCH SIGNAL CASE_ARGS...: the run of 10 steps (no
+# regular checkpoint before the last) as `full`; again as `part`, sent
+# SIGNAL once two steps are in its time series: exit code 8 after step K,
+# the message, a checkpoint of K, no run_complete; then `--restart latest`
+# runs K+1..10 and completes.
+stop_and_continue() {
+  local launch=$1 signal=$2 code=0 k
+  shift 2
+  local steps=(--set checkpoint.interval=100 --set time.t_end="$(t 10)")
+  [[ $* == *R2_rigid* ]] && steps=(--set time.t_end=0.05)
+  $launch "$cli" run "$@" "${steps[@]}" -o full >full.log 2>&1
+  $launch "$cli" run "$@" "${steps[@]}" -o part >part.log 2>&1 &
+  local pid=$!
+  for _ in $(seq 600); do
+    [ -f part/time_series.csv ] && [ "$(wc -l <part/time_series.csv)" -ge 3 ] && break
+    sleep 0.1
+  done
+  kill -"$signal" "$pid"
+  wait "$pid" || code=$?
+  tail -2 part.log
+  [ "$code" = 8 ] || { echo "expected exit 8, got $code"; cat part.log; exit 1; }
+  k=$(sed -n "s/^anxfsi: stopped by SIG$signal after step \([0-9]*\)\/10 (t = .* s): its checkpoint is in part\/checkpoints (continue with anxfsi run CASE --restart latest)\$/\1/p" part.log)
+  [ -n "$k" ] && [ "$k" -ge 2 ] && [ "$k" -lt 10 ] || { echo "no stop message"; cat part.log; exit 1; }
+  grep -q "^checkpoint: step $k " part.log
+  [ "$(ls part/checkpoints)" = "$(basename "$(ck part "$k")")" ]
+  [ ! -e part/run_complete ] || { echo "a stopped run left run_complete"; exit 1; }
+  [ "$(($(wc -l <part/time_series.csv) - 1))" = "$k" ]
+  $launch "$cli" run "$@" "${steps[@]}" -o part --restart latest >part.restart.log 2>&1
+  grep -q "restart: from .*$(basename "$(ck part "$k")")" part.restart.log
+  [ -e part/run_complete ] || { echo "the restart did not complete"; exit 1; }
+  echo "ok: stopped by SIG$signal after step $k of 10 (exit 8), continued to 10"
 }
 
 case $test in
@@ -237,6 +284,25 @@ coupling_failure)
   "${outputs[@]}" readable failed 4
   cmp <(head -2 failed/time_series.csv) step_1.csv
   [ "$(($(wc -l <failed/time_series.csv) - 1))" = 4 ]
+  ;;
+stop_serial)
+  stop_and_continue "" TERM "${pw[@]}"
+  "${compare[@]}" "$(ck full 10)" "$(ck part 10)" --rtol 0
+  "${outputs[@]}" same full part 0
+  export ANXFSI_MESH_CACHE=${ANXFSI_MESH_CACHE:-$work/mesh-cache}
+  mkdir -p rigid && cd rigid
+  stop_and_continue "" USR1 "$src/cases/R2_rigid.toml" \
+    --set mesh.sizes.core_size=1.0 --set mesh.sizes.bl_first_layer=0.1 \
+    --set mesh.sizes.bl_total=0.2 --set mesh.sizes.solid_layers=1 \
+    --set "qoi.window=[0.0,0.05]" --set output.interval=1 \
+    --set time.dt=5e-3 --set checkpoint.interval=100
+  "${compare[@]}" "$(ck full 10)" "$(ck part 10)" --rtol 0
+  "${outputs[@]}" same full part 0
+  ;;
+stop_np2)
+  stop_and_continue "${mpi[*]} -n 2" USR1 "${pw[@]}"
+  "${compare[@]}" "$(ck full 10)" "$(ck part 10)" --rtol 1e-9 --skip coupling/
+  "${outputs[@]}" readable part 10
   ;;
 *)
   echo "unknown test $test" >&2

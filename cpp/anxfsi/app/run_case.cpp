@@ -109,7 +109,7 @@ void check_run_settings(const config::Case& c)
 
 /// The run the case describes, on its loaded domain (collective).
 void run_solvers(const Domain& domain, const config::Case& c,
-                 const run::RunFlags& flags)
+                 const RunFlags& flags)
 {
   switch (run_kind(c))
   {
@@ -174,7 +174,7 @@ int run_case(MPI_Comm comm, const RunOptions& options)
     print_case_plan(std::cout, c);
   apply_petsc_options(c, prefixes);
   // Found before the mesh is read, so a missing checkpoint costs nothing.
-  run::RunFlags flags;
+  RunFlags flags;
   flags.verbose = options.verbose;
   if (options.restart == "latest")
     flags.restart =
@@ -203,9 +203,8 @@ RunKind run_kind(const config::Case& c)
   return RunKind::coupled;
 }
 
-std::vector<fsi::FsiStepRecord> run_coupled(const Domain& domain,
-                                            const config::Case& c,
-                                            const run::RunFlags& flags)
+std::vector<fsi::FsiStepRecord>
+run_coupled(const Domain& domain, const config::Case& c, const RunFlags& flags)
 {
   fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
                   fluid_parameters(c), solid_parameters(c),

@@ -60,5 +60,5 @@ int run_case(MPI_Comm comm, const RunOptions& options);
 /// @return one record per step
 std::vector<fsi::FsiStepRecord> run_coupled(const Domain& domain,
                                             const config::Case& c,
-                                            const run::RunFlags& flags = {});
+                                            const RunFlags& flags = {});
 } // namespace anxfsi::app

@@ -27,7 +27,7 @@ RigidFlowRun::RigidFlowRun(const TaggedMesh& fluid,
                            const FluidParameters& parameters,
                            const FluidRunSettings& settings,
                            std::function<double(double)> inflow,
-                           const run::RunFlags& flags)
+                           const RunFlags& flags)
     : _settings(settings), _flags(flags)
 {
   settings.validate();
@@ -41,11 +41,11 @@ namespace
 {
 /// A rigid run's part of the loop: one NavierStokes step per time step,
 /// its QoIs, CSV row, fields and progress line.
-class RigidSteps : public run::Stepper
+class RigidSteps : public Stepper
 {
 public:
-  RigidSteps(NavierStokes& ns, const FluidRunSettings& s,
-             const run::RunLoop& loop, bool verbose)
+  RigidSteps(NavierStokes& ns, const FluidRunSettings& s, const RunLoop& loop,
+             bool verbose)
       : _ns(ns), _s(s), _comm(ns.domain().mesh->comm()), _verbose(verbose),
         _qoi(ns, s, s.output_folder, loop.resume_time()),
         _series(s.write_time_series && mpi_rank(_comm) == 0,
@@ -151,9 +151,9 @@ private:
 void RigidFlowRun::run()
 {
   const FluidRunSettings& s = _settings;
-  run::RunLoop loop(_solver->domain().mesh->comm(),
-                    static_cast<int>(std::lround(s.t_end / s.dt)), s.dt,
-                    s.output_folder, s.checkpoints, _flags);
+  RunLoop loop(_solver->domain().mesh->comm(),
+               static_cast<int>(std::lround(s.t_end / s.dt)), s.dt,
+               s.output_folder, s.checkpoints, _flags);
   RigidSteps steps(*_solver, s, loop, _flags.verbose);
   loop.run(steps);
 }

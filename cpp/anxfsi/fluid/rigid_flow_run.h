@@ -28,7 +28,7 @@ struct FluidRunSettings : FlowQoiSettings
   bool write_velocity = true, write_pressure = true; ///< into fluid.xdmf
   bool write_time_series = true;                     ///< time_series.csv
   /// One line per step on rank 0 (step k/N, t, Newton iterations, P_out,
-  /// wall time, ETA); with run::RunFlags::verbose also its residuals,
+  /// wall time, ETA); with RunFlags::verbose also its residuals,
   /// Krylov iterations and phase times.
   bool log_steps = true;
   /// Checkpoints every `interval` steps and at the last; restart from one.
@@ -58,9 +58,9 @@ public:
   RigidFlowRun(const TaggedMesh& fluid, const FluidParameters& parameters,
                const FluidRunSettings& settings,
                std::function<double(double)> inflow,
-               const run::RunFlags& flags = {});
+               const RunFlags& flags = {});
 
-  /// Run the time loop to t_end (collective, run::RunLoop): from rest, or
+  /// Run the time loop to t_end (collective, RunLoop): from rest, or
   /// from the checkpoint flags.restart, continuing the output files after
   /// its time.
   void run();
@@ -69,7 +69,7 @@ public:
 
 private:
   FluidRunSettings _settings;
-  run::RunFlags _flags;
+  RunFlags _flags;
   std::unique_ptr<NavierStokes> _solver;
 };
 } // namespace anxfsi::fluid

@@ -68,7 +68,7 @@ void copy_blocks(const Function& from, Function& to,
 }
 } // namespace
 
-struct FsiRun::Impl : run::Stepper
+struct FsiRun::Impl : Stepper
 {
   TaggedMesh fluid_mesh, solid_mesh;
   std::int64_t num_interface_nodes;
@@ -96,8 +96,8 @@ struct FsiRun::Impl : run::Stepper
   std::unique_ptr<output::CsvSeries> series;
   std::unique_ptr<output::FieldSeries> fluid_file, solid_file;
   std::unique_ptr<fluid::FlowQoiRecorder> qoi;
-  run::RunFlags flags;
-  std::unique_ptr<run::RunLoop> run_loop;
+  RunFlags flags;
+  std::unique_ptr<RunLoop> run_loop;
   std::vector<FsiStepRecord> records;
   FsiStepRecord last; // of the last step
 
@@ -253,7 +253,7 @@ struct FsiRun::Impl : run::Stepper
     std::cout << std::flush;
   }
 
-  // run::Stepper: the loop's phases.
+  // Stepper: the loop's phases.
   void step(int n) override { last = solve_step(n, (n - 1) * settings.dt); }
 
   void write_outputs(int n) override
@@ -333,7 +333,7 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
                const solid::SolidParameters& solid_parameters,
                const motion::MeshMotionParameters& motion_parameters,
                const coupling::CouplingParameters& coupling_parameters,
-               const FsiSettings& settings, const run::RunFlags& flags)
+               const FsiSettings& settings, const RunFlags& flags)
     : _impl(std::make_unique<Impl>())
 {
   Impl& m = *_impl;
@@ -349,7 +349,7 @@ FsiRun::FsiRun(const TaggedMesh& fluid_mesh, const TaggedMesh& solid_mesh,
                   coupling_parameters);
   m.find_sac_and_probes();
   // A restart continues the output files after the checkpoint's time.
-  m.run_loop = std::make_unique<run::RunLoop>(
+  m.run_loop = std::make_unique<RunLoop>(
       m.comm, static_cast<int>(std::llround(settings.t_end / settings.dt)),
       settings.dt, settings.output_folder, settings.checkpoints, flags);
   m.open_outputs();

@@ -47,7 +47,7 @@ struct FsiSettings : fluid::FlowQoiSettings
   std::function<double(double)> inflow_rate;
   std::function<double(double)> inlet_pressure;
   /// Checkpoints: every `interval` steps, at the last step, when a step
-  /// fails of the last converged step, and on a stop (run::RunLoop).
+  /// fails of the last converged step, and on a stop (RunLoop).
   checkpoint::Schedule checkpoints;
 };
 
@@ -100,10 +100,10 @@ public:
          const solid::SolidParameters& solid_parameters,
          const motion::MeshMotionParameters& motion_parameters,
          const coupling::CouplingParameters& coupling_parameters,
-         const FsiSettings& settings, const run::RunFlags& flags = {});
+         const FsiSettings& settings, const RunFlags& flags = {});
   ~FsiRun();
 
-  /// Run to t_end (collective, run::RunLoop), from the start or from the
+  /// Run to t_end (collective, RunLoop), from the start or from the
   /// checkpoint flags.restart (restored at construction; the output
   /// files are continued after its time). A coupling failure (no
   /// convergence, NaN) or an inverting mesh writes the last converged state

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace anxfsi::run
+namespace anxfsi
 {
 namespace
 {
@@ -161,6 +161,6 @@ void RunLoop::stop(const Stepper& stepper, int k)
          << " (continue with anxfsi run CASE --restart latest)";
   else
     what << "this run writes no checkpoints and cannot be continued";
-  throw Stopped(what.str());
+  throw RunStopped(what.str());
 }
-} // namespace anxfsi::run
+} // namespace anxfsi

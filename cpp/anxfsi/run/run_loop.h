@@ -17,7 +17,7 @@
 //     progress   stepper.print_step(k, progress, wall time of the step)
 //     checkpoint every schedule.interval steps and at the last
 //     stop?      a signal seen on any rank (MPI_Allreduce): a checkpoint
-//                of step k, a message, throw Stopped (exit code 8)
+//                of step k, a message, throw RunStopped (exit code 8)
 //   finish       stepper.finish(): the outputs of the whole run
 #pragma once
 
@@ -30,7 +30,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace anxfsi::run
+namespace anxfsi
 {
 /// What the command line tells every run alike (`anxfsi run --restart`,
 /// `--verbose`), set once.
@@ -45,7 +45,7 @@ struct RunFlags
 
 /// A run stopped on SIGTERM or SIGUSR1 after a completed step, its state in
 /// a checkpoint (exit code 8: continue it with --restart latest).
-class Stopped : public std::runtime_error
+class RunStopped : public std::runtime_error
 {
 public:
   using std::runtime_error::runtime_error;
@@ -113,7 +113,7 @@ public:
   void restore(Stepper& stepper);
 
   /// Steps first_step() .. last_step(). Collective.
-  /// @throws whatever a step throws (after the failure checkpoint), Stopped
+  /// @throws whatever a step throws (after the failure checkpoint), RunStopped
   /// after a signal
   void run(Stepper& stepper);
 
@@ -131,4 +131,4 @@ private:
   std::optional<double> _resume;
   std::optional<std::size_t> _kept_rows;
 };
-} // namespace anxfsi::run
+} // namespace anxfsi

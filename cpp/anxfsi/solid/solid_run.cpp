@@ -60,7 +60,7 @@ void SolidRunSettings::validate() const
 }
 
 SolidRun::SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings,
-                   const run::RunFlags& flags)
+                   const RunFlags& flags)
     : _mesh(mesh), _settings(settings), _flags(flags)
 {
   _settings.validate();
@@ -73,7 +73,7 @@ namespace
 /// A solid-only run's part of the loop: a pressure step (dynamic) or a
 /// load increment (quasi-static), the wall's quantities, history.csv and
 /// displacement.xdmf. No checkpoints: solid-only runs cannot restart.
-class SolidSteps : public run::Stepper
+class SolidSteps : public Stepper
 {
 public:
   SolidSteps(const TaggedMesh& mesh, const SolidRunSettings& s,
@@ -226,8 +226,8 @@ std::vector<SolidRunRecord> SolidRun::run()
   const int steps =
       dynamic ? static_cast<int>(std::lround(_settings.t_end / _settings.dt))
               : _settings.load_steps;
-  run::RunLoop loop(_mesh.mesh->comm(), steps, dynamic ? _settings.dt : 0.0,
-                    _settings.output_directory, {}, _flags);
+  RunLoop loop(_mesh.mesh->comm(), steps, dynamic ? _settings.dt : 0.0,
+               _settings.output_directory, {}, _flags);
   SolidSteps solid(_mesh, _settings, parameters, steps);
   loop.run(solid);
   return solid.history();

@@ -74,15 +74,15 @@ public:
   /// (settings.solid.newton_monitor); a restart is refused
   /// @throws std::runtime_error on invalid settings or a restart
   SolidRun(const TaggedMesh& mesh, const SolidRunSettings& settings,
-           const run::RunFlags& flags = {});
+           const RunFlags& flags = {});
 
-  /// Run to the end (run::RunLoop); returns the history (identical on all
+  /// Run to the end (RunLoop); returns the history (identical on all
   /// ranks).
   std::vector<SolidRunRecord> run();
 
 private:
   TaggedMesh _mesh;
   SolidRunSettings _settings;
-  run::RunFlags _flags;
+  RunFlags _flags;
 };
 } // namespace anxfsi::solid
