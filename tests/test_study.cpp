@@ -315,8 +315,14 @@ TEST(SlurmScripts, OneScriptPerCaseAReportJobAndASubmitScript)
            "'srun' '/opt/anxfsi/bin/anxfsi' 'run' '" +
                (cases / "R2.toml").string() + "' '-o' '" +
                (s.output / "R2").string() +
-               "' '--set' 'time.t_end=0.1' \"${restart[@]}\"\n",
-           "/R2/run_complete' ]; then"})
+               "' '--set' 'time.t_end=0.1' \"${restart[@]}\" &\n",
+           "/R2/run_complete' ]; then",
+           // SIGUSR1 ahead of the limit, passed on to the run; the job
+           // ends with the run's exit code (8 after a stop).
+           "#SBATCH --signal=B:USR1@300\n",
+           "trap 'echo \"anxfsi job: SIGUSR1, passed on to the run\"; kill "
+           "-USR1 \"$run\" 2>/dev/null' USR1\n",
+           "exit \"$code\"\n"})
     EXPECT_NE(job.find(want), std::string::npos) << want << " in\n" << job;
   EXPECT_TRUE(fs::is_directory(s.output / "R2")); // Slurm writes its log there
 

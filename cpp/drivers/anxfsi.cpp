@@ -392,9 +392,14 @@ void report_failure(int code, const std::string& error)
     MPI_Abort(MPI_COMM_WORLD, code);
   }
   // A stop on SIGTERM/SIGUSR1 (8) is no error: the run can be continued.
+  // One write, after stdout's lines: mpirun forwards stdout and stderr
+  // apart, and would interleave pieces of lines.
   if (code != 0 && is_root())
-    std::cerr << (code == 8 ? "anxfsi: " : "anxfsi: error: ")
-              << (error.empty() ? "unknown" : error) << "\n";
+  {
+    std::cout << std::flush;
+    std::cerr << std::string(code == 8 ? "anxfsi: " : "anxfsi: error: ") +
+                     (error.empty() ? "unknown" : error) + "\n";
+  }
 }
 } // namespace
 

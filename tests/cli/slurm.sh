@@ -5,8 +5,13 @@
 # held (SIGSTOP) once it has written a checkpoint, so Slurm cuts it whatever
 # the machine's speed; submit_all.sh then submits the short case, the long one
 # again (it continues from its latest checkpoint) and the report job
-# (--dependency=afterok on both). Checked: the cut (TIMEOUT, a checkpoint,
-# no run_complete), the restart, every step in time_series.csv once,
+# (--dependency=afterok on both). Before that, the long case submitted
+# again with a 6-minute --time gets Slurm's SIGUSR1 300 s before its limit
+# (the scripts' #SBATCH --signal=B:USR1@300): held after its first step
+# until the job script has passed the signal on, it then stops after that
+# step with a checkpoint and exit code 8. Checked: the cut (TIMEOUT, a
+# checkpoint, no run_complete), the stop (exit code 8, its message, its
+# checkpoint), the restarts, every step in time_series.csv once,
 # run_complete in both folders, the report, and a last submit_all.sh that
 # submits the report only; a report job waiting for the cut job is
 # cancelled. The daemons are stopped at the end, also on failure.
@@ -243,7 +248,9 @@ done
 
 # 1. The long case alone with a 1-minute limit: Slurm cuts it.
 # A report job waiting for it is cancelled when it is cut.
-long1=$(sbatch --parsable --time=1 "$out/slurm/long.sbatch") || fail "sbatch long.sbatch"
+# (--signal=B:USR1@1 replaces the script's 300 s margin, longer than this
+# limit: the signal comes with the cut, to a held run.)
+long1=$(sbatch --parsable --time=1 --signal=B:USR1@1 "$out/slurm/long.sbatch") || fail "sbatch long.sbatch"
 report1=$(sbatch --parsable --dependency=afterok:"$long1" "$out/slurm/report.sbatch") ||
   fail "sbatch report.sbatch"
 # Held with SIGSTOP (the test runs as root on the job's node): Slurm's time
@@ -278,6 +285,42 @@ echo "slurm: long cut by its time limit after $cut_at of $long_steps steps, $(sc
 
 # 2. submit_all.sh: short, long again (from its checkpoint), the report after
 # both.
+# 1b. The long case again with a 6-minute limit: Slurm's SIGUSR1 300 s
+# before it (sent 60-90 s after the start: Slurm checks limits every 30 s).
+# The run is held after its first step so that the remaining steps cannot
+# all run before the signal; once the job script has passed it on (its
+# log says so), the run resumes, ends that step, checkpoints it and stops.
+rows_before=$(tail -n +2 "$out/long/time_series.csv" | wc -l)
+# Submitted at the cut's step: the first submission wrote its last row.
+stop1=$(sbatch --parsable --time=6 "$out/slurm/long.sbatch") || fail "sbatch long.sbatch (6 min)"
+deadline=$((SECONDS + 120))
+until (($(tail -n +2 "$out/long/time_series.csv" | wc -l) > rows_before)); do
+  ((SECONDS < deadline)) || fail "long (6 min): no step after 120 s"
+  state=$(job_state "$stop1")
+  [ "$state" = RUNNING ] || [ "$state" = PENDING ] || fail "long (6 min) ended ($state) before its first step"
+  sleep 0.2
+done
+held=$(pgrep -f -- "^$anxfsi run .* -o $out/long ")
+[ -n "$held" ] || fail "long (6 min): no anxfsi process to hold"
+kill -STOP $held || fail "long (6 min): kill -STOP $held"
+deadline=$((SECONDS + 180))
+until grep -q "^anxfsi job: SIGUSR1, passed on to the run" "$out/long/slurm-$stop1.log" 2>/dev/null; do
+  ((SECONDS < deadline)) || { kill -CONT $held; fail "long (6 min): no SIGUSR1 from Slurm after 180 s"; }
+  sleep 1
+done
+kill -CONT $held
+wait_jobs 120 "$stop1"
+expect_state "$stop1" FAILED "long stopped by SIGUSR1"
+scontrol show job -o "$stop1" | grep -q "ExitCode=8:0" ||
+  fail "long (6 min): $(scontrol show job -o "$stop1" | grep -o 'ExitCode=[^ ]*'), expected 8:0"
+stopped_at=$(sed -n 's/^anxfsi: stopped by SIGUSR1 after step \([0-9]*\)\/'$long_steps' (t = .*): its checkpoint is in .*/\1/p' "$out/long/slurm-$stop1.log")
+[ -n "$stopped_at" ] || { cat "$out/long/slurm-$stop1.log"; fail "long (6 min): no stop message"; }
+has "^checkpoint: step $stopped_at " "$out/long/slurm-$stop1.log"
+[ "$(tail -n +2 "$out/long/time_series.csv" | wc -l)" = "$stopped_at" ] ||
+  fail "long (6 min): time_series.csv does not end at the stop's step $stopped_at"
+[ -e "$out/long/run_complete" ] && fail "long: run_complete after the stop"
+echo "slurm: long stopped by Slurm's SIGUSR1 after step $stopped_at (exit code 8, $((SECONDS - start_time)) s)"
+
 bash "$out/slurm/submit_all.sh" >"$work/submit2.log" 2>&1 || fail "submit_all.sh: $(cat "$work/submit2.log")"
 short=$(submitted "$work/submit2.log" short)
 long2=$(submitted "$work/submit2.log" long)

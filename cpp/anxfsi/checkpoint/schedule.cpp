@@ -9,13 +9,13 @@ namespace anxfsi::checkpoint
 {
 namespace fs = std::filesystem;
 
-std::optional<RestartPoint> open_restart(MPI_Comm comm,
-                                         const Schedule& schedule)
+std::optional<RestartPoint>
+open_restart(MPI_Comm comm, const Schedule& schedule, const fs::path& restart)
 {
-  if (schedule.restart.empty())
+  if (restart.empty())
     return std::nullopt;
   RestartPoint point;
-  point.reader = std::make_unique<Reader>(comm, schedule.restart);
+  point.reader = std::make_unique<Reader>(comm, restart);
   const Reader& r = *point.reader;
   r.require_identity(schedule.identity);
   point.step = r.integer("run/step");

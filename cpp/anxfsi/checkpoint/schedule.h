@@ -15,11 +15,10 @@ namespace anxfsi::checkpoint
 /// The checkpoint settings of a run.
 struct Schedule
 {
-  int interval = 0;              ///< steps between checkpoints; 0: none
-  int keep = 2;                  ///< newest checkpoints kept, >= 1
-  std::filesystem::path folder;  ///< where checkpoint_<step>.h5 are written
-  std::string identity;          ///< what the state belongs to (the case)
-  std::filesystem::path restart; ///< checkpoint to continue from, or ""
+  int interval = 0;             ///< steps between checkpoints; 0: none
+  int keep = 2;                 ///< newest checkpoints kept, >= 1
+  std::filesystem::path folder; ///< where checkpoint_<step>.h5 are written
+  std::string identity;         ///< what the state belongs to (the case)
 
   bool enabled() const { return interval > 0; }
   /// A regular checkpoint after `step`, or the run's last step.
@@ -29,11 +28,11 @@ struct Schedule
   }
 };
 
-/// The step and time a run continues from (collective): the checkpoint's
-/// run/step and run/time, after checking its identity (which includes the
-/// time step). Checkpoints of later steps in schedule.folder are deleted:
-/// they belong to the run being redone. std::nullopt without
-/// schedule.restart.
+/// The step and time a run continues from the checkpoint `restart`
+/// (collective): its run/step and run/time, after checking its identity
+/// against schedule.identity (which includes the time step). Checkpoints of
+/// later steps in schedule.folder are deleted: they belong to the run being
+/// redone. std::nullopt if `restart` is empty.
 /// @throws CheckpointError naming the file and the mismatch
 struct RestartPoint
 {
@@ -42,7 +41,8 @@ struct RestartPoint
   std::unique_ptr<Reader> reader;
 };
 std::optional<RestartPoint> open_restart(MPI_Comm comm,
-                                         const Schedule& schedule);
+                                         const Schedule& schedule,
+                                         const std::filesystem::path& restart);
 
 /// Write checkpoint `step` (time t, time step dt): `fill` adds the solver
 /// state, then commit; older checkpoints beyond schedule.keep are deleted.

@@ -1,6 +1,5 @@
 // The shared time loop of the rigid, solid-only and coupled runs.
 #include "anxfsi/run/run_loop.h"
-#include "anxfsi/checkpoint/collective.h"
 #include <csignal>
 #include <iostream>
 #include <sstream>
@@ -13,12 +12,9 @@ namespace
 /// read at the step boundary.
 volatile std::sig_atomic_t stop_signal = 0;
 
-/// A second signal ends the process at once (the default action).
-extern "C" void request_stop(int signal)
-{
-  stop_signal = signal;
-  std::signal(signal, SIG_DFL);
-}
+/// Repeated signals change nothing: Slurm's time limit and srun may send
+/// SIGTERM more than once, and SIGKILL follows anyway.
+extern "C" void request_stop(int signal) { stop_signal = signal; }
 
 /// SIGTERM and SIGUSR1 set stop_signal while in scope (the steps of a
 /// loop); the previous handlers come back after it.
@@ -56,9 +52,8 @@ RunLoop::RunLoop(MPI_Comm comm, int steps, double dt,
     : _comm(comm), _steps(steps), _dt(dt), _schedule(std::move(schedule))
 {
   MPI_Comm_rank(comm, &_rank);
-  _schedule.restart = flags.restart;
   // A restart continues the output files after the checkpoint's time.
-  _restart = checkpoint::open_restart(comm, _schedule);
+  _restart = checkpoint::open_restart(comm, _schedule, flags.restart);
   if (_restart)
   {
     _first = static_cast<int>(_restart->step) + 1;
@@ -84,7 +79,15 @@ void RunLoop::restore(Stepper& stepper)
 void RunLoop::run(Stepper& stepper)
 {
   restore(stepper);
-  const StopHandlers handlers;
+  {
+    const StopHandlers handlers; // for the steps only
+    step_all(stepper);
+  }
+  stepper.finish();
+}
+
+void RunLoop::step_all(Stepper& stepper)
+{
   StepProgress progress(_steps);
   for (int k = _first; k <= _steps; ++k)
   {
@@ -103,10 +106,11 @@ void RunLoop::run(Stepper& stepper)
     stepper.print_step(k, progress, seconds);
     if (_schedule.due(k, _steps))
       write_checkpoint(stepper, k);
-    if (k < _steps && stop_requested())
-      stop(stepper, k);
+    if (k == _steps)
+      return; // done: a signal now changes nothing
+    if (const int signal = stop_requested())
+      stop(stepper, k, signal);
   }
-  stepper.finish();
 }
 
 void RunLoop::failed_step(Stepper& stepper, int k, const std::exception& e)
@@ -138,24 +142,25 @@ void RunLoop::write_checkpoint(const Stepper& stepper, int k)
   _last_checkpoint = k;
 }
 
-bool RunLoop::stop_requested() const
+int RunLoop::stop_requested() const
 {
   // Every rank stops at the same step, whichever saw the signal.
   int local = stop_signal, global = 0;
   MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, _comm);
-  return global != 0;
+  return global;
 }
 
-void RunLoop::stop(const Stepper& stepper, int k)
+void RunLoop::stop(const Stepper& stepper, int k, int signal)
 {
-  int local = stop_signal, signal = 0;
-  MPI_Allreduce(&local, &signal, 1, MPI_INT, MPI_MAX, _comm);
   const bool saved = stepper.has_state() && !_schedule.folder.empty();
   if (saved && _last_checkpoint != k)
     write_checkpoint(stepper, k);
   std::ostringstream what;
   what << "stopped by " << signal_name(signal) << " after step " << k << "/"
-       << _steps << " (t = " << k * _dt << " s): ";
+       << _steps;
+  if (_dt > 0) // (a quasi-static solid run has load steps)
+    what << " (t = " << k * _dt << " s)";
+  what << ": ";
   if (saved)
     what << "its checkpoint is in " << _schedule.folder.string()
          << " (continue with anxfsi run CASE --restart latest)";

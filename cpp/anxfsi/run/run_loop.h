@@ -16,8 +16,9 @@
 //     outputs    stepper.write_outputs(k): QoIs, CSV row, fields
 //     progress   stepper.print_step(k, progress, wall time of the step)
 //     checkpoint every schedule.interval steps and at the last
-//     stop?      a signal seen on any rank (MPI_Allreduce): a checkpoint
-//                of step k, a message, throw RunStopped (exit code 8)
+//     stop?      (k < last) a SIGTERM or SIGUSR1 seen on any rank
+//                (MPI_Allreduce of a flag the handler set): a checkpoint
+//                of step k, throw RunStopped (exit code 8)
 //   finish       stepper.finish(): the outputs of the whole run
 #pragma once
 
@@ -118,10 +119,12 @@ public:
   void run(Stepper& stepper);
 
 private:
+  void step_all(Stepper& stepper);
   void failed_step(Stepper& stepper, int k, const std::exception& e);
   void write_checkpoint(const Stepper& stepper, int k);
-  bool stop_requested() const;
-  void stop(const Stepper& stepper, int k);
+  /// The signal any rank has seen (0: none). Collective.
+  int stop_requested() const;
+  [[noreturn]] void stop(const Stepper& stepper, int k, int signal);
 
   MPI_Comm _comm;
   int _rank = 0, _steps, _first = 1, _last_checkpoint = -1;

@@ -14,7 +14,9 @@ namespace anxfsi::study
 /// <study output>/slurm/submit_all.sh, and create the case folders (Slurm
 /// writes each job's log there). A case job continues from the newest
 /// checkpoint in its folder when there is one, so a job cut by its time
-/// limit and submitted again finishes the run.
+/// limit and submitted again finishes the run. It asks Slurm for SIGUSR1
+/// 300 s before its limit (#SBATCH --signal=B:USR1@300) and passes it on to
+/// the run, which stops after its step with a checkpoint (exit code 8).
 /// @param[in] anxfsi the anxfsi executable the jobs run
 /// @param[in] report_script postprocess/report.py of this build
 /// @return the paths written: the case scripts in study order, the report
