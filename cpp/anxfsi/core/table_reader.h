@@ -143,4 +143,17 @@ private:
   std::string _file;
   mutable std::set<std::string> _read;
 };
+
+/// The case-file name of an enumeration's value in `names` (the list its
+/// TableReader::choice reads), "?" if it is not listed.
+template <typename E>
+requires std::is_enum_v<E>
+const char* name_of(const std::vector<std::pair<std::string, E>>& names,
+                    E value)
+{
+  for (const auto& [name, v] : names)
+    if (v == value)
+      return name.c_str();
+  return "?";
+}
 } // namespace anxfsi::config

@@ -23,27 +23,14 @@ const std::vector<std::pair<std::string, Predictor>>& predictors()
   return names;
 }
 
-namespace
-{
-template <typename E>
-const char* name_of(const std::vector<std::pair<std::string, E>>& names,
-                    E value)
-{
-  for (const auto& [name, v] : names)
-    if (v == value)
-      return name.c_str();
-  return "?";
-}
-} // namespace
-
 const char* to_string(CouplingMethod method)
 {
-  return name_of(coupling_methods(), method);
+  return config::name_of(coupling_methods(), method);
 }
 
 const char* to_string(Predictor predictor)
 {
-  return name_of(predictors(), predictor);
+  return config::name_of(predictors(), predictor);
 }
 
 CouplingMethod coupling_method(const std::string& name)

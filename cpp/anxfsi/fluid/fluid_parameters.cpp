@@ -23,30 +23,23 @@ const std::vector<std::pair<std::string, SchurPreconditioner>> schurs{
 const std::vector<std::pair<std::string, WssRecovery>> wss_recoveries{
     {"projection", WssRecovery::projection},
     {"boundary_flux", WssRecovery::boundary_flux}};
-
-template <typename E>
-const char* name_of(const std::vector<std::pair<std::string, E>>& names,
-                    E value)
-{
-  for (const auto& [name, v] : names)
-    if (v == value)
-      return name.c_str();
-  return "?";
-}
 } // namespace
 
 const char* to_string(ViscosityModel model)
 {
-  return name_of(viscosity_models, model);
+  return config::name_of(viscosity_models, model);
 }
-const char* to_string(FluidScheme scheme) { return name_of(schemes, scheme); }
+const char* to_string(FluidScheme scheme)
+{
+  return config::name_of(schemes, scheme);
+}
 const char* to_string(SchurPreconditioner schur)
 {
-  return name_of(schurs, schur);
+  return config::name_of(schurs, schur);
 }
 const char* to_string(WssRecovery recovery)
 {
-  return name_of(wss_recoveries, recovery);
+  return config::name_of(wss_recoveries, recovery);
 }
 
 FluidParameters FluidParameters::read(config::TableReader& r)
