@@ -104,7 +104,7 @@ std::string dome_surface_file(const std::string& dome)
     {
       fs::path dir = fs::temp_directory_path() / "anxfsi-domes";
       fs::create_directories(dir);
-      const std::string file = (dir / (dome + ".stl")).string();
+      std::string file = (dir / (dome + ".stl")).string();
       meshing::write_stl(meshing::synthetic_dome(shape), file, dome);
       return file;
     }

@@ -74,7 +74,7 @@ fs::path write_case_script(const Study& study, const StudyCase& c,
 {
   const SlurmSettings& s = study.slurm;
   fs::create_directories(c.output);
-  const fs::path script = dir / (c.name + ".sbatch");
+  fs::path script = dir / (c.name + ".sbatch");
   std::ofstream out(script);
   out << "#!/bin/bash\n"
       << "# Case " << c.name << " of study " << study.name
@@ -130,7 +130,7 @@ fs::path write_report_script(const Study& study, const fs::path& dir,
                              const fs::path& report_script)
 {
   const SlurmSettings& s = study.slurm;
-  const fs::path report = dir / "report.sbatch";
+  fs::path report = dir / "report.sbatch";
   std::ofstream out(report);
   out << "#!/bin/bash\n"
       << "# The report of study " << study.name
@@ -160,7 +160,7 @@ fs::path write_submit_script(const Study& study, const fs::path& dir,
                              const std::vector<fs::path>& case_scripts,
                              const fs::path& report)
 {
-  const fs::path submit = dir / "submit_all.sh";
+  fs::path submit = dir / "submit_all.sh";
   std::ofstream out(submit);
   out << "#!/bin/bash\n"
       << "# Submit every case of study " << study.name
