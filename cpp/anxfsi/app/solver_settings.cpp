@@ -123,14 +123,15 @@ solid::SolidParameters solid_parameters(const config::Case& c)
   p.reuse_jacobian = c.physics.coupling;
   if (c.physics.coupling)
   {
-    // A sub-iteration's wall solve need only be well below the coupling
+    // A sub-iteration's wall solve need only be below the coupling
     // tolerance on the interface displacement: Newton stops once its
     // estimated error c/(1 - c) |dw| (c, the observed contraction of the
-    // reused Jacobian, is 0.002-0.2) is 1 % of it. A reused Jacobian that
-    // still halves |R| per iteration is cheaper than a refactorisation,
-    // which costs ~15 residual evaluations (docs/reproducing.md, "Coupled
-    // step cost").
-    p.newton_increment_atol = 1e-2 * c.coupling.tolerance;
+    // reused Jacobian, is 0.002-0.2) is 10 % of it (1 % cost R2 30 % more
+    // wall iterations for QoI changes of 5e-5). A reused Jacobian that
+    // still halves the increments per iteration is cheaper than a
+    // refactorisation, which costs ~20 reused iterations
+    // (docs/results/wall_speed).
+    p.newton_increment_atol = 1e-1 * c.coupling.tolerance;
     p.reuse_contraction = 0.5;
   }
   p.clamped_facets.clear();

@@ -47,7 +47,7 @@ double seconds_since(Clock::time_point start)
 
 /// The error left after a Newton increment whose largest entry is
 /// `largest`: c/(1 - c) of it for an iteration contracting by c; the
-/// increment itself until c is known and small.
+/// increment itself until c is known (NaN: not) and small.
 double increment_error(double largest, double contraction)
 {
   return contraction < 0.5 ? largest * contraction / (1 - contraction)
@@ -632,16 +632,13 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                   << scientific(trial.residual) << ")\n";
       continue;
     }
-    // Far from the solution (backtracking, or a contraction weaker than
-    // reuse_contraction) the Jacobian is refreshed at every iteration:
-    // full Newton.
-    if (trial.lambda < 1 ||
-        (!fresh && trial.residual > _parameters.reuse_contraction * r))
-      _factorised_mass = std::numeric_limits<double>::quiet_NaN();
     report.time_residual += seconds_since(start);
     const double step = trial.lambda * la::norm(*_dw);
     const double size = la::norm(*_w->x());
     const double largest = trial.lambda * la::norm(*_dw, la::Norm::linf);
+    // NaN in a solve's first iteration: not known yet.
+    const double contraction =
+        previous_step > 0 ? step / previous_step : std::nan("");
     r = trial.residual;
     report.min_det_F = trial.min_det_F;
     if (monitoring())
@@ -649,11 +646,19 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
                 << " lambda = " << trial.lambda << (fresh ? "" : " (reused J)")
                 << "\n";
-    const double error =
-        increment_error(largest, previous_step > 0 ? step / previous_step : 1);
     previous_step = step;
     converged = !(r > target) || step <= _parameters.newton_stol * size ||
-                error <= _parameters.newton_increment_atol;
+                increment_error(largest, contraction) <=
+                    _parameters.newton_increment_atol;
+    // Refactorise for the next iteration after a backtracked step or a
+    // reused Jacobian whose increments contract more slowly than
+    // reuse_contraction. The increments measure the error of a contracting
+    // iteration; |R| does not: on the R2 wall the first reused step after
+    // a new load often keeps 60-80 % of |R| (the stiff artery's rows) while
+    // the increments shrink 10-20x.
+    if (!converged && (trial.lambda < 1 ||
+                       (!fresh && contraction > _parameters.reuse_contraction)))
+      _factorised_mass = std::numeric_limits<double>::quiet_NaN();
   }
   report.residual = r;
   report.min_det_F = min_det_F();

@@ -57,9 +57,9 @@ struct NewtonReport
 /// The residual is R(u, p) = F_int + M a - f_ext; Newton solves
 /// J dw = R and updates w -= lambda dw, halving lambda until |R| decreases
 /// and no cell is inverted. With SolidParameters::reuse_jacobian the
-/// factorised J is kept while it contracts |R| fast enough (modified
-/// Newton), which suits a coupling loop: its sub-iterations change the
-/// wall strains only slightly.
+/// factorised J is kept while the increments it gives contract fast
+/// enough (modified Newton), which suits a coupling loop: its
+/// sub-iterations change the wall strains only slightly.
 class Hyperelasticity
 {
 public:

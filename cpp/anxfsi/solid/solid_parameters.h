@@ -67,9 +67,11 @@ struct SolidParameters
   int newton_max_backtracks = 10; ///< halvings of the Newton step
   bool newton_monitor = true;     ///< print |R| per iteration on rank 0
   /// Modified Newton: keep the factorised Jacobian across iterations,
-  /// solves and steps while it contracts |R| by at least
-  /// reuse_contraction per iteration; a weaker step is undone and redone
-  /// with a fresh Jacobian, so the tolerances are met as in full Newton.
+  /// solves and steps while it shrinks the Newton increments |dw| by at
+  /// least reuse_contraction per iteration (refactorised for the next
+  /// iteration after a weaker one, or after a backtracked step); a step
+  /// that does not decrease |R| is undone and redone with a fresh
+  /// Jacobian, so the tolerances are met as in full Newton.
   bool reuse_jacobian = false;
   double reuse_contraction = 0.1;
 
