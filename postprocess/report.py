@@ -44,7 +44,10 @@ of its effective case (the second cycle, [1.0, 1.8] s, unless overridden):
       jet footprint, the dome around its largest systolic WSS where WSS is
       at least half of that (the largest itself lies at the fillet's edge
       on our meshes);
-    fundus: the dome node of lowest TAWSS;
+    fundus: the centre of the dome's low-TAWSS region, the dome node of
+      the lowest 1.5 mm patch mean of TAWSS (two valleys of similar depth
+      compete on R2_rigid; the point rule jumped 3 mm between levels);
+      the columns compare the point value there;
     where the geometry is symmetric in z (R, the ellipsoid and tilted
     domes) both fields are first mirror-averaged, f(x) + f(x, y, -z) over
     2 with f linear on the wall triangles, the pick is the point with

@@ -50,22 +50,45 @@ Impingement: the jet footprint's centre. The footprint is the dome around
   centreline, 0.04 mm apart (levels 0.3-0.7 of the maximum move it by at
   most 0.26 mm). The report says where the dome's largest value is and
   whether it is on the edge.
-Fundus: the dome node of the lowest TAWSS. Where the geometry is symmetric
-  in z (R; the ellipsoid and tilted domes, built symmetric in
+Fundus: the centre of the dome's low-TAWSS region: the dome node (z >= 0
+  where symmetric) of the lowest patch mean of TAWSS, the area-weighted
+  mean over the dome within FUNDUS_PATCH_RADIUS (1.5 mm, straight-line) of
+  the node; its value is the point value there (the paper's "point
+  featuring the lowest TAWSS"), the patch mean beside it. Where the geometry
+  is symmetric in z (R; the ellipsoid and tilted domes, built symmetric in
   meshing/domes.cpp) TAWSS is first mirror-averaged, f_sym(x) = (f(x) +
   f(Mx)) / 2 with M: z -> -z, f(Mx) linear on the wall triangle nearest to
-  Mx (a mesh has no node at Mx in general, and a nearest node's value would
-  be a mesh-dependent point value again); the minimum is taken over the
-  nodes with z >= 0, so that of the mirror pair the pick is always the
-  point with z >= 0, and its mirror Mx is reported beside it. Without the
-  symmetry (the bleb dome, other STL): the plain minimum on the dome.
-  On R2_rigid the plain minimum jumped across the dome between levels
-  (coarse (0.43, 7.00, 2.16) mm, medium (-0.12, 7.21, -2.19) mm: 4.4 mm);
-  the mirror-averaged one is at (0.61, 6.65, 2.09) / (0.12, 7.21, 2.19)
-  mm, 0.75 mm apart on the same side of the dome (TAWSS there 0.21 /
-  0.57 Pa: the sac flow itself is not mesh-converged). A valley centre
-  (the centroid of the region below 1.1-2 times the minimum) was not more
-  stable (0.1-2.7 mm between levels depending on the threshold).
+  Mx (a mesh has no node at Mx in general), and the pick is the point with
+  z >= 0 of its mirror pair, Mx reported beside it. Without the symmetry
+  (the bleb dome, other STL domes) the same rule on the plain TAWSS. The
+  description lists the two lowest valleys (local minima at least
+  VALLEY_SEPARATION apart) by point value and by patch mean, and warns
+  when the two lowest patch means are within 10 %.
+  Why a patch: the paper's fundus is the low-TAWSS region the flow hardly
+  reaches ("as flow penetrates farther into the aneurysm dome, WSS at the
+  fundus increases"; "renders the fundus more accessible"), located "as the
+  point featuring the lowest TAWSS" on the rigid run. On R2_rigid the dome
+  has two valleys of similar depth: a narrow one on the dome's sides (z =
+  +-2.2 mm, where the sac vortex's axis meets the wall) and a broad one
+  on its proximal side (x = -2.1 mm, where the returning flow leaves the
+  dome). The lowest point value is the narrow one at L1 and L2 (0.32 /
+  0.58 Pa, against 0.53 / 0.67 Pa), the broad one at L3: the narrow
+  valley's value rises fastest with the mesh (it is the least resolved
+  feature), so the point rule jumps 3.0 mm between the levels. The patch
+  compares regions: a valley narrower than it cannot outweigh a broad one
+  of about the same depth. Its radius is the low-TAWSS region's size: the
+  1.5 mm disc holds 14-15 % of the R dome's 50 mm2 (the dome's lowest 10 %
+  by area lies below 0.58 / 0.82 Pa at L1 / L2). Smaller radii do not
+  decide (the projection runs: 1-1.25 mm pick the side valley at L1 and
+  the proximal one at L2, 2.7-3.0 mm apart; 0.5 mm the side valley at
+  both; 1.5 and 1.75 mm move 0.35 mm), larger ones average over a fifth of the dome and more and move
+  again (2 mm: 0.73 mm). L1 still warns (the two patch means 0.647 / 0.666
+  Pa). Also tried: the dome apex (farthest from the neck plane; stable by
+  construction but TAWSS 1.0-1.2 Pa there, not low, so not the paper's
+  fundus), the lowest point on the dome's distal half (jumps 2.9 mm
+  between L1 and L2), the centroid of the dome's lowest 5 / 10 / 20 % by
+  area (1.5 / 1.1 / 0.7 mm between L1 and L2), and the former rule, the
+  plain mirror-averaged minimum (3.0 mm between L2 and L3).
 Runs with Debian's /usr/bin/python3 and with pvpython (numpy only).
 """
 import numpy as np
@@ -226,7 +249,8 @@ class Spot:
     field's nodes), the value the pick compared (value), the rule that
     picked it, mirror (the other point of a mirror pair, or None), on_edge
     (a dome node next to a non-dome one), notes (what a reader should
-    know), warnings (what makes the pick doubtful)."""
+    know), warnings (what makes the pick doubtful); patch: the patch mean the
+    rule compared, over patch_radius [m] (None if the rule compares points)."""
 
     def __init__(self, kind, field, index, value, rule, geometry, mirror=None,
                  on_edge=False, notes=(), warnings=()):
@@ -234,6 +258,7 @@ class Spot:
         self.x = field.x[index].copy()
         self.rule, self.mirror, self.on_edge, self.notes = rule, mirror, on_edge, list(notes)
         self.warnings = list(warnings)
+        self.patch, self.patch_radius = None, None
         self.centreline_distance = float(geometry.centreline_distance(self.x[None])[0])
 
     def where(self):
@@ -250,7 +275,8 @@ class Spot:
                 "mirror": None if self.mirror is None else self.mirror.tolist(),
                 "on_edge": bool(self.on_edge),
                 "centreline_distance": self.centreline_distance, "notes": self.notes,
-                "warnings": self.warnings}
+                "warnings": self.warnings, "patch": self.patch,
+                "patch_radius": self.patch_radius}
 
 
 def mirror_mean(field, surface, points):
@@ -260,28 +286,87 @@ def mirror_mean(field, surface, points):
     return (f + g) / 2
 
 
-def fundus(field, geometry, usable=None):
+FUNDUS_PATCH_RADIUS = 1.5e-3  # m, the patch the fundus rule compares (docstring)
+VALLEY_SEPARATION = 1.0e-3  # m, local minima closer than this are one valley
+
+
+def ball_means(x, values, weights, pool, radius, block=1 << 22):
+    """Per pool node, the weighted mean of values over the pool nodes within
+    radius (straight-line distance) of it; NaN elsewhere. Brute force in
+    blocks of about `block` distances (scipy is optional)."""
+    idx = np.flatnonzero(pool)
+    p, v, w = x[idx], values[idx], weights[idx]
+    out = np.full(len(x), np.nan)
+    step = max(1, block // max(len(idx), 1))
+    norm = (p * p).sum(axis=1)
+    for s in range(0, len(idx), step):
+        q = p[s:s + step]
+        d2 = norm[s:s + step, None] + norm[None, :] - 2 * q @ p.T
+        near = (d2 <= radius * radius) * w[None, :]
+        out[idx[s:s + step]] = (near @ v) / near.sum(axis=1)
+    return out
+
+
+def valleys(values, pool, surface, separation=VALLEY_SEPARATION):
+    """The local minima of values over the pool nodes (no pool neighbour
+    lower), lowest first, each farther than separation from every lower
+    one kept: one node per valley."""
+    a, b = surface.edges[:, 0], surface.edges[:, 1]
+    inside = pool[a] & pool[b]
+    a, b = a[inside], b[inside]
+    low = pool.copy()
+    low[a[values[b] < values[a]]] = False
+    low[b[values[a] < values[b]]] = False
+    kept = []
+    for i in np.flatnonzero(low)[np.argsort(values[low], kind="stable")]:
+        if all(np.linalg.norm(surface.x[i] - surface.x[j]) > separation for j in kept):
+            kept.append(int(i))
+    return kept
+
+
+def fundus(field, geometry, usable=None, radius=FUNDUS_PATCH_RADIUS):
     """The fundus Spot of a TAWSS WallField (module docstring); usable: the
-    nodes that may be picked (default: all dome nodes)."""
+    nodes that may be picked (default: all dome nodes). Its value is the
+    point value (mirror-averaged where symmetric), its patch the mean the
+    rule compared."""
     dome = dome_mask(field.x, geometry)
     pool = dome if usable is None else dome & usable
     if not pool.any():
         raise ValueError(f"no {field.name} node on the dome ({geometry.describe()})")
-    if not geometry.symmetric:
-        i = int(np.argmin(np.where(pool, field.values, np.inf)))
-        return Spot("fundus", field, i, field.values[i], f"lowest {field.name} on the "
-                    f"dome (the dome is not symmetric in z: '{geometry.dome}')", geometry)
     surface = WallSurface(field.x, field.triangles)
-    half = pool & (field.x[:, 2] >= -1e-9 * geometry.sphere_radius)
-    idx = np.flatnonzero(half)
-    f_sym = mirror_mean(field, surface, field.x[idx])
-    _, gap = surface.interpolate(field.values, field.x[idx] * MIRROR)
-    k = int(np.argmin(f_sym))
-    i = idx[k]
-    notes = [f"the mirrored dome nodes are up to {1e6 * gap.max():.3g} um off the wall"]
-    return Spot("fundus", field, i, f_sym[k], f"lowest mirror-averaged {field.name} "
-                "(f(x) + f(x, y, -z)) / 2 on the dome, of the mirror pair the point "
-                "with z >= 0", geometry, mirror=field.x[i] * MIRROR, notes=notes)
+    x, f = field.x, np.full(len(field.x), np.nan)
+    notes, what = [], field.name
+    if geometry.symmetric:
+        half = pool & (x[:, 2] >= -1e-9 * geometry.sphere_radius)
+        f[pool] = mirror_mean(field, surface, x[pool])
+        _, gap = surface.interpolate(field.values, x[half] * MIRROR)
+        notes.append(f"the mirrored dome nodes are up to {1e6 * gap.max():.3g} um off the wall")
+        what = f"mirror-averaged {field.name}"
+    else:
+        half = pool
+        f[pool] = field.values[pool]
+    patch = ball_means(x, f, nodal_areas(surface), pool, radius)
+    i = int(np.flatnonzero(half)[np.nanargmin(patch[half])])
+    mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
+    for name, v in (("point", f), (f"{1e3 * radius:g} mm patch", patch)):
+        found = valleys(v, half, surface)
+        notes.append(f"{what} valleys by {name} value: " + "; ".join(
+            f"{mm(x[j])} point {f[j]:.4g} Pa, patch {patch[j]:.4g} Pa" for j in found[:3]))
+    warnings = []
+    found = valleys(patch, half, surface)
+    if len(found) > 1 and patch[found[1]] < 1.1 * patch[found[0]]:
+        warnings.append(f"two valleys of the patch mean within 10 %: {mm(x[found[0]])} "
+                        f"{patch[found[0]]:.4g} Pa and {mm(x[found[1]])} "
+                        f"{patch[found[1]]:.4g} Pa: the pick may change with the mesh")
+    spot = Spot("fundus", field, i, f[i], f"lowest {1e3 * radius:g} mm patch mean of the "
+                f"{what} on the dome" + (", of the mirror pair the point with z >= 0"
+                                         if geometry.symmetric else
+                                         f" (the dome is not symmetric in z: "
+                                         f"'{geometry.dome}')"),
+                geometry, mirror=x[i] * MIRROR if geometry.symmetric else None,
+                notes=notes, warnings=warnings)
+    spot.patch, spot.patch_radius = float(patch[i]), radius
+    return spot
 
 
 def nodal_areas(surface):

@@ -8,8 +8,10 @@ run sub-folders) gives one row: its level, the WSS recovery and velocity
 degree of its case, the fluid DOFs (P1: 4 per mesh node), the wall time
 (the sum of time_series.csv's time_step) and, on the dome (postprocess/spots.py):
   impingement WSS  systolic WSS at the impingement spot picked on the run
-                   itself (the Table 2 spot), and its patch mean
-  fundus TAWSS     TAWSS at the fundus picked on the run itself
+                   itself (the Table 2 spot), and its 0.5 mm patch mean
+  fundus TAWSS     TAWSS at the fundus picked on the run itself (the
+                   mirror-averaged point value), and the patch mean its
+                   rule compares (spots.FUNDUS_PATCH_RADIUS)
   max dome TAWSS   the largest TAWSS on the dome
   mean dome OSI    the area-weighted mean OSI over the dome
 Rows of one case, recovery and degree form a series over the levels. With
@@ -18,6 +20,8 @@ with h = DOFs^(-1/3) (the levels need not share one refinement ratio):
 f_h = f* + C h^p solved for f*, p and C; the error column is |f - f*| / |f*|
 of each level. A series that is not monotone (the differences change sign)
 has no estimate: it is not in the asymptotic range, and the table says so.
+A second table per series gives the spots' positions and how far each
+moved from the next coarser level.
 Runs with Debian's /usr/bin/python3 (numpy, h5py).
 """
 import argparse
@@ -33,11 +37,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import spots  # noqa: E402
 from run_folder import find_runs  # noqa: E402
 
-QOIS = ("impingement_wss", "impingement_wss_patch", "fundus_tawss", "max_dome_tawss",
-        "mean_dome_osi")
+QOIS = ("impingement_wss", "impingement_wss_patch", "fundus_tawss", "fundus_tawss_patch",
+        "max_dome_tawss", "mean_dome_osi")
 HEADINGS = {"impingement_wss": "systolic WSS at impingement [Pa]",
             "impingement_wss_patch": "same, 0.5 mm patch mean [Pa]",
             "fundus_tawss": "fundus TAWSS [Pa]",
+            "fundus_tawss_patch": f"same, {1e3 * spots.FUNDUS_PATCH_RADIUS:g} mm patch mean "
+                                  "[Pa]",
             "max_dome_tawss": "max dome TAWSS [Pa]",
             "mean_dome_osi": "mean dome OSI [-]"}
 PATCH_RADIUS = 0.5e-3  # m
@@ -96,6 +102,8 @@ def row_of(run):
         t = f["TAWSS"]
         hit = spots.fundus(t, geometry)
         row["fundus_tawss"] = float(hit.value)
+        row["fundus_tawss_patch"] = hit.patch
+        row["fundus_valleys"] = "; ".join(hit.notes[1:] + hit.warnings)
         row.update(fundus_x=hit.x[0], fundus_y=hit.x[1], fundus_z=hit.x[2])
         dome = spots.dome_mask(t.x, geometry)
         row["max_dome_tawss"] = float(t.values[dome].max())
@@ -151,38 +159,63 @@ def table(rows):
     for key, members in groups.items():
         members.sort(key=lambda r: r["dofs"])
         out.append(f"\n### {key[0]}, WSS recovery {key[1]}, velocity P{key[2]}\n")
-        head = ["level", "fluid DOFs", "wall time [s]"] + [HEADINGS[q] for q in QOIS]
-        out.append("| " + " | ".join(head) + " |")
-        out.append("|" + "---|" * len(head))
-        estimates, fine = {}, []
-        if len(members) >= 3:
-            fine = members[-3:]
-            h = [r["dofs"] ** (-1 / 3) for r in fine]
-            for q in QOIS:
-                est = richardson(h, [r[q] for r in fine])
-                estimates[q] = est
-        for r in members:
-            cells = [r["level"], f"{r['dofs']:,.0f}", f"{r['time_s']:.0f}"]
-            for q in QOIS:
-                v, est = r[q], estimates.get(q)
-                err = f" ({100 * abs(v - est[0]) / abs(est[0]):.1f} %)" \
-                    if est and r in fine else ""
-                cells.append(f"{v:.4g}{err}" if not math.isnan(v) else "-")
-            out.append("| " + " | ".join(cells) + " |")
-        if len(members) >= 3:
-            cells = ["Richardson (finest 3)", "", ""]
-            for q in QOIS:
-                est = estimates[q]
-                if est:
-                    cells.append(f"{est[0]:.4g} (p = {est[1]:.2f})")
-                elif not all(math.isfinite(r[q]) for r in fine):
-                    cells.append("incomplete")
-                else:
-                    cells.append("not monotone")
-            out.append("| " + " | ".join(cells) + " |")
-        else:
-            out.append(f"\n({len(members)} level(s): no Richardson estimate; it needs 3)")
+        out += qoi_table(members) + [""] + spot_table(members)
     return "\n".join(out)
+
+
+def qoi_table(members):
+    """The QoIs per level (coarse to fine), with the Richardson estimate of
+    the finest three and each of their errors."""
+    head = ["level", "fluid DOFs", "wall time [s]"] + [HEADINGS[q] for q in QOIS]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    estimates, fine = {}, []
+    if len(members) >= 3:
+        fine = members[-3:]
+        h = [r["dofs"] ** (-1 / 3) for r in fine]
+        estimates = {q: richardson(h, [r[q] for r in fine]) for q in QOIS}
+    for r in members:
+        cells = [r["level"], f"{r['dofs']:,.0f}", f"{r['time_s']:.0f}"]
+        for q in QOIS:
+            v, est = r[q], estimates.get(q)
+            err = f" ({100 * abs(v - est[0]) / abs(est[0]):.1f} %)" \
+                if est and r in fine else ""
+            cells.append(f"{v:.4g}{err}" if not math.isnan(v) else "-")
+        out.append("| " + " | ".join(cells) + " |")
+    if len(members) < 3:
+        return out + [f"\n({len(members)} level(s): no Richardson estimate; it needs 3)"]
+    cells = ["Richardson (finest 3)", "", ""]
+    for q in QOIS:
+        est = estimates[q]
+        if est:
+            cells.append(f"{est[0]:.4g} (p = {est[1]:.2f})")
+        elif not all(math.isfinite(r[q]) for r in fine):
+            cells.append("incomplete")
+        else:
+            cells.append("not monotone")
+    return out + ["| " + " | ".join(cells) + " |"]
+
+
+def spot_table(members):
+    """Where each level's spots are [mm] and how far each moved from the
+    next coarser level's; then the fundus valleys of each level."""
+    out = ["| level | impingement [mm] | moved [mm] | fundus [mm] | moved [mm] |",
+           "|---|---|---|---|---|"]
+    before = None
+    for r in members:
+        cells = [r["level"]]
+        for kind in ("impingement", "fundus"):
+            p = np.array([r.get(f"{kind}_{c}", math.nan) for c in "xyz"], dtype=float)
+            cells.append("(" + ", ".join(f"{1e3 * c:.2f}" for c in p) + ")"
+                         if np.isfinite(p).all() else "-")
+            moved = 1e3 * np.linalg.norm(p - before[kind]) if before else math.nan
+            cells.append(f"{moved:.2f}" if math.isfinite(moved) else "")
+            r[f"{kind}_moved_mm"] = moved
+        before = {k: np.array([r.get(f"{k}_{c}", math.nan) for c in "xyz"], dtype=float)
+                  for k in ("impingement", "fundus")}
+        out.append("| " + " | ".join(cells) + " |")
+    out.append("")
+    out += [f"- {r['level']}: {r['fundus_valleys']}" for r in members if r.get("fundus_valleys")]
+    return out
 
 
 def main():
@@ -209,8 +242,8 @@ def main():
             f.write(text + "\n")
     if a.csv:
         keys = ["run", "level", "recovery", "degree", "dofs", "time_s", *QOIS,
-                "impingement_x", "impingement_y", "impingement_z", "fundus_x", "fundus_y",
-                "fundus_z"]
+                "impingement_x", "impingement_y", "impingement_z", "impingement_moved_mm",
+                "fundus_x", "fundus_y", "fundus_z", "fundus_moved_mm"]
         with open(a.csv, "w") as f:
             f.write(",".join(keys) + "\n")
             for r in rows:

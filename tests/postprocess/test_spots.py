@@ -19,7 +19,14 @@ fillet, a 1 mm mesh) with synthetic fields:
     z >= 0 point of the pair and the other as its mirror, the same node under
     a small asymmetric perturbation of either sign, one that makes the plain
     minimum jump across the dome; on an STL dome (no symmetry) the plain
-    minimum.
+    field;
+  - fundus with two competing valleys (as on R2_rigid: a broad one on the
+    dome's side, a narrow one on its proximal side, of similar depth): the
+    lowest patch mean stays on the broad valley while a change of the
+    narrow one's depth by +-5 % and nodal noise make the point minimum jump
+    between them; the description names both valleys; on the bleb dome (no
+    symmetry) the same without the mirror; two valleys of equal patch mean
+    are said.
 
 Usage: test_spots.py [WORK_DIR]   (ctest passes a folder in the build tree)
 """
@@ -86,6 +93,20 @@ def gaussian(x, centre_mm, sigma_mm):
     return np.exp(-np.sum((x / MM - np.asarray(centre_mm)) ** 2, axis=1) / (2 * sigma_mm ** 2))
 
 
+def bleb_geometry():
+    """The stored run's geometry read as the (not z-symmetric) bleb dome's:
+    the STL dome rule on the R wall."""
+    folder = os.path.join(WORK, "S_bleb_rigid")
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    with open(os.path.join(RIGID, "effective_case.toml")) as f:
+        text = f.read()
+    assert "dome = ''" in text
+    with open(os.path.join(folder, "effective_case.toml"), "w") as f:
+        f.write(text.replace("dome = ''", "dome = 'bleb'"))
+    return spots.Geometry(RunFolder(folder))
+
+
 def edge_length_mm():
     e = spots.WallSurface(Wall.x, Wall.triangles).edges
     return np.linalg.norm(Wall.x[e[:, 0]] - Wall.x[e[:, 1]], axis=1).max() / MM
@@ -126,24 +147,18 @@ class Dome(unittest.TestCase):
         self.assertLess(np.abs(np.linalg.norm(x[dome] - [0, H, 0], axis=1) - R_S).max(), 1e-5)
 
     def test_stl_dome_rule(self):
-        folder = os.path.join(WORK, "S_bleb_rigid")
-        shutil.rmtree(folder, ignore_errors=True)
-        os.makedirs(folder)
-        with open(os.path.join(RIGID, "effective_case.toml")) as f:
-            text = f.read()
-        self.assertIn("dome = ''", text)
-        with open(os.path.join(folder, "effective_case.toml"), "w") as f:
-            f.write(text.replace("dome = ''", "dome = 'bleb'"))
-        g = spots.Geometry(RunFolder(folder))
+        g = bleb_geometry()
         self.assertFalse(g.symmetric)
         # beyond the neck band: r_t + 1.2 neck_fillet = 2.0 mm
         expected = (centreline(Wall.x / MM) > 2.0) & (Wall.x[:, 1] > 0)
         np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), expected)
-        # no symmetry: the plain minimum on the dome
+        # no symmetry: the plain field; a linear one's lowest patch mean is
+        # at its lowest end
         values = 1 + Wall.x[:, 0] / MM
         fundus = spots.fundus(Wall.field("TAWSS", values), g)
         i = np.flatnonzero(expected)[np.argmin(values[expected])]
-        self.assertEqual(fundus.index, i)
+        self.assertLess(np.linalg.norm(Wall.x[fundus.index] - Wall.x[i]) / MM,
+                        edge_length_mm())
         self.assertIsNone(fundus.mirror)
         self.assertIn("not symmetric", fundus.rule)
 
@@ -282,6 +297,87 @@ class Fundus(unittest.TestCase):
         jump = np.linalg.norm(Wall.x[plain[1]] - Wall.x[plain[2]]) / MM
         self.assertGreater(jump, 2 * q[2] - edge_length_mm())
 
+
+# Two valleys of a dome TAWSS (mm): a broad one on the dome's side (and its
+# mirror) and a narrow one on the proximal side, near the symmetry plane;
+# each centred on the dome node with z >= 0 nearest to these points.
+BROAD, NARROW = [0.0, 7.0, 2.2], [-2.2, 7.0, 0.0]
+
+
+def dome_node(p_mm, geometry):
+    dome = spots.dome_mask(Wall.x, geometry) & (Wall.x[:, 2] >= 0)
+    idx = np.flatnonzero(dome)
+    return Wall.x[idx[np.argmin(np.linalg.norm(Wall.x[idx] / MM - p_mm, axis=1))]] / MM
+
+
+def two_valleys(geometry, narrow_depth, narrow_width=0.35, noise=0.0, seed=0):
+    """1 - 0.6 (broad valley) - narrow_depth (narrow valley) + nodal noise,
+    each valley (with its mirror where the geometry is symmetric) of unit
+    depth at its centre node in the field the rule compares (mirror-averaged
+    where symmetric: the narrow valley's mirror point is not a node)."""
+    surface = spots.WallSurface(Wall.x, Wall.triangles)
+
+    def valley(centre, width):
+        g = gaussian(Wall.x, centre, width)
+        if not geometry.symmetric:
+            return g
+        g = g + gaussian(Wall.x, centre * [1, 1, -1], width)
+        return g / spots.mirror_mean(Wall.field("valley", g), surface, (centre * MM)[None])[0]
+
+    f = 1.0 - 0.6 * valley(dome_node(BROAD, geometry), 0.9) \
+        - narrow_depth * valley(dome_node(NARROW, geometry), narrow_width)
+    return f + noise * np.random.default_rng(seed).uniform(-1, 1, len(f))
+
+
+def mm_text(p):
+    return "(" + ", ".join(f"{c:.2f}" for c in p) + ") mm"
+
+
+class CompetingValleys(unittest.TestCase):
+    def check(self, geometry):
+        dome = spots.dome_mask(Wall.x, geometry)
+        idx = np.flatnonzero(dome)
+        surface = spots.WallSurface(Wall.x, Wall.triangles)
+        broad, narrow = dome_node(BROAD, geometry), dome_node(NARROW, geometry)
+        picks, point_minima = set(), set()
+        for depth in (0.57, 0.6, 0.63):  # the narrow valley's point value 0.43 ... 0.37
+            for noise, seed in ((0.0, 0), (0.01, 1), (0.01, 2)):
+                field = Wall.field("TAWSS", two_valleys(geometry, depth, noise=noise,
+                                                        seed=seed))
+                spot = spots.fundus(field, geometry)
+                f = spots.mirror_mean(field, surface, Wall.x) if geometry.symmetric \
+                    else field.values
+                low = Wall.x[idx[np.argmin(f[idx])]] / MM
+                point_minima.add(tuple(np.round(low, 6)))
+                picks.add(spot.index)
+                print(f"narrow depth {depth}, noise {noise} ({seed}): fundus {spot.where()}, "
+                      f"point {spot.value:.3f}, patch {spot.patch:.3f}; point minimum at "
+                      f"{np.round(low, 2)} mm")
+                self.assertLess(np.linalg.norm(spot.x / MM - broad), 1e-9)
+                self.assertEqual(spot.mirror is None, not geometry.symmetric)
+                text = " ".join(spot.notes)
+                for p in (broad, narrow):  # both valleys in the description
+                    self.assertIn(mm_text(p), text)
+                self.assertGreater(spot.patch, spot.value)
+        self.assertEqual(len(picks), 1)
+        # the point minimum jumps between the valleys, 3 mm apart (or to
+        # the broad one's mirror point without the symmetry)
+        jumps = [np.linalg.norm(np.subtract(a, b)) for a in point_minima for b in point_minima]
+        self.assertGreater(max(jumps), 2.5)
+
+    def test_mirror_symmetric_dome(self):
+        self.check(Wall.geometry)
+
+    def test_dome_without_symmetry(self):
+        self.check(bleb_geometry())
+
+    def test_equal_patch_means_are_said(self):
+        # the narrow valley about as broad as the other: patch means within 10 %
+        field = Wall.field("TAWSS", two_valleys(Wall.geometry, 0.6, narrow_width=0.7))
+        spot = spots.fundus(field, Wall.geometry)
+        print(f"equal valleys: {spot.warnings}")
+        self.assertEqual(len(spot.warnings), 1)
+        self.assertIn("two valleys of the patch mean within 10 %", spot.warnings[0])
 
 if __name__ == "__main__":
     unittest.main()

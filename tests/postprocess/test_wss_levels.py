@@ -6,7 +6,9 @@
     has no estimate;
   - the table of three synthetic rows (sampled from f* + C h^p with
     h = DOFs^(-1/3)) prints f* and each level's error |f - f*| / |f*|,
-    and two rows say that three are needed.
+    and two rows say that three are needed;
+  - the spots' table gives each level's spot positions and how far each
+    moved from the next coarser level.
 
 Usage: test_wss_levels.py
 """
@@ -59,6 +61,19 @@ class Table(unittest.TestCase):
         self.assertIn("50 (p = 2.00)", text)
         finest = 10.0 + 500.0 * 116748 ** (-2 / 3)
         self.assertIn(f"{finest:.4g} ({100 * (finest - 10) / 10:.1f} %)", text)
+
+    def test_spot_movements(self):
+        rows = self.rows([18120, 43556, 116748])
+        for k, r in enumerate(rows):  # impingement 0.1 mm apart, fundus 3-4-5
+            r.update(impingement_x=2e-3 + 1e-4 * k, impingement_y=6.4e-3, impingement_z=0.0,
+                     fundus_x=-2e-3 + [0, 3e-3, 3e-3][k], fundus_y=7.5e-3 + [0, 4e-3, 4e-3][k],
+                     fundus_z=0.0, fundus_valleys="two valleys" if k == 2 else "")
+        text = wss_levels.table(rows)
+        self.assertIn("| L1 | (2.00, 6.40, 0.00) |  | (-2.00, 7.50, 0.00) |  |", text)
+        self.assertIn("| L2 | (2.10, 6.40, 0.00) | 0.10 | (1.00, 11.50, 0.00) | 5.00 |", text)
+        self.assertIn("| L3 | (2.20, 6.40, 0.00) | 0.10 | (1.00, 11.50, 0.00) | 0.00 |", text)
+        self.assertIn("- L3: two valleys", text)
+        self.assertAlmostEqual(rows[1]["fundus_moved_mm"], 5.0)
 
     def test_two_levels_say_so(self):
         text = wss_levels.table(self.rows([18120, 43556]))
