@@ -103,7 +103,8 @@ def row_of(run):
         hit = spots.fundus(t, geometry)
         row["fundus_tawss"] = float(hit.value)
         row["fundus_tawss_patch"] = hit.patch
-        row["fundus_valleys"] = "; ".join(hit.notes[1:] + hit.warnings)
+        row["fundus_valleys"] = "; ".join([n for n in hit.notes if "valleys" in n]
+                                          + hit.warnings)
         row.update(fundus_x=hit.x[0], fundus_y=hit.x[1], fundus_z=hit.x[2])
         dome = spots.dome_mask(t.x, geometry)
         row["max_dome_tawss"] = float(t.values[dome].max())
