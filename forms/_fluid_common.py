@@ -1,10 +1,12 @@
-# Shared UFL of the fluid: P1-P1 incompressible Navier-Stokes in ALE form
-# with residual-based VMS stabilisation, BDF1/BDF2 in time, resistance
-# outlet with backflow stabilisation, the wall-shear-stress and flux
-# functionals and the Schur-complement approximation of the preconditioner.
+# Shared UFL of the fluid: incompressible Navier-Stokes in ALE form, P1-P1
+# with residual-based VMS stabilisation or P2-P1 Taylor-Hood with SUPG and
+# grad-div (discretisation()), BDF1/BDF2 in time, resistance outlet with
+# backflow stabilisation, the wall-shear-stress and flux functionals and
+# the Schur-complement approximation of the preconditioner.
 # The form files choose the viscosity law (fluid.py Newtonian,
-# fluid_carreau.py Carreau-Yasuda) and the scheme (the *_semi_implicit.py
-# twins), call navier_stokes_forms() and bind what it returns to
+# fluid_carreau.py Carreau-Yasuda), the scheme (the *_semi_implicit.py
+# twins) and the velocity degree (the *_p2_semi_implicit.py files), call
+# navier_stokes_forms() and bind what it returns to
 # module-level names: FFCx names the generated kernels, coefficients and
 # constants after those names, and the solver
 # (cpp/anxfsi/fluid/navier_stokes.cpp) looks them up by them.
@@ -22,11 +24,16 @@ from _tags import FSI, INLET, OUTLET  # cpp/anxfsi/core/tags.h
 
 # P1 fields make D(u) and mu cellwise constant, so degree 2 integrates the
 # Galerkin terms exactly; without it UFL estimates absurd degrees for the
-# Carreau-Yasuda powers.
-QUADRATURE_DEGREE = 2
+# Carreau-Yasuda powers. P2: degree 5 integrates the Newtonian Galerkin
+# terms exactly (convection P2 . P1 . P2; mass 4, viscous 2).
+QUADRATURE_DEGREE = {1: 2, 2: 5}
 
 # Inverse-estimate constant of the viscous part of tau_M for linear
-# tetrahedra with G = J^-T J^-1 (Bazilevs et al. 2007 use 36).
+# tetrahedra with G = J^-T J^-1 (Bazilevs et al. 2007 use 36). For degree
+# p the metric is that of the node spacing h/p, G_p = p^2 G (discretisation):
+# the convective part grows by p^2 = 4 and the viscous one, with the same
+# constant, by p^4 = 16 (the p^4 growth of the inverse estimate
+# |div grad v| <= C p^2 h^-1 |grad v|, squared).
 C_INVERSE = 36.0
 
 cell = ufl.tetrahedron
@@ -37,9 +44,36 @@ W = FunctionSpace(mesh, MixedElement([P1v, P1]))
 V = FunctionSpace(mesh, P1v)
 Q = FunctionSpace(mesh, P1)
 
-md = {"quadrature_degree": QUADRATURE_DEGREE}
+md = {"quadrature_degree": QUADRATURE_DEGREE[1]}
 dx = Measure("dx", domain=mesh, metadata=md)
 ds = Measure("ds", domain=mesh, metadata=md)
+
+
+def discretisation(velocity_degree):
+    """Spaces, measures and stabilisation of one velocity degree.
+
+    W the mixed (velocity, pressure) space, V its velocity space, V1 the P1
+    vector space of the vertex fields (mesh velocity, wall shear stress;
+    the geometry is P1, so its velocity is exactly P1), Q the P1 pressure.
+    1: P1-P1 with the full VMS (SUPG, PSPG, LSIC); the strong residual has
+    no viscous term (cellwise-constant D(u) and mu).
+    2: P2-P1 Taylor-Hood, inf-sup stable, so no PSPG (it would also add a
+    pressure block the Taylor-Hood pair does not need): SUPG for convection,
+    with the viscous term of the strong residual (P2 has second
+    derivatives), and the grad-div (LSIC) term, which improves the mass
+    balance of Taylor-Hood and is the weight of the Schur approximation's
+    pressure mass (schur_complement_forms)."""
+    if velocity_degree == 1:
+        return SimpleNamespace(degree=1, W=W, V=V, V1=V, Q=Q, dx=dx, ds=ds,
+                               pspg=True, viscous_residual=False)
+    P2v = VectorElement("Lagrange", cell, velocity_degree)
+    md_p = {"quadrature_degree": QUADRATURE_DEGREE[velocity_degree]}
+    return SimpleNamespace(
+        degree=velocity_degree, W=FunctionSpace(mesh, MixedElement([P2v, P1])),
+        V=FunctionSpace(mesh, P2v), V1=V, Q=Q,
+        dx=Measure("dx", domain=mesh, metadata=md_p),
+        ds=Measure("ds", domain=mesh, metadata=md_p),
+        pspg=False, viscous_residual=True)
 
 
 def shear_rate(u, floor):
@@ -92,19 +126,22 @@ class FluidData:
     extrap: Constant     # semi-implicit: extrapolation weights, shape (2,)
 
 
-def fluid_data(semi_implicit):
+def fluid_data(h, semi_implicit):
     # Created in the order of the fields (after the viscosity law's
     # constants): FFCx numbers a form's coefficients and constants in
     # creation order, so this order keeps the generated code as it was.
+    # The mesh velocity is a vertex field (h.V1), the inlet data a field of
+    # the velocity space (its Dirichlet values).
+    W = h.W
     return FluidData(
         up=Coefficient(W), up_n=Coefficient(W), up_nm1=Coefficient(W),
-        w=Coefficient(V), g_in=Coefficient(V), rho=Constant(mesh),
+        w=Coefficient(h.V1), g_in=Coefficient(h.V), rho=Constant(mesh),
         bdf=Constant(mesh, shape=(3,)), tau_dt=Constant(mesh),
         p_out=Constant(mesh), p_inlet=Constant(mesh), beta=Constant(mesh),
         extrap=Constant(mesh, shape=(2,)) if semi_implicit else None)
 
 
-def flow(d, viscosity):
+def flow(h, d, viscosity):
     """The fields of the weak form. u_adv is the velocity the
     nonlinearities (convection, viscosity, VMS parameters, backflow switch)
     are evaluated at: u itself (Newton), or semi-implicitly the
@@ -112,7 +149,7 @@ def flow(d, viscosity):
     residual affine in up."""
     u, p = split(d.up)
     u_n, u_nm1 = split(d.up_n)[0], split(d.up_nm1)[0]
-    v, q = TestFunctions(W)
+    v, q = TestFunctions(h.W)
     if d.extrap is None:
         u_adv = u
     else:
@@ -124,11 +161,12 @@ def flow(d, viscosity):
         dudt=d.bdf[0] * u + d.bdf[1] * u_n + d.bdf[2] * u_nm1)
 
 
-def vms_parameters(d, f):
+def vms_parameters(h, d, f):
     """Metric-tensor stabilisation parameters (Hachem et al. 2010, Bazilevs
-    et al. 2007): tau_M [s], tau_C [m^2/s]."""
+    et al. 2007): tau_M [s], tau_C [m^2/s]; G the metric of the node
+    spacing (C_INVERSE)."""
     K = JacobianInverse(mesh)
-    G = K.T * K
+    G = K.T * K if h.degree == 1 else h.degree**2 * (K.T * K)
     nu = f.mu / d.rho
     tau_m = 1 / sqrt(d.tau_dt + dot(f.a, G * f.a)
                      + C_INVERSE * nu**2 * inner(G, G))
@@ -136,9 +174,10 @@ def vms_parameters(d, f):
     return tau_m, tau_c
 
 
-def navier_stokes_residual(d, f, tau_m, tau_c):
+def navier_stokes_residual(h, d, f, tau_m, tau_c):
     """The weak form F(up; v, q) = 0 of momentum and mass."""
     u, p, v, q, n, a, mu, rho = f.u, f.p, f.v, f.q, f.n, f.a, f.mu, d.rho
+    dx, ds = h.dx, h.ds
     # Galerkin terms; the convection is relative to the moving mesh.
     inertia = rho * inner(f.dudt + grad(u) * a, v) * dx
     viscous = inner(2 * mu * sym(grad(u)), sym(grad(v))) * dx
@@ -147,9 +186,13 @@ def navier_stokes_residual(d, f, tau_m, tau_c):
     # VMS: the velocity subscale u' = -tau_M r_m / rho and the pressure
     # subscale p' = -rho tau_C r_c, from the strong residuals (the viscous
     # term of r_m vanishes for P1: D(u) and mu are cellwise constant).
+    # Taylor-Hood (discretisation): no PSPG, and r_m with its viscous term.
     r_m = rho * (f.dudt + grad(u) * a) + grad(p)
+    if h.viscous_residual:
+        r_m -= div(2 * mu * sym(grad(u)))
     r_c = div(u)
-    vms = (tau_m * inner(grad(v) * a + grad(q) / rho, r_m) * dx
+    test = grad(v) * a + grad(q) / rho if h.pspg else grad(v) * a
+    vms = (tau_m * inner(test, r_m) * dx
            + rho * tau_c * r_c * div(v) * dx)
     # Outlet: (mu grad(u) - p I) n = -P n (the "do-nothing" form, which
     # fully developed flow satisfies; the symmetric traction would force
@@ -171,14 +214,16 @@ def navier_stokes_residual(d, f, tau_m, tau_c):
             + backflow)
 
 
-def wall_shear_stress_forms(f, viscosity):
+def wall_shear_stress_forms(h, f, viscosity):
     """The wall shear stress, projected onto P1 on the wall with the lumped
     facet mass M_wall, at the viscosity of the solution itself in both
     schemes. Pressure has no tangential part, so only the viscous traction
     enters. N_wall: area-weighted nodal normals (the boundary-flux WSS
-    removes the force's part along them)."""
-    u, n = f.u, f.n
-    vw = TestFunction(V)
+    removes the force's part along them). All three on the vertex space
+    h.V1: for P2 the lumped P1 projection of the P2 traction (a lumped P2
+    facet mass has zero and negative vertex entries on triangles)."""
+    u, n, ds = f.u, f.n, h.ds
+    vw = TestFunction(h.V1)
     traction = 2 * viscosity(u) * sym(grad(u)) * n
     # Sign: the shear force of the fluid on the wall (points downstream).
     wss = -(traction - dot(traction, n) * n)
@@ -190,10 +235,10 @@ def wall_shear_stress_forms(f, viscosity):
         N_wall=inner(n, vw) * ds(FSI))
 
 
-def section_functionals(d, f):
+def section_functionals(h, d, f):
     """Flow rates [m^3/s] (positive into / out of the domain), integrated
     pressures [Pa m^2] and areas [m^2] of the inlet and outlet sections."""
-    un = dot(f.u, f.n)
+    un, ds = dot(f.u, f.n), h.ds
     return SimpleNamespace(
         Q_in=-un * ds(INLET), Q_out=un * ds(OUTLET),
         p_in=f.p * ds(INLET), area_in=1.0 * ds(INLET),
@@ -202,7 +247,7 @@ def section_functionals(d, f):
         Q_in_data=-dot(d.g_in, f.n) * ds(INLET))
 
 
-def schur_complement_forms(d, f, tau_m, tau_c):
+def schur_complement_forms(h, d, f, tau_m, tau_c):
     """Pressure-space approximation of the Schur complement
     (schur_preconditioner.h):
         S^-1 ~ K_w^-1 + M_v^-1 + c_conv M^-1 D_w K_w^-1,
@@ -211,10 +256,10 @@ def schur_complement_forms(d, f, tau_m, tau_c):
     1/(mu + c_lsic rho tau_C) (viscosity, and the grad-div term), D_w the
     convection on the pressure space (PCD, Kay, Loghin and Wathen 2002), M
     the plain pressure mass; masses lumped (row sums)."""
-    rho, a = d.rho, f.a
+    rho, a, dx, ds = d.rho, f.a, h.dx, h.ds
     inv_reaction = Constant(mesh)  # 1 / (rho bdf0) [m^3 s/kg], 0 if steady
     schur_weights = Constant(mesh, shape=(3,))  # c_pspg, c_lsic, c_conv [-]
-    pt, qt = TrialFunction(Q), TestFunction(Q)
+    pt, qt = TrialFunction(h.Q), TestFunction(h.Q)
     w_r = inv_reaction + schur_weights[0] * tau_m / rho
     c_conv = schur_weights[2] * rho * w_r
     return SimpleNamespace(
@@ -226,7 +271,7 @@ def schur_complement_forms(d, f, tau_m, tau_c):
         m_lumped=qt * dx)
 
 
-def navier_stokes_forms(viscosity, semi_implicit=False):
+def navier_stokes_forms(viscosity, semi_implicit=False, velocity_degree=1):
     """All fluid forms for a viscosity law mu = viscosity(u) [Pa s].
 
     semi_implicit=False: the fully implicit residual F(up) and its Jacobian
@@ -234,19 +279,22 @@ def navier_stokes_forms(viscosity, semi_implicit=False):
     extrapolated velocity (flow()), so F is affine in up and J is the
     matrix of one linear solve per step. The outlet pressure p_out stays a
     constant of the form either way (the solver makes it implicit).
+    velocity_degree: 1 (P1-P1 VMS) or 2 (P2-P1 Taylor-Hood), see
+    discretisation().
 
     Returns a namespace with the fields of FluidData, the residual F and
     Jacobian J, the fields of wall_shear_stress_forms(),
     section_functionals() and schur_complement_forms(), and `forms`, the
     list FFCx compiles."""
-    d = fluid_data(semi_implicit)
-    f = flow(d, viscosity)
-    tau_m, tau_c = vms_parameters(d, f)
-    F = navier_stokes_residual(d, f, tau_m, tau_c)
-    J = derivative(F, d.up, TrialFunction(W))
-    wss = wall_shear_stress_forms(f, viscosity)
-    section = section_functionals(d, f)
-    schur = schur_complement_forms(d, f, tau_m, tau_c)
+    h = discretisation(velocity_degree)
+    d = fluid_data(h, semi_implicit)
+    f = flow(h, d, viscosity)
+    tau_m, tau_c = vms_parameters(h, d, f)
+    F = navier_stokes_residual(h, d, f, tau_m, tau_c)
+    J = derivative(F, d.up, TrialFunction(h.W))
+    wss = wall_shear_stress_forms(h, f, viscosity)
+    section = section_functionals(h, d, f)
+    schur = schur_complement_forms(h, d, f, tau_m, tau_c)
     forms = [F, J, wss.L_wss, wss.M_wall, wss.N_wall, section.Q_in,
              section.Q_out, section.p_in, section.area_in, section.p_outlet,
              section.area_out, section.Q_in_data, schur.K_p, schur.m_p,
