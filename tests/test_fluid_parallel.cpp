@@ -6,7 +6,7 @@
 // steps of Carreau-Yasuda flow through a tube with the resistance outlet,
 // solved on all ranks and on rank 0 alone with the default (iterative,
 // partition-dependent) linear solver. The QoIs must agree to the solver
-// tolerance.
+// tolerance. Both schemes with P1, and the semi-implicit P2-P1 Taylor-Hood.
 #include "anxfsi/fluid/navier_stokes.h"
 #include "meshing/benchmark_family.h"
 #include <algorithm>
@@ -29,12 +29,20 @@ const char* qoi_names[num_qois] = {"Q_out", "P_out", "mean inlet p",
 
 /// Per step: Q_out [m^3/s], P_out [Pa], mean inlet pressure [Pa] and the
 /// largest nodal WSS magnitude [Pa].
+/// A scheme and a velocity degree.
+struct Discretisation
+{
+  FluidScheme scheme;
+  int velocity_degree;
+};
+
 std::vector<std::array<double, num_qois>>
-run(MPI_Comm comm, const TetMesh& on_root, FluidScheme scheme)
+run(MPI_Comm comm, const TetMesh& on_root, Discretisation d)
 {
   FluidParameters p; // Carreau-Yasuda blood
   p.bdf_order = 2;
-  p.scheme = scheme;
+  p.scheme = d.scheme;
+  p.velocity_degree = d.velocity_degree;
   p.outlet.p0 = -3683.0;
   p.outlet.resistance = 2.246e9;
   // Tight enough that the partition-dependent Krylov error is far below the
@@ -44,7 +52,7 @@ run(MPI_Comm comm, const TetMesh& on_root, FluidScheme scheme)
   NavierStokes solver(distribute(comm, on_root, 1e-3), p);
   // Rising flow, Re ~ 60 at the end: convection and shear thinning matter.
   solver.set_inflow_rate([](double t) { return 2e-7 * (1 + 100 * t); });
-  NavierStokes::Function wss(solver.velocity_space());
+  NavierStokes::Function wss(solver.vertex_velocity_space());
   std::vector<std::array<double, num_qois>> qois;
   for (int n = 1; n <= steps; ++n)
   {
@@ -62,19 +70,22 @@ run(MPI_Comm comm, const TetMesh& on_root, FluidScheme scheme)
 }
 } // namespace
 
-class FluidParallel : public testing::TestWithParam<FluidScheme>
+class FluidParallel : public testing::TestWithParam<Discretisation>
 {
 };
 
-INSTANTIATE_TEST_SUITE_P(Schemes, FluidParallel,
-                         testing::Values(FluidScheme::newton,
-                                         FluidScheme::semi_implicit),
-                         [](const auto& info)
-                         {
-                           return std::string(info.param == FluidScheme::newton
-                                                  ? "newton"
-                                                  : "semi_implicit");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, FluidParallel,
+    testing::Values(Discretisation{FluidScheme::newton, 1},
+                    Discretisation{FluidScheme::semi_implicit, 1},
+                    Discretisation{FluidScheme::semi_implicit, 2}),
+    [](const auto& info)
+    {
+      return std::string(info.param.scheme == FluidScheme::newton
+                             ? "newton"
+                             : "semi_implicit") +
+             (info.param.velocity_degree == 2 ? "_p2" : "");
+    });
 
 TEST_P(FluidParallel, SameQuantitiesOnAllRanksAndOnOne)
 {

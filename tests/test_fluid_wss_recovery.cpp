@@ -11,7 +11,9 @@
 // boundary flux falls back to the projection). The observed rates are
 // pinned; the uniform-pressure case checks the normal part is removed
 // exactly, and the committed step's residual (after advance) against the
-// solved one.
+// solved one. The P2-P1 Taylor-Hood velocity (velocity_degree = 2): the
+// same Poiseuille (its velocity error too) and Womersley alpha = 4 studies
+// on two levels, with the DOFs to compare P1 and P2 at equal cost.
 #include "anxfsi/fluid/analytic_flows.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/verification_errors.h"
@@ -41,11 +43,11 @@ struct WssError
 WssError wss_error(const NavierStokes& solver, WssRecovery recovery, double tau,
                    double length, double h)
 {
-  NavierStokes::Function wss(solver.velocity_space());
+  NavierStokes::Function wss(solver.vertex_velocity_space());
   solver.compute_wall_shear_stress(wss, recovery);
   WssError e;
   e.wall = relative_wss_error(wss, *solver.domain().facet_tags, {0, 0, tau});
-  auto V = solver.velocity_space();
+  auto V = solver.vertex_velocity_space();
   const std::vector<double> x = V->tabulate_dof_coordinates(false);
   std::span<const double> w = wss.x()->array();
   double local[2] = {0, 0}, sum[2];
@@ -198,7 +200,9 @@ namespace
 /// from the exact field T/8 before the peak WSS to the peak, BDF2
 /// semi-implicit with dt = T/(64 (h_0/h)) (dt ~ h), the stabilisation's
 /// time scale T/64 at every level; the level at the peak.
-std::vector<Level> womersley_study(double alpha, double length)
+std::vector<Level> womersley_study(double alpha, double length,
+                                   int velocity_degree = 1,
+                                   const std::vector<int>& levels_n = {2, 4, 8})
 {
   const double omega = alpha * alpha * mu / (rho * radius * radius);
   const double period = 2 * std::numbers::pi / omega;
@@ -221,11 +225,12 @@ std::vector<Level> womersley_study(double alpha, double length)
         });
   };
   std::vector<Level> levels;
-  for (int n : {2, 4, 8})
+  for (int n : levels_n)
   {
     const double h = radius / n;
     TaggedMesh tube = fluid_tube_with_layer(radius, length, h);
     FluidParameters p = newtonian(FluidScheme::semi_implicit);
+    p.velocity_degree = velocity_degree;
     p.outlet.backflow_beta = 0; // the exact flow reverses at the outlet
     p.newton_rtol = 1e-10;
     // tau_M's time scale fixed: the discrete space problem is then the same
@@ -245,14 +250,14 @@ std::vector<Level> womersley_study(double alpha, double length)
       solver.step(t0 + k * dt, dt);
     solver.solve_step(t_peak, dt);
     // The residual of the solved step, then of the same step committed.
-    NavierStokes::Function solved(solver.velocity_space()),
-        committed(solver.velocity_space());
+    NavierStokes::Function solved(solver.vertex_velocity_space()),
+        committed(solver.vertex_velocity_space());
     solver.compute_wall_shear_stress(solved, WssRecovery::boundary_flux);
     solver.advance(dt);
     solver.compute_wall_shear_stress(committed, WssRecovery::boundary_flux);
     double d[2] = {0, 0};
     const std::size_t owned =
-        solver.velocity_space()->dofmap()->index_map->size_local() * 3;
+        solver.vertex_velocity_space()->dofmap()->index_map->size_local() * 3;
     for (std::size_t i = 0; i < owned; ++i)
     {
       d[0] += std::pow(solved.x()->array()[i] - committed.x()->array()[i], 2);
@@ -268,9 +273,10 @@ std::vector<Level> womersley_study(double alpha, double length)
     levels.push_back(l);
   }
   if (root())
-    std::printf("Womersley alpha = %.2f, T = %.4f s, peak WSS %.4f Pa at t = "
-                "%.4f s\n",
-                alpha, period, exact.wall_shear_stress(t_peak), t_peak);
+    std::printf("Womersley alpha = %.2f, P%d, T = %.4f s, peak WSS %.4f Pa at "
+                "t = %.4f s\n",
+                alpha, velocity_degree, period, exact.wall_shear_stress(t_peak),
+                t_peak);
   return levels;
 }
 } // namespace
@@ -290,6 +296,76 @@ TEST(FluidWssRecovery, WomersleyAlpha4)
   // factor (and about as good as it at h/2).
   EXPECT_LT(e[1].wall, 0.46 * e[0].wall);
   EXPECT_LT(e[1].interior, 0.46 * e[0].interior);
+}
+
+TEST(FluidWssRecovery, WomersleyAlpha4P2)
+{
+  const std::vector<Level> levels = womersley_study(4.0, 2e-3, 2, {2, 4});
+  const std::array<double, 4> rates = report("Womersley alpha 4, P2", levels);
+  const std::array<WssError, 2>& e = levels.back().error;
+  if (root())
+    std::printf("P2 rates: projection %.2f %.2f, flux %.2f %.2f\n", rates[0],
+                rates[1], rates[2], rates[3]);
+  // Observed (2026-12-24): see docs/results/haemodynamics/README.md.
+  EXPECT_LT(e[1].wall, 0.015);
+  EXPECT_LT(e[0].wall, 0.02);
+}
+
+TEST(FluidWssRecovery, SteadyPoiseuilleP2)
+{
+  // Semi-implicit (the P2 scheme) BDF1 steps with dt >> R^2 rho / mu from
+  // the exact field: the steady discrete solution. The parabola is in the
+  // P2 space; what is left is the faceted wall (the wall edges' midpoints
+  // lie inside the circle and carry no-slip).
+  constexpr double length = 2e-3, flow_rate = 1.5e-7;
+  const PoiseuilleFlow exact{radius, mu, flow_rate};
+  std::vector<Level> levels;
+  for (int n : {2, 4})
+  {
+    const double h = radius / n;
+    TaggedMesh tube = fluid_tube_with_layer(radius, length, h);
+    FluidParameters p = newtonian(FluidScheme::semi_implicit);
+    p.velocity_degree = 2;
+    p.bdf_order = 1;
+    p.newton_rtol = 1e-10;
+    NavierStokes solver(tube, p);
+    solver.set_inflow_rate([=](double) { return flow_rate; });
+    auto parabola = [&](auto&& x) -> xt::xarray<PetscScalar>
+    {
+      xt::xarray<PetscScalar> v = xt::zeros_like(x);
+      for (std::size_t i = 0; i < x.shape(1); ++i)
+        v(2, i) = exact.velocity(std::hypot(x(0, i), x(1, i)));
+      return v;
+    };
+    NavierStokes::Function u0(solver.velocity_space());
+    u0.interpolate(parabola);
+    solver.set_velocity(u0);
+    for (int k = 1; k <= 4; ++k)
+      ASSERT_TRUE(solver.step(k * 1.0, 1.0).converged);
+    // Nodal velocity error over the P2 dofs, relative to the peak velocity.
+    std::span<const double> u = solver.velocity()->x()->array();
+    std::span<const double> e = u0.x()->array();
+    double worst = 0;
+    const std::size_t owned =
+        solver.velocity_space()->dofmap()->index_map->size_local() * 3;
+    for (std::size_t i = 0; i < owned; ++i)
+      worst = std::max(worst, std::abs(u[i] - e[i]));
+    MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    worst /= exact.velocity(0);
+    Level l{h, solver.num_dofs(), {}};
+    for (int r = 0; r < 2; ++r)
+      l.error[r] = wss_error(solver, recoveries[r], exact.wall_shear_stress(),
+                             length, h);
+    levels.push_back(l);
+    if (root())
+      std::printf("P2 Poiseuille h = %.3e: max nodal velocity error %.3e of "
+                  "the peak\n",
+                  h, worst);
+    EXPECT_LT(worst, 0.05);
+  }
+  report("steady Poiseuille, P2", levels);
+  EXPECT_LT(levels.back().error[1].wall, 0.0095);
+  EXPECT_LT(levels.back().error[0].wall, 0.0125);
 }
 
 TEST(FluidWssRecovery, WomersleyAlpha8)

@@ -22,6 +22,10 @@
 #               for bit, TAWSS and OSI included
 #   fsi_serial_newton, rigid_newton: the same with fluid.scheme = "newton"
 #               (the other tests run the default, "semi_implicit")
+#   rigid_p2    rigid with fluid.velocity_degree = 2 (P2-P1 Taylor-Hood,
+#               edge dofs in the fluid's checkpoint): bit for bit, and the
+#               last step's Q_out, P_out and mean inlet pressure against
+#               stored values (relative 1e-6)
 #   errors      no checkpoint, another case's physics, another dt, a garbage
 #               file: exit code 2 and a message naming the cause
 #   failures    a rigid run whose inflow becomes 1e300 m^3/s at step 3 stops
@@ -73,6 +77,10 @@ scheme=()
 if [[ $test == *_newton ]]; then
   test=${test%_newton}
   scheme=(--set 'fluid.scheme="newton"')
+fi
+if [[ $test == rigid_p2 ]]; then
+  test=rigid
+  scheme=(--set fluid.velocity_degree=2)
 fi
 pw+=("${scheme[@]}")
 

@@ -184,7 +184,8 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   if (!flags.restart.empty() && rank == 0)
     std::cout << "restart: from " << flags.restart.string() << "\n";
   Domain domain = load_domain(comm, c);
-  print_domain_summary(std::cout, domain, c.solid.displacement_degree);
+  print_domain_summary(std::cout, domain, c.solid.displacement_degree,
+                       c.fluid.velocity_degree);
 
   // The solvers check their [petsc.PREFIX] options once they are set up.
   name_petsc_option_errors(c, [&] { run_solvers(domain, c, flags); });

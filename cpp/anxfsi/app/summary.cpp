@@ -16,29 +16,28 @@ bool is_root(MPI_Comm comm)
 } // namespace
 
 void print_mesh_summary(std::ostream& out, const std::string& part,
-                        const TaggedMesh& m, int displacement_degree)
+                        const TaggedMesh& m, int degree)
 {
   const MeshMeasures r = measure(m);
   const bool fluid = part == "fluid";
   // P2 nodes: the vertices and the edge midpoints.
-  std::int64_t displacement_nodes = r.num_vertices;
-  if (!fluid && displacement_degree == 2)
+  std::int64_t field_nodes = r.num_vertices;
+  if (degree == 2)
   {
     m.mesh->topology_mutable().create_entities(1);
-    displacement_nodes += m.mesh->topology().index_map(1)->size_global();
+    field_nodes += m.mesh->topology().index_map(1)->size_global();
   }
   if (!is_root(m.mesh->comm()))
     return;
   int size;
   MPI_Comm_size(m.mesh->comm(), &size);
   const std::int64_t nv = r.num_vertices;
-  const std::int64_t nu = displacement_nodes;
+  const std::int64_t nu = field_nodes;
   out << std::fixed;
   out << part << " mesh: " << r.num_cells << " tetrahedra, " << nv
       << " vertices, on " << size << " rank(s)\n";
-  out << "  DOFs: " << (fluid ? "velocity" : "displacement") << " P"
-      << (fluid ? 1 : displacement_degree) << "^3 " << 3 * nu
-      << ", pressure P1 " << nv << ", total " << 3 * nu + nv;
+  out << "  DOFs: " << (fluid ? "velocity" : "displacement") << " P" << degree
+      << "^3 " << 3 * nu << ", pressure P1 " << nv << ", total " << 3 * nu + nv;
   if (fluid)
     out << "; mesh displacement P1^3 " << 3 * nv;
   out << "\n";
@@ -62,7 +61,7 @@ void print_mesh_summary(std::ostream& out, const std::string& part,
 }
 
 void print_domain_summary(std::ostream& out, const Domain& d,
-                          int displacement_degree)
+                          int displacement_degree, int velocity_degree)
 {
   MPI_Comm comm = d.fluid ? d.fluid->mesh->comm() : d.solid->mesh->comm();
   if (is_root(comm))
@@ -72,7 +71,7 @@ void print_domain_summary(std::ostream& out, const Domain& d,
     out << "interface (Γ_FSI) nodes: " << d.num_interface_nodes << "\n";
   }
   if (d.fluid)
-    print_mesh_summary(out, "fluid", *d.fluid);
+    print_mesh_summary(out, "fluid", *d.fluid, velocity_degree);
   if (d.solid)
     print_mesh_summary(out, "solid", *d.solid, displacement_degree);
 }
@@ -90,7 +89,9 @@ void print_case_plan(std::ostream& out, const config::Case& c)
         << (on ? "yes  " : "no   ") << (on ? what : "") << "\n";
   };
   line("fluid", p.fluid,
-       std::string("ALE Navier-Stokes P1-P1 VMS, ") +
+       std::string("ALE Navier-Stokes ") +
+           (c.fluid.velocity_degree == 2 ? "P2-P1 Taylor-Hood SUPG/grad-div, "
+                                         : "P1-P1 VMS, ") +
            fluid::to_string(c.fluid.viscosity_model) + ", BDF" +
            std::to_string(c.fluid.bdf_order) + ", " +
            fluid::to_string(c.fluid.scheme));

@@ -26,14 +26,15 @@ FlowQoiRecorder::FlowQoiRecorder(const NavierStokes& fluid,
   _settings.validate();
   if (!_settings.write_wss)
     return;
-  _wss = std::make_shared<NavierStokes::Function>(fluid.velocity_space());
+  _wss =
+      std::make_shared<NavierStokes::Function>(fluid.vertex_velocity_space());
   _wss->name = "WSS";
   _wss_systole =
-      std::make_shared<NavierStokes::Function>(fluid.velocity_space());
+      std::make_shared<NavierStokes::Function>(fluid.vertex_velocity_space());
   _wss_systole->name = "WSS_systole";
   _statistics = std::make_unique<WallShearStressStatistics>(
-      fluid.velocity_space(), fluid.pressure_space(), _settings.qoi_begin,
-      _settings.qoi_end);
+      fluid.vertex_velocity_space(), fluid.pressure_space(),
+      _settings.qoi_begin, _settings.qoi_end);
   const auto& mesh = *fluid.domain().mesh;
   _wall = std::make_unique<output::FieldSeries>(
       mesh.comm(), folder / "wall.xdmf", mesh, resume_after,

@@ -58,6 +58,7 @@ FluidParameters FluidParameters::read(config::TableReader& r)
   c.a = cy.number("a", c.a);
   cy.finish();
   p.bdf_order = r.integer("bdf_order", p.bdf_order);
+  p.velocity_degree = r.integer("velocity_degree", p.velocity_degree);
   p.scheme = r.choice("scheme", p.scheme, schemes);
   p.schur_preconditioner =
       r.choice("schur_preconditioner", p.schur_preconditioner, schurs);
@@ -81,6 +82,11 @@ void FluidParameters::validate() const
                 "must not exceed mu_0 (shear thinning)");
   check.positive("carreau_yasuda.shear_rate_floor", c.shear_rate_floor);
   check.one_or_two("bdf_order", bdf_order);
+  check.one_or_two("velocity_degree", velocity_degree);
+  check.require(velocity_degree == 1 || scheme == FluidScheme::semi_implicit,
+                "velocity_degree",
+                "2 (Taylor-Hood) needs scheme = \"semi_implicit\" (there "
+                "are no P2 Newton forms)");
   check.non_negative("stabilisation_dt", stabilisation_dt);
   outlet.validate(); // [boundary.outlet]'s keys
 }

@@ -114,6 +114,11 @@ struct FluidParameters
 
   /// 1 or 2 (BDF2 starts with one BDF1 step); key `bdf_order`.
   int bdf_order = 2;
+  /// Key `velocity_degree`: 1 (P1-P1 with residual-based VMS, the default)
+  /// or 2 (P2-P1 Taylor-Hood with SUPG and grad-div; semi_implicit scheme
+  /// only, rigid and solid-free runs: forms/_fluid_common.py,
+  /// discretisation()).
+  int velocity_degree = 1;
   /// Key `scheme`: "semi_implicit" or "newton". The default is the one
   /// bench/bench_fluid_scheme.sh selects (docs/reproducing.md, "Fluid time
   /// scheme").

@@ -9,8 +9,11 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
 #include "fluid.h"
 #include "fluid_carreau.h"
+#include "fluid_carreau_p2_semi_implicit.h"
 #include "fluid_carreau_semi_implicit.h"
+#include "fluid_p2_semi_implicit.h"
 #include "fluid_semi_implicit.h"
+#include <array>
 #include <cmath>
 #include <dolfinx/common/Timer.h>
 #include <dolfinx/common/log.h>
@@ -30,9 +33,10 @@ namespace
 {
 using T = PetscScalar;
 
-/// The compiled forms of one viscosity model and scheme (the four form
-/// files define the same forms with the same coefficient names; the
-/// semi-implicit ones also use the constant "extrap").
+/// The compiled forms of one viscosity model, scheme and velocity degree
+/// (the form files define the same forms with the same coefficient names;
+/// the semi-implicit ones also use the constant "extrap"; P2 only
+/// semi-implicit, FluidParameters::validate).
 struct CompiledForms
 {
   ufcx_form *F, *J, *L_wss, *M_wall, *N_wall, *Q_in, *Q_out, *p_in, *area_in,
@@ -51,10 +55,14 @@ struct CompiledForms
         form_##f##_m_lumped, functionspace_form_##f##_F                        \
   }
 
-CompiledForms compiled_forms(ViscosityModel model, FluidScheme scheme)
+CompiledForms compiled_forms(const FluidParameters& parameters)
 {
-  const bool newtonian = model == ViscosityModel::newtonian;
-  if (scheme == FluidScheme::semi_implicit)
+  const bool newtonian =
+      parameters.viscosity_model == ViscosityModel::newtonian;
+  if (parameters.velocity_degree == 2)
+    return newtonian ? ANXFSI_COMPILED_FORMS(fluid_p2_semi_implicit)
+                     : ANXFSI_COMPILED_FORMS(fluid_carreau_p2_semi_implicit);
+  if (parameters.scheme == FluidScheme::semi_implicit)
     return newtonian ? ANXFSI_COMPILED_FORMS(fluid_semi_implicit)
                      : ANXFSI_COMPILED_FORMS(fluid_carreau_semi_implicit);
   return newtonian ? ANXFSI_COMPILED_FORMS(fluid)
@@ -144,8 +152,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   mesh->topology_mutable().create_connectivity(mesh->topology().dim() - 1,
                                                mesh->topology().dim());
 
-  const CompiledForms compiled =
-      compiled_forms(parameters.viscosity_model, parameters.scheme);
+  const CompiledForms compiled = compiled_forms(parameters);
   _W = std::make_shared<dolfinx::fem::FunctionSpace>(
       dolfinx::fem::create_functionspace(compiled.space, "up", mesh));
   {
@@ -156,18 +163,27 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
     _Q = std::make_shared<dolfinx::fem::FunctionSpace>(std::move(Q));
     _pressure_dofs = std::move(pressure_dofs);
   }
+  // The vertex fields' space: the velocity space itself for P1 (so the P1
+  // solver is what it was), else the forms' P1 space of the mesh velocity.
+  _V1 =
+      parameters.velocity_degree == 1
+          ? _V
+          : std::make_shared<dolfinx::fem::FunctionSpace>(
+                dolfinx::fem::create_functionspace(compiled.space, "w", mesh));
 
   _up = std::make_shared<Function>(_W);
   _up_n = std::make_shared<Function>(_W);
   _up_nm1 = std::make_shared<Function>(_W);
   _up_nm2 = std::make_shared<Function>(_W);
-  _w = std::make_shared<Function>(_V);
+  _w = std::make_shared<Function>(_V1);
   _u = std::make_shared<Function>(_V);
+  _u_vertex = _V1 == _V ? _u : std::make_shared<Function>(_V1);
   _p = std::make_shared<Function>(_Q);
   _g_inlet = std::make_shared<Function>(_V);
   _g_wall = std::make_shared<Function>(_V);
   _up->name = "velocity_pressure";
   _u->name = "velocity";
+  _u_vertex->name = "velocity";
   _p->name = "pressure";
   _w->name = "mesh_velocity";
   _history_levels = 1; // the initial condition (rest unless set)
@@ -241,8 +257,7 @@ void NavierStokes::create_forms()
       subdomains = {{dolfinx::fem::IntegralType::exterior_facet,
                      _domain.facet_tags.get()}};
 
-  const CompiledForms compiled =
-      compiled_forms(_parameters.viscosity_model, _parameters.scheme);
+  const CompiledForms compiled = compiled_forms(_parameters);
   auto make =
       [&](ufcx_form* form,
           const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&
@@ -262,9 +277,9 @@ void NavierStokes::create_forms()
             *compiled.F, {_W}, committed, constants, subdomains, _domain.mesh));
   }
   _J = make(compiled.J, {_W, _W});
-  _L_wss = make(compiled.L_wss, {_V});
-  _M_wall = make(compiled.M_wall, {_V});
-  _N_wall = make(compiled.N_wall, {_V});
+  _L_wss = make(compiled.L_wss, {_V1});
+  _M_wall = make(compiled.M_wall, {_V1});
+  _N_wall = make(compiled.N_wall, {_V1});
   _Q_in = make(compiled.Q_in, {});
   _Q_out = make(compiled.Q_out, {});
   _p_in = make(compiled.p_in, {});
@@ -299,16 +314,16 @@ void NavierStokes::create_boundary_conditions()
     _wall_dofs_W = std::move(dofs[0]);
     _wall_dofs_V = std::move(dofs[1]);
   }
-  _on_section_V.assign(_V->dofmap()->index_map->size_local() +
-                           _V->dofmap()->index_map->num_ghosts(),
-                       0);
-  _on_section_V.resize(_on_section_V.size() * _V->dofmap()->index_map_bs(), 0);
+  _on_section.assign(_V1->dofmap()->index_map->size_local() +
+                         _V1->dofmap()->index_map->num_ghosts(),
+                     0);
   for (std::int32_t tag : {tags::inlet, tags::outlet})
   {
     const std::vector<std::int32_t> facets = _domain.facet_tags->find(tag);
-    auto dofs = dolfinx::fem::locate_dofs_topological({*W0, *_V}, fdim, facets);
-    for (std::int32_t i : dofs[1])
-      _on_section_V[i] = 1;
+    // Vertex (dof block) indices of vertex_velocity_space().
+    for (std::int32_t node :
+         dolfinx::fem::locate_dofs_topological(*_V1, fdim, facets))
+      _on_section[node] = 1;
   }
   if (!_parameters.pressure_inlet)
     make_bc(tags::inlet, _g_inlet);
@@ -508,12 +523,27 @@ void NavierStokes::set_inflow_rate(std::function<double(double)> flow_rate)
   // Scale the interpolated profile so that the discrete inlet flux is
   // exactly Q (P1 interpolation on the polygonal disc carries O(h^2) less).
   _parabolic_inlet->fill(1.0, *_g_inlet);
+  no_slip_on_inlet_rim(*_g_inlet);
   _g_inlet->x()->scatter_fwd();
   const double scale = 1.0 / functional(*_Q_in_data);
   auto inlet = _parabolic_inlet;
   _inlet_fill =
       [inlet, flow_rate = std::move(flow_rate), scale](double t, Function& g)
   { inlet->fill(scale * flow_rate(t), g); };
+}
+
+void NavierStokes::no_slip_on_inlet_rim(Function& g) const
+{
+  // P2: the rim's edge midpoints lie inside the section's circle, where
+  // inlet data (a parabola, an exact profile) are not zero; with the inlet
+  // condition winning there the faceted wall beside the rim would carry
+  // flow (0.55 % of Q through the wall on the tiny R2). P1 keeps the
+  // inlet's value on the rim, as it always had.
+  if (_V1 == _V)
+    return;
+  std::span<T> values = g.x()->mutable_array();
+  for (std::int32_t i : _wall_dofs_V)
+    values[i] = 0.0;
 }
 
 void NavierStokes::set_inlet_velocity(
@@ -574,6 +604,7 @@ void NavierStokes::apply_inlet(double t)
   if (_inlet_fill)
   {
     _inlet_fill(t, *_g_inlet);
+    no_slip_on_inlet_rim(*_g_inlet);
     _g_inlet->x()->scatter_fwd();
   }
 }
@@ -1095,6 +1126,8 @@ void NavierStokes::update_fields()
     u[i] = up[_velocity_dofs[i]];
   for (std::size_t i = 0; i < _pressure_dofs.size(); ++i)
     p[i] = up[_pressure_dofs[i]];
+  if (_u_vertex != _u)
+    _u_vertex->interpolate(*_u);
 }
 
 void NavierStokes::set_velocity(const Function& u)
@@ -1139,8 +1172,8 @@ void NavierStokes::compute_wall_shear_stress(Function& wss,
 void NavierStokes::project_wall_shear_stress(Function& wss) const
 {
   // Lumped facet mass: recomputed because the wall may move (ALE).
-  dolfinx::la::Vector<T> mass(_V->dofmap()->index_map,
-                              _V->dofmap()->index_map_bs());
+  dolfinx::la::Vector<T> mass(_V1->dofmap()->index_map,
+                              _V1->dofmap()->index_map_bs());
   dolfinx::fem::assemble_vector(mass.mutable_array(), *_M_wall);
   mass.scatter_rev(std::plus<T>());
   std::span<T> w = wss.x()->mutable_array();
@@ -1149,7 +1182,7 @@ void NavierStokes::project_wall_shear_stress(Function& wss) const
   wss.x()->scatter_rev(std::plus<T>());
   std::span<const T> m = mass.array();
   const std::size_t owned =
-      _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
+      _V1->dofmap()->index_map->size_local() * _V1->dofmap()->index_map_bs();
   for (std::size_t i = 0; i < owned; ++i)
     w[i] = m[i] > 0 ? w[i] / m[i] : 0.0;
   wss.x()->scatter_fwd();
@@ -1164,13 +1197,25 @@ void NavierStokes::boundary_flux_wall_shear_stress(Function& wss) const
         "set_velocity or the restart (use wss_recovery = \"projection\")");
   // After advance() the history has moved on by one level: the committed
   // step's residual is _F_committed (same constants, the previous history).
-  wall_reaction(_level == Level::committed ? *_F_committed : *_F, wss);
+  const dolfinx::fem::Form<T>& residual =
+      _level == Level::committed ? *_F_committed : *_F;
+  if (_V1 == _V)
+    wall_reaction(residual, wss);
+  else
+  {
+    // P2: the nodal forces against the P1 basis functions of the vertices
+    // (each is the sum of the P2 ones with the P1 -> P2 interpolation
+    // weights), over the lumped P1 area.
+    Function force(_V);
+    wall_reaction(residual, force);
+    restrict_to_vertices(force, wss);
+  }
   // The rims get the projected value; it costs a facet assembly only.
-  Function projected(_V);
+  Function projected(_V1);
   project_wall_shear_stress(projected);
   // Lumped areas and area-weighted normals of the current geometry.
-  auto map = _V->dofmap()->index_map;
-  const int bs = _V->dofmap()->index_map_bs();
+  auto map = _V1->dofmap()->index_map;
+  const int bs = _V1->dofmap()->index_map_bs();
   dolfinx::la::Vector<T> area(map, bs), normal(map, bs);
   dolfinx::fem::assemble_vector(area.mutable_array(), *_M_wall);
   dolfinx::fem::assemble_vector(normal.mutable_array(), *_N_wall);
@@ -1186,7 +1231,7 @@ void NavierStokes::boundary_flux_wall_shear_stress(Function& wss) const
     const double area_i = a[bs * node];
     if (!(area_i > 0))
       continue; // off the wall (the reaction is zero there)
-    if (_on_section_V[bs * node])
+    if (_on_section[node])
     {
       std::copy_n(&pr[bs * node], bs, f);
       continue;
@@ -1199,6 +1244,51 @@ void NavierStokes::boundary_flux_wall_shear_stress(Function& wss) const
       f[k] = (f[k] - fn * n[k] / n_norm) / area_i;
   }
   wss.x()->scatter_fwd();
+}
+
+void NavierStokes::restrict_to_vertices(const Function& fine,
+                                        Function& vertex) const
+{
+  // The transpose of P1 -> P2 interpolation: a vertex dof takes its own
+  // value, an edge dof half to each end vertex. Each owned P2 dof counts
+  // once; the vertices' shares on other ranks are added by scatter_rev.
+  const auto& dofmap2 = *_V->dofmap();
+  const auto& dofmap1 = *_V1->dofmap();
+  const std::int32_t owned2 = dofmap2.index_map->size_local();
+  std::vector<char> done(owned2 + dofmap2.index_map->num_ghosts(), 0);
+  std::span<const T> f2 = fine.x()->array();
+  std::span<T> f1 = vertex.x()->mutable_array();
+  std::fill(f1.begin(), f1.end(), 0.0);
+  // Basix's edges of the reference tetrahedron (its P2 edge dofs 4-9).
+  constexpr std::array<std::array<int, 2>, 6> edges{
+      {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}}};
+  const std::int32_t num_cells =
+      _domain.mesh->topology().index_map(3)->size_local() +
+      _domain.mesh->topology().index_map(3)->num_ghosts();
+  for (std::int32_t c = 0; c < num_cells; ++c)
+  {
+    auto d2 = dofmap2.cell_dofs(c);
+    auto d1 = dofmap1.cell_dofs(c);
+    for (int k = 0; k < 10; ++k)
+    {
+      const std::int32_t b = d2[k];
+      if (b >= owned2 || done[b])
+        continue;
+      done[b] = 1;
+      auto add = [&](int v, double weight)
+      {
+        for (int i = 0; i < 3; ++i)
+          f1[3 * d1[v] + i] += weight * f2[3 * b + i];
+      };
+      if (k < 4)
+        add(k, 1.0);
+      else
+        for (int v : edges[k - 4])
+          add(v, 0.5);
+    }
+  }
+  vertex.x()->scatter_rev(std::plus<T>());
+  vertex.x()->scatter_fwd();
 }
 
 std::int64_t NavierStokes::num_dofs() const

@@ -1,6 +1,7 @@
-// Rigid- or moving-wall incompressible Navier-Stokes (P1-P1, VMS, ALE) on a
-// tagged fluid mesh: one Newton solve (FluidScheme::newton) or one linear
-// solve (FluidScheme::semi_implicit) per time step.
+// Rigid- or moving-wall incompressible Navier-Stokes (P1-P1 VMS or P2-P1
+// Taylor-Hood, ALE) on a tagged fluid mesh: one Newton solve
+// (FluidScheme::newton) or one linear solve (FluidScheme::semi_implicit) per
+// time step.
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
@@ -117,7 +118,7 @@ public:
 
   /// The consistent force [N] the fluid exerts on the wall at each Γ_FSI
   /// node: minus the momentum residual of solution() at the wall dofs
-  /// (stabilisation included), into a P1 vector field of velocity_space()
+  /// (stabilisation included), into a field of velocity_space()
   /// (zero off the wall; owned and ghost values set).
   void wall_force(Function& force) const;
 
@@ -145,10 +146,15 @@ public:
   /// Previous and second previous levels (the BDF history).
   std::shared_ptr<Function> solution_n() const { return _up_n; }
   std::shared_ptr<Function> solution_nm1() const { return _up_nm1; }
-  /// Velocity [m/s] and pressure [Pa] of solution(), as separate P1 fields.
+  /// Velocity [m/s] (on velocity_space()) and pressure [Pa] (P1) of
+  /// solution(), as separate fields.
   std::shared_ptr<Function> velocity() const { return _u; }
   std::shared_ptr<Function> pressure() const { return _p; }
-  /// Mesh velocity w [m/s] of the ALE formulation (zero for rigid walls).
+  /// velocity() at the vertices (on vertex_velocity_space(); velocity()
+  /// itself for P1): what XDMF output and vertex-based callers use.
+  std::shared_ptr<Function> vertex_velocity() const { return _u_vertex; }
+  /// Mesh velocity w [m/s] of the ALE formulation (zero for rigid walls), a
+  /// field of vertex_velocity_space() (the P1 geometry's velocity).
   std::shared_ptr<Function> mesh_velocity() const { return _w; }
   /// Dirichlet velocity [m/s] on Γ_FSI (zero = no-slip); FSI writes du/dt.
   std::shared_ptr<Function> wall_velocity() const { return _g_wall; }
@@ -169,12 +175,15 @@ public:
   /// The Windkessel outlet's capacitor pressure P_c at the current level.
   double outlet_capacitor_pressure() const { return _capacitor_n; }
 
-  /// Wall shear stress [Pa] of solution() on Γ_FSI, into a P1 vector field
-  /// (zero off the wall; owned and ghost values set), recovered as
+  /// Wall shear stress [Pa] of solution() on Γ_FSI, into a field of
+  /// vertex_velocity_space() (zero off the wall; owned and ghost values
+  /// set), recovered as
   /// parameters().wss_recovery says. WssRecovery::projection: the lumped
   /// boundary L2 projection of -(t - (t.n) n), t = 2 mu D(u) n.
   /// WssRecovery::boundary_flux: the nodal force of wall_force() over the
-  /// lumped nodal wall area, minus its part along the normalised
+  /// lumped nodal wall area (P2: the force restricted to the vertices by
+  /// the transpose of P1 -> P2 interpolation, i.e. against the P1 basis
+  /// functions), minus its part along the normalised
   /// area-weighted nodal normal; it is the residual of the step solution()
   /// solved (after advance() too: the committed history is rebound), and
   /// on the inlet/outlet rims (where the reaction also carries the
@@ -186,7 +195,9 @@ public:
   /// The same with the recovery given (comparisons, benchmarks).
   void compute_wall_shear_stress(Function& wss, WssRecovery recovery) const;
 
-  /// Spaces: mixed, velocity (P1 vector), pressure (P1 scalar).
+  /// Spaces: mixed, velocity (P1 or P2 vector, velocity_degree), pressure
+  /// (P1 scalar), and the P1 vector space of the vertex fields (the
+  /// velocity space itself for P1).
   std::shared_ptr<const dolfinx::fem::FunctionSpace> mixed_space() const
   {
     return _W;
@@ -198,6 +209,11 @@ public:
   std::shared_ptr<const dolfinx::fem::FunctionSpace> pressure_space() const
   {
     return _Q;
+  }
+  std::shared_ptr<const dolfinx::fem::FunctionSpace>
+  vertex_velocity_space() const
+  {
+    return _V1;
   }
   const TaggedMesh& domain() const { return _domain; }
   const FluidParameters& parameters() const { return _parameters; }
@@ -221,6 +237,8 @@ private:
   void set_up_linear_solver(bool steady);
   void set_time_discretisation(double dt, bool steady);
   void apply_inlet(double t);
+  /// P2: the inlet data zeroed at the wall's dofs (no-slip on the rim).
+  void no_slip_on_inlet_rim(Function& g) const;
   StepReport solve_newton(double t, bool keep_reference);
   StepReport solve_semi_implicit(double t, bool keep_reference);
   /// The phases of a step, shared by both schemes. begin_step: the inlet
@@ -276,14 +294,17 @@ private:
                      Function& force) const;
   void project_wall_shear_stress(Function& wss) const;
   void boundary_flux_wall_shear_stress(Function& wss) const;
+  /// P2: the vertex forces of nodal forces `fine` on velocity_space(), by
+  /// the transpose of P1 -> P2 interpolation, into `vertex` (collective).
+  void restrict_to_vertices(const Function& fine, Function& vertex) const;
 
   TaggedMesh _domain;
   FluidParameters _parameters;
-  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _Q;
+  std::shared_ptr<dolfinx::fem::FunctionSpace> _W, _V, _Q, _V1;
   // Parent (mixed-space) indices of the collapsed velocity/pressure dofs.
   std::vector<std::int32_t> _velocity_dofs, _pressure_dofs;
 
-  std::shared_ptr<Function> _up, _up_n, _up_nm1, _w, _u, _p;
+  std::shared_ptr<Function> _up, _up_n, _up_nm1, _w, _u, _p, _u_vertex;
   // The level advance() dropped from the history: with it _F_committed is
   // the residual of the committed step (up_n, up_nm1 -> _up_nm1, _up_nm2).
   std::shared_ptr<Function> _up_nm2;
@@ -308,8 +329,8 @@ private:
   std::function<double(double)> _inlet_pressure;
   // Γ_FSI velocity dofs: in the mixed space and in velocity_space().
   std::vector<std::int32_t> _wall_dofs_W, _wall_dofs_V;
-  // Per velocity_space() dof (unrolled): on an inlet or outlet facet.
-  std::vector<char> _on_section_V;
+  // Per vertex_velocity_space() node: on an inlet or outlet facet.
+  std::vector<char> _on_section;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
 
   std::function<void(double, Function&)> _inlet_fill;

@@ -80,7 +80,7 @@ public:
     if (output && _fields)
     {
       if (_s.write_velocity)
-        _fields->write(*_ns.velocity(), t);
+        _fields->write(*_ns.vertex_velocity(), t); // P2: its vertex values
       if (_s.write_pressure)
         _fields->write(*_ns.pressure(), t);
       _fields->flush();

@@ -129,7 +129,7 @@ struct FsiRun::Impl : Stepper
       if (file && asked)
         chosen.emplace_back(file, std::move(f));
     };
-    add(settings.write_velocity, fluid_file.get(), fluid->velocity());
+    add(settings.write_velocity, fluid_file.get(), fluid->vertex_velocity());
     add(settings.write_pressure, fluid_file.get(), fluid->pressure());
     add(settings.write_mesh_displacement, fluid_file.get(),
         motion->displacement());
@@ -364,6 +364,11 @@ void FsiRun::Impl::build_solvers(
     const motion::MeshMotionParameters& motion_parameters,
     const coupling::CouplingParameters& coupling_parameters)
 {
+  // The interface maps below pair each fluid wall dof with a solid
+  // vertex: P1 velocities only (the case file refuses velocity_degree 2).
+  if (fluid_parameters.velocity_degree != 1)
+    throw std::runtime_error("FsiRun: fluid.velocity_degree = 2 is not "
+                             "implemented for coupled runs");
   fluid::FluidParameters flow = fluid_parameters;
   flow.verbose = flags.verbose;
   fluid = std::make_unique<fluid::NavierStokes>(fluid_mesh, flow);
@@ -390,7 +395,7 @@ void FsiRun::Impl::build_solvers(
   loop = std::make_unique<coupling::CouplingLoop>(comm, coupling_parameters,
                                                   num_interface_nodes);
   motion_to_velocity =
-      block_dof_map(*motion->space(), *fluid->velocity_space());
+      block_dof_map(*motion->space(), *fluid->vertex_velocity_space());
   interface_displacement = std::make_shared<Function>(motion->space());
   wall_force = std::make_shared<Function>(fluid->velocity_space());
   d_n.assign(3 * velocity_map->owned_solid_dofs().size(), 0.0);
