@@ -78,9 +78,11 @@ if [[ $test == *_newton ]]; then
   test=${test%_newton}
   scheme=(--set 'fluid.scheme="newton"')
 fi
+stored=() # rigid_p2: Q_out, P_out, p_in_mean at t = 0.02 s (2026-12-24)
 if [[ $test == rigid_p2 ]]; then
   test=rigid
   scheme=(--set fluid.velocity_degree=2)
+  stored=(1.777936856e-07 31.02461776 63.29015502)
 fi
 pw+=("${scheme[@]}")
 
@@ -211,6 +213,15 @@ rigid)
   grep -q 'Name="TAWSS"' part/wall.xdmf
   progress full.log 1 4 "Newton [0-9]+"
   progress part.restart.log 3 4 "Newton [0-9]+"
+  if ((${#stored[@]})); then
+    tail -n 1 full/time_series.csv | awk -F, -v s="${stored[*]}" '
+      BEGIN { split(s, v, " ") }
+      { for (k = 1; k <= 3; ++k) {
+          d = ($(k + 2) - v[k]) / v[k]; if (d < 0) d = -d
+          if (d > 1e-6) { printf "column %d: %s, stored %s\n", k + 2, $(k + 2), v[k]; bad = 1 } }
+        exit bad }'
+    echo "ok: Q_out, P_out, p_in_mean as stored"
+  fi
   ;;
 errors)
   expect() { # expect REGEX COMMAND...: exit code 2 and REGEX in the output
