@@ -164,8 +164,9 @@ def twin_nodes(fsi, rigid, field, messages, tell=True, region=None):
 
 def table_row(fsi, rigid, messages, spot_radius=0.5e-3):
     """Our Table 2 values of one compliant run (NaN where data is missing);
-    the patch columns average over the dome nodes within spot_radius [m]
-    of each spot or its mirror point (none: 0)."""
+    the impingement patch column averages over the dome nodes within
+    spot_radius [m] of the spot or its mirror point (none: 0), the fundus
+    one over the fundus rule's patch."""
     row = {"case": fsi.name, "path": fsi.path, "level": fsi.level,
            "rigid_twin": rigid.name if rigid else "",
            "window_begin": fsi.window[0], "window_end": fsi.window[1],
@@ -226,11 +227,13 @@ def spot_values(row, fsi, rigid, geometry, field, pick, messages, spot_radius):
     """(Spot, rigid value, FSI value, rigid patch mean, FSI patch mean,
     patch nodes), or None: the Spot of the rigid twin that `pick`
     (spots.impingement or spots.fundus) finds among its dome nodes with an
-    FSI twin node, the values of both runs there and their means over the
-    usable nodes within spot_radius of it (the node itself at least), both
-    averaged with the mirror point's where the spot has one (each run's
-    field linear on its own wall triangles there); a field's nodes are
-    matched on its own. The spot's notes go into row["spot_notes"]."""
+    FSI twin node, the values of both runs there and their area-weighted
+    means over the usable nodes within the patch radius of it (the node
+    itself at least), both averaged with the mirror point's where the spot
+    has one (each run's field linear on its own wall triangles there); a
+    field's nodes are matched on its own. The patch radius is the one the
+    pick compared where its rule compares patches (the fundus), else
+    spot_radius. The spot's notes go into row["spot_notes"]."""
     twins = twin_nodes(fsi, rigid, field, messages,
                        region=lambda w: spots.dome_mask(w.x, geometry))
     if twins is None:
@@ -242,15 +245,18 @@ def spot_values(row, fsi, rigid, geometry, field, pick, messages, spot_radius):
     except ValueError as e:
         say(messages, f"{fsi.name}: {field} column skipped: {rigid.name}: {e}")
         return None
+    radius = spot_radius if hit.patch_radius is None else hit.patch_radius
+    row[f"{hit.kind}_patch_radius_mm"] = 1e3 * radius
     i, x = hit.index, fr.x
     points = [x[i]] if hit.mirror is None else [x[i], hit.mirror]
+    areas = spots.nodal_areas(spots.WallSurface(fr.x, fr.triangles))
     values = []
     for w, take in ((fr, lambda near: fr.values[near]),
                     (ff, lambda near: ff.values[j[near]])):
         at = spots.WallSurface(w.x, w.triangles).interpolate(w.values, np.array(points))[0] \
             if hit.mirror is not None else [w.values[i if w is fr else j[i]]]
-        values.append((np.mean(at), *patch_mean(take, points, at, x, i, usable,
-                                                spot_radius)))
+        values.append((np.mean(at), *patch_mean(take, areas, points, at, x, i, usable,
+                                                radius)))
     (r, r_patch, n), (f, f_patch, _) = values
     text = f"{hit.kind} of {rigid.name} at {hit.where()}: {hit.rule}"
     print(f"report: {fsi.name}: {text}" + "".join(f"; {n}" for n in hit.notes))
@@ -261,18 +267,25 @@ def spot_values(row, fsi, rigid, geometry, field, pick, messages, spot_radius):
     return hit, r, f, r_patch, f_patch, n
 
 
-def patch_mean(v, points, interpolated, x, i, usable, spot_radius):
-    """The mean of v(near) over the usable nodes (positions x) within
-    spot_radius of each point (the spot node i itself at least; about a
-    mirror point without nodes so near, the value interpolated there),
-    averaged over the points; and the number of nodes."""
+def patch_mean(v, areas, points, interpolated, x, i, usable, radius):
+    """The mean of v(near), weighted by the nodes' wall areas, over the
+    usable nodes (positions x) within radius of each point (the spot node i
+    itself at least; about a mirror point without nodes so near, the value
+    interpolated there), averaged over the points; and the number of nodes.
+    Area-weighted: the graded meshes' wall nodes are denser near the neck."""
     means, count = [], 0
+    rank = spots.coordinate_rank(x)
     for k, p in enumerate(points):
-        near = usable & (np.linalg.norm(x - p, axis=1) <= spot_radius)
+        near = usable & (np.linalg.norm(x - p, axis=1) <= radius)
         if k == 0:
             near[i] = True
-        means.append(np.mean(v(near)) if near.any() else interpolated[k])
-        count += int(near.sum())
+        # Summed in coordinate order: the same bits for a restarted run's
+        # wall, whose file lists the nodes in another order.
+        near = np.flatnonzero(near)
+        near = near[np.argsort(rank[near])]
+        means.append(np.average(v(near), weights=areas[near]) if len(near)
+                     else interpolated[k])
+        count += len(near)
     return np.mean(means), count
 
 
@@ -293,12 +306,22 @@ def label(name):
 
 # Mesh levels from coarse to fine: Table 2 shows a case's finest level run.
 LEVELS = ("tiny", "coarse", "mid", "medium", "fine")
+# The graded family (docs/meshing.md): its own sequence, never compared with
+# the uniform levels.
+GRADED_LEVELS = ("L1", "L2", "L3", "L4")
 LEVEL_COLUMNS = ("sac_volume_pct", "max_displacement_mm", "wss_drop_pct",
                  "tawss_increase_pct")
 
 
 def level_rank(level):
+    """Uniform levels first, then the graded ones, each coarse to fine."""
+    if level in GRADED_LEVELS:
+        return len(LEVELS) + GRADED_LEVELS.index(level)
     return LEVELS.index(level) if level in LEVELS else -1
+
+
+def level_family(level):
+    return "graded" if level in GRADED_LEVELS else "uniform"
 
 
 # Per row, after the Table 2 columns: where its numbers come from (the
@@ -308,6 +331,8 @@ SPOT_COLUMNS = ("rigid_twin", "window_begin", "window_end", "wss_rigid", "wss_fs
                 "impingement_x", "impingement_y", "impingement_z", "tawss_rigid",
                 "tawss_fsi", "fundus_x", "fundus_y", "fundus_z")
 PATCH_NODE_COLUMNS = ("impingement_patch_nodes", "fundus_patch_nodes")
+# The radius of each patch [mm]: --spot-radius, or the fundus rule's own.
+PATCH_RADIUS_COLUMNS = ("impingement_patch_radius_mm", "fundus_patch_radius_mm")
 # Where each spot is beyond its coordinates (spot_columns): the mirror
 # point (empty without one), the distance from the torus centreline [m],
 # the rule that picked it.
@@ -315,7 +340,7 @@ PLACE_COLUMNS = tuple(f"{k}_{c}" for k in ("impingement", "fundus")
                       for c in ("mirror_x", "mirror_y", "mirror_z",
                                 "centreline_distance", "rule"))
 TEXT_COLUMNS = ("rigid_twin", "impingement_rule", "fundus_rule")
-EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS + PLACE_COLUMNS
+EXTRA = SPOT_COLUMNS + PATCH_NODE_COLUMNS + PATCH_RADIUS_COLUMNS + PLACE_COLUMNS
 
 
 def level_change(v, p, relative):
@@ -348,20 +373,28 @@ def write_levels(rows, out_dir):
              "|---" * (2 + len(shown)) + "|"]
     previous = {}
     for r in rows:
-        k = label(r["case"])
+        k, family = label(r["case"]), level_family(r["level"])
         cells = []
         for i, (c, d) in enumerate(zip(shown, (2, 2, 3, 1, 1, 1, 1))):
-            v, p = r.get(c, math.nan), previous.get(k, {}).get(c, math.nan)
+            v, p = r.get(c, math.nan), previous.get((k, family), {}).get(c, math.nan)
             cells.append(fmt(v, d) + level_change(v, p, relative=i < 3))
         lines.append(f"| {k} | {r['level'] or '—'} | " + " | ".join(cells) + " |")
-        previous[k] = r
-    radii = sorted({r["spot_radius_mm"] for r in rows})
+        previous[(k, family)] = r
+
+    def radii(column, default):
+        found = sorted({float(r[column]) for r in rows if r.get(column, "") != ""}
+                       or {default})
+        return ", ".join(f"{x:g}" for x in found)
+
     text = ("\n".join(lines) + "\n\nIn brackets: the change from the next coarser "
-            "level run of the same case, relative for the sac volumes and the "
+            "level run of the same case and mesh family (uniform: coarse, medium, ...; "
+            "graded: L1, L2, ...), relative for the sac volumes and the "
             "displacement, in percentage points (pp) for the WSS columns. "
-            "Patch mean: each run's mean over the dome "
-            f"nodes within {', '.join(f'{x:g}' for x in radii)} mm of the spot or its "
-            "mirror point.\n\n"
+            "Patch mean: each run's area-weighted mean over the dome nodes within "
+            f"{radii(PATCH_RADIUS_COLUMNS[0], rows[0]['spot_radius_mm'])} mm of the "
+            f"impingement spot and {radii(PATCH_RADIUS_COLUMNS[1], rows[0]['spot_radius_mm'])}"
+            " mm of the fundus (the fundus rule's patch), and of their mirror points "
+            "(rows before 2026-12-24: unweighted, `spot_radius_mm` for both).\n\n"
             + spot_table(rows))
     with open(os.path.join(out_dir, "table2_levels.md"), "w") as f:
         f.write(text)
@@ -476,7 +509,7 @@ def write_table(rows, out_dir):
     ours = {label(r["case"]): r for r in finest}
     order = list(PAPER) + sorted(k for k in ours if k not in PAPER)
     extra = ("level", *SPOT_COLUMNS, *PATCH_COLUMNS, "spot_radius_mm", *PATCH_NODE_COLUMNS,
-             *PLACE_COLUMNS)
+             *PATCH_RADIUS_COLUMNS, *PLACE_COLUMNS)
     fmt = lambda v, d: "—" if v is None or (isinstance(v, float) and math.isnan(v)) \
         else f"{v:.{d}f}"
     with open(os.path.join(out_dir, "table2.csv"), "w", newline="") as f:
@@ -905,8 +938,9 @@ def parse_arguments(argv):
     parser.add_argument("--views", choices=("auto", "on", "off"), default="auto",
                         help="ParaView views of the runs (auto: if pvpython is installed)")
     parser.add_argument("--spot-radius", type=float, default=0.5, metavar="MM",
-                        help="radius of the patch around the impingement and fundus "
-                        "spots for the patch-mean WSS columns [mm] (default 0.5)")
+                        help="radius of the patch around the impingement spot for the "
+                        "patch-mean WSS column [mm] (default 0.5; the fundus column "
+                        "uses the fundus rule's own patch, spots.FUNDUS_PATCH_RADIUS)")
     parser.add_argument("--keep", metavar="REPORT_DIR",
                         help="also show the Table 2 rows of an earlier report "
                         "(its table2_levels.csv) for each case and level not run here")

@@ -369,12 +369,27 @@ def fundus(field, geometry, usable=None, radius=FUNDUS_PATCH_RADIUS):
     return spot
 
 
+def coordinate_rank(x):
+    """Each node's rank in the lexicographic order of its coordinates: an
+    order that does not depend on how a file numbers the nodes."""
+    rank = np.empty(len(x), dtype=np.int64)
+    rank[np.lexsort(x.T[::-1])] = np.arange(len(x))
+    return rank
+
+
 def nodal_areas(surface):
-    """A third of the area of each node's wall triangles (m^2)."""
+    """A third of the area of each node's wall triangles (m^2), the same
+    bits however the file orders nodes and triangles (each triangle's
+    vertices and each node's shares are taken in coordinate order), so that
+    a restarted run's wall, written in another order, weighs alike."""
     x, t = surface.x, surface.triangles
+    rank = coordinate_rank(x)
+    t = np.take_along_axis(t, np.argsort(rank[t], axis=1), axis=1)
     area = np.linalg.norm(np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]]), axis=1) / 2
+    node, share = t.ravel(), np.repeat(area / 3, 3)
+    order = np.lexsort((share, rank[node]))
     out = np.zeros(len(x))
-    np.add.at(out, t.ravel(), np.repeat(area / 3, 3))
+    np.add.at(out, node[order], share[order])  # in that order, unbuffered
     return out
 
 

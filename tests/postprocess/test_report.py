@@ -7,8 +7,8 @@ the spots' mirror points interpolated on wall triangles found here from
 the tetrahedra); the spots are spots.py's picks (test_spots.py tests the
 rules), dome nodes with z >= 0 whose mirror values are averaged in, listed
 in table2.md and passed to the views as the rigid twin's; the patch means
-around the spots too (at 0.5 mm, at 1.5 mm, and at 0, where they are the
-point values), the paper's values stand beside ours, every figure is
+around the spots too (area-weighted; the impingement's at 0.5 mm, 1.5 mm
+and 0, where it is the point value; the fundus's over its rule's 1.5 mm), the paper's values stand beside ours, every figure is
 a non-empty PNG, and missing parts skip with a message instead of failing.
 --keep: a report of new runs keeps an earlier report's rows of the other
 levels column for column (from a whole-row levels CSV, or from an older
@@ -102,6 +102,32 @@ def wall_nodes(path):
         if wss[i] > 1e-9 * wss.max():
             nodes[tuple(np.round(x[i], 9))] = (wss[i], tawss[i], osi[i])
     return nodes
+
+
+def wall_areas(path):
+    """{rounded (x, y, z): a third of the area of the node's wall
+    triangles} (m^2); wall triangles: tetrahedron faces on one cell only
+    with all nodes on the wall (non-zero systolic WSS)."""
+    with h5py.File(path, "r") as h5:
+        mesh = list(h5["Mesh"].values())[0]
+        x, cells = mesh["geometry"][()], mesh["topology"][()]
+        g = h5["Function/WSS_systole"]
+        wss = np.sqrt((g[max(g, key=lambda k: float(k.replace("_", ".")))][()] ** 2).sum(axis=1))
+    count = {}
+    for c in cells:
+        for face in ((c[1], c[2], c[3]), (c[0], c[2], c[3]), (c[0], c[1], c[3]),
+                     (c[0], c[1], c[2])):
+            key = tuple(sorted(face))
+            count[key] = count.get(key, 0) + 1
+    wall = wss > 1e-9 * wss.max()
+    areas = {}
+    for face in (f for f, n in count.items() if n == 1 and all(wall[list(f)])):
+        a, b, c = x[list(face)]
+        third = np.linalg.norm(np.cross(b - a, c - a)) / 6
+        for node in face:
+            key = tuple(np.round(x[node], 9))
+            areas[key] = areas.get(key, 0.0) + third
+    return areas
 
 
 def on_dome(k):
@@ -253,22 +279,29 @@ class Report(unittest.TestCase):
 
     def test_patch_means_around_the_spots(self):
         rigid, fsi, dome = r2_wall_nodes()
+        areas = wall_areas(os.path.join(RUNS, "R2_rigid", "wall.h5"))
 
         def check(row, radius_mm):
+            # The impingement patch is --spot-radius, the fundus one the
+            # fundus rule's (1.5 mm); both weighted by the nodes' wall areas.
             self.assertEqual(float(row["spot_radius_mm"]), radius_mm)
             sizes = []
-            for column, kind, field, nodes in (
-                    ("wss_drop_patch_pct", "impingement", 0, "impingement_patch_nodes"),
-                    ("tawss_increase_patch_pct", "fundus", 1, "fundus_patch_nodes")):
+            for column, kind, field, nodes, r_mm in (
+                    ("wss_drop_patch_pct", "impingement", 0, "impingement_patch_nodes",
+                     radius_mm),
+                    ("tawss_increase_patch_pct", "fundus", 1, "fundus_patch_nodes", 1.5)):
+                self.assertEqual(float(row[f"{kind}_patch_radius_mm"]), r_mm)
                 spot, mirror, _ = spot_values(row, kind, field, rigid, fsi)
                 means, count = [], 0
                 for centre in (spot, mirror):
-                    near = [k for k in dome if math.dist(k, centre) <= 1e-3 * radius_mm]
+                    near = [k for k in dome if math.dist(k, centre) <= 1e-3 * r_mm]
                     if centre is spot and spot not in near:
                         near.append(spot)
                     count += len(near)
                     if near:
-                        means.append([np.mean([n[k][field] for k in near]) for n in (rigid, fsi)])
+                        w = [areas[k] for k in near]
+                        means.append([np.average([n[k][field] for k in near], weights=w)
+                                      for n in (rigid, fsi)])
                     else:  # no node that near the mirror point: its interpolated value
                         means.append([at_point(os.path.join(RUNS, run, "wall.h5"), mirror)[field]
                                       for run in ("R2_rigid", "R2")])
@@ -292,12 +325,14 @@ class Report(unittest.TestCase):
                 self.assertEqual(runs[radius].returncode, 0, runs[radius].stdout)
                 runs[radius] = table(out)["R2"]
         self.assertTrue(all(n > 2 for n in check(runs["1.5"], 1.5)))
-        # A radius of 0 leaves the spot (and its mirror point) alone: the
-        # patch columns are the point's.
-        self.assertEqual(check(runs["0"], 0), [1, 1])
+        # A radius of 0 leaves the impingement spot (and its mirror point)
+        # alone: its patch column is the point's; the fundus patch stays.
+        zero = check(runs["0"], 0)
+        self.assertEqual(zero[0], 1)
+        self.assertGreater(zero[1], 2)
         self.assertEqual(runs["0"]["wss_drop_patch_pct"], runs["0"]["wss_drop_pct"])
         self.assertEqual(runs["0"]["tawss_increase_patch_pct"],
-                         runs["0"]["tawss_increase_pct"])
+                         runs["1.5"]["tawss_increase_patch_pct"])
         self.assertEqual(runs["-1"].returncode, 2)
         self.assertIn("--spot-radius -1.0: must be >= 0", runs["-1"].stderr)
 
@@ -501,6 +536,26 @@ class Report(unittest.TestCase):
         self.assertIn("(+0.0 pp)", text)  # the TAWSS increase, unchanged
         for level in ("coarse", "medium"):  # one map per level, none overwritten
             self.assertTrue(os.path.isfile(os.path.join(out, f"tawss_difference_R2_{level}.png")))
+
+    def test_graded_levels_compare_among_themselves(self):
+        # The graded family (L1, L2, ...) follows the uniform one and its
+        # first level has no change in brackets: it is not a refinement of
+        # medium.
+        def row(level, volume):
+            return {"case": "R2", "level": level, "spot_radius_mm": 0.5,
+                    **{c: math.nan for c in report.COLUMNS + report.PATCH_COLUMNS
+                       + (report.DOME_COLUMN,)}, report.COLUMNS[0]: volume}
+
+        out = os.path.join(WORK, "graded_levels")
+        os.makedirs(out, exist_ok=True)
+        text = report.write_levels([row("L2", 12.0), row("medium", 11.0), row("L1", 10.0),
+                                    row("coarse", 10.0)], out)
+        lines = [line for line in text.splitlines() if line.startswith("| R2 |")]
+        self.assertEqual([line.split(" | ")[1] for line in lines],
+                         ["coarse", "medium", "L1", "L2"])
+        self.assertIn("11.00 (+10.0 %)", lines[1])
+        self.assertNotIn("(", lines[2].split(" | ")[2])
+        self.assertIn("12.00 (+20.0 %)", lines[3])
 
     def test_missing_parts_skip_with_a_message(self):
         partial = os.path.join(WORK, "partial")
