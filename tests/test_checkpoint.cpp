@@ -269,6 +269,45 @@ TEST(Checkpoint, SameAndOtherNumberOfRanksReadBackExactly)
   }
 }
 
+TEST(Checkpoint, CaseIdentitiesAreComparedKeyByKey)
+{
+  // A case's identity is a TOML document: the refusal names the key, and a
+  // key only one side has (added to anxfsi since) reads as such.
+  MPI_Comm comm = MPI_COMM_WORLD;
+  const fs::path file = scratch(comm, "identity") / "state.h5";
+  write_state(comm, file,
+              "[fluid]\nviscosity = 0.00345\n\n[time]\ndt = 0.005\n");
+  checkpoint::Reader r(comm, file);
+  std::string m =
+      error_of(comm,
+               [&]
+               {
+                 r.require_identity("[fluid]\nvelocity_degree = 1\nviscosity = "
+                                    "0.00345\n\n[time]\ndt = 0.005\n");
+               });
+  EXPECT_NE(m.find("'[fluid] velocity_degree = 1' in this run, not in the "
+                   "checkpoint"),
+            std::string::npos)
+      << m;
+  m = error_of(comm,
+               [&] { r.require_identity("[fluid]\nviscosity = 0.00345\n"); });
+  EXPECT_NE(m.find("'[time] dt = 0.005' in the checkpoint, not in this run"),
+            std::string::npos)
+      << m;
+  m = error_of(comm,
+               [&] {
+                 r.require_identity(
+                     "[fluid]\nviscosity = 0.004\n\n[time]\ndt = 0.005\n");
+               });
+  EXPECT_NE(m.find("'[fluid] viscosity = 0.00345' in the checkpoint, "
+                   "'[fluid] viscosity = 0.004' in this run"),
+            std::string::npos)
+      << m;
+  // The same keys and values in another order are the same case.
+  EXPECT_NO_THROW(r.require_identity(
+      "[time]\ndt = 0.005\n\n[fluid]\nviscosity = 0.00345\n"));
+}
+
 TEST(Checkpoint, MismatchedReadsAreRefusedNamingTheCause)
 {
   MPI_Comm comm = MPI_COMM_WORLD;

@@ -296,34 +296,88 @@ Reader::Reader(MPI_Comm comm, const fs::path& path) : _comm(comm)
            });
 }
 
+namespace
+{
+/// The "key = value" lines of a TOML document, each with the table it is
+/// in ("[time] dt = 0.005"), keyed by "[table] key"; empty if a line is
+/// neither a table, a key nor blank (the identity is not a document).
+std::vector<std::pair<std::string, std::string>>
+document_entries(const std::string& text)
+{
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(text);
+  std::string line, table;
+  while (std::getline(in, line))
+  {
+    line.erase(0, line.find_first_not_of(" \t"));
+    if (line.empty())
+      continue;
+    if (line.starts_with("["))
+    {
+      table = line + " ";
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+      return {};
+    std::string key = line.substr(0, eq);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    out.emplace_back(table + key, table + line);
+  }
+  return out;
+}
+} // namespace
+
 void Reader::require_identity(const std::string& expected) const
 {
   if (_identity == expected)
     return;
-  // Identities may be documents (a case's configuration): name the first
-  // line that differs.
-  // line that differs, with the TOML table it is in.
-  std::istringstream a(_identity), b(expected);
-  std::string line_a, line_b, table;
-  auto trim = [](std::string s)
+  // Identities are documents (a case's configuration): name the first key
+  // whose value differs, or that only one side has (a key added to anxfsi
+  // since the checkpoint was written reads so, not as a changed value).
+  const auto ours = document_entries(expected);
+  const auto theirs = document_entries(_identity);
+  auto fail = [&](const std::string& what)
   {
-    s.erase(0, s.find_first_not_of(" \t"));
-    return s;
+    throw CheckpointError(path().string() +
+                          ": written for another case: " + what);
   };
+  auto find = [](const auto& entries, const std::string& key)
+  {
+    return std::ranges::find(entries, key,
+                             &std::pair<std::string, std::string>::first);
+  };
+  if (!ours.empty() && !theirs.empty())
+  {
+    for (const auto& [key, line] : ours)
+    {
+      auto it = find(theirs, key);
+      if (it == theirs.end())
+        fail("'" + line +
+             "' in this run, not in the checkpoint (written by a version "
+             "without that key: restart with that version or run again)");
+      if (it->second != line)
+        fail("'" + it->second + "' in the checkpoint, '" + line +
+             "' in this run");
+    }
+    for (const auto& [key, line] : theirs)
+      if (find(ours, key) == ours.end())
+        fail("'" + line + "' in the checkpoint, not in this run");
+    return; // the same keys and values, written in another order
+  }
+  // Not documents: name the first line that differs.
+  std::istringstream a(_identity), b(expected);
+  std::string line_a, line_b;
   while (true)
   {
     const bool more_a = bool(std::getline(a, line_a));
     const bool more_b = bool(std::getline(b, line_b));
-    line_a = more_a ? trim(line_a) : "(nothing)";
-    line_b = more_b ? trim(line_b) : "(nothing)";
+    line_a = more_a ? line_a : "(nothing)";
+    line_b = more_b ? line_b : "(nothing)";
     if (line_a != line_b || !(more_a || more_b))
       break;
-    if (line_a.starts_with("["))
-      table = line_a + " ";
   }
-  throw CheckpointError(path().string() + ": written for another case: '" +
-                        table + line_a + "' in the checkpoint, '" + table +
-                        line_b + "' in this run");
+  fail("'" + line_a + "' in the checkpoint, '" + line_b + "' in this run");
 }
 
 bool Reader::has(const std::string& name) const
