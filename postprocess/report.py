@@ -305,19 +305,21 @@ def label(name):
 
 
 # Mesh levels from coarse to fine: Table 2 shows a case's finest level run.
-LEVELS = ("tiny", "coarse", "mid", "medium", "fine")
-# The graded family (docs/meshing.md): its own sequence, never compared with
-# the uniform levels.
+# The graded family (docs/meshing.md): its own sequence, whose changes in
+# table2_levels are from its own coarser level, never from a uniform one.
 GRADED_LEVELS = ("L1", "L2", "L3", "L4")
 LEVEL_COLUMNS = ("sac_volume_pct", "max_displacement_mm", "wss_drop_pct",
                  "tawss_increase_pct")
 
 
+# Both families by the size of their fluid meshes (docs/meshing.md: L1
+# 18k fluid DOFs < coarse 21k < L2 44k < medium 118k ~ L3 117k < fine),
+# which is what "the finest level run" of a case compares.
+BY_SIZE = ("tiny", "L1", "coarse", "L2", "mid", "medium", "L3", "fine", "L4")
+
+
 def level_rank(level):
-    """Uniform levels first, then the graded ones, each coarse to fine."""
-    if level in GRADED_LEVELS:
-        return len(LEVELS) + GRADED_LEVELS.index(level)
-    return LEVELS.index(level) if level in LEVELS else -1
+    return BY_SIZE.index(level) if level in BY_SIZE else -1
 
 
 def level_family(level):
@@ -357,7 +359,8 @@ def write_levels(rows, out_dir):
     with the change from the next coarser level of the same case. The CSV
     holds whole rows (the spots and the twins' values too), so that a later
     report can --keep them."""
-    rows = sorted(rows, key=lambda r: (label(r["case"]), level_rank(r["level"])))
+    rows = sorted(rows, key=lambda r: (label(r["case"]), level_family(r["level"]) == "graded",
+                                       level_rank(r["level"])))
     shown = (COLUMNS[0], DOME_COLUMN, *COLUMNS[1:], *PATCH_COLUMNS)
     with open(os.path.join(out_dir, "table2_levels.csv"), "w", newline="") as f:
         w = csv.writer(f)
