@@ -108,10 +108,15 @@ add_test(NAME cli_bad_weak_region COMMAND ${expect} 2 "mesh.weak_region: .jagged
 add_test(NAME cli_bad_fluid_scheme COMMAND ${expect} 2
          "fluid.scheme: .implicit. is not one of .newton., .semi_implicit."
          ${cli} run ${cases}/R2_rigid.toml --dry-run --set "fluid.scheme=\"implicit\"")
-# The P2 velocity is rigid-only for now: a coupled case refuses it.
-add_test(NAME cli_p2_velocity_coupled COMMAND ${expect} 2
-         "fluid.velocity_degree: 2 .Taylor-Hood. is not implemented for coupled runs"
+# The P2 velocity runs coupled too (semi-implicit only): a coupled case
+# accepts it, and refuses it with the Newton scheme.
+add_test(NAME cli_p2_velocity_coupled COMMAND ${expect} 0
+         "fluid +yes +ALE Navier-Stokes P2-P1 Taylor-Hood.*semi_implicit"
          ${cli} run ${cases}/R2.toml --dry-run --set fluid.velocity_degree=2)
+add_test(NAME cli_p2_velocity_coupled_newton COMMAND ${expect} 2
+         "fluid.velocity_degree: 2 .Taylor-Hood. needs scheme = .semi_implicit."
+         ${cli} run ${cases}/R2.toml --dry-run --set fluid.velocity_degree=2
+         --set "fluid.scheme=\"newton\"")
 add_test(NAME cli_garbage_msh COMMAND ${expect} 2 "garbage.msh: gmsh cannot read it"
          ${cli} info ${CMAKE_CURRENT_SOURCE_DIR}/data/garbage.msh)
 add_test(NAME cli_missing_domain COMMAND ${expect} 2 "nowhere.xdmf does not exist"
@@ -128,7 +133,7 @@ add_test(NAME cli_mesh_reproducible_aneurysm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
          ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible_aneurysm --level coarse)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
-  cli_p2_velocity_coupled
+  cli_p2_velocity_coupled cli_p2_velocity_coupled_newton
   cli_bad_override cli_bad_weak_region cli_bad_fluid_scheme cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
   cli_mesh_reproducible_aneurysm
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
@@ -300,7 +305,7 @@ set_tests_properties(cli_slurm PROPERTIES PROCESSORS 2 TIMEOUT 900 SKIP_RETURN_C
 # coupling fails after step 2 (issue #17), and the restart from the latter.
 foreach(t fsi_serial fsi_p2 fsi_np2 fsi_ranks kill rigid errors failures
         coupling_failure fsi_serial_newton rigid_newton stop_serial stop_np2
-        rigid_p2)
+        rigid_p2 fsi_p2_velocity)
   add_test(NAME cli_restart_${t}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart.sh ${cli}
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/restart ${t})
@@ -311,6 +316,7 @@ set_tests_properties(cli_restart_fsi_serial cli_restart_fsi_p2 cli_restart_fsi_n
   cli_restart_kill cli_restart_rigid cli_restart_errors cli_restart_failures
   cli_restart_coupling_failure cli_restart_fsi_serial_newton cli_restart_rigid_newton
   cli_restart_stop_serial cli_restart_stop_np2 cli_restart_rigid_p2
+  cli_restart_fsi_p2_velocity
   PROPERTIES TIMEOUT 600
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 

@@ -9,6 +9,9 @@
 #   fsi_p2      fsi_serial with the case's quadratic wall
 #               (solid.displacement_degree = 2, edge dofs in the
 #               checkpoint): bit for bit
+#   fsi_p2_velocity  fsi_serial with the P2 fluid (fluid.velocity_degree
+#               = 2: the fluid's edge dofs in the checkpoint, the wall's
+#               velocity interpolated to them): bit for bit
 #   fsi_np2     the same as fsi_serial on 2 ranks: fields to 1e-10 of their scale (the
 #               parallel direct solver is not bitwise reproducible; the
 #               IQN-ILS difference columns, round-off-level differences of
@@ -161,6 +164,14 @@ fsi_p2)
   pw+=(--set solid.displacement_degree=2)
   "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
   run_and_restart "" "" part
+  "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0
+  "${outputs[@]}" same full part 0
+  ;;
+fsi_p2_velocity)
+  pw+=(--set fluid.velocity_degree=2)
+  "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
+  run_and_restart "" "" part
+  grep -q "P2-P1 Taylor-Hood" full.log
   "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 0
   "${outputs[@]}" same full part 0
   ;;

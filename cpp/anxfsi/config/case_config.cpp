@@ -496,12 +496,6 @@ void read_material_sections(TableReader& r, Case& c)
 {
   TableReader fluid = r.table("fluid");
   c.fluid = fluid::FluidParameters::read(fluid);
-  // The coupled path maps the fluid's wall dofs to the solid's vertices
-  // one to one (FsiRun): P2 wall dofs have no such partner yet.
-  if (c.physics.fluid && c.physics.solid && c.fluid.velocity_degree != 1)
-    fluid.fail("velocity_degree",
-               "2 (Taylor-Hood) is not implemented for coupled runs "
-               "(physics.solid = true); use 1");
   fluid.finish();
   TableReader solid = r.table("solid");
   c.solid = solid::SolidParameters::read(solid);

@@ -697,6 +697,30 @@ void NavierStokes::wall_force(Function& force) const
   wall_reaction(*_F, force);
 }
 
+void NavierStokes::set_wall_velocity(const Function& vertex_velocity)
+{
+  if (_V1 == _V)
+  {
+    std::span<const T> from = vertex_velocity.x()->array();
+    std::copy(from.begin(), from.end(), _g_wall->x()->mutable_array().begin());
+  }
+  else
+    _g_wall->interpolate(vertex_velocity); // every cell, ghosts included
+  _g_wall->x()->scatter_fwd();
+}
+
+void NavierStokes::vertex_wall_force(Function& force) const
+{
+  if (_V1 == _V)
+  {
+    wall_reaction(*_F, force);
+    return;
+  }
+  Function fine(_V);
+  wall_reaction(*_F, fine);
+  restrict_to_vertices(fine, force);
+}
+
 void NavierStokes::wall_reaction(const dolfinx::fem::Form<T>& residual,
                                  Function& force) const
 {

@@ -122,6 +122,20 @@ public:
   /// (zero off the wall; owned and ghost values set).
   void wall_force(Function& force) const;
 
+  /// The wall's velocity [m/s] at the mesh vertices (a field of
+  /// vertex_velocity_space(), owned and ghost values) as the Dirichlet data
+  /// on Γ_FSI: wall_velocity() = I v, with I the P1 -> velocity_space()
+  /// interpolation (the identity for P1; for P2 an edge midpoint gets the
+  /// mean of its ends, the velocity of that point of the affine wall).
+  void set_wall_velocity(const Function& vertex_velocity);
+
+  /// wall_force() at the vertices, I^T f with the I of set_wall_velocity()
+  /// (wall_force() itself for P1), into a field of vertex_velocity_space()
+  /// (owned and ghost values). The interface work is the same on both
+  /// sides: sum over the wall dofs of f . (I v) = sum over the vertices of
+  /// (I^T f) . v, for any vertex velocity v (collective).
+  void vertex_wall_force(Function& force) const;
+
   /// Solve the steady problem (no time derivative), inlet data at time t.
   StepReport solve_steady(double t = 0.0);
 

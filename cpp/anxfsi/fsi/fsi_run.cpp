@@ -364,11 +364,6 @@ void FsiRun::Impl::build_solvers(
     const motion::MeshMotionParameters& motion_parameters,
     const coupling::CouplingParameters& coupling_parameters)
 {
-  // The interface maps below pair each fluid wall dof with a solid
-  // vertex: P1 velocities only (the case file refuses velocity_degree 2).
-  if (fluid_parameters.velocity_degree != 1)
-    throw std::runtime_error("FsiRun: fluid.velocity_degree = 2 is not "
-                             "implemented for coupled runs");
   fluid::FluidParameters flow = fluid_parameters;
   flow.verbose = flags.verbose;
   fluid = std::make_unique<fluid::NavierStokes>(fluid_mesh, flow);
@@ -386,18 +381,21 @@ void FsiRun::Impl::build_solvers(
   mesh_motion.monitor = flags.verbose;
   motion = std::make_unique<motion::MeshMotion>(fluid_mesh, mesh_motion);
 
-  // The fluid and the mesh motion are P1: they meet the wall at its
-  // vertices, whatever the wall's degree.
+  // The mesh (affine) and its motion are P1: the fluid and the wall meet
+  // at the Γ_FSI vertices, whatever their degrees. A P2 fluid gets the
+  // vertex velocity interpolated to its wall dofs and gives back its force
+  // by the transpose (NavierStokes::set_wall_velocity, vertex_wall_force).
   motion_map = std::make_unique<coupling::InterfaceMap>(
       *motion->space(), *solid->vertex_space(), num_interface_nodes);
   velocity_map = std::make_unique<coupling::InterfaceMap>(
-      *fluid->velocity_space(), *solid->vertex_space(), num_interface_nodes);
+      *fluid->vertex_velocity_space(), *solid->vertex_space(),
+      num_interface_nodes);
   loop = std::make_unique<coupling::CouplingLoop>(comm, coupling_parameters,
                                                   num_interface_nodes);
   motion_to_velocity =
       block_dof_map(*motion->space(), *fluid->vertex_velocity_space());
   interface_displacement = std::make_shared<Function>(motion->space());
-  wall_force = std::make_shared<Function>(fluid->velocity_space());
+  wall_force = std::make_shared<Function>(fluid->vertex_velocity_space());
   d_n.assign(3 * velocity_map->owned_solid_dofs().size(), 0.0);
 }
 
@@ -526,9 +524,8 @@ motion::MotionQuality FsiRun::Impl::move_mesh(std::span<const double> xk)
   const motion::MotionQuality quality = motion->update_geometry();
   auto w = motion->compute_mesh_velocity(settings.dt, bdf_order);
   copy_blocks(*w, *fluid->mesh_velocity(), motion_to_velocity, 3);
-  copy_blocks(*w, *fluid->wall_velocity(), motion_to_velocity, 3);
   fluid->mesh_velocity()->x()->scatter_fwd();
-  fluid->wall_velocity()->x()->scatter_fwd();
+  fluid->set_wall_velocity(*fluid->mesh_velocity());
   return quality;
 }
 
@@ -546,7 +543,7 @@ void FsiRun::Impl::solve_fluid(int n, double t1, bool again,
   record.q_in = fr.q_in;
   record.q_out = fr.q_out;
   record.p_out = fr.p_out;
-  fluid->wall_force(*wall_force);
+  fluid->vertex_wall_force(*wall_force);
 }
 
 /// The wall under the fluid's force; its interface displacement into y.
