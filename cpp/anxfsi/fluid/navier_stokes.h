@@ -170,7 +170,8 @@ public:
   /// Mesh velocity w [m/s] of the ALE formulation (zero for rigid walls), a
   /// field of vertex_velocity_space() (the P1 geometry's velocity).
   std::shared_ptr<Function> mesh_velocity() const { return _w; }
-  /// Dirichlet velocity [m/s] on Γ_FSI (zero = no-slip); FSI writes du/dt.
+  /// Dirichlet velocity [m/s] on Γ_FSI (zero = no-slip), a field of
+  /// velocity_space(); FSI sets the wall's du/dt with set_wall_velocity().
   std::shared_ptr<Function> wall_velocity() const { return _g_wall; }
   /// Dirichlet velocity [m/s] on the inlet.
   std::shared_ptr<Function> inlet_velocity() const { return _g_inlet; }

@@ -50,7 +50,7 @@ struct NewtonReport
 /// on Γ_FSI (tags::fsi): a follower pressure, an interface traction (force
 /// per current area) and nodal forces at the mesh vertices (the assembled
 /// fluid reaction); both are P1 vertex fields at every degree, since the
-/// fluid they come from is P1 (vertex_space()). Displacements are measured
+/// fluid meets the wall at its vertices (vertex_space()). Displacements are measured
 /// from the mesh as given (the unloaded reference configuration); the
 /// state starts at rest.
 ///
