@@ -110,8 +110,8 @@ TEST(FluidWallForce, P2InterfaceWorkIsConserved)
   v.interpolate(
       [rate](auto& x) -> xt::xarray<double>
       {
-        xt::xarray<double> values = xt::zeros<double>({std::size_t(3),
-                                                       x.shape(1)});
+        xt::xarray<double> values =
+            xt::zeros<double>({std::size_t(3), x.shape(1)});
         xt::row(values, 0) = rate * xt::row(x, 0);
         xt::row(values, 1) = rate * xt::row(x, 1);
         return values;
@@ -137,8 +137,8 @@ TEST(FluidWallForce, P2InterfaceWorkIsConserved)
   v.interpolate(
       [](auto& x) -> xt::xarray<double>
       {
-        xt::xarray<double> values = xt::zeros<double>({std::size_t(3),
-                                                       x.shape(1)});
+        xt::xarray<double> values =
+            xt::zeros<double>({std::size_t(3), x.shape(1)});
         xt::row(values, 0) = xt::sin(3e3 * xt::row(x, 2));
         xt::row(values, 1) = xt::cos(2e3 * xt::row(x, 0));
         xt::row(values, 2) = xt::row(x, 1) * 1e3;

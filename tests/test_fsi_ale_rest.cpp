@@ -11,7 +11,8 @@
 // configuration exactly: any spurious source from the mesh motion (a
 // convective w term acting without u, a mis-signed or lagged geometric
 // term) would set the fluid in motion. Both fluid schemes (the
-// semi-implicit one convects with the extrapolated u* - w).
+// semi-implicit one convects with the extrapolated u* - w), and the P2
+// velocity (its forms see the same P1 mesh velocity).
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/motion/mesh_motion.h"
@@ -53,20 +54,29 @@ motion::MeshMotion::VectorField twist(double angle)
 }
 } // namespace
 
-class AleFluid : public testing::TestWithParam<fluid::FluidScheme>
+/// A fluid scheme and velocity degree (P2: semi-implicit only).
+struct Discretisation
+{
+  fluid::FluidScheme scheme;
+  int velocity_degree;
+};
+
+class AleFluid : public testing::TestWithParam<Discretisation>
 {
 };
 
-INSTANTIATE_TEST_SUITE_P(Schemes, AleFluid,
-                         testing::Values(fluid::FluidScheme::newton,
-                                         fluid::FluidScheme::semi_implicit),
-                         [](const auto& info)
-                         {
-                           return std::string(info.param ==
-                                                      fluid::FluidScheme::newton
-                                                  ? "newton"
-                                                  : "semi_implicit");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, AleFluid,
+    testing::Values(Discretisation{fluid::FluidScheme::newton, 1},
+                    Discretisation{fluid::FluidScheme::semi_implicit, 1},
+                    Discretisation{fluid::FluidScheme::semi_implicit, 2}),
+    [](const auto& info)
+    {
+      return std::string(info.param.scheme == fluid::FluidScheme::newton
+                             ? "newton"
+                             : "semi_implicit") +
+             (info.param.velocity_degree == 2 ? "_p2" : "");
+    });
 
 TEST_P(AleFluid, RestStaysAtRestInAMovingMesh)
 {
@@ -75,7 +85,8 @@ TEST_P(AleFluid, RestStaysAtRestInAMovingMesh)
   fp.viscosity_model = fluid::ViscosityModel::newtonian;
   fp.mu = 3.5e-3;
   fp.bdf_order = 2;
-  fp.scheme = GetParam();
+  fp.scheme = GetParam().scheme;
+  fp.velocity_degree = GetParam().velocity_degree;
   fp.outlet.p0 = p0;
   fp.linear_solver = fluid::LinearSolver::direct; // u to round-off
   fluid::NavierStokes ns(tube, fp);

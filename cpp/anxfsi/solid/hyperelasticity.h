@@ -50,8 +50,8 @@ struct NewtonReport
 /// on Γ_FSI (tags::fsi): a follower pressure, an interface traction (force
 /// per current area) and nodal forces at the mesh vertices (the assembled
 /// fluid reaction); both are P1 vertex fields at every degree, since the
-/// fluid meets the wall at its vertices (vertex_space()). Displacements are measured
-/// from the mesh as given (the unloaded reference configuration); the
+/// fluid meets the wall at its vertices (vertex_space()). Displacements are
+/// measured from the mesh as given (the unloaded reference configuration); the
 /// state starts at rest.
 ///
 /// The residual is R(u, p) = F_int + M a - f_ext; Newton solves
