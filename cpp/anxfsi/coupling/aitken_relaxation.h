@@ -23,6 +23,9 @@ public:
   void start_step() override;
   std::vector<double> next(std::span<const double> x,
                            std::span<const double> r) override;
+  /// The relaxation applied becomes factor * omega: Aitken's next omega
+  /// is computed from it.
+  void scale_last_update(double factor) override { _state.omega *= factor; }
   AcceleratorInfo info() const override { return {_state.omega, -1, {}}; }
   void commit() override { _committed = _state; }
   void write_checkpoint(checkpoint::Writer& out, const std::string& prefix,

@@ -1,6 +1,7 @@
 // The interface fixed-point driver.
 #include "anxfsi/coupling/coupling_loop.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/utils.h"
 #include <algorithm>
@@ -48,6 +49,69 @@ std::vector<double> CouplingLoop::predict(std::span<const double> d_n,
   return predict_displacement(_parameters.predictor, d_n, d_nm1);
 }
 
+namespace
+{
+/// Most halvings of one accelerator update after solver failures (down to
+/// 1/64 of it) before the failure ends the step.
+constexpr int max_update_halvings = 6;
+} // namespace
+
+bool CouplingLoop::evaluate(int step, int k, std::vector<double>& x,
+                            std::span<double> y, Retreat& retreat,
+                            CouplingSummary& summary,
+                            const Operator& fluid_then_solid)
+{
+  try
+  {
+    fluid_then_solid(x, y);
+  }
+  catch (const InputError&)
+  {
+    throw;
+  }
+  catch (const std::runtime_error& e)
+  {
+    // The accelerator's update can ask more of a solver than the fixed
+    // point does (a light wall: the first relaxed iterate carries an
+    // added-mass load many times the step's). Halve it towards the last
+    // iterate the solvers took, as a line search on the coupling: the
+    // fixed point is the same, only the path to it changes.
+    if (retreat.have_last && retreat.halvings < max_update_halvings)
+    {
+      ++retreat.halvings;
+      ++summary.halvings;
+      for (std::size_t j = 0; j < x.size(); ++j)
+        x[j] = retreat.last[j] + 0.5 * (x[j] - retreat.last[j]);
+      _accelerator->scale_last_update(0.5);
+      if (_rank == 0)
+        std::cerr << "anxfsi: warning: coupling step " << step
+                  << ", sub-iteration " << k << " failed (" << e.what()
+                  << "): update halved to 1/" << (1 << retreat.halvings)
+                  << "\n";
+      return false;
+    }
+    // A solver failing on an iterate the loop drove away from the
+    // solution is the coupling's divergence, not the solver's fault.
+    const std::vector<double> residuals = summary.residuals();
+    if (residuals.size() < 2 || !(residuals.back() > residuals.front()))
+      throw;
+    std::ostringstream message;
+    message << "coupling step " << step << " diverged: the interface "
+            << "residual |r|/sqrt(N) grew from " << residuals.front() << " to "
+            << residuals.back() << " in " << residuals.size()
+            << " sub-iterations, then sub-iteration " << k << " failed";
+    if (retreat.halvings > 0)
+      message << " (also with its update halved " << retreat.halvings
+              << " times)";
+    message << ": " << e.what();
+    throw CouplingNotConverged(message.str(), step, residuals);
+  }
+  retreat.halvings = 0;
+  retreat.have_last = true;
+  retreat.last = x;
+  return true;
+}
+
 CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
                                     const Operator& fluid_then_solid)
 {
@@ -55,27 +119,12 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
   summary.step = step;
   _accelerator->start_step();
   std::vector<double> y(x.size()), r(x.size());
+  Retreat retreat;
   for (int k = 1; k <= _parameters.max_iterations; ++k)
   {
-    try
-    {
-      fluid_then_solid(x, y);
-    }
-    catch (const std::runtime_error& e)
-    {
-      // A solver failing on an iterate the loop drove away from the
-      // solution is the coupling's divergence, not the solver's fault.
-      const std::vector<double> residuals = summary.residuals();
-      if (residuals.size() < 2 || !(residuals.back() > residuals.front()))
-        throw;
-      std::ostringstream message;
-      message << "coupling step " << step << " diverged: the interface "
-              << "residual |r|/sqrt(N) grew from " << residuals.front()
-              << " to " << residuals.back() << " in " << residuals.size()
-              << " sub-iterations, then sub-iteration " << k
-              << " failed: " << e.what();
-      throw CouplingNotConverged(message.str(), step, residuals);
-    }
+    // A failed evaluation counts as a sub-iteration: it cost the solves.
+    if (!evaluate(step, k, x, y, retreat, summary, fluid_then_solid))
+      continue;
     for (std::size_t j = 0; j < x.size(); ++j)
       r[j] = y[j] - x[j];
     IterationRecord record;
@@ -122,7 +171,9 @@ CouplingSummary CouplingLoop::solve(int step, std::vector<double>& x,
           << _parameters.max_iterations
           << " sub-iterations, |r|/sqrt(N) = " << summary.residual
           << " > tolerance " << _parameters.tolerance << " (first "
-          << summary.history.front().residual << ")";
+          << (summary.history.empty() ? summary.residual
+                                      : summary.history.front().residual)
+          << ")";
   throw CouplingNotConverged(message.str(), step, summary.residuals());
 }
 

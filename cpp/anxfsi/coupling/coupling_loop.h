@@ -37,6 +37,9 @@ struct CouplingSummary
   int step = 0;
   int iterations = 0;  ///< evaluations of S(F(x)), the converged one included
   double residual = 0; ///< last |r| / sqrt(N)
+  /// Accelerator updates halved because a solver failed on them (each
+  /// failed evaluation is one of `iterations` without a record).
+  int halvings = 0;
   std::vector<IterationRecord> history;
   /// |r| / sqrt(N) of each sub-iteration.
   std::vector<double> residuals() const;
@@ -68,7 +71,11 @@ public:
 
   /// Run the fixed point of time step `step` from the guess `x` (e.g.
   /// predict()). On return x is S(F(x^k)) of the converged sub-iteration:
-  /// the displacement the solid holds.
+  /// the displacement the solid holds. When a solver fails (a
+  /// std::runtime_error other than InputError) on an accelerator's
+  /// iterate, the update is halved towards the last iterate evaluated and
+  /// tried again, up to 6 times; the operator must then start its solves
+  /// afresh (the wall restores its iterate on failure).
   /// @throws CouplingNotConverged after max_iterations evaluations
   /// @throws CouplingResidualNotFinite as soon as a residual is NaN or Inf
   CouplingSummary solve(int step, std::vector<double>& x,
@@ -96,6 +103,20 @@ public:
   const CouplingParameters& parameters() const { return _parameters; }
 
 private:
+  /// Where a failed evaluation retreats to: the last iterate the solvers
+  /// took (none before the step's first), and the halvings so far.
+  struct Retreat
+  {
+    bool have_last = false;
+    std::vector<double> last;
+    int halvings = 0;
+  };
+  /// y = S(F(x)); on a solver failure halve the update (false) or throw
+  /// the failure, as the coupling's divergence if the residual grew.
+  bool evaluate(int step, int k, std::vector<double>& x, std::span<double> y,
+                Retreat& retreat, CouplingSummary& summary,
+                const Operator& fluid_then_solid);
+
   MPI_Comm _comm;
   CouplingParameters _parameters;
   std::int64_t _num_interface_nodes;

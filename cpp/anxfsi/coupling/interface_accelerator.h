@@ -56,6 +56,13 @@ public:
   virtual std::vector<double> next(std::span<const double> x,
                                    std::span<const double> r) = 0;
 
+  /// The last next()'s update x^(k+1) - x^k was scaled by `factor` (in
+  /// (0, 1)) before it was evaluated, because a solver failed on the full
+  /// one (CouplingLoop::solve). The state a later next() uses must
+  /// describe the iterate evaluated; the default keeps it as it is (the
+  /// methods that store only evaluated iterates and their residuals).
+  virtual void scale_last_update(double factor) { (void)factor; }
+
   /// What the last next() did.
   virtual AcceleratorInfo info() const = 0;
 

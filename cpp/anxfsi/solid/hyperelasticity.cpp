@@ -406,6 +406,34 @@ double Hyperelasticity::characteristic_cell_size() const
   return std::cbrt(global[0] / global[1]);
 }
 
+double Hyperelasticity::largest_displacement() const
+{
+  std::span<const T> w = _w->x()->array();
+  const std::int32_t num_owned =
+      _V->dofmap()->index_map->size_local() * _V->dofmap()->index_map_bs();
+  double local = 0;
+  for (std::int32_t i = 0; i + 2 < num_owned; i += 3)
+    local =
+        std::max(local, std::hypot(w[_u_dofs_in_W[i]], w[_u_dofs_in_W[i + 1]],
+                                   w[_u_dofs_in_W[i + 2]]));
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, _mesh.mesh->comm());
+  return global;
+}
+
+double Hyperelasticity::largest_nodal_force() const
+{
+  std::span<const T> f = _nodal_force->x()->array();
+  const std::int32_t num_owned =
+      _V1->dofmap()->index_map->size_local() * _V1->dofmap()->index_map_bs();
+  double local = 0;
+  for (std::int32_t i = 0; i + 2 < num_owned; i += 3)
+    local = std::max(local, std::hypot(f[i], f[i + 1], f[i + 2]));
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, _mesh.mesh->comm());
+  return global;
+}
+
 std::int64_t Hyperelasticity::num_dofs() const
 {
   return _W->dofmap()->index_map->size_global() * _W->dofmap()->index_map_bs();
@@ -487,7 +515,9 @@ double Hyperelasticity::initial_residual(const std::string& label,
   report.time_residual += seconds_since(start);
   report.residual0 = r;
   if (monitoring())
-    std::cout << label << ": Newton 0 |R| = " << scientific(r) << "\n";
+    std::cout << label << ": Newton 0 |R| = " << scientific(r)
+              << " max|u| = " << scientific(largest_displacement())
+              << " load max|f| = " << scientific(largest_nodal_force()) << "\n";
   return r;
 }
 
@@ -586,6 +616,26 @@ Hyperelasticity::LineSearch Hyperelasticity::backtrack(const std::string& label,
 NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
                                               double reference_residual)
 {
+  // A failed solve leaves the iterate where it started, so that a coupling
+  // loop that retries the step with another load starts from a solution,
+  // and the Jacobian is refactorised there.
+  std::span<const T> w = _w->x()->array();
+  const std::vector<T> start(w.begin(), w.end());
+  try
+  {
+    return newton(label, reference_residual);
+  }
+  catch (const std::exception&)
+  {
+    std::copy(start.begin(), start.end(), _w->x()->mutable_array().begin());
+    _factorised_mass = std::numeric_limits<double>::quiet_NaN();
+    throw;
+  }
+}
+
+NewtonReport Hyperelasticity::newton(const std::string& label,
+                                     double reference_residual)
+{
   NewtonReport report;
   double r = initial_residual(label, report);
   const double target =
@@ -645,7 +695,8 @@ NewtonReport Hyperelasticity::solve_nonlinear(const std::string& label,
       std::cout << label << ": Newton " << report.iterations
                 << " |R| = " << scientific(r) << " |dw| = " << scientific(step)
                 << " lambda = " << trial.lambda << (fresh ? "" : " (reused J)")
-                << "\n";
+                << " max|u| = " << scientific(largest_displacement())
+                << " min det F = " << trial.min_det_F << "\n";
     previous_step = step;
     converged = !(r > target) || step <= _parameters.newton_stol * size ||
                 increment_error(largest, contraction) <=

@@ -200,6 +200,8 @@ private:
   // The Newton method and its phases.
   NewtonReport solve_nonlinear(const std::string& label,
                                double reference_residual = 0);
+  /// The Newton iterations of solve_nonlinear (which undoes a failure).
+  NewtonReport newton(const std::string& label, double reference_residual);
   bool monitoring() const; ///< print the Newton iterations here
   /// Impose the Dirichlet values, check det F, and assemble |R|.
   double initial_residual(const std::string& label, NewtonReport& report);
@@ -225,6 +227,10 @@ private:
   void update_vertex_fields();
   void update_nodal_load();
   double characteristic_cell_size() const;
+  /// Largest |u| over the nodes of the iterate and largest |f| of the
+  /// nodal forces [m, N] (collective): what the Newton monitor prints.
+  double largest_displacement() const;
+  double largest_nodal_force() const;
 
   TaggedMesh _mesh;
   SolidParameters _parameters;
