@@ -9,14 +9,21 @@
 #                wall gets lighter than the blood it moves;
 #   large steps  the same tube with dt x2 and x4 (1e-4, 2e-4 s), same steps;
 #   soft wall    R2 (coarse) with the aneurysm wall at 0.17 MPa against the
-#                R2 value 0.69 MPa: larger, faster interface motion.
+#                R2 value 0.69 MPa: larger, faster interface motion
+#                (ANXFSI_STRESS_E="0.1e6": the softest bulge, issue #32);
+#   light wall   the tube at dt 1e-4 s with rho_s 250, 150, 100 kg/m3
+#                (rho_s/rho_f 0.25 -> 0.1), STEPS_TUBE steps: where the
+#                first relaxed iterate overshoots the fixed point many
+#                times (issue #32);
+#   R2 steps     R2 (coarse) with dt x4 and x8 (0.02, 0.04 s), STEPS_R2
+#                steps: the inflow ramp in a few large steps.
 # Methods: aitken and iqn_ils (first omega 0.1, the cases'), constant omega
 # 0.5 (tube only, as bench_fsi_coupling.sh); at most 100 sub-iterations.
 # Usage: bench/bench_fsi_stress.sh [STEPS_TUBE [STEPS_R2]]   (6 4)
 #   STEPS_R2 = 70 takes the soft wall through the first systole (t = 0.28 s,
 #   after the 0.2 s ramp) to t = 0.35 s.
 # Environment: ANXFSI_BIN (default build/bin/anxfsi), ANXFSI_STRESS_RANKS (1),
-# ANXFSI_STRESS_BLOCKS ("mass steps soft": which blocks run),
+# ANXFSI_STRESS_BLOCKS ("mass steps soft light r2steps": which blocks run),
 # ANXFSI_STRESS_METHODS ("aitken iqn_ils constant"; constant: tube only),
 # ANXFSI_STRESS_E (aneurysm moduli of the soft block, "0.69e6 0.17e6"),
 # ANXFSI_STRESS_FIELDS (1: write fields every step and scan their HDF5;
@@ -61,7 +68,7 @@ run_one() {
 }
 
 tube=$here/cases/pressure_wave_C.toml
-blocks=" ${ANXFSI_STRESS_BLOCKS:-mass steps soft} "
+blocks=" ${ANXFSI_STRESS_BLOCKS:-mass steps soft light r2steps} "
 read -ra methods <<<"${ANXFSI_STRESS_METHODS:-aitken iqn_ils constant}"
 [[ $blocks == *" mass "* ]] && for rho in 1200 1000 750 500; do
   for method in "${methods[@]}"; do
@@ -74,6 +81,21 @@ done
   for method in "${methods[@]}"; do
     run_one tube "dt $dt s (rho_s 1200)" "$method" "$steps_tube" "$dt" \
       "tube_dt${dt}_$method" "$tube" --set mesh.level=tiny
+  done
+done
+[[ $blocks == *" light "* ]] && for rho in 250 150 100; do
+  for method in "${methods[@]}"; do
+    run_one tube "rho_s $rho (ratio $(/usr/bin/python3 -c "print($rho / 1000)")), dt 1e-4 s" \
+      "$method" "$steps_tube" 1e-4 "tube_light_rho${rho}_$method" "$tube" \
+      --set mesh.level=tiny --set solid.density="$rho"
+  done
+done
+[[ $blocks == *" r2steps "* ]] && for dt in 2e-2 4e-2; do
+  for method in "${methods[@]}"; do
+    [ "$method" = constant ] && continue
+    run_one R2 "dt $dt s (x$(/usr/bin/python3 -c "print(round($dt / 5e-3))"))" \
+      "$method" "$steps_r2" "$dt" "R2_dt${dt}_$method" "$here/cases/R2.toml" \
+      --set mesh.level=coarse
   done
 done
 [[ $blocks == *" soft "* ]] && for e in ${ANXFSI_STRESS_E:-0.69e6 0.17e6}; do
@@ -146,9 +168,9 @@ print(f"FSI stress tests, {ranks} rank(s); tube: level tiny, tolerance "
       "1e-12 m; R2: coarse, tolerance 1e-7 m; first omega 0.1 (constant: "
       "0.5), at most 100 sub-iterations")
 print("| case | variant | method | steps done / asked | sub-its mean | max | "
-      "final coupling residual [m] | exit | first error line | NaN check | "
-      "wall [s] |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+      "halved updates | final coupling residual [m] | exit | first error "
+      "line | NaN check | wall [s] |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for line in open(f"{out}/runs.tsv"):
     label, variant, method, asked, name = line.rstrip("\n").split("\t")
     run = f"{out}/{name}"
@@ -159,6 +181,8 @@ for line in open(f"{out}/runs.tsv"):
     its = [float(r["sub_iterations"]) for r in rows]
     log = open(run + ".log", errors="replace").read().splitlines()
     error = next((l for l in log if l.startswith("anxfsi: error")), "")
+    # Accelerator updates halved after a solver failed on them.
+    halved = sum("update halved" in l for l in log)
     # The failing step's residual is only in its message.
     residual = f"{float(rows[-1]['residual']):.2e}" if rows else "-"
     m = re.search(r"\|r\|/sqrt\(N\) (?:= |is )?(\S+)(?: >| \(|$)", error) or \
@@ -190,5 +214,5 @@ for line in open(f"{out}/runs.tsv"):
     mean = f"{sum(its) / len(its):.1f}" if its else "-"
     top = f"{max(its):.0f}" if its else "-"
     print(f"| {label} | {variant} | {method} | {len(rows)} / {asked} | {mean} | "
-          f"{top} | {md(residual)} | {code} | {msg} | {nan_check(run)} | {wall} |")
+          f"{top} | {halved} | {md(residual)} | {code} | {msg} | {nan_check(run)} | {wall} |")
 EOF

@@ -5,10 +5,12 @@
 // (ModelFixedPoint), the vector split over the ranks: all accelerators find
 // the same fixed point; IQN-ILS needs at most n + 1 updates on an
 // n-dimensional affine map; Aitken converges where plain iteration
-// diverges; failures throw with the documented messages; a loop read back
+// diverges; failures throw with the documented messages, a solver failure
+// on an update halves it first; a loop read back
 // from a checkpoint continues exactly; IQN-ILS keeps at most its column
 // cap, the oldest dropped first, and warns on near-dependent columns.
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/core/errors.h"
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/coupling/coupling_loop.h"
 #include "anxfsi/coupling/iqn_ils.h"
@@ -207,7 +209,8 @@ TEST(CouplingFixedPoint, MaxIterationsThrowsWithStepAndHistory)
 TEST(CouplingFixedPoint, SolverFailureAfterGrowingResidualIsDivergence)
 {
   // Plain iteration on an added-mass ratio of 1.4 grows the residual; the
-  // "solid" then fails on the wild iterate, as a real Newton would.
+  // "solid" then fails on the wild iterate, as a real Newton would, and
+  // on every halving of the update after it.
   const ModelFixedPoint model(MPI_COMM_WORLD,
                               ModelFixedPoint::added_mass(30, 1.4));
   int calls = 0;
@@ -215,7 +218,7 @@ TEST(CouplingFixedPoint, SolverFailureAfterGrowingResidualIsDivergence)
   {
     return [&, failing_call](auto x, auto y)
     {
-      if (++calls == failing_call)
+      if (++calls >= failing_call)
         throw std::runtime_error("solid step 1: Newton did not converge");
       model.apply(x, y);
     };
@@ -239,10 +242,12 @@ TEST(CouplingFixedPoint, SolverFailureAfterGrowingResidualIsDivergence)
       EXPECT_EQ(
           what.rfind("coupling step 3 diverged: the interface residual", 0), 0u)
           << what;
-      EXPECT_NE(what.find("sub-iteration 6 failed: solid step 1: Newton did "
+      EXPECT_NE(what.find("sub-iteration 12 failed (also with its update "
+                          "halved 6 times): solid step 1: Newton did "
                           "not converge"),
                 std::string::npos)
           << what;
+      EXPECT_EQ(calls, 12); // 5 evaluations, the failure and 6 halvings
     }
   }
   {
@@ -264,6 +269,50 @@ TEST(CouplingFixedPoint, SolverFailureAfterGrowingResidualIsDivergence)
           }
         },
         std::runtime_error);
+  }
+}
+
+TEST(CouplingFixedPoint, SolverFailureOnAWildUpdateHalvesIt)
+{
+  // A light wall: an added-mass ratio of 30, where the first relaxed
+  // iterate (omega 0.1) overshoots the fixed point 3 times. The "solid"
+  // fails on iterates farther than 2 |x*| from zero, as the real wall's
+  // Newton does under a load many times the step's. The loop halves such
+  // updates and reaches the fixed point the unhindered loop reaches.
+  const ModelFixedPoint model(MPI_COMM_WORLD,
+                              ModelFixedPoint::added_mass(30, 30));
+  const std::vector<double> fixed_point = model.affine_fixed_point();
+  const std::int64_t n = model.num_nodes();
+  const std::vector<double> zero(fixed_point.size(), 0.0);
+  const double bound = 2 * rms_difference(fixed_point, zero, n);
+  for (const std::string method : {"iqn_ils", "aitken"})
+  {
+    CouplingParameters p = parameters(method);
+    CouplingLoop loop(MPI_COMM_WORLD, p, n);
+    std::vector<double> x(model.local_size(), 0.0);
+    int failures = 0;
+    const CouplingSummary s = loop.solve(
+        1, x,
+        [&](auto xk, auto y)
+        {
+          std::vector<double> v(xk.begin(), xk.end());
+          if (rms_difference(v, zero, n) > bound)
+          {
+            ++failures;
+            throw anxfsi::ElementInversion("solid step 1: inverted element");
+          }
+          model.apply(xk, y);
+        });
+    if (method == "iqn_ils") // Aitken's path happens to stay in bounds
+    {
+      EXPECT_GT(failures, 0);
+    }
+    EXPECT_EQ(s.halvings, failures) << method;
+    EXPECT_EQ(int(s.history.size()) + failures, s.iterations) << method;
+    EXPECT_LT(rms_difference(x, fixed_point, n), 1e-9) << method;
+    if (rank() == 0)
+      std::cout << method << ": " << s.iterations << " sub-iterations, "
+                << failures << " halved updates\n";
   }
 }
 
