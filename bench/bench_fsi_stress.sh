@@ -11,8 +11,8 @@
 #   soft wall    R2 (coarse) with the aneurysm wall at 0.17 MPa against the
 #                R2 value 0.69 MPa: larger, faster interface motion
 #                (ANXFSI_STRESS_E="0.1e6": the softest bulge, issue #32);
-#   light wall   the tube at dt 1e-4 s with rho_s 250, 150, 100 kg/m3
-#                (rho_s/rho_f 0.25 -> 0.1), STEPS_TUBE steps: where the
+#   light wall   the tube at dt 1e-4 s with rho_s 500, 250, 150, 100 kg/m3
+#                (rho_s/rho_f 0.5 -> 0.1), STEPS_TUBE steps: where the
 #                first relaxed iterate overshoots the fixed point many
 #                times (issue #32);
 #   R2 steps     R2 (coarse) with dt x4 and x8 (0.02, 0.04 s), STEPS_R2
@@ -83,7 +83,7 @@ done
       "tube_dt${dt}_$method" "$tube" --set mesh.level=tiny
   done
 done
-[[ $blocks == *" light "* ]] && for rho in 250 150 100; do
+[[ $blocks == *" light "* ]] && for rho in 500 250 150 100; do
   for method in "${methods[@]}"; do
     run_one tube "rho_s $rho (ratio $(/usr/bin/python3 -c "print($rho / 1000)")), dt 1e-4 s" \
       "$method" "$steps_tube" 1e-4 "tube_light_rho${rho}_$method" "$tube" \
