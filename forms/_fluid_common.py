@@ -237,9 +237,13 @@ def wall_shear_stress_forms(h, f, viscosity):
 
 def section_functionals(h, d, f):
     """Flow rates [m^3/s] (positive into / out of the domain), integrated
-    pressures [Pa m^2] and areas [m^2] of the inlet and outlet sections."""
+    pressures [Pa m^2] and areas [m^2] of the inlet and outlet sections,
+    and the outlet's normal load vector outlet_normal [m^2]."""
     un, ds = dot(f.u, f.n), h.ds
     return SimpleNamespace(
+        # int n . v: the momentum load of a unit outlet pressure, and the
+        # gradient of Q_out (the solver's per-outlet coupling terms)
+        outlet_normal=inner(f.n, f.v) * ds(OUTLET),
         Q_in=-un * ds(INLET), Q_out=un * ds(OUTLET),
         p_in=f.p * ds(INLET), area_in=1.0 * ds(INLET),
         p_outlet=f.p * ds(OUTLET), area_out=1.0 * ds(OUTLET),
@@ -298,6 +302,6 @@ def navier_stokes_forms(viscosity, semi_implicit=False, velocity_degree=1):
     forms = [F, J, wss.L_wss, wss.M_wall, wss.N_wall, section.Q_in,
              section.Q_out, section.p_in, section.area_in, section.p_outlet,
              section.area_out, section.Q_in_data, schur.K_p, schur.m_p,
-             schur.D_p, schur.m_lumped]
+             schur.D_p, schur.m_lumped, section.outlet_normal]
     return SimpleNamespace(**vars(d), F=F, J=J, **vars(wss), **vars(section),
                            **vars(schur), forms=forms)

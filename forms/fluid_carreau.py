@@ -23,5 +23,6 @@ L_wss, M_wall, N_wall = fluid.L_wss, fluid.M_wall, fluid.N_wall
 Q_in, Q_out, Q_in_data = fluid.Q_in, fluid.Q_out, fluid.Q_in_data
 p_in, area_in = fluid.p_in, fluid.area_in
 p_outlet, area_out = fluid.p_outlet, fluid.area_out
+outlet_normal = fluid.outlet_normal
 K_p, m_p, D_p, m_lumped = fluid.K_p, fluid.m_p, fluid.D_p, fluid.m_lumped
 forms = fluid.forms

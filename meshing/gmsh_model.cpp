@@ -123,17 +123,35 @@ TetMesh tet_mesh_from_model(const std::vector<std::string>& required_cells,
       mesh.cells.push_back(node_index(tag));
     mesh.cell_tags.insert(mesh.cell_tags.end(), it->second.size() / 4, value);
   }
+  // The table's groups first, then outlet_2, outlet_3, ... ("outlet_1"
+  // is "outlet": a file may name it either way, not both).
+  if (facet_groups.count("outlet") && facet_groups.count("outlet_1"))
+    throw std::runtime_error(source + ": physical groups \"outlet\" and "
+                                      "\"outlet_1\" name the same outlet");
+  std::vector<std::pair<std::string, std::int32_t>> facet_order;
   for (auto& [name, value] : tags::facet_names)
+    facet_order.emplace_back(name, value);
+  facet_order.emplace_back("outlet_1", tags::outlet);
+  for (int k = 2; facet_groups.count("outlet_" + std::to_string(k)); ++k)
+    facet_order.emplace_back("outlet_" + std::to_string(k),
+                             tags::outlet_tag(k));
+  for (auto& [name, group] : facet_groups)
+    if (name.rfind("outlet_", 0) == 0 && tags::facet_tag(name) &&
+        std::none_of(facet_order.begin(), facet_order.end(),
+                     [&](const auto& o) { return o.first == name; }))
+      throw std::runtime_error(source + ": physical group \"" + name +
+                               "\": outlets are numbered 1, 2, ... "
+                               "without gaps");
+  for (auto& [name, value] : facet_order)
   {
-    auto it = facet_groups.find(std::string(name));
+    auto it = facet_groups.find(name);
     if (it == facet_groups.end())
       continue;
     for (std::size_t tag : it->second)
     {
       if (tag > max_tag || index[tag] < 0)
       {
-        throw std::runtime_error(source + ": a triangle of group \"" +
-                                 std::string(name) +
+        throw std::runtime_error(source + ": a triangle of group \"" + name +
                                  "\" uses a node of no tetrahedron");
       }
       mesh.facets.push_back(index[tag]);
@@ -165,10 +183,16 @@ TetMesh read_gmsh(const std::filesystem::path& file, const GmshOptions& options)
     gmsh::model::getPhysicalName(d, tag, name);
     names.insert(name);
   }
-  std::vector<std::string> facets{"inlet", "outlet", "fsi"};
+  std::vector<std::string> facets{"inlet", "fsi"};
   if (names.count("artery") || names.count("aneurysm"))
     facets.push_back("exterior");
-  return tet_mesh_from_model({"fluid"}, facets, file.string());
+  TetMesh mesh = tet_mesh_from_model({"fluid"}, facets, file.string());
+  if (std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(),
+                tags::outlet) == mesh.facet_tags.end())
+    throw std::runtime_error(file.string() +
+                             ": required facet physical group \"outlet\" "
+                             "(or \"outlet_1\") is missing or empty");
+  return mesh;
 }
 
 void write_gmsh(const TetMesh& mesh, const std::filesystem::path& file,
@@ -212,6 +236,12 @@ void write_gmsh(const TetMesh& mesh, const std::filesystem::path& file,
     add_group(3, gmsh_tetrahedron, value, name, mesh.cells, mesh.cell_tags, 4);
   for (auto& [name, value] : tags::facet_names)
     add_group(2, gmsh_triangle, value, name, mesh.facets, mesh.facet_tags, 3);
+  for (int k = 2;
+       std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(),
+                 tags::outlet_tag(k)) != mesh.facet_tags.end();
+       ++k)
+    add_group(2, gmsh_triangle, tags::outlet_tag(k), tags::facet_name(tags::outlet_tag(k)),
+              mesh.facets, mesh.facet_tags, 3);
   gmsh::write(file.string());
 }
 } // namespace anxfsi::meshing

@@ -30,7 +30,8 @@ public:
 
 /// Build a TetMesh from the current gmsh model's mesh. Cells come from the
 /// 3D physical groups named after tags::cell_names, triangles from the 2D
-/// groups named after tags::facet_names (other groups are ignored). Nodes
+/// groups named after tags::facet_names or outlet_k (tags::facet_tag;
+/// other groups are ignored). Nodes
 /// not used by any tetrahedron are dropped.
 /// @param[in] required_cells names of the cell groups that must exist
 /// @param[in] required_facets names of the facet groups that must exist
@@ -43,10 +44,11 @@ TetMesh tet_mesh_from_model(const std::vector<std::string>& required_cells,
 
 /// Read a gmsh .msh file whose physical groups carry the tag names
 /// ("fluid", "sac", "artery", "aneurysm", "inlet", "outlet", "fsi",
-/// "exterior", "clamp_inlet", "clamp_outlet"). "fluid", "inlet", "outlet"
-/// and "fsi" are required; the solid groups are optional (fluid-only
-/// domain), but if any solid cell group exists "exterior" is required too.
-/// Coordinates are taken as they are in the file.
+/// "exterior", "clamp_inlet", "clamp_outlet", and for several outlets
+/// "outlet_1" (= "outlet"), "outlet_2", ...). "fluid", "inlet", "outlet"
+/// (or "outlet_1") and "fsi" are required; the solid groups are optional
+/// (fluid-only domain), but if any solid cell group exists "exterior" is
+/// required too. Coordinates are taken as they are in the file.
 /// @throws std::runtime_error naming the file and the missing group
 TetMesh read_gmsh(const std::filesystem::path& file,
                   const GmshOptions& options = {});

@@ -83,7 +83,7 @@ void print_statistics(std::ostream& out, const MeshStatistics& s)
       << "\n";
   for (auto& [tag, count] : s.facets)
     out << "  " << std::left << std::setw(14)
-        << tags::name_of(tags::facet_names, tag) << std::right << std::setw(10)
+        << tags::facet_name(tag) << std::right << std::setw(10)
         << count << std::setw(14) << std::setprecision(6) << s.area.at(tag)
         << "\n";
   out.flags(flags);

@@ -227,13 +227,15 @@ Domain load_domain(MPI_Comm comm, const config::Case& c)
   auto present =
       [&](const std::shared_ptr<dolfinx::mesh::MeshTags<std::int32_t>>& t)
   {
-    std::vector<std::int32_t> local(16, 0), global(16, 0);
+    // Tags up to the outlets' (tags::outlet_tag).
+    constexpr int n = tags::first_extra_outlet + tags::max_outlets;
+    std::vector<std::int32_t> local(n, 0), global(n, 0);
     for (std::int32_t v : t->values())
-      if (v >= 0 && v < 16)
+      if (v >= 0 && v < n)
         local[v] = 1;
-    MPI_Allreduce(local.data(), global.data(), 16, MPI_INT32_T, MPI_MAX, comm);
+    MPI_Allreduce(local.data(), global.data(), n, MPI_INT32_T, MPI_MAX, comm);
     std::vector<std::int32_t> out;
-    for (int v = 0; v < 16; ++v)
+    for (int v = 0; v < n; ++v)
       if (global[v])
         out.push_back(v);
     return out;

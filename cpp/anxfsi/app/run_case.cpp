@@ -114,7 +114,7 @@ void run_solvers(const Domain& domain, const config::Case& c,
   switch (run_kind(c))
   {
   case RunKind::rigid:
-    fluid::RigidFlowRun(*domain.fluid, fluid_parameters(c),
+    fluid::RigidFlowRun(*domain.fluid, fluid_parameters(c, *domain.fluid),
                         rigid_run_settings(c),
                         inflow_rate(*c.boundary("inlet")), flags)
         .run();

@@ -2,9 +2,12 @@
 // settings derived from other sections or from the kind of run.
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/core/errors.h"
+#include "anxfsi/core/mesh_measures.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/inflow_waveform.h"
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace anxfsi::app
 {
@@ -14,10 +17,49 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   // Coupling sub-iterations re-solve a step with a slightly moved wall:
   // the Jacobian of the last solve serves them (chord iterations).
   p.reuse_jacobian = c.physics.coupling;
-  if (const config::BoundaryCondition* out = c.boundary("outlet"))
-    p.outlet = out->outlet_law;
+  const std::vector<const config::BoundaryCondition*> outlets = c.outlets();
+  if (!outlets.empty())
+    p.outlet = outlets[0]->outlet_law;
+  for (std::size_t k = 1; k < outlets.size(); ++k)
+    p.further_outlets.push_back(outlets[k]->outlet_law);
   if (const config::BoundaryCondition* in = c.boundary("inlet"))
     p.pressure_inlet = in->type == "pressure";
+  return p;
+}
+
+fluid::FluidParameters fluid_parameters(const config::Case& c,
+                                        const TaggedMesh& fluid_mesh)
+{
+  fluid::FluidParameters p = fluid_parameters(c);
+  const config::OutletSplit& split = c.outlet_split;
+  if (!split.enabled)
+    return p;
+  const MeshMeasures measures = measure(fluid_mesh);
+  const std::vector<const config::BoundaryCondition*> outlets = c.outlets();
+  // r_k^m of each outlet, r_k its equivalent radius sqrt(A_k / pi).
+  std::vector<double> weight(outlets.size(), 0.0);
+  double sum = 0;
+  for (std::size_t k = 0; k < outlets.size(); ++k)
+  {
+    const auto area = measures.area_per_tag.find(outlets[k]->tag_value);
+    if (outlets[k]->type != "resistance" || area == measures.area_per_tag.end())
+      continue;
+    weight[k] = std::pow(std::sqrt(area->second / M_PI), split.exponent);
+    sum += weight[k];
+  }
+  int rank = 0;
+  MPI_Comm_rank(fluid_mesh.mesh->comm(), &rank);
+  for (std::size_t k = 0; k < outlets.size(); ++k)
+  {
+    if (weight[k] == 0)
+      continue;
+    fluid::OutletLaw& law = k == 0 ? p.outlet : p.further_outlets[k - 1];
+    law.resistance = split.total_resistance * sum / weight[k];
+    if (rank == 0)
+      std::printf("outlet_split: %s: radius %.4g m, R = %.6e Pa s/m^3\n",
+                  outlets[k]->tag.c_str(), std::pow(weight[k], 1 / split.exponent),
+                  law.resistance);
+  }
   return p;
 }
 

@@ -18,9 +18,16 @@
 
 namespace anxfsi::app
 {
-/// [fluid] of a case, the outlet law of [boundary.outlet] and, coupled,
-/// the chord Newton of sub-iterations.
+/// [fluid] of a case, the outlet laws of [boundary.outlet] (or
+/// [boundary.outlet_1], outlet_2, ...) and, coupled, the chord Newton of
+/// sub-iterations.
 fluid::FluidParameters fluid_parameters(const config::Case& c);
+
+/// The same on the loaded fluid mesh: with [outlet_split] the
+/// "resistance" outlets' resistances from its outlet areas (printed on
+/// rank 0; collective).
+fluid::FluidParameters fluid_parameters(const config::Case& c,
+                                        const TaggedMesh& fluid_mesh);
 
 /// The inflow Q(t) [m^3/s] of a "parabolic_inflow" boundary.
 /// @throws InputError naming the waveform file if it cannot be read

@@ -49,7 +49,7 @@ void print_mesh_summary(std::ostream& out, const std::string& part,
         << std::setprecision(4) << r.volume_per_tag.at(tag) * 1e9 << " mm^3\n";
   for (auto& [tag, n] : r.facets_per_tag)
     out << "  facets " << std::setw(12) << std::left
-        << tags::name_of(tags::facet_names, tag) << std::right << " (" << tag
+        << tags::facet_name(tag) << std::right << " (" << tag
         << ") " << std::setw(9) << n << "  area   " << std::setw(10)
         << std::setprecision(4) << r.area_per_tag.at(tag) * 1e6 << " mm^2\n";
   const ElementQuality& q = r.quality;

@@ -4,6 +4,7 @@
 #include "anxfsi/fluid/inflow_waveform.h"
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -188,6 +189,54 @@ void apply_override(toml::table& root, const std::string& text)
   t->insert_or_assign(keys.back(), std::move(*holder.get("v")));
 }
 
+/// [mesh] keys that belong to one mesh family; family, length_unit and
+/// cache_dir mean the same for all.
+const std::vector<std::string> family_mesh_keys{
+    "level", "geometry", "sizes", "dome", "weak_region", "file"};
+/// [qoi] keys whose points lie on the old family's geometry.
+const std::vector<std::string> geometry_bound_qoi{"line_probe", "point_probe"};
+
+std::string family_of(const toml::table& root)
+{
+  return root["mesh"]["family"].value_or(std::string("aneurysm"));
+}
+
+/// "file:line: " of a node (empty without a source).
+std::string source_of(const toml::node& n)
+{
+  const auto& src = n.source();
+  return src.path ? *src.path + ":" + std::to_string(src.begin.line) + ": "
+                  : std::string();
+}
+
+/// A change of mesh family to `family` in `root` (the base of an extends,
+/// or the tree --set edits): the old family's mesh keys are dropped, as a
+/// changed `type` drops a boundary's, and probes placed on the old
+/// geometry are refused unless `regiven` holds the key anew.
+void change_family(toml::table& root, const std::string& family,
+                   const std::function<bool(const std::string&)>& regiven)
+{
+  if (family == family_of(root))
+    return;
+  if (toml::table* mesh = root["mesh"].as_table())
+    for (const std::string& k : family_mesh_keys)
+      mesh->erase(k);
+  toml::table* qoi = root["qoi"].as_table();
+  for (const std::string& k : geometry_bound_qoi)
+  {
+    const toml::node* probes = qoi ? qoi->get(k) : nullptr;
+    const toml::array* a = probes ? probes->as_array() : nullptr;
+    if (!a || a->empty() || regiven(k))
+      continue;
+    throw ConfigError(
+        source_of(*a->get(0)) + "qoi." + k +
+        ": its points lie on the geometry of mesh.family \"" +
+        family_of(root) + "\", which this case changes to \"" + family +
+        "\": give the case its own [[qoi." + k +
+        "]] or drop them with qoi." + k + " = []");
+  }
+}
+
 /// A finite positive number from [mesh.geometry] or [mesh.sizes].
 std::map<std::string, double>
 named_numbers(TableReader r, const std::vector<std::string>& allowed)
@@ -351,7 +400,7 @@ std::vector<std::string> condition_types(std::int32_t tag)
     return {"fsi", "no_slip", "pressure", "traction_free"};
   if (tag == tags::inlet)
     return {"parabolic_inflow", "pressure"};
-  if (tag == tags::outlet)
+  if (tags::is_outlet(tag))
     return {"resistance", "windkessel", "pressure"};
   return {"clamped", "traction_free"};
 }
@@ -380,8 +429,11 @@ void check_fsi_type(TableReader& b, const std::string& type,
 void read_condition_values(TableReader& b, BoundaryCondition& bc,
                            const fs::path& base)
 {
-  if (bc.tag_value == tags::outlet)
+  if (tags::is_outlet(bc.tag_value))
+  {
+    bc.resistance_given = b.has("resistance");
     bc.outlet_law = fluid::OutletLaw::read(b, bc.type); // the fluid's keys
+  }
   else if (bc.type == "parabolic_inflow")
   {
     TableReader w = b.table("waveform");
@@ -402,10 +454,11 @@ BoundaryCondition read_boundary(TableReader& r, const std::string& name,
                                 const PhysicsSection& physics,
                                 const fs::path& base)
 {
-  auto tag = tags::lookup(tags::facet_names, name);
+  auto tag = tags::facet_tag(name);
   if (!tag)
-    r.fail(name, "no facet tag of that name (known: inlet, outlet, fsi, "
-                 "exterior, clamp_inlet, clamp_outlet)");
+    r.fail(name, "no facet tag of that name (known: inlet, outlet, "
+                 "outlet_1, outlet_2, ..., fsi, exterior, clamp_inlet, "
+                 "clamp_outlet)");
   TableReader b = r.table(name);
   if (!b.present())
     r.fail(name, "expected a table [boundary." + name + "]");
@@ -421,6 +474,33 @@ BoundaryCondition read_boundary(TableReader& r, const std::string& name,
   return bc;
 }
 
+/// The outlets are outlet_1 ... outlet_n, each once ("outlet" is
+/// outlet_1); several are a rigid-wall feature for now.
+void check_outlets(TableReader& r, const std::vector<BoundaryCondition>& bcs,
+                   const PhysicsSection& physics)
+{
+  std::map<int, std::string> numbers; // outlet number -> section name
+  for (const BoundaryCondition& bc : bcs)
+  {
+    if (!tags::is_outlet(bc.tag_value))
+      continue;
+    const int k = tags::outlet_number(bc.tag_value);
+    if (numbers.count(k))
+      r.fail(bc.tag, "the same outlet as [boundary." + numbers[k] + "]");
+    numbers[k] = bc.tag;
+  }
+  int expected = 1;
+  for (const auto& [k, name] : numbers)
+    if (k != expected++)
+      r.fail(name, "outlets are numbered 1, 2, ... without gaps: there is "
+                   "no [boundary.outlet_" +
+                       std::to_string(expected - 1) + "]");
+  if (numbers.size() > 1 && physics.solid)
+    r.fail(numbers.rbegin()->second,
+           "several outlets are implemented for rigid runs only "
+           "(physics.solid = false)");
+}
+
 std::vector<BoundaryCondition> read_boundaries(TableReader r,
                                                const PhysicsSection& physics,
                                                const fs::path& base)
@@ -428,7 +508,28 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
   std::vector<BoundaryCondition> out;
   for (const std::string& name : r.keys())
     out.push_back(read_boundary(r, name, physics, base));
+  check_outlets(r, out, physics);
   return out;
+}
+
+/// [outlet_split]: present, it sets the resistance of every "resistance"
+/// outlet, which then gives none of its own.
+OutletSplit read_outlet_split(TableReader r, const Case& c)
+{
+  OutletSplit split;
+  if (!r.present())
+    return split;
+  split.enabled = true;
+  split.total_resistance =
+      r.positive("total_resistance", r.number("total_resistance"));
+  split.exponent = r.positive("exponent", r.number("exponent", split.exponent));
+  r.finish();
+  for (const BoundaryCondition* bc : c.outlets())
+    if (bc->type == "resistance" && bc->resistance_given)
+      throw ConfigError(bc->where + ": boundary." + bc->tag +
+                        ".resistance: [outlet_split] sets it; give one or "
+                        "the other");
+  return split;
 }
 
 std::array<double, 3> point(TableReader& r, const std::string& key)
@@ -609,6 +710,23 @@ void require_boundaries(TableReader& r, const Case& c)
 Case parse_tree(toml::table& root, const std::string& name,
                 const std::vector<std::string>& overrides, const fs::path& base)
 {
+  // --set mesh.family=... changes the family before any override: the
+  // overrides that follow may then give the new family's keys.
+  for (const std::string& o : overrides)
+    if (o.rfind("mesh.family=", 0) == 0)
+    {
+      toml::table family;
+      apply_override(family, o);
+      change_family(root, family["mesh"]["family"].value_or(std::string()),
+                    [&](const std::string& k)
+                    {
+                      const std::string key = "qoi." + k + "=";
+                      return std::any_of(
+                          overrides.begin(), overrides.end(),
+                          [&](const std::string& x)
+                          { return x.rfind(key, 0) == 0; });
+                    });
+    }
   for (const std::string& o : overrides)
     apply_override(root, o);
 
@@ -620,6 +738,7 @@ Case parse_tree(toml::table& root, const std::string& name,
   c.mesh = read_mesh(r.table("mesh"), base);
   read_material_sections(r, c);
   c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
+  c.outlet_split = read_outlet_split(r.table("outlet_split"), c);
   c.time = read_time(r.table("time"));
   read_coupling_sections(r, c);
   c.output = read_output(r.table("output"), c.name);
@@ -634,10 +753,21 @@ Case parse_tree(toml::table& root, const std::string& name,
 
 const BoundaryCondition* Case::boundary(const std::string& tag) const
 {
+  const std::optional<std::int32_t> value = tags::facet_tag(tag);
   for (auto& b : boundaries)
-    if (b.tag == tag)
+    if (b.tag == tag || (value && b.tag_value == *value))
       return &b;
   return nullptr;
+}
+
+std::vector<const BoundaryCondition*> Case::outlets() const
+{
+  std::vector<const BoundaryCondition*> out;
+  for (int k = 1; const BoundaryCondition* bc = boundary("outlet_" +
+                                                         std::to_string(k));
+       ++k)
+    out.push_back(bc);
+  return out;
 }
 
 namespace
@@ -745,6 +875,10 @@ toml::table resolve_extends(toml::table root, const fs::path& base_dir,
       resolve_extends(parse_toml(read_case_text(file, where), file.string()),
                       file.parent_path(), chain);
   root["case"].as_table()->erase("extends");
+  if (const toml::node* family = root.at_path("mesh.family").node())
+    change_family(base, family->value_or(std::string()),
+                  [&](const std::string& k)
+                  { return root.at_path("qoi." + k).node() != nullptr; });
   merge_into(base, std::move(root));
   return base;
 }
@@ -793,12 +927,10 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
   }
   if (c.physics.fluid)
     for (std::int32_t t : fluid_facet_tags)
-      if (!c.boundary(std::string(tags::name_of(tags::facet_names, t))))
-        throw ConfigError(
-            file + ": boundary: the mesh's fluid facets tagged '" +
-            std::string(tags::name_of(tags::facet_names, t)) +
-            "' have no [boundary." +
-            std::string(tags::name_of(tags::facet_names, t)) + "]");
+      if (!c.boundary(tags::facet_name(t)))
+        throw ConfigError(file + ": boundary: the mesh's fluid facets tagged '" +
+                          tags::facet_name(t) + "' have no [boundary." +
+                          tags::facet_name(t) + "]");
   if (c.physics.solid)
   {
     for (std::int32_t t : cell_tags)

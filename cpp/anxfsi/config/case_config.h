@@ -74,21 +74,33 @@ struct Waveform
 /// [boundary.<facet tag name>]
 struct BoundaryCondition
 {
-  std::string tag;        ///< facet tag name
-  std::int32_t tag_value; ///< its number (tags::Facet)
+  std::string tag;        ///< facet tag name ("outlet_2", tags::facet_tag)
+  std::int32_t tag_value; ///< its number (tags::Facet, tags::outlet_tag)
   /// Fluid: "parabolic_inflow", "pressure", "resistance", "windkessel",
   /// "no_slip", "fsi".
   /// Solid: "clamped", "traction_free", "pressure", "fsi".
   std::string type;
   Waveform waveform; ///< parabolic_inflow
-  /// The outlet (types resistance, windkessel, pressure): the fluid's law
-  /// as [boundary.outlet] gives it.
+  /// An outlet (types resistance, windkessel, pressure): the fluid's law
+  /// as [boundary.outlet] or [boundary.outlet_k] gives it.
   fluid::OutletLaw outlet_law;
+  bool resistance_given = false; ///< the section gives `resistance`
   /// pressure (inlet and fsi): Pa, and (inlet) until end_time s (< 0: for
   /// all time).
   double pressure = 0;
   double pressure_end_time = -1;
   std::string where; ///< file:line of the section
+};
+
+/// [outlet_split]: the resistances of the "resistance" outlets from one
+/// total, shared by Murray's rule (run_case: the outlet areas are the
+/// mesh's): R_k = R_total sum_j r_j^m / r_k^m, r_k = sqrt(A_k / pi), so
+/// the outlets in parallel have R_total and all share one pressure.
+struct OutletSplit
+{
+  bool enabled = false;
+  double total_resistance = 0; ///< R_total [Pa s/m^3]
+  double exponent = 3.0;       ///< m: 3 Murray's law, 2 area-proportional
 };
 
 /// [time]
@@ -155,6 +167,7 @@ struct Case
   solid::SolidParameters solid;        ///< [solid]: material and time scheme
   solid::SolidAnalysis solid_analysis; ///< [solid]: analysis, load_steps
   std::vector<BoundaryCondition> boundaries;
+  OutletSplit outlet_split; ///< [outlet_split]
   TimeSection time;
   coupling::CouplingParameters coupling;    ///< [coupling]
   motion::MeshMotionParameters mesh_motion; ///< [mesh_motion]
@@ -170,8 +183,11 @@ struct Case
   /// depends on the case (boundary types, waveform kinds, mesh family).
   std::set<std::string> keys;
 
-  /// The boundary condition of a facet tag, or nullptr.
+  /// The boundary condition of a facet tag, or nullptr ("outlet" and
+  /// "outlet_1" are the same tag).
   const BoundaryCondition* boundary(const std::string& tag) const;
+  /// The outlets' conditions, outlet_1 first (one without outlets).
+  std::vector<const BoundaryCondition*> outlets() const;
 };
 
 /// Parse and validate a case file. `overrides` are "section.key=value"

@@ -285,6 +285,13 @@ std::vector<TableReader> TableReader::tables(const std::string& key)
   if (!n)
     return out;
   const toml::array* a = n->as_array();
+  // `key = []` is none (a case drops the tables of the file it extends).
+  if (a && a->empty())
+  {
+    if (_effective)
+      _effective->insert_or_assign(key, toml::array{});
+    return out;
+  }
   if (!a || !a->is_array_of_tables())
     wrong_type(key, "an array of tables ([[" + full(key) + "]])");
   toml::array* effective = nullptr;

@@ -51,7 +51,7 @@ void add_facets(const TetMesh& whole, bool (*belongs)(std::int32_t),
       {
         throw std::runtime_error(
             "facet " + std::to_string(f) + " tagged '" +
-            std::string(tags::name_of(tags::facet_names, tag)) +
+            tags::facet_name(tag) +
             "' has a node that no " + part_name + " cell uses");
       }
       part.facets.push_back(node);

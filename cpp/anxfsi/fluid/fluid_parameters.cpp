@@ -89,5 +89,14 @@ void FluidParameters::validate() const
                 "are no P2 Newton forms)");
   check.non_negative("stabilisation_dt", stabilisation_dt);
   outlet.validate(); // [boundary.outlet]'s keys
+  for (const OutletLaw& law : further_outlets)
+    law.validate();
+}
+
+std::vector<OutletLaw> FluidParameters::outlet_laws() const
+{
+  std::vector<OutletLaw> laws{outlet};
+  laws.insert(laws.end(), further_outlets.begin(), further_outlets.end());
+  return laws;
 }
 } // namespace anxfsi::fluid

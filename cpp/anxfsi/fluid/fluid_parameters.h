@@ -4,6 +4,7 @@
 #pragma once
 
 #include "anxfsi/fluid/outlet_law.h"
+#include <vector>
 #include <string>
 
 namespace anxfsi::config
@@ -129,8 +130,14 @@ struct FluidParameters
   double stabilisation_dt = 0.0;
 
   /// The outlet's pressure law and backflow stabilisation (from
-  /// [boundary.outlet]).
+  /// [boundary.outlet], or [boundary.outlet_1] of several outlets).
   OutletLaw outlet;
+  /// The laws of outlets 2, 3, ... (tags::outlet_tag(k); from
+  /// [boundary.outlet_k]), each met implicitly (NavierStokes). Empty: one
+  /// outlet. The backflow stabilisation is outlet's for all (one form).
+  std::vector<OutletLaw> further_outlets;
+  /// All outlets' laws, outlet 1 first.
+  std::vector<OutletLaw> outlet_laws() const;
   bool windkessel_outlet() const { return outlet.windkessel(); }
   bool flow_dependent_outlet() const { return outlet.flow_dependent(); }
   /// Inflow driven by a pressure (set_inlet_pressure) instead of a

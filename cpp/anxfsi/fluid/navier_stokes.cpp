@@ -40,7 +40,8 @@ using T = PetscScalar;
 struct CompiledForms
 {
   ufcx_form *F, *J, *L_wss, *M_wall, *N_wall, *Q_in, *Q_out, *p_in, *area_in,
-      *p_outlet, *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped;
+      *p_outlet, *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped,
+      *outlet_normal;
   ufcx_function_space* (*space)(const char*);
 };
 
@@ -52,7 +53,8 @@ struct CompiledForms
         form_##f##_N_wall, form_##f##_Q_in, form_##f##_Q_out, form_##f##_p_in, \
         form_##f##_area_in, form_##f##_p_outlet, form_##f##_area_out,          \
         form_##f##_Q_in_data, form_##f##_K_p, form_##f##_m_p, form_##f##_D_p,  \
-        form_##f##_m_lumped, functionspace_form_##f##_F                        \
+        form_##f##_m_lumped, form_##f##_outlet_normal,                         \
+        functionspace_form_##f##_F                                             \
   }
 
 CompiledForms compiled_forms(const FluidParameters& parameters)
@@ -69,6 +71,14 @@ CompiledForms compiled_forms(const FluidParameters& parameters)
                    : ANXFSI_COMPILED_FORMS(fluid_carreau);
 }
 #undef ANXFSI_COMPILED_FORMS
+
+/// The checkpoint keys of outlet i + 1's Windkessel: outlet 1 keeps the
+/// single outlet's names, so older checkpoints restart.
+std::string outlet_key(std::size_t i)
+{
+  return i == 0 ? "windkessel_"
+                : "outlet_" + std::to_string(i + 1) + "_windkessel_";
+}
 
 /// Tell PETSc that a wrapped array was written directly (PETSc caches norms
 /// per object state; get/restore bumps the state).
@@ -187,7 +197,9 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   _p->name = "pressure";
   _w->name = "mesh_velocity";
   _history_levels = 1; // the initial condition (rest unless set)
-  _capacitor_n = _capacitor_nm1 = parameters.outlet.initial_pressure;
+  for (const OutletLaw& law : parameters.outlet_laws())
+    _outlets.emplace_back(law);
+  _outlet_p.assign(_outlets.size(), parameters.outlet.p0);
 
   create_forms();
   create_boundary_conditions();
@@ -198,8 +210,11 @@ NavierStokes::~NavierStokes()
 {
   if (_ksp)
     ANXFSI_PETSC_WARN(KSPDestroy(&_ksp));
-  if (_A)
-    ANXFSI_PETSC_WARN(MatDestroy(&_A));
+  for (Mat* m : {&_A, &_A_coupled, &_outlet_U})
+    if (*m)
+      ANXFSI_PETSC_WARN(MatDestroy(m));
+  if (_outlet_slopes)
+    ANXFSI_PETSC_WARN(VecDestroy(&_outlet_slopes));
   for (Vec* v : {&_b_petsc, &_x_petsc, &_dx_petsc})
     if (*v)
       ANXFSI_PETSC_WARN(VecDestroy(v));
@@ -214,7 +229,9 @@ void NavierStokes::create_constants()
   _bdf = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
   _extrap = std::make_shared<Constant<T>>(std::vector<T>{1.0, 0.0});
   _tau_dt = std::make_shared<Constant<T>>(0.0);
-  _p_out = std::make_shared<Constant<T>>(par.outlet.p0);
+  // Several outlets load the residual themselves (add_outlet_loads).
+  _p_out = std::make_shared<Constant<T>>(
+      par.further_outlets.empty() ? par.outlet.p0 : 0.0);
   _beta = std::make_shared<Constant<T>>(par.outlet.backflow_beta);
   _p_inlet = std::make_shared<Constant<T>>(0.0);
   _schur_inv_reaction = std::make_shared<Constant<T>>(0.0);
@@ -225,56 +242,68 @@ void NavierStokes::create_constants()
     _carreau.push_back(std::make_shared<Constant<T>>(value));
 }
 
+std::map<std::string, std::shared_ptr<const NavierStokes::Function>>
+NavierStokes::form_coefficients() const
+{
+  return {{"up", _up},
+          {"up_n", _up_n},
+          {"up_nm1", _up_nm1},
+          {"w", _w},
+          {"g_in", _g_inlet}};
+}
+
+std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<T>>>
+NavierStokes::form_constants() const
+{
+  return {{"rho", _rho},
+          {"mu", _mu},
+          {"bdf", _bdf},
+          {"extrap", _extrap},
+          {"tau_dt", _tau_dt},
+          {"p_out", _p_out},
+          {"p_inlet", _p_inlet},
+          {"beta", _beta},
+          {"mu_0", _carreau[0]},
+          {"mu_inf", _carreau[1]},
+          {"cy_lambda", _carreau[2]},
+          {"cy_n", _carreau[3]},
+          {"cy_a", _carreau[4]},
+          {"shear_floor", _carreau[5]},
+          {"inv_reaction", _schur_inv_reaction},
+          {"schur_weights", _schur_weights}};
+}
+
+std::shared_ptr<dolfinx::fem::Form<T>> NavierStokes::make_form(
+    const ufcx_form& form,
+    const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&
+        spaces,
+    const dolfinx::mesh::MeshTags<int>& tags) const
+{
+  return std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
+      form, spaces, form_coefficients(), form_constants(),
+      {{dolfinx::fem::IntegralType::exterior_facet, &tags}}, _domain.mesh));
+}
+
 void NavierStokes::create_forms()
 {
-  using dolfinx::fem::Constant;
   create_constants();
-  const std::map<std::string, std::shared_ptr<const Function>> coefficients = {
-      {"up", _up},
-      {"up_n", _up_n},
-      {"up_nm1", _up_nm1},
-      {"w", _w},
-      {"g_in", _g_inlet}};
-  const std::map<std::string, std::shared_ptr<const Constant<T>>> constants = {
-      {"rho", _rho},
-      {"mu", _mu},
-      {"bdf", _bdf},
-      {"extrap", _extrap},
-      {"tau_dt", _tau_dt},
-      {"p_out", _p_out},
-      {"p_inlet", _p_inlet},
-      {"beta", _beta},
-      {"mu_0", _carreau[0]},
-      {"mu_inf", _carreau[1]},
-      {"cy_lambda", _carreau[2]},
-      {"cy_n", _carreau[3]},
-      {"cy_a", _carreau[4]},
-      {"shear_floor", _carreau[5]},
-      {"inv_reaction", _schur_inv_reaction},
-      {"schur_weights", _schur_weights}};
-  const std::map<dolfinx::fem::IntegralType,
-                 const dolfinx::mesh::MeshTags<int>*>
-      subdomains = {{dolfinx::fem::IntegralType::exterior_facet,
-                     _domain.facet_tags.get()}};
-
+  create_outlet_tags();
   const CompiledForms compiled = compiled_forms(_parameters);
   auto make =
       [&](ufcx_form* form,
           const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&
-              spaces)
-  {
-    return std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
-        *form, spaces, coefficients, constants, subdomains, _domain.mesh));
-  };
+              spaces) { return make_form(*form, spaces, *_form_tags); };
   _F = make(compiled.F, {_W});
   {
     std::map<std::string, std::shared_ptr<const Function>> committed =
-        coefficients;
+        form_coefficients();
     committed["up_n"] = _up_nm1;
     committed["up_nm1"] = _up_nm2;
     _F_committed =
         std::make_shared<dolfinx::fem::Form<T>>(dolfinx::fem::create_form<T>(
-            *compiled.F, {_W}, committed, constants, subdomains, _domain.mesh));
+            *compiled.F, {_W}, committed, form_constants(),
+            {{dolfinx::fem::IntegralType::exterior_facet, _form_tags.get()}},
+            _domain.mesh));
   }
   _J = make(compiled.J, {_W, _W});
   _L_wss = make(compiled.L_wss, {_V1});
@@ -291,6 +320,54 @@ void NavierStokes::create_forms()
   _m_p = make(compiled.m_p, {_Q});
   _D_p = make(compiled.D_p, {_Q, _Q});
   _m_lumped = make(compiled.m_lumped, {_Q});
+  create_outlet_forms(*compiled.Q_out, *compiled.p_outlet, *compiled.area_out,
+                      *compiled.outlet_normal);
+}
+
+void NavierStokes::create_outlet_tags()
+{
+  const dolfinx::mesh::MeshTags<int>& tags = *_domain.facet_tags;
+  std::span<const std::int32_t> facets = tags.indices();
+  std::span<const int> values = tags.values();
+  for (std::size_t i = 0; i < facets.size(); ++i)
+    if (tags::is_outlet(values[i]))
+      _outlet_facets.push_back(facets[i]);
+  if (!coupled_outlets())
+  {
+    _form_tags = _domain.facet_tags;
+    return;
+  }
+  std::vector<int> form_values(values.begin(), values.end());
+  for (int& v : form_values)
+    if (tags::is_outlet(v))
+      v = tags::outlet;
+  const int fdim = _domain.mesh->topology().dim() - 1;
+  _form_tags = std::make_shared<dolfinx::mesh::MeshTags<int>>(
+      _domain.mesh, fdim,
+      std::vector<std::int32_t>(facets.begin(), facets.end()),
+      std::move(form_values));
+  for (std::size_t k = 1; k <= _outlets.size(); ++k)
+  {
+    std::vector<std::int32_t> own = tags.find(tags::outlet_tag(k));
+    std::vector<int> marks(own.size(), tags::outlet);
+    _outlet_tags.push_back(std::make_shared<dolfinx::mesh::MeshTags<int>>(
+        _domain.mesh, fdim, std::move(own), std::move(marks)));
+  }
+}
+
+void NavierStokes::create_outlet_forms(const ufcx_form& Q, const ufcx_form& p,
+                                       const ufcx_form& area,
+                                       const ufcx_form& normal)
+{
+  if (!coupled_outlets())
+  {
+    _outlet_forms.push_back({_Q_out, _p_outlet, _area_out, nullptr});
+    return;
+  }
+  for (const auto& tags : _outlet_tags)
+    _outlet_forms.push_back({make_form(Q, {}, *tags), make_form(p, {}, *tags),
+                             make_form(area, {}, *tags),
+                             make_form(normal, {_W}, *tags)});
 }
 
 void NavierStokes::create_boundary_conditions()
@@ -317,9 +394,9 @@ void NavierStokes::create_boundary_conditions()
   _on_section.assign(_V1->dofmap()->index_map->size_local() +
                          _V1->dofmap()->index_map->num_ghosts(),
                      0);
-  for (std::int32_t tag : {tags::inlet, tags::outlet})
+  for (const std::vector<std::int32_t>& facets :
+       {_domain.facet_tags->find(tags::inlet), _outlet_facets})
   {
-    const std::vector<std::int32_t> facets = _domain.facet_tags->find(tag);
     // Vertex (dof block) indices of vertex_velocity_space().
     for (std::int32_t node :
          dolfinx::fem::locate_dofs_topological(*_V1, fdim, facets))
@@ -327,6 +404,16 @@ void NavierStokes::create_boundary_conditions()
   }
   if (!_parameters.pressure_inlet)
     make_bc(tags::inlet, _g_inlet);
+  // The owned rows the Dirichlet conditions replace.
+  const std::int32_t owned =
+      _W->dofmap()->index_map->size_local() * _W->dofmap()->index_map_bs();
+  _dirichlet_row.assign(owned, 0);
+  for (const auto& bc : _bcs)
+  {
+    auto [dofs, num_owned] = bc->dof_indices();
+    for (std::int32_t i = 0; i < num_owned; ++i)
+      _dirichlet_row[dofs[i]] = 1;
+  }
 }
 
 void NavierStokes::create_linear_solver()
@@ -353,6 +440,23 @@ void NavierStokes::create_newton_system()
   _x_petsc = dolfinx::la::petsc::create_vector_wrap(*_up->x());
   _dx_petsc = dolfinx::la::petsc::create_vector(*map, bs);
   _A = dolfinx::fem::petsc::create_matrix(*_J, "aij");
+  if (coupled_outlets())
+    create_outlet_coupling();
+}
+
+void NavierStokes::create_outlet_coupling()
+{
+  const MPI_Comm comm = _domain.mesh->comm();
+  const auto n = static_cast<PetscInt>(_outlets.size());
+  const auto owned = static_cast<PetscInt>(_dirichlet_row.size());
+  ANXFSI_PETSC_CHECK(MatCreateDense(comm, owned, PETSC_DECIDE, PETSC_DETERMINE,
+                                    n, nullptr, &_outlet_U));
+  ANXFSI_PETSC_CHECK(MatZeroEntries(_outlet_U));
+  // Sequential: every rank holds all slopes (the same values).
+  ANXFSI_PETSC_CHECK(VecCreateSeq(PETSC_COMM_SELF, n, &_outlet_slopes));
+  ANXFSI_PETSC_CHECK(VecZeroEntries(_outlet_slopes));
+  ANXFSI_PETSC_CHECK(
+      MatCreateLRC(_A, _outlet_U, _outlet_slopes, nullptr, &_A_coupled));
 }
 
 void NavierStokes::configure_krylov_solver()
@@ -360,7 +464,10 @@ void NavierStokes::configure_krylov_solver()
   ANXFSI_PETSC_CHECK(KSPCreate(_domain.mesh->comm(), &_ksp));
   ANXFSI_PETSC_CHECK(
       KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str()));
-  ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A, _A));
+  // Several outlets: the Krylov solver applies the whole operator (the
+  // outlets' low-rank terms included), the preconditioner is J's.
+  ANXFSI_PETSC_CHECK(
+      KSPSetOperators(_ksp, _A_coupled ? _A_coupled : _A, _A));
 
   // Defaults are set on the objects, then the options database (user
   // options under the prefix) overrides them; the database itself is left
@@ -378,7 +485,9 @@ void NavierStokes::configure_krylov_solver()
   ANXFSI_PETSC_CHECK(KSPGetPC(_ksp, &pc));
   if (_parameters.linear_solver == LinearSolver::direct)
   {
-    ANXFSI_PETSC_CHECK(KSPSetType(_ksp, KSPPREONLY));
+    // The factorisation is J's: with several outlets GMRES adds their
+    // rank-one terms (at most one iteration each).
+    ANXFSI_PETSC_CHECK(KSPSetType(_ksp, _A_coupled ? KSPGMRES : KSPPREONLY));
     ANXFSI_PETSC_CHECK(PCSetType(pc, PCLU));
     ANXFSI_PETSC_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   }
@@ -452,12 +561,12 @@ void NavierStokes::create_schur_preconditioner()
   const int fdim = _domain.mesh->topology().dim() - 1;
   auto zero = std::make_shared<Function>(_Q);
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> bcs;
-  for (std::int32_t tag : {tags::outlet, tags::inlet})
+  std::vector<std::vector<std::int32_t>> sections{_outlet_facets};
+  if (_parameters.pressure_inlet)
+    sections.push_back(_domain.facet_tags->find(tags::inlet));
+  for (const std::vector<std::int32_t>& facets : sections)
   {
-    if (tag == tags::inlet && !_parameters.pressure_inlet)
-      continue;
-    auto dofs = dolfinx::fem::locate_dofs_topological(
-        *_Q, fdim, _domain.facet_tags->find(tag));
+    auto dofs = dolfinx::fem::locate_dofs_topological(*_Q, fdim, facets);
     bcs.push_back(std::make_shared<const dolfinx::fem::DirichletBC<T>>(
         zero, std::move(dofs)));
   }
@@ -640,14 +749,12 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
 
 void NavierStokes::advance(double dt)
 {
-  // The Windkessel's capacitor pressure of the committed level, with this
+  // The Windkessels' capacitor pressure of the committed level, with this
   // step's BDF coefficients (still set).
-  if (_parameters.windkessel_outlet())
-  {
-    const double committed = capacitor_pressure(outlet_flow_rate());
-    _capacitor_nm1 = _capacitor_n;
-    _capacitor_n = committed;
-  }
+  for (std::size_t i = 0; i < _outlets.size(); ++i)
+    if (_outlets[i].law().windkessel())
+      _outlets[i].advance(outlet_flow_rate(static_cast<int>(i)), _t,
+                          _bdf->value);
   // Shift the BDF history (the dropped level kept for _F_committed).
   std::copy(_up_nm1->x()->array().begin(), _up_nm1->x()->array().end(),
             _up_nm2->x()->mutable_array().begin());
@@ -667,11 +774,8 @@ void NavierStokes::write_checkpoint(checkpoint::Writer& out,
   out.add(prefix + "solution_nm1", *_up_nm1);
   out.add_integer(prefix + "history_levels", _history_levels);
   out.add_scalar(prefix + "dt_prev", _dt_prev);
-  if (_parameters.windkessel_outlet())
-  {
-    out.add_scalar(prefix + "windkessel_capacitor_n", _capacitor_n);
-    out.add_scalar(prefix + "windkessel_capacitor_nm1", _capacitor_nm1);
-  }
+  for (std::size_t i = 0; i < _outlets.size(); ++i)
+    _outlets[i].write_checkpoint(out, prefix + outlet_key(i));
 }
 
 void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
@@ -681,11 +785,8 @@ void NavierStokes::read_checkpoint(const checkpoint::Reader& in,
   in.restore(prefix + "solution_nm1", *_up_nm1);
   _history_levels = static_cast<int>(in.integer(prefix + "history_levels"));
   _dt_prev = in.scalar(prefix + "dt_prev");
-  if (_parameters.windkessel_outlet())
-  {
-    _capacitor_n = in.scalar(prefix + "windkessel_capacitor_n");
-    _capacitor_nm1 = in.scalar(prefix + "windkessel_capacitor_nm1");
-  }
+  for (std::size_t i = 0; i < _outlets.size(); ++i)
+    _outlets[i].read_checkpoint(in, prefix + outlet_key(i));
   std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
             _up->x()->mutable_array().begin());
   _level = Level::unsolved;
@@ -728,8 +829,8 @@ StepReport NavierStokes::solve_steady(double t)
             _up_n->x()->mutable_array().begin());
   _history_levels = 1;
   _level = Level::solved; // steady: no time derivative, any history fits
-  if (_parameters.windkessel_outlet()) // charged: P_c = P_d + R_d Q
-    _capacitor_n = _capacitor_nm1 = capacitor_pressure(outlet_flow_rate());
+  for (std::size_t i = 0; i < _outlets.size(); ++i) // charged: P_d + R_d Q
+    _outlets[i].charge(outlet_flow_rate(static_cast<int>(i)), _t);
   return report;
 }
 
@@ -741,44 +842,65 @@ double NavierStokes::functional(const dolfinx::fem::Form<T>& form) const
   return global;
 }
 
-double NavierStokes::capacitor_pressure(double q) const
-{
-  // C (b0 P_c + b1 P_c^n + b2 P_c^n-1) = Q - (P_c - P_d)/R_d with the
-  // flow's BDF coefficients b (all 0 for a steady solve: P_c = P_d + R_d Q).
-  const FluidParameters& par = _parameters;
-  const std::vector<T>& b = _bdf->value;
-  const double c = par.outlet.capacitance, r_d = par.outlet.distal_resistance;
-  const double history = b[1] * _capacitor_n + b[2] * _capacitor_nm1;
-  return (q + distal_pressure() / r_d - c * history) / (c * b[0] + 1.0 / r_d);
-}
-
-double NavierStokes::distal_pressure() const
-{
-  const double ramp = _parameters.outlet.p0_ramp > 0
-                          ? std::min(_t / _parameters.outlet.p0_ramp, 1.0)
-                          : 1.0;
-  return ramp * _parameters.outlet.p0;
-}
-
 double NavierStokes::outlet_law_pressure() const
 {
-  const double q = functional(*_Q_out);
-  const double proximal = _parameters.outlet.resistance * q;
-  if (_parameters.windkessel_outlet())
-    return capacitor_pressure(q) + proximal;
-  return distal_pressure() + proximal;
+  return _outlets[0].pressure(functional(*_Q_out), _t, _bdf->value);
+}
+
+void NavierStokes::update_outlet_pressures()
+{
+  for (std::size_t i = 0; i < _outlets.size(); ++i)
+    _outlet_p[i] = _outlets[i].pressure(outlet_flow_rate(static_cast<int>(i)),
+                                        _t, _bdf->value);
+}
+
+void NavierStokes::add_outlet_loads(std::span<T> residual)
+{
+  // b_k: the owned rows of int_k n . v (ghost contributions summed in).
+  const std::int32_t owned = static_cast<std::int32_t>(_dirichlet_row.size());
+  PetscScalar* u = nullptr;
+  ANXFSI_PETSC_CHECK(MatDenseGetArrayWrite(_outlet_U, &u));
+  for (std::size_t k = 0; k < _outlets.size(); ++k)
+  {
+    dolfinx::la::Vector<T> load(_b->map(), _b->bs());
+    dolfinx::fem::assemble_vector(load.mutable_array(),
+                                  *_outlet_forms[k].normal);
+    load.scatter_rev(std::plus<T>());
+    std::span<const T> b = load.array();
+    for (std::int32_t i = 0; i < owned; ++i)
+    {
+      residual[i] += _outlet_p[k] * b[i];
+      // Dirichlet rows and columns: the update there is zero.
+      u[k * owned + i] = _dirichlet_row[i] ? 0.0 : b[i];
+    }
+  }
+  ANXFSI_PETSC_CHECK(MatDenseRestoreArrayWrite(_outlet_U, &u));
+}
+
+void NavierStokes::update_outlet_coupling()
+{
+  PetscScalar* c = nullptr;
+  ANXFSI_PETSC_CHECK(VecGetArrayWrite(_outlet_slopes, &c));
+  for (std::size_t k = 0; k < _outlets.size(); ++k)
+    c[k] = _outlets[k].slope(_bdf->value);
+  ANXFSI_PETSC_CHECK(VecRestoreArrayWrite(_outlet_slopes, &c));
 }
 
 double NavierStokes::assemble_residual(bool outlet_law)
 {
   // Resistance law from the current iterate, so that at convergence P and
-  // Q_out belong to the same solution.
-  if (outlet_law)
-    _p_out->value[0] = outlet_law_pressure();
+  // Q_out belong to the same solution. Several outlets: the form's p_out
+  // stays 0 and each outlet's P_k b_k is added to the residual.
+  if (outlet_law && coupled_outlets())
+    update_outlet_pressures();
+  else if (outlet_law)
+    _outlet_p[0] = _p_out->value[0] = outlet_law_pressure();
   std::span<T> b = _b->mutable_array();
   std::fill(b.begin(), b.end(), 0.0);
   dolfinx::fem::assemble_vector(b, *_F);
   _b->scatter_rev(std::plus<T>());
+  if (coupled_outlets())
+    add_outlet_loads(b);
   // Dirichlet rows: x - g. The iterate satisfies the Dirichlet values from
   // the first iteration on (see solve_newton), so no lifting is needed.
   dolfinx::fem::set_bc(b, _bcs, std::span<const T>(_up->x()->array()), -1.0);
@@ -800,6 +922,8 @@ void NavierStokes::assemble_jacobian()
       dolfinx::la::petsc::Matrix::set_fn(_A, INSERT_VALUES), *_W, _bcs);
   ANXFSI_PETSC_CHECK(MatAssemblyBegin(_A, MAT_FINAL_ASSEMBLY));
   ANXFSI_PETSC_CHECK(MatAssemblyEnd(_A, MAT_FINAL_ASSEMBLY));
+  if (coupled_outlets())
+    update_outlet_coupling();
 }
 
 double NavierStokes::begin_step(double t, bool keep_reference,
@@ -828,9 +952,18 @@ void NavierStokes::finish_step(StepReport& report)
 {
   _level = Level::solved;
   update_fields();
+  // The laws at the solution's own flows (the semi-implicit step's one
+  // solve meets them without a residual after it).
+  if (coupled_outlets())
+    update_outlet_pressures();
   report.q_in = inlet_flow_rate();
   report.q_out = outlet_flow_rate();
   report.p_out = outlet_pressure();
+  for (int i = 0; i < num_outlets(); ++i)
+  {
+    report.q_outlets.push_back(outlet_flow_rate(i));
+    report.p_outlets.push_back(outlet_pressure(i));
+  }
 }
 
 double NavierStokes::step_tolerance() const
@@ -1034,12 +1167,12 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   // Iterate on the true residual when the matrix is not the operator of
   // this geometry (chord) or misses the outlet law's dP/dQ (pressure
   // inlet: Q_out depends on P).
-  const bool iterated = chord || (_parameters.flow_dependent_outlet() &&
-                                  _parameters.pressure_inlet);
+  const bool iterated =
+      chord || (single_flow_dependent_outlet() && _parameters.pressure_inlet);
   if (iterated)
     r = iterate_on_residual(report, chord);
   tolerance.restore();
-  if (_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet)
+  if (single_flow_dependent_outlet() && !_parameters.pressure_inlet)
     shift_to_outlet_law_pressure();
   // |F| of the solution: the fixed point's last residual, else the Krylov
   // (true, right-preconditioned) residual of the one solve.
@@ -1064,7 +1197,7 @@ double NavierStokes::iterate_on_residual(StepReport& report, bool chord)
   // the outlet traction, and that loop does not contract for a resistance
   // of the benchmark's size.
   const bool outlet_law =
-      !(_parameters.flow_dependent_outlet() && !_parameters.pressure_inlet);
+      !(single_flow_dependent_outlet() && !_parameters.pressure_inlet);
   const double r_tol = step_tolerance();
   bool matrix_of_geometry = !chord;
   double r_previous = report.residual_initial;
@@ -1115,7 +1248,7 @@ void NavierStokes::shift_to_outlet_law_pressure()
   std::span<T> up = _up->x()->mutable_array();
   for (std::int32_t d : _pressure_dofs)
     up[d] += implicit - used;
-  _p_out->value[0] = implicit;
+  _outlet_p[0] = _p_out->value[0] = implicit;
 }
 
 void NavierStokes::update_fields()
@@ -1152,6 +1285,15 @@ double NavierStokes::mean_inlet_pressure() const
 double NavierStokes::mean_outlet_pressure() const
 {
   return functional(*_p_outlet) / functional(*_area_out);
+}
+double NavierStokes::outlet_flow_rate(int i) const
+{
+  return functional(*_outlet_forms.at(i).Q);
+}
+double NavierStokes::mean_outlet_pressure(int i) const
+{
+  return functional(*_outlet_forms.at(i).p) /
+         functional(*_outlet_forms.at(i).area);
 }
 
 void NavierStokes::compute_wall_shear_stress(Function& wss) const

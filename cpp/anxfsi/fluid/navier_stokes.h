@@ -6,6 +6,7 @@
 
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/fluid/fluid_parameters.h"
+#include "anxfsi/fluid/outlet_state.h"
 #include <dolfinx/fem/Constant.h>
 #include <dolfinx/fem/DirichletBC.h>
 #include <dolfinx/fem/Form.h>
@@ -13,8 +14,10 @@
 #include <dolfinx/fem/FunctionSpace.h>
 #include <dolfinx/la/Vector.h>
 #include <functional>
+#include <map>
 #include <memory>
 #include <petscksp.h>
+#include <ufcx.h>
 #include <string>
 #include <vector>
 
@@ -39,8 +42,10 @@ struct StepReport
   double residual_final = 0;     ///< |F| at the accepted iterate
   bool converged = false;
   double q_in = 0;          ///< inlet flow rate [m^3/s], positive inwards
-  double q_out = 0;         ///< outlet flow rate [m^3/s], positive outwards
-  double p_out = 0;         ///< outlet pressure P [Pa] used in the traction
+  double q_out = 0; ///< outflow [m^3/s] of all outlets, positive outwards
+  double p_out = 0; ///< outlet (outlet_1's) pressure P [Pa] in the traction
+  /// Per outlet (outlet_1 first): outflow [m^3/s] and law pressure P [Pa].
+  std::vector<double> q_outlets, p_outlets;
   double time_assemble = 0; ///< wall time [s] in assembly
   double time_solve = 0;    ///< wall time [s] in the linear solver
   double time_setup = 0;    ///< of which preconditioner set-up [s]
@@ -55,7 +60,9 @@ struct StepReport
 /// (filled each step by the inflow set with set_inflow_rate() or
 /// set_inlet_velocity()), Dirichlet wall_velocity() on Γ_FSI (zero: no-slip),
 /// and on the outlet the traction -P n with P = p0 + R Q_out plus backflow
-/// stabilisation. P is re-evaluated from the current iterate before every
+/// stabilisation. Several outlets (tags::outlet_tag(k), laws
+/// FluidParameters::outlet_laws()) each get their own P_k = P_k(Q_k).
+/// P is re-evaluated from the current iterate before every
 /// residual, so at convergence it satisfies the resistance law with the
 /// step's own Q_out (implicit, not lagged). FluidScheme::semi_implicit
 /// keeps it implicit too: with a velocity inlet the velocity of the linear
@@ -63,6 +70,12 @@ struct StepReport
 /// pressure level), so after the solve the pressure is shifted by
 /// P(Q_out) - P_used; with a pressure inlet the step iterates the solve
 /// (same matrix and preconditioner) until |F| meets the Newton tolerances.
+/// With several outlets no shift of the pressure level can meet all laws:
+/// the residual carries sum_k P_k(Q_k) b_k (b_k = int_k n . v, and Q_k =
+/// b_k . x), so the linear operator is J + sum_k (dP_k/dQ_k) b_k b_k^T,
+/// a PETSc low-rank-corrected matrix (MATLRC) on the Krylov side, whose
+/// preconditioner is built from J alone. Newton is then exact, and the
+/// semi-implicit step (affine in x) is met in its one solve.
 ///
 /// Set-up reuse: the pressure Laplacian of the Schur approximation and its
 /// AMG are rebuilt only when rho bdf0 (dt, BDF order) or the mesh
@@ -164,16 +177,25 @@ public:
   /// Copy solution() into velocity()/pressure() (after editing solution()).
   void update_fields();
 
-  /// Flow rates [m^3/s] of solution(): into the inlet, out of the outlet.
+  /// Flow rates [m^3/s] of solution(): into the inlet, out of all outlets.
   double inlet_flow_rate() const;
   double outlet_flow_rate() const;
-  /// Area-averaged pressure [Pa] on the inlet and on the outlet.
+  /// Area-averaged pressure [Pa] on the inlet and on all outlets.
   double mean_inlet_pressure() const;
   double mean_outlet_pressure() const;
-  /// The outlet pressure P [Pa] of the last solve.
-  double outlet_pressure() const { return _p_out->value[0]; }
+  /// The outlet (outlet_1's) pressure P [Pa] of the last solve.
+  double outlet_pressure() const { return _outlet_p[0]; }
   /// The Windkessel outlet's capacitor pressure P_c at the current level.
-  double outlet_capacitor_pressure() const { return _capacitor_n; }
+  double outlet_capacitor_pressure() const
+  {
+    return _outlets[0].capacitor_pressure();
+  }
+  /// The number of outlets; outlet i + 1's outflow [m^3/s], law pressure
+  /// P [Pa] of the last solve and area-averaged pressure [Pa] (i from 0).
+  int num_outlets() const { return static_cast<int>(_outlets.size()); }
+  double outlet_flow_rate(int i) const;
+  double outlet_pressure(int i) const { return _outlet_p.at(i); }
+  double mean_outlet_pressure(int i) const;
 
   /// Wall shear stress [Pa] of solution() on Γ_FSI, into a field of
   /// vertex_velocity_space() (zero off the wall; owned and ghost values
@@ -280,9 +302,39 @@ private:
   /// The outlet law's P for Q_out(solution()) at the level being solved:
   /// P_d + R Q_out (resistance), or P_c(Q_out) + R Q_out (Windkessel) [Pa].
   double outlet_law_pressure() const;
-  /// The Windkessel's P_c at the level being solved for outflow q [Pa].
-  double capacitor_pressure(double q) const;
-  double distal_pressure() const; ///< ramped p0 at the level being solved
+  /// Several outlets: P_k(Q_k(solution())) into _outlet_p.
+  void update_outlet_pressures();
+  /// The forms' coefficients and constants by their UFL names.
+  std::map<std::string, std::shared_ptr<const Function>>
+  form_coefficients() const;
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<T>>>
+  form_constants() const;
+  /// A form on `spaces` integrating its facet measures over `tags`.
+  std::shared_ptr<dolfinx::fem::Form<T>> make_form(
+      const ufcx_form& form,
+      const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&
+          spaces,
+      const dolfinx::mesh::MeshTags<int>& tags) const;
+  /// The forms' tags: the domain's, with several outlets every outlet's
+  /// facets retagged tags::outlet (the forms' one outlet measure), and
+  /// each outlet's own tags (its facets alone, as tags::outlet).
+  void create_outlet_tags();
+  /// Each outlet's forms (flow, pressure, area, normal load) on its tags.
+  void create_outlet_forms(const ufcx_form& Q, const ufcx_form& p,
+                           const ufcx_form& area, const ufcx_form& normal);
+  /// The one-outlet pressure shift and resistance iteration apply.
+  bool single_flow_dependent_outlet() const
+  {
+    return _outlets.size() == 1 && _parameters.flow_dependent_outlet();
+  }
+  bool coupled_outlets() const { return _outlets.size() > 1; }
+  /// Several outlets: b_k assembled (owned values, Dirichlet rows zeroed
+  /// in _outlet_U), and sum_k P_k b_k added to the residual's owned rows.
+  void add_outlet_loads(std::span<T> residual);
+  /// Several outlets: the low-rank operator's U = [b_1 ... b_n] and
+  /// slopes dP_k/dQ_k of the level being solved.
+  void update_outlet_coupling();
+  void create_outlet_coupling();
   /// |F| of solution() into _b; with outlet_law, P from its Q_out first
   /// (else the P of the last residual is kept).
   double assemble_residual(bool outlet_law = true);
@@ -338,6 +390,27 @@ private:
 
   std::shared_ptr<class ParabolicInlet> _parabolic_inlet;
 
+  // The outlets (outlet_1 first): law and Windkessel state, their forms
+  // (one outlet: the whole-outlet forms themselves), the P of the last
+  // residual, and all outlets' facets.
+  struct OutletForms
+  {
+    std::shared_ptr<dolfinx::fem::Form<T>> Q, p, area, normal;
+  };
+  std::vector<OutletState> _outlets;
+  std::vector<OutletForms> _outlet_forms;
+  std::vector<double> _outlet_p;
+  std::vector<std::int32_t> _outlet_facets;
+  // Tags the forms integrate over, and the per-outlet ones they keep.
+  std::shared_ptr<const dolfinx::mesh::MeshTags<int>> _form_tags;
+  std::vector<std::shared_ptr<const dolfinx::mesh::MeshTags<int>>>
+      _outlet_tags;
+  // Several outlets: the owned Dirichlet rows (zero in U), U, its slopes
+  // and the Krylov operator _A + U diag(slopes) U^T.
+  std::vector<char> _dirichlet_row;
+  Mat _outlet_U = nullptr, _A_coupled = nullptr;
+  Vec _outlet_slopes = nullptr;
+
   // Newton system: residual b (wrapping _b), Jacobian A, update dx, and
   // PETSc views of the solution vector.
   std::unique_ptr<dolfinx::la::Vector<T>> _b;
@@ -356,7 +429,5 @@ private:
   double _dt_prev = 0;            // spacing of _up_n and _up_nm1
   double _t = 0;                  // time of the level being solved
   double _step_residual = 0;      // |F_0| of the step's cold start
-  // Windkessel capacitor pressure at the committed levels n and n-1.
-  double _capacitor_n = 0, _capacitor_nm1 = 0;
 };
 } // namespace anxfsi::fluid

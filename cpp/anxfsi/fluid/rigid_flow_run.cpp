@@ -49,9 +49,7 @@ public:
       : _ns(ns), _s(s), _comm(ns.domain().mesh->comm()), _verbose(verbose),
         _qoi(ns, s, s.output_folder, loop.resume_time()),
         _series(s.write_time_series && mpi_rank(_comm) == 0,
-                s.output_folder / "time_series.csv",
-                "t,Q_in,Q_out,P_out,p_in_mean,newton,krylov,"
-                "time_assemble,time_solve,time_step",
+                s.output_folder / "time_series.csv", header(ns),
                 loop.kept_rows())
   {
     _rank = mpi_rank(_comm);
@@ -59,6 +57,17 @@ public:
       _fields = std::make_unique<output::FieldSeries>(
           _comm, s.output_folder / "fluid.xdmf", *ns.domain().mesh,
           loop.resume_time());
+  }
+
+  /// The columns: with several outlets Q_out is their sum and P_out
+  /// outlet_1's, and each outlet's Q_out_k, P_out_k follow at the end.
+  static std::string header(const NavierStokes& ns)
+  {
+    std::string h = "t,Q_in,Q_out,P_out,p_in_mean,newton,krylov,"
+                    "time_assemble,time_solve,time_step";
+    for (int k = 1; ns.num_outlets() > 1 && k <= ns.num_outlets(); ++k)
+      h += ",Q_out_" + std::to_string(k) + ",P_out_" + std::to_string(k);
+    return h;
   }
 
   void step(int k) override
@@ -94,6 +103,9 @@ public:
           << ',' << r.p_out << ',' << p_in << ',' << r.newton_iterations << ','
           << r.krylov_iterations << ',' << r.time_assemble << ','
           << r.time_solve << ',' << r.time_total;
+      for (std::size_t i = 0; r.q_outlets.size() > 1 && i < r.q_outlets.size();
+           ++i)
+        row << ',' << r.q_outlets[i] << ',' << r.p_outlets[i];
       _series.row(row.str());
     }
   }
