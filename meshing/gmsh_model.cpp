@@ -187,8 +187,8 @@ TetMesh read_gmsh(const std::filesystem::path& file, const GmshOptions& options)
   if (names.count("artery") || names.count("aneurysm"))
     facets.push_back("exterior");
   TetMesh mesh = tet_mesh_from_model({"fluid"}, facets, file.string());
-  if (std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(),
-                tags::outlet) == mesh.facet_tags.end())
+  if (std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(), tags::outlet) ==
+      mesh.facet_tags.end())
     throw std::runtime_error(file.string() +
                              ": required facet physical group \"outlet\" "
                              "(or \"outlet_1\") is missing or empty");
@@ -236,12 +236,12 @@ void write_gmsh(const TetMesh& mesh, const std::filesystem::path& file,
     add_group(3, gmsh_tetrahedron, value, name, mesh.cells, mesh.cell_tags, 4);
   for (auto& [name, value] : tags::facet_names)
     add_group(2, gmsh_triangle, value, name, mesh.facets, mesh.facet_tags, 3);
-  for (int k = 2;
-       std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(),
-                 tags::outlet_tag(k)) != mesh.facet_tags.end();
+  for (int k = 2; std::find(mesh.facet_tags.begin(), mesh.facet_tags.end(),
+                            tags::outlet_tag(k)) != mesh.facet_tags.end();
        ++k)
-    add_group(2, gmsh_triangle, tags::outlet_tag(k), tags::facet_name(tags::outlet_tag(k)),
-              mesh.facets, mesh.facet_tags, 3);
+    add_group(2, gmsh_triangle, tags::outlet_tag(k),
+              tags::facet_name(tags::outlet_tag(k)), mesh.facets,
+              mesh.facet_tags, 3);
   gmsh::write(file.string());
 }
 } // namespace anxfsi::meshing

@@ -82,10 +82,9 @@ void print_statistics(std::ostream& out, const MeshStatistics& s)
       << std::setw(10) << "count" << std::setw(14) << "area"
       << "\n";
   for (auto& [tag, count] : s.facets)
-    out << "  " << std::left << std::setw(14)
-        << tags::facet_name(tag) << std::right << std::setw(10)
-        << count << std::setw(14) << std::setprecision(6) << s.area.at(tag)
-        << "\n";
+    out << "  " << std::left << std::setw(14) << tags::facet_name(tag)
+        << std::right << std::setw(10) << count << std::setw(14)
+        << std::setprecision(6) << s.area.at(tag) << "\n";
   out.flags(flags);
 }
 

@@ -134,6 +134,129 @@ TEST(Config, WindkesselOutletKeys)
   EXPECT_EQ(wk.boundary("inlet")->waveform.kind, "ica_fourier");
 }
 
+TEST(Config, AChangedMeshFamilyDropsTheBaseFamilysKeys)
+{
+  // A user's mesh in a few lines: the base's [mesh] level (and any
+  // geometry or sizes) belong to the aneurysm family and go; its line
+  // probe lies on the aneurysm's geometry and is refused until dropped or
+  // given anew.
+  const auto dir = fs::temp_directory_path() / "anxfsi_config_family";
+  fs::create_directories(dir);
+  std::ofstream(dir / "vessel.msh") << "";
+  const auto child = dir / "vessel.toml";
+  const std::string head = "[case]\nextends = \"" ANXFSI_SOURCE_DIR
+                           "/cases/R2_rigid.toml\"\n[mesh]\nfamily = "
+                           "\"file\"\nfile = \"vessel.msh\"\n";
+  std::ofstream(child) << head;
+  try
+  {
+    config::parse_case(child);
+    ADD_FAILURE() << "the aneurysm's line probe was accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("aneurysm_common.toml:61: qoi.line_probe: its "
+                        "points lie on the geometry of mesh.family "
+                        "\"aneurysm\", which this case changes to \"file\""),
+              std::string::npos)
+        << what;
+  }
+  std::ofstream(child) << head << "[qoi]\nline_probe = []\n";
+  config::Case c = config::parse_case(child);
+  EXPECT_EQ(c.mesh.family, "file");
+  EXPECT_FALSE(c.effective.at_path("mesh.level"));
+  EXPECT_EQ(c.mesh.length_unit, "mm"); // family-neutral: kept
+  EXPECT_TRUE(c.qoi.line_probes.empty());
+  EXPECT_EQ(c.boundary("outlet")->outlet_law.resistance, 2.246e9);
+  // Its own probe replaces the base's.
+  std::ofstream(child) << head
+                       << "[[qoi.line_probe]]\nname = \"a\"\nstart = [0.0, "
+                          "0.0, 0.0]\nend = [1e-3, 0.0, 0.0]\n";
+  EXPECT_EQ(config::parse_case(child).qoi.line_probes.at(0).name, "a");
+
+  // --set changes the family before its other overrides: the tube's own
+  // level default, or the one given after it.
+  const fs::path r2 = ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml";
+  try
+  {
+    config::parse_case(r2, {"mesh.family=tube"});
+    ADD_FAILURE() << "--set mesh.family kept the aneurysm's line probe";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(
+                  "qoi.line_probe: its points lie on the geometry"),
+              std::string::npos)
+        << e.what();
+  }
+  config::Case tube =
+      config::parse_case(r2, {"mesh.family=tube", "qoi.line_probe=[]"});
+  EXPECT_EQ(tube.mesh.level, "C");
+  tube = config::parse_case(
+      r2, {"mesh.level=tiny", "mesh.family=tube", "qoi.line_probe=[]"});
+  EXPECT_EQ(tube.mesh.level, "tiny");
+  // The same family keeps everything.
+  EXPECT_EQ(
+      config::parse_case(r2, {"mesh.family=aneurysm"}).qoi.line_probes.size(),
+      1u);
+}
+
+TEST(Config, SeveralOutlets)
+{
+  const std::string two = rigid + R"(
+[boundary.outlet_2]
+type = "windkessel"
+proximal_resistance = 1e8
+capacitance = 1e-11
+distal_resistance = 4e8
+)";
+  config::Case c = config::parse_case_text(two, "case.toml");
+  ASSERT_EQ(c.outlets().size(), 2u);
+  EXPECT_EQ(c.outlets()[1]->tag_value, tags::outlet_tag(2));
+  EXPECT_TRUE(c.outlets()[1]->outlet_law.windkessel());
+  // outlet_1 is the single outlet's tag.
+  EXPECT_EQ(c.boundary("outlet_1"), c.boundary("outlet"));
+  EXPECT_EQ(tags::facet_tag("outlet_1"), tags::outlet);
+  EXPECT_EQ(tags::facet_name(tags::outlet_tag(12)), "outlet_12");
+  EXPECT_FALSE(tags::facet_tag("outlet_0"));
+  EXPECT_FALSE(tags::facet_tag("outlet_x"));
+
+  struct Bad
+  {
+    std::string text, message;
+  };
+  for (const Bad& b : std::vector<Bad>{
+           {two + "[boundary.outlet_1]\ntype = \"resistance\"\n",
+            "boundary.outlet_1: the same outlet as [boundary.outlet]"},
+           {rigid + "[boundary.outlet_3]\ntype = \"pressure\"\n",
+            "boundary.outlet_3: outlets are numbered 1, 2, ... without "
+            "gaps: there is no [boundary.outlet_2]"},
+           {rigid + "[outlet_split]\nexponent = 3.0\n",
+            "outlet_split.total_resistance"},
+           {"[outlet_split]\ntotal_resistance = 1e9\n"
+            "[boundary.inlet]\ntype = \"parabolic_inflow\"\n"
+            "[boundary.fsi]\ntype = \"no_slip\"\n"
+            "[boundary.outlet]\ntype = \"resistance\"\nresistance = 1e9\n",
+            "boundary.outlet.resistance: [outlet_split] sets it"},
+       })
+  {
+    const std::string what = error_of(b.text);
+    EXPECT_NE(what.find(b.message), std::string::npos)
+        << b.text << "\n-> " << what;
+  }
+  EXPECT_NE(
+      error_of(two, {"physics.solid=true", "physics.coupling=true",
+                     "physics.mesh_motion=true", "boundary.fsi.type=\"fsi\""})
+          .find("boundary.outlet_2: several outlets are implemented "
+                "for rigid runs only"),
+      std::string::npos);
+  config::Case split = config::parse_case_text(
+      two + "[outlet_split]\ntotal_resistance = 1e9\n", "case.toml");
+  EXPECT_TRUE(split.outlet_split.enabled);
+  EXPECT_EQ(split.outlet_split.exponent, 3.0);
+}
+
 TEST(Config, OutletLawOfEachType)
 {
   // The reader fills the fluid's law: a resistance outlet with the

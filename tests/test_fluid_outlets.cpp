@@ -34,16 +34,15 @@ void print(const char* format, A... args)
 }
 
 constexpr double mu = 0.0035, rho = 1000, flow_rate = 2e-8; // SI; Re ~ 4
-constexpr double r1 = 5e8, r2 = 1e9;                         // [Pa s/m^3]
+constexpr double r1 = 5e8, r2 = 1e9;                        // [Pa s/m^3]
 
 const test::YBifurcation geometry;
 
 /// The Y mesh [m], written and read back as a .msh on rank 0.
 TaggedMesh y_mesh()
 {
-  const std::filesystem::path file =
-      std::filesystem::path(ANXFSI_BINARY_DIR) / "tests" / "outlets" /
-      "y_bifurcation.msh";
+  const std::filesystem::path file = std::filesystem::path(ANXFSI_BINARY_DIR) /
+                                     "tests" / "outlets" / "y_bifurcation.msh";
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   TetMesh fluid;
@@ -96,17 +95,16 @@ void check_laws(const Outcome& o, const char* what)
 {
   const double imbalance = std::abs(o.q_in - o.q[0] - o.q[1]) / o.q_in;
   print("%s: Q_in %.8e, Q_1 %.8e, Q_2 %.8e m^3/s, |Q_in - sum Q_k| / "
-              "Q_in = %.2e\n",
-              what, o.q_in, o.q[0], o.q[1], imbalance);
+        "Q_in = %.2e\n",
+        what, o.q_in, o.q[0], o.q[1], imbalance);
   EXPECT_LT(imbalance, 1e-6);
   const double r[2] = {r1, r2};
   for (int k = 0; k < 2; ++k)
   {
     const double law = r[k] * o.q[k];
     print("  outlet_%d: P %.8f Pa, R Q %.8f Pa (|P - R Q| / P %.1e), "
-                "mean section pressure %.6f Pa\n",
-                k + 1, o.p[k], law, std::abs(o.p[k] - law) / law,
-                o.p_mean[k]);
+          "mean section pressure %.6f Pa\n",
+          k + 1, o.p[k], law, std::abs(o.p[k] - law) / law, o.p_mean[k]);
     EXPECT_LT(std::abs(o.p[k] - law), 1e-10 * law);
     // The traction -P_k n on outlet k alone: its section's mean pressure
     // (the do-nothing condition, p = P_k up to mu du_n/dn, which fully
@@ -135,13 +133,12 @@ TEST(FluidOutlets, SteadyFlowSplitOfTwoResistances)
   const double share = (r2 + rp2) / (r1 + rp1 + r2 + rp2);
   const double measured = o.q[0] / o.q_in;
   print("Poiseuille resistances of the branches %.4e, %.4e Pa s/m^3; "
-              "outlet_1's share: predicted %.5f, measured %.5f (%.2f %%); "
-              "without the branches %.5f; %d Newton, %d Krylov iterations, "
-              "%lld dofs\n",
-              rp1, rp2, share, measured, 100 * (measured - share) / share,
-              r2 / (r1 + r2), report.newton_iterations,
-              report.krylov_iterations,
-              static_cast<long long>(ns.num_dofs()));
+        "outlet_1's share: predicted %.5f, measured %.5f (%.2f %%); "
+        "without the branches %.5f; %d Newton, %d Krylov iterations, "
+        "%lld dofs\n",
+        rp1, rp2, share, measured, 100 * (measured - share) / share,
+        r2 / (r1 + r2), report.newton_iterations, report.krylov_iterations,
+        static_cast<long long>(ns.num_dofs()));
   // The 0D model leaves out the junction and the ends of the branches
   // inside the ball and the trunk (lengths uncertain by ~ one radius,
   // 15 % of R_pois, i.e. ~ 1.5 % of the share) and the coarse mesh's
@@ -150,8 +147,7 @@ TEST(FluidOutlets, SteadyFlowSplitOfTwoResistances)
   // The branches' own resistance is seen: without it the share would be
   // 2/3, 2.5 % above the prediction.
   const double outlets_only = r2 / (r1 + r2);
-  EXPECT_LT(std::abs(measured - share),
-            0.25 * std::abs(outlets_only - share));
+  EXPECT_LT(std::abs(measured - share), 0.25 * std::abs(outlets_only - share));
 }
 
 TEST(FluidOutlets, SemiImplicitStepsMeetTheLawsInTheirOneSolve)
@@ -176,8 +172,8 @@ TEST(FluidOutlets, SemiImplicitStepsMeetTheLawsInTheirOneSolve)
   check_laws(o, "semi-implicit, t = 0.6 s");
   for (int k = 0; k < 2; ++k)
   {
-    print("  outlet_%d: Q %.8e (steady %.8e), relative %.1e\n", k + 1,
-                o.q[k], target.q[k], std::abs(o.q[k] / target.q[k] - 1));
+    print("  outlet_%d: Q %.8e (steady %.8e), relative %.1e\n", k + 1, o.q[k],
+          target.q[k], std::abs(o.q[k] / target.q[k] - 1));
     EXPECT_NEAR(o.q[k], target.q[k], 1e-3 * target.q[k]);
   }
   ASSERT_EQ(report.q_outlets.size(), 2u);

@@ -39,8 +39,8 @@ struct YBifurcation
     meshing::GmshSession session;
     namespace occ = gmsh::model::occ;
     gmsh::model::add("y_bifurcation");
-    const int trunk = occ::addCylinder(0, -trunk_length, 0, 0, trunk_length,
-                                       0, trunk_radius);
+    const int trunk =
+        occ::addCylinder(0, -trunk_length, 0, 0, trunk_length, 0, trunk_radius);
     gmsh::vectorpair tools{{3, occ::addSphere(0, 0, 0, trunk_radius)}};
     for (int b = 0; b < 2; ++b)
     {
@@ -82,8 +82,8 @@ struct YBifurcation
     gmsh::option::setNumber("Mesh.MeshSizeMin", cell_size);
     gmsh::option::setNumber("Mesh.MeshSizeMax", cell_size);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
-    auto group = [](int dim, const std::vector<int>& entities,
-                    const std::string& name)
+    auto group =
+        [](int dim, const std::vector<int>& entities, const std::string& name)
     {
       if (!name.empty() && !entities.empty())
         gmsh::model::setPhysicalName(

@@ -57,8 +57,8 @@ fluid::FluidParameters fluid_parameters(const config::Case& c,
     law.resistance = split.total_resistance * sum / weight[k];
     if (rank == 0)
       std::printf("outlet_split: %s: radius %.4g m, R = %.6e Pa s/m^3\n",
-                  outlets[k]->tag.c_str(), std::pow(weight[k], 1 / split.exponent),
-                  law.resistance);
+                  outlets[k]->tag.c_str(),
+                  std::pow(weight[k], 1 / split.exponent), law.resistance);
   }
   return p;
 }

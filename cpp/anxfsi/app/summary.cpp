@@ -48,10 +48,10 @@ void print_mesh_summary(std::ostream& out, const std::string& part,
         << ") " << std::setw(9) << n << "  volume " << std::setw(10)
         << std::setprecision(4) << r.volume_per_tag.at(tag) * 1e9 << " mm^3\n";
   for (auto& [tag, n] : r.facets_per_tag)
-    out << "  facets " << std::setw(12) << std::left
-        << tags::facet_name(tag) << std::right << " (" << tag
-        << ") " << std::setw(9) << n << "  area   " << std::setw(10)
-        << std::setprecision(4) << r.area_per_tag.at(tag) * 1e6 << " mm^2\n";
+    out << "  facets " << std::setw(12) << std::left << tags::facet_name(tag)
+        << std::right << " (" << tag << ") " << std::setw(9) << n << "  area   "
+        << std::setw(10) << std::setprecision(4) << r.area_per_tag.at(tag) * 1e6
+        << " mm^2\n";
   const ElementQuality& q = r.quality;
   out << "  quality: dihedral angles " << std::setprecision(2)
       << q.min_dihedral_deg << " - " << q.max_dihedral_deg

@@ -191,8 +191,8 @@ void apply_override(toml::table& root, const std::string& text)
 
 /// [mesh] keys that belong to one mesh family; family, length_unit and
 /// cache_dir mean the same for all.
-const std::vector<std::string> family_mesh_keys{
-    "level", "geometry", "sizes", "dome", "weak_region", "file"};
+const std::vector<std::string> family_mesh_keys{"level", "geometry",    "sizes",
+                                                "dome",  "weak_region", "file"};
 /// [qoi] keys whose points lie on the old family's geometry.
 const std::vector<std::string> geometry_bound_qoi{"line_probe", "point_probe"};
 
@@ -228,12 +228,11 @@ void change_family(toml::table& root, const std::string& family,
     const toml::array* a = probes ? probes->as_array() : nullptr;
     if (!a || a->empty() || regiven(k))
       continue;
-    throw ConfigError(
-        source_of(*a->get(0)) + "qoi." + k +
-        ": its points lie on the geometry of mesh.family \"" +
-        family_of(root) + "\", which this case changes to \"" + family +
-        "\": give the case its own [[qoi." + k +
-        "]] or drop them with qoi." + k + " = []");
+    throw ConfigError(source_of(*a->get(0)) + "qoi." + k +
+                      ": its points lie on the geometry of mesh.family \"" +
+                      family_of(root) + "\", which this case changes to \"" +
+                      family + "\": give the case its own [[qoi." + k +
+                      "]] or drop them with qoi." + k + " = []");
   }
 }
 
@@ -517,8 +516,6 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
 OutletSplit read_outlet_split(TableReader r, const Case& c)
 {
   OutletSplit split;
-  if (!r.present())
-    return split;
   split.enabled = true;
   split.total_resistance =
       r.positive("total_resistance", r.number("total_resistance"));
@@ -721,10 +718,9 @@ Case parse_tree(toml::table& root, const std::string& name,
                     [&](const std::string& k)
                     {
                       const std::string key = "qoi." + k + "=";
-                      return std::any_of(
-                          overrides.begin(), overrides.end(),
-                          [&](const std::string& x)
-                          { return x.rfind(key, 0) == 0; });
+                      return std::any_of(overrides.begin(), overrides.end(),
+                                         [&](const std::string& x)
+                                         { return x.rfind(key, 0) == 0; });
                     });
     }
   for (const std::string& o : overrides)
@@ -738,7 +734,8 @@ Case parse_tree(toml::table& root, const std::string& name,
   c.mesh = read_mesh(r.table("mesh"), base);
   read_material_sections(r, c);
   c.boundaries = read_boundaries(r.table("boundary"), c.physics, base);
-  c.outlet_split = read_outlet_split(r.table("outlet_split"), c);
+  if (root.contains("outlet_split")) // an absent one stays out of effective
+    c.outlet_split = read_outlet_split(r.table("outlet_split"), c);
   c.time = read_time(r.table("time"));
   read_coupling_sections(r, c);
   c.output = read_output(r.table("output"), c.name);
@@ -763,8 +760,8 @@ const BoundaryCondition* Case::boundary(const std::string& tag) const
 std::vector<const BoundaryCondition*> Case::outlets() const
 {
   std::vector<const BoundaryCondition*> out;
-  for (int k = 1; const BoundaryCondition* bc = boundary("outlet_" +
-                                                         std::to_string(k));
+  for (int k = 1;
+       const BoundaryCondition* bc = boundary("outlet_" + std::to_string(k));
        ++k)
     out.push_back(bc);
   return out;
@@ -928,7 +925,8 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
   if (c.physics.fluid)
     for (std::int32_t t : fluid_facet_tags)
       if (!c.boundary(tags::facet_name(t)))
-        throw ConfigError(file + ": boundary: the mesh's fluid facets tagged '" +
+        throw ConfigError(file +
+                          ": boundary: the mesh's fluid facets tagged '" +
                           tags::facet_name(t) + "' have no [boundary." +
                           tags::facet_name(t) + "]");
   if (c.physics.solid)

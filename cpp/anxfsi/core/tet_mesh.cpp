@@ -50,8 +50,7 @@ void add_facets(const TetMesh& whole, bool (*belongs)(std::int32_t),
       if (node < 0)
       {
         throw std::runtime_error(
-            "facet " + std::to_string(f) + " tagged '" +
-            tags::facet_name(tag) +
+            "facet " + std::to_string(f) + " tagged '" + tags::facet_name(tag) +
             "' has a node that no " + part_name + " cell uses");
       }
       part.facets.push_back(node);

@@ -4,8 +4,8 @@
 #pragma once
 
 #include "anxfsi/fluid/outlet_law.h"
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace anxfsi::config
 {

@@ -466,8 +466,7 @@ void NavierStokes::configure_krylov_solver()
       KSPSetOptionsPrefix(_ksp, _parameters.options_prefix.c_str()));
   // Several outlets: the Krylov solver applies the whole operator (the
   // outlets' low-rank terms included), the preconditioner is J's.
-  ANXFSI_PETSC_CHECK(
-      KSPSetOperators(_ksp, _A_coupled ? _A_coupled : _A, _A));
+  ANXFSI_PETSC_CHECK(KSPSetOperators(_ksp, _A_coupled ? _A_coupled : _A, _A));
 
   // Defaults are set on the objects, then the options database (user
   // options under the prefix) overrides them; the database itself is left

@@ -17,8 +17,8 @@
 #include <map>
 #include <memory>
 #include <petscksp.h>
-#include <ufcx.h>
 #include <string>
+#include <ufcx.h>
 #include <vector>
 
 namespace anxfsi::checkpoint
@@ -41,7 +41,7 @@ struct StepReport
   double residual_initial = 0;   ///< |F| at the first iterate
   double residual_final = 0;     ///< |F| at the accepted iterate
   bool converged = false;
-  double q_in = 0;          ///< inlet flow rate [m^3/s], positive inwards
+  double q_in = 0;  ///< inlet flow rate [m^3/s], positive inwards
   double q_out = 0; ///< outflow [m^3/s] of all outlets, positive outwards
   double p_out = 0; ///< outlet (outlet_1's) pressure P [Pa] in the traction
   /// Per outlet (outlet_1 first): outflow [m^3/s] and law pressure P [Pa].
@@ -403,8 +403,7 @@ private:
   std::vector<std::int32_t> _outlet_facets;
   // Tags the forms integrate over, and the per-outlet ones they keep.
   std::shared_ptr<const dolfinx::mesh::MeshTags<int>> _form_tags;
-  std::vector<std::shared_ptr<const dolfinx::mesh::MeshTags<int>>>
-      _outlet_tags;
+  std::vector<std::shared_ptr<const dolfinx::mesh::MeshTags<int>>> _outlet_tags;
   // Several outlets: the owned Dirichlet rows (zero in U), U, its slopes
   // and the Krylov operator _A + U diag(slopes) U^T.
   std::vector<char> _dirichlet_row;

@@ -24,8 +24,7 @@ double OutletState::capacitor_pressure(double q, double t,
 
 double OutletState::distal_pressure(double t) const
 {
-  const double ramp =
-      _law.p0_ramp > 0 ? std::min(t / _law.p0_ramp, 1.0) : 1.0;
+  const double ramp = _law.p0_ramp > 0 ? std::min(t / _law.p0_ramp, 1.0) : 1.0;
   return ramp * _law.p0;
 }
 
