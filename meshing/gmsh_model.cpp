@@ -129,14 +129,16 @@ TetMesh tet_mesh_from_model(const std::vector<std::string>& required_cells,
     throw std::runtime_error(source + ": physical groups \"outlet\" and "
                                       "\"outlet_1\" name the same outlet");
   std::vector<std::pair<std::string, std::int32_t>> facet_order;
+  facet_order.reserve(tags::facet_names.size() + facet_groups.size());
   for (auto& [name, value] : tags::facet_names)
     facet_order.emplace_back(name, value);
   facet_order.emplace_back("outlet_1", tags::outlet);
   for (int k = 2; facet_groups.count("outlet_" + std::to_string(k)); ++k)
     facet_order.emplace_back("outlet_" + std::to_string(k),
                              tags::outlet_tag(k));
-  for (auto& [name, group] : facet_groups)
-    if (name.rfind("outlet_", 0) == 0 && tags::facet_tag(name) &&
+  for (const auto& group : facet_groups)
+    if (const std::string& name = group.first;
+        name.rfind("outlet_", 0) == 0 && tags::facet_tag(name) &&
         std::none_of(facet_order.begin(), facet_order.end(),
                      [&](const auto& o) { return o.first == name; }))
       throw std::runtime_error(source + ": physical group \"" + name +

@@ -3,7 +3,9 @@ quantities in wall.h5 and the line probes probe_t<t>.csv.
 
 A run folder holds what `anxfsi run` wrote (see docs/reproducing.md):
   effective_case.toml   every value the run used (its kind, mesh, QoI window)
-  time_series.csv       one row per step; rigid: t,Q_in,Q_out,P_out,...;
+  time_series.csv       one row per step; rigid: t,Q_in,Q_out,P_out,...
+                        (several outlets: Q_out their sum, P_out outlet_1's,
+                        then Q_out_k,P_out_k per outlet at the end);
                         FSI: step,t,sub_iterations,...,sac_volume_change,...
   wall.xdmf (+ .h5)     DOLFINx XDMF data: /Mesh/<m>/geometry and
                         /Function/<name>/<time> (WSS, WSS_systole, TAWSS, OSI)

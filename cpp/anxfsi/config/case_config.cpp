@@ -216,7 +216,9 @@ std::string source_of(const toml::node& n)
 void change_family(toml::table& root, const std::string& family,
                    const std::function<bool(const std::string&)>& regiven)
 {
-  if (family == family_of(root))
+  // An unknown family is read_mesh's to refuse, naming the key.
+  const std::set<std::string> families{"aneurysm", "tube", "file"};
+  if (family == family_of(root) || !families.count(family))
     return;
   if (toml::table* mesh = root["mesh"].as_table())
     for (const std::string& k : family_mesh_keys)

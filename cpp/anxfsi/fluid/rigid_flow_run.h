@@ -42,7 +42,8 @@ struct FluidRunSettings : FlowQoiSettings
 /// Runs NavierStokes from rest to t_end with a given inflow Q(t) and
 /// writes, into output_folder: fluid.xdmf (velocity, pressure), wall.xdmf
 /// (WSS snapshots, WSS at systole, TAWSS, OSI), time_series.csv (t, Q_in,
-/// Q_out, P_out, mean inlet pressure, iterations, timings) and
+/// Q_out, P_out, mean inlet pressure, iterations, timings; with several
+/// outlets each one's Q_out_k, P_out_k after them) and
 /// probe_t<time>.csv (v along the probe line); the last two through
 /// FlowQoiRecorder, as the coupled run does.
 class RigidFlowRun
