@@ -104,15 +104,16 @@ def wall_nodes(path):
     return nodes
 
 
-def wall_areas(path):
-    """{rounded (x, y, z): a third of the area of the node's wall
-    triangles} (m^2); wall triangles: tetrahedron faces on one cell only
+def wall_triangles(path):
+    """(node coordinates, the wall triangles, |WSS_systole|, TAWSS) of a
+    wall.h5: the wall triangles are the tetrahedron faces on one cell only
     with all nodes on the wall (non-zero systolic WSS)."""
     with h5py.File(path, "r") as h5:
         mesh = list(h5["Mesh"].values())[0]
         x, cells = mesh["geometry"][()], mesh["topology"][()]
-        g = h5["Function/WSS_systole"]
-        wss = np.sqrt((g[max(g, key=lambda k: float(k.replace("_", ".")))][()] ** 2).sum(axis=1))
+        last = lambda g: g[max(g, key=lambda k: float(k.replace("_", ".")))][()]
+        wss = np.sqrt((last(h5["Function/WSS_systole"]) ** 2).sum(axis=1))
+        tawss = last(h5["Function/TAWSS"]).ravel()
     count = {}
     for c in cells:
         for face in ((c[1], c[2], c[3]), (c[0], c[2], c[3]), (c[0], c[1], c[3]),
@@ -120,8 +121,16 @@ def wall_areas(path):
             key = tuple(sorted(face))
             count[key] = count.get(key, 0) + 1
     wall = wss > 1e-9 * wss.max()
+    faces = [f for f, n in count.items() if n == 1 and all(wall[list(f)])]
+    return x, faces, wss, tawss
+
+
+def wall_areas(path):
+    """{rounded (x, y, z): a third of the area of the node's wall
+    triangles} (m^2)."""
+    x, faces, _, _ = wall_triangles(path)
     areas = {}
-    for face in (f for f, n in count.items() if n == 1 and all(wall[list(f)])):
+    for face in faces:
         a, b, c = x[list(face)]
         third = np.linalg.norm(np.cross(b - a, c - a)) / 6
         for node in face:
@@ -152,23 +161,10 @@ def r2_wall_nodes():
 
 def at_point(path, point):
     """(|WSS_systole|, TAWSS) linear on the wall triangle of a wall.h5 that
-    the point (m) projects into, nearest first: the wall triangles are the
-    boundary faces of the tetrahedra with all nodes on the wall."""
-    with h5py.File(path, "r") as h5:
-        mesh = list(h5["Mesh"].values())[0]
-        x, cells = mesh["geometry"][()], mesh["topology"][()]
-        last = lambda g: g[max(g, key=lambda k: float(k.replace("_", ".")))][()]
-        wss = np.sqrt((last(h5["Function/WSS_systole"]) ** 2).sum(axis=1))
-        tawss = last(h5["Function/TAWSS"]).ravel()
-    count = {}
-    for c in cells:
-        for face in ((c[1], c[2], c[3]), (c[0], c[2], c[3]), (c[0], c[1], c[3]),
-                     (c[0], c[1], c[2])):
-            key = tuple(sorted(face))
-            count[key] = count.get(key, 0) + 1
-    wall = wss > 1e-9 * wss.max()
+    the point (m) projects into, nearest first."""
+    x, faces, wss, tawss = wall_triangles(path)
     best = None
-    for face in (f for f, n in count.items() if n == 1 and all(wall[list(f)])):
+    for face in faces:
         a, b, c = x[list(face)]
         m = np.column_stack([b - a, c - a])
         (v, w), *_ = np.linalg.lstsq(m, point - a, rcond=None)
