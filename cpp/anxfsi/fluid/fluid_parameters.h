@@ -172,9 +172,12 @@ struct FluidParameters
   /// Experiments: -<prefix>reuse_laplacian 0.
   bool reuse_laplacian = true;
 
-  /// Key `wss_recovery`: "projection" or "boundary_flux". The default and
-  /// its measurements: tests/test_fluid_wss_recovery.cpp.
-  WssRecovery wss_recovery = WssRecovery::boundary_flux;
+  /// Key `wss_recovery`: "projection" or "boundary_flux". The projection is
+  /// the default since 2026-12-24: on the aneurysm it is the closer to the
+  /// Richardson values of the Table 2 spots at L1-L3 and 40x cheaper per
+  /// call; the flux wins in thin Stokes layers of a tube
+  /// (docs/results/haemodynamics/README.md, section 7).
+  WssRecovery wss_recovery = WssRecovery::projection;
 
   LinearSolver linear_solver = LinearSolver::fieldsplit_amg;
   /// Key `schur_preconditioner`: "cahouet_chabard", "selfp" or "pcd".
