@@ -11,9 +11,7 @@
 // nodes, another connectivity: a discretisation-level change, 6e-4 seen).
 // Both fluid schemes, against the same stored (Newton) values and
 // tolerances.
-#include "anxfsi/app/domain_source.h"
-#include "anxfsi/app/run_case.h"
-#include "anxfsi/fsi/fsi_run.h"
+#include "test_pressure_wave_tiny.h"
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
@@ -29,24 +27,13 @@ constexpr double stored_max_displacement[2] = {1.24882683e-06, 3.055185986e-06};
 std::vector<fsi::FsiStepRecord> run(const std::string& method,
                                     const std::string& scheme)
 {
-  int size;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  // One cache per rank count: the 1- and 2-rank tests may run at once.
-  const std::string cache =
-      ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
-  config::Case c = config::parse_case(
-      ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
-      // BDF1 and the P1 wall: the stored values are of the case's first
-      // fluid scheme and wall (the P2 wall: test_fsi_pressure_wave_p2).
-      {"mesh.level=tiny", "time.t_end=1e-4", "fluid.bdf_order=1",
-       "solid.displacement_degree=1", "coupling.method=" + method,
-       "fluid.scheme=\"" + scheme + "\"", "coupling.iqn_reuse=2",
-       "output.fields=[]",
-       "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_" + method +
-           scheme + std::to_string(size) + "\"",
-       "mesh.cache_dir=\"" + cache + "\""});
-  Domain d = app::load_domain(MPI_COMM_WORLD, c);
-  return app::run_coupled(d, c);
+  // BDF1 and the P1 wall: the stored values are of the case's first fluid
+  // scheme and wall (the P2 wall: test_fsi_pressure_wave_p2).
+  return test::run_tiny_pressure_wave(
+      {"time.t_end=1e-4", "fluid.bdf_order=1", "solid.displacement_degree=1",
+       "coupling.method=" + method, "fluid.scheme=\"" + scheme + "\"",
+       "coupling.iqn_reuse=2"},
+      "fsi_pw_" + method + scheme);
 }
 } // namespace
 

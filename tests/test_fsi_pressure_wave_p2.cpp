@@ -2,16 +2,21 @@
 // ctest-timeout: 900
 // ctest-libs: anxfsi
 //
-// The coupled pressure wave with the quadratic wall (solid.displacement_degree
-// = 2) on the tiny tube for a few steps, on 1 and 2 ranks, against values
-// stored from the first serial run of the P2 wall: the P1 fluid meets the
-// P2 wall at its vertices (displacement to the fluid, nodal forces to the
-// P2 load through InterfaceLoadTransfer). The 2-rank run matched the
-// serial one to all 10 printed digits; the tolerance (1e-7 relative, ~1e-13
-// m) is the coupling tolerance's order.
-#include "anxfsi/app/domain_source.h"
-#include "anxfsi/app/run_case.h"
-#include "anxfsi/fsi/fsi_run.h"
+// The coupled pressure wave with quadratic fields on the tiny tube for three
+// steps (dt = 0.05 ms, IQN-ILS to 1e-12 m), on 1 and 2 ranks, against values
+// stored from the first serial run of each:
+// - the P2 wall (solid.displacement_degree = 2) with the P1 fluid: the fluid
+//   meets the wall at its vertices (displacement to the fluid, nodal forces
+//   to the P2 load through InterfaceLoadTransfer);
+// - the P2-P1 Taylor-Hood fluid (fluid.velocity_degree = 2) with the case's
+//   P2 wall: the fluid's P2 wall dofs get the vertex velocity interpolated
+//   (edge midpoints the mean of their ends), the wall gets the P2 force
+//   restricted to the vertices by the transpose.
+// The tolerance (1e-7 relative, ~1e-13 m) is the coupling tolerance's order;
+// when recorded, the 2-rank runs matched the serial ones to all 10 printed
+// digits (P2 wall) and to 3e-9 (Q_in, P2 fluid).
+#include "test_pressure_wave_tiny.h"
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
@@ -21,36 +26,51 @@ using namespace anxfsi;
 namespace
 {
 constexpr int steps = 3;
-// max |u| over the Γ_FSI vertices [m] after each step (dt = 0.05 ms,
-// IQN-ILS, tolerance 1e-12 m), serial, default fluid scheme
-// (semi_implicit). Recorded again when the P2 wall's stress terms went
-// from quadrature degree 4 to 2 (b84dbdf, 2026-12-17): the values moved by 8e-6
-// relative (from 1.194720870e-06, 3.014324862e-06, 5.420689429e-06).
-constexpr double stored_max_displacement[steps] = {
-    1.194730422e-06, 3.014353612e-06, 5.420732793e-06};
 
-std::vector<fsi::FsiStepRecord> run()
+struct StoredRun
 {
-  int size;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const std::string cache =
-      ANXFSI_BINARY_DIR "/tests/mesh-cache-np" + std::to_string(size);
-  config::Case c = config::parse_case(
-      ANXFSI_SOURCE_DIR "/cases/pressure_wave_C.toml",
-      // BDF1 fluid: the stored values were recorded with it.
-      {"mesh.level=tiny", "time.t_end=" + std::to_string(steps * 5e-5),
-       "fluid.bdf_order=1", "solid.displacement_degree=2", "output.fields=[]",
-       "output.directory=\"" ANXFSI_BINARY_DIR "/tests/fsi_pw_p2_" +
-           std::to_string(size) + "\"",
-       "mesh.cache_dir=\"" + cache + "\""});
-  Domain d = app::load_domain(MPI_COMM_WORLD, c);
-  return app::run_coupled(d, c);
-}
+  const char* name;
+  std::vector<std::string> overrides;
+  /// max |u| over the Γ_FSI vertices [m] after each step.
+  std::array<double, steps> max_displacement;
+  /// The pressure inlet's inflow Q_in [m^3/s] after each step (the
+  /// fluid's own response).
+  std::array<double, steps> q_in;
+};
+
+const StoredRun stored_runs[] = {
+    // BDF1 fluid, default scheme (semi_implicit). Recorded again when the P2
+    // wall's stress terms went from quadrature degree 4 to 2 (b84dbdf,
+    // 2026-12-17): the values moved by 8e-6 relative. Q_in recorded on
+    // 2026-12-24 (7099f0c).
+    {"quadratic_wall",
+     {"fluid.bdf_order=1", "solid.displacement_degree=2"},
+     {1.194730422e-06, 3.014353612e-06, 5.420732793e-06},
+     {1.612921727e-06, 2.955604406e-06, 4.384034558e-06}},
+    // The case's BDF2 fluid; first recorded at the commit that added the
+    // coupled P2 fluid (2026-12-24).
+    {"taylor_hood_fluid",
+     {"fluid.velocity_degree=2"},
+     {1.261912872e-06, 3.106056609e-06, 5.556260383e-06},
+     {1.633679574e-06, 3.187979390e-06, 4.743669995e-06}},
+};
 } // namespace
 
-TEST(FsiPressureWaveP2, QuadraticWallAgainstStoredValues)
+class FsiPressureWaveQuadratic : public testing::TestWithParam<StoredRun>
 {
-  const auto records = run();
+};
+
+INSTANTIATE_TEST_SUITE_P(Degrees, FsiPressureWaveQuadratic,
+                         testing::ValuesIn(stored_runs),
+                         [](const auto& info) { return info.param.name; });
+
+TEST_P(FsiPressureWaveQuadratic, AgreesWithStoredValues)
+{
+  const StoredRun& s = GetParam();
+  std::vector<std::string> overrides = s.overrides;
+  overrides.push_back("time.t_end=" + std::to_string(steps * 5e-5));
+  const auto records =
+      test::run_tiny_pressure_wave(overrides, std::string("fsi_pw_") + s.name);
   ASSERT_EQ(records.size(), std::size_t(steps));
   int rank;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -58,11 +78,13 @@ TEST(FsiPressureWaveP2, QuadraticWallAgainstStoredValues)
   {
     const fsi::FsiStepRecord& r = records[n];
     if (rank == 0)
-      std::printf("step %d: max|u| %.9e m (%d sub-it.), stored %.9e m\n", n + 1,
-                  r.max_displacement, r.sub_iterations,
-                  stored_max_displacement[n]);
+      std::printf("%s step %d: max|u| %.9e m, Q_in %.9e m^3/s (%d sub-it.); "
+                  "stored %.9e m, %.9e m^3/s\n",
+                  s.name, n + 1, r.max_displacement, r.q_in, r.sub_iterations,
+                  s.max_displacement[n], s.q_in[n]);
     EXPECT_LT(r.residual, 1e-12);
-    EXPECT_NEAR(r.max_displacement, stored_max_displacement[n],
-                1e-7 * stored_max_displacement[n]);
+    EXPECT_NEAR(r.max_displacement, s.max_displacement[n],
+                1e-7 * s.max_displacement[n]);
+    EXPECT_NEAR(r.q_in, s.q_in[n], 1e-7 * s.q_in[n]);
   }
 }
