@@ -857,6 +857,7 @@ StepReport NavierStokes::solve_steady(double t)
         "NavierStokes::solve_steady: steady solves need FluidScheme::newton");
   set_time_discretisation(0.0, true);
   _pc_current = false;
+  _extrapolate_start = false; // no history to extrapolate in a steady solve
   StepReport report = solve_newton(t, false);
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
