@@ -32,11 +32,12 @@ endif()
 # The Debian Python that has ufl/ffcx (the pyenv one on PATH does not).
 set(ANXFSI_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with FFCx and UFL")
 
+# Before forms/: a build with tests also compiles the test-only laws.
+include(CTest)
 add_subdirectory(forms)
 add_subdirectory(meshing)
 add_subdirectory(cpp)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -43,8 +43,7 @@ void poiseuille_table(int finest, int rank)
   constexpr double tube_length = 4e-3, flow_rate = 1.5e-7; // Re ~ 48
   const PoiseuilleFlow exact{radius, mu, flow_rate};
   FluidParameters p;
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = mu;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
   if (rank == 0)
     std::printf("\nsteady Poiseuille, Re ~ 48, exact WSS %.5f Pa\n%3s %8s "
@@ -135,9 +134,8 @@ void womersley_table(int rank)
         });
   };
   FluidParameters p;
-  p.viscosity_model = ViscosityModel::newtonian;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.rho = rho;
-  p.mu = mu;
   p.bdf_order = 2;
   p.outlet.backflow_beta = 0;
   if (rank == 0)

@@ -3,13 +3,12 @@
 # grad-div (discretisation()), BDF1/BDF2 in time, resistance outlet with
 # backflow stabilisation, the wall-shear-stress and flux functionals and
 # the Schur-complement approximation of the preconditioner.
-# The form files choose the viscosity law (fluid.py Newtonian,
-# fluid_carreau.py Carreau-Yasuda), the scheme (the *_semi_implicit.py
-# twins) and the velocity degree (the *_p2_semi_implicit.py files), call
-# navier_stokes_forms() and bind what it returns to
-# module-level names: FFCx names the generated kernels, coefficients and
-# constants after those names, and the solver
-# (cpp/anxfsi/fluid/navier_stokes.cpp) looks them up by them.
+# The viscosity laws are files of their own (forms/laws/fluid/); the build
+# (forms/laws/generate_laws.py) writes one form file per law and scheme that
+# calls navier_stokes_forms() and binds what it returns to module-level
+# names: FFCx names the generated kernels, coefficients and constants
+# after those names, and the solver (cpp/anxfsi/fluid/navier_stokes.cpp)
+# looks them up by them.
 from dataclasses import dataclass
 from types import SimpleNamespace
 
@@ -49,6 +48,14 @@ dx = Measure("dx", domain=mesh, metadata=md)
 ds = Measure("ds", domain=mesh, metadata=md)
 
 
+# The forms the solver uses, in the order of CompiledForms
+# (cpp/anxfsi/fluid/viscosity_laws.h): the registry's initialisers name
+# them, so a form added here and not there fails to compile.
+SOLVER_FORMS = ("F", "J", "L_wss", "M_wall", "N_wall", "Q_in", "Q_out",
+                "p_in", "area_in", "p_outlet", "area_out", "Q_in_data", "K_p",
+                "m_p", "D_p", "m_lumped", "outlet_normal")
+
+
 def discretisation(velocity_degree):
     """Spaces, measures and stabilisation of one velocity degree.
 
@@ -81,32 +88,6 @@ def shear_rate(u, floor):
     Newton can differentiate the viscosity."""
     D = sym(grad(u))
     return sqrt(2 * inner(D, D) + floor**2)
-
-
-@dataclass
-class CarreauYasuda:
-    """The Carreau-Yasuda law, called as viscosity(u) [Pa s]:
-        mu = mu_inf + (mu_0 - mu_inf) (1 + (lambda g)^a)^((n - 1)/a),
-    g the regularised shear rate."""
-    mu_0: Constant         # zero-shear viscosity [Pa s]
-    mu_inf: Constant       # infinite-shear viscosity [Pa s]
-    cy_lambda: Constant    # relaxation time [s]
-    cy_n: Constant         # power-law index [-]
-    cy_a: Constant         # Yasuda transition exponent [-]
-    shear_floor: Constant  # shear-rate regularisation [1/s]
-
-    def __call__(self, u):
-        g = shear_rate(u, self.shear_floor)
-        return self.mu_inf + (self.mu_0 - self.mu_inf) * (
-            1 + (self.cy_lambda * g)**self.cy_a)**(
-                (self.cy_n - 1) / self.cy_a)
-
-
-def carreau_yasuda_law():
-    """A CarreauYasuda law with its constants (set by the solver)."""
-    return CarreauYasuda(mu_0=Constant(mesh), mu_inf=Constant(mesh),
-                         cy_lambda=Constant(mesh), cy_n=Constant(mesh),
-                         cy_a=Constant(mesh), shear_floor=Constant(mesh))
 
 
 @dataclass
@@ -289,7 +270,7 @@ def navier_stokes_forms(viscosity, semi_implicit=False, velocity_degree=1):
     Returns a namespace with the fields of FluidData, the residual F and
     Jacobian J, the fields of wall_shear_stress_forms(),
     section_functionals() and schur_complement_forms(), and `forms`, the
-    list FFCx compiles."""
+    list FFCx compiles (SOLVER_FORMS)."""
     h = discretisation(velocity_degree)
     d = fluid_data(h, semi_implicit)
     f = flow(h, d, viscosity)
@@ -299,9 +280,7 @@ def navier_stokes_forms(viscosity, semi_implicit=False, velocity_degree=1):
     wss = wall_shear_stress_forms(h, f, viscosity)
     section = section_functionals(h, d, f)
     schur = schur_complement_forms(h, d, f, tau_m, tau_c)
-    forms = [F, J, wss.L_wss, wss.M_wall, wss.N_wall, section.Q_in,
-             section.Q_out, section.p_in, section.area_in, section.p_outlet,
-             section.area_out, section.Q_in_data, schur.K_p, schur.m_p,
-             schur.D_p, schur.m_lumped, section.outlet_normal]
-    return SimpleNamespace(**vars(d), F=F, J=J, **vars(wss), **vars(section),
-                           **vars(schur), forms=forms)
+    names = SimpleNamespace(**vars(d), F=F, J=J, **vars(wss),
+                            **vars(section), **vars(schur))
+    names.forms = [getattr(names, form) for form in SOLVER_FORMS]
+    return names

@@ -108,6 +108,39 @@ add_test(NAME cli_bad_weak_region COMMAND ${expect} 2 "mesh.weak_region: .jagged
 add_test(NAME cli_bad_fluid_scheme COMMAND ${expect} 2
          "fluid.scheme: .implicit. is not one of .newton., .semi_implicit."
          ${cli} run ${cases}/R2_rigid.toml --dry-run --set "fluid.scheme=\"implicit\"")
+# The viscosity law (forms/laws/fluid/): chosen by name, its constants read
+# by the names the law file declares; each refusal names the law, the
+# constant and where it was given.
+set(rigid_case ${cases}/R2_rigid.toml)
+add_test(NAME cli_law_casson COMMAND ${expect} 0 "fluid +yes +ALE .*casson"
+         ${cli} run ${rigid_case} --dry-run --set "fluid.viscosity_model=\"casson\""
+         --set "fluid.casson={tau_y=0.005,mu_c=0.0035}")
+add_test(NAME cli_law_unknown COMMAND ${expect} 2
+         "fluid.viscosity_model: .bingham. is not one of .carreau_yasuda., .casson."
+         ${cli} run ${rigid_case} --dry-run --set "fluid.viscosity_model=\"bingham\"")
+add_test(NAME cli_law_missing_constant COMMAND ${expect} 2
+         "--set fluid.viscosity_model=.casson.: fluid.viscosity_model: the law .casson. needs fluid.casson.tau_y .yield stress .Pa."
+         ${cli} run ${rigid_case} --dry-run --set "fluid.viscosity_model=\"casson\"")
+add_test(NAME cli_law_extra_constant COMMAND ${expect} 2
+         "fluid.casson.yield_stress: is not a constant of the viscosity law .casson. .forms/laws/fluid/casson.py declares tau_y, mu_c, m."
+         ${cli} run ${rigid_case} --dry-run --set "fluid.viscosity_model=\"casson\""
+         --set "fluid.casson={tau_y=0.005,mu_c=0.0035,yield_stress=1}")
+add_test(NAME cli_law_fixed_constant COMMAND ${expect} 2
+         "fluid.carreau_yasuda.shear_rate_floor: is fixed by the law file forms/laws/fluid/carreau_yasuda.py"
+         ${cli} run ${rigid_case} --dry-run --set "fluid.carreau_yasuda.shear_rate_floor=1")
+add_test(NAME cli_law_out_of_range COMMAND ${expect} 2
+         "casson_out_of_range.toml:11:9: fluid.casson.tau_y: must be >= 0 .got -0.005; viscosity law .casson.: tau_y .yield stress .Pa."
+         ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/casson_out_of_range.toml --dry-run)
+add_test(NAME cli_law_bound_by_constant COMMAND ${expect} 2
+         "fluid.carreau_yasuda.mu_inf: must not exceed mu_0 .0.01."
+         ${cli} run ${rigid_case} --dry-run --set fluid.carreau_yasuda.mu_0=0.01)
+add_test(NAME cli_info_laws COMMAND ${expect} 0
+         "tau_y +Pa +.0, inf. +required +yield stress"
+         ${cli} info --laws)
+set(law_tests cli_law_casson cli_law_unknown cli_law_missing_constant
+  cli_law_extra_constant cli_law_fixed_constant cli_law_out_of_range
+  cli_law_bound_by_constant cli_info_laws)
+
 # The P2 velocity runs coupled too (semi-implicit only): a coupled case
 # accepts it, and refuses it with the Newton scheme.
 add_test(NAME cli_p2_velocity_coupled COMMAND ${expect} 0
@@ -133,6 +166,7 @@ add_test(NAME cli_mesh_reproducible_aneurysm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/same_mesh_twice.sh
          ${cli} ${CMAKE_CURRENT_BINARY_DIR}/cli/reproducible_aneurysm --level coarse)
 set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modulus
+  ${law_tests}
   cli_p2_velocity_coupled cli_p2_velocity_coupled_newton
   cli_bad_override cli_bad_weak_region cli_bad_fluid_scheme cli_garbage_msh cli_missing_domain cli_mesh_tube_np2 cli_mesh_reproducible
   cli_mesh_reproducible_aneurysm

@@ -123,7 +123,7 @@ const std::vector<Bad>& bad_values()
       {"physics.mesh_motion", "aneurysm", "physics.mesh_motion=false"},
       // [fluid]: FluidParameters::read
       {"fluid.density", "rigid", "fluid.density=0"},
-      {"fluid.viscosity_model", "rigid", "fluid.viscosity_model=power_law"},
+      {"fluid.viscosity_model", "rigid", "fluid.viscosity_model=bingham"},
       {"fluid.viscosity", "rigid", "fluid.viscosity=-1e-3"},
       {"fluid.carreau_yasuda.mu_0", "rigid", "fluid.carreau_yasuda.mu_0=0"},
       {"fluid.carreau_yasuda.mu_inf", "rigid",

@@ -315,7 +315,7 @@ TEST(Config, EffectiveConfigurationReparsesToItself)
   config::Case again = config::parse_case_text(effective, "effective.toml");
   EXPECT_EQ(config::to_toml(again).substr(effective.find('\n')),
             effective.substr(effective.find('\n')));
-  EXPECT_DOUBLE_EQ(again.fluid.carreau_yasuda.lambda, 1.902);
+  EXPECT_DOUBLE_EQ(again.fluid.viscosity_constant("lambda"), 1.902);
   EXPECT_EQ(again.boundaries.size(), c.boundaries.size());
 }
 

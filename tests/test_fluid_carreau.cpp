@@ -22,14 +22,14 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
 {
   constexpr double radius = 1e-3, length = 3e-3, flow_rate = 1e-7;
   FluidParameters p;
-  p.scheme = FluidScheme::newton; // steady solves
-  p.viscosity_model = ViscosityModel::carreau_yasuda;
+  p.scheme = FluidScheme::newton;        // steady solves
+  p.set_viscosity_law("carreau_yasuda"); // the law file's blood values
   p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
-  const CarreauTubeFlow reference(p.carreau_yasuda, radius, flow_rate);
+  const CarreauYasuda law = CarreauYasuda::of(p);
+  const CarreauTubeFlow reference(law, radius, flow_rate);
   // Newtonian flow at mu_inf for scale: shear thinning must show.
   const double wss_mu_inf =
-      PoiseuilleFlow{radius, p.carreau_yasuda.mu_inf, flow_rate}
-          .wall_shear_stress();
+      PoiseuilleFlow{radius, law.mu_inf, flow_rate}.wall_shear_stress();
 
   std::vector<double> e_centre, e_wss;
   for (double h : {radius / 2, radius / 4})
@@ -70,8 +70,7 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
   EXPECT_LT(reference.centreline_velocity(),
             0.98 * 2 * flow_rate / (std::numbers::pi * radius * radius));
   EXPECT_GT(reference.wall_shear_stress(), wss_mu_inf);
-  EXPECT_LT(reference.wall_shear_stress(),
-            wss_mu_inf * p.carreau_yasuda.mu_0 / p.carreau_yasuda.mu_inf);
+  EXPECT_LT(reference.wall_shear_stress(), wss_mu_inf * law.mu_0 / law.mu_inf);
   EXPECT_LT(e_centre.back(), 0.02);
   // WSS recovery is first order (Poiseuille: observed rate ~0.8).
   EXPECT_LT(e_wss[1], 0.6 * e_wss[0]);

@@ -62,8 +62,7 @@ TEST(FluidChord, KeptMatrixMeetsTheFreshSolveOnAMovedWall)
 {
   TaggedMesh tube = fluid::fluid_tube(radius, length, 0.4e-3);
   fluid::FluidParameters fp;
-  fp.viscosity_model = fluid::ViscosityModel::newtonian;
-  fp.mu = 3.5e-3;
+  fp.set_viscosity_law("newtonian", {{"viscosity", 3.5e-3}});
   fp.bdf_order = 2;
   fp.scheme = fluid::FluidScheme::semi_implicit;
   fp.outlet.resistance = resistance;

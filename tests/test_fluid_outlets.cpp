@@ -58,8 +58,7 @@ FluidParameters two_resistances(FluidScheme scheme)
 {
   FluidParameters p;
   p.scheme = scheme;
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = mu;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.rho = rho;
   p.outlet.p0 = 0;
   p.outlet.resistance = r1;

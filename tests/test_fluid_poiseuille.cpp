@@ -26,8 +26,7 @@ FluidParameters newtonian()
 {
   FluidParameters p;
   p.scheme = FluidScheme::newton; // steady solves
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = mu;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.linear_solver = LinearSolver::fieldsplit_amg;
   // Steady solves: selfp takes fewer iterations than the time-stepping
   // default (fluid_parameters.h), which has no reaction term to lean on.

@@ -30,8 +30,7 @@ TEST(FluidWallForce, UniformPressureIsExact)
   FluidParameters p;
   p.bdf_order = 1;
   p.scheme = FluidScheme::newton;
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = 0.004;
+  p.set_viscosity_law("newtonian", {{"viscosity", 0.004}});
   p.pressure_inlet = true;
   p.outlet.p0 = pressure; // P = p0 + 0 * Q_out
   p.linear_solver = LinearSolver::direct;
@@ -95,8 +94,7 @@ TEST(FluidWallForce, P2InterfaceWorkIsConserved)
   TaggedMesh tube = fluid_tube(radius, length, radius / 2);
   FluidParameters p;
   p.velocity_degree = 2;
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = 0.004;
+  p.set_viscosity_law("newtonian", {{"viscosity", 0.004}});
   p.pressure_inlet = true;
   p.outlet.p0 = 0;
   NavierStokes solver(tube, p);

@@ -35,8 +35,7 @@ constexpr double tau = r_d * capacitance, t_end = 2 * tau;
 FluidParameters windkessel()
 {
   FluidParameters p;
-  p.viscosity_model = ViscosityModel::newtonian;
-  p.mu = 0.004;
+  p.set_viscosity_law("newtonian", {{"viscosity", 0.004}});
   p.outlet.resistance = r_p;
   p.outlet.p0 = p_d;
   p.outlet.capacitance = capacitance;

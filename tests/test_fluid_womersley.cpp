@@ -40,9 +40,8 @@ FluidParameters parameters(int bdf_order,
 {
   FluidParameters p;
   p.scheme = scheme;
-  p.viscosity_model = ViscosityModel::newtonian;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.rho = rho;
-  p.mu = mu;
   p.bdf_order = bdf_order;
   // The exact solution reverses at the outlet: backflow stabilisation
   // would make it inexact, and u.grad u = 0 needs none.

@@ -119,9 +119,8 @@ FluidParameters newtonian(FluidScheme scheme)
 {
   FluidParameters p;
   p.scheme = scheme;
-  p.viscosity_model = ViscosityModel::newtonian;
+  p.set_viscosity_law("newtonian", {{"viscosity", mu}});
   p.rho = rho;
-  p.mu = mu;
   return p;
 }
 } // namespace

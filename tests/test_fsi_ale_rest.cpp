@@ -82,8 +82,7 @@ TEST_P(AleFluid, RestStaysAtRestInAMovingMesh)
 {
   TaggedMesh tube = fluid::fluid_tube(radius, length, 0.4e-3);
   fluid::FluidParameters fp;
-  fp.viscosity_model = fluid::ViscosityModel::newtonian;
-  fp.mu = 3.5e-3;
+  fp.set_viscosity_law("newtonian", {{"viscosity", 3.5e-3}});
   fp.bdf_order = 2;
   fp.scheme = GetParam().scheme;
   fp.velocity_degree = GetParam().velocity_degree;

@@ -4,7 +4,7 @@
 // ctest-ranks: 1 2
 // ctest-libs: anxfsi_fluid anxfsi_core
 #include "anxfsi/fluid/wall_shear_stress_statistics.h"
-#include "fluid.h"
+#include "fluid_newtonian_newton.h"
 #include <cmath>
 #include <dolfinx/fem/utils.h>
 #include <dolfinx/mesh/generation.h>
@@ -31,9 +31,9 @@ TEST(WallShearStressStatistics, TawssOsiRrtOfAKnownHistory)
       MPI_COMM_WORLD, {{{0, 0, 0}, {1, 1, 1}}}, {3, 2, 2},
       dolfinx::mesh::CellType::tetrahedron, dolfinx::mesh::GhostMode::none));
   auto V = std::make_shared<FunctionSpace>(dolfinx::fem::create_functionspace(
-      functionspace_form_fluid_M_wall, "v_0", mesh));
+      functionspace_form_fluid_newtonian_newton_M_wall, "v_0", mesh));
   auto Q = std::make_shared<FunctionSpace>(dolfinx::fem::create_functionspace(
-      functionspace_form_fluid_m_p, "v_0", mesh));
+      functionspace_form_fluid_newtonian_newton_m_p, "v_0", mesh));
 
   // Window [0.5, 4.5] dt over steps (k - 1, k] dt, k = 1..5: weights 1/2,
   // 1, 1, 1, 1/2 of dt. Steady node: int |tau| = (3/2 + 1 + 3 + 1 + 3/2) dt

@@ -1,6 +1,7 @@
 // anxfsi: the command-line front end. Subcommands:
 //   anxfsi mesh   generate a member of the benchmark family (or convert a .msh)
-//   anxfsi info   counts, DOFs, tagged measures and quality of a domain
+//   anxfsi info   counts, DOFs, tagged measures and quality of a domain;
+//                 --laws: the compiled viscosity laws and their constants
 //   anxfsi run    run a case file
 //   anxfsi study  run a list or grid of cases (or write Slurm scripts)
 // Run any of them with --help. Exit codes (docs/exit-codes.md): 0 success,
@@ -16,6 +17,7 @@
 #include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/process.h"
 #include "anxfsi/coupling/coupling_errors.h"
+#include "anxfsi/fluid/viscosity_laws.h"
 #include "anxfsi/run/run_loop.h"
 #include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
@@ -183,6 +185,7 @@ struct Arguments
   std::string target;
   app::RunOptions run_options;
   bool timings = false;
+  bool laws = false; // info --laws
   study::StudyOptions study_options;
   CLI::App *mesh = nullptr, *info = nullptr, *run = nullptr, *study = nullptr;
 };
@@ -216,10 +219,20 @@ void add_info_command(CLI::App& cli, Arguments& a)
   a.info = cli.add_subcommand(
       "info", "cells, vertices, DOFs per space, tags with their measures and "
               "element quality of a domain");
+  CLI::Option* laws = a.info->add_flag(
+      "--laws", a.laws,
+      "list the compiled viscosity laws with their constants, units, "
+      "admissible ranges and defaults");
   a.info
       ->add_option("target", a.target,
                    "a domain (.xdmf), a gmsh .msh or a case file (.toml)")
-      ->required();
+      ->excludes(laws);
+  a.info->callback(
+      [&a]
+      {
+        if (!a.laws && a.target.empty())
+          throw CLI::RequiredError("target");
+      });
   a.info->add_option("--set", a.sets,
                      "section.key=value override (case files)");
 }
@@ -307,6 +320,12 @@ int run_subcommand(const Arguments& a)
   if (*a.mesh)
     return mesh_command(a.case_file, a.family, a.level, a.dome, a.from, a.sets,
                         a.output);
+  if (*a.info && a.laws)
+  {
+    if (is_root())
+      fluid::print_viscosity_laws(std::cout);
+    return 0;
+  }
   if (*a.info)
     return info_command(a.target, a.sets);
   if (*a.run)

@@ -92,7 +92,7 @@ void print_case_plan(std::ostream& out, const config::Case& c)
        std::string("ALE Navier-Stokes ") +
            (c.fluid.velocity_degree == 2 ? "P2-P1 Taylor-Hood SUPG/grad-div, "
                                          : "P1-P1 VMS, ") +
-           fluid::to_string(c.fluid.viscosity_model) + ", BDF" +
+           c.fluid.viscosity_model + ", BDF" +
            std::to_string(c.fluid.bdf_order) + ", " +
            fluid::to_string(c.fluid.scheme));
   line("solid", p.solid,

@@ -41,6 +41,16 @@ double carreau_viscosity(const CarreauYasuda& law, double g)
 }
 } // namespace
 
+CarreauYasuda CarreauYasuda::of(const FluidParameters& p)
+{
+  if (p.viscosity_model != "carreau_yasuda")
+    throw std::invalid_argument("CarreauYasuda::of: the law is \"" +
+                                p.viscosity_model + "\"");
+  auto c = [&](const char* key) { return p.viscosity_constant(key); };
+  return {c("mu_0"), c("mu_inf"), c("lambda"),
+          c("n"),    c("a"),      c("shear_rate_floor")};
+}
+
 double PoiseuilleFlow::velocity(double r) const
 {
   return 2 * flow_rate / (pi * radius * radius) *

@@ -7,6 +7,21 @@
 
 namespace anxfsi::fluid
 {
+/// The constants of the Carreau-Yasuda law (forms/laws/fluid/
+/// carreau_yasuda.py): mu(g) = mu_inf + (mu_0 - mu_inf) (1 + (lambda
+/// g)^a)^((n - 1)/a), g = sqrt(2 D:D + shear_rate_floor^2).
+struct CarreauYasuda
+{
+  double mu_0;             ///< zero-shear viscosity [Pa s]
+  double mu_inf;           ///< infinite-shear viscosity [Pa s]
+  double lambda;           ///< relaxation time [s]
+  double n;                ///< power-law index [-]
+  double a;                ///< Yasuda exponent [-]
+  double shear_rate_floor; ///< regularisation at rest [1/s]
+  /// The constants of p's law, which must be "carreau_yasuda".
+  static CarreauYasuda of(const FluidParameters& p);
+};
+
 /// Steady Newtonian Poiseuille flow carrying flow rate Q [m^3/s].
 struct PoiseuilleFlow
 {

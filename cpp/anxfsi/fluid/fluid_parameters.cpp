@@ -3,6 +3,7 @@
 #include "anxfsi/fluid/fluid_parameters.h"
 #include "anxfsi/core/parameter_error.h"
 #include "anxfsi/core/table_reader.h"
+#include "anxfsi/fluid/viscosity_law_input.h"
 #include <utility>
 #include <vector>
 
@@ -10,9 +11,6 @@ namespace anxfsi::fluid
 {
 namespace
 {
-const std::vector<std::pair<std::string, ViscosityModel>> viscosity_models{
-    {"carreau_yasuda", ViscosityModel::carreau_yasuda},
-    {"newtonian", ViscosityModel::newtonian}};
 const std::vector<std::pair<std::string, FluidScheme>> schemes{
     {"newton", FluidScheme::newton},
     {"semi_implicit", FluidScheme::semi_implicit}};
@@ -25,10 +23,6 @@ const std::vector<std::pair<std::string, WssRecovery>> wss_recoveries{
     {"boundary_flux", WssRecovery::boundary_flux}};
 } // namespace
 
-const char* to_string(ViscosityModel model)
-{
-  return config::name_of(viscosity_models, model);
-}
 const char* to_string(FluidScheme scheme)
 {
   return config::name_of(schemes, scheme);
@@ -46,17 +40,7 @@ FluidParameters FluidParameters::read(config::TableReader& r)
 {
   FluidParameters p;
   p.rho = r.number("density", p.rho);
-  p.viscosity_model =
-      r.choice("viscosity_model", p.viscosity_model, viscosity_models);
-  p.mu = r.number("viscosity", p.mu);
-  config::TableReader cy = r.table("carreau_yasuda");
-  CarreauYasuda& c = p.carreau_yasuda;
-  c.mu_0 = cy.number("mu_0", c.mu_0);
-  c.mu_inf = cy.number("mu_inf", c.mu_inf);
-  c.lambda = cy.number("lambda", c.lambda);
-  c.n = cy.number("n", c.n);
-  c.a = cy.number("a", c.a);
-  cy.finish();
+  read_viscosity_law(r, p);
   p.bdf_order = r.integer("bdf_order", p.bdf_order);
   p.velocity_degree = r.integer("velocity_degree", p.velocity_degree);
   p.scheme = r.choice("scheme", p.scheme, schemes);
@@ -71,16 +55,7 @@ void FluidParameters::validate() const
 {
   const ParameterChecks check("fluid");
   check.positive("density", rho);
-  check.positive("viscosity", mu);
-  const CarreauYasuda& c = carreau_yasuda;
-  check.positive("carreau_yasuda.mu_0", c.mu_0);
-  check.positive("carreau_yasuda.mu_inf", c.mu_inf);
-  check.positive("carreau_yasuda.lambda", c.lambda);
-  check.positive("carreau_yasuda.n", c.n);
-  check.positive("carreau_yasuda.a", c.a);
-  check.require(c.mu_inf <= c.mu_0, "carreau_yasuda.mu_inf",
-                "must not exceed mu_0 (shear thinning)");
-  check.positive("carreau_yasuda.shear_rate_floor", c.shear_rate_floor);
+  validate_viscosity_law(check, *this);
   check.one_or_two("bdf_order", bdf_order);
   check.one_or_two("velocity_degree", velocity_degree);
   check.require(velocity_degree == 1 || scheme == FluidScheme::semi_implicit,
@@ -91,6 +66,34 @@ void FluidParameters::validate() const
   outlet.validate(); // [boundary.outlet]'s keys
   for (const OutletLaw& law : further_outlets)
     law.validate();
+}
+
+void FluidParameters::set_viscosity_law(const std::string& law,
+                                        std::map<std::string, double> constants)
+{
+  viscosity_model = law;
+  viscosity_constants = std::move(constants);
+}
+
+const ViscosityLaw& FluidParameters::viscosity_law() const
+{
+  const ViscosityLaw* law = find_viscosity_law(viscosity_model);
+  if (!law)
+    throw ParameterError("fluid", "viscosity_model",
+                         "no law is named \"" + viscosity_model + "\"");
+  return *law;
+}
+
+double FluidParameters::viscosity_constant(const std::string& key) const
+{
+  if (auto it = viscosity_constants.find(key); it != viscosity_constants.end())
+    return it->second;
+  const LawConstant* c = viscosity_law().constant(key);
+  if (!c || !c->default_value)
+    throw ParameterError("fluid", viscosity_model + "." + key,
+                         "not a constant with a value of the law \"" +
+                             viscosity_model + "\"");
+  return *c->default_value;
 }
 
 std::vector<OutletLaw> FluidParameters::outlet_laws() const

@@ -4,6 +4,8 @@
 #pragma once
 
 #include "anxfsi/fluid/outlet_law.h"
+#include "anxfsi/fluid/viscosity_laws.h"
+#include <map>
 #include <string>
 #include <vector>
 
@@ -14,28 +16,6 @@ class TableReader;
 
 namespace anxfsi::fluid
 {
-/// Constitutive law of the fluid.
-enum class ViscosityModel
-{
-  newtonian,     ///< constant `mu`
-  carreau_yasuda ///< shear thinning, see CarreauYasuda
-};
-
-/// mu(g) = mu_inf + (mu_0 - mu_inf) (1 + (lambda g)^a)^((n - 1)/a), with the
-/// regularised shear rate g = sqrt(2 D:D + shear_rate_floor^2). Defaults are
-/// the benchmark's blood values (spec §3).
-struct CarreauYasuda
-{
-  double mu_0 = 0.056;     ///< zero-shear viscosity [Pa s]
-  double mu_inf = 0.00345; ///< infinite-shear viscosity [Pa s]
-  double lambda = 1.902;   ///< relaxation time [s]
-  double n = 0.22;         ///< power-law index [-]
-  double a = 1.25;         ///< Yasuda exponent [-]
-  /// Regularisation of g at rest [1/s]: keeps the viscosity differentiable
-  /// where D = 0 (centreline, fluid at rest); far below physiological rates.
-  double shear_rate_floor = 1e-3;
-};
-
 /// Linear solver defaults for the Newton systems; any `fluid_` PETSc option
 /// given by the user overrides them.
 enum class LinearSolver
@@ -106,12 +86,21 @@ enum class WssRecovery
 struct FluidParameters
 {
   double rho = 1000.0; ///< density [kg/m^3]; key `density`
-  /// Key `viscosity_model`: "carreau_yasuda" or "newtonian".
-  ViscosityModel viscosity_model = ViscosityModel::carreau_yasuda;
-  double mu = 0.00345; ///< Newtonian viscosity [Pa s]; key `viscosity`
-  /// Used by ViscosityModel::carreau_yasuda; keys carreau_yasuda.mu_0,
-  /// mu_inf, lambda, n, a (not shear_rate_floor).
-  CarreauYasuda carreau_yasuda;
+  /// Key `viscosity_model`: the name of a law file of forms/laws/fluid/
+  /// (viscosity_laws(); `anxfsi info --laws` lists them).
+  std::string viscosity_model = "carreau_yasuda";
+  /// The chosen law's constants by key, from its table [fluid.<law>] (the
+  /// Newtonian `viscosity` is a key of [fluid] itself); a constant not
+  /// given takes the law file's default.
+  std::map<std::string, double> viscosity_constants;
+  /// Choose `law` with these constants (the others at their defaults).
+  void set_viscosity_law(const std::string& law,
+                         std::map<std::string, double> constants = {});
+  /// The chosen law (@throws ParameterError if no law has that name).
+  const ViscosityLaw& viscosity_law() const;
+  /// The chosen law's constant `key`: as given, else its default.
+  /// @throws ParameterError if it has neither
+  double viscosity_constant(const std::string& key) const;
 
   /// 1 or 2 (BDF2 starts with one BDF1 step); key `bdf_order`.
   int bdf_order = 2;
@@ -197,7 +186,6 @@ struct FluidParameters
 };
 
 /// The case-file names of the choices.
-const char* to_string(ViscosityModel model);
 const char* to_string(FluidScheme scheme);
 const char* to_string(SchurPreconditioner schur);
 const char* to_string(WssRecovery recovery);

@@ -7,12 +7,6 @@
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
-#include "fluid.h"
-#include "fluid_carreau.h"
-#include "fluid_carreau_p2_semi_implicit.h"
-#include "fluid_carreau_semi_implicit.h"
-#include "fluid_p2_semi_implicit.h"
-#include "fluid_semi_implicit.h"
 #include <array>
 #include <cmath>
 #include <dolfinx/common/Timer.h>
@@ -33,44 +27,16 @@ namespace
 {
 using T = PetscScalar;
 
-/// The compiled forms of one viscosity model, scheme and velocity degree
-/// (the form files define the same forms with the same coefficient names;
-/// the semi-implicit ones also use the constant "extrap"; P2 only
-/// semi-implicit, FluidParameters::validate).
-struct CompiledForms
+/// The chosen law's compiled forms for the scheme and velocity degree (P2
+/// only semi-implicit, FluidParameters::validate).
+const CompiledForms& compiled_forms(const FluidParameters& parameters)
 {
-  ufcx_form *F, *J, *L_wss, *M_wall, *N_wall, *Q_in, *Q_out, *p_in, *area_in,
-      *p_outlet, *area_out, *Q_in_data, *K_p, *m_p, *D_p, *m_lumped,
-      *outlet_normal;
-  ufcx_function_space* (*space)(const char*);
-};
-
-/// FORMS(prefix) lists the forms and the space of one form file.
-#define ANXFSI_COMPILED_FORMS(f)                                               \
-  CompiledForms                                                                \
-  {                                                                            \
-    form_##f##_F, form_##f##_J, form_##f##_L_wss, form_##f##_M_wall,           \
-        form_##f##_N_wall, form_##f##_Q_in, form_##f##_Q_out, form_##f##_p_in, \
-        form_##f##_area_in, form_##f##_p_outlet, form_##f##_area_out,          \
-        form_##f##_Q_in_data, form_##f##_K_p, form_##f##_m_p, form_##f##_D_p,  \
-        form_##f##_m_lumped, form_##f##_outlet_normal,                         \
-        functionspace_form_##f##_F                                             \
-  }
-
-CompiledForms compiled_forms(const FluidParameters& parameters)
-{
-  const bool newtonian =
-      parameters.viscosity_model == ViscosityModel::newtonian;
+  const ViscosityLaw& law = parameters.viscosity_law();
   if (parameters.velocity_degree == 2)
-    return newtonian ? ANXFSI_COMPILED_FORMS(fluid_p2_semi_implicit)
-                     : ANXFSI_COMPILED_FORMS(fluid_carreau_p2_semi_implicit);
-  if (parameters.scheme == FluidScheme::semi_implicit)
-    return newtonian ? ANXFSI_COMPILED_FORMS(fluid_semi_implicit)
-                     : ANXFSI_COMPILED_FORMS(fluid_carreau_semi_implicit);
-  return newtonian ? ANXFSI_COMPILED_FORMS(fluid)
-                   : ANXFSI_COMPILED_FORMS(fluid_carreau);
+    return law.p2_semi_implicit;
+  return parameters.scheme == FluidScheme::semi_implicit ? law.semi_implicit
+                                                         : law.newton;
 }
-#undef ANXFSI_COMPILED_FORMS
 
 /// The checkpoint keys of outlet i + 1's Windkessel: outlet 1 keeps the
 /// single outlet's names, so older checkpoints restart.
@@ -162,7 +128,7 @@ NavierStokes::NavierStokes(const TaggedMesh& domain,
   mesh->topology_mutable().create_connectivity(mesh->topology().dim() - 1,
                                                mesh->topology().dim());
 
-  const CompiledForms compiled = compiled_forms(parameters);
+  const CompiledForms& compiled = compiled_forms(parameters);
   _W = std::make_shared<dolfinx::fem::FunctionSpace>(
       dolfinx::fem::create_functionspace(compiled.space, "up", mesh));
   {
@@ -225,7 +191,6 @@ void NavierStokes::create_constants()
   using dolfinx::fem::Constant;
   const FluidParameters& par = _parameters;
   _rho = std::make_shared<Constant<T>>(par.rho);
-  _mu = std::make_shared<Constant<T>>(par.mu);
   _bdf = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
   _extrap = std::make_shared<Constant<T>>(std::vector<T>{1.0, 0.0});
   _tau_dt = std::make_shared<Constant<T>>(0.0);
@@ -236,10 +201,9 @@ void NavierStokes::create_constants()
   _p_inlet = std::make_shared<Constant<T>>(0.0);
   _schur_inv_reaction = std::make_shared<Constant<T>>(0.0);
   _schur_weights = std::make_shared<Constant<T>>(std::vector<T>{0.0, 0.0, 0.0});
-  const CarreauYasuda& cy = par.carreau_yasuda;
-  for (double value :
-       {cy.mu_0, cy.mu_inf, cy.lambda, cy.n, cy.a, cy.shear_rate_floor})
-    _carreau.push_back(std::make_shared<Constant<T>>(value));
+  for (const LawConstant& c : par.viscosity_law().constants)
+    _law_constants[c.symbol] =
+        std::make_shared<Constant<T>>(par.viscosity_constant(c.key));
 }
 
 std::map<std::string, std::shared_ptr<const NavierStokes::Function>>
@@ -255,22 +219,18 @@ NavierStokes::form_coefficients() const
 std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<T>>>
 NavierStokes::form_constants() const
 {
-  return {{"rho", _rho},
-          {"mu", _mu},
-          {"bdf", _bdf},
-          {"extrap", _extrap},
-          {"tau_dt", _tau_dt},
-          {"p_out", _p_out},
-          {"p_inlet", _p_inlet},
-          {"beta", _beta},
-          {"mu_0", _carreau[0]},
-          {"mu_inf", _carreau[1]},
-          {"cy_lambda", _carreau[2]},
-          {"cy_n", _carreau[3]},
-          {"cy_a", _carreau[4]},
-          {"shear_floor", _carreau[5]},
-          {"inv_reaction", _schur_inv_reaction},
-          {"schur_weights", _schur_weights}};
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<T>>>
+      constants{{"rho", _rho},
+                {"bdf", _bdf},
+                {"extrap", _extrap},
+                {"tau_dt", _tau_dt},
+                {"p_out", _p_out},
+                {"p_inlet", _p_inlet},
+                {"beta", _beta},
+                {"inv_reaction", _schur_inv_reaction},
+                {"schur_weights", _schur_weights}};
+  constants.insert(_law_constants.begin(), _law_constants.end());
+  return constants;
 }
 
 std::shared_ptr<dolfinx::fem::Form<T>> NavierStokes::make_form(
@@ -288,7 +248,7 @@ void NavierStokes::create_forms()
 {
   create_constants();
   create_outlet_tags();
-  const CompiledForms compiled = compiled_forms(_parameters);
+  const CompiledForms& compiled = compiled_forms(_parameters);
   auto make =
       [&](ufcx_form* form,
           const std::vector<std::shared_ptr<const dolfinx::fem::FunctionSpace>>&

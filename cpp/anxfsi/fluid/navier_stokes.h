@@ -384,9 +384,11 @@ private:
     committed
   } _level = Level::unsolved;
   std::shared_ptr<Function> _g_inlet, _g_wall;
-  std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _mu, _bdf, _extrap, _tau_dt,
+  std::shared_ptr<dolfinx::fem::Constant<T>> _rho, _bdf, _extrap, _tau_dt,
       _p_out, _beta;
-  std::vector<std::shared_ptr<dolfinx::fem::Constant<T>>> _carreau;
+  // The viscosity law's constants by their names in the forms.
+  std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<T>>>
+      _law_constants;
 
   std::shared_ptr<dolfinx::fem::Form<T>> _F, _F_committed, _J, _L_wss, _M_wall,
       _N_wall, _Q_in, _Q_out, _p_in, _area_in, _p_outlet, _area_out, _Q_in_data,

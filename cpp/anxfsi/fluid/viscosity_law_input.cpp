@@ -1,0 +1,177 @@
+// Reading and checking the constants of the chosen viscosity law.
+#include "anxfsi/fluid/viscosity_law_input.h"
+#include "anxfsi/core/table_reader.h"
+#include <cmath>
+#include <sstream>
+
+namespace anxfsi::fluid
+{
+namespace
+{
+/// The key of a law's table within [fluid] ("casson"), "" for [fluid].
+std::string table_key(const ViscosityLaw& law)
+{
+  const std::string prefix = "fluid.";
+  return law.table.rfind(prefix, 0) == 0 ? law.table.substr(prefix.size()) : "";
+}
+
+/// A constant's key relative to [fluid] ("casson.tau_y").
+std::string relative_key(const ViscosityLaw& law, const std::string& key)
+{
+  const std::string table = table_key(law);
+  return table.empty() ? key : table + "." + key;
+}
+
+std::string number(double x)
+{
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::string interval(const LawConstant& c)
+{
+  auto end = [](const LawBound& b)
+  { return b.constant.empty() ? number(b.value) : b.constant; };
+  return (c.lower.open ? "(" : "[") + end(c.lower) + ", " + end(c.upper) +
+         (c.upper.open ? ")" : "]");
+}
+
+/// "tau_y (yield stress [Pa], admissible [0, inf))"
+std::string described(const LawConstant& c)
+{
+  return c.key + " (" + c.description + " [" + c.unit + "], admissible " +
+         interval(c) + ")";
+}
+
+std::string case_keys(const ViscosityLaw& law)
+{
+  std::string list;
+  for (const LawConstant& c : law.constants)
+    if (!c.fixed)
+      list += (list.empty() ? "" : ", ") + c.key;
+  return list.empty() ? "none" : list;
+}
+
+void read_constants(config::TableReader& t, const ViscosityLaw& law,
+                    bool chosen, FluidParameters& p,
+                    const config::TableReader& fluid)
+{
+  for (const LawConstant& c : law.constants)
+  {
+    if (c.fixed)
+    {
+      if (t.has(c.key))
+        t.fail(c.key, "is fixed by the law file " + law.source +
+                          " (not a case key of the law \"" + law.name + "\")");
+      continue;
+    }
+    double value;
+    if (c.default_value)
+      value = t.number(c.key, *c.default_value);
+    else if (t.has(c.key))
+      value = t.number(c.key);
+    else if (!chosen)
+      continue;
+    else if (t.present())
+      t.fail(c.key, "the viscosity law \"" + law.name + "\" needs " +
+                        described(c) + ", which is missing");
+    else
+      fluid.fail("viscosity_model", "the law \"" + law.name + "\" needs " +
+                                        t.prefix() + "." + described(c) +
+                                        ", which is missing");
+    if (chosen)
+      p.viscosity_constants[c.key] = value;
+  }
+}
+
+void refuse_undeclared_keys(const config::TableReader& t,
+                            const ViscosityLaw& law)
+{
+  for (const std::string& key : t.keys())
+    if (!law.constant(key))
+      t.fail(key, "is not a constant of the viscosity law \"" + law.name +
+                      "\" (" + law.source + " declares " + case_keys(law) +
+                      ")");
+  t.finish();
+}
+
+/// One end of c's interval at the law's values.
+void check_bound(const ParameterChecks& check, const FluidParameters& p,
+                 const ViscosityLaw& law, const LawConstant& c, double value,
+                 const LawBound& b, bool lower)
+{
+  const double bound =
+      b.constant.empty() ? b.value : p.viscosity_constant(b.constant);
+  if (std::isinf(bound))
+    return;
+  const bool ok = lower ? (b.open ? value > bound : value >= bound)
+                        : (b.open ? value < bound : value <= bound);
+  const std::string what = b.constant.empty()
+                               ? number(bound)
+                               : b.constant + " (" + number(bound) + ")";
+  const char* relation = lower ? (b.open ? "must be > " : "must be >= ")
+                               : (b.open ? "must be < " : "must not exceed ");
+  check.require(ok, relative_key(law, c.key),
+                relation + what + " (got " + number(value) +
+                    "; viscosity law \"" + law.name + "\": " + described(c) +
+                    ")");
+}
+} // namespace
+
+void read_viscosity_law(config::TableReader& fluid, FluidParameters& p)
+{
+  p.viscosity_model =
+      fluid.choice("viscosity_model", p.viscosity_model, viscosity_law_names());
+  p.viscosity_constants.clear();
+  for (const ViscosityLaw& law : viscosity_laws())
+  {
+    const bool chosen = law.name == p.viscosity_model;
+    const std::string key = table_key(law);
+    if (key.empty())
+    {
+      read_constants(fluid, law, chosen, p, fluid);
+      continue;
+    }
+    if (!chosen && !fluid.has(key))
+      continue;
+    config::TableReader t = fluid.table(key);
+    read_constants(t, law, chosen, p, fluid);
+    refuse_undeclared_keys(t, law);
+  }
+}
+
+void validate_viscosity_law(const ParameterChecks& check,
+                            const FluidParameters& p)
+{
+  const ViscosityLaw* law = find_viscosity_law(p.viscosity_model);
+  if (!law)
+  {
+    std::string list;
+    for (const std::string& name : viscosity_law_names())
+      list += (list.empty() ? "\"" : ", \"") + name + "\"";
+    check.fail("viscosity_model",
+               "\"" + p.viscosity_model + "\" is not one of " + list);
+  }
+  for (const auto& [key, value] : p.viscosity_constants)
+  {
+    const LawConstant* c = law->constant(key);
+    check.require(c && !c->fixed, relative_key(*law, key),
+                  "is not a case key of the viscosity law \"" + law->name +
+                      "\" (" + law->source + " declares " + case_keys(*law) +
+                      ")");
+  }
+  for (const LawConstant& c : law->constants)
+  {
+    check.require(c.default_value || p.viscosity_constants.count(c.key),
+                  relative_key(*law, c.key),
+                  "the viscosity law \"" + law->name + "\" needs " +
+                      described(c) + ", which is missing");
+    const double value = p.viscosity_constant(c.key);
+    check.require(std::isfinite(value), relative_key(*law, c.key),
+                  "must be finite");
+    check_bound(check, p, *law, c, value, c.lower, true);
+    check_bound(check, p, *law, c, value, c.upper, false);
+  }
+}
+} // namespace anxfsi::fluid
