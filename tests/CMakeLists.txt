@@ -132,8 +132,8 @@ add_test(NAME cli_law_out_of_range COMMAND ${expect} 2
          "casson_out_of_range.toml:11:9: fluid.casson.tau_y: must be >= 0 .got -0.005; viscosity law .casson.: tau_y .yield stress .Pa."
          ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/casson_out_of_range.toml --dry-run)
 add_test(NAME cli_law_bound_by_constant COMMAND ${expect} 2
-         "fluid.carreau_yasuda.mu_inf: must not exceed mu_0 .0.01."
-         ${cli} run ${rigid_case} --dry-run --set fluid.carreau_yasuda.mu_0=0.01)
+         "fluid.carreau_yasuda.mu_inf: must not exceed mu_0 .0.001."
+         ${cli} run ${rigid_case} --dry-run --set fluid.carreau_yasuda.mu_0=0.001)
 add_test(NAME cli_info_laws COMMAND ${expect} 0
          "tau_y +Pa +.0, inf. +required +yield stress"
          ${cli} info --laws)

@@ -10,6 +10,8 @@
 #include "anxfsi/fluid/navier_stokes.h"
 #include "anxfsi/fluid/viscosity_laws.h"
 #include "test_fluid_tube.h"
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
 

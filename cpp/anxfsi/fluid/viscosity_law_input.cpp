@@ -29,19 +29,13 @@ std::string number(double x)
   return s.str();
 }
 
-std::string interval(const LawConstant& c)
-{
-  auto end = [](const LawBound& b)
-  { return b.constant.empty() ? number(b.value) : b.constant; };
-  return (c.lower.open ? "(" : "[") + end(c.lower) + ", " + end(c.upper) +
-         (c.upper.open ? ")" : "]");
-}
-
 /// "tau_y (yield stress [Pa], admissible [0, inf))"
 std::string described(const LawConstant& c)
 {
-  return c.key + " (" + c.description + " [" + c.unit + "], admissible " +
-         interval(c) + ")";
+  std::ostringstream s;
+  s << c.key << " (" << c.description << " [" << c.unit << "], admissible "
+    << admissible_interval(c) << ")";
+  return s.str();
 }
 
 std::string case_keys(const ViscosityLaw& law)
@@ -49,7 +43,7 @@ std::string case_keys(const ViscosityLaw& law)
   std::string list;
   for (const LawConstant& c : law.constants)
     if (!c.fixed)
-      list += (list.empty() ? "" : ", ") + c.key;
+      list += (list.empty() ? std::string() : std::string(", ")) + c.key;
   return list.empty() ? "none" : list;
 }
 
@@ -110,8 +104,9 @@ void check_bound(const ParameterChecks& check, const FluidParameters& p,
   const std::string what = b.constant.empty()
                                ? number(bound)
                                : b.constant + " (" + number(bound) + ")";
-  const char* relation = lower ? (b.open ? "must be > " : "must be >= ")
-                               : (b.open ? "must be < " : "must not exceed ");
+  const std::string relation =
+      lower ? (b.open ? "must be > " : "must be >= ")
+            : (b.open ? "must be < " : "must not exceed ");
   check.require(ok, relative_key(law, c.key),
                 relation + what + " (got " + number(value) +
                     "; viscosity law \"" + law.name + "\": " + described(c) +
@@ -133,7 +128,11 @@ void read_viscosity_law(config::TableReader& fluid, FluidParameters& p)
       read_constants(fluid, law, chosen, p, fluid);
       continue;
     }
-    if (!chosen && !fluid.has(key))
+    // The default law's table is read in every case, as before laws were
+    // files: it is in every effective configuration, so the restart
+    // identity of older checkpoints still matches.
+    const bool default_law = law.name == FluidParameters{}.viscosity_model;
+    if (!chosen && !default_law && !fluid.has(key))
       continue;
     config::TableReader t = fluid.table(key);
     read_constants(t, law, chosen, p, fluid);
@@ -149,9 +148,10 @@ void validate_viscosity_law(const ParameterChecks& check,
   {
     std::string list;
     for (const std::string& name : viscosity_law_names())
-      list += (list.empty() ? "\"" : ", \"") + name + "\"";
-    check.fail("viscosity_model",
-               "\"" + p.viscosity_model + "\" is not one of " + list);
+      list += (list.empty() ? std::string() : std::string(", ")) + "\"" + name +
+              "\"";
+    check.fail("viscosity_model", std::string("\"") + p.viscosity_model +
+                                      "\" is not one of " + list);
   }
   for (const auto& [key, value] : p.viscosity_constants)
   {

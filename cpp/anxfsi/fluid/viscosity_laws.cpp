@@ -21,17 +21,22 @@ const ViscosityLaw* find_viscosity_law(const std::string& name)
   return nullptr;
 }
 
-namespace
+std::string admissible_interval(const LawConstant& c)
 {
-std::string bound(const LawBound& b)
-{
-  if (!b.constant.empty())
-    return b.constant;
+  // A stream, not string operator+: GCC 12 -Wrestrict misfires on
+  // "(" + std::string.
+  auto end = [](std::ostream& s, const LawBound& b) -> std::ostream&
+  {
+    if (b.constant.empty())
+      return s << b.value;
+    return s << b.constant;
+  };
   std::ostringstream s;
-  s << b.value;
+  s << (c.lower.open ? '(' : '[');
+  end(s, c.lower) << ", ";
+  end(s, c.upper) << (c.upper.open ? ')' : ']');
   return s.str();
 }
-} // namespace
 
 void print_viscosity_laws(std::ostream& out)
 {
@@ -52,10 +57,8 @@ void print_viscosity_laws(std::ostream& out)
       else
         value << "required";
       out << "  " << std::setw(18) << std::left << c.key << std::setw(8)
-          << c.unit << std::setw(16)
-          << ((c.lower.open ? "(" : "[") + bound(c.lower) + ", " +
-              bound(c.upper) + (c.upper.open ? ")" : "]"))
-          << std::setw(18) << value.str() << c.description << "\n";
+          << c.unit << std::setw(16) << admissible_interval(c) << std::setw(18)
+          << value.str() << c.description << "\n";
     }
   }
 }

@@ -69,6 +69,9 @@ const std::vector<ViscosityLaw>& viscosity_laws();
 /// The law of this name, or nullptr.
 const ViscosityLaw* find_viscosity_law(const std::string& name);
 
+/// "(0, inf)", "(0, mu_0]": the constant's admissible interval as text.
+std::string admissible_interval(const LawConstant& c);
+
 /// Lists the laws, each with its formula, source file and constants (key,
 /// unit, admissible interval, default or "required", "fixed").
 void print_viscosity_laws(std::ostream& out);
