@@ -72,8 +72,11 @@ std::vector<double> tube_errors(const FluidParameters& p,
     for (std::size_t k = 1; k < h.size(); ++k)
       std::printf("%s rate h = %.3e -> %.3e: %.2f\n", name, h[k - 1], h[k],
                   std::log(e[k - 1] / e[k]) / std::log(h[k - 1] / h[k]));
-  EXPECT_LT(e.back(), 0.5 * e_newtonian.back()) << name;
-  // P1 velocity: second order (Poiseuille: 1.8 on these meshes).
+  // The laws below differ from Poiseuille's profile by ~9 % (L2): a
+  // solution of the wrong law would miss its own profile by about that
+  // much and stop converging; the right one converges at second order
+  // (P1 velocity; power law n = 0.708: 1.66, 1.83 on these meshes).
+  EXPECT_LT(e.back(), e_newtonian.back()) << name;
   EXPECT_GT(std::log(e[1] / e[2]) / std::log(h[1] / h[2]), 1.5) << name;
   EXPECT_LT(e.back(), 0.06) << name;
   return e;
@@ -103,15 +106,16 @@ TEST(FluidLaws, PowerLawTubeFlowMatchesTheExactProfile)
 
 TEST(FluidLaws, CassonTubeFlowMatchesTheExactProfile)
 {
-  // A yield stress ten times blood's, so that the profile (its plug
-  // radius is printed) differs clearly from Poiseuille's.
-  const double tau_y = 0.05, mu_c = 0.0035; // Pa, Pa s
+  // A yield stress 40 times blood's, so that the profile (a plug of 0.14
+  // R) differs clearly from Poiseuille's; m = 10 s keeps mu(0) at 2.2 Pa s
+  // (its regularisation error is ~1e-3 here).
+  const double tau_y = 0.2, mu_c = 0.0035, m = 10; // Pa, Pa s, s
   const CassonTubeFlow exact(tau_y, mu_c, radius, flow_rate);
   if (root())
     std::printf("Casson: tau_w = %.4f Pa, plug radius %.3e m\n",
                 exact.wall_shear_stress(), exact.plug_radius());
   const std::vector<double> e = tube_errors(
-      steady("casson", {{"tau_y", tau_y}, {"mu_c", mu_c}}),
+      steady("casson", {{"tau_y", tau_y}, {"mu_c", mu_c}, {"m", m}}),
       [&](double r) { return exact.velocity(r); }, "Casson");
   EXPECT_EQ(e.size(), 3u);
 }

@@ -2,6 +2,7 @@
 #include "anxfsi/fluid/viscosity_law_input.h"
 #include "anxfsi/core/table_reader.h"
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace anxfsi::fluid
@@ -47,8 +48,11 @@ std::string case_keys(const ViscosityLaw& law)
   return list.empty() ? "none" : list;
 }
 
+/// The constants of `law` that its table `t` gives (with the defaults),
+/// into `values`; a constant without a default missing from the chosen
+/// law's table is refused.
 void read_constants(config::TableReader& t, const ViscosityLaw& law,
-                    bool chosen, FluidParameters& p,
+                    bool chosen, std::map<std::string, double>& values,
                     const config::TableReader& fluid)
 {
   for (const LawConstant& c : law.constants)
@@ -74,8 +78,7 @@ void read_constants(config::TableReader& t, const ViscosityLaw& law,
       fluid.fail("viscosity_model", "the law \"" + law.name + "\" needs " +
                                         t.prefix() + "." + described(c) +
                                         ", which is missing");
-    if (chosen)
-      p.viscosity_constants[c.key] = value;
+    values[c.key] = value;
   }
 }
 
@@ -95,6 +98,11 @@ void check_bound(const ParameterChecks& check, const FluidParameters& p,
                  const ViscosityLaw& law, const LawConstant& c, double value,
                  const LawBound& b, bool lower)
 {
+  const LawConstant* other =
+      b.constant.empty() ? nullptr : law.constant(b.constant);
+  if (other && !p.viscosity_constants.count(other->key) &&
+      !other->default_value)
+    return; // bounded by a constant not given (a law not chosen)
   const double bound =
       b.constant.empty() ? b.value : p.viscosity_constant(b.constant);
   if (std::isinf(bound))
@@ -112,6 +120,32 @@ void check_bound(const ParameterChecks& check, const FluidParameters& p,
                     "; viscosity law \"" + law.name + "\": " + described(c) +
                     ")");
 }
+/// The admissible intervals of the constants p gives.
+void check_ranges(const ParameterChecks& check, const FluidParameters& p,
+                  const ViscosityLaw& law)
+{
+  for (const LawConstant& c : law.constants)
+  {
+    if (!p.viscosity_constants.count(c.key) && !c.default_value)
+      continue;
+    const double value = p.viscosity_constant(c.key);
+    check.require(std::isfinite(value), relative_key(law, c.key),
+                  "must be finite");
+    check_bound(check, p, law, c, value, c.lower, true);
+    check_bound(check, p, law, c, value, c.upper, false);
+  }
+}
+
+/// The values a case gives for a law it does not choose, checked against
+/// their intervals all the same (TableReader::check).
+struct UnchosenLaw
+{
+  FluidParameters values;
+  void validate() const
+  {
+    check_ranges(ParameterChecks("fluid"), values, values.viscosity_law());
+  }
+};
 } // namespace
 
 void read_viscosity_law(config::TableReader& fluid, FluidParameters& p)
@@ -123,20 +157,27 @@ void read_viscosity_law(config::TableReader& fluid, FluidParameters& p)
   {
     const bool chosen = law.name == p.viscosity_model;
     const std::string key = table_key(law);
+    std::map<std::string, double> values;
     if (key.empty())
-    {
-      read_constants(fluid, law, chosen, p, fluid);
-      continue;
-    }
+      read_constants(fluid, law, chosen, values, fluid);
     // The default law's table is read in every case, as before laws were
     // files: it is in every effective configuration, so the restart
     // identity of older checkpoints still matches.
     const bool default_law = law.name == FluidParameters{}.viscosity_model;
-    if (!chosen && !default_law && !fluid.has(key))
-      continue;
-    config::TableReader t = fluid.table(key);
-    read_constants(t, law, chosen, p, fluid);
-    refuse_undeclared_keys(t, law);
+    if (!key.empty() && (chosen || default_law || fluid.has(key)))
+    {
+      config::TableReader t = fluid.table(key);
+      read_constants(t, law, chosen, values, fluid);
+      refuse_undeclared_keys(t, law);
+    }
+    if (chosen)
+      p.viscosity_constants = values;
+    else if (!values.empty())
+    {
+      UnchosenLaw other;
+      other.values.set_viscosity_law(law.name, values);
+      fluid.check(other);
+    }
   }
 }
 
@@ -162,16 +203,10 @@ void validate_viscosity_law(const ParameterChecks& check,
                       ")");
   }
   for (const LawConstant& c : law->constants)
-  {
     check.require(c.default_value || p.viscosity_constants.count(c.key),
                   relative_key(*law, c.key),
                   "the viscosity law \"" + law->name + "\" needs " +
                       described(c) + ", which is missing");
-    const double value = p.viscosity_constant(c.key);
-    check.require(std::isfinite(value), relative_key(*law, c.key),
-                  "must be finite");
-    check_bound(check, p, *law, c, value, c.lower, true);
-    check_bound(check, p, *law, c, value, c.upper, false);
-  }
+  check_ranges(check, p, *law);
 }
 } // namespace anxfsi::fluid

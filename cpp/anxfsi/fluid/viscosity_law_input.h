@@ -19,7 +19,7 @@ namespace anxfsi::fluid
 /// default that the case omits, a key the law does not declare and a key
 /// of a fixed constant are refused naming the law, the constant and the
 /// position. Tables of the other laws are accepted when present (a case
-/// can switch laws by one key): their numbers are read, not checked; the
+/// can switch laws by one key): their values are checked, not used; the
 /// default law's (carreau_yasuda) is read, with its defaults, even when
 /// absent (restart identities of older checkpoints).
 void read_viscosity_law(config::TableReader& fluid, FluidParameters& p);
