@@ -72,13 +72,14 @@ std::vector<double> tube_errors(const FluidParameters& p,
     for (std::size_t k = 1; k < h.size(); ++k)
       std::printf("%s rate h = %.3e -> %.3e: %.2f\n", name, h[k - 1], h[k],
                   std::log(e[k - 1] / e[k]) / std::log(h[k - 1] / h[k]));
-  // The laws below differ from Poiseuille's profile by ~9 % (L2): a
-  // solution of the wrong law would miss its own profile by about that
-  // much and stop converging; the right one converges at second order
-  // (P1 velocity; power law n = 0.708: 1.66, 1.83 on these meshes).
+  // The blood laws below differ from Poiseuille's profile by 4.5 % (power
+  // law) and 2.2 % (Casson) in L2, about the discretisation error at
+  // h = R/4: the solution must be closer to its own law's profile, and
+  // converge at second order (P1 velocity; measured 1.66, 1.83 and 1.67,
+  // 1.83 on these meshes) to below 6 % (4.5 %, 4.3 %).
   EXPECT_LT(e.back(), e_newtonian.back()) << name;
   EXPECT_GT(std::log(e[1] / e[2]) / std::log(h[1] / h[2]), 1.5) << name;
-  EXPECT_LT(e.back(), 0.07) << name;
+  EXPECT_LT(e.back(), 0.06) << name;
   return e;
 }
 
@@ -86,10 +87,8 @@ FluidParameters steady(const std::string& law,
                        std::map<std::string, double> constants)
 {
   FluidParameters p;
-  p.scheme = FluidScheme::newton; // steady solves
-  // LU: the field split's Krylov solves break down on these viscosity
-  // contrasts (Casson's mu(0) / mu_c ~ 600) without a time step.
-  p.linear_solver = LinearSolver::direct;
+  p.scheme = FluidScheme::newton;                      // steady solves
+  p.schur_preconditioner = SchurPreconditioner::selfp; // steady solves
   p.set_viscosity_law(law, std::move(constants));
   return p;
 }
@@ -97,9 +96,8 @@ FluidParameters steady(const std::string& law,
 
 TEST(FluidLaws, PowerLawTubeFlowMatchesTheExactProfile)
 {
-  // Strongly shear thinning (blood: n ~ 0.7), so that the profile differs
-  // clearly from Poiseuille's at these mesh sizes.
-  const PowerLawTubeFlow exact{0.017, 0.5, radius, flow_rate};
+  // Blood (Johnston et al. 2004): K = 0.017 Pa s^n, n = 0.708.
+  const PowerLawTubeFlow exact{0.017, 0.708, radius, flow_rate};
   const std::vector<double> e = tube_errors(
       steady("power_law", {{"K", exact.K}, {"n", exact.n}}),
       [&](double r) { return exact.velocity(r); }, "power law");
@@ -108,16 +106,14 @@ TEST(FluidLaws, PowerLawTubeFlowMatchesTheExactProfile)
 
 TEST(FluidLaws, CassonTubeFlowMatchesTheExactProfile)
 {
-  // A yield stress 40 times blood's, so that the profile (a plug of 0.14
-  // R) differs clearly from Poiseuille's; m = 10 s keeps mu(0) at 2.2 Pa s
-  // (its regularisation error is ~1e-3 here).
-  const double tau_y = 0.2, mu_c = 0.0035, m = 10; // Pa, Pa s, s
+  // Twice blood's yield stress (a plug of 1.6 % of the radius).
+  const double tau_y = 0.01, mu_c = 0.0035; // Pa, Pa s
   const CassonTubeFlow exact(tau_y, mu_c, radius, flow_rate);
   if (root())
     std::printf("Casson: tau_w = %.4f Pa, plug radius %.3e m\n",
                 exact.wall_shear_stress(), exact.plug_radius());
   const std::vector<double> e = tube_errors(
-      steady("casson", {{"tau_y", tau_y}, {"mu_c", mu_c}, {"m", m}}),
+      steady("casson", {{"tau_y", tau_y}, {"mu_c", mu_c}}),
       [&](double r) { return exact.velocity(r); }, "Casson");
   EXPECT_EQ(e.size(), 3u);
 }
