@@ -160,12 +160,6 @@ struct FluidParameters
   /// dt or the geometry change (false: for every preconditioner set-up).
   /// Experiments: -<prefix>reuse_laplacian 0.
   bool reuse_laplacian = true;
-  /// A step's first iterate (not a coupling sub-iteration's) extrapolated
-  /// from the two previous levels, u* = (1 + w) x_n - w x_nm1 (velocity and
-  /// pressure; BDF2 steps), while the step's tolerance stays relative to
-  /// |F| at x_n: the same accuracy with fewer Krylov iterations.
-  /// Experiments: -<prefix>extrapolate_first_iterate 0.
-  bool extrapolate_first_iterate = true;
 
   /// Key `wss_recovery`: "projection" or "boundary_flux". The projection is
   /// the default since 2026-12-24: on the aneurysm it is the closer to the

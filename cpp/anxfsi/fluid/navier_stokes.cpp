@@ -74,11 +74,10 @@ void for_each_split_solver(KSP ksp, F f)
   ANXFSI_PETSC_CHECK(PetscFree(sub));
 }
 
-/// A coupling sub-iteration's Krylov solves (and a step's first one from
-/// the extrapolated iterate) stop at the step's absolute accuracy: the
-/// Krylov solver's true residual is |F| of the update (F is affine), and
-/// rtol of its own, already small, first residual would over-solve. The
-/// solver's own tolerances come back with the guard.
+/// A coupling sub-iteration's Krylov solves stop at the step's absolute
+/// accuracy: the Krylov solver's true residual is |F| of the update (F is
+/// affine), and rtol of its own, already small, first residual would
+/// over-solve. The solver's own tolerances come back with the guard.
 class SubIterationTolerance
 {
 public:
@@ -472,13 +471,6 @@ void NavierStokes::configure_krylov_solver()
         nullptr));
   }
   ANXFSI_PETSC_CHECK_OPTIONS(KSPSetFromOptions(_ksp), _ksp);
-  PetscBool extrapolate =
-      _parameters.extrapolate_first_iterate ? PETSC_TRUE : PETSC_FALSE;
-  ANXFSI_PETSC_CHECK_OPTIONS(
-      PetscOptionsGetBool(nullptr, _parameters.options_prefix.c_str(),
-                          "-extrapolate_first_iterate", &extrapolate, nullptr),
-      _ksp);
-  _parameters.extrapolate_first_iterate = extrapolate == PETSC_TRUE;
   ANXFSI_PETSC_CHECK_OPTIONS(
       PetscOptionsGetReal(nullptr, _parameters.options_prefix.c_str(),
                           "-reuse_growth",
@@ -705,8 +697,6 @@ StepReport NavierStokes::solve_step(double t, double dt, bool warm_start)
     std::copy(_up_n->x()->array().begin(), _up_n->x()->array().end(),
               _up->x()->mutable_array().begin());
   }
-  _extrapolate_start = !warm_start && _parameters.extrapolate_first_iterate &&
-                       _extrap->value[1] != 0;
   // A re-solve of the same step (coupling sub-iteration) converges to the
   // step's tolerance: its own first residual is already small, and a
   // tolerance relative to it would over-solve every sub-iteration.
@@ -817,7 +807,6 @@ StepReport NavierStokes::solve_steady(double t)
         "NavierStokes::solve_steady: steady solves need FluidScheme::newton");
   set_time_discretisation(0.0, true);
   _pc_current = false;
-  _extrapolate_start = false; // no history to extrapolate in a steady solve
   StepReport report = solve_newton(t, false);
   std::copy(_up->x()->array().begin(), _up->x()->array().end(),
             _up_n->x()->mutable_array().begin());
@@ -930,7 +919,8 @@ double NavierStokes::begin_step(double t, bool keep_reference,
   // Impose the Dirichlet values on the first iterate.
   dolfinx::fem::set_bc(_up->x()->mutable_array(), _bcs);
   _up->x()->scatter_fwd();
-  double r = timed_residual(report);
+  const double r = timed_residual(report);
+  report.residual_initial = r;
   if (!std::isfinite(r))
     throw NotFinite("NavierStokes: residual of the first iterate is not "
                     "finite at t = " +
@@ -938,29 +928,6 @@ double NavierStokes::begin_step(double t, bool keep_reference,
                     " (non-finite previous level, wall or inlet data)");
   if (!keep_reference)
     _step_residual = r;
-  if (_extrapolate_start)
-    r = start_from_extrapolation(report);
-  report.residual_initial = r;
-  return r;
-}
-
-double NavierStokes::start_from_extrapolation(StepReport& report)
-{
-  // The tolerance stays that of the previous level's residual (set in
-  // begin_step): the same solution to the same absolute accuracy, from a
-  // first iterate closer to it by O(dt), so fewer Krylov iterations.
-  std::span<T> up = _up->x()->mutable_array();
-  std::span<const T> n = _up_n->x()->array(), nm1 = _up_nm1->x()->array();
-  const T a = _extrap->value[0], b = _extrap->value[1];
-  for (std::size_t i = 0; i < up.size(); ++i)
-    up[i] = a * n[i] + b * nm1[i];
-  dolfinx::fem::set_bc(up, _bcs);
-  _up->x()->scatter_fwd();
-  const double r = timed_residual(report);
-  if (!std::isfinite(r))
-    throw NotFinite("NavierStokes: residual of the extrapolated first "
-                    "iterate is not finite at t = " +
-                    std::to_string(_t));
   return r;
 }
 
@@ -1177,8 +1144,8 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
       keep_reference && _parameters.reuse_jacobian && _jacobian_of_step;
   if (!chord)
     timed_jacobian(report);
-  SubIterationTolerance tolerance(
-      keep_reference || _extrapolate_start ? _ksp : nullptr, _step_residual);
+  SubIterationTolerance tolerance(keep_reference && _ksp_ready ? _ksp : nullptr,
+                                  _step_residual);
   apply_update(report, !chord);
   // Iterate on the true residual when the matrix is not the operator of
   // this geometry (chord) or misses the outlet law's dP/dQ (pressure

@@ -284,10 +284,6 @@ private:
   /// keep_reference). finish_step: the fields, flow rates and outlet
   /// pressure into the report.
   double begin_step(double t, bool keep_reference, StepReport& report);
-  /// The first iterate extrapolated from the history (the weights of the
-  /// semi-implicit terms, FluidParameters::extrapolate_first_iterate), the
-  /// Dirichlet values imposed; its |F|.
-  double start_from_extrapolation(StepReport& report);
   void finish_step(StepReport& report);
   /// max(newton_atol, newton_rtol |F| of the step's first iterate).
   double step_tolerance() const;
@@ -440,15 +436,14 @@ private:
   // Schur-block preconditioner (all but SchurPreconditioner::selfp).
   std::unique_ptr<class PressureSchurPreconditioner> _schur_pc;
 
-  bool _ksp_ready = false;         // sub-solvers configured (first Jacobian)
-  bool _options_checked = false;   // all options of the prefix were read
-  bool _pc_current = false;        // the set-up preconditioner may be reused
-  int _pc_fresh_iterations = 0;    // Krylov iterations of its first solve
-  bool _jacobian_of_step = false;  // _A belongs to the step being solved
-  int _history_levels = 0;         // valid levels in _up_n, _up_nm1
-  double _dt_prev = 0;             // spacing of _up_n and _up_nm1
-  double _t = 0;                   // time of the level being solved
-  double _step_residual = 0;       // |F_0| of the step's cold start
-  bool _extrapolate_start = false; // this solve starts from extrapolation
+  bool _ksp_ready = false;        // sub-solvers configured (first Jacobian)
+  bool _options_checked = false;  // all options of the prefix were read
+  bool _pc_current = false;       // the set-up preconditioner may be reused
+  int _pc_fresh_iterations = 0;   // Krylov iterations of its first solve
+  bool _jacobian_of_step = false; // _A belongs to the step being solved
+  int _history_levels = 0;        // valid levels in _up_n, _up_nm1
+  double _dt_prev = 0;            // spacing of _up_n and _up_nm1
+  double _t = 0;                  // time of the level being solved
+  double _step_residual = 0;      // |F_0| of the step's cold start
 };
 } // namespace anxfsi::fluid
