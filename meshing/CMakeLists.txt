@@ -9,9 +9,12 @@ endif()
 # TetGen fills the cores of the layered meshes (meshing/core_fill.h); it is
 # loaded at run time (dlopen), so only its header is needed here.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+# zlib reads gzip-compressed surface files (meshing/surface_io.cpp).
+find_package(ZLIB REQUIRED)
 add_library(anxfsi_meshing STATIC ${sources})
 target_include_directories(anxfsi_meshing PUBLIC ${CMAKE_SOURCE_DIR}
                                                  ${CMAKE_SOURCE_DIR}/cpp ${GMSH_INCLUDE_DIR}
                                                  ${TETGEN_INCLUDE_DIR})
-target_link_libraries(anxfsi_meshing PUBLIC ${GMSH_LIBRARY} ${CMAKE_DL_LIBS})
+target_link_libraries(anxfsi_meshing PUBLIC ${GMSH_LIBRARY} ${CMAKE_DL_LIBS}
+                                            ZLIB::ZLIB)
 target_compile_options(anxfsi_meshing PRIVATE ${ANXFSI_WARNINGS})

@@ -165,17 +165,6 @@ void canonical_order(LumenSurface& surface)
   }
 }
 
-namespace
-{
-/// Triangles by their connected components, each component's triangles
-/// made to traverse every shared edge in opposite directions (flipping
-/// them in `tri`): the component of each triangle, and their number.
-struct Components
-{
-  std::vector<std::size_t> of_triangle;
-  std::size_t count = 0;
-};
-
 Components orient_coherently(std::vector<std::int64_t>& tri)
 {
   const std::size_t num_triangles = tri.size() / 3;
@@ -241,6 +230,8 @@ Components orient_coherently(std::vector<std::int64_t>& tri)
   return components;
 }
 
+namespace
+{
 /// The volume each component encloses, by the divergence theorem with
 /// F = (x - (x.a) a) / 2, which has div F = 1 and no flux through planes
 /// normal to a (the cut axis): positive when the normals point out of the
@@ -445,16 +436,33 @@ wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
 } // namespace
 
 LumenSurface remesh_surface(const LumenSurface& surface, double h,
-                            double feature_angle_deg)
+                            double feature_angle_deg,
+                            const SizeField& size_field)
 {
   gmsh::model::add("anxfsi_remesh");
   add_discrete_surface(surface);
   gmsh::model::mesh::classifySurfaces(feature_angle_deg * M_PI / 180, true,
                                       true, M_PI, true);
   gmsh::model::mesh::createGeometry();
-  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", size_field ? 0.0 : h);
   gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  if (size_field)
+  {
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    gmsh::model::mesh::setSizeCallback(
+        [size_field](int, int, double x, double y, double z)
+        {
+          const double p[3] = {x, y, z};
+          return size_field(p);
+        });
+  }
   gmsh::model::mesh::generate(2);
+  if (size_field)
+  {
+    gmsh::model::mesh::removeSizeCallback();
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  }
   gmsh::vectorpair surfaces;
   gmsh::model::getEntities(surfaces, 2);
   std::vector<int> tags;

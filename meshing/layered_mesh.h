@@ -87,9 +87,11 @@ void canonical_order(LumenSurface& surface);
 /// open boundaries and its feature edges (dihedral angle above
 /// `feature_angle_deg`) as curves. Used for faceted input (STL domes) whose
 /// facet edges would otherwise constrain the mesh. Needs an initialised
-/// gmsh; leaves no model behind.
+/// gmsh; leaves no model behind. With a `size_field` (values <= h) the
+/// triangles follow it instead of the constant h.
 LumenSurface remesh_surface(const LumenSurface& surface, double h,
-                            double feature_angle_deg);
+                            double feature_angle_deg,
+                            const SizeField& size_field = {});
 
 /// Round the sharp edges of a triangulated surface (dihedral angle above
 /// `feature_angle_deg`): nodes closer than `radius` to a sharp edge are
@@ -99,6 +101,20 @@ LumenSurface remesh_surface(const LumenSurface& surface, double h,
 /// @return the number of sharp-edge nodes found
 std::int64_t round_sharp_edges(LumenSurface& surface, double feature_angle_deg,
                                double radius);
+
+/// Triangles by their connected components (through shared edges).
+struct Components
+{
+  std::vector<std::size_t> of_triangle; ///< component of each triangle
+  std::size_t count = 0;
+};
+
+/// Make each connected component's triangles traverse every shared edge in
+/// opposite directions, flipping triangles of `tri` (3 nodes each) where
+/// needed; the first triangle of each component keeps its orientation.
+/// @throws std::runtime_error if an edge is shared by more than two
+/// triangles or a component is not orientable (a Moebius strip)
+Components orient_coherently(std::vector<std::int64_t>& tri);
 
 /// Orient all triangles consistently with normals pointing out of the
 /// lumen. `cut_axis` is the normal direction (up to sign) shared by all cut

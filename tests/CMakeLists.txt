@@ -138,6 +138,27 @@ set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modu
   cli_mesh_reproducible_aneurysm
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# A segmented vessel surface (tests/data/basilar_tip, its README beside it):
+# the openings table and a tagged mesh; bad input refused naming the cause.
+set(basilar ${CMAKE_CURRENT_SOURCE_DIR}/data/basilar_tip/wall_open.stl.gz)
+add_test(NAME cli_surface_basilar_tip COMMAND ${expect} 0
+         "outlet_2 \\| \\(39\\.8.*1\\.50.*fluid mesh"
+         ${cli} mesh --surface ${basilar} -o ${CMAKE_CURRENT_BINARY_DIR}/cli/basilar_tip)
+add_test(NAME cli_surface_unknown_unit COMMAND ${expect} 2
+         "mesh.length_unit: .inch. is not one of"
+         ${cli} mesh --surface ${basilar} --set length_unit=inch)
+add_test(NAME cli_surface_ball_without_wall COMMAND ${expect} 2
+         "aneurysm ball .* contains no wall"
+         ${cli} mesh --surface ${basilar} --set "surface.aneurysm_centre=[0,0,0]"
+         --set surface.aneurysm_radius=1 -o ${CMAKE_CURRENT_BINARY_DIR}/cli/no_wall)
+add_test(NAME cli_surface_missing COMMAND ${expect} 2 "no such file"
+         ${cli} mesh --surface ${CMAKE_CURRENT_SOURCE_DIR}/data/nowhere.stl)
+add_test(NAME cli_dry_run_basilar_tip_rigid COMMAND ${expect} 0 "solid +no"
+         ${cli} run ${cases}/basilar_tip_rigid.toml --dry-run)
+set_tests_properties(cli_surface_basilar_tip cli_surface_unknown_unit
+  cli_surface_ball_without_wall cli_surface_missing cli_dry_run_basilar_tip_rigid
+  PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+
 # Output folders that cannot take the results are refused before any mesh
 # is read, naming the path: a file, a path under a file, a folder that
 # cannot be created and one that cannot be written (in /proc, since root

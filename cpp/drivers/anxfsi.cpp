@@ -45,7 +45,8 @@ bool is_root()
 config::MeshSection
 mesh_section(const std::string& case_file, const std::string& family,
              const std::string& level, const std::string& dome,
-             const std::string& from, const std::vector<std::string>& sets)
+             const std::string& from, const std::string& surface,
+             const std::vector<std::string>& sets)
 {
   if (!case_file.empty())
     return config::parse_case(case_file, sets).mesh;
@@ -53,7 +54,14 @@ mesh_section(const std::string& case_file, const std::string& family,
                      "type = \"parabolic_inflow\"\n[boundary.outlet]\n"
                      "type = \"resistance\"\n[boundary.fsi]\n"
                      "type = \"no_slip\"\n[mesh]\n";
-  if (!from.empty())
+  if (!surface.empty())
+  {
+    text += "family = \"surface\"\nfile = \"" + fs::absolute(surface).string() +
+            "\"\n";
+    if (!level.empty())
+      text += "level = \"" + level + "\"\n";
+  }
+  else if (!from.empty())
     text +=
         "family = \"file\"\nfile = \"" + fs::absolute(from).string() + "\"\n";
   else
@@ -75,11 +83,12 @@ mesh_section(const std::string& case_file, const std::string& family,
 
 int mesh_command(const std::string& case_file, const std::string& family,
                  const std::string& level, const std::string& dome,
-                 const std::string& from, const std::vector<std::string>& sets,
+                 const std::string& from, const std::string& surface,
+                 const std::vector<std::string>& sets,
                  const std::string& output)
 {
   config::MeshSection m =
-      mesh_section(case_file, family, level, dome, from, sets);
+      mesh_section(case_file, family, level, dome, from, surface, sets);
   fs::path stem = output;
   if (stem.empty())
     stem = app::provide_domain_file(MPI_COMM_WORLD, m);
@@ -127,7 +136,7 @@ int info_command(const std::string& target,
   }
   else if (p.extension() == ".msh")
   {
-    config::MeshSection m = mesh_section("", "", "", "", target, sets);
+    config::MeshSection m = mesh_section("", "", "", "", target, "", sets);
     stem = app::provide_domain_file(MPI_COMM_WORLD, m);
   }
   else
@@ -178,7 +187,8 @@ struct Arguments
   bool dolfinx_log = false;
   // mesh (case_file, family, level, dome, from, output, sets) and info
   // (target, sets)
-  std::string case_file, family = "aneurysm", level, dome, from, output;
+  std::string case_file, family = "aneurysm", level, dome, from, surface,
+                         output;
   std::vector<std::string> sets;
   std::string target;
   app::RunOptions run_options;
@@ -204,6 +214,12 @@ void add_mesh_command(CLI::App& cli, Arguments& a)
   a.mesh->add_option("--from", a.from,
                      "convert this gmsh .msh (physical names = "
                      "tag names) instead of generating");
+  a.mesh->add_option("--surface", a.surface,
+                     "mesh this segmented vessel surface (.stl or .vtp, "
+                     "optionally .gz; open at its inlet and outlets, or "
+                     "closed with the caps as STL solids): prints its "
+                     "openings; levels coarse, medium, fine; keys "
+                     "mesh.surface.* (docs/meshing.md)");
   a.mesh->add_option("--set", a.sets,
                      "mesh.key=value override, e.g. "
                      "mesh.geometry.neck_fillet=0.4");
@@ -305,8 +321,8 @@ bool start_petsc(char*** argv, bool dolfinx_log)
 int run_subcommand(const Arguments& a)
 {
   if (*a.mesh)
-    return mesh_command(a.case_file, a.family, a.level, a.dome, a.from, a.sets,
-                        a.output);
+    return mesh_command(a.case_file, a.family, a.level, a.dome, a.from,
+                        a.surface, a.sets, a.output);
   if (*a.info)
     return info_command(a.target, a.sets);
   if (*a.run)

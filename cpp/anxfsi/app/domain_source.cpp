@@ -6,10 +6,12 @@
 #include "meshing/benchmark_family.h"
 #include "meshing/domes.h"
 #include "meshing/gmsh_model.h"
+#include "meshing/surface_family.h"
 #include <cmath>
 #include <cstdlib>
 #include <initializer_list>
 #include <iomanip>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -46,9 +48,24 @@ std::string cache_key(const config::MeshSection& m)
   s << "|";
   for (auto& [k, v] : m.sizes)
     s << k << "=" << v << ";";
-  if (m.family == "file")
+  if (m.family == "file" || m.family == "surface")
     s << fs::absolute(m.file).string() << "|"
       << fs::last_write_time(m.file).time_since_epoch().count();
+  if (m.family == "surface")
+  {
+    const auto& o = m.surface;
+    auto point = [&](const std::optional<std::array<double, 3>>& p)
+    {
+      if (p)
+        s << (*p)[0] << "," << (*p)[1] << "," << (*p)[2];
+      s << "|";
+    };
+    s << "|surface|" << o.boundary_layer << "|" << o.flow_extension << "|"
+      << o.wall_thickness << "|" << o.wall_layers << "|" << o.aneurysm_radius
+      << "|";
+    point(o.inlet_near);
+    point(o.aneurysm_centre);
+  }
   if (!m.dome.empty() && fs::exists(m.dome))
     s << "|" << fs::last_write_time(m.dome).time_since_epoch().count();
   return s.str();
@@ -132,6 +149,37 @@ TetMesh mesh_aneurysm_family(const config::MeshSection& m,
   return meshing::mesh_aneurysm(g, sizes);
 }
 
+/// A segmented vessel surface, meshed by the surface pipeline; its report
+/// goes to the terminal (this runs on one rank).
+TetMesh mesh_surface_family(const config::MeshSection& m,
+                            std::map<std::string, std::string>& meta)
+{
+  meshing::VesselSurfaceSpec spec;
+  spec.file = m.file;
+  spec.level = m.level;
+  const auto& o = m.surface;
+  spec.inlet_near = o.inlet_near;
+  spec.boundary_layer = o.boundary_layer;
+  spec.flow_extension = o.flow_extension;
+  spec.wall_thickness = o.wall_thickness;
+  spec.wall_layers = o.wall_layers;
+  if (o.aneurysm_centre)
+    spec.aneurysm = meshing::Ball{*o.aneurysm_centre, o.aneurysm_radius};
+  meshing::VesselSurfaceReport report;
+  TetMesh mesh = meshing::mesh_vessel_surface(spec, report);
+  meshing::print_report(std::cout, report, m.length_unit);
+  meta["family"] = "surface";
+  meta["level"] = m.level;
+  meta["source"] = m.file.string();
+  meta["size_factor"] = std::to_string(meshing::surface_size_factor(m.level));
+  for (const auto& op : report.openings)
+    meta["opening_" + op.name] = "centre " + std::to_string(op.centre[0]) +
+                                 " " + std::to_string(op.centre[1]) + " " +
+                                 std::to_string(op.centre[2]) + ", radius " +
+                                 std::to_string(op.radius);
+  return mesh;
+}
+
 /// What a generated mesh was made from, for its metadata.
 std::map<std::string, std::string>
 generator_inputs(const config::MeshSection& m, const meshing::MeshSizes& sizes)
@@ -178,6 +226,8 @@ DomainMeshes generate_domain(const config::MeshSection& m)
     whole = meshing::read_gmsh(m.file);
     meta["source"] = m.file.string();
   }
+  else if (m.family == "surface")
+    whole = mesh_surface_family(m, meta);
   else
   {
     const meshing::MeshSizes sizes = sizes_for(m);
@@ -200,7 +250,9 @@ fs::path provide_domain_file(MPI_Comm comm, const config::MeshSection& m)
   const fs::path dir = m.cache_dir.empty() ? default_mesh_cache() : m.cache_dir;
   std::ostringstream name;
   name << (m.family == "file" ? m.file.stem().string()
-                              : m.family + "-" + m.level)
+           : m.family == "surface"
+               ? fs::path(m.file.stem()).stem().string() + "-" + m.level
+               : m.family + "-" + m.level)
        << "-" << std::hex << std::setw(16) << std::setfill('0')
        << fnv1a(cache_key(m));
   fs::path stem = dir / name.str();

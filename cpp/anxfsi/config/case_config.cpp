@@ -191,8 +191,8 @@ void apply_override(toml::table& root, const std::string& text)
 
 /// [mesh] keys that belong to one mesh family; family, length_unit and
 /// cache_dir mean the same for all.
-const std::vector<std::string> family_mesh_keys{"level", "geometry",    "sizes",
-                                                "dome",  "weak_region", "file"};
+const std::vector<std::string> family_mesh_keys{
+    "level", "geometry", "sizes", "dome", "weak_region", "file", "surface"};
 /// [qoi] keys whose points lie on the old family's geometry.
 const std::vector<std::string> geometry_bound_qoi{"line_probe", "point_probe"};
 
@@ -217,7 +217,7 @@ void change_family(toml::table& root, const std::string& family,
                    const std::function<bool(const std::string&)>& regiven)
 {
   // An unknown family is read_mesh's to refuse, naming the key.
-  const std::set<std::string> families{"aneurysm", "tube", "file"};
+  const std::set<std::string> families{"aneurysm", "tube", "file", "surface"};
   if (family == family_of(root) || !families.count(family))
     return;
   if (toml::table* mesh = root["mesh"].as_table())
@@ -259,11 +259,60 @@ named_numbers(TableReader r, const std::vector<std::string>& allowed)
   return out;
 }
 
+/// Family "surface": the file, the level and [mesh.surface].
+void read_surface(TableReader& r, const fs::path& base, MeshSection& m)
+{
+  std::string f = r.string("file");
+  m.file = fs::path(f).is_absolute() ? fs::path(f) : base / f;
+  std::string ext = m.file.extension().string();
+  if (ext == ".gz")
+    ext = m.file.stem().extension().string();
+  if (ext != ".stl" && ext != ".vtp")
+    r.fail("file",
+           "expected a surface .stl or .vtp (optionally .gz), got '" + f + "'");
+  if (!fs::exists(m.file))
+    r.fail("file", "no such file: " + m.file.string());
+  m.level = r.choice("level", "coarse", {"coarse", "medium", "fine"});
+  TableReader s = r.table("surface");
+  MeshSection::Surface& o = m.surface;
+  auto point = [&](const char* key) -> std::optional<std::array<double, 3>>
+  {
+    if (!s.has(key))
+      return std::nullopt;
+    auto v = s.numbers(key, {}, 3);
+    return std::array<double, 3>{v[0], v[1], v[2]};
+  };
+  o.inlet_near = point("inlet_near");
+  o.flow_extension = s.number("flow_extension", o.flow_extension);
+  if (!(o.flow_extension > 0))
+    s.fail("flow_extension", "must be > 0 (the sections need a straight "
+                             "vessel end)");
+  o.boundary_layer = s.boolean("boundary_layer", o.boundary_layer);
+  o.wall_thickness = s.number("wall_thickness", o.wall_thickness);
+  if (!(o.wall_thickness >= 0))
+    s.fail("wall_thickness", "must be >= 0 (0: no wall)");
+  o.wall_layers = s.integer("wall_layers", o.wall_layers);
+  if (o.wall_layers < 1)
+    s.fail("wall_layers", "must be >= 1");
+  o.aneurysm_centre = point("aneurysm_centre");
+  o.aneurysm_radius = s.number("aneurysm_radius", 0.0);
+  if (o.aneurysm_centre.has_value() != (o.aneurysm_radius != 0))
+    s.fail(o.aneurysm_centre ? "aneurysm_centre" : "aneurysm_radius",
+           "aneurysm_centre and aneurysm_radius go together");
+  if (o.aneurysm_radius < 0)
+    s.fail("aneurysm_radius", "must be > 0");
+  if (s.present())
+    s.finish();
+}
+
 MeshSection read_mesh(TableReader r, const fs::path& base)
 {
   MeshSection m;
-  m.family = r.choice("family", m.family, {"aneurysm", "tube", "file"});
-  if (m.family == "file")
+  m.family =
+      r.choice("family", m.family, {"aneurysm", "tube", "file", "surface"});
+  if (m.family == "surface")
+    read_surface(r, base, m);
+  else if (m.family == "file")
   {
     std::string f = r.string("file");
     m.file = fs::path(f).is_absolute() ? fs::path(f) : base / f;

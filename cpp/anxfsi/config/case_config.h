@@ -18,6 +18,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -47,6 +48,18 @@ struct MeshSection
   /// Where generated meshes are cached ("" = $ANXFSI_MESH_CACHE or
   /// ~/.cache/anxfsi/meshes).
   std::filesystem::path cache_dir;
+  /// Family "surface" ([mesh.surface]; lengths in the length unit): a
+  /// segmented vessel surface in `file` (.stl or .vtp, optionally .gz).
+  struct Surface
+  {
+    std::optional<std::array<double, 3>> inlet_near; ///< else the largest
+    double flow_extension = 1.0; ///< straight extension, opening radii
+    bool boundary_layer = false; ///< fails on the basilar tip (docs)
+    double wall_thickness = 0;   ///< 0: fluid only
+    int wall_layers = 2;
+    std::optional<std::array<double, 3>> aneurysm_centre;
+    double aneurysm_radius = 0; ///< with aneurysm_centre
+  } surface;
 };
 
 /// [physics]: which blocks are built. A rigid case builds only the fluid.

@@ -1,0 +1,438 @@
+// The vessel-surface pipeline: read, clean, open, size, remesh, extrude, tag.
+#include "meshing/surface_family.h"
+#include "anxfsi/core/tags.h"
+#include "anxfsi/core/tet_geometry.h"
+#include "meshing/surface_io.h"
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <gmsh.h>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace anxfsi::meshing
+{
+namespace
+{
+using geometry::cross;
+using geometry::dot;
+using geometry::norm;
+using geometry::sub;
+
+Point node(const std::vector<double>& x, std::int64_t i)
+{
+  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+}
+
+/// Wall time of the pipeline's steps, into the report.
+class StepClock
+{
+public:
+  explicit StepClock(VesselSurfaceReport& r) : _report(r) {}
+  void done(const std::string& step)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    _report.step_times.emplace_back(
+        step, std::chrono::duration<double>(now - _last).count());
+    _last = now;
+  }
+
+private:
+  VesselSurfaceReport& _report;
+  std::chrono::steady_clock::time_point _last =
+      std::chrono::steady_clock::now();
+};
+
+/// Unit area-weighted vertex normals.
+std::vector<Point> vertex_normals(const LumenSurface& s)
+{
+  std::vector<Point> n(s.x.size() / 3, Point{0, 0, 0});
+  for (std::size_t t = 0; t < s.triangles.size() / 3; ++t)
+  {
+    const std::int64_t* v = &s.triangles[3 * t];
+    const Point p0 = node(s.x, v[0]);
+    const Point a = cross(sub(node(s.x, v[1]), p0), sub(node(s.x, v[2]), p0));
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        n[v[j]][k] += a[k];
+  }
+  for (Point& p : n)
+  {
+    const double l = norm(p);
+    for (double& c : p)
+      c /= l > 0 ? l : 1;
+  }
+  return n;
+}
+
+/// Distance along the ray from `o` in direction `d` to triangle (a, b, c),
+/// or a negative number (Moeller-Trumbore).
+double ray_hit(const Point& o, const Point& d, const Point& a, const Point& b,
+               const Point& c)
+{
+  const Point e1 = sub(b, a), e2 = sub(c, a), p = cross(d, e2);
+  const double det = dot(e1, p);
+  if (std::abs(det) < 1e-300)
+    return -1;
+  const Point s = sub(o, a);
+  const double u = dot(s, p) / det;
+  if (u < 0 || u > 1)
+    return -1;
+  const Point q = cross(s, e1);
+  const double v = dot(d, q) / det;
+  if (v < 0 || u + v > 1)
+    return -1;
+  return dot(e2, q) / det;
+}
+
+/// The local vessel radius at each wall node: half the distance to the
+/// opposite side of the capped lumen along the inward normal, smoothed
+/// over neighbours and kept within [r_min/2, r_inlet] of the openings'
+/// radii (rays through the crotch or along a branch are not radii; the
+/// dome gets the parent's size at most, so it is not coarser than the
+/// vessel feeding it).
+std::vector<double> local_radius(const LumenSurface& wall,
+                                 const std::vector<Opening>& openings)
+{
+  const LumenSurface closed = capped_surface(wall, openings);
+  const std::vector<Point> normal = vertex_normals(wall);
+  double r_min = openings[0].radius;
+  for (const Opening& o : openings)
+    r_min = std::min(r_min, o.radius);
+  const double r_max = openings[0].radius;
+  const std::size_t n = wall.x.size() / 3;
+  std::vector<double> r(n);
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    const Point o = node(wall.x, v);
+    const Point d{-normal[v][0], -normal[v][1], -normal[v][2]};
+    double t_min = 1e300;
+    for (std::size_t t = 0; t < closed.triangles.size() / 3; ++t)
+    {
+      const std::int64_t* c = &closed.triangles[3 * t];
+      if (c[0] == std::int64_t(v) || c[1] == std::int64_t(v) ||
+          c[2] == std::int64_t(v))
+        continue;
+      const double h = ray_hit(o, d, node(closed.x, c[0]), node(closed.x, c[1]),
+                               node(closed.x, c[2]));
+      if (h > 1e-9 * r_max)
+        t_min = std::min(t_min, h);
+    }
+    r[v] = std::clamp(0.5 * t_min, 0.5 * r_min, r_max);
+  }
+  // Smooth: a few Jacobi passes over the edge neighbours.
+  std::vector<std::vector<std::int64_t>> nb(n);
+  for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
+    for (int k = 0; k < 3; ++k)
+      nb[wall.triangles[3 * t + k]].push_back(
+          wall.triangles[3 * t + (k + 1) % 3]);
+  for (int pass = 0; pass < 5; ++pass)
+  {
+    std::vector<double> s = r;
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      double sum = r[v];
+      for (auto u : nb[v])
+        sum += r[u];
+      s[v] = sum / (1 + nb[v].size());
+    }
+    r.swap(s);
+  }
+  return r;
+}
+
+/// The value at the nearest of a set of points, found on a bucket grid.
+class NearestValue
+{
+public:
+  NearestValue(const std::vector<double>& x, std::vector<double> values,
+               double cell)
+      : _x(x), _values(std::move(values)), _cell(cell)
+  {
+    for (std::size_t i = 0; i < _values.size(); ++i)
+      _grid[key(node(x, i))].push_back(i);
+  }
+
+  double operator()(const Point& p) const
+  {
+    const auto c = key(p);
+    double best = 1e300, value = _values[0];
+    // Grow the search cube until a point is found; one more ring after
+    // that covers every point nearer than the found one. Far from every
+    // point (gmsh asks there too), search them all.
+    for (std::int64_t ring = 0, found_at = -1;; ++ring)
+    {
+      if (ring > 3 && found_at < 0)
+      {
+        for (std::size_t v = 0; v < _values.size(); ++v)
+          if (double d = norm(sub(p, node(_x, v))); d < best)
+          {
+            best = d;
+            value = _values[v];
+          }
+        break;
+      }
+      for (std::int64_t i = -ring; i <= ring; ++i)
+        for (std::int64_t j = -ring; j <= ring; ++j)
+          for (std::int64_t k = -ring; k <= ring; ++k)
+          {
+            if (std::max({std::abs(i), std::abs(j), std::abs(k)}) != ring)
+              continue;
+            auto it = _grid.find({c[0] + i, c[1] + j, c[2] + k});
+            if (it == _grid.end())
+              continue;
+            for (auto v : it->second)
+              if (double d = norm(sub(p, node(_x, v))); d < best)
+              {
+                best = d;
+                value = _values[v];
+              }
+          }
+      if (best < 1e300 && found_at < 0)
+        found_at = ring;
+      if (found_at >= 0 && ring >= found_at + 1)
+        break;
+    }
+    return value;
+  }
+
+private:
+  std::array<std::int64_t, 3> key(const Point& p) const
+  {
+    return {static_cast<std::int64_t>(std::floor(p[0] / _cell)),
+            static_cast<std::int64_t>(std::floor(p[1] / _cell)),
+            static_cast<std::int64_t>(std::floor(p[2] / _cell))};
+  }
+  std::vector<double> _x;
+  std::vector<double> _values;
+  double _cell;
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> _grid;
+};
+
+bool inside(const std::optional<Ball>& ball, const Point& p)
+{
+  return ball && norm(sub(p, ball->centre)) < ball->radius;
+}
+
+/// Patch 1 for lumen triangles whose centroid is in the aneurysm ball.
+double mark_aneurysm(LumenSurface& lumen, const std::optional<Ball>& ball,
+                     const std::string& where)
+{
+  lumen.patch.assign(lumen.triangles.size() / 3, 0);
+  if (!ball)
+    return 0;
+  double area = 0;
+  for (std::size_t t = 0; t < lumen.patch.size(); ++t)
+  {
+    const Point a = node(lumen.x, lumen.triangles[3 * t]),
+                b = node(lumen.x, lumen.triangles[3 * t + 1]),
+                c = node(lumen.x, lumen.triangles[3 * t + 2]);
+    const Point g{(a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3,
+                  (a[2] + b[2] + c[2]) / 3};
+    if (inside(ball, g))
+    {
+      lumen.patch[t] = 1;
+      area += geometry::triangle_area(a, b, c);
+    }
+  }
+  if (area == 0)
+  {
+    std::ostringstream s;
+    s << where << ": the aneurysm ball (centre (" << ball->centre[0] << ", "
+      << ball->centre[1] << ", " << ball->centre[2] << "), radius "
+      << ball->radius << ") contains no wall";
+    throw std::runtime_error(s.str());
+  }
+  return area;
+}
+
+/// The remeshed lumen's openings take the names of the input's nearest.
+std::vector<Opening> match_openings(LumenSurface& lumen,
+                                    const std::vector<Opening>& named,
+                                    const std::string& where)
+{
+  std::vector<Opening> found = find_openings(lumen, where);
+  if (found.size() != named.size())
+    throw std::runtime_error(where + ": remeshing changed the number of "
+                                     "openings");
+  for (Opening& o : found)
+  {
+    auto nearest = std::min_element(named.begin(), named.end(),
+                                    [&](const Opening& a, const Opening& b) {
+                                      return norm(sub(a.centre, o.centre)) <
+                                             norm(sub(b.centre, o.centre));
+                                    });
+    o.name = nearest->name;
+  }
+  return found;
+}
+} // namespace
+
+std::vector<std::string> surface_levels()
+{
+  return {"coarse", "medium", "fine"};
+}
+
+double surface_size_factor(const std::string& level)
+{
+  // Edge / radius: coarse gives about 8 edges around a vessel's
+  // circumference (2 pi / 0.8), each level sqrt(2) finer.
+  if (level == "coarse")
+    return 0.8;
+  if (level == "medium")
+    return 0.8 / std::sqrt(2.0);
+  if (level == "fine")
+    return 0.4;
+  throw std::runtime_error("unknown surface mesh level \"" + level +
+                           "\" (coarse, medium, fine)");
+}
+
+LumenSurface prepare_vessel_surface(const VesselSurfaceSpec& spec,
+                                    VesselSurfaceReport& report)
+{
+  StepClock clock(report);
+  const std::string where = spec.file.string();
+  const SurfaceFile raw = read_surface_file(spec.file);
+  clock.done("read");
+  LumenSurface wall = clean_surface(raw, where, report.cleaning);
+  const std::vector<CapSolid> caps = remove_cap_solids(wall, raw.solid_names);
+  if (!caps.empty())
+    orient_coherently(wall.triangles);
+  clock.done("clean");
+  report.openings = find_openings(wall, where, spec.inlet_near, caps);
+  report.input_volume = enclosed_volume(capped_surface(wall, report.openings));
+  report.input_wall_area = surface_area(wall);
+  clock.done("openings");
+  return wall;
+}
+
+TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
+                            VesselSurfaceReport& report)
+{
+  const std::string where = spec.file.string();
+  const double factor = surface_size_factor(spec.level);
+  LumenSurface wall = prepare_vessel_surface(spec, report);
+  StepClock clock(report);
+  std::vector<Opening> ends = report.openings;
+  flatten_openings(wall, ends, spec.planarity_tolerance, where);
+  add_flow_extensions(wall, ends, spec.flow_extension);
+  const std::vector<double> r = local_radius(wall, ends);
+  report.radius_min = *std::min_element(r.begin(), r.end());
+  report.radius_max = *std::max_element(r.begin(), r.end());
+  const double h_max = factor * report.radius_max;
+  const NearestValue size(
+      wall.x,
+      [&]
+      {
+        std::vector<double> h(r);
+        for (double& v : h)
+          v *= factor;
+        return h;
+      }(),
+      factor * report.radius_min);
+  const SizeField field = [&size](const double* p) {
+    return size({p[0], p[1], p[2]});
+  };
+  clock.done("size field");
+
+  LumenSurface lumen = remesh_surface(wall, h_max, 60, field);
+  canonical_order(lumen);
+  lumen.patch.clear();
+  const std::vector<Opening> openings =
+      match_openings(lumen, ends, where + " (remeshed)");
+  report.lumen_triangles =
+      static_cast<std::int64_t>(lumen.triangles.size() / 3);
+  report.aneurysm_wall_area = mark_aneurysm(lumen, spec.aneurysm, where);
+  clock.done("remesh lumen");
+
+  LayerSpec layers;
+  layers.core_size = h_max;
+  layers.core_size_field = field;
+  if (spec.boundary_layer)
+  {
+    // A thin layer, a tenth of the smallest opening's radius, in layers
+    // growing by 1.3 from a first one of a quarter of it.
+    double r_min = report.openings[0].radius;
+    for (const Opening& o : report.openings)
+      r_min = std::min(r_min, o.radius);
+    layers.boundary_layer_heights =
+        geometric_layers(0.025 * r_min, 0.1 * r_min, 1.3);
+  }
+  if (spec.wall_thickness > 0)
+    layers.wall_heights = equal_layers(spec.wall_thickness, spec.wall_layers);
+  std::vector<CutPlane> planes;
+  for (const Opening& o : openings)
+  {
+    const bool is_inlet = o.name == "inlet";
+    planes.push_back({o.centre, o.normal,
+                      1.5 * o.radius + 2 * spec.wall_thickness,
+                      is_inlet ? tags::inlet : *tags::facet_tag(o.name),
+                      is_inlet ? tags::clamp_inlet : tags::clamp_outlet});
+  }
+  const auto ball = spec.aneurysm;
+  TetMesh mesh;
+  try
+  {
+    // The sections' sizes come from their rims and core_size, not from
+    // the points' own sizes (which gmsh gives the tiny values of a
+    // discrete model).
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    mesh = layered_mesh(
+        lumen, layers, planes,
+        [ball](const Point& centroid, bool solid, std::int32_t patch)
+        {
+          if (solid)
+            return patch == 1 ? std::int32_t(tags::aneurysm)
+                              : std::int32_t(tags::artery);
+          return inside(ball, centroid) ? std::int32_t(tags::sac)
+                                        : std::int32_t(tags::fluid);
+        });
+  }
+  catch (const std::string& gmsh_error) // how gmsh 4.8 reports errors
+  {
+    throw std::runtime_error(
+        where + ": gmsh failed to extrude the " +
+        (spec.wall_thickness > 0 ? "wall" : "boundary layer") +
+        " or to close a section (" + gmsh_error +
+        "); known to fail at oblique, coarse rims: see docs/meshing.md");
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
+  clock.done("layers and core");
+  return mesh;
+}
+
+void print_report(std::ostream& out, const VesselSurfaceReport& r,
+                  const std::string& unit)
+{
+  const CleaningReport& c = r.cleaning;
+  out << "surface: " << c.input_triangles << " faces, " << c.input_nodes
+      << " points read; " << c.merged_nodes << " points merged, "
+      << c.polygons_split << " polygons split, " << c.degenerate
+      << " degenerate and " << c.duplicates << " repeated faces dropped, "
+      << c.dropped_components << " detached pieces (" << c.dropped_triangles
+      << " faces) dropped\n";
+  out << openings_table(r.openings, unit);
+  out << std::setprecision(5) << "capped input: volume " << r.input_volume
+      << " " << unit << "^3, wall area " << r.input_wall_area << " " << unit
+      << "^2\n";
+  if (r.lumen_triangles > 0)
+  {
+    out << "local radius " << r.radius_min << " ... " << r.radius_max << " "
+        << unit << "; remeshed lumen " << r.lumen_triangles << " triangles\n";
+    if (r.aneurysm_wall_area > 0)
+      out << "aneurysm ball: lumen wall inside " << r.aneurysm_wall_area << " "
+          << unit << "^2\n";
+  }
+  out << "steps [s]:";
+  for (auto& [step, t] : r.step_times)
+    out << " " << step << " " << std::fixed << std::setprecision(2) << t;
+  out << std::defaultfloat << "\n";
+}
+} // namespace anxfsi::meshing

@@ -1,0 +1,344 @@
+// ctest-libs: anxfsi_meshing
+// The vessel-surface pipeline (meshing/surface_*.h) on a synthetic open Y
+// bifurcation written as STL and as VTP: openings, radii, names and tags
+// found, volume and areas against OpenCASCADE's; bad surfaces refused with
+// their cause; the basilar tip's openings against its README.
+#include "anxfsi/core/tags.h"
+#include "meshing/domes.h"
+#include "meshing/gmsh_model.h"
+#include "meshing/surface_family.h"
+#include "meshing/surface_io.h"
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <gmsh.h>
+#include <gtest/gtest.h>
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+using namespace anxfsi;
+using namespace anxfsi::meshing;
+namespace fs = std::filesystem;
+
+namespace
+{
+/// The open wall of a Y bifurcation: trunk r 1 along +y to the origin
+/// (inlet at y = -6), branches r 0.8 (+45 deg, length 6) and r 0.7 (-45
+/// deg, length 8), a ball of r 1 at the junction; with the exact (OCC)
+/// volume and wall area.
+struct OpenY
+{
+  LumenSurface wall;
+  double volume = 0, wall_area = 0;
+};
+
+OpenY open_y(double h)
+{
+  GmshSession session;
+  namespace occ = gmsh::model::occ;
+  gmsh::model::add("open_y");
+  const double a = M_PI / 4;
+  const int trunk = occ::addCylinder(0, -6, 0, 0, 6, 0, 1.0);
+  gmsh::vectorpair tools{
+      {3, occ::addSphere(0, 0, 0, 1.0)},
+      {3, occ::addCylinder(0, 0, 0, 6 * std::sin(a), 6 * std::cos(a), 0, 0.8)},
+      {3,
+       occ::addCylinder(0, 0, 0, -8 * std::sin(a), 8 * std::cos(a), 0, 0.7)}};
+  gmsh::vectorpair lumen;
+  std::vector<gmsh::vectorpair> map;
+  occ::fuse({{3, trunk}}, tools, lumen, map);
+  occ::synchronize();
+  OpenY y;
+  occ::getMass(3, lumen.at(0).second, y.volume);
+  gmsh::vectorpair faces;
+  gmsh::model::getBoundary(lumen, faces, false, false, false);
+  std::vector<int> wall;
+  for (auto [dim, face] : faces)
+  {
+    std::string type;
+    gmsh::model::getType(2, std::abs(face), type);
+    if (type == "Plane")
+      continue; // the end discs
+    wall.push_back(std::abs(face));
+    double area;
+    occ::getMass(2, std::abs(face), area);
+    y.wall_area += area;
+  }
+  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::model::mesh::generate(2);
+  y.wall = lumen_surface_from_model(wall);
+  return y;
+}
+
+void write_vtp(const LumenSurface& s, const fs::path& file)
+{
+  std::ofstream out(file);
+  out.precision(17);
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" "
+         "version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << s.x.size() / 3 << "\" NumberOfPolys=\""
+      << s.triangles.size() / 3 << "\">\n<Points><DataArray type=\"Float64\" "
+      << "NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (double v : s.x)
+    out << v << " ";
+  out << "\n</DataArray></Points>\n<Polys>\n<DataArray type=\"Int64\" "
+         "Name=\"connectivity\" format=\"ascii\">\n";
+  for (auto v : s.triangles)
+    out << v << " ";
+  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+         "format=\"ascii\">\n";
+  for (std::size_t t = 1; t <= s.triangles.size() / 3; ++t)
+    out << 3 * t << " ";
+  out << "\n</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+}
+
+fs::path scratch()
+{
+  fs::path dir = fs::temp_directory_path() / "anxfsi-test-surface";
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string error_of(const VesselSurfaceSpec& spec, bool full = false)
+{
+  try
+  {
+    VesselSurfaceReport report;
+    if (full)
+      mesh_vessel_surface(spec, report);
+    else
+      prepare_vessel_surface(spec, report);
+  }
+  catch (const std::runtime_error& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+
+double facet_area(const TetMesh& m, std::int32_t tag)
+{
+  double area = 0;
+  for (std::int64_t f = 0; f < m.num_facets(); ++f)
+  {
+    if (m.facet_tags[f] != tag)
+      continue;
+    std::array<std::array<double, 3>, 3> p;
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        p[j][k] = m.x[3 * m.facets[3 * f + j] + k];
+    const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1],
+                         p[1][2] - p[0][2]};
+    const double v[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1],
+                         p[2][2] - p[0][2]};
+    area +=
+        0.5 * std::hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                         u[0] * v[1] - u[1] * v[0]);
+  }
+  return area;
+}
+
+double cell_volume(const TetMesh& m)
+{
+  double volume = 0;
+  for (std::int64_t c = 0; c < m.num_cells(); ++c)
+  {
+    const std::int64_t* v = &m.cells[4 * c];
+    double e[3][3];
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        e[j][k] = m.x[3 * v[j + 1] + k] - m.x[3 * v[0] + k];
+    volume += std::abs(e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                       e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+              6;
+  }
+  return volume;
+}
+} // namespace
+
+TEST(SurfaceOpenings, OpenYAsStlAndVtp)
+{
+  std::cout << std::setprecision(6);
+  const OpenY y = open_y(0.2);
+  const fs::path stl = scratch() / "open_y.stl", vtp = scratch() / "open_y.vtp";
+  write_stl(y.wall, stl, "wall");
+  write_vtp(y.wall, vtp);
+  for (const fs::path& file : {stl, vtp})
+  {
+    VesselSurfaceSpec spec;
+    spec.file = file;
+    VesselSurfaceReport report;
+    prepare_vessel_surface(spec, report);
+    print_report(std::cout, report, "mm");
+    ASSERT_EQ(report.openings.size(), 3u);
+    const auto& o = report.openings;
+    const double a = M_PI / 4;
+    // name, exact centre, radius, outward normal
+    const std::array<std::tuple<std::string, Point, double, Point>, 3> want{{
+        {"inlet", {0, -6, 0}, 1.0, {0, -1, 0}},
+        {"outlet_1",
+         {6 * std::sin(a), 6 * std::cos(a), 0},
+         0.8,
+         {std::sin(a), std::cos(a), 0}},
+        {"outlet_2",
+         {-8 * std::sin(a), 8 * std::cos(a), 0},
+         0.7,
+         {-std::sin(a), std::cos(a), 0}},
+    }};
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      const auto& [name, centre, radius, normal] = want[i];
+      EXPECT_EQ(o[i].name, name);
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_NEAR(o[i].centre[k], centre[k], 1e-3 * radius) << name;
+        EXPECT_NEAR(o[i].normal[k], normal[k], 1e-6) << name;
+      }
+      // The rim is a polygon inscribed in the circle: its equivalent radius
+      // is a little smaller (0.99 for 20 sides).
+      EXPECT_NEAR(o[i].radius / radius, 1, 0.012) << name;
+      EXPECT_LT(o[i].off_plane, 1e-6); // the STL has 9 digits
+    }
+    EXPECT_NEAR(report.input_volume / y.volume, 1, 0.02);
+    EXPECT_NEAR(report.input_wall_area / y.wall_area, 1, 0.02);
+    std::cout << file.extension() << ": volume " << report.input_volume
+              << " (OCC " << y.volume << "), wall area "
+              << report.input_wall_area << " (OCC " << y.wall_area << ")\n";
+  }
+}
+
+TEST(SurfaceOpenings, OpenYMeshTags)
+{
+  const OpenY y = open_y(0.25);
+  const fs::path stl = scratch() / "open_y_mesh.stl";
+  write_stl(y.wall, stl, "wall");
+  VesselSurfaceSpec spec;
+  spec.file = stl;
+  spec.level = "fine";
+  spec.wall_thickness = 0.15;
+  spec.aneurysm = Ball{{0, 0, 0}, 1.2};
+  VesselSurfaceReport report;
+  GmshSession session;
+  const TetMesh m = mesh_vessel_surface(spec, report);
+  print_report(std::cout, report, "mm");
+  std::map<std::int32_t, std::int64_t> cells, facets;
+  for (auto t : m.cell_tags)
+    ++cells[t];
+  for (auto t : m.facet_tags)
+    ++facets[t];
+  for (std::int32_t t : {tags::fluid, tags::sac, tags::artery, tags::aneurysm})
+    EXPECT_GT(cells[t], 0) << tags::name_of(tags::cell_names, t);
+  for (std::int32_t t :
+       {std::int32_t(tags::inlet), tags::outlet_tag(1), tags::outlet_tag(2),
+        std::int32_t(tags::fsi), std::int32_t(tags::exterior),
+        std::int32_t(tags::clamp_inlet), std::int32_t(tags::clamp_outlet)})
+    EXPECT_GT(facets[t], 0) << tags::facet_name(t);
+  const double a_in = facet_area(m, tags::inlet),
+               a_1 = facet_area(m, tags::outlet_tag(1)),
+               a_2 = facet_area(m, tags::outlet_tag(2));
+  std::cout << "inlet / outlet_1 / outlet_2 areas " << a_in << " " << a_1 << " "
+            << a_2 << " (exact " << M_PI << " " << M_PI * 0.64 << " "
+            << M_PI * 0.49 << ")\n";
+  EXPECT_NEAR(a_in / M_PI, 1, 0.03);
+  EXPECT_NEAR(a_1 / (M_PI * 0.64), 1, 0.03);
+  EXPECT_NEAR(a_2 / (M_PI * 0.49), 1, 0.03);
+  TetMesh fluid = m;
+  fluid.cells.clear();
+  for (std::int64_t c = 0; c < m.num_cells(); ++c)
+    if (tags::is_fluid_cell(m.cell_tags[c]))
+      fluid.cells.insert(fluid.cells.end(), &m.cells[4 * c],
+                         &m.cells[4 * c] + 4);
+  // The flow extensions add a prism of the opening's area and one radius.
+  double exact = y.volume;
+  for (const Opening& o : report.openings)
+    exact += o.area * o.radius;
+  const double v = cell_volume(fluid);
+  std::cout << "fluid volume " << v << " (OCC with the extensions " << exact
+            << ")\n";
+  // Faceting a circle of radius r with edges of 0.4 r loses 2.6 % of its
+  // area.
+  EXPECT_NEAR(v / exact, 1, 0.04);
+}
+
+TEST(SurfaceOpenings, BadSurfacesNameTheCause)
+{
+  VesselSurfaceSpec spec;
+  // Closed: a sphere.
+  {
+    GmshSession session;
+    gmsh::model::add("ball");
+    gmsh::model::occ::addSphere(0, 0, 0, 1);
+    gmsh::model::occ::synchronize();
+    gmsh::option::setNumber("Mesh.MeshSizeMax", 0.4);
+    gmsh::model::mesh::generate(2);
+    write_stl(lumen_surface_from_model({1}), scratch() / "closed.stl");
+  }
+  spec.file = scratch() / "closed.stl";
+  EXPECT_NE(error_of(spec).find("no openings"), std::string::npos)
+      << error_of(spec);
+  // Non-manifold: three faces on one edge.
+  {
+    std::ofstream out(scratch() / "fin.stl");
+    out << "solid fin\n";
+    for (auto z : {"0 0 1", "0 1 0", "1 0 0"})
+      out << "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 1 1\n"
+          << "vertex " << z << "\nendloop\nendfacet\n";
+    out << "endsolid fin\n";
+  }
+  spec.file = scratch() / "fin.stl";
+  EXPECT_NE(error_of(spec).find("non-manifold"), std::string::npos)
+      << error_of(spec);
+  spec.file = scratch() / "missing.stl";
+  EXPECT_NE(error_of(spec).find("no such surface file"), std::string::npos);
+  spec.file = scratch() / "surface.obj";
+  EXPECT_NE(error_of(spec).find("unknown surface format"), std::string::npos);
+  // An aneurysm ball away from the vessel.
+  const OpenY y = open_y(0.4);
+  write_stl(y.wall, scratch() / "open_y_coarse.stl", "wall");
+  spec.file = scratch() / "open_y_coarse.stl";
+  spec.aneurysm = Ball{{20, 0, 0}, 1};
+  spec.boundary_layer = false;
+  GmshSession session;
+  EXPECT_NE(error_of(spec, true).find("contains no wall"), std::string::npos)
+      << error_of(spec, true);
+}
+
+TEST(SurfaceOpenings, BasilarTipMatchesItsReadme)
+{
+  // README: caps at (57.37, 53.19, 4.47) r 1.72 (inlet), (39.80, 37.05,
+  // 47.27) r 1.50 and (55.74, 40.70, 49.21) r 1.52; outlets by radius.
+  const fs::path dir = fs::path(ANXFSI_SOURCE_DIR) / "tests/data/basilar_tip";
+  const std::array<std::pair<Point, double>, 3> want{{
+      {{57.37, 53.19, 4.47}, 1.72},
+      {{55.74, 40.70, 49.21}, 1.52},
+      {{39.80, 37.05, 47.27}, 1.50},
+  }};
+  for (const char* name :
+       {"wall_open.stl.gz", "surface_tagged_closed_multisolid.stl.gz"})
+  {
+    VesselSurfaceSpec spec;
+    spec.file = dir / name;
+    VesselSurfaceReport report;
+    prepare_vessel_surface(spec, report);
+    std::cout << name << ":\n";
+    print_report(std::cout, report, "mm");
+    ASSERT_EQ(report.openings.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      const Opening& o = report.openings[i];
+      const double d = std::hypot(o.centre[0] - want[i].first[0],
+                                  o.centre[1] - want[i].first[1],
+                                  o.centre[2] - want[i].first[2]);
+      std::cout << o.name << ": centre off by " << d << " mm, radius "
+                << o.radius << " (README " << want[i].second << ", "
+                << 100 * (o.radius / want[i].second - 1) << " %)\n";
+      EXPECT_LT(d, 0.2) << o.name;
+      EXPECT_NEAR(o.radius / want[i].second, 1, 0.05) << o.name;
+    }
+    EXPECT_NEAR(report.input_volume / 770, 1, 0.02);
+  }
+}
