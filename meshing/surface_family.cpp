@@ -249,6 +249,88 @@ double mark_aneurysm(LumenSurface& lumen, const std::optional<Ball>& ball,
   return area;
 }
 
+/// Distance from p to triangle (a, b, c) (Ericson, Real-Time Collision
+/// Detection, 5.1.5).
+double point_triangle_distance(const Point& p, const Point& a, const Point& b,
+                               const Point& c)
+{
+  const Point ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  auto at = [&](double v, double w)
+  {
+    return norm(
+        sub(p, {a[0] + v * ab[0] + w * ac[0], a[1] + v * ab[1] + w * ac[1],
+                a[2] + v * ab[2] + w * ac[2]}));
+  };
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    return norm(ap);
+  const Point bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return norm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return at(d1 / (d1 - d3), 0);
+  const Point cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return norm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return at(0, d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+  {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return at(1 - w, w);
+  }
+  const double denom = 1 / (va + vb + vc);
+  return at(vb * denom, vc * denom);
+}
+
+/// Refuse a wall whose outer surface comes closer to the lumen than half
+/// its thickness (it folds into the vessel at a crotch or a narrow neck,
+/// or overlaps itself): every exterior node is `thickness` from its own
+/// lumen node, so a smaller distance to some lumen triangle means the
+/// extrusion crossed another part of the wall.
+void check_wall_clearance(const TetMesh& mesh, double thickness,
+                          double cell_size, const std::string& where)
+{
+  std::vector<std::array<Point, 3>> lumen;
+  std::vector<std::int64_t> outer;
+  for (std::int64_t f = 0; f < mesh.num_facets(); ++f)
+  {
+    const std::int64_t* v = &mesh.facets[3 * f];
+    if (mesh.facet_tags[f] == tags::fsi)
+      lumen.push_back(
+          {node(mesh.x, v[0]), node(mesh.x, v[1]), node(mesh.x, v[2])});
+    else if (mesh.facet_tags[f] == tags::exterior)
+      outer.insert(outer.end(), v, v + 3);
+  }
+  std::sort(outer.begin(), outer.end());
+  outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
+  const double reach = thickness + 2 * cell_size;
+  for (auto v : outer)
+  {
+    const Point p = node(mesh.x, v);
+    for (const auto& t : lumen)
+    {
+      if (norm(sub(p, t[0])) > reach)
+        continue;
+      const double d = point_triangle_distance(p, t[0], t[1], t[2]);
+      if (d < 0.5 * thickness)
+      {
+        std::ostringstream s;
+        s << where << ": the wall of thickness " << thickness
+          << " cannot be extruded: its outer surface at (" << p[0] << ", "
+          << p[1] << ", " << p[2] << ") is " << d
+          << " from the lumen (self-intersection; give a thinner wall)";
+        throw std::runtime_error(s.str());
+      }
+    }
+  }
+}
+
 /// The remeshed lumen's openings take the names of the input's nearest.
 std::vector<Opening> match_openings(LumenSurface& lumen,
                                     const std::vector<Opening>& named,
@@ -394,23 +476,30 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
   catch (const std::string& gmsh_error) // how gmsh 4.8 reports errors
   {
     throw std::runtime_error(
-        where + ": gmsh failed to extrude the " +
-        (spec.wall_thickness > 0 ? "wall" : "boundary layer") +
-        " or to close a section (" + gmsh_error +
-        "); known to fail at oblique, coarse rims: see docs/meshing.md");
+        where + ": the layers cannot be extruded: gmsh failed to extrude " +
+        (spec.boundary_layer ? "the boundary layer" : "the wall") +
+        " or to close a section (" + gmsh_error + "; see docs/meshing.md)");
   }
   catch (const std::runtime_error& e)
   {
-    throw std::runtime_error(where + ": " + e.what());
+    throw std::runtime_error(where +
+                             ": the layers cannot be extruded: " + e.what());
   }
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
   clock.done("layers and core");
+  if (spec.wall_thickness > 0)
+  {
+    check_wall_clearance(mesh, spec.wall_thickness, h_max, where);
+    clock.done("wall check");
+  }
   return mesh;
 }
 
 void print_report(std::ostream& out, const VesselSurfaceReport& r,
                   const std::string& unit)
 {
+  std::ios format(nullptr);
+  format.copyfmt(out);
   const CleaningReport& c = r.cleaning;
   out << "surface: " << c.input_triangles << " faces, " << c.input_nodes
       << " points read; " << c.merged_nodes << " points merged, "
@@ -433,6 +522,7 @@ void print_report(std::ostream& out, const VesselSurfaceReport& r,
   out << "steps [s]:";
   for (auto& [step, t] : r.step_times)
     out << " " << step << " " << std::fixed << std::setprecision(2) << t;
-  out << std::defaultfloat << "\n";
+  out << "\n";
+  out.copyfmt(format);
 }
 } // namespace anxfsi::meshing

@@ -296,6 +296,18 @@ TEST(SurfaceOpenings, BadSurfacesNameTheCause)
   EXPECT_NE(error_of(spec).find("no such surface file"), std::string::npos);
   spec.file = scratch() / "surface.obj";
   EXPECT_NE(error_of(spec).find("unknown surface format"), std::string::npos);
+  // A wall thicker than the gap at the crotch.
+  {
+    const OpenY y = open_y(0.3);
+    write_stl(y.wall, scratch() / "open_y_thick.stl", "wall");
+    VesselSurfaceSpec thick;
+    thick.file = scratch() / "open_y_thick.stl";
+    thick.wall_thickness = 1.5;
+    GmshSession session;
+    EXPECT_NE(error_of(thick, true).find("cannot be extruded"),
+              std::string::npos)
+        << error_of(thick, true);
+  }
   // An aneurysm ball away from the vessel.
   const OpenY y = open_y(0.4);
   write_stl(y.wall, scratch() / "open_y_coarse.stl", "wall");
