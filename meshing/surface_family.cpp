@@ -360,14 +360,15 @@ std::vector<std::string> surface_levels()
 
 double surface_size_factor(const std::string& level)
 {
-  // Edge / radius: coarse gives about 8 edges around a vessel's
-  // circumference (2 pi / 0.8), each level sqrt(2) finer.
+  // Edge / radius: coarse gives about 16 edges around a vessel's
+  // circumference (2 pi / 0.4; the faceted section then has 2.5 % less
+  // area than the circle), each level sqrt(2) finer.
   if (level == "coarse")
-    return 0.8;
-  if (level == "medium")
-    return 0.8 / std::sqrt(2.0);
-  if (level == "fine")
     return 0.4;
+  if (level == "medium")
+    return 0.4 / std::sqrt(2.0);
+  if (level == "fine")
+    return 0.2;
   throw std::runtime_error("unknown surface mesh level \"" + level +
                            "\" (coarse, medium, fine)");
 }
@@ -420,7 +421,11 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
   };
   clock.done("size field");
 
+  // The sizes are the field's, not those gmsh gives the points of the
+  // input's facets (its edge lengths).
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
   LumenSurface lumen = remesh_surface(wall, h_max, 60, field);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
   canonical_order(lumen);
   lumen.patch.clear();
   const std::vector<Opening> openings =

@@ -259,9 +259,9 @@ TEST(SurfaceOpenings, OpenYMeshTags)
   const double v = cell_volume(fluid);
   std::cout << "fluid volume " << v << " (OCC with the extensions " << exact
             << ")\n";
-  // Faceting a circle of radius r with edges of 0.4 r loses 2.6 % of its
+  // Faceting a circle of radius r with edges of 0.2 r loses 0.7 % of its
   // area.
-  EXPECT_NEAR(v / exact, 1, 0.04);
+  EXPECT_NEAR(v / exact, 1, 0.02);
 }
 
 TEST(SurfaceOpenings, BadSurfacesNameTheCause)
@@ -307,6 +307,22 @@ TEST(SurfaceOpenings, BadSurfacesNameTheCause)
     EXPECT_NE(error_of(thick, true).find("cannot be extruded"),
               std::string::npos)
         << error_of(thick, true);
+  }
+  // An opening that is not planar: one inlet rim node 0.3 radii off.
+  {
+    OpenY y = open_y(0.3);
+    for (std::size_t v = 0; v < y.wall.x.size() / 3; ++v)
+      if (std::abs(y.wall.x[3 * v + 1] + 6) < 1e-9 && y.wall.x[3 * v] > 0.99)
+        y.wall.x[3 * v + 1] += 0.3;
+    write_stl(y.wall, scratch() / "open_y_skew.stl", "wall");
+    VesselSurfaceSpec skew;
+    skew.file = scratch() / "open_y_skew.stl";
+    GmshSession session;
+    EXPECT_NE(error_of(skew, true)
+                  .find("opening inlet at (0.00, -5.99, "
+                        "0.00) is not planar"),
+              std::string::npos)
+        << error_of(skew, true);
   }
   // An aneurysm ball away from the vessel.
   const OpenY y = open_y(0.4);
