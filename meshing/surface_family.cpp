@@ -2,6 +2,7 @@
 #include "meshing/surface_family.h"
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
+#include "meshing/gmsh_model.h"
 #include "meshing/surface_io.h"
 #include <algorithm>
 #include <chrono>
@@ -398,6 +399,7 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
   const std::string where = spec.file.string();
   const double factor = surface_size_factor(spec.level);
   LumenSurface wall = prepare_vessel_surface(spec, report);
+  GmshSession session;
   StepClock clock(report);
   std::vector<Opening> ends = report.openings;
   flatten_openings(wall, ends, spec.planarity_tolerance, where);

@@ -70,6 +70,7 @@ LumenSurface prepare_vessel_surface(const VesselSurfaceSpec& spec,
 /// (`aneurysm` where extruded from lumen triangles inside the ball),
 /// exterior and the clamp rings clamp_inlet / clamp_outlet at the
 /// openings.
+/// Opens a gmsh session of its own: call it without one.
 /// @throws std::runtime_error naming the cause (exit 2 at the command line)
 TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
                             VesselSurfaceReport& report);

@@ -222,7 +222,6 @@ TEST(SurfaceOpenings, OpenYMeshTags)
   spec.wall_thickness = 0.15;
   spec.aneurysm = Ball{{0, 0, 0}, 1.2};
   VesselSurfaceReport report;
-  GmshSession session;
   const TetMesh m = mesh_vessel_surface(spec, report);
   print_report(std::cout, report, "mm");
   std::map<std::int32_t, std::int64_t> cells, facets;
@@ -303,7 +302,6 @@ TEST(SurfaceOpenings, BadSurfacesNameTheCause)
     VesselSurfaceSpec thick;
     thick.file = scratch() / "open_y_thick.stl";
     thick.wall_thickness = 1.5;
-    GmshSession session;
     EXPECT_NE(error_of(thick, true).find("cannot be extruded"),
               std::string::npos)
         << error_of(thick, true);
@@ -317,7 +315,6 @@ TEST(SurfaceOpenings, BadSurfacesNameTheCause)
     write_stl(y.wall, scratch() / "open_y_skew.stl", "wall");
     VesselSurfaceSpec skew;
     skew.file = scratch() / "open_y_skew.stl";
-    GmshSession session;
     EXPECT_NE(error_of(skew, true)
                   .find("opening inlet at (0.00, -5.99, "
                         "0.00) is not planar"),
@@ -330,7 +327,6 @@ TEST(SurfaceOpenings, BadSurfacesNameTheCause)
   spec.file = scratch() / "open_y_coarse.stl";
   spec.aneurysm = Ball{{20, 0, 0}, 1};
   spec.boundary_layer = false;
-  GmshSession session;
   EXPECT_NE(error_of(spec, true).find("contains no wall"), std::string::npos)
       << error_of(spec, true);
 }

@@ -115,7 +115,9 @@ int mesh_command(const std::string& case_file, const std::string& family,
     if (!error.empty())
       throw InputError(error);
   }
-  Domain d = read_domain(MPI_COMM_WORLD, stem, {}, m.length_scale);
+  // A vessel surface without a wall is a fluid-only (rigid) domain.
+  const bool solid = m.family != "surface" || m.surface.wall_thickness > 0;
+  Domain d = read_domain(MPI_COMM_WORLD, stem, {true, solid}, m.length_scale);
   if (is_root())
     std::cout << "wrote " << stem.string() << ".xdmf (+ .h5, .mesh.toml)\n";
   app::print_domain_summary(std::cout, d);
