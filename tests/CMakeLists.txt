@@ -142,7 +142,7 @@ set_tests_properties(cli_help cli_dry_run_R2 cli_dry_run_rigid cli_negative_modu
 # the openings table and a tagged mesh; bad input refused naming the cause.
 set(basilar ${CMAKE_CURRENT_SOURCE_DIR}/data/basilar_tip/wall_open.stl.gz)
 add_test(NAME cli_surface_basilar_tip COMMAND ${expect} 0
-         "outlet_2 \\| \\(39\\.8.*1\\.50.*fluid mesh"
+         "outlet_2 \\| \\(39\\.87, 37\\.05, 47\\.33\\) .*\\| 1\\.502 \\|"
          ${cli} mesh --surface ${basilar} -o ${CMAKE_CURRENT_BINARY_DIR}/cli/basilar_tip)
 add_test(NAME cli_surface_unknown_unit COMMAND ${expect} 2
          "mesh.length_unit: .inch. is not one of"
