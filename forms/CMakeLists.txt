@@ -11,6 +11,14 @@ file(GLOB forms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.py)
 # All of them, for tools that parse our sources without building them
 # (clang-tidy in scripts/lint.sh needs the generated headers).
 add_custom_target(anxfsi_forms)
+# The static library anxfsi_form_<name> of FFCx's <out>/<name>.c.
+function(add_form_library name out)
+  add_library(anxfsi_form_${name} STATIC ${out}/${name}.c)
+  target_include_directories(anxfsi_form_${name} PUBLIC ${out})
+  target_link_libraries(anxfsi_form_${name} PUBLIC dolfinx)
+  target_compile_options(anxfsi_form_${name} PRIVATE -O2 -w)
+  add_dependencies(anxfsi_forms anxfsi_form_${name})
+endfunction()
 foreach(form ${forms})
   get_filename_component(name ${form} NAME_WE)
   if(name MATCHES "^_")
@@ -25,11 +33,7 @@ foreach(form ${forms})
     DEPENDS ${form} ${helpers} ${PROJECT_SOURCE_DIR}/cpp/anxfsi/core/tags.h
     COMMENT "FFCx: forms/${name}.py"
     VERBATIM)
-  add_library(anxfsi_form_${name} STATIC ${out}/${name}.c)
-  target_include_directories(anxfsi_form_${name} PUBLIC ${out})
-  target_link_libraries(anxfsi_form_${name} PUBLIC dolfinx)
-  target_compile_options(anxfsi_form_${name} PRIVATE -O2 -w)
-  add_dependencies(anxfsi_forms anxfsi_form_${name})
+  add_form_library(${name} ${out})
 endforeach()
 
 # The viscosity laws: every forms/laws/fluid/<law>.py (and, in a build with
@@ -76,11 +80,7 @@ foreach(law_file ${law_files})
               ${PROJECT_SOURCE_DIR}/cpp/anxfsi/core/tags.h
       COMMENT "FFCx: viscosity law ${law} (${law_source}), scheme ${scheme}"
       VERBATIM)
-    add_library(anxfsi_form_${name} STATIC ${out}/${name}.c)
-    target_include_directories(anxfsi_form_${name} PUBLIC ${out})
-    target_link_libraries(anxfsi_form_${name} PUBLIC dolfinx)
-    target_compile_options(anxfsi_form_${name} PRIVATE -O2 -w)
-    add_dependencies(anxfsi_forms anxfsi_form_${name})
+    add_form_library(${name} ${out})
     list(APPEND law_form_libraries anxfsi_form_${name})
   endforeach()
 endforeach()

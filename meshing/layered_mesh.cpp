@@ -21,11 +21,8 @@ namespace
 {
 using geometry::cross;
 using geometry::dot;
+using geometry::node;
 using geometry::sub;
-Point node(const std::vector<double>& x, std::int64_t i)
-{
-  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-}
 double signed_volume(const std::vector<double>& x, const std::int64_t* c)
 {
   const Point a = node(x, c[0]);

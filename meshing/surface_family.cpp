@@ -20,13 +20,9 @@ namespace
 {
 using geometry::cross;
 using geometry::dot;
+using geometry::node;
 using geometry::norm;
 using geometry::sub;
-
-Point node(const std::vector<double>& x, std::int64_t i)
-{
-  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-}
 
 /// Wall time of the pipeline's steps, into the report.
 class StepClock

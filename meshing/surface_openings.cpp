@@ -15,13 +15,9 @@ namespace
 {
 using geometry::cross;
 using geometry::dot;
+using geometry::node;
 using geometry::norm;
 using geometry::sub;
-
-Point node(const std::vector<double>& x, std::int64_t i)
-{
-  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-}
 
 std::string point_text(const Point& p, int precision = 2)
 {

@@ -36,18 +36,7 @@ TEST(FluidCarreau, TubeFlowMatchesRadialReference)
   {
     TaggedMesh tube = fluid_tube(radius, length, h);
     NavierStokes solver(tube, p);
-    solver.set_inlet_velocity(
-        [&](double, NavierStokes::Function& g)
-        {
-          g.interpolate(
-              [&](auto&& x) -> xt::xarray<PetscScalar>
-              {
-                xt::xarray<PetscScalar> v = xt::zeros_like(x);
-                for (std::size_t i = 0; i < x.shape(1); ++i)
-                  v(2, i) = reference.velocity(std::hypot(x(0, i), x(1, i)));
-                return v;
-              });
-        });
+    set_axial_inflow(solver, [&](double r) { return reference.velocity(r); });
     const StepReport report = solver.solve_steady();
     PointProbe centre(tube.mesh, {{0.0, 0.0, 0.5 * length}});
     const double u_c = centre.evaluate(*solver.velocity())[2];

@@ -38,18 +38,7 @@ std::vector<double> tube_errors(const FluidParameters& p,
   {
     TaggedMesh tube = fluid_tube(radius, length, size);
     NavierStokes solver(tube, p);
-    solver.set_inlet_velocity(
-        [&](double, NavierStokes::Function& g)
-        {
-          g.interpolate(
-              [&](auto&& x) -> xt::xarray<PetscScalar>
-              {
-                xt::xarray<PetscScalar> v = xt::zeros_like(x);
-                for (std::size_t i = 0; i < x.shape(1); ++i)
-                  v(2, i) = u(std::hypot(x(0, i), x(1, i)));
-                return v;
-              });
-        });
+    set_axial_inflow(solver, u);
     const StepReport report = solver.solve_steady();
     EXPECT_TRUE(report.converged);
     auto along_z = [](const std::function<double(double)>& f)

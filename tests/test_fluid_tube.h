@@ -3,7 +3,10 @@
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
+#include "anxfsi/fluid/navier_stokes.h"
 #include "meshing/benchmark_family.h"
+#include <cmath>
+#include <functional>
 #include <mpi.h>
 
 namespace anxfsi::fluid
@@ -45,5 +48,24 @@ inline TaggedMesh fluid_tube_with_layer(double radius, double length, double h)
     on_root = meshing::mesh_tube({radius * 1e3, length * 1e3, 0.0}, sizes);
   }
   return distribute(MPI_COMM_WORLD, on_root, 1e-3);
+}
+
+/// An axial inflow u(r) [m/s] on the inlet of a tube along z, r the
+/// distance from the axis [m].
+inline void set_axial_inflow(NavierStokes& solver,
+                             const std::function<double(double)>& u)
+{
+  solver.set_inlet_velocity(
+      [u](double, NavierStokes::Function& g)
+      {
+        g.interpolate(
+            [&](auto&& x) -> xt::xarray<PetscScalar>
+            {
+              xt::xarray<PetscScalar> v = xt::zeros_like(x);
+              for (std::size_t i = 0; i < x.shape(1); ++i)
+                v(2, i) = u(std::hypot(x(0, i), x(1, i)));
+              return v;
+            });
+      });
 }
 } // namespace anxfsi::fluid

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 namespace anxfsi::geometry
 {
@@ -25,6 +27,12 @@ inline double dot(const Point& a, const Point& b)
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 inline double norm(const Point& a) { return std::sqrt(dot(a, a)); }
+
+/// Node i of a flat coordinate array (3 per node).
+inline Point node(const std::vector<double>& x, std::int64_t i)
+{
+  return {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+}
 
 /// Signed volume (positive if p1, p2, p3 turn counter-clockwise seen from
 /// the side opposite p0).
