@@ -222,6 +222,23 @@ set_tests_properties(cli_output_is_a_file cli_output_under_a_file_dry_run
   cli_unknown_option
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# A step that fails on one rank only ends the job with that failure's exit
+# code, naming the rank, instead of hanging in the others' collective call;
+# failing on every rank, it leaves the checkpoint of the step before.
+add_executable(rank_local_failure rank_local_failure.cpp)
+target_compile_options(rank_local_failure PRIVATE ${ANXFSI_WARNINGS})
+target_link_libraries(rank_local_failure PRIVATE anxfsi)
+set(failing_run ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2
+    $<TARGET_FILE:rank_local_failure>)
+add_test(NAME run_loop_rank_local_failure_np2 COMMAND ${expect} 6
+         "error .rank 1 only, step 2/3.: fluid step 2: the velocity is NaN .rank 1."
+         ${failing_run} one ${CMAKE_CURRENT_BINARY_DIR}/cli/rank_local_failure)
+add_test(NAME run_loop_collective_failure_np2 COMMAND ${expect} 6
+         "failed together .exit code 6, checkpoint of step 1 written.: fluid step 2"
+         ${failing_run} all ${CMAKE_CURRENT_BINARY_DIR}/cli/collective_failure)
+set_tests_properties(run_loop_rank_local_failure_np2 run_loop_collective_failure_np2
+  PROPERTIES PROCESSORS 2 TIMEOUT 60)
+
 # Whole runs from case files, kept short: a rigid and a solid-only case.
 add_test(NAME cli_run_rigid_R2 COMMAND ${expect} 0 "results in .*fluid.xdmf"
          ${MPIEXEC_EXECUTABLE} ${ANXFSI_MPIEXEC_FLAGS} -n 2 ${cli} run ${cases}/R2_rigid.toml

@@ -91,9 +91,9 @@ TEST(SolidRun, DynamicRunAndSettingChecks)
   s.t_end = 5e-5;
   s.pressure_ramp_time = 2e-5;
   s.output_interval = 2;
-  // verbose: the log shows Newton's convergence
-  const auto history =
-      solid::SolidRun(coarse_shell(), s, RunFlags{{}, true}).run();
+  RunFlags verbose; // the log shows Newton's convergence
+  verbose.verbose = true;
+  const auto history = solid::SolidRun(coarse_shell(), s, verbose).run();
   ASSERT_EQ(history.size(), 5u);
   EXPECT_DOUBLE_EQ(history[0].pressure, 0.5 * 5332.9);
   EXPECT_DOUBLE_EQ(history[4].pressure, 5332.9);

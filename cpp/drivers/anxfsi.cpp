@@ -10,15 +10,13 @@
 // residual not finite (NaN/Inf), 6 field not finite, 7 inverted element,
 // 8 stopped by SIGTERM/SIGUSR1 after a checkpoint (--restart latest).
 #include "anxfsi/app/domain_source.h"
-#include "anxfsi/app/output_folder.h"
+#include "anxfsi/app/exit_codes.h"
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/summary.h"
-#include "anxfsi/checkpoint/hdf5_file.h"
+#include "anxfsi/core/mpi.h"
 #include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/process.h"
-#include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/fluid/viscosity_laws.h"
-#include "anxfsi/run/run_loop.h"
 #include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -26,9 +24,7 @@
 #include <dolfinx/common/timing.h>
 #include <hdf5.h>
 #include <iostream>
-#include <new>
 #include <petscsys.h>
-#include <thread>
 
 namespace
 {
@@ -162,29 +158,6 @@ int info_command(const std::string& target,
   app::print_domain_summary(std::cout, d);
   return 0;
 }
-/// After a failure: true if every rank failed too (a collective error,
-/// reported once by rank 0), false if the others did not arrive within
-/// 30 s (they wait in some collective call for this rank).
-bool all_ranks_failed()
-{
-  int size;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (size == 1)
-    return true;
-  MPI_Request request;
-  MPI_Ibarrier(MPI_COMM_WORLD, &request);
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  int done = 0;
-  while (!done && std::chrono::steady_clock::now() < deadline)
-  {
-    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-    if (!done)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return done;
-}
-
 /// What the command line asks for: the subcommand and its options.
 struct Arguments
 {
@@ -356,71 +329,11 @@ int run_subcommand(const Arguments& a)
   return 0;
 }
 
-/// The exit code of the exception being handled (docs/exit-codes.md), its
-/// message into `error`.
-int failure_code(std::string& error)
-{
-  try
-  {
-    throw;
-  }
-  catch (const InputError& e) // includes config and checkpoint errors
-  {
-    error = e.what();
-    return 2;
-  }
-  catch (const app::NotAvailable& e)
-  {
-    error = e.what();
-    return 3;
-  }
-  catch (const coupling::CouplingNotConverged& e)
-  {
-    error = e.what();
-    return 4;
-  }
-  catch (const coupling::CouplingResidualNotFinite& e)
-  {
-    error = e.what();
-    return 5;
-  }
-  catch (const NotFinite& e)
-  {
-    error = e.what();
-    return 6;
-  }
-  catch (const ElementInversion& e)
-  {
-    error = e.what();
-    return 7;
-  }
-  catch (const RunStopped& e)
-  {
-    error = e.what();
-    return 8;
-  }
-  catch (const std::bad_alloc&)
-  {
-    error = "out of memory";
-    return 1;
-  }
-  catch (const std::exception& e)
-  {
-    // HDF5 writers report only "failed to write"; the reason (e.g. "No
-    // space left on device") is on HDF5's error stack.
-    const std::string reason = checkpoint::hdf5_error_stack();
-    const std::string disk = app::full_output_folder_note();
-    error = e.what() + (reason.empty() ? "" : " (HDF5: " + reason + ")") +
-            (disk.empty() ? "" : ": " + disk);
-    return 1;
-  }
-}
-
 /// The error once, from rank 0; if the other ranks did not fail with this
 /// one (they are stuck in a collective call), from here, taking them down.
 void report_failure(int code, const std::string& error)
 {
-  if (code != 0 && !all_ranks_failed())
+  if (code != 0 && !all_ranks_failed(MPI_COMM_WORLD, std::chrono::seconds(30)))
   {
     int rank;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -481,7 +394,7 @@ int main(int argc, char** argv) // NOLINT(bugprone-exception-escape)
   }
   catch (...)
   {
-    code = failure_code(error);
+    code = app::exit_code(std::current_exception(), error);
   }
   report_failure(code, error);
   ANXFSI_PETSC_WARN(PetscFinalize());

@@ -1,6 +1,7 @@
 // Running a case from its file.
 #include "anxfsi/app/run_case.h"
 #include "anxfsi/app/domain_source.h"
+#include "anxfsi/app/exit_codes.h"
 #include "anxfsi/app/output_folder.h"
 #include "anxfsi/app/petsc_options.h"
 #include "anxfsi/app/solver_settings.h"
@@ -176,6 +177,11 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   // Found before the mesh is read, so a missing checkpoint costs nothing.
   RunFlags flags;
   flags.verbose = options.verbose;
+  flags.exit_code = [](std::exception_ptr failure)
+  {
+    std::string message;
+    return exit_code(std::move(failure), message);
+  };
   if (options.restart == "latest")
     flags.restart =
         checkpoint::latest(comm, c.output.directory / "checkpoints");

@@ -1,12 +1,14 @@
 // Small MPI conveniences shared by the components.
 #pragma once
 
+#include <chrono>
 #include <cmath>
 #include <dolfinx/common/MPI.h>
 #include <exception>
 #include <mpi.h>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace anxfsi
@@ -84,5 +86,27 @@ inline bool all_finite(MPI_Comm comm, std::span<const double> values)
   int everywhere = 0;
   MPI_Allreduce(&finite, &everywhere, 1, MPI_INT, MPI_MIN, comm);
   return everywhere == 1;
+}
+/// After a failure on this rank: true if every rank of `comm` arrives here
+/// within `wait` (they failed too, a collective failure), false if not
+/// (they wait in some collective call for this rank, which must then end
+/// the job). A non-blocking barrier, so that a late rank cannot hang it.
+inline bool all_ranks_failed(MPI_Comm comm, std::chrono::milliseconds wait)
+{
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  if (size == 1)
+    return true;
+  MPI_Request request;
+  MPI_Ibarrier(comm, &request);
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  int done = 0;
+  while (!done && std::chrono::steady_clock::now() < deadline)
+  {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (!done)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done != 0;
 }
 } // namespace anxfsi

@@ -1,6 +1,8 @@
 // The shared time loop of the rigid, solid-only and coupled runs.
 #include "anxfsi/run/run_loop.h"
+#include "anxfsi/core/mpi.h"
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -49,9 +51,11 @@ const char* signal_name(int signal)
 RunLoop::RunLoop(MPI_Comm comm, int steps, double dt,
                  const std::filesystem::path& output_folder,
                  checkpoint::Schedule schedule, const RunFlags& flags)
-    : _comm(comm), _steps(steps), _dt(dt), _schedule(std::move(schedule))
+    : _comm(comm), _exit_code(flags.exit_code), _peer_wait(flags.peer_wait),
+      _steps(steps), _dt(dt), _schedule(std::move(schedule))
 {
   MPI_Comm_rank(comm, &_rank);
+  MPI_Comm_dup(comm, &_failure_comm);
   // A restart continues the output files after the checkpoint's time.
   _restart = checkpoint::open_restart(comm, _schedule, flags.restart);
   if (_restart)
@@ -66,7 +70,11 @@ RunLoop::RunLoop(MPI_Comm comm, int steps, double dt,
   MPI_Barrier(comm);
 }
 
-RunLoop::~RunLoop() = default;
+RunLoop::~RunLoop()
+{
+  if (_failure_comm != MPI_COMM_NULL)
+    MPI_Comm_free(&_failure_comm);
+}
 
 void RunLoop::restore(Stepper& stepper)
 {
@@ -98,6 +106,8 @@ void RunLoop::step_all(Stepper& stepper)
     }
     catch (const std::exception& e)
     {
+      if (!all_ranks_failed(_failure_comm, _peer_wait))
+        end_job_alone(k, e);
       failed_step(stepper, k, e);
       throw;
     }
@@ -132,6 +142,23 @@ void RunLoop::failed_step(Stepper& stepper, int k, const std::exception& e)
     }
   }
   stepper.report_failure(k, e, _last_checkpoint);
+}
+
+void RunLoop::end_job_alone(int k, const std::exception& e) const
+{
+  const int code = _exit_code ? _exit_code(std::current_exception()) : 1;
+  std::ostringstream what;
+  what << "anxfsi: error (rank " << _rank << " only, step " << k << "/"
+       << _steps << "): " << e.what() << "\nanxfsi: the other ranks did not "
+       << "fail this step; ending the job (exit code " << code << "): ";
+  if (_last_checkpoint >= 0)
+    what << "the last checkpoint is step " << _last_checkpoint << " in "
+         << _schedule.folder.string() << "\n";
+  else
+    what << "no checkpoint was written\n";
+  std::cerr << what.str() << std::flush;
+  MPI_Abort(_comm, code);
+  std::abort(); // MPI_Abort does not return
 }
 
 void RunLoop::write_checkpoint(const Stepper& stepper, int k)

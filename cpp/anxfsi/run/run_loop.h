@@ -9,10 +9,14 @@
 //                first step r + 1, else first step 1
 //   for k = first .. last:
 //     step       stepper.step(k): solve, check, commit; if it throws, the
-//                committed state is still that of step k - 1:
-//                stepper.keep_last_state(k), a checkpoint of step k - 1
-//                (unless it is written already), stepper.report_failure,
-//                rethrow
+//                committed state is still that of step k - 1. Did every
+//                rank fail (a non-blocking barrier, flags.peer_wait)? If
+//                not, the others wait in a collective call that this rank
+//                will never join: print the cause with the rank and end
+//                the job (MPI_Abort, flags.exit_code), before anything
+//                collective. Else stepper.keep_last_state(k), a checkpoint
+//                of step k - 1 (unless it is written already),
+//                stepper.report_failure, rethrow
 //     outputs    stepper.write_outputs(k): QoIs, CSV row, fields
 //     progress   stepper.print_step(k, progress, wall time of the step)
 //     checkpoint every schedule.interval steps and at the last
@@ -24,8 +28,10 @@
 
 #include "anxfsi/checkpoint/schedule.h"
 #include "anxfsi/core/step_progress.h"
+#include <chrono>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mpi.h>
 #include <optional>
 #include <stdexcept>
@@ -42,6 +48,12 @@ struct RunFlags
   /// Every solver's monitor (Newton iterations, coupling sub-iterations)
   /// and each step's phase times; else one line per step.
   bool verbose = false;
+  /// The exit code of a failure (docs/exit-codes.md), for a step that
+  /// failed on some ranks only and so ends the job itself; none: 1.
+  std::function<int(std::exception_ptr)> exit_code;
+  /// How long a rank whose step failed waits for the others to fail it too
+  /// before it ends the job alone.
+  std::chrono::milliseconds peer_wait{std::chrono::seconds(30)};
 };
 
 /// A run stopped on SIGTERM or SIGUSR1 after a completed step, its state in
@@ -121,12 +133,20 @@ public:
 private:
   void step_all(Stepper& stepper);
   void failed_step(Stepper& stepper, int k, const std::exception& e);
+  /// Step k failed on this rank and not on all: the cause, then
+  /// MPI_Abort (nothing collective can complete any more).
+  [[noreturn]] void end_job_alone(int k, const std::exception& e) const;
   void write_checkpoint(const Stepper& stepper, int k);
   /// The signal any rank has seen (0: none). Collective.
   int stop_requested() const;
   [[noreturn]] void stop(const Stepper& stepper, int k, int signal);
 
   MPI_Comm _comm;
+  /// A duplicate of _comm for the barrier after a failed step: other ranks
+  /// may still be inside a collective call on _comm.
+  MPI_Comm _failure_comm = MPI_COMM_NULL;
+  std::function<int(std::exception_ptr)> _exit_code;
+  std::chrono::milliseconds _peer_wait;
   int _rank = 0, _steps, _first = 1, _last_checkpoint = -1;
   double _dt;
   checkpoint::Schedule _schedule;
