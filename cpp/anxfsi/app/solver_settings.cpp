@@ -23,7 +23,10 @@ fluid::FluidParameters fluid_parameters(const config::Case& c)
   for (std::size_t k = 1; k < outlets.size(); ++k)
     p.further_outlets.push_back(outlets[k]->outlet_law);
   if (const config::BoundaryCondition* in = c.boundary("inlet"))
+  {
     p.pressure_inlet = in->type == "pressure";
+    p.inlet_profile = in->inlet_profile;
+  }
   return p;
 }
 

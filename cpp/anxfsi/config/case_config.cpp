@@ -488,6 +488,10 @@ void read_condition_values(TableReader& b, BoundaryCondition& bc,
   {
     TableReader w = b.table("waveform");
     bc.waveform = read_waveform(w, base);
+    static const std::vector<std::pair<std::string, fluid::InletProfile>>
+        profiles{{"parabola", fluid::InletProfile::parabola},
+                 {"poisson", fluid::InletProfile::poisson}};
+    bc.inlet_profile = b.choice("profile", bc.inlet_profile, profiles);
   }
   else if (bc.type == "pressure")
   {

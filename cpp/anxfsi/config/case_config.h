@@ -94,6 +94,8 @@ struct BoundaryCondition
   /// Solid: "clamped", "traction_free", "pressure", "fsi".
   std::string type;
   Waveform waveform; ///< parabolic_inflow
+  /// parabolic_inflow: key `profile`, "parabola" or "poisson".
+  fluid::InletProfile inlet_profile = fluid::InletProfile::parabola;
   /// An outlet (types resistance, windkessel, pressure): the fluid's law
   /// as [boundary.outlet] or [boundary.outlet_k] gives it.
   fluid::OutletLaw outlet_law;

@@ -78,6 +78,18 @@ enum class WssRecovery
   boundary_flux,
 };
 
+/// The shape of a velocity inlet's Poiseuille profile (NavierStokes::
+/// set_inflow_rate).
+enum class InletProfile
+{
+  /// ParabolicInlet: the parabola on the disc measured from the inlet
+  /// facets (exact for the benchmark's circular sections).
+  parabola,
+  /// SectionPoissonInlet: -Δ_Γ φ = 1 on the inlet facets, zero on their
+  /// rim, for a section of any form.
+  poisson,
+};
+
 /// Parameters of NavierStokes. All SI. The defaults are those of a case
 /// file (docs/case-files.md): members named by a case key in their comment
 /// are read from [fluid] by read(); the others are set by the program
@@ -132,6 +144,8 @@ struct FluidParameters
   /// Inflow driven by a pressure (set_inlet_pressure) instead of a
   /// Dirichlet velocity: the inlet gets (mu grad u - p I) n = -P_in n.
   bool pressure_inlet = false;
+  /// A velocity inlet's profile shape (from [boundary.inlet] `profile`).
+  InletProfile inlet_profile = InletProfile::parabola;
 
   /// Newton: converged when |F| <= max(atol, rtol |F_0|) (F_0: residual of
   /// the step's first iterate from the previous level, Dirichlet values

@@ -7,6 +7,7 @@
 #include "anxfsi/core/tags.h"
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
+#include "anxfsi/fluid/section_poisson_inlet.h"
 #include <array>
 #include <cmath>
 #include <dolfinx/common/Timer.h>
@@ -586,18 +587,28 @@ void NavierStokes::set_up_linear_solver(bool steady)
 
 void NavierStokes::set_inflow_rate(std::function<double(double)> flow_rate)
 {
-  _parabolic_inlet =
-      std::make_shared<ParabolicInlet>(*_V, *_domain.facet_tags, tags::inlet);
+  std::function<void(double, Function&)> profile;
+  if (_parameters.inlet_profile == InletProfile::poisson)
+  {
+    auto inlet = std::make_shared<const SectionPoissonInlet>(
+        *_V, *_domain.facet_tags, tags::inlet, _parameters.velocity_degree);
+    profile = [inlet](double q, Function& g) { inlet->fill(q, g); };
+  }
+  else
+  {
+    auto inlet = std::make_shared<const ParabolicInlet>(
+        *_V, *_domain.facet_tags, tags::inlet);
+    profile = [inlet](double q, Function& g) { inlet->fill(q, g); };
+  }
   // Scale the interpolated profile so that the discrete inlet flux is
   // exactly Q (P1 interpolation on the polygonal disc carries O(h^2) less).
-  _parabolic_inlet->fill(1.0, *_g_inlet);
+  profile(1.0, *_g_inlet);
   no_slip_on_inlet_rim(*_g_inlet);
   _g_inlet->x()->scatter_fwd();
   const double scale = 1.0 / functional(*_Q_in_data);
-  auto inlet = _parabolic_inlet;
-  _inlet_fill =
-      [inlet, flow_rate = std::move(flow_rate), scale](double t, Function& g)
-  { inlet->fill(scale * flow_rate(t), g); };
+  _inlet_fill = [profile = std::move(profile), flow_rate = std::move(flow_rate),
+                 scale](double t, Function& g)
+  { profile(scale * flow_rate(t), g); };
 }
 
 void NavierStokes::no_slip_on_inlet_rim(Function& g) const
@@ -617,7 +628,6 @@ void NavierStokes::no_slip_on_inlet_rim(Function& g) const
 void NavierStokes::set_inlet_velocity(
     std::function<void(double, Function&)> fill)
 {
-  _parabolic_inlet.reset();
   _inlet_fill = std::move(fill);
 }
 

@@ -103,8 +103,8 @@ public:
   NavierStokes(const NavierStokes&) = delete;
   NavierStokes& operator=(const NavierStokes&) = delete;
 
-  /// Parabolic inlet carrying the flow rate Q(t) [m^3/s] (see
-  /// ParabolicInlet), scaled so that the discrete inlet flux is exactly Q.
+  /// Poiseuille-shaped inlet carrying the flow rate Q(t) [m^3/s] (shape:
+  /// FluidParameters::inlet_profile), scaled so that the discrete inlet flux is exactly Q.
   void set_inflow_rate(std::function<double(double)> flow_rate);
 
   /// General inlet data: `fill(t, g)` writes the inlet velocity at time t
@@ -404,8 +404,6 @@ private:
 
   std::function<void(double, Function&)> _inlet_fill;
   std::vector<T> _unit_profile; // inlet velocity for Q = 1 m^3/s
-
-  std::shared_ptr<class ParabolicInlet> _parabolic_inlet;
 
   // The outlets (outlet_1 first): law and Windkessel state, their forms
   // (one outlet: the whole-outlet forms themselves), the P of the last
