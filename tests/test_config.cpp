@@ -245,12 +245,17 @@ distal_resistance = 4e8
     EXPECT_NE(what.find(b.message), std::string::npos)
         << b.text << "\n-> " << what;
   }
-  EXPECT_NE(
-      error_of(two, {"physics.solid=true", "physics.coupling=true",
-                     "physics.mesh_motion=true", "boundary.fsi.type=\"fsi\""})
-          .find("boundary.outlet_2: several outlets are implemented "
-                "for rigid runs only"),
-      std::string::npos);
+  // Coupled runs take several outlets too, with a velocity inlet only.
+  const std::vector<std::string> coupled{
+      "physics.solid=true", "physics.coupling=true", "physics.mesh_motion=true",
+      "boundary.fsi.type=\"fsi\""};
+  EXPECT_EQ(error_of(two, coupled), "(accepted)");
+  std::vector<std::string> pressure_inlet = coupled;
+  pressure_inlet.push_back("boundary.inlet.type=\"pressure\"");
+  EXPECT_NE(error_of(two, pressure_inlet)
+                .find("boundary.outlet_2: several outlets need a velocity "
+                      "inlet"),
+            std::string::npos);
   config::Case split = config::parse_case_text(
       two + "[outlet_split]\ntotal_resistance = 1e9\n", "case.toml");
   EXPECT_TRUE(split.outlet_split.enabled);

@@ -8,6 +8,7 @@
 #include "meshing/gmsh_model.h"
 #include "meshing/surface_family.h"
 #include "meshing/surface_io.h"
+#include "open_y.h"
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,59 +20,12 @@
 
 using namespace anxfsi;
 using namespace anxfsi::meshing;
+using anxfsi::test::open_y;
+using anxfsi::test::OpenY;
 namespace fs = std::filesystem;
 
 namespace
 {
-/// The open wall of a Y bifurcation: trunk r 1 along +y to the origin
-/// (inlet at y = -6), branches r 0.8 (+45 deg, length 6) and r 0.7 (-45
-/// deg, length 8), a ball of r 1 at the junction; with the exact (OCC)
-/// volume and wall area.
-struct OpenY
-{
-  LumenSurface wall;
-  double volume = 0, wall_area = 0;
-};
-
-OpenY open_y(double h)
-{
-  GmshSession session;
-  namespace occ = gmsh::model::occ;
-  gmsh::model::add("open_y");
-  const double a = M_PI / 4;
-  const int trunk = occ::addCylinder(0, -6, 0, 0, 6, 0, 1.0);
-  gmsh::vectorpair tools{
-      {3, occ::addSphere(0, 0, 0, 1.0)},
-      {3, occ::addCylinder(0, 0, 0, 6 * std::sin(a), 6 * std::cos(a), 0, 0.8)},
-      {3,
-       occ::addCylinder(0, 0, 0, -8 * std::sin(a), 8 * std::cos(a), 0, 0.7)}};
-  gmsh::vectorpair lumen;
-  std::vector<gmsh::vectorpair> map;
-  occ::fuse({{3, trunk}}, tools, lumen, map);
-  occ::synchronize();
-  OpenY y;
-  occ::getMass(3, lumen.at(0).second, y.volume);
-  gmsh::vectorpair faces;
-  gmsh::model::getBoundary(lumen, faces, false, false, false);
-  std::vector<int> wall;
-  for (auto [dim, face] : faces)
-  {
-    std::string type;
-    gmsh::model::getType(2, std::abs(face), type);
-    if (type == "Plane")
-      continue; // the end discs
-    wall.push_back(std::abs(face));
-    double area;
-    occ::getMass(2, std::abs(face), area);
-    y.wall_area += area;
-  }
-  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
-  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
-  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
-  gmsh::model::mesh::generate(2);
-  y.wall = lumen_surface_from_model(wall);
-  return y;
-}
 
 void write_vtp(const LumenSurface& s, const fs::path& file)
 {

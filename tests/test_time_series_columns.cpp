@@ -45,3 +45,16 @@ TEST(TimeSeriesColumns, RowHasAValuePerColumn)
   for (const TimeSeriesColumn& c : columns)
     EXPECT_FALSE(c.unit.empty()) << c.name;
 }
+
+TEST(TimeSeriesColumns, EachOutletLastWithSeveral)
+{
+  const auto columns = time_series_columns({}, 2);
+  const std::string header = time_series_header(columns);
+  EXPECT_EQ(header.substr(header.find(",dome_volume_change")),
+            ",dome_volume_change,Q_out_1,P_out_1,Q_out_2,P_out_2");
+  FsiStepRecord r;
+  r.q_outlets = {1.5, 2.5};
+  r.p_outlets = {10, 20};
+  const std::string row = time_series_row(columns, r);
+  EXPECT_EQ(row.substr(row.size() - 14), ",1.5,10,2.5,20") << row;
+}

@@ -529,9 +529,8 @@ BoundaryCondition read_boundary(TableReader& r, const std::string& name,
 }
 
 /// The outlets are outlet_1 ... outlet_n, each once ("outlet" is
-/// outlet_1); several are a rigid-wall feature for now.
-void check_outlets(TableReader& r, const std::vector<BoundaryCondition>& bcs,
-                   const PhysicsSection& physics)
+/// outlet_1).
+void check_outlets(TableReader& r, const std::vector<BoundaryCondition>& bcs)
 {
   std::map<int, std::string> numbers; // outlet number -> section name
   for (const BoundaryCondition& bc : bcs)
@@ -549,10 +548,17 @@ void check_outlets(TableReader& r, const std::vector<BoundaryCondition>& bcs,
       r.fail(name, "outlets are numbered 1, 2, ... without gaps: there is "
                    "no [boundary.outlet_" +
                        std::to_string(expected - 1) + "]");
-  if (numbers.size() > 1 && physics.solid)
+  // Several outlets are met implicitly with a velocity inlet only: the
+  // pressure inlet's outlet iteration is the single outlet's.
+  const bool pressure_inlet =
+      std::any_of(bcs.begin(), bcs.end(),
+                  [](const BoundaryCondition& bc) {
+                    return bc.tag_value == tags::inlet && bc.type == "pressure";
+                  });
+  if (numbers.size() > 1 && pressure_inlet)
     r.fail(numbers.rbegin()->second,
-           "several outlets are implemented for rigid runs only "
-           "(physics.solid = false)");
+           "several outlets need a velocity inlet (boundary.inlet.type = "
+           "\"parabolic_inflow\")");
 }
 
 std::vector<BoundaryCondition> read_boundaries(TableReader r,
@@ -562,7 +568,7 @@ std::vector<BoundaryCondition> read_boundaries(TableReader r,
   std::vector<BoundaryCondition> out;
   for (const std::string& name : r.keys())
     out.push_back(read_boundary(r, name, physics, base));
-  check_outlets(r, out, physics);
+  check_outlets(r, out);
   return out;
 }
 

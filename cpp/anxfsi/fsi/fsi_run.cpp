@@ -426,7 +426,7 @@ void FsiRun::Impl::find_sac_and_probes()
 void FsiRun::Impl::open_outputs()
 {
   const std::optional<double> resume = run_loop->resume_time();
-  columns = time_series_columns(settings.probes);
+  columns = time_series_columns(settings.probes, fluid->num_outlets());
   series = std::make_unique<output::CsvSeries>(
       rank == 0, settings.output_folder / "time_series.csv",
       time_series_header(columns), run_loop->kept_rows());
@@ -543,6 +543,8 @@ void FsiRun::Impl::solve_fluid(int n, double t1, bool again,
   record.q_in = fr.q_in;
   record.q_out = fr.q_out;
   record.p_out = fr.p_out;
+  record.q_outlets = fr.q_outlets;
+  record.p_outlets = fr.p_outlets;
   fluid->vertex_wall_force(*wall_force);
 }
 

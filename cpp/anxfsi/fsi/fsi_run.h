@@ -64,6 +64,8 @@ struct FsiStepRecord
   /// across the neck (solid::DomeVolume)
   double dome_volume_change = 0;
   double q_in = 0, q_out = 0, p_out = 0;
+  /// Each outlet's Q and P, outlet_1 first (several outlets only).
+  std::vector<double> q_outlets, p_outlets;
   double min_volume_ratio = 1; ///< fluid cells, current over reference
   double min_shape = 1;        ///< fluid cells, min mean-ratio shape measure
   double time_fluid = 0, time_solid = 0, time_motion = 0; ///< wall time [s]

@@ -3,11 +3,13 @@
 #include "anxfsi/fsi/time_series_columns.h"
 #include <iomanip>
 #include <sstream>
+#include <string>
 
 namespace anxfsi::fsi
 {
 std::vector<TimeSeriesColumn>
-time_series_columns(const std::vector<DisplacementProbe>& probes)
+time_series_columns(const std::vector<DisplacementProbe>& probes,
+                    int num_outlets)
 {
   using R = FsiStepRecord;
   std::vector<TimeSeriesColumn> columns = {
@@ -41,6 +43,14 @@ time_series_columns(const std::vector<DisplacementProbe>& probes)
        [](const R& r) { return r.dome_volume_change; }},
   };
   columns.insert(columns.end(), counts.begin(), counts.end());
+  for (int k = 0; num_outlets > 1 && k < num_outlets; ++k)
+  {
+    const std::string number = std::to_string(k + 1);
+    columns.push_back({"Q_out_" + number, "m^3/s",
+                       [k](const R& r) { return r.q_outlets.at(k); }});
+    columns.push_back({"P_out_" + number, "Pa",
+                       [k](const R& r) { return r.p_outlets.at(k); }});
+  }
   return columns;
 }
 

@@ -23,9 +23,12 @@ struct TimeSeriesColumn
 /// flow, the mesh and the phase times; the three displacement components of
 /// every probe (<name>_ux, _uy, _uz); then min_shape, the solver counts and
 /// dome_volume_change (added after the probes, so older files keep their
-/// column positions).
+/// column positions); with several outlets (num_outlets > 1) Q_out_k,
+/// P_out_k of each outlet k = 1, 2, ... last, as the rigid run's file has
+/// them (Q_out is then their sum, P_out outlet_1's).
 std::vector<TimeSeriesColumn>
-time_series_columns(const std::vector<DisplacementProbe>& probes);
+time_series_columns(const std::vector<DisplacementProbe>& probes,
+                    int num_outlets = 1);
 
 /// The header line (no newline).
 std::string time_series_header(const std::vector<TimeSeriesColumn>& columns);
