@@ -189,8 +189,12 @@ add_test(NAME cli_surface_missing COMMAND ${expect} 2 "no such file"
          ${cli} mesh --surface ${CMAKE_CURRENT_SOURCE_DIR}/data/nowhere.stl)
 add_test(NAME cli_dry_run_basilar_tip_rigid COMMAND ${expect} 0 "solid +no"
          ${cli} run ${cases}/basilar_tip_rigid.toml --dry-run)
+add_test(NAME cli_dry_run_basilar_tip COMMAND ${expect} 0
+         "outlet=resistance outlet_2=resistance"
+         ${cli} run ${cases}/basilar_tip.toml --dry-run)
 set_tests_properties(cli_surface_basilar_tip cli_surface_unknown_unit
   cli_surface_ball_without_wall cli_surface_missing cli_dry_run_basilar_tip_rigid
+  cli_dry_run_basilar_tip
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
 # Output folders that cannot take the results are refused before any mesh
