@@ -104,7 +104,8 @@ public:
   NavierStokes& operator=(const NavierStokes&) = delete;
 
   /// Poiseuille-shaped inlet carrying the flow rate Q(t) [m^3/s] (shape:
-  /// FluidParameters::inlet_profile), scaled so that the discrete inlet flux is exactly Q.
+  /// FluidParameters::inlet_profile), scaled so that the discrete inlet flux is
+  /// exactly Q.
   void set_inflow_rate(std::function<double(double)> flow_rate);
 
   /// General inlet data: `fill(t, g)` writes the inlet velocity at time t
