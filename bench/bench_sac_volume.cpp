@@ -112,10 +112,11 @@ int run(int argc, char** argv, int rank)
 
   if (rank == 0)
   {
-    std::printf("%s: level %s, wall P%d, E_aneurysm %g Pa, pressure %g Pa\n",
-                c.name.c_str(), c.mesh.level.c_str(),
-                parameters.displacement_degree,
-                parameters.youngs_modulus.at(tags::aneurysm), pressure);
+    std::printf(
+        "%s: level %s, wall P%d, E_aneurysm %g Pa, pressure %g Pa\n",
+        c.name.c_str(), c.mesh.level.c_str(), parameters.displacement_degree,
+        parameters.material_constants["youngs_modulus"].at(tags::aneurysm),
+        pressure);
     std::printf("V0: cell-tag sac %.5f mm^3, dome %.5f mm^3 (dome patch "
                 "%lld facets, %.4f mm^2, loop %lld edges)\n",
                 sac0 * 1e9, dome0 * 1e9, (long long)dome.num_facets(),

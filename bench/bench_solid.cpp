@@ -120,7 +120,7 @@ void shells()
       serial = meshing::spherical_shell(options);
     }
     solid::SolidParameters p;
-    p.youngs_modulus = {{tags::aneurysm, 0.69e6}};
+    p.material_constants["youngs_modulus"] = {{tags::aneurysm, 0.69e6}};
     p.clamped_facets = {};
     solid::Hyperelasticity wall(distribute(MPI_COMM_WORLD, serial, 1e-3),
                                 quiet(p));
@@ -158,7 +158,7 @@ void stabilisation()
     for (int k = 0; k < 2; ++k)
     {
       solid::SolidParameters p;
-      p.youngs_modulus = {{tags::aneurysm, 0.69e6}};
+      p.material_constants["youngs_modulus"] = {{tags::aneurysm, 0.69e6}};
       p.clamped_facets = {};
       p.poisson_ratio = k == 0 ? 0.45 : 0.499;
       p.stabilisation_alpha = alpha;

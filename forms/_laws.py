@@ -2,8 +2,12 @@
 # the generated form files load it. A law file is plain UFL: module-level
 # TITLE (one line), FORMULA (the law as text, for `anxfsi info --laws`),
 # CONSTANTS (a list of LawConstant) and the law itself as a function of
-# the velocity and the constants (fluid: viscosity(u, c) [Pa s]); c maps
-# each constant's key to its ufl Constant. The build
+# the unknown and the constants; c maps each constant's key to its ufl
+# Constant (a wall law's case constants: DG0 fields, one value per wall
+# region). Fluid: viscosity(u, c) [Pa s]. Wall: moduli(c, nu), the
+# small-strain shear and bulk moduli [Pa], and isochoric_energy(F, c, nu)
+# [Pa], the strain energy of Cbar over the shared Simo-Taylor U(J)
+# (forms/_solid_law.py). The build
 # (forms/laws/generate_laws.py) compiles every law file it finds and registers
 # it: the case file selects it by its file name.
 import importlib.util
@@ -25,7 +29,8 @@ class LawConstant:
     unit: its SI unit ("Pa s", "1/s", "-"); admissible: the interval of
     admissible values in interval notation, "(0, inf)", "[0, 1)", whose
     ends are numbers, inf, or another constant's key ("(0, mu_0]");
-    default: the value a case may omit (None: the case must give it);
+    default: the value a case may omit (None: the case must give it; a
+    wall law's may be one per region, {"artery": 6.9e6, ...});
     fixed: not a case key (a numerical constant of the law, kept at its
     default); doc: what it is."""
     key: str

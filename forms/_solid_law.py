@@ -1,6 +1,8 @@
 # Shared UFL pieces of the arterial-wall model: kinematics and the
-# Simo-Taylor / neo-Hookean strain energy, written once so the residual and
-# the post-processing functionals cannot disagree about the physics.
+# Simo-Taylor volumetric part every wall law shares. The isochoric strain
+# energy is the law file's (forms/laws/solid/<law>.py: moduli(c, nu) and
+# isochoric_energy(F, c, nu)), written once so the residual and the strain
+# energy cannot disagree about the physics.
 import ufl
 
 
@@ -9,6 +11,11 @@ def lame(E, nu):
     mu = E / (2 * (1 + nu))
     kappa = E / (3 * (1 - 2 * nu))
     return mu, kappa
+
+
+def bulk_modulus(mu, nu):
+    """kappa = 2 mu (1 + nu) / (3 (1 - 2 nu)) of an isotropic solid."""
+    return 2 * mu * (1 + nu) / (3 * (1 - 2 * nu))
 
 
 def deformation_gradient(u):
@@ -27,15 +34,9 @@ def volumetric_stress(J, kappa):
     return kappa / 2 * (J - 1 / J)
 
 
-def isochoric_energy(F, mu):
-    """Neo-Hookean W(Cbar) = mu/2 (tr Cbar - 3), Cbar = J^(-2/3) C."""
+def first_piola(F, p, law, c, nu):
+    """P = dW/dF + p J F^-T: isochoric part from the law's W, volumetric
+    from the independent pressure field p of the mixed formulation."""
     J = ufl.det(F)
-    C = F.T * F
-    return mu / 2 * (J ** (-2.0 / 3.0) * ufl.tr(C) - 3)
-
-
-def first_piola(F, p, mu):
-    """P = dW/dF + p J F^-T: isochoric part from W, volumetric from the
-    independent pressure field p of the mixed formulation."""
-    J = ufl.det(F)
-    return ufl.diff(isochoric_energy(F, mu), F) + p * J * ufl.inv(F).T
+    return (ufl.diff(law.isochoric_energy(F, c, nu), F)
+            + p * J * ufl.inv(F).T)

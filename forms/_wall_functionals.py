@@ -1,5 +1,6 @@
 # Scalar quantities of the wall for tests, energy bookkeeping and QoIs:
-# areas, mean radial displacement, enclosed lumen volume, energies; written
+# areas, mean radial displacement, enclosed lumen volume, kinetic energy
+# (the strain energy is the law's: _wall_model.py, wall_forms); written
 # once for every displacement degree (solid_functionals.py,
 # solid_p2_functionals.py bind what wall_functionals() returns to the
 # module-level names FFCx names the kernels after).
@@ -8,8 +9,7 @@ from types import SimpleNamespace
 import ufl
 from ufl import (Coefficient, Constant, FacetNormal, FunctionSpace, Mesh,
                  SpatialCoordinate, det, dot, inv, sqrt)
-from _solid_law import (deformation_gradient, isochoric_energy, lame,
-                        volumetric_energy)
+from _solid_law import deformation_gradient
 from _tags import FSI
 from _wall_model import quadrature_degree
 
@@ -18,14 +18,10 @@ def wall_functionals(degree):
     cell = ufl.tetrahedron
     domain = Mesh(ufl.VectorElement("Lagrange", cell, 1))
     V = FunctionSpace(domain, ufl.VectorElement("Lagrange", cell, degree))
-    Q0 = FunctionSpace(domain, ufl.FiniteElement("DG", cell, 0))
 
     u = Coefficient(V)         # displacement [m]
     velocity = Coefficient(V)  # [m/s]
-    E = Coefficient(Q0)        # Young's modulus per cell [Pa]
-    nu = Constant(domain)      # Poisson's ratio [-]
     rho_s = Constant(domain)   # density [kg/m^3]
-    mu, kappa = lame(E, nu)
 
     metadata = {"quadrature_degree": quadrature_degree(degree)}
     dx = ufl.dx(domain=domain, metadata=metadata)
@@ -37,7 +33,7 @@ def wall_functionals(degree):
     x = X + u
 
     return SimpleNamespace(
-        u=u, velocity=velocity, E=E, nu=nu, rho_s=rho_s,
+        u=u, velocity=velocity, rho_s=rho_s,
         # Reference area of Γ_FSI and the integral of u . X/|X| over it
         # (mean radial displacement of a lumen centred at the origin = their
         # ratio).
@@ -47,6 +43,4 @@ def wall_functionals(degree):
         # origin (x . n = 0 there): V = 1/3 \int x . n_lumen da,
         # n_lumen = -n_solid.
         lumen_volume=-1.0 / 3.0 * dot(x, J * inv(F).T * N) * ds(FSI),
-        strain_energy=(volumetric_energy(J, kappa)
-                       + isochoric_energy(F, mu)) * dx,
         kinetic_energy=0.5 * rho_s * dot(velocity, velocity) * dx)

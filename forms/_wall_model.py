@@ -2,11 +2,13 @@
 # finite-strain, nearly incompressible hyperelasticity in the total
 # Lagrangian form (all integrals over the reference configuration), mixed
 # displacement / P1 pressure, BDF1/BDF2 inertia, follower pressure and
-# interface traction on Γ_FSI. The material law is _solid_law.py.
-# solid.py (P1-P1, pressure-stabilised: the paper's method) and solid_p2.py
-# (P2-P1 Taylor-Hood, inf-sup stable, no stabilisation) call wall_forms()
-# and bind what it returns to module-level names: FFCx names the generated
-# kernels, coefficients and constants after those names, and the solver
+# interface traction on Γ_FSI. The strain energy is a law file's
+# (forms/laws/solid/<law>.py), the volumetric part _solid_law.py's. The
+# form files generated per law and element (forms/laws/generate_laws.py:
+# P1-P1 pressure-stabilised, the paper's method, and P2-P1 Taylor-Hood,
+# inf-sup stable, no stabilisation) call wall_forms() and bind what it
+# returns to module-level names: FFCx names the generated kernels,
+# coefficients and constants after those names, and the solver
 # (cpp/anxfsi/solid/hyperelasticity.cpp) looks them up by them.
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -16,7 +18,8 @@ import ufl
 from ufl import (CellDiameter, Coefficient, Constant, FacetNormal,
                  FunctionSpace, Mesh, TestFunction, TestFunctions,
                  TrialFunction, derivative, det, dot, grad, inner, inv, sqrt)
-from _solid_law import (deformation_gradient, first_piola, lame,
+from _laws import symbol
+from _solid_law import (deformation_gradient, first_piola, volumetric_energy,
                         volumetric_stress)
 from _tags import FSI
 
@@ -66,7 +69,9 @@ class WallData:
     # size. In SI the unscaled pressure rows are ~1e-16 and defeat pivot
     # tolerances and residual norms.
     pressure_scale: Constant
-    E: Coefficient              # Young's modulus per cell (DG0) [Pa]
+    # The law's constants by key: per cell (DG0) a case constant, a
+    # Constant a fixed one (forms/_laws.py, wall_law_constants).
+    material: dict
     nu: Constant                # Poisson's ratio [-]
     rho_s: Constant             # density [kg/m^3]
     # Time discretisation. With v^{n+1} = (b0 u + b1 u_n + b2 u_nm1)/dt and
@@ -90,7 +95,14 @@ class WallData:
     load_factor: Constant
 
 
-def wall_data(s):
+def wall_law_constants(law, s):
+    """The law's constants, in declaration order: a DG0 field per case
+    constant (its value per wall region), a Constant per fixed one."""
+    return {c.key: Constant(s.domain) if c.fixed else Coefficient(s.Q0)
+            for c in law.CONSTANTS}
+
+
+def wall_data(s, law):
     # Created in the order of the fields. FFCx numbers a form's coefficients
     # and constants in creation order (their slots in the kernel's w[] and
     # c[]); the solver binds them by name, so a new order would work, but
@@ -98,25 +110,28 @@ def wall_data(s):
     def c():
         return Constant(s.domain)
     return WallData(
-        w=Coefficient(s.W), pressure_scale=c(), E=Coefficient(s.Q0), nu=c(),
+        w=Coefficient(s.W), pressure_scale=c(),
+        material=wall_law_constants(law, s), nu=c(),
         rho_s=c(), u_n=Coefficient(s.V), u_nm1=Coefficient(s.V),
         v_n=Coefficient(s.V), v_nm1=Coefficient(s.V), b0=c(), b1=c(), b2=c(),
         dt=c(), inertia=c(), pressure=c(), traction=Coefficient(s.V1),
         load_factor=c())
 
 
-def kinematics(s, d):
-    """Displacement, pressure, test functions, moduli, BDF acceleration and
-    the deformation gradient of the weak form."""
+def kinematics(s, d, law):
+    """Displacement, pressure, test functions, the law's small-strain
+    moduli, BDF acceleration and the deformation gradient of the weak
+    form."""
     u, p_scaled = ufl.split(d.w)
     v, q = TestFunctions(s.W)
-    mu, kappa = lame(d.E, d.nu)
+    mu, kappa = law.moduli(d.material, d.nu)
     velocity = (d.b0 * u + d.b1 * d.u_n + d.b2 * d.u_nm1) / d.dt
     acceleration = d.inertia * (d.b0 * velocity + d.b1 * d.v_n
                                 + d.b2 * d.v_nm1) / d.dt
     F = deformation_gradient(u)
     return SimpleNamespace(u=u, p=d.pressure_scale * p_scaled, v=v, q=q,
                            mu=mu, kappa=kappa, acceleration=acceleration,
+                           law=law,
                            F=F, J=det(F), Finv=inv(F))
 
 
@@ -124,7 +139,8 @@ def momentum_residual(s, d, k):
     """Stress and inertia in the wall, pressure and traction on Γ_FSI."""
     # Nanson: n da = J F^-T N dA
     cof_N = k.J * k.Finv.T * FacetNormal(s.domain)
-    stress = inner(first_piola(k.F, k.p, k.mu), grad(k.v)) * s.dx_stress
+    P = first_piola(k.F, k.p, k.law, d.material, d.nu)
+    stress = inner(P, grad(k.v)) * s.dx_stress
     inertia = d.rho_s * dot(k.acceleration, k.v) * s.dx
     follower_pressure = (d.load_factor * d.pressure * dot(cof_N, k.v)
                          * s.ds(FSI))
@@ -166,14 +182,16 @@ def inversion_check(k, degree):
     return detF, np.array(points, dtype=np.float64)
 
 
-def wall_forms(degree):
-    """The wall at displacement degree 1 (stabilised) or 2. Returns a
-    namespace with the fields of WallData, the trial function dw, alpha
-    (degree 1 only), the residual and its Jacobian, and detF with its
-    check points detF_points."""
+def wall_forms(degree, law):
+    """The wall of `law` (a law module, forms/_laws.py load_law) at
+    displacement degree 1 (stabilised) or 2. Returns a namespace with the
+    fields of WallData, the trial function dw, alpha (degree 1 only), the
+    residual and its Jacobian, the strain energy, detF with its check
+    points detF_points and the small-strain shear modulus (at the cell
+    midpoint: the solver scales the pressure unknown by it)."""
     s = wall_spaces(degree)
-    d = wall_data(s)
-    k = kinematics(s, d)
+    d = wall_data(s, law)
+    k = kinematics(s, d, law)
     mass = mass_equation(k)
     alpha = None
     if degree == 1:
@@ -183,10 +201,35 @@ def wall_forms(degree):
     residual = momentum_residual(s, d, k) + R_mass
     dw = TrialFunction(s.W)
     detF, detF_points = inversion_check(k, degree)
+    strain_energy = (volumetric_energy(k.J, k.kappa)
+                     + law.isochoric_energy(k.F, d.material, d.nu)) * s.dx
     return SimpleNamespace(
         **vars(d), dw=dw, alpha=alpha, residual=residual,
         jacobian=derivative(residual, d.w, dw), detF=detF,
-        detF_points=detF_points)
+        detF_points=detF_points, strain_energy=strain_energy,
+        shear_modulus=k.mu,
+        shear_modulus_points=np.array([[0.25, 0.25, 0.25]]))
+
+
+# What the solver looks up in a generated wall form file, by name
+# (cpp/anxfsi/solid/wall_laws.h, CompiledWallForms).
+WALL_FORMS = ("residual", "jacobian", "strain_energy")
+WALL_EXPRESSIONS = ("detF", "shear_modulus")
+
+
+def wall_exports(wall, law):
+    """The module-level names of a generated wall form file: the fields
+    of WallData (the law's constants as law_<key>), the forms and the
+    expressions, with FFCx's `forms` and `expressions` lists."""
+    names = {k: v for k, v in vars(wall).items()
+             if k not in ("material", "detF_points", "shear_modulus_points")
+             and v is not None}
+    for c in law.CONSTANTS:
+        names[symbol(c)] = wall.material[c.key]
+    names["forms"] = [getattr(wall, f) for f in WALL_FORMS]
+    names["expressions"] = [(wall.detF, wall.detF_points),
+                            (wall.shear_modulus, wall.shear_modulus_points)]
+    return names
 
 
 def interface_load_forms():

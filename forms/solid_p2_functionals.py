@@ -5,11 +5,10 @@ wall = wall_functionals(degree=2)
 
 # FFCx names the kernels (form_<file>_<name>), coefficients and constants
 # after these module-level names; the solver looks them up by them.
-u, velocity, E, nu, rho_s = wall.u, wall.velocity, wall.E, wall.nu, wall.rho_s
+u, velocity, rho_s = wall.u, wall.velocity, wall.rho_s
 fsi_area = wall.fsi_area
 fsi_radial_displacement = wall.fsi_radial_displacement
 lumen_volume = wall.lumen_volume
-strain_energy, kinetic_energy = wall.strain_energy, wall.kinetic_energy
+kinetic_energy = wall.kinetic_energy
 
-forms = [fsi_area, fsi_radial_displacement, lumen_volume, strain_energy,
-         kinetic_energy]
+forms = [fsi_area, fsi_radial_displacement, lumen_volume, kinetic_energy]

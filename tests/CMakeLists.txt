@@ -137,9 +137,39 @@ add_test(NAME cli_law_bound_by_constant COMMAND ${expect} 2
 add_test(NAME cli_info_laws COMMAND ${expect} 0
          "tau_y +Pa +.0, inf. +required +yield stress"
          ${cli} info --laws)
+# The wall law (forms/laws/solid/): chosen by name, each constant a table
+# by wall region read by the names the law file declares.
+set(mooney_rivlin_R2 --set "solid.material=\"mooney_rivlin\"")
+add_test(NAME cli_wall_law_mooney_rivlin COMMAND ${expect} 0
+         "solid +yes +mixed u-p Simo-Taylor/mooney_rivlin"
+         ${cli} run ${cases}/R2.toml --dry-run ${mooney_rivlin_R2}
+         --set "solid.mooney_rivlin={c1={artery=1.2e6,aneurysm=0.12e6},c2={artery=0,aneurysm=0}}")
+add_test(NAME cli_wall_law_unknown COMMAND ${expect} 2
+         "solid.material: .fung. is not one of .mooney_rivlin., .neo_hookean."
+         ${cli} run ${cases}/R2.toml --dry-run --set "solid.material=\"fung\"")
+add_test(NAME cli_wall_law_missing_constant COMMAND ${expect} 2
+         "--set solid.material=.mooney_rivlin.: solid.material: the wall law .mooney_rivlin. needs solid.mooney_rivlin.c1 .first-invariant coefficient .Pa."
+         ${cli} run ${cases}/R2.toml --dry-run ${mooney_rivlin_R2})
+add_test(NAME cli_wall_law_extra_constant COMMAND ${expect} 2
+         "solid.mooney_rivlin.c3: is not a constant of the wall law .mooney_rivlin. .forms/laws/solid/mooney_rivlin.py declares c1, c2."
+         ${cli} run ${cases}/R2.toml --dry-run ${mooney_rivlin_R2}
+         --set "solid.mooney_rivlin={c1={artery=1e6},c2={artery=0},c3={artery=1}}")
+add_test(NAME cli_wall_law_out_of_range COMMAND ${expect} 2
+         "mooney_rivlin_out_of_range.toml:15:12: solid.mooney_rivlin.c2.aneurysm: must be >= 0 .got -10000; wall law .mooney_rivlin.: c2"
+         ${cli} run ${CMAKE_CURRENT_SOURCE_DIR}/data/mooney_rivlin_out_of_range.toml --dry-run)
+add_test(NAME cli_wall_law_region COMMAND ${expect} 2
+         "solid.mooney_rivlin.c1.sac: not a solid cell tag"
+         ${cli} run ${cases}/R2.toml --dry-run ${mooney_rivlin_R2}
+         --set "solid.mooney_rivlin={c1={sac=1e6},c2={artery=0}}")
+add_test(NAME cli_info_wall_laws COMMAND ${expect} 0
+         "c1 +Pa +.0, inf. +required +first-invariant coefficient"
+         ${cli} info --laws)
 set(law_tests cli_law_casson cli_law_unknown cli_law_missing_constant
   cli_law_extra_constant cli_law_fixed_constant cli_law_out_of_range
-  cli_law_bound_by_constant cli_info_laws)
+  cli_law_bound_by_constant cli_info_laws
+  cli_wall_law_mooney_rivlin cli_wall_law_unknown cli_wall_law_missing_constant
+  cli_wall_law_extra_constant cli_wall_law_out_of_range cli_wall_law_region
+  cli_info_wall_laws)
 
 # The P2 velocity runs coupled too (semi-implicit only): a coupled case
 # accepts it, and refuses it with the Newton scheme.

@@ -6,8 +6,7 @@
 // ctest-ranks: 1 2
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/checkpoint/hdf5_file.h"
-#include "solid.h"
-#include "solid_p2.h"
+#include "anxfsi/solid/wall_laws.h"
 #include <basix/finite-element.h>
 #include <cmath>
 #include <dolfinx/fem/utils.h>
@@ -64,11 +63,12 @@ struct Spaces
       return std::make_shared<FunctionSpace>(
           dolfinx::fem::create_functionspace(form, name, mesh));
     };
-    W = space(functionspace_form_solid_residual, "w");
-    V = space(functionspace_form_solid_residual, "u_n");
-    Q0 = space(functionspace_form_solid_residual, "E");
-    W2 = space(functionspace_form_solid_p2_residual, "w");
-    V2 = space(functionspace_form_solid_p2_residual, "u_n");
+    const solid::WallLaw& law = *solid::find_wall_law("neo_hookean");
+    W = space(law.p1.space, "w");
+    V = space(law.p1.space, "u_n");
+    Q0 = space(law.p1.space, "law_youngs_modulus");
+    W2 = space(law.p2.space, "w");
+    V2 = space(law.p2.space, "u_n");
   }
 };
 

@@ -141,6 +141,7 @@ const std::vector<Bad>& bad_values()
       // [solid]: SolidParameters::read, SolidAnalysis::read
       {"solid.density", "wall", "solid.density=0"},
       {"solid.poisson_ratio", "wall", "solid.poisson_ratio=0.5"},
+      {"solid.material", "wall", "solid.material=fung"},
       {"solid.youngs_modulus.artery", "wall", "solid.youngs_modulus.artery=0"},
       {"solid.youngs_modulus.aneurysm", "aneurysm",
        "solid.youngs_modulus.aneurysm=-1e6"},

@@ -64,15 +64,19 @@ TEST(Config, InheritanceAndDefaults)
   config::Case r2 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2.toml");
   EXPECT_TRUE(r2.physics.coupling && r2.physics.solid &&
               r2.physics.mesh_motion);
-  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at(tags::aneurysm), 0.69e6);
-  EXPECT_DOUBLE_EQ(r2.solid.youngs_modulus.at(tags::artery), 6.9e6);
+  EXPECT_DOUBLE_EQ(
+      r2.solid.material_constants["youngs_modulus"].at(tags::aneurysm), 0.69e6);
+  EXPECT_DOUBLE_EQ(
+      r2.solid.material_constants["youngs_modulus"].at(tags::artery), 6.9e6);
   EXPECT_DOUBLE_EQ(r2.time.dt, 5e-3);
   EXPECT_DOUBLE_EQ(r2.coupling.tolerance, 1e-7);
   EXPECT_EQ(r2.boundary("inlet")->waveform.kind, "ica_fourier");
   EXPECT_EQ(r2.boundary("outlet")->outlet_law.resistance, 2.246e9);
 
   config::Case r3 = config::parse_case(ANXFSI_SOURCE_DIR "/cases/R3.toml");
-  EXPECT_DOUBLE_EQ(r3.solid.youngs_modulus.at(tags::aneurysm), 0.345e6);
+  EXPECT_DOUBLE_EQ(
+      r3.solid.material_constants["youngs_modulus"].at(tags::aneurysm),
+      0.345e6);
 
   config::Case rigid_twin =
       config::parse_case(ANXFSI_SOURCE_DIR "/cases/R2_rigid.toml");
@@ -298,7 +302,8 @@ TEST(Config, OverridesApplyBeforeValidation)
                                {"mesh.level=\"L3\""})
                 .mesh.level,
             "L3");
-  EXPECT_DOUBLE_EQ(c.solid.youngs_modulus.at(tags::aneurysm), 1e6);
+  EXPECT_DOUBLE_EQ(
+      c.solid.material_constants["youngs_modulus"].at(tags::aneurysm), 1e6);
   EXPECT_EQ(c.coupling.method, coupling::CouplingMethod::iqn_ils);
   EXPECT_DOUBLE_EQ(c.qoi.window[1], 0.1);
   // An override is validated like the file and named as coming from --set.
@@ -606,7 +611,7 @@ TEST(Config, TagsMissingFromTheMeshAreNamed)
         catch (const ConfigError& e)
         {
           EXPECT_NE(std::string(e.what()).find(
-                        "solid.youngs_modulus: no modulus for the mesh's "
+                        "solid.youngs_modulus: no value for the mesh's "
                         "'aneurysm' cells"),
                     std::string::npos)
               << e.what();

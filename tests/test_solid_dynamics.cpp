@@ -99,7 +99,7 @@ TaggedMesh shell(double mesh_size_mm)
 solid::SolidParameters parameters()
 {
   solid::SolidParameters p;
-  p.youngs_modulus = {{tags::aneurysm, E}};
+  p.material_constants["youngs_modulus"] = {{tags::aneurysm, E}};
   p.poisson_ratio = nu;
   p.density = rho;
   p.clamped_facets = {};

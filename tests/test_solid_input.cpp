@@ -42,10 +42,13 @@ TEST(SolidInput, RejectsOutOfRangeParameters)
     return error_of([&] { p.validate(); });
   };
   EXPECT_EQ(with([](auto&) {}), ""); // the defaults are valid
-  EXPECT_NE(with([](auto& p) { p.youngs_modulus[tags::aneurysm] = -1e5; })
-                .find("youngs_modulus.aneurysm"),
-            std::string::npos);
-  EXPECT_NE(with([](auto& p) { p.youngs_modulus[tags::artery] = 0; })
+  EXPECT_NE(
+      with([](auto& p)
+           { p.material_constants["youngs_modulus"][tags::aneurysm] = -1e5; })
+          .find("youngs_modulus.aneurysm"),
+      std::string::npos);
+  EXPECT_NE(with([](auto& p)
+                 { p.material_constants["youngs_modulus"][tags::artery] = 0; })
                 .find("youngs_modulus.artery"),
             std::string::npos);
   for (double nu : {0.5, 0.7, -1.0, -1.5})
@@ -71,7 +74,8 @@ TEST(SolidInput, ConstructorValidatesAndNeedsModulusPerTag)
           .find("poisson_ratio"),
       std::string::npos);
   p.poisson_ratio = 0.45;
-  p.youngs_modulus = {{tags::aneurysm, 1e6}}; // the box cells are `artery`
+  p.material_constants["youngs_modulus"] = {
+      {tags::aneurysm, 1e6}}; // the box cells are `artery`
   EXPECT_NE(
       error_of([&]
                { solid::Hyperelasticity(artery_box(MPI_COMM_WORLD, 2), p); })
@@ -82,7 +86,7 @@ TEST(SolidInput, ConstructorValidatesAndNeedsModulusPerTag)
 TEST(SolidInput, InvertedElementStopsTheStep)
 {
   solid::SolidParameters p;
-  p.youngs_modulus = {{tags::artery, 1e6}};
+  p.material_constants["youngs_modulus"] = {{tags::artery, 1e6}};
   p.clamped_facets = {};
   p.newton_monitor = false;
   solid::Hyperelasticity wall(artery_box(MPI_COMM_WORLD, 3), p);

@@ -6,8 +6,9 @@
 // ctest-libs: anxfsi_solid anxfsi_meshing
 #include "anxfsi/core/tagged_mesh.h"
 #include "anxfsi/solid/interface_load.h"
+#include "anxfsi/solid/wall_laws.h"
 #include "meshing/spherical_shell.h"
-#include "solid_p2.h"
+#include "wall_interface_load.h"
 #include <array>
 #include <cmath>
 #include <dolfinx/fem/assembler.h>
@@ -45,7 +46,7 @@ ShellInterface make_shell_interface()
   auto space = [&](const char* name)
   {
     return std::make_shared<FunctionSpace>(dolfinx::fem::create_functionspace(
-        functionspace_form_solid_p2_residual, name, s.mesh.mesh));
+        solid::find_wall_law("neo_hookean")->p2.space, name, s.mesh.mesh));
   };
   s.V1 = space("traction");
   s.V2 = space("u_n");
@@ -128,7 +129,7 @@ TEST(InterfaceLoad, UniformTractionKeepsItsFirstMoment)
   Function f(s.V1), load(s.V2);
   // The lumped areas m_i, assembled as the transfer does.
   auto area_form = dolfinx::fem::create_form<double>(
-      *form_solid_p2_lumped_area, {s.V1},
+      *form_wall_interface_load_lumped_area, {s.V1},
       std::map<std::string, std::shared_ptr<const Function>>{},
       std::map<std::string,
                std::shared_ptr<const dolfinx::fem::Constant<double>>>{},

@@ -23,7 +23,7 @@ std::array<double, 3> run(MPI_Comm comm, const TetMesh& on_root, int degree)
 {
   solid::SolidParameters p;
   p.displacement_degree = degree;
-  p.youngs_modulus = {{tags::aneurysm, 0.69e6}};
+  p.material_constants["youngs_modulus"] = {{tags::aneurysm, 0.69e6}};
   p.clamped_facets = {};
   p.newton_monitor = false;
   p.newton_rtol = 1e-12;

@@ -50,7 +50,7 @@ double det3(const double F[3][3])
 TEST(SolidPatch, AffineDisplacementIsReproduced)
 {
   solid::SolidParameters parameters;
-  parameters.youngs_modulus = {{tags::artery, 1e6}};
+  parameters.material_constants["youngs_modulus"] = {{tags::artery, 1e6}};
   parameters.poisson_ratio = 0.45;
   parameters.clamped_facets = {};
   parameters.newton_monitor = false;
@@ -110,7 +110,7 @@ TEST(SolidPatch, IterativeLinearSolverThroughOptions)
   PetscOptionsSetValue(nullptr, (prefix + "ksp_rtol").c_str(), "1e-12");
   PetscOptionsSetValue(nullptr, (prefix + "ksp_max_it").c_str(), "2000");
   solid::SolidParameters parameters;
-  parameters.youngs_modulus = {{tags::artery, 1e6}};
+  parameters.material_constants["youngs_modulus"] = {{tags::artery, 1e6}};
   parameters.clamped_facets = {};
   parameters.newton_monitor = false;
   parameters.petsc_prefix = "solid_gmres_";

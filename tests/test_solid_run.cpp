@@ -32,7 +32,7 @@ TaggedMesh coarse_shell()
 solid::SolidRunSettings settings(const std::string& analysis)
 {
   solid::SolidRunSettings s;
-  s.solid.youngs_modulus = {{tags::aneurysm, 0.69e6}};
+  s.solid.material_constants["youngs_modulus"] = {{tags::aneurysm, 0.69e6}};
   s.solid.clamped_facets = {};
   s.solid.newton_monitor = false;
   s.analysis = analysis;

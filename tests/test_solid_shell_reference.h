@@ -158,7 +158,8 @@ inline ShellResult inflate_shell(double mesh_size_mm, double nu, int degree = 1)
   TaggedMesh mesh = distribute(MPI_COMM_WORLD, serial, 1e-3);
 
   solid::SolidParameters parameters;
-  parameters.youngs_modulus = {{tags::aneurysm, youngs_modulus}};
+  parameters.material_constants["youngs_modulus"] = {
+      {tags::aneurysm, youngs_modulus}};
   parameters.poisson_ratio = nu;
   parameters.displacement_degree = degree;
   parameters.quasi_static = true;

@@ -1,7 +1,8 @@
 // anxfsi: the command-line front end. Subcommands:
 //   anxfsi mesh   generate a member of the benchmark family (or convert a .msh)
 //   anxfsi info   counts, DOFs, tagged measures and quality of a domain;
-//                 --laws: the compiled viscosity laws and their constants
+//                 --laws: the compiled viscosity and wall laws and their
+//                 constants
 //   anxfsi run    run a case file
 //   anxfsi study  run a list or grid of cases (or write Slurm scripts)
 // Run any of them with --help. Exit codes (docs/exit-codes.md): 0 success,
@@ -19,6 +20,7 @@
 #include "anxfsi/coupling/coupling_errors.h"
 #include "anxfsi/fluid/viscosity_laws.h"
 #include "anxfsi/run/run_loop.h"
+#include "anxfsi/solid/wall_laws.h"
 #include "anxfsi/study/study_command.h"
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -239,8 +241,8 @@ void add_info_command(CLI::App& cli, Arguments& a)
               "element quality of a domain");
   CLI::Option* laws = a.info->add_flag(
       "--laws", a.laws,
-      "list the compiled viscosity laws with their constants, units, "
-      "admissible ranges and defaults");
+      "list the compiled viscosity and wall laws with their constants, "
+      "units, admissible ranges and defaults");
   a.info
       ->add_option("target", a.target,
                    "a domain (.xdmf), a gmsh .msh or a case file (.toml)")
@@ -341,7 +343,11 @@ int run_subcommand(const Arguments& a)
   if (*a.info && a.laws)
   {
     if (is_root())
+    {
       fluid::print_viscosity_laws(std::cout);
+      std::cout << "\n";
+      solid::print_wall_laws(std::cout);
+    }
     return 0;
   }
   if (*a.info)

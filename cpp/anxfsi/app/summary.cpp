@@ -96,7 +96,7 @@ void print_case_plan(std::ostream& out, const config::Case& c)
            std::to_string(c.fluid.bdf_order) + ", " +
            fluid::to_string(c.fluid.scheme));
   line("solid", p.solid,
-       std::string("mixed u-p Simo-Taylor/neo-Hookean, ") +
+       "mixed u-p Simo-Taylor/" + c.solid.material + ", " +
            (c.solid.displacement_degree == 2 ? "P2-P1 Taylor-Hood"
                                              : "P1-P1 stabilised") +
            ", " + c.solid_analysis.analysis + ", BDF" +

@@ -981,11 +981,14 @@ void check_tags(const Case& c, const std::vector<std::int32_t>& cell_tags,
       if (tags::is_fluid_cell(t))
         continue;
       std::string name(tags::name_of(tags::cell_names, t));
-      if (!c.solid.youngs_modulus.count(t))
-        throw ConfigError(file +
-                          ": solid.youngs_modulus: no modulus for the "
-                          "mesh's '" +
-                          name + "' cells");
+      const solid::WallLaw& law = c.solid.wall_law();
+      for (const LawConstant& k : law.constants)
+        if (!k.fixed && (!c.solid.material_constants.count(k.key) ||
+                         !c.solid.material_constants.at(k.key).count(t)))
+          throw ConfigError(file + ": solid." +
+                            solid::wall_constant_key(law, k.key) +
+                            ": no value for the mesh's '" + name +
+                            "' cells (wall law \"" + law.name + "\")");
     }
     if (!has(cell_tags, tags::artery) && !has(cell_tags, tags::aneurysm))
       throw ConfigError(file + ": physics.solid: the mesh has no solid cells");
@@ -1017,6 +1020,11 @@ std::string restart_identity(const Case& c)
     time->erase("t_end");
   if (toml::table* mesh = solution["mesh"].as_table())
     mesh->erase("cache_dir");
+  // The default wall law leaves the identity as it was before laws were
+  // files (older checkpoints restart).
+  if (toml::table* solid = solution["solid"].as_table())
+    if (c.solid.material == solid::SolidParameters{}.material)
+      solid->erase("material");
   if (toml::table* fluid = solution["fluid"].as_table())
   {
     // Neither changes the solution: a restart may choose them anew.

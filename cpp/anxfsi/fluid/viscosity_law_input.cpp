@@ -30,15 +30,6 @@ std::string number(double x)
   return s.str();
 }
 
-/// "tau_y (yield stress [Pa], admissible [0, inf))"
-std::string described(const LawConstant& c)
-{
-  std::ostringstream s;
-  s << c.key << " (" << c.description << " [" << c.unit << "], admissible "
-    << admissible_interval(c) << ")";
-  return s.str();
-}
-
 std::string case_keys(const ViscosityLaw& law)
 {
   std::string list;

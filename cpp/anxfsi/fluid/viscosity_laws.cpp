@@ -1,7 +1,5 @@
 // Look-ups in the registry of the compiled viscosity laws.
 #include "anxfsi/fluid/viscosity_laws.h"
-#include <iomanip>
-#include <sstream>
 
 namespace anxfsi::fluid
 {
@@ -21,23 +19,6 @@ const ViscosityLaw* find_viscosity_law(const std::string& name)
   return nullptr;
 }
 
-std::string admissible_interval(const LawConstant& c)
-{
-  // A stream, not string operator+: GCC 12 -Wrestrict misfires on
-  // "(" + std::string.
-  auto end = [](std::ostream& s, const LawBound& b) -> std::ostream&
-  {
-    if (b.constant.empty())
-      return s << b.value;
-    return s << b.constant;
-  };
-  std::ostringstream s;
-  s << (c.lower.open ? '(' : '[');
-  end(s, c.lower) << ", ";
-  end(s, c.upper) << (c.upper.open ? ')' : ']');
-  return s.str();
-}
-
 void print_viscosity_laws(std::ostream& out)
 {
   out << "viscosity laws (fluid.viscosity_model; constants in the table "
@@ -48,18 +29,7 @@ void print_viscosity_laws(std::ostream& out)
         << law.name << ": " << law.title << "\n  " << law.formula << "\n  file "
         << law.source << ", table [" << law.table << "]\n";
     for (const LawConstant& c : law.constants)
-    {
-      std::ostringstream value;
-      if (c.fixed)
-        value << "fixed " << *c.default_value;
-      else if (c.default_value)
-        value << "default " << *c.default_value;
-      else
-        value << "required";
-      out << "  " << std::setw(18) << std::left << c.key << std::setw(8)
-          << c.unit << std::setw(16) << admissible_interval(c) << std::setw(18)
-          << value.str() << c.description << "\n";
-    }
+      print_law_constant(out, c);
   }
 }
 

@@ -5,7 +5,7 @@
 // registered and selectable by `fluid.viscosity_model` without C++ edits.
 #pragma once
 
-#include <optional>
+#include "anxfsi/core/law_constant.h"
 #include <ostream>
 #include <string>
 #include <ufcx.h>
@@ -23,26 +23,8 @@ struct CompiledForms
   ufcx_function_space* (*space)(const char*); ///< the spaces of F by name
 };
 
-/// One end of a constant's admissible interval: a number, or the value of
-/// another constant of the same law.
-struct LawBound
-{
-  double value;         ///< the bound if `constant` is empty
-  std::string constant; ///< the key of the constant that bounds it, or ""
-  bool open;            ///< the bound itself is not admissible
-};
-
-/// A named constant of a law (forms/_laws.py, LawConstant).
-struct LawConstant
-{
-  std::string key;         ///< case key in the law's table
-  std::string symbol;      ///< the constant's name in the compiled forms
-  std::string unit;        ///< SI unit ("Pa s", "-")
-  std::string description; ///< what it is
-  std::optional<double> default_value; ///< none: the case must give it
-  LawBound lower, upper;               ///< admissible interval
-  bool fixed; ///< not a case key: always its default (a regularisation)
-};
+using anxfsi::LawBound;
+using anxfsi::LawConstant;
 
 /// A viscosity law and its compiled forms.
 struct ViscosityLaw
@@ -68,9 +50,6 @@ const std::vector<ViscosityLaw>& viscosity_laws();
 
 /// The law of this name, or nullptr.
 const ViscosityLaw* find_viscosity_law(const std::string& name);
-
-/// "(0, inf)", "(0, mu_0]": the constant's admissible interval as text.
-std::string admissible_interval(const LawConstant& c);
 
 /// Lists the laws, each with its formula, source file and constants (key,
 /// unit, admissible interval, default or "required", "fixed").

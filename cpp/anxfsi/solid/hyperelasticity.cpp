@@ -1,13 +1,12 @@
 // Assembly, boundary conditions and the backtracking Newton method of the
-// wall solver. The physics is in forms/solid.py.
+// wall solver. The physics is in forms/_wall_model.py and the law files of
+// forms/laws/solid/.
 #include "anxfsi/solid/hyperelasticity.h"
 #include "anxfsi/checkpoint/checkpoint.h"
 #include "anxfsi/core/errors.h"
 #include "anxfsi/core/mpi.h"
 #include "anxfsi/core/petsc_check.h"
 #include "anxfsi/core/solve_failure.h"
-#include "solid.h"
-#include "solid_p2.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,25 +51,6 @@ double increment_error(double largest, double contraction)
 {
   return contraction < 0.5 ? largest * contraction / (1 - contraction)
                            : largest;
-}
-
-/// The generated forms of one displacement degree (forms/solid.py,
-/// forms/solid_p2.py).
-struct WallForms
-{
-  ufcx_form* residual;
-  ufcx_form* jacobian;
-  ufcx_expression* det_F;
-  ufcx_function_space* (*space)(const char*);
-};
-
-WallForms wall_forms(int degree)
-{
-  if (degree == 2)
-    return {form_solid_p2_residual, form_solid_p2_jacobian,
-            expression_solid_p2_detF, functionspace_form_solid_p2_residual};
-  return {form_solid_residual, form_solid_jacobian, expression_solid_detF,
-          functionspace_form_solid_residual};
 }
 
 /// The facets of `tags` carrying `value` (local indices).
@@ -122,11 +102,14 @@ Hyperelasticity::~Hyperelasticity()
 
 void Hyperelasticity::make_spaces()
 {
-  const WallForms forms = wall_forms(_parameters.displacement_degree);
+  const CompiledWallForms& forms = wall_forms();
   _W = std::make_shared<fem::FunctionSpace>(
       fem::create_functionspace(forms.space, "w", _mesh.mesh));
-  _Q0 = std::make_shared<fem::FunctionSpace>(
-      fem::create_functionspace(forms.space, "E", _mesh.mesh));
+  // DG0, the space of the law's case constants (one value per region).
+  for (const LawConstant& c : _parameters.wall_law().constants)
+    if (!c.fixed && !_Q0)
+      _Q0 = std::make_shared<fem::FunctionSpace>(
+          fem::create_functionspace(forms.space, c.symbol.c_str(), _mesh.mesh));
   auto [V, u_map] = _W->sub({0})->collapse();
   _V = std::make_shared<fem::FunctionSpace>(std::move(V));
   _u_dofs_in_W = std::move(u_map);
@@ -136,7 +119,6 @@ void Hyperelasticity::make_spaces()
 
   _w = std::make_shared<fem::Function<T>>(_W);
   _w_n = std::make_shared<fem::Function<T>>(_W);
-  _E = std::make_shared<fem::Function<T>>(_Q0);
   _p = std::make_shared<fem::Function<T>>(_P);
   for (auto* f : {&_u, &_u_n, &_u_nm1, &_v_n, &_v_nm1})
     *f = std::make_shared<fem::Function<T>>(_V);
@@ -204,41 +186,109 @@ void Hyperelasticity::update_nodal_load()
 
 void Hyperelasticity::set_material()
 {
+  // A DG0 field per case constant of the law, its region's value in each
+  // cell; a Constant per fixed one.
+  const WallLaw& law = _parameters.wall_law();
   const auto& tags = *_mesh.cell_tags;
   const std::int32_t num_owned =
       _mesh.mesh->topology().index_map(3)->size_local();
-  std::vector<std::int8_t> has_modulus(num_owned, 0);
-  std::span<T> E = _E->x()->mutable_array();
-  std::int32_t missing_tag = -1;
-  for (std::size_t k = 0; k < tags.indices().size(); ++k)
+  for (const LawConstant& c : law.constants)
   {
-    const std::int32_t cell = tags.indices()[k];
-    if (cell >= num_owned)
-      continue;
-    auto it = _parameters.youngs_modulus.find(tags.values()[k]);
-    if (it == _parameters.youngs_modulus.end())
+    if (c.fixed)
     {
-      missing_tag = tags.values()[k];
+      _material_fixed[c.symbol] =
+          std::make_shared<fem::Constant<T>>(*c.default_value);
       continue;
     }
-    E[_Q0->dofmap()->cell_dofs(cell)[0]] = it->second;
-    has_modulus[cell] = 1;
+    auto field = std::make_shared<fem::Function<T>>(_Q0);
+    field->name = c.key;
+    const auto given = _parameters.material_constants.find(c.key);
+    std::vector<std::int8_t> has_value(num_owned, 0);
+    std::span<T> values = field->x()->mutable_array();
+    std::int32_t missing_tag = -1;
+    for (std::size_t k = 0; k < tags.indices().size(); ++k)
+    {
+      const std::int32_t cell = tags.indices()[k];
+      if (cell >= num_owned)
+        continue;
+      if (given == _parameters.material_constants.end() ||
+          !given->second.count(tags.values()[k]))
+      {
+        missing_tag = tags.values()[k];
+        continue;
+      }
+      values[_Q0->dofmap()->cell_dofs(cell)[0]] =
+          given->second.at(tags.values()[k]);
+      has_value[cell] = 1;
+    }
+    const bool untagged =
+        std::find(has_value.begin(), has_value.end(), 0) != has_value.end();
+    // Decide together: a throw on one rank alone would hang the others.
+    std::int32_t flags[2] = {missing_tag, untagged ? 1 : 0};
+    std::int32_t global[2];
+    MPI_Allreduce(flags, global, 2, MPI_INT32_T, MPI_MAX, _mesh.mesh->comm());
+    if (global[0] >= 0)
+      throw std::runtime_error(
+          "Hyperelasticity: cell tag " + std::to_string(global[0]) + " (" +
+          std::string(tags::name_of(tags::cell_names, global[0])) +
+          ") has no value of " + c.key + " (wall law \"" + law.name +
+          "\") in SolidParameters::material_constants");
+    if (global[1])
+      throw std::runtime_error("Hyperelasticity: some solid cells carry no "
+                               "cell tag, so they have no " +
+                               c.key);
+    field->x()->scatter_fwd();
+    _material[c.symbol] = field;
   }
-  const bool untagged =
-      std::find(has_modulus.begin(), has_modulus.end(), 0) != has_modulus.end();
-  // Decide together: a throw on one rank alone would hang the others.
-  std::int32_t flags[2] = {missing_tag, untagged ? 1 : 0};
-  std::int32_t global[2];
-  MPI_Allreduce(flags, global, 2, MPI_INT32_T, MPI_MAX, _mesh.mesh->comm());
-  if (global[0] >= 0)
-    throw std::runtime_error(
-        "Hyperelasticity: cell tag " + std::to_string(global[0]) + " (" +
-        std::string(tags::name_of(tags::cell_names, global[0])) +
-        ") has no Young's modulus in SolidParameters::youngs_modulus");
-  if (global[1])
-    throw std::runtime_error("Hyperelasticity: some solid cells carry no "
-                             "cell tag, so they have no Young's modulus");
-  _E->x()->scatter_fwd();
+}
+
+std::shared_ptr<const fem::Function<Hyperelasticity::T>>
+Hyperelasticity::material_field(const std::string& key) const
+{
+  for (const LawConstant& c : _parameters.wall_law().constants)
+    if (c.key == key && _material.count(c.symbol))
+      return _material.at(c.symbol);
+  throw std::runtime_error("Hyperelasticity: the wall law \"" +
+                           _parameters.material + "\" has no case constant " +
+                           key);
+}
+
+const CompiledWallForms& Hyperelasticity::wall_forms() const
+{
+  return _parameters.wall_law().forms(_parameters.displacement_degree);
+}
+
+std::map<std::string, std::shared_ptr<const fem::Function<Hyperelasticity::T>>>
+Hyperelasticity::law_coefficients() const
+{
+  return {_material.begin(), _material.end()};
+}
+
+std::map<std::string, std::shared_ptr<const fem::Constant<Hyperelasticity::T>>>
+Hyperelasticity::law_constants() const
+{
+  std::map<std::string, std::shared_ptr<const fem::Constant<T>>> constants(
+      _material_fixed.begin(), _material_fixed.end());
+  constants["nu"] = _nu;
+  return constants;
+}
+
+double Hyperelasticity::largest_shear_modulus() const
+{
+  // The law's small-strain shear modulus at each cell's midpoint.
+  const std::int32_t num_cells =
+      _mesh.mesh->topology().index_map(3)->size_local();
+  std::vector<std::int32_t> cells(num_cells);
+  std::iota(cells.begin(), cells.end(), 0);
+  auto shear =
+      fem::create_expression<T>(*wall_forms().shear_modulus, law_coefficients(),
+                                law_constants(), _mesh.mesh);
+  xt::xtensor<T, 2> values({cells.size(), shear.X().second[0]});
+  shear.eval(std::span<const std::int32_t>(cells), values);
+  double local = values.size() ? xt::amax(values)() : 0.0;
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, _mesh.mesh->comm());
+  return global;
 }
 
 void Hyperelasticity::make_forms()
@@ -256,42 +306,47 @@ void Hyperelasticity::make_forms()
   _pressure = constant(0.0);
   _load_factor = constant(1.0);
   _alpha = constant(_parameters.stabilisation_alpha);
-  // Pressure unknown scale mu / h (see forms/solid.py): makes the pressure
-  // rows and unknowns commensurate with the displacement ones.
-  double mu_max = 0;
-  for (auto [tag, E] : _parameters.youngs_modulus)
-    mu_max = std::max(mu_max, _parameters.shear_modulus(tag));
-  _pressure_scale = constant(mu_max / characteristic_cell_size());
+  // Pressure unknown scale mu / h (see forms/_wall_model.py): makes the
+  // pressure rows and unknowns commensurate with the displacement ones.
+  _pressure_scale =
+      constant(largest_shear_modulus() / characteristic_cell_size());
 
-  const std::map<std::string, std::shared_ptr<const fem::Function<T>>>
-      coefficients{{"w", _w},
-                   {"E", _E},
-                   {"u_n", _u_n},
-                   {"u_nm1", _u_nm1},
-                   {"v_n", _v_n},
-                   {"v_nm1", _v_nm1},
-                   {"traction", _traction}};
-  const std::map<std::string, std::shared_ptr<const fem::Constant<T>>>
-      constants{{"nu", _nu},
-                {"rho_s", _rho},
-                {"b0", _b0},
-                {"b1", _b1},
-                {"b2", _b2},
-                {"dt", _dt},
-                {"inertia", _inertia},
-                {"pressure", _pressure},
-                {"load_factor", _load_factor},
-                {"alpha", _alpha},
-                {"pressure_scale", _pressure_scale}};
+  std::map<std::string, std::shared_ptr<const fem::Function<T>>> coefficients{
+      {"w", _w},     {"u_n", _u_n},     {"u_nm1", _u_nm1},
+      {"v_n", _v_n}, {"v_nm1", _v_nm1}, {"traction", _traction}};
+  std::map<std::string, std::shared_ptr<const fem::Constant<T>>> constants{
+      {"nu", _nu},
+      {"rho_s", _rho},
+      {"b0", _b0},
+      {"b1", _b1},
+      {"b2", _b2},
+      {"dt", _dt},
+      {"inertia", _inertia},
+      {"pressure", _pressure},
+      {"load_factor", _load_factor},
+      {"alpha", _alpha},
+      {"pressure_scale", _pressure_scale}};
+  coefficients.merge(law_coefficients());
+  constants.merge(law_constants());
   const std::map<fem::IntegralType, const dolfinx::mesh::MeshTags<int>*>
       subdomains{{fem::IntegralType::exterior_facet, _mesh.facet_tags.get()}};
-  const WallForms forms = wall_forms(_parameters.displacement_degree);
+  const CompiledWallForms& forms = wall_forms();
   _residual = std::make_shared<fem::Form<T>>(fem::create_form<T>(
       *forms.residual, {_W}, coefficients, constants, subdomains));
   _jacobian = std::make_shared<fem::Form<T>>(fem::create_form<T>(
       *forms.jacobian, {_W, _W}, coefficients, constants, subdomains));
+  // The strain energy uses some of them only: pass those.
+  std::map<std::string, std::shared_ptr<const fem::Function<T>>> used_c;
+  for (const std::string& name :
+       fem::get_coefficient_names(*forms.strain_energy))
+    used_c[name] = coefficients.at(name);
+  std::map<std::string, std::shared_ptr<const fem::Constant<T>>> used_k;
+  for (const std::string& name : fem::get_constant_names(*forms.strain_energy))
+    used_k[name] = constants.at(name);
+  _strain_energy = std::make_shared<fem::Form<T>>(fem::create_form<T>(
+      *forms.strain_energy, {}, used_c, used_k, {}, _mesh.mesh));
   _det_F = std::make_shared<fem::Expression<T>>(
-      fem::create_expression<T>(*forms.det_F, {{"w", _w}}, {}, _mesh.mesh));
+      fem::create_expression<T>(*forms.detF, {{"w", _w}}, {}, _mesh.mesh));
   if (_parameters.displacement_degree == 2)
     _load_transfer =
         std::make_unique<InterfaceLoadTransfer>(_V1, _V, *_mesh.facet_tags);

@@ -1,5 +1,6 @@
 // The arterial wall solver: nearly incompressible hyperelasticity (forms/
-// solid.py) with a backtracking Newton method and PETSc linear solvers.
+// _wall_model.py, the law of forms/laws/solid/) with a backtracking Newton
+// method and PETSc linear solvers.
 #pragma once
 
 #include "anxfsi/core/tagged_mesh.h"
@@ -14,6 +15,7 @@
 #include <dolfinx/la/Vector.h>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <petscksp.h>
 #include <string>
@@ -43,7 +45,8 @@ struct NewtonReport
   double time_jacobian = 0, time_linear_solve = 0, time_residual = 0;
 };
 
-/// Finite-strain wall: Psi = U(J) + W(Cbar) (Simo-Taylor + neo-Hookean),
+/// Finite-strain wall: Psi = U(J) + W(Cbar) (Simo-Taylor + the strain
+/// energy of the law SolidParameters::material, forms/laws/solid/),
 /// total Lagrangian, mixed displacement / P1 pressure, BDF1/BDF2 inertia:
 /// P1-P1 with residual-based pressure stabilisation, or P2-P1 Taylor-Hood
 /// (SolidParameters::displacement_degree), on affine tetrahedra. Loads act
@@ -163,10 +166,14 @@ public:
   }
   /// Polynomial degree of the displacement (1 or 2).
   int displacement_degree() const { return _parameters.displacement_degree; }
-  /// Young's modulus per cell (DG0).
-  std::shared_ptr<const dolfinx::fem::Function<T>> youngs_modulus() const
+  /// The law's case constant `key` per cell (DG0), e.g. "youngs_modulus".
+  std::shared_ptr<const dolfinx::fem::Function<T>>
+  material_field(const std::string& key) const;
+  /// The strain energy int Psi dX [J] of the current iterate (a
+  /// functional).
+  std::shared_ptr<const dolfinx::fem::Form<T>> strain_energy_form() const
   {
-    return _E;
+    return _strain_energy;
   }
   const TaggedMesh& mesh() const { return _mesh; }
   const SolidParameters& parameters() const { return _parameters; }
@@ -192,6 +199,13 @@ public:
 private:
   void make_spaces();
   void set_material();
+  const CompiledWallForms& wall_forms() const; ///< of the law and degree
+  /// The law's constants as the forms name them (law_<key>; with nu).
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Function<T>>>
+  law_coefficients() const;
+  std::map<std::string, std::shared_ptr<const dolfinx::fem::Constant<T>>>
+  law_constants() const;
+  double largest_shear_modulus() const; ///< over all cells [Pa]
   void make_forms();
   void make_linear_solver();
   void add_bc(std::shared_ptr<dolfinx::fem::FunctionSpace> subspace,
@@ -242,15 +256,19 @@ private:
   std::array<double, 3> _pending_bdf{0, 0, 0}; // BDF weights of solve_step
   double _pending_dt = 0;                      // its dt (0: nothing pending)
   double _pending_residual0 = 0; // |R| of the pending step's first solve
-  std::shared_ptr<dolfinx::fem::Function<T>> _w, _E, _u, _p, _u_n, _u_nm1, _v_n,
+  std::shared_ptr<dolfinx::fem::Function<T>> _w, _u, _p, _u_n, _u_nm1, _v_n,
       _v_nm1, _traction, _nodal_force;
+  // The law's constants by form name: DG0 fields and fixed Constants.
+  std::map<std::string, std::shared_ptr<dolfinx::fem::Function<T>>> _material;
+  std::map<std::string, std::shared_ptr<dolfinx::fem::Constant<T>>>
+      _material_fixed;
   // Vertex views and the nodal forces as a load on _V: the same Functions
   // as _u, _v_n and _nodal_force for P1.
   std::shared_ptr<dolfinx::fem::Function<T>> _u_vertex, _v_vertex, _nodal_load;
   std::unique_ptr<InterfaceLoadTransfer> _load_transfer; // P2 only
   std::shared_ptr<dolfinx::fem::Constant<T>> _nu, _rho, _b0, _b1, _b2, _dt,
       _inertia, _pressure, _load_factor, _alpha, _pressure_scale;
-  std::shared_ptr<dolfinx::fem::Form<T>> _residual, _jacobian;
+  std::shared_ptr<dolfinx::fem::Form<T>> _residual, _jacobian, _strain_energy;
   std::shared_ptr<dolfinx::fem::Expression<T>> _det_F;
   std::vector<std::shared_ptr<const dolfinx::fem::DirichletBC<T>>> _bcs;
   std::vector<std::shared_ptr<dolfinx::fem::Function<T>>> _bc_values;

@@ -1,6 +1,6 @@
-// The vertex-force to P2-load transfer (forms/_wall_model.py).
+// The vertex-force to P2-load transfer (forms/wall_interface_load.py).
 #include "anxfsi/solid/interface_load.h"
-#include "solid_p2.h"
+#include "wall_interface_load.h"
 #include <algorithm>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/utils.h>
@@ -27,12 +27,12 @@ InterfaceLoadTransfer::InterfaceLoadTransfer(
       std::map<std::string, std::shared_ptr<const fem::Constant<T>>>;
   _traction = std::make_shared<Function>(vertex_space);
   _load_form = std::make_shared<fem::Form<T>>(fem::create_form<T>(
-      *form_solid_p2_interface_load, {load_space},
+      *form_wall_interface_load_interface_load, {load_space},
       Coefficients{{"vertex_traction", _traction}}, Constants{}, subdomains));
   // The lumped area of the reference interface, once: owned entries after
   // the reverse scatter, then shared with the ghosts.
   auto area_form =
-      fem::create_form<T>(*form_solid_p2_lumped_area, {vertex_space},
+      fem::create_form<T>(*form_wall_interface_load_lumped_area, {vertex_space},
                           Coefficients{}, Constants{}, subdomains);
   dolfinx::la::Vector<T> area(vertex_space->dofmap()->index_map, 3);
   fem::assemble_vector<T>(area.mutable_array(), area_form);

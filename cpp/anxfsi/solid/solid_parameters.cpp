@@ -3,26 +3,18 @@
 #include "anxfsi/solid/solid_parameters.h"
 #include "anxfsi/core/parameter_error.h"
 #include "anxfsi/core/table_reader.h"
+#include "anxfsi/solid/wall_law_input.h"
 #include <stdexcept>
 
 namespace anxfsi::solid
 {
-namespace
+const WallLaw& SolidParameters::wall_law() const
 {
-std::string tag_name(std::int32_t tag)
-{
-  return std::string(tags::name_of(tags::cell_names, tag));
-}
-} // namespace
-
-double SolidParameters::shear_modulus(std::int32_t tag) const
-{
-  auto it = youngs_modulus.find(tag);
-  if (it == youngs_modulus.end())
-    throw std::runtime_error("solid parameter youngs_modulus: no value for "
-                             "cell tag " +
-                             std::to_string(tag));
-  return it->second / (2 * (1 + poisson_ratio));
+  const WallLaw* law = find_wall_law(material);
+  if (!law)
+    throw ParameterError("solid", "material",
+                         "no wall law is named \"" + material + "\"");
+  return *law;
 }
 
 SolidParameters SolidParameters::read(config::TableReader& r)
@@ -30,24 +22,7 @@ SolidParameters SolidParameters::read(config::TableReader& r)
   SolidParameters p;
   p.density = r.number("density", p.density);
   p.poisson_ratio = r.number("poisson_ratio", p.poisson_ratio);
-  config::TableReader e = r.table("youngs_modulus");
-  for (std::int32_t tag : {tags::artery, tags::aneurysm})
-    e.declare(tag_name(tag));
-  if (e.present())
-  {
-    p.youngs_modulus.clear();
-    for (const std::string& k : e.keys())
-    {
-      auto tag = tags::lookup(tags::cell_names, k);
-      if (!tag || tags::is_fluid_cell(*tag))
-        e.fail(k, "not a solid cell tag (known: artery, aneurysm)");
-      p.youngs_modulus[*tag] = e.number(k);
-    }
-  }
-  else
-    for (auto& [tag, value] : p.youngs_modulus)
-      e.number(tag_name(tag), value); // the defaults, into the effective case
-  e.finish();
+  read_wall_law(r, p);
   p.displacement_degree =
       r.integer("displacement_degree", p.displacement_degree);
   p.bdf_order = r.integer("bdf_order", p.bdf_order);
@@ -58,10 +33,7 @@ SolidParameters SolidParameters::read(config::TableReader& r)
 void SolidParameters::validate() const
 {
   const ParameterChecks check("solid");
-  check.require(!youngs_modulus.empty(), "youngs_modulus",
-                "needs at least one modulus");
-  for (auto [tag, E] : youngs_modulus)
-    check.positive("youngs_modulus." + tag_name(tag), E);
+  validate_wall_law(check, *this);
   check.in_open("poisson_ratio", poisson_ratio, -1, 0.5);
   check.positive("density", density);
   check.require(displacement_degree == 1 || displacement_degree == 2,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "anxfsi/core/tags.h"
+#include "anxfsi/solid/wall_laws.h"
 #include <cstdint>
 #include <map>
 #include <string>
@@ -24,13 +25,20 @@ namespace anxfsi::solid
 /// Newton of a coupled run).
 struct SolidParameters
 {
-  /// Young's modulus [Pa] per solid cell tag (tags::Cell). Every solid cell
-  /// of the mesh must carry a tag listed here. Keys
-  /// [solid.youngs_modulus] artery, aneurysm (a given table replaces the
-  /// defaults).
-  std::map<std::int32_t, double> youngs_modulus{{tags::artery, 6.9e6},
-                                                {tags::aneurysm, 0.69e6}};
-  double poisson_ratio = 0.45; ///< nu, in (-1, 0.5); key `poisson_ratio`
+  /// Key `material`: the wall's strain-energy law, the name of a law file
+  /// of forms/laws/solid/ (wall_laws(); `anxfsi info --laws` lists them).
+  std::string material = "neo_hookean";
+  /// The law's constants [their units] by key, then by solid cell tag
+  /// (tags::Cell): every solid cell of the mesh must carry a tag listed
+  /// for each. Keys: a table by wall region per constant, in the law's
+  /// table ([solid.youngs_modulus] artery, aneurysm for neo_hookean;
+  /// [solid.mooney_rivlin] c1 = {artery = ..., aneurysm = ...}); a given
+  /// table replaces the defaults.
+  std::map<std::string, std::map<std::int32_t, double>> material_constants =
+      default_wall_constants("neo_hookean");
+  /// nu, in (-1, 0.5), of every law's volumetric part; key
+  /// `poisson_ratio`.
+  double poisson_ratio = 0.45;
   /// Polynomial degree of the displacement: 1 is P1-P1 with pressure
   /// stabilisation (the paper's method), 2 is P2-P1 Taylor-Hood (inf-sup
   /// stable, no stabilisation), on the same affine tetrahedra. Key
@@ -81,8 +89,8 @@ struct SolidParameters
   /// prefix overrides them, e.g. "-solid_ksp_type gmres -solid_pc_type asm".
   std::string petsc_prefix = "solid_";
 
-  /// Shear modulus mu = E / (2 (1 + nu)) of a tag's material.
-  double shear_modulus(std::int32_t tag) const;
+  /// The chosen law (@throws ParameterError if no law has that name).
+  const WallLaw& wall_law() const;
 
   /// The keys above of a case file's [solid] section, validated: a bad
   /// value fails at its source (FILE:LINE:COL or the --set override).
@@ -91,8 +99,8 @@ struct SolidParameters
   static SolidParameters read(config::TableReader& solid);
 
   /// @throws ParameterError ("[solid] KEY: ...") naming the parameter if a
-  /// value is out of range (E <= 0, nu outside (-1, 0.5), rho <= 0, BDF
-  /// order not 1/2, ...)
+  /// value is out of range (a law constant outside its interval, nu
+  /// outside (-1, 0.5), rho <= 0, BDF order not 1/2, ...)
   void validate() const;
 };
 } // namespace anxfsi::solid

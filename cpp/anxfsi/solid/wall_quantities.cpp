@@ -16,14 +16,11 @@ using T = PetscScalar;
 
 WallQuantities::WallQuantities(const Hyperelasticity& wall) : _wall(wall)
 {
-  _nu = std::make_shared<fem::Constant<T>>(wall.parameters().poisson_ratio);
   _rho = std::make_shared<fem::Constant<T>>(wall.parameters().density);
   const std::map<std::string, std::shared_ptr<const fem::Function<T>>>
-      coefficients{{"u", wall.displacement()},
-                   {"velocity", wall.velocity()},
-                   {"E", wall.youngs_modulus()}};
+      coefficients{{"u", wall.displacement()}, {"velocity", wall.velocity()}};
   const std::map<std::string, std::shared_ptr<const fem::Constant<T>>>
-      constants{{"nu", _nu}, {"rho_s", _rho}};
+      constants{{"rho_s", _rho}};
   const std::map<fem::IntegralType, const dolfinx::mesh::MeshTags<int>*>
       subdomains{
           {fem::IntegralType::exterior_facet, wall.mesh().facet_tags.get()}};
@@ -44,7 +41,6 @@ WallQuantities::WallQuantities(const Hyperelasticity& wall) : _wall(wall)
     _fsi_area = make(form_solid_p2_functionals_fsi_area);
     _radial = make(form_solid_p2_functionals_fsi_radial_displacement);
     _lumen_volume = make(form_solid_p2_functionals_lumen_volume);
-    _strain_energy = make(form_solid_p2_functionals_strain_energy);
     _kinetic_energy = make(form_solid_p2_functionals_kinetic_energy);
   }
   else
@@ -52,7 +48,6 @@ WallQuantities::WallQuantities(const Hyperelasticity& wall) : _wall(wall)
     _fsi_area = make(form_solid_functionals_fsi_area);
     _radial = make(form_solid_functionals_fsi_radial_displacement);
     _lumen_volume = make(form_solid_functionals_lumen_volume);
-    _strain_energy = make(form_solid_functionals_strain_energy);
     _kinetic_energy = make(form_solid_functionals_kinetic_energy);
   }
 }
@@ -77,7 +72,7 @@ double WallQuantities::lumen_volume() const { return assemble(*_lumen_volume); }
 
 double WallQuantities::strain_energy() const
 {
-  return assemble(*_strain_energy);
+  return assemble(*_wall.strain_energy_form());
 }
 
 double WallQuantities::kinetic_energy() const

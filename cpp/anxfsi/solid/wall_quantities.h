@@ -48,8 +48,8 @@ private:
   double assemble(const dolfinx::fem::Form<PetscScalar>& form) const;
 
   const Hyperelasticity& _wall;
-  std::shared_ptr<dolfinx::fem::Constant<PetscScalar>> _nu, _rho;
+  std::shared_ptr<dolfinx::fem::Constant<PetscScalar>> _rho;
   std::shared_ptr<dolfinx::fem::Form<PetscScalar>> _fsi_area, _radial,
-      _lumen_volume, _strain_energy, _kinetic_energy;
+      _lumen_volume, _kinetic_energy;
 };
 } // namespace anxfsi::solid

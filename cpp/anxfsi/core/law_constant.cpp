@@ -1,0 +1,52 @@
+// Text forms of a law's constants.
+#include "anxfsi/core/law_constant.h"
+#include <iomanip>
+#include <sstream>
+
+namespace anxfsi
+{
+std::string admissible_interval(const LawConstant& c)
+{
+  // A stream, not string operator+: GCC 12 -Wrestrict misfires on
+  // "(" + std::string.
+  auto end = [](std::ostream& s, const LawBound& b) -> std::ostream&
+  {
+    if (b.constant.empty())
+      return s << b.value;
+    return s << b.constant;
+  };
+  std::ostringstream s;
+  s << (c.lower.open ? '(' : '[');
+  end(s, c.lower) << ", ";
+  end(s, c.upper) << (c.upper.open ? ')' : ']');
+  return s.str();
+}
+
+void print_law_constant(std::ostream& out, const LawConstant& c)
+{
+  std::ostringstream value;
+  if (c.fixed)
+    value << "fixed " << *c.default_value;
+  else if (c.default_value)
+    value << "default " << *c.default_value;
+  else if (!c.region_defaults.empty())
+  {
+    value << "default";
+    for (const auto& [region, x] : c.region_defaults)
+      value << " " << region << " " << x;
+  }
+  else
+    value << "required";
+  out << "  " << std::setw(18) << std::left << c.key << std::setw(8) << c.unit
+      << std::setw(16) << admissible_interval(c) << std::setw(18) << value.str()
+      << " " << c.description << "\n";
+}
+
+std::string described(const LawConstant& c)
+{
+  std::ostringstream s;
+  s << c.key << " (" << c.description << " [" << c.unit << "], admissible "
+    << admissible_interval(c) << ")";
+  return s.str();
+}
+} // namespace anxfsi

@@ -1,0 +1,216 @@
+// The Mooney-Rivlin wall law (forms/laws/solid/mooney_rivlin.py): with
+// c2 = 0 it is the neo-Hookean law with mu = 2 c1 (same mesh, same load,
+// P1-P1 and P2-P1, equal to round-off), and the thick spherical shell
+// (octant with symmetry planes) inflated to 40 mmHg against a finite-strain
+// 1D radial reference of the same law computed here, on two meshes with the
+// observed rate.
+// ctest-libs: anxfsi_solid anxfsi_meshing
+// ctest-timeout: 120
+#include "test_solid_shell_reference.h"
+#include <algorithm>
+
+using namespace anxfsi;
+using namespace anxfsi::test_solid;
+
+namespace
+{
+constexpr double nu = 0.45;
+constexpr double c1 = 0.08e6, c2 = 0.04e6; // Pa; mu = 2 (c1 + c2)
+
+/// Mooney-Rivlin Cauchy stresses (sigma_rr, sigma_tt) at stretches
+/// (lambda_r, lambda_t, lambda_t): sigma = 2/J dev((c1 + c2 I1bar) bbar -
+/// c2 bbar^2) + kappa/2 (J - 1/J) I, bbar = J^-2/3 b.
+std::array<double, 2> mooney_rivlin_cauchy(double lr, double lt)
+{
+  const double J = lr * lt * lt;
+  const double mu = 2 * (c1 + c2);
+  const double kappa = 2 * mu * (1 + nu) / (3 * (1 - 2 * nu));
+  const double Br = std::pow(J, -2.0 / 3.0) * lr * lr;
+  const double Bt = std::pow(J, -2.0 / 3.0) * lt * lt;
+  const double I1 = Br + 2 * Bt;
+  const double Ar = (c1 + c2 * I1) * Br - c2 * Br * Br;
+  const double At = (c1 + c2 * I1) * Bt - c2 * Bt * Bt;
+  const double D = 2 / J * (Ar - At);
+  const double vol = kappa / 2 * (J - 1 / J);
+  return {2.0 / 3.0 * D + vol, -1.0 / 3.0 * D + vol};
+}
+
+/// The radial equilibrium of test_solid_shell_reference.h for this law:
+/// dr/dR = lambda_r, dP/dR = -2 (P - P_tT) / R, shooting on r(R_i).
+double radial_stretch(double lt, double P)
+{
+  // P_rR = sigma_rr lambda_t^2 is increasing in lambda_r: Newton with a
+  // central-difference slope.
+  const double a = lt * lt;
+  double lr = 1 / a;
+  for (int k = 0; k < 100; ++k)
+  {
+    const double h = 1e-6 * lr;
+    const double f = a * mooney_rivlin_cauchy(lr, lt)[0] - P;
+    const double df = a *
+                      (mooney_rivlin_cauchy(lr + h, lt)[0] -
+                       mooney_rivlin_cauchy(lr - h, lt)[0]) /
+                      (2 * h);
+    const double step = f / df;
+    lr -= step;
+    if (std::abs(step) < 1e-15 * lr)
+      break;
+  }
+  return lr;
+}
+
+double outer_stress(double r_i, double p, int steps)
+{
+  auto rhs = [](double R, const std::array<double, 2>& y)
+  {
+    const double lt = y[0] / R;
+    const double lr = radial_stretch(lt, y[1]);
+    const double P_tT = mooney_rivlin_cauchy(lr, lt)[1] * lr * lt;
+    return std::array<double, 2>{lr, -2 * (y[1] - P_tT) / R};
+  };
+  auto axpy = [](const std::array<double, 2>& y, double s,
+                 const std::array<double, 2>& k) {
+    return std::array<double, 2>{y[0] + s * k[0], y[1] + s * k[1]};
+  };
+  const double lt = r_i / inner_radius;
+  std::array<double, 2> y{r_i, -p * lt * lt};
+  const double h = thickness / steps;
+  double R = inner_radius;
+  for (int n = 0; n < steps; ++n, R += h)
+  {
+    auto k1 = rhs(R, y);
+    auto k2 = rhs(R + h / 2, axpy(y, h / 2, k1));
+    auto k3 = rhs(R + h / 2, axpy(y, h / 2, k2));
+    auto k4 = rhs(R + h, axpy(y, h, k3));
+    for (int i = 0; i < 2; ++i)
+      y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+  return y[1];
+}
+
+/// Inner radial displacement of the 1D reference [m] (secant on r(R_i)).
+double reference_displacement(double p, int steps)
+{
+  double r0 = inner_radius;
+  double r1 = inner_radius *
+              (1 + p * inner_radius / (2 * thickness * 3 * 2 * (c1 + c2)));
+  double g0 = outer_stress(r0, p, steps), g1 = outer_stress(r1, p, steps);
+  for (int k = 0; k < 100 && std::abs(r1 - r0) > 1e-15 * inner_radius; ++k)
+  {
+    const double r2 = r1 - g1 * (r1 - r0) / (g1 - g0);
+    r0 = r1;
+    g0 = g1;
+    r1 = r2;
+    g1 = outer_stress(r1, p, steps);
+  }
+  return r1 - inner_radius;
+}
+
+solid::SolidParameters mooney_rivlin(double first, double second, int degree)
+{
+  solid::SolidParameters p;
+  p.material = "mooney_rivlin";
+  p.material_constants = {{"c1", {{tags::aneurysm, first}}},
+                          {"c2", {{tags::aneurysm, second}}}};
+  p.poisson_ratio = nu;
+  p.displacement_degree = degree;
+  return p;
+}
+
+solid::SolidParameters neo_hookean(double E, int degree)
+{
+  solid::SolidParameters p;
+  p.material_constants = {{"youngs_modulus", {{tags::aneurysm, E}}}};
+  p.poisson_ratio = nu;
+  p.displacement_degree = degree;
+  return p;
+}
+
+struct Inflated
+{
+  std::int64_t cells;
+  std::vector<double> u; ///< the displacement dofs (owned and ghost)
+  double mean_radial;    ///< u . X/|X| averaged over the lumen [m]
+};
+
+Inflated inflate(double mesh_size_mm, solid::SolidParameters parameters)
+{
+  TetMesh serial;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+  {
+    meshing::SphericalShellOptions options;
+    options.mesh_size = mesh_size_mm;
+    serial = meshing::spherical_shell(options);
+  }
+  std::int64_t cells = serial.num_cells();
+  MPI_Bcast(&cells, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  parameters.quasi_static = true;
+  parameters.clamped_facets = {};
+  parameters.newton_monitor = false;
+  solid::Hyperelasticity wall(distribute(MPI_COMM_WORLD, serial, 1e-3),
+                              parameters);
+  for (int axis = 0; axis < 3; ++axis)
+    wall.add_symmetry_plane(axis);
+  wall.set_pressure(pressure_40mmHg);
+  for (int k = 1; k <= 2; ++k)
+    wall.solve_static(k / 2.0);
+  std::span<const double> u = wall.displacement()->x()->array();
+  return {cells,
+          {u.begin(), u.end()},
+          solid::WallQuantities(wall).mean_radial_displacement()};
+}
+} // namespace
+
+TEST(SolidMooneyRivlin, SecondConstantZeroIsNeoHookean)
+{
+  // mu = 2 c1 and E = 2 mu (1 + nu): the same law, its constants converted
+  // (kappa = E / (3 (1 - 2 nu)) against 2 mu (1 + nu) / (3 (1 - 2 nu)), so
+  // equal up to round-off; measured: equal to the last bit here).
+  const double E = 2 * (2 * c1) * (1 + nu);
+  for (int degree : {1, 2})
+  {
+    const Inflated nh = inflate(0.2, neo_hookean(E, degree));
+    const Inflated mr = inflate(0.2, mooney_rivlin(c1, 0, degree));
+    ASSERT_EQ(nh.u.size(), mr.u.size());
+    double difference = 0, size = 0;
+    for (std::size_t i = 0; i < nh.u.size(); ++i)
+    {
+      difference = std::max(difference, std::abs(nh.u[i] - mr.u[i]));
+      size = std::max(size, std::abs(nh.u[i]));
+    }
+    std::cout << "P" << degree << "-P1, " << nh.cells
+              << " cells: max |u_MR(c2 = 0) - u_NH| / max |u_NH| = "
+              << difference / size << "\n";
+    EXPECT_LT(difference, 1e-10 * size) << "degree " << degree;
+  }
+}
+
+TEST(SolidMooneyRivlin, InflationConvergesToRadialReference)
+{
+  const double coarse_rk = reference_displacement(pressure_40mmHg, 200);
+  const double reference = reference_displacement(pressure_40mmHg, 400);
+  std::cout << std::setprecision(8) << "1D reference: u_r(R_i) = " << reference
+            << " m, RK4 200 vs 400 steps: "
+            << std::abs(reference - coarse_rk) / reference << "\n";
+  EXPECT_LT(std::abs(reference - coarse_rk), 1e-8 * reference);
+  std::vector<double> errors, h;
+  std::cout << "mesh size [mm], cells, u_r(R_i) [m], rel. error, rate\n";
+  for (double size : {0.2, 0.1})
+  {
+    const Inflated r = inflate(size, mooney_rivlin(c1, c2, 1));
+    errors.push_back(std::abs(r.mean_radial - reference) / reference);
+    h.push_back(std::cbrt(1.0 / r.cells));
+    std::cout << std::setw(6) << size << std::setw(9) << r.cells
+              << std::setw(14) << std::setprecision(8) << r.mean_radial
+              << std::setw(12) << std::setprecision(3) << errors.back();
+    if (errors.size() > 1)
+      std::cout << std::setw(8)
+                << std::log(errors[errors.size() - 2] / errors.back()) /
+                       std::log(h[h.size() - 2] / h.back());
+    std::cout << "\n";
+  }
+  EXPECT_LT(errors[1], errors[0]);
+  EXPECT_LT(errors[1], 1e-2);
+}
