@@ -113,4 +113,9 @@ function(add_laws kind registry_name selected label variant_label)
 endfunction()
 add_laws(fluid viscosity_laws "${ANXFSI_FLUID_LAWS}" "viscosity law" scheme
          newton semi_implicit p2_semi_implicit)
+# SolidParameters defaults to the neo-Hookean wall: a build needs it.
+if(ANXFSI_WALL_LAWS AND NOT "neo_hookean" IN_LIST ANXFSI_WALL_LAWS)
+  message(FATAL_ERROR "ANXFSI_WALL_LAWS must include neo_hookean (the "
+                      "default solid.material), got: ${ANXFSI_WALL_LAWS}")
+endif()
 add_laws(solid wall_laws "${ANXFSI_WALL_LAWS}" "wall law" element p1 p2)
