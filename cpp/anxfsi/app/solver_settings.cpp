@@ -175,6 +175,10 @@ solid::SolidParameters solid_parameters(const config::Case& c)
     // (docs/results/wall_speed).
     p.newton_increment_atol = 1e-1 * c.coupling.tolerance;
     p.reuse_contraction = 0.5;
+    // The coupling halves an update the wall fails on: a stalled Newton
+    // fails after 5 backtracked iterations instead of the 25 allowed
+    // (rho_s 100 on the tiny tube: 4 failed solves in step 1).
+    p.newton_stall_iterations = 5;
   }
   p.clamped_facets.clear();
   for (const config::BoundaryCondition& bc : c.boundaries)

@@ -37,6 +37,22 @@ double seconds_since(std::chrono::steady_clock::time_point start)
       .count();
 }
 
+/// Adds the seconds of its scope to `total`, also when the scope throws: a
+/// solve that fails on an update the coupling then halves cost its time.
+class ScopeSeconds
+{
+public:
+  explicit ScopeSeconds(double& total) : _total(total) {}
+  ScopeSeconds(const ScopeSeconds&) = delete;
+  ScopeSeconds& operator=(const ScopeSeconds&) = delete;
+  ~ScopeSeconds() { _total += seconds_since(_start); }
+
+private:
+  double& _total;
+  std::chrono::steady_clock::time_point _start =
+      std::chrono::steady_clock::now();
+};
+
 /// Block-dof map from space a to space b on the same mesh and element (two
 /// collapsed P1 vector spaces number their dofs differently).
 std::vector<std::int32_t> block_dof_map(const dolfinx::fem::FunctionSpace& a,
@@ -490,17 +506,16 @@ FsiStepRecord FsiRun::Impl::solve_step(int n, double t)
   {
     // Γ_FSI displacement -> mesh motion -> mesh velocity; the wall moves
     // with the mesh, so the fluid's wall velocity is the mesh velocity.
-    auto start = std::chrono::steady_clock::now();
-    quality = move_mesh(xk);
-    record.time_motion += seconds_since(start);
-
-    start = std::chrono::steady_clock::now();
-    solve_fluid(n, t1, k > 0, record);
-    record.time_fluid += seconds_since(start);
-
-    start = std::chrono::steady_clock::now();
+    {
+      const ScopeSeconds timer(record.time_motion);
+      quality = move_mesh(xk);
+    }
+    {
+      const ScopeSeconds timer(record.time_fluid);
+      solve_fluid(n, t1, k > 0, record);
+    }
+    const ScopeSeconds timer(record.time_solid);
     solve_solid(t, y, record);
-    record.time_solid += seconds_since(start);
     ++k;
   };
   const coupling::CouplingSummary summary = loop->solve(n, x, fluid_then_solid);

@@ -54,6 +54,40 @@ double increment_error(double largest, double contraction)
                            : largest;
 }
 
+/// Consecutive backtracked Newton iterations of a solve and the |R| before
+/// the first of them: a Newton stalled far from the solution.
+class StallWatch
+{
+public:
+  StallWatch(int limit, double residual0) : _limit(limit), _r0(residual0) {}
+  /// After an accepted iteration of step length `lambda` from |R| = `before`
+  /// to `after`.
+  bool stalled(double lambda, double before, double after)
+  {
+    if (!(lambda < 1))
+    {
+      _count = 0;
+      return false;
+    }
+    if (_count++ == 0)
+      _before = before;
+    return _limit > 0 && _count >= _limit && after > 0.5 * _before &&
+           after > 1e-3 * _r0;
+  }
+  /// Why the solve labelled `label` gave up at |R| = `r`.
+  std::string reason(const std::string& label, double r, double target) const
+  {
+    return label + ": Newton stalled: " + std::to_string(_count) +
+           " backtracked iterations took |R| only from " + scientific(_before) +
+           " to " + scientific(r) + " (target " + scientific(target) +
+           ", first " + scientific(_r0) + ")";
+  }
+
+private:
+  int _limit, _count = 0;
+  double _r0, _before = 0;
+};
+
 /// The generated forms of one displacement degree (forms/solid.py,
 /// forms/solid_p2.py).
 struct WallForms
@@ -650,6 +684,7 @@ NewtonReport Hyperelasticity::newton(const std::string& label,
   std::vector<T> w0(_w->x()->array().size());
   bool converged = !(r > target);
   double previous_step = 0; // |dw| of the last accepted iteration
+  StallWatch stall(_parameters.newton_stall_iterations, r);
   while (!converged)
   {
     if (report.iterations == _parameters.newton_max_iterations)
@@ -689,6 +724,7 @@ NewtonReport Hyperelasticity::newton(const std::string& label,
     // NaN in a solve's first iteration: not known yet.
     const double contraction =
         previous_step > 0 ? step / previous_step : std::nan("");
+    const bool stalled = stall.stalled(trial.lambda, r, trial.residual);
     r = trial.residual;
     report.min_det_F = trial.min_det_F;
     if (monitoring())
@@ -697,6 +733,8 @@ NewtonReport Hyperelasticity::newton(const std::string& label,
                 << " lambda = " << trial.lambda << (fresh ? "" : " (reused J)")
                 << " max|u| = " << scientific(largest_displacement())
                 << " min det F = " << trial.min_det_F << "\n";
+    if (stalled)
+      throw std::runtime_error(stall.reason(label, r, target));
     previous_step = step;
     converged = !(r > target) || step <= _parameters.newton_stol * size ||
                 increment_error(largest, contraction) <=

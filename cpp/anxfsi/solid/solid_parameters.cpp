@@ -76,6 +76,7 @@ void SolidParameters::validate() const
   check.non_negative("newton_increment_atol", newton_increment_atol);
   check.at_least("newton_max_iterations", newton_max_iterations, 1);
   check.at_least("newton_max_backtracks", newton_max_backtracks, 0);
+  check.at_least("newton_stall_iterations", newton_stall_iterations, 0);
   check.in_open("reuse_contraction", reuse_contraction, 0, 1);
 }
 } // namespace anxfsi::solid

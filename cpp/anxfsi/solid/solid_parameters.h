@@ -65,7 +65,14 @@ struct SolidParameters
   double newton_increment_atol = 0;
   int newton_max_iterations = 25;
   int newton_max_backtracks = 10; ///< halvings of the Newton step
-  bool newton_monitor = true;     ///< print |R| per iteration on rank 0
+  /// Give up (0: never) after this many consecutive backtracked iterations
+  /// that did not halve |R| while |R| is still above 1e-3 of the solve's
+  /// first: a load the wall cannot carry (a light wall under an
+  /// overshooting coupling iterate) does not recover, and a coupling loop
+  /// that retries with a smaller update gains nothing from the remaining
+  /// iterations.
+  int newton_stall_iterations = 0;
+  bool newton_monitor = true; ///< print |R| per iteration on rank 0
   /// Modified Newton: keep the factorised Jacobian across iterations,
   /// solves and steps while it shrinks the Newton increments |dw| by at
   /// least reuse_contraction per iteration (refactorised for the next
