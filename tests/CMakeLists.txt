@@ -390,7 +390,9 @@ set_tests_properties(cli_windkessel_rigid cli_windkessel_fsi PROPERTIES
 # A wall ten times lighter than the blood (issue #32): one step of the tiny
 # tube at rho_s = 100 kg/m3, dt 0.1 ms, must pass the wall's first solves
 # (converged, or the coupling's exit 4 named; the wall Newton's failure in
-# sub-iteration 2 was exit 1), printing its sub-iterations.
+# sub-iteration 2 was exit 1), and a wall solve the coupling retries must
+# have stopped as stalled, not at the iteration limit; prints its
+# sub-iterations.
 add_test(NAME cli_light_wall
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/light_wall.sh ${cli}
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/light_wall 100 1)
