@@ -161,6 +161,8 @@ const std::vector<Bad>& bad_values()
        "boundary.clamp_inlet.type=no_slip"},
       {"boundary.clamp_outlet.type", "aneurysm",
        "boundary.clamp_outlet.type=fsi"},
+      {"boundary.inlet.profile", "rigid",
+       "boundary.inlet.profile=womersley"},
       {"boundary.inlet.pressure", "tube", "boundary.inlet.pressure=nan"},
       {"boundary.inlet.end_time", "tube", "boundary.inlet.end_time=inf"},
       {"boundary.outlet.pressure", "tube", "boundary.outlet.pressure=\"0\""},

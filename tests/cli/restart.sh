@@ -272,10 +272,11 @@ failures)
   "$py" -c "import h5py, sys; f = h5py.File(sys.argv[1]); assert f.attrs['complete'] == 1" \
     "$(ck blowup 2)"
   code=0
-  # 5e6 Pa (3700x the pulse): 2e5-2e6 Pa fail in the solid's Newton (exit 1)
-  # before any element inverts, depending on the fluid loads (1e6 Pa
-  # inverted with the newton fluid scheme, not with semi_implicit).
-  "$cli" run "${pw[@]}" -o inverted --set boundary.inlet.pressure=5e6 \
+  # 5e7 Pa (37000x the pulse): up to 2e7 Pa the solid's Newton stalls
+  # (5 backtracked iterations without halving |R|, exit 1) before any
+  # element inverts, depending on the fluid loads (before the stall check,
+  # 2e5-2e6 Pa failed at the iteration limit and 5e6 Pa inverted).
+  "$cli" run "${pw[@]}" -o inverted --set boundary.inlet.pressure=5e7 \
     --set time.t_end="$(t 4)" >inverted.log 2>&1 || code=$?
   tail -2 inverted.log
   [ "$code" = 7 ] || { echo "expected exit 7, got $code"; exit 1; }
