@@ -87,7 +87,7 @@ int solve(MPI_Comm comm, Mat A, Vec b, Vec phi)
   if (reason < 0)
   {
     const std::string why = petsc::solve_failure(ksp);
-    KSPDestroy(&ksp);
+    ANXFSI_PETSC_WARN(KSPDestroy(&ksp));
     throw std::runtime_error("inlet section profile: the Poisson solve "
                              "failed: " +
                              why);
@@ -153,9 +153,9 @@ SectionPoissonInlet::SectionPoissonInlet(
   // b . phi = ∫ phi over the section (phi and the fixed rows of b are 0).
   PetscScalar flux = 0;
   ANXFSI_PETSC_CHECK(VecDot(b_petsc, phi_petsc, &flux));
-  VecDestroy(&b_petsc);
-  VecDestroy(&phi_petsc);
-  MatDestroy(&A);
+  ANXFSI_PETSC_WARN(VecDestroy(&b_petsc));
+  ANXFSI_PETSC_WARN(VecDestroy(&phi_petsc));
+  ANXFSI_PETSC_WARN(MatDestroy(&A));
   phi.x()->scatter_fwd();
 
   // S and V share their element's node layout: map cell by cell.
