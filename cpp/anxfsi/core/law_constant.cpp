@@ -49,4 +49,20 @@ std::string described(const LawConstant& c)
     << admissible_interval(c) << ")";
   return s.str();
 }
+
+std::string settable_keys(const std::vector<LawConstant>& constants)
+{
+  std::string list;
+  for (const LawConstant& c : constants)
+    if (!c.fixed)
+      list += (list.empty() ? std::string() : std::string(", ")) + c.key;
+  return list.empty() ? "none" : list;
+}
+
+std::string message_number(double x)
+{
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
 } // namespace anxfsi

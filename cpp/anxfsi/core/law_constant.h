@@ -45,4 +45,11 @@ void print_law_constant(std::ostream& out, const LawConstant& c);
 
 /// "tau_y (yield stress [Pa], admissible [0, inf))", for messages.
 std::string described(const LawConstant& c);
+
+/// The keys a case file may give of `constants` (the fixed ones left out),
+/// "c1, c2", or "none": what a refusal of an undeclared key lists.
+std::string settable_keys(const std::vector<LawConstant>& constants);
+
+/// `x` as a refusal message prints it (stream format: 0.001, 1e+30).
+std::string message_number(double x);
 } // namespace anxfsi

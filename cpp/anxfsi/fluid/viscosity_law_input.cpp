@@ -3,7 +3,6 @@
 #include "anxfsi/core/table_reader.h"
 #include <cmath>
 #include <map>
-#include <sstream>
 
 namespace anxfsi::fluid
 {
@@ -21,22 +20,6 @@ std::string relative_key(const ViscosityLaw& law, const std::string& key)
 {
   const std::string table = table_key(law);
   return table.empty() ? key : table + "." + key;
-}
-
-std::string number(double x)
-{
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
-std::string case_keys(const ViscosityLaw& law)
-{
-  std::string list;
-  for (const LawConstant& c : law.constants)
-    if (!c.fixed)
-      list += (list.empty() ? std::string() : std::string(", ")) + c.key;
-  return list.empty() ? "none" : list;
 }
 
 /// The constants of `law` that its table `t` gives (with the defaults),
@@ -79,8 +62,8 @@ void refuse_undeclared_keys(const config::TableReader& t,
   for (const std::string& key : t.keys())
     if (!law.constant(key))
       t.fail(key, "is not a constant of the viscosity law \"" + law.name +
-                      "\" (" + law.source + " declares " + case_keys(law) +
-                      ")");
+                      "\" (" + law.source + " declares " +
+                      settable_keys(law.constants) + ")");
   t.finish();
 }
 
@@ -100,14 +83,14 @@ void check_bound(const ParameterChecks& check, const FluidParameters& p,
     return;
   const bool ok = lower ? (b.open ? value > bound : value >= bound)
                         : (b.open ? value < bound : value <= bound);
-  const std::string what = b.constant.empty()
-                               ? number(bound)
-                               : b.constant + " (" + number(bound) + ")";
+  const std::string what =
+      b.constant.empty() ? message_number(bound)
+                         : b.constant + " (" + message_number(bound) + ")";
   const std::string relation =
       lower ? (b.open ? "must be > " : "must be >= ")
             : (b.open ? "must be < " : "must not exceed ");
   check.require(ok, relative_key(law, c.key),
-                relation + what + " (got " + number(value) +
+                relation + what + " (got " + message_number(value) +
                     "; viscosity law \"" + law.name + "\": " + described(c) +
                     ")");
 }
@@ -190,8 +173,8 @@ void validate_viscosity_law(const ParameterChecks& check,
     const LawConstant* c = law->constant(key);
     check.require(c && !c->fixed, relative_key(*law, key),
                   "is not a case key of the viscosity law \"" + law->name +
-                      "\" (" + law->source + " declares " + case_keys(*law) +
-                      ")");
+                      "\" (" + law->source + " declares " +
+                      settable_keys(law->constants) + ")");
   }
   for (const LawConstant& c : law->constants)
     check.require(c.default_value || p.viscosity_constants.count(c.key),

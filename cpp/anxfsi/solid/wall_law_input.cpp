@@ -3,7 +3,6 @@
 #include "anxfsi/core/table_reader.h"
 #include "anxfsi/core/tags.h"
 #include <cmath>
-#include <sstream>
 
 namespace anxfsi::solid
 {
@@ -15,22 +14,6 @@ constexpr std::int32_t wall_regions[] = {tags::artery, tags::aneurysm};
 std::string region_name(std::int32_t tag)
 {
   return std::string(tags::name_of(tags::cell_names, tag));
-}
-
-std::string number(double x)
-{
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
-std::string case_keys(const WallLaw& law)
-{
-  std::string list;
-  for (const LawConstant& c : law.constants)
-    if (!c.fixed)
-      list += (list.empty() ? std::string() : std::string(", ")) + c.key;
-  return list.empty() ? "none" : list;
 }
 
 /// "the wall law "mooney_rivlin" needs c1 (...) by wall region
@@ -99,7 +82,8 @@ void refuse_undeclared_keys(const config::TableReader& t, const WallLaw& law)
   for (const std::string& key : t.keys())
     if (!law.constant(key))
       t.fail(key, "is not a constant of the wall law \"" + law.name + "\" (" +
-                      law.source + " declares " + case_keys(law) + ")");
+                      law.source + " declares " + settable_keys(law.constants) +
+                      ")");
   t.finish();
 }
 
@@ -121,15 +105,15 @@ void check_bound(const ParameterChecks& check, const Values& values,
     return;
   const bool ok = lower ? (b.open ? value > bound : value >= bound)
                         : (b.open ? value < bound : value <= bound);
-  const std::string what = b.constant.empty()
-                               ? number(bound)
-                               : b.constant + " (" + number(bound) + ")";
+  const std::string what =
+      b.constant.empty() ? message_number(bound)
+                         : b.constant + " (" + message_number(bound) + ")";
   const std::string relation =
       lower ? (b.open ? "must be > " : "must be >= ")
             : (b.open ? "must be < " : "must not exceed ");
   check.require(ok, wall_constant_key(law, c.key) + "." + region_name(tag),
-                relation + what + " (got " + number(value) + "; wall law \"" +
-                    law.name + "\": " + described(c) + ")");
+                relation + what + " (got " + message_number(value) +
+                    "; wall law \"" + law.name + "\": " + described(c) + ")");
 }
 
 void check_ranges(const ParameterChecks& check, const Values& values,
@@ -207,7 +191,8 @@ void validate_wall_law(const ParameterChecks& check, const SolidParameters& p)
     const LawConstant* c = law->constant(key);
     check.require(c && !c->fixed, wall_constant_key(*law, key),
                   "is not a case key of the wall law \"" + law->name + "\" (" +
-                      law->source + " declares " + case_keys(*law) + ")");
+                      law->source + " declares " +
+                      settable_keys(law->constants) + ")");
     for (const auto& [tag, value] : regions)
       check.require(!tags::is_fluid_cell(tag) &&
                         tags::lookup(tags::cell_names, region_name(tag)),
