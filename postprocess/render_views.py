@@ -44,6 +44,11 @@ Per run folder (as `anxfsi run` writes it), into OUT (default RUN/views):
                      end colours, bounds, warp scale, titles (tests compare
                      them with the data)
   index.json         (with -o) the runs rendered and their .json files
+  A segmented vessel's runs (mesh.family "surface") are seen by the same
+  views with cameras of their own (postprocess/scene.py): the velocity on
+  the vessel's plane through the aneurysm ball's centre, seen along its
+  normal with the dome up, and the wall from there and from the dome;
+  nothing is cut from the wall maps (the caps show as small discs).
 <run> is the folder's name, or parent_folder where two given share a name.
 A view whose file or field is missing is skipped with a message. Exit 1 if a
 run folder cannot be read, 0 otherwise.
@@ -62,6 +67,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import spots as table2_spots  # noqa: E402
 from run_folder import RunFolder  # noqa: E402
+from scene import benchmark_scene, scene_of, text_orientation  # noqa: E402
 
 try:
     from paraview import simple as pv
@@ -74,9 +80,6 @@ PAPER_TIMES = (4e-3, 6e-3, 8e-3, 10e-3)  # s, the paper's mid-section figure
 PRESSURE_RANGE_KPA = (-0.3, 1.5)         # the paper's shared colour range
 OSI_RANGE = (0.0, 0.5)                   # OSI's whole range
 BLACK, GREY, WHITE = [0.0, 0.0, 0.0], [0.6, 0.6, 0.6], [1.0, 1.0, 1.0]
-# Camera: (direction from the focal point to the camera, view up)
-FRONT = ((0, 0, 1), (0, 1, 0))  # the torus plane z = 0, dome up
-DOME = ((0, 1, 0), (0, 0, -1))  # down onto the sac from +y, x to the right
 
 
 def say(text):
@@ -260,30 +263,30 @@ def nice_scale(target):
 
 # --- aneurysm views ------------------------------------------------------------
 
-def plane_cut(name, source, normal, clip=False):
+def plane_cut(name, source, normal, clip=False, origin=(0, 0, 0)):
     """Slice (or, with clip, the half on the negative side) of `source` by
-    the plane through the origin with this normal."""
+    the plane through `origin` with this normal."""
     f = pv.Clip(registrationName=name, Input=source) if clip else \
         pv.Slice(registrationName=name, Input=source)
     key = "ClipType" if clip else "SliceType"
     setattr(f, key, "Plane")
-    getattr(f, key).Origin = [0, 0, 0]
+    getattr(f, key).Origin = list(origin)
     getattr(f, key).Normal = list(normal)
     if clip:
         f.Invert = 1  # keep the side the normal points away from
     return f
 
 
-def velocity_slice(run, fluid, solid, t, out, info):
+def velocity_slice(run, fluid, solid, t, out, info, scene):
     have_md = fluid.has("mesh_displacement")
     data = fluid.dataset(t, "velocity", *(("mesh_displacement",) if have_md else ()))
     shown = pv.WarpByVector(registrationName="ALE configuration", Input=data,
                             Vectors=["POINTS", "mesh_displacement"], ScaleFactor=1.0) \
         if have_md else data
-    cut = plane_cut("plane z = 0", shown, (0, 0, 1))
+    cut = plane_cut("velocity plane", shown, scene.slice_normal, origin=scene.slice_origin)
     vrange = fetch_range(cut, "velocity", -1, t)
     if vrange is None or cut.GetDataInformation().GetNumberOfPoints() == 0:
-        return say(f"{run}: velocity slice skipped, the fluid does not cross z = 0")
+        return say(f"{run}: velocity slice skipped, the fluid does not cross {scene.plane}")
     view = make_view(t)
     rep = pv.Show(cut, view)
     colour(rep, view, "velocity", "Magnitude", "velocity magnitude [m/s]",
@@ -317,16 +320,16 @@ def velocity_slice(run, fluid, solid, t, out, info):
         wall = pv.WarpByVector(registrationName="deformed wall",
                                Input=solid.dataset(t, "displacement"),
                                Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
-        ring = plane_cut("wall section z = 0", wall, (0, 0, 1))
+        ring = plane_cut("wall section", wall, scene.slice_normal, origin=scene.slice_origin)
         r = pv.Show(ring, view)
         plain(r, GREY)
         b = bounds(ring, t)
         wall_note = "deformed wall grey, lumen outline black"
-    text = (f"{run}: velocity on the torus plane z = 0, t = {t:.3f} s, "
+    text = (f"{run}: velocity on {scene.plane}, t = {t:.3f} s, "
             f"{'deformed (ALE)' if have_md else 'reference'} configuration "
-            f"({wall_note}; arrows: direction)\nseen from +z: x to the right, y up")
+            f"({wall_note}; arrows: direction)\nseen {scene.front_view}")
     title(view, text)
-    place_camera(view, FRONT, b)
+    place_camera(view, scene.front, b)
     png = os.path.join(out, f"{run}_velocity_slice.png")
     save([view], "velocity_slice", png, SIZE)
     info["velocity_slice"] = {"png": png, "time": t, "title": text,
@@ -336,7 +339,7 @@ def velocity_slice(run, fluid, solid, t, out, info):
     return png
 
 
-def wall_warped(run, solid, t, scale, out, info):
+def wall_warped(run, solid, t, scale, out, info, scene):
     data = solid.dataset(t, "displacement")
     mm = pv.Calculator(registrationName="u [mm]", Input=data,
                        ResultArrayName="displacement_mm",
@@ -348,23 +351,25 @@ def wall_warped(run, solid, t, scale, out, info):
         scale = nice_scale(0.05 * size / max(urange[1] * 1e-3, 1e-30))
     warped = pv.WarpByVector(registrationName=f"warped x{scale:g}", Input=mm,
                              Vectors=["POINTS", "displacement"], ScaleFactor=scale)
-    # From +z: the back half (z <= 0) of the warped wall, its cut face at z = 0
-    # beside the reference wall's section there (black lines); from the dome:
-    # the whole warped wall.
-    half = pv.ExtractSurface(registrationName="warped wall, z <= 0",
-                             Input=plane_cut("clip z = 0", warped, (0, 0, 1), clip=True))
+    # From the front: the back half of the warped wall (behind the slice
+    # plane), its cut face beside the reference wall's section there (black
+    # lines); from the dome: the whole warped wall.
+    cut = dict(origin=scene.slice_origin)
+    half = pv.ExtractSurface(registrationName="warped wall, back half",
+                             Input=plane_cut("clip", warped, scene.slice_normal, True, **cut))
     whole = pv.ExtractSurface(registrationName="warped wall", Input=warped)
     section = pv.FeatureEdges(registrationName="reference section edges",
-                              Input=plane_cut("reference section z = 0", data, (0, 0, 1)))
+                              Input=plane_cut("reference section", data, scene.slice_normal,
+                                              **cut))
     section.FeatureEdges = 0
     section.NonManifoldEdges = 0
     views = []
-    for camera, surface in ((FRONT, half), (DOME, whole)):
+    for camera, surface in ((scene.front, half), (scene.dome, whole)):
         view = make_view(t, (SIZE[0] // 2 + 300, SIZE[1]))
         rep = pv.Show(surface, view)
         colour(rep, view, "displacement_mm", None, "displacement magnitude [mm]",
                (0.0, urange[1]), "Plasma (matplotlib)")
-        if camera is FRONT:
+        if camera is scene.front:
             e = pv.Show(section, view)
             plain(e, BLACK)
             e.LineWidth = 2.0
@@ -372,8 +377,8 @@ def wall_warped(run, solid, t, scale, out, info):
         views.append(view)
     text = (f"{run}: wall warped by its displacement x {scale:g}, t = {t:.3f} s, "
             f"largest displacement {urange[1]:.3g} mm\n"
-            "left: the half z < 0 from +z (x right, y up), black the reference wall's "
-            "section z = 0; right: from the dome (+y: x right, z down)")
+            f"left: the half behind {scene.plane}, seen {scene.front_view}, black the "
+            f"reference wall's section there; right: {scene.dome_view}")
     title(views[0], text, "Upper Left Corner")
     png = os.path.join(out, f"{run}_wall_warped.png")
     save(views, "wall_warped", png, (2 * (SIZE[0] // 2 + 300), SIZE[1]))
@@ -429,10 +434,10 @@ def mark_spots(view, camera, marks, size):
         rep.Position = list(np.array(spot["x"]) + shift * right + 0.025 * size * up
                             + 0.1 * size * d)
         # a3DText lies in the x-y plane reading along +x: turned to face the camera
-        rep.Orientation = [0, 0, 0] if camera is FRONT else [-90, 0, 0]
+        rep.Orientation = text_orientation(camera)
 
 
-def wall_views(run, wall, out, info, marks=()):
+def wall_views(run, wall, out, info, scene, marks=()):
     """WSS at systole, TAWSS, OSI on the lumen wall. WSS and TAWSS span two
     decades between the sac and the parent artery: a logarithmic colour
     scale over [max / 100, max] (lower values take the lowest colour), so
@@ -445,17 +450,18 @@ def wall_views(run, wall, out, info, marks=()):
         t = wall.field_times[array][-1]
         surface = pv.ExtractSurface(registrationName=f"{array} on the wall",
                                     Input=wall.dataset(t, array))
-        # The inlet and outlet caps lie on y = 0: cut them away.
-        lumen = pv.Clip(registrationName="caps cut", Input=surface)
-        lumen.ClipType = "Plane"
-        lumen.ClipType.Origin = [0, 1e-9, 0]
-        lumen.ClipType.Normal = [0, 1, 0]
-        lumen.Invert = 0
+        lumen = surface
+        if scene.caps is not None:  # the benchmark's caps lie on y = 0: cut away
+            lumen = pv.Clip(registrationName="caps cut", Input=surface)
+            lumen.ClipType = "Plane"
+            lumen.ClipType.Origin = list(scene.caps[0])
+            lumen.ClipType.Normal = list(scene.caps[1])
+            lumen.Invert = 0
         rng = fetch_range(lumen, array, -1 if component else 0, t)
         log = array != "OSI" and rng[1] > 0
         crange = [rng[1] / 100, rng[1]] if log else list(OSI_RANGE)
         views = []
-        for camera in (FRONT, DOME):
+        for camera in (scene.front, scene.dome):
             view = make_view(t, (SIZE[0] // 2 + 300, SIZE[1]))
             rep = pv.Show(lumen, view)
             lut = colour(rep, view, array, component, label, crange, preset)
@@ -466,13 +472,14 @@ def wall_views(run, wall, out, info, marks=()):
             mark_spots(view, camera, marks, math.dist(b[0::2], b[1::2]))
             place_camera(view, camera, b)
             views.append(view)
-        text = (f"{run}: {what} on the lumen wall, left from +z (x right, y up), "
-                "right from the dome (+y: x right, z down)")
+        text = (f"{run}: {what} on the lumen wall, left {scene.front_view}, "
+                f"right {scene.dome_view}")
         for spot in marks:
             text += (f"\n{spot['kind']} ({'black' if spot['kind'] == 'impingement' else 'magenta'}"
                      f", picked on {spot['picked_on']}): ("
                      + ", ".join(f"{1e3 * c:.2f}" for c in spot["x"]) + ") mm, "
-                     f"{1e3 * spot['centreline_distance']:.2f} mm from the centreline")
+                     f"{1e3 * spot.get('reference_distance', spot['centreline_distance']):.2f}"
+                     f" mm from {spot.get('reference', 'the centreline')}")
         if log:
             text += (f"\nlogarithmic colour scale, {crange[0]:.3g} ... {crange[1]:.3g} Pa "
                      "(the largest value / 100 ... the largest)")
@@ -598,19 +605,27 @@ def render_run(folder, run, out, warp_scale, given_spots=None):
         else:
             say(f"{run}: mid-section skipped, no pressure in fluid.xdmf")
     else:
+        scene = scene_of(RunFolder(folder))
+        if scene is None:
+            say(f"{run}: no wall.h5 to take the vessel's shape from: the benchmark's cameras")
+            scene = benchmark_scene()
+        info["scene"] = {"front": scene.front, "dome": scene.dome,
+                         "slice_origin": scene.slice_origin, "slice_normal": scene.slice_normal,
+                         "caps_cut": scene.caps}
         snapshots = case.get("qoi", {}).get("snapshot_times", [])
         if fluid and fluid.has("velocity"):
             t = nearest(fluid.times, snapshots[0] if snapshots else fluid.times[-1])
-            written.append(velocity_slice(run, fluid, solid, t, out, views))
+            written.append(velocity_slice(run, fluid, solid, t, out, views, scene))
         else:
             say(f"{run}: velocity slice skipped, no velocity in fluid.xdmf")
         if solid and solid.has("displacement"):
             t = nearest(solid.times, snapshots[0] if snapshots else solid.times[-1])
-            written.append(wall_warped(run, solid, t, warp_scale, out, views))
+            written.append(wall_warped(run, solid, t, warp_scale, out, views, scene))
         else:
             say(f"{run}: warped wall skipped, no displacement in solid.xdmf (rigid run?)")
         if wall:
-            written += wall_views(run, wall, out, views, spots_of(folder, given_spots or {}))
+            written += wall_views(run, wall, out, views, scene,
+                                  spots_of(folder, given_spots or {}))
         else:
             say(f"{run}: WSS, TAWSS, OSI skipped, no wall.xdmf")
     written = [w for w in written if w]

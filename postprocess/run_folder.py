@@ -69,6 +69,20 @@ class RunFolder:
         scale = UNIT_SCALE.get(mesh.get("length_unit", "mm"), 1e-3)
         return mesh.get("geometry", {}).get(key, default_mm) * scale
 
+    def aneurysm_ball(self):
+        """(centre (3,) [m], radius [m]) of a surface mesh's aneurysm ball
+        ([mesh.surface]), or None for the benchmark's own geometries."""
+        mesh = self.case.get("mesh", {})
+        if mesh.get("family") != "surface":
+            return None
+        ball = mesh.get("surface", {})
+        if "aneurysm_centre" not in ball:
+            raise ValueError(f"{self.name}: a surface mesh without [mesh.surface] "
+                             "aneurysm_centre and aneurysm_radius has no aneurysm region")
+        scale = UNIT_SCALE.get(mesh.get("length_unit", "mm"), 1e-3)
+        return np.asarray(ball["aneurysm_centre"], dtype=float) * scale, \
+            float(ball["aneurysm_radius"]) * scale
+
     def series(self):
         """time_series.csv as a dict of numpy arrays, or None."""
         if self._series is None:
@@ -457,6 +471,10 @@ class WallField:
     def __init__(self, name, x, values, mesh, time, triangles, run):
         self.name, self.x, self.values, self.mesh, self.time = name, x, values, mesh, time
         self.triangles = triangles
+        ball = run.aneurysm_ball()
+        if ball is not None:  # a segmented vessel: the case's aneurysm ball
+            self.bulge = np.linalg.norm(x - ball[0], axis=1) < ball[1]
+            return
         rho = np.hypot(np.hypot(x[:, 0], x[:, 1])
                        - run.geometry_m("torus_radius", TORUS_RADIUS_MM), x[:, 2])
         # The bulge: wall nodes outside the torus lumen, on the dome side.

@@ -32,6 +32,13 @@ Dome (the sac wall the spots are picked on), lengths in mm:
   coarse and the bleb at medium, nodes off both the STL and the torus
   (by 4-52 um) reach 1.924 mm, and beyond 2.0 mm every node is on the STL.
   Dome = d > r_t + 1.2 rho (2.0 mm), y > 0.
+  Surface meshes (mesh.family "surface", a segmented vessel): the case's
+  aneurysm ball ([mesh.surface] aneurysm_centre, aneurysm_radius), which
+  also makes the sac cells and the `aneurysm` wall: the wall nodes inside
+  it. The mesh takes the lumen triangles whose centroid is inside, so the
+  two differ on the ball's rim only (and there edge_of marks the nodes).
+  No centreline and no mirror symmetry: distances are from the ball's
+  centre, the fields are not mirror-averaged.
 Impingement: the jet footprint's centre. The footprint is the dome around
   its largest systolic WSS (mirror-averaged where symmetric, below) where
   WSS is at least FOOTPRINT_LEVEL (1/2) of it, connected through wall
@@ -109,14 +116,31 @@ class Geometry:
         self.sphere_centre = np.array([0.0, g("sphere_height", 7.0), 0.0])
         self.sphere_radius = g("sphere_radius", 2.2)
         self.fillet = g("neck_fillet", 0.5)
-        self.dome = run.case.get("mesh", {}).get("dome", "")
-        self.symmetric = self.dome in SYMMETRIC_DOMES
+        mesh = run.case.get("mesh", {})
+        self.dome = mesh.get("dome", "")
+        self.ball = run.aneurysm_ball()
+        self.symmetric = self.ball is None and self.dome in SYMMETRIC_DOMES
 
     def centreline_distance(self, x):
+        """Distance from the torus centreline (NaN on a surface mesh: it has
+        none; see reference_distance)."""
+        if self.ball is not None:
+            return np.full(len(x), np.nan)
         return np.hypot(np.hypot(x[:, 0], x[:, 1]) - self.torus_radius, x[:, 2])
+
+    def reference_distance(self, x):
+        """(distance [m] of each point from the geometry's reference, its
+        name): the torus centreline, or a surface mesh's aneurysm ball centre."""
+        if self.ball is not None:
+            return np.linalg.norm(x - self.ball[0], axis=1), "the aneurysm ball's centre"
+        return self.centreline_distance(x), "the centreline"
 
     def describe(self):
         mm = lambda v: f"{1e3 * v:g}"
+        if self.ball is not None:
+            return ("the aneurysm ball of the surface mesh (centre ("
+                    + ", ".join(mm(c) for c in self.ball[0]) + f") mm, radius "
+                    f"{mm(self.ball[1])} mm)")
         if not self.dome:
             return (f"sphere dome (centre (0, {mm(self.sphere_centre[1])}, 0) mm, radius "
                     f"{mm(self.sphere_radius)} mm) beyond the {mm(self.fillet)} mm neck "
@@ -129,6 +153,8 @@ class Geometry:
 def dome_mask(x, geometry):
     """The dome nodes of wall nodes x (N, 3) [m] (module docstring)."""
     g = geometry
+    if g.ball is not None:
+        return np.linalg.norm(x - g.ball[0], axis=1) < g.ball[1]
     if g.dome:
         d = g.centreline_distance(x)
         return (d > g.lumen_radius + STL_BAND * g.fillet) & (x[:, 1] > 0)
@@ -260,11 +286,14 @@ class Spot:
         self.warnings = list(warnings)
         self.patch, self.patch_radius = None, None
         self.centreline_distance = float(geometry.centreline_distance(self.x[None])[0])
+        d, self.reference = geometry.reference_distance(self.x[None])
+        self.reference_distance = float(d[0])
 
     def where(self):
-        """'(x, y, z) mm, d mm from the centreline' (and the mirror point)."""
+        """'(x, y, z) mm, d mm from the centreline' (or from a surface mesh's
+        aneurysm ball centre; and the mirror point)."""
         p = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
-        text = f"{p(self.x)}, {1e3 * self.centreline_distance:.2f} mm from the centreline"
+        text = f"{p(self.x)}, {1e3 * self.reference_distance:.2f} mm from {self.reference}"
         if self.mirror is not None:
             text += f", mirror point {p(self.mirror)}"
         return text
@@ -274,7 +303,9 @@ class Spot:
                 "value": float(self.value), "rule": self.rule,
                 "mirror": None if self.mirror is None else self.mirror.tolist(),
                 "on_edge": bool(self.on_edge),
-                "centreline_distance": self.centreline_distance, "notes": self.notes,
+                "centreline_distance": self.centreline_distance,
+                "reference_distance": self.reference_distance, "reference": self.reference,
+                "notes": self.notes,
                 "warnings": self.warnings, "patch": self.patch,
                 "patch_radius": self.patch_radius}
 
@@ -361,6 +392,8 @@ def fundus(field, geometry, usable=None, radius=FUNDUS_PATCH_RADIUS):
     spot = Spot("fundus", field, i, f[i], f"lowest {1e3 * radius:g} mm patch mean of the "
                 f"{what} on the dome" + (", of the mirror pair the point with z >= 0"
                                          if geometry.symmetric else
+                                         " (a segmented vessel: no symmetry)"
+                                         if geometry.ball is not None else
                                          f" (the dome is not symmetric in z: "
                                          f"'{geometry.dome}')"),
                 geometry, mirror=x[i] * MIRROR if geometry.symmetric else None,
@@ -450,9 +483,9 @@ def impingement(field, geometry, usable=None):
     idx = np.flatnonzero(footprint & half)
     i = int(idx[np.argmin(np.linalg.norm(field.x[idx] - centre, axis=1))])
     mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
-    d_top = 1e3 * geometry.centreline_distance(field.x[top][None])[0]
+    d_top, reference = geometry.reference_distance(field.x[top][None])
     largest = (f"the dome's largest {what}, {values[top]:.4g} Pa, is at {mm(field.x[top])}, "
-               f"{d_top:.2f} mm from the centreline")
+               f"{1e3 * d_top[0]:.2f} mm from {reference}")
     notes.append(f"footprint (>= {FOOTPRINT_LEVEL:g} of the largest): {footprint.sum()} "
                  f"nodes, {1e6 * nodal_areas(surface)[footprint].sum():.3g} mm2, "
                  f"WSS-weighted centroid {mm(centre)}")

@@ -524,13 +524,15 @@ add_test(NAME postprocess_report
 add_test(NAME postprocess_spots
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_spots.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/spots)
+add_test(NAME postprocess_scene
+         COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_scene.py)
 add_test(NAME postprocess_wss_levels
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_wss_levels.py)
 add_test(NAME postprocess_pvpython
          COMMAND ${ANXFSI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/postprocess/test_views.py
                  ${CMAKE_CURRENT_BINARY_DIR}/postprocess/views)
 set_tests_properties(postprocess_report postprocess_spots postprocess_wss_levels
-                     postprocess_pvpython
+                     postprocess_scene postprocess_pvpython
                      PROPERTIES TIMEOUT 300)
 set_tests_properties(postprocess_pvpython PROPERTIES SKIP_RETURN_CODE 77)
 

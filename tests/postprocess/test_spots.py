@@ -26,7 +26,10 @@ fillet, a 1 mm mesh) with synthetic fields:
     narrow one's depth by +-5 % and nodal noise make the point minimum jump
     between them; the description names both valleys; on the bleb dome (no
     symmetry) the same without the mirror; two valleys of equal patch mean
-    are said.
+    are said;
+  - a segmented vessel's mesh (family "surface"): the dome is the case's
+    aneurysm ball, distances are from its centre (no centreline), no
+    mirror; a surface case without a ball is refused.
 
 Usage: test_spots.py [WORK_DIR]   (ctest passes a folder in the build tree)
 """
@@ -107,6 +110,24 @@ def bleb_geometry():
     return spots.Geometry(RunFolder(folder))
 
 
+def surface_run(ball=True):
+    """The stored run read as a segmented vessel's (mesh.family "surface"),
+    with an aneurysm ball about the sphere's centre (mm) or without one."""
+    folder = os.path.join(WORK, "surface_rigid" if ball else "surface_no_ball")
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    with open(os.path.join(RIGID, "effective_case.toml")) as f:
+        text = f.read()
+    assert "family = 'aneurysm'" in text
+    text = text.replace("family = 'aneurysm'", "family = 'surface'")
+    if ball:
+        text = text.replace("    [mesh.geometry]", f"    [mesh.surface]\n    aneurysm_centre = "
+                            f"[0.0, {H}, 0.0]\n    aneurysm_radius = 2.5\n\n    [mesh.geometry]")
+    with open(os.path.join(folder, "effective_case.toml"), "w") as f:
+        f.write(text)
+    return RunFolder(folder)
+
+
 def edge_length_mm():
     e = spots.WallSurface(Wall.x, Wall.triangles).edges
     return np.linalg.norm(Wall.x[e[:, 0]] - Wall.x[e[:, 1]], axis=1).max() / MM
@@ -161,6 +182,34 @@ class Dome(unittest.TestCase):
                         edge_length_mm())
         self.assertIsNone(fundus.mirror)
         self.assertIn("not symmetric", fundus.rule)
+
+
+    def test_surface_mesh_dome_is_the_aneurysm_ball(self):
+        run = surface_run()
+        g = spots.Geometry(run)
+        self.assertFalse(g.symmetric)
+        inside = np.linalg.norm(Wall.x / MM - [0, H, 0], axis=1) < 2.5
+        print(f"surface mesh: ball r 2.5 mm about (0, {H}, 0) mm holds {inside.sum()} "
+              f"of {len(inside)} wall nodes")
+        self.assertGreater(inside.sum(), 20)
+        np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), inside)
+        np.testing.assert_array_equal(Wall.field("TAWSS", Wall.x[:, 0], run).bulge, inside)
+        # no centreline: distances from the ball's centre, no mirror
+        values = 1 + Wall.x[:, 0] / MM
+        fundus = spots.fundus(Wall.field("TAWSS", values), g)
+        self.assertTrue(inside[fundus.index])
+        self.assertIsNone(fundus.mirror)
+        self.assertTrue(math.isnan(fundus.centreline_distance))
+        self.assertAlmostEqual(fundus.reference_distance / MM,
+                               np.linalg.norm(fundus.x / MM - [0, H, 0]), places=9)
+        self.assertIn("aneurysm ball's centre", fundus.where())
+        jet = spots.impingement(Wall.field("WSS_systole", 1 + 9 * gaussian(
+            Wall.x, [0, H + R_S, 0], 0.4)), g)
+        self.assertLess(np.linalg.norm(jet.x / MM - [0, H + R_S, 0]), edge_length_mm())
+
+    def test_surface_mesh_without_a_ball_is_refused(self):
+        with self.assertRaisesRegex(ValueError, "aneurysm_centre and aneurysm_radius"):
+            spots.Geometry(surface_run(ball=False))
 
 
 class Interpolation(unittest.TestCase):
