@@ -50,15 +50,22 @@ PATCH_RADIUS = 0.5e-3  # m
 
 
 def fluid_dofs(run):
-    """Velocity and pressure unknowns of the run's fluid mesh, P1-P1: 4 per
-    mesh node, from fluid.h5's mesh, or else from the run's log (RUN.log
-    beside the folder, as bench/bench_wss_levels.sh writes it: the line
-    "DOFs: velocity ..., total N")."""
+    """Velocity and pressure unknowns of the run's fluid, from fluid.h5's
+    mesh (P1-P1: 4 per node; P2-P1: 3 per node and edge, 1 per node), or
+    else from the run's log (RUN.log beside the folder, as
+    bench/bench_wss_levels.sh writes it: the line "DOFs: velocity ..., total N")."""
     path = os.path.join(run.path, "fluid.h5")
     if os.path.exists(path):
         with h5py.File(path, "r") as f:
-            meshes = list(f["Mesh"].keys())
-            return 4 * f["Mesh"][meshes[0]]["geometry"].shape[0]
+            mesh = f["Mesh"][list(f["Mesh"].keys())[0]]
+            nodes = mesh["geometry"].shape[0]
+            if run.case.get("fluid", {}).get("velocity_degree", 1) == 1:
+                return 4 * nodes
+            tets = np.asarray(mesh["topology"])
+            pairs = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+            edges = np.unique(np.sort(np.concatenate([tets[:, p] for p in pairs]), axis=1),
+                              axis=0)
+            return 3 * (nodes + len(edges)) + nodes
     log = run.path.rstrip("/") + ".log"
     if os.path.exists(log):
         with open(log) as f:

@@ -8,7 +8,10 @@
     h = DOFs^(-1/3)) prints f* and each level's error |f - f*| / |f*|,
     and two rows say that three are needed;
   - the spots' table gives each level's spot positions and how far each
-    moved from the next coarser level.
+    moved from the next coarser level;
+  - the fluid DOFs of the stored R2_rigid run (tests/data/runs): 4 per node
+    for P1-P1; for P2-P1 3 (nodes + edges) + nodes, the edges checked by
+    Euler's relation V - E + F - T = 1 of the (contractible) fluid domain.
 
 Usage: test_wss_levels.py
 """
@@ -20,6 +23,10 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "postprocess"))
 import wss_levels  # noqa: E402
+from run_folder import RunFolder  # noqa: E402
+
+RIGID = os.path.join(os.path.dirname(os.path.dirname(HERE)), "tests", "data", "runs",
+                     "R2_rigid")
 
 
 def sampled(f_star, c, p, hs):
@@ -78,6 +85,28 @@ class Table(unittest.TestCase):
     def test_two_levels_say_so(self):
         text = wss_levels.table(self.rows([18120, 43556]))
         self.assertIn("no Richardson estimate; it needs 3", text)
+
+
+class FluidDofs(unittest.TestCase):
+    def test_p1_and_p2_counts(self):
+        import h5py
+        import numpy as np
+
+        run = RunFolder(RIGID)
+        with h5py.File(os.path.join(RIGID, "fluid.h5"), "r") as f:
+            mesh = f["Mesh"][list(f["Mesh"].keys())[0]]
+            nodes, tets = mesh["geometry"].shape[0], np.asarray(mesh["topology"])
+        self.assertEqual(wss_levels.fluid_dofs(run), 4 * nodes)
+        faces = np.sort(np.concatenate([tets[:, [0, 1, 2]], tets[:, [0, 1, 3]],
+                                        tets[:, [0, 2, 3]], tets[:, [1, 2, 3]]]), axis=1)
+        _, count = np.unique(faces, axis=0, return_counts=True)
+        n_faces = len(count)
+        edges = nodes + n_faces - len(tets) - 1  # Euler: V - E + F - T = 1
+        run.case.setdefault("fluid", {})["velocity_degree"] = 2
+        got = wss_levels.fluid_dofs(run)
+        print(f"stored R2_rigid: {nodes} nodes, {edges} edges (Euler), {len(tets)} tets: "
+              f"P1-P1 {4 * nodes}, P2-P1 {got} DOFs")
+        self.assertEqual(got, 3 * (nodes + edges) + nodes)
 
 
 if __name__ == "__main__":
