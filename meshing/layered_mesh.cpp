@@ -296,8 +296,13 @@ void add_discrete_surface(const LumenSurface& surface)
 class LumenColumns
 {
 public:
-  LumenColumns(const LumenSurface& wall, const std::vector<double>& heights)
-      : _wall(wall), _heights(heights), _thickness(heights.back()),
+  LumenColumns(const LumenSurface& wall, const std::vector<double>& heights,
+               const std::vector<double>& scale)
+      : _wall(wall), _heights(heights), _scale(scale),
+        _thickness(heights.back() *
+                   (scale.empty()
+                        ? 1.0
+                        : *std::max_element(scale.begin(), scale.end()))),
         _normal(vertex_normals(wall)),
         // A loose tolerance against rounding (gmsh works in double
         // precision on coordinates of order 10 mm), far below any real
@@ -327,10 +332,11 @@ public:
             const double r = std::sqrt(dot(d, d));
             if (std::abs(dot(d, _normal[v])) < 0.5 * r)
               continue;
+            const double f = _scale.empty() ? 1.0 : _scale[v];
             for (double h : _heights)
-              if (std::abs(r - h) < best_residual)
+              if (std::abs(r - f * h) < best_residual)
               {
-                best_residual = std::abs(r - h);
+                best_residual = std::abs(r - f * h);
                 best = v;
               }
           }
@@ -376,6 +382,7 @@ private:
 
   const LumenSurface& _wall;
   const std::vector<double>& _heights;
+  const std::vector<double>& _scale;
   double _thickness;
   std::vector<Point> _normal;
   double _tolerance;
@@ -388,7 +395,7 @@ private:
 // wall cell whose columns are not a lumen triangle throws.
 // `lumen_node[i]` is the mesh node of wall node i.
 std::vector<std::int32_t>
-wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
+wall_cell_patches(const LumenSurface& wall, const LayerSpec& layers,
                   const TetMesh& mesh, const std::vector<char>& solid,
                   const std::vector<std::int64_t>& lumen_node)
 {
@@ -400,7 +407,7 @@ wall_cell_patches(const LumenSurface& wall, const std::vector<double>& heights,
     std::sort(key.begin(), key.end());
     triangle_patch[key] = wall.patch[t];
   }
-  const LumenColumns columns(wall, heights);
+  const LumenColumns columns(wall, layers.wall_heights, layers.wall_scale);
   std::vector<std::int64_t> column(mesh.num_nodes(), -1);
   for (std::size_t i = 0; i < wall.x.size() / 3; ++i)
     column[lumen_node[i]] = i;
@@ -559,7 +566,36 @@ struct Layers
 {
   gmsh::vectorpair solid, fluid;
   std::vector<int> core_surfaces; ///< the core's lumen side and sections
+  int scale_view = -1;            ///< gmsh view of the wall's scale (-1: none)
 };
+
+/// A scalar gmsh view of layers.wall_scale on the lumen triangles (gmsh
+/// scales the unit extrusion normals by it at each node): its tag, or -1
+/// without a scale.
+int wall_scale_view(const LumenSurface& wall, const LayerSpec& layers)
+{
+  if (layers.wall_scale.empty())
+    return -1;
+  if (layers.wall_scale.size() != wall.x.size() / 3)
+    throw std::runtime_error("layered_mesh: wall_scale needs one value per "
+                             "lumen node");
+  // List data "ST": per triangle x1 x2 x3 y1 y2 y3 z1 z2 z3 v1 v2 v3.
+  std::vector<double> data;
+  data.reserve(4 * wall.triangles.size());
+  for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
+  {
+    const std::int64_t* v = &wall.triangles[3 * t];
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        data.push_back(wall.x[3 * v[j] + k]);
+    for (int j = 0; j < 3; ++j)
+      data.push_back(layers.wall_scale[v[j]]);
+  }
+  const int view = gmsh::view::add("anxfsi_wall_scale");
+  gmsh::view::addListData(view, "ST",
+                          static_cast<int>(wall.triangles.size() / 3), data);
+  return view;
+}
 
 /// Extrude the wall outwards (solid) and the boundary layer inwards (fluid)
 /// from the lumen surface, close the sections of the core with plane
@@ -580,8 +616,10 @@ Layers mesh_layers(const LumenSurface& wall, const LayerSpec& layers)
   if (!layers.wall_heights.empty())
   {
     std::vector<int> ones(layers.wall_heights.size(), 1);
-    gmsh::model::geo::extrudeBoundaryLayer(source, out.solid, ones,
-                                           layers.wall_heights, false, false);
+    out.scale_view = wall_scale_view(wall, layers);
+    gmsh::model::geo::extrudeBoundaryLayer(
+        source, out.solid, ones, layers.wall_heights, false, false,
+        out.scale_view < 0 ? -1 : gmsh::view::getIndex(out.scale_view));
   }
   gmsh::vectorpair core_boundary = source;
   if (!layers.boundary_layer_heights.empty())
@@ -723,8 +761,7 @@ std::vector<std::int32_t> patches_of_cells(const LumenSurface& wall,
       lumen_node[it->second] = v;
   if (std::find(lumen_node.begin(), lumen_node.end(), -1) != lumen_node.end())
     throw std::runtime_error("layered_mesh: gmsh moved lumen nodes");
-  return wall_cell_patches(wall, layers.wall_heights, m.mesh, m.solid,
-                           lumen_node);
+  return wall_cell_patches(wall, layers, m.mesh, m.solid, lumen_node);
 }
 
 /// The core's boundary triangles, with their nodes (gmsh tags) numbered in
@@ -974,6 +1011,8 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
       read_core_boundary(extruded.core_surfaces, nodes.max_tag);
   gmsh::model::remove();
   fill_core(core, layers, assembly);
+  if (extruded.scale_view >= 0)
+    gmsh::view::remove(extruded.scale_view);
 
   TetMesh& mesh = assembly.mesh;
   const std::vector<char>& solid = assembly.solid;

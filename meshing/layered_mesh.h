@@ -42,6 +42,9 @@ struct LayerSpec
 {
   /// Cumulative heights of the solid layers, outwards (empty: no wall).
   std::vector<double> wall_heights;
+  /// Optional factor on wall_heights at each lumen node (a wall whose
+  /// thickness varies); empty: 1 everywhere.
+  std::vector<double> wall_scale;
   /// Cumulative heights of the fluid boundary layers, inwards (empty: none).
   std::vector<double> boundary_layer_heights;
   /// Target edge length of the isotropic fluid core and of the section discs.

@@ -3,10 +3,12 @@
 #include "anxfsi/core/tags.h"
 #include "anxfsi/core/tet_geometry.h"
 #include "meshing/gmsh_model.h"
+#include "meshing/surface_aneurysm.h"
 #include "meshing/surface_io.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <gmsh.h>
 #include <iomanip>
 #include <map>
@@ -42,28 +44,6 @@ private:
   std::chrono::steady_clock::time_point _last =
       std::chrono::steady_clock::now();
 };
-
-/// Unit area-weighted vertex normals.
-std::vector<Point> vertex_normals(const LumenSurface& s)
-{
-  std::vector<Point> n(s.x.size() / 3, Point{0, 0, 0});
-  for (std::size_t t = 0; t < s.triangles.size() / 3; ++t)
-  {
-    const std::int64_t* v = &s.triangles[3 * t];
-    const Point p0 = node(s.x, v[0]);
-    const Point a = cross(sub(node(s.x, v[1]), p0), sub(node(s.x, v[2]), p0));
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k)
-        n[v[j]][k] += a[k];
-  }
-  for (Point& p : n)
-  {
-    const double l = norm(p);
-    for (double& c : p)
-      c /= l > 0 ? l : 1;
-  }
-  return n;
-}
 
 /// Distance along the ray from `o` in direction `d` to triangle (a, b, c),
 /// or a negative number (Moeller-Trumbore).
@@ -214,11 +194,21 @@ bool inside(const std::optional<Ball>& ball, const Point& p)
   return ball && norm(sub(p, ball->centre)) < ball->radius;
 }
 
-/// Patch 1 for lumen triangles whose centroid is in the aneurysm ball.
-double mark_aneurysm(LumenSurface& lumen, const std::optional<Ball>& ball,
-                     const std::string& where)
+/// Patch 1 for the aneurysm's lumen triangles: found (spec.aneurysm_auto)
+/// or those whose centroid is in the aneurysm ball.
+double mark_aneurysm(LumenSurface& lumen, const VesselSurfaceSpec& spec,
+                     const std::vector<Opening>& openings,
+                     VesselSurfaceReport& report, const std::string& where)
 {
   lumen.patch.assign(lumen.triangles.size() / 3, 0);
+  if (spec.aneurysm_auto)
+  {
+    report.aneurysm = find_aneurysm(lumen, openings, spec.aneurysm_ratio,
+                                    spec.aneurysm_grow_ratio, where);
+    lumen.patch = report.aneurysm->patch;
+    return report.aneurysm->area;
+  }
+  const std::optional<Ball>& ball = spec.aneurysm;
   if (!ball)
     return 0;
   double area = 0;
@@ -246,8 +236,109 @@ double mark_aneurysm(LumenSurface& lumen, const std::optional<Ball>& ball,
   return area;
 }
 
-/// Distance from p to triangle (a, b, c) (Ericson, Real-Time Collision
-/// Detection, 5.1.5).
+/// Refuse a wall whose outer surface comes closer to the lumen than half
+/// its thickness (it folds into the vessel at a crotch or a narrow neck,
+/// or overlaps itself): every exterior node is its column's thickness
+/// from its own lumen node, so a smaller distance to some lumen triangle
+/// means the extrusion crossed another part of the wall. A wall of
+/// varying thickness is held to its thinnest (`thickness`; `thickest`
+/// bounds the search).
+void check_wall_clearance(const TetMesh& mesh, double thickness,
+                          double thickest, double cell_size,
+                          const std::string& where)
+{
+  std::vector<std::array<Point, 3>> lumen;
+  std::vector<std::int64_t> outer;
+  for (std::int64_t f = 0; f < mesh.num_facets(); ++f)
+  {
+    const std::int64_t* v = &mesh.facets[3 * f];
+    if (mesh.facet_tags[f] == tags::fsi)
+      lumen.push_back(
+          {node(mesh.x, v[0]), node(mesh.x, v[1]), node(mesh.x, v[2])});
+    else if (mesh.facet_tags[f] == tags::exterior)
+      outer.insert(outer.end(), v, v + 3);
+  }
+  std::sort(outer.begin(), outer.end());
+  outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
+  const double reach = thickest + 2 * cell_size;
+  for (auto v : outer)
+  {
+    const Point p = node(mesh.x, v);
+    for (const auto& t : lumen)
+    {
+      if (norm(sub(p, t[0])) > reach)
+        continue;
+      const double d = point_triangle_distance(p, t[0], t[1], t[2]);
+      if (d < 0.5 * thickness)
+      {
+        std::ostringstream s;
+        s << where << ": the wall of thickness " << thickness;
+        if (thickest > thickness)
+          s << " ... " << thickest << " (held to its thinnest)";
+        s << " cannot be extruded: its outer surface at (" << p[0] << ", "
+          << p[1] << ", " << p[2] << ") is " << d
+          << " from the lumen (self-intersection; give a thinner wall)";
+        throw std::runtime_error(s.str());
+      }
+    }
+  }
+}
+
+/// The wall's thickness at each lumen node over spec.wall_thickness (empty
+/// for a constant wall): each triangle asks the aneurysm's thickness
+/// (patch 1) or a fraction of the local radius at the node, and a node
+/// takes the mean of its triangles' (a one-element step at the neck).
+std::vector<double> wall_scale(const LumenSurface& lumen,
+                               const VesselSurfaceSpec& spec,
+                               const NearestValue& size, double factor)
+{
+  const bool on_aneurysm = spec.wall_thickness_aneurysm > 0;
+  const bool by_radius = spec.wall_thickness_radius_fraction > 0;
+  if (!on_aneurysm && !by_radius)
+    return {};
+  const std::size_t n = lumen.x.size() / 3;
+  std::vector<double> sum(n, 0), count(n, 0);
+  for (std::size_t t = 0; t < lumen.triangles.size() / 3; ++t)
+    for (int j = 0; j < 3; ++j)
+    {
+      const std::int64_t v = lumen.triangles[3 * t + j];
+      double h = spec.wall_thickness;
+      if (on_aneurysm && !lumen.patch.empty() && lumen.patch[t] == 1)
+        h = spec.wall_thickness_aneurysm;
+      else if (by_radius)
+        h = spec.wall_thickness_radius_fraction * size(node(lumen.x, v)) /
+            factor;
+      sum[v] += h;
+      count[v] += 1;
+    }
+  for (std::size_t v = 0; v < n; ++v)
+    sum[v] /= count[v] * spec.wall_thickness;
+  return sum;
+}
+
+/// The remeshed lumen's openings take the names of the input's nearest.
+std::vector<Opening> match_openings(LumenSurface& lumen,
+                                    const std::vector<Opening>& named,
+                                    const std::string& where)
+{
+  std::vector<Opening> found = find_openings(lumen, where);
+  if (found.size() != named.size())
+    throw std::runtime_error(where + ": remeshing changed the number of "
+                                     "openings");
+  for (Opening& o : found)
+  {
+    auto nearest = std::min_element(named.begin(), named.end(),
+                                    [&](const Opening& a, const Opening& b) {
+                                      return norm(sub(a.centre, o.centre)) <
+                                             norm(sub(b.centre, o.centre));
+                                    });
+    o.name = nearest->name;
+  }
+  return found;
+}
+} // namespace
+
+// Ericson, Real-Time Collision Detection, 5.1.5.
 double point_triangle_distance(const Point& p, const Point& a, const Point& b,
                                const Point& c)
 {
@@ -284,71 +375,6 @@ double point_triangle_distance(const Point& p, const Point& a, const Point& b,
   const double denom = 1 / (va + vb + vc);
   return at(vb * denom, vc * denom);
 }
-
-/// Refuse a wall whose outer surface comes closer to the lumen than half
-/// its thickness (it folds into the vessel at a crotch or a narrow neck,
-/// or overlaps itself): every exterior node is `thickness` from its own
-/// lumen node, so a smaller distance to some lumen triangle means the
-/// extrusion crossed another part of the wall.
-void check_wall_clearance(const TetMesh& mesh, double thickness,
-                          double cell_size, const std::string& where)
-{
-  std::vector<std::array<Point, 3>> lumen;
-  std::vector<std::int64_t> outer;
-  for (std::int64_t f = 0; f < mesh.num_facets(); ++f)
-  {
-    const std::int64_t* v = &mesh.facets[3 * f];
-    if (mesh.facet_tags[f] == tags::fsi)
-      lumen.push_back(
-          {node(mesh.x, v[0]), node(mesh.x, v[1]), node(mesh.x, v[2])});
-    else if (mesh.facet_tags[f] == tags::exterior)
-      outer.insert(outer.end(), v, v + 3);
-  }
-  std::sort(outer.begin(), outer.end());
-  outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
-  const double reach = thickness + 2 * cell_size;
-  for (auto v : outer)
-  {
-    const Point p = node(mesh.x, v);
-    for (const auto& t : lumen)
-    {
-      if (norm(sub(p, t[0])) > reach)
-        continue;
-      const double d = point_triangle_distance(p, t[0], t[1], t[2]);
-      if (d < 0.5 * thickness)
-      {
-        std::ostringstream s;
-        s << where << ": the wall of thickness " << thickness
-          << " cannot be extruded: its outer surface at (" << p[0] << ", "
-          << p[1] << ", " << p[2] << ") is " << d
-          << " from the lumen (self-intersection; give a thinner wall)";
-        throw std::runtime_error(s.str());
-      }
-    }
-  }
-}
-
-/// The remeshed lumen's openings take the names of the input's nearest.
-std::vector<Opening> match_openings(LumenSurface& lumen,
-                                    const std::vector<Opening>& named,
-                                    const std::string& where)
-{
-  std::vector<Opening> found = find_openings(lumen, where);
-  if (found.size() != named.size())
-    throw std::runtime_error(where + ": remeshing changed the number of "
-                                     "openings");
-  for (Opening& o : found)
-  {
-    auto nearest = std::min_element(named.begin(), named.end(),
-                                    [&](const Opening& a, const Opening& b) {
-                                      return norm(sub(a.centre, o.centre)) <
-                                             norm(sub(b.centre, o.centre));
-                                    });
-    o.name = nearest->name;
-  }
-  return found;
-}
-} // namespace
 
 std::vector<std::string> surface_levels()
 {
@@ -430,7 +456,16 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
       match_openings(lumen, ends, where + " (remeshed)");
   report.lumen_triangles =
       static_cast<std::int64_t>(lumen.triangles.size() / 3);
-  report.aneurysm_wall_area = mark_aneurysm(lumen, spec.aneurysm, where);
+  report.aneurysm_wall_area =
+      mark_aneurysm(lumen, spec, openings, report, where);
+  // Sac cells: inside the ball, or nearer to the aneurysm's lumen than to
+  // the rest of it.
+  const std::function<bool(const Point&)> in_sac =
+      spec.aneurysm_auto ? nearer_to_patch(lumen)
+                         : std::function<bool(const Point&)>(
+                               [ball = spec.aneurysm](const Point& p)
+                               { return inside(ball, p); });
+  report.lumen = lumen;
   clock.done("remesh lumen");
 
   LayerSpec layers;
@@ -447,17 +482,26 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
         geometric_layers(0.025 * r_min, 0.1 * r_min, 1.3);
   }
   if (spec.wall_thickness > 0)
+  {
     layers.wall_heights = equal_layers(spec.wall_thickness, spec.wall_layers);
+    layers.wall_scale = wall_scale(lumen, spec, size, factor);
+    report.wall_min = report.wall_max = spec.wall_thickness;
+    if (!layers.wall_scale.empty())
+    {
+      const auto [lo, hi] = std::minmax_element(layers.wall_scale.begin(),
+                                                layers.wall_scale.end());
+      report.wall_min = *lo * spec.wall_thickness;
+      report.wall_max = *hi * spec.wall_thickness;
+    }
+  }
   std::vector<CutPlane> planes;
   for (const Opening& o : openings)
   {
     const bool is_inlet = o.name == "inlet";
-    planes.push_back({o.centre, o.normal,
-                      1.5 * o.radius + 2 * spec.wall_thickness,
+    planes.push_back({o.centre, o.normal, 1.5 * o.radius + 2 * report.wall_max,
                       is_inlet ? tags::inlet : *tags::facet_tag(o.name),
                       is_inlet ? tags::clamp_inlet : tags::clamp_outlet});
   }
-  const auto ball = spec.aneurysm;
   TetMesh mesh;
   try
   {
@@ -467,13 +511,13 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
     gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
     mesh = layered_mesh(
         lumen, layers, planes,
-        [ball](const Point& centroid, bool solid, std::int32_t patch)
+        [&in_sac](const Point& centroid, bool solid, std::int32_t patch)
         {
           if (solid)
             return patch == 1 ? std::int32_t(tags::aneurysm)
                               : std::int32_t(tags::artery);
-          return inside(ball, centroid) ? std::int32_t(tags::sac)
-                                        : std::int32_t(tags::fluid);
+          return in_sac(centroid) ? std::int32_t(tags::sac)
+                                  : std::int32_t(tags::fluid);
         });
   }
   catch (const std::string& gmsh_error) // how gmsh 4.8 reports errors
@@ -492,7 +536,7 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
   clock.done("layers and core");
   if (spec.wall_thickness > 0)
   {
-    check_wall_clearance(mesh, spec.wall_thickness, h_max, where);
+    check_wall_clearance(mesh, report.wall_min, report.wall_max, h_max, where);
     clock.done("wall check");
   }
   return mesh;
@@ -518,7 +562,12 @@ void print_report(std::ostream& out, const VesselSurfaceReport& r,
   {
     out << "local radius " << r.radius_min << " ... " << r.radius_max << " "
         << unit << "; remeshed lumen " << r.lumen_triangles << " triangles\n";
-    if (r.aneurysm_wall_area > 0)
+    if (r.wall_max > r.wall_min)
+      out << "wall thickness " << r.wall_min << " ... " << r.wall_max << " "
+          << unit << "\n";
+    if (r.aneurysm)
+      out << describe(*r.aneurysm, unit);
+    else if (r.aneurysm_wall_area > 0)
       out << "aneurysm ball: lumen wall inside " << r.aneurysm_wall_area << " "
           << unit << "^2\n";
   }

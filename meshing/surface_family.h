@@ -4,6 +4,7 @@
 #pragma once
 
 #include "anxfsi/core/tet_mesh.h"
+#include "meshing/surface_aneurysm.h"
 #include "meshing/surface_clean.h"
 #include "meshing/surface_openings.h"
 #include <filesystem>
@@ -34,11 +35,26 @@ struct VesselSurfaceSpec
   /// layered mesh needs the wall normal to the sections at their rims).
   double flow_extension = 1.0;
   double wall_thickness = 0; ///< 0: fluid only (rigid runs)
+  /// > 0: the wall's thickness on the aneurysm instead (constant).
+  double wall_thickness_aneurysm = 0;
+  /// > 0: the artery's wall is this times the local vessel radius (the
+  /// size field's) instead of wall_thickness.
+  double wall_thickness_radius_fraction = 0;
   int wall_layers = 2;
   std::optional<Ball> aneurysm; ///< sac cells and aneurysm wall inside
+  /// Find the aneurysm instead of a ball (find_aneurysm): seed where the
+  /// inscribed spheres exceed aneurysm_ratio x the largest opening's
+  /// radius, grown through aneurysm_grow_ratio x that radius.
+  bool aneurysm_auto = false;
+  double aneurysm_ratio = 1.5;
+  double aneurysm_grow_ratio = 1.2;
   /// Largest rim distance from its fitted plane, relative to the radius.
   double planarity_tolerance = 0.15;
 };
+
+/// Distance from p to the triangle (a, b, c).
+double point_triangle_distance(const Point& p, const Point& a, const Point& b,
+                               const Point& c);
 
 /// Edge length / local radius of a level.
 /// @throws std::runtime_error for an unknown level
@@ -49,12 +65,15 @@ std::vector<std::string> surface_levels();
 struct VesselSurfaceReport
 {
   CleaningReport cleaning;
-  std::vector<Opening> openings;         ///< as found on the input, named
-  double input_volume = 0;               ///< capped input surface
-  double input_wall_area = 0;            ///< input wall
-  double radius_min = 0, radius_max = 0; ///< of the size field
-  std::int64_t lumen_triangles = 0;      ///< remeshed wall
-  double aneurysm_wall_area = 0;         ///< lumen inside the ball
+  std::vector<Opening> openings;          ///< as found on the input, named
+  double input_volume = 0;                ///< capped input surface
+  double input_wall_area = 0;             ///< input wall
+  double radius_min = 0, radius_max = 0;  ///< of the size field
+  std::int64_t lumen_triangles = 0;       ///< remeshed wall
+  double aneurysm_wall_area = 0;          ///< lumen inside the ball
+  double wall_min = 0, wall_max = 0;      ///< thickness extruded
+  std::optional<AneurysmRegion> aneurysm; ///< the region found (auto)
+  LumenSurface lumen;                     ///< remeshed, patch 1 on the aneurysm
   /// Step name and wall time [s].
   std::vector<std::pair<std::string, double>> step_times;
 };

@@ -268,6 +268,10 @@ add_test(NAME cli_surface_ball_without_wall COMMAND ${expect} 2
          "aneurysm ball .* contains no wall"
          ${cli} mesh --surface ${basilar} --set "surface.aneurysm_centre=[0,0,0]"
          --set surface.aneurysm_radius=1 -o ${CMAKE_CURRENT_BINARY_DIR}/cli/no_wall)
+add_test(NAME cli_surface_auto_with_ball COMMAND ${expect} 2
+         "mesh.surface.aneurysm: .*give no aneurysm_centre"
+         ${cli} mesh --surface ${basilar} --set "surface.aneurysm=\"auto\""
+         --set "surface.aneurysm_centre=[0,0,0]" --set surface.aneurysm_radius=1)
 add_test(NAME cli_surface_missing COMMAND ${expect} 2 "no such file"
          ${cli} mesh --surface ${CMAKE_CURRENT_SOURCE_DIR}/data/nowhere.stl)
 add_test(NAME cli_dry_run_basilar_tip_rigid COMMAND ${expect} 0 "solid +no"
@@ -276,7 +280,8 @@ add_test(NAME cli_dry_run_basilar_tip COMMAND ${expect} 0
          "outlet=resistance outlet_2=resistance"
          ${cli} run ${cases}/basilar_tip.toml --dry-run)
 set_tests_properties(cli_surface_basilar_tip cli_surface_unknown_unit
-  cli_surface_ball_without_wall cli_surface_missing cli_dry_run_basilar_tip_rigid
+  cli_surface_ball_without_wall cli_surface_auto_with_ball cli_surface_missing
+  cli_dry_run_basilar_tip_rigid
   cli_dry_run_basilar_tip
   PROPERTIES TIMEOUT 120 ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 

@@ -22,7 +22,17 @@ struct OpenY
   double volume = 0, wall_area = 0;
 };
 
-inline OpenY open_y(double h)
+/// A sphere fused with the Y: a synthetic aneurysm.
+struct Bulge
+{
+  double centre[3] = {0, 0, 0};
+  double radius = 0; ///< 0: none
+};
+
+/// With a bulge, `bulge_area` is the exact area of its cap (the sphere's
+/// face on the lumen).
+inline OpenY open_y(double h, const Bulge& bulge = {},
+                    double* bulge_area = nullptr)
 {
   meshing::GmshSession session;
   namespace occ = gmsh::model::occ;
@@ -34,11 +44,16 @@ inline OpenY open_y(double h)
       {3, occ::addCylinder(0, 0, 0, 6 * std::sin(a), 6 * std::cos(a), 0, 0.8)},
       {3,
        occ::addCylinder(0, 0, 0, -8 * std::sin(a), 8 * std::cos(a), 0, 0.7)}};
+  if (bulge.radius > 0)
+    tools.push_back({3, occ::addSphere(bulge.centre[0], bulge.centre[1],
+                                       bulge.centre[2], bulge.radius)});
   gmsh::vectorpair lumen;
   std::vector<gmsh::vectorpair> map;
   occ::fuse({{3, trunk}}, tools, lumen, map);
   occ::synchronize();
   OpenY y;
+  if (bulge_area)
+    *bulge_area = 0;
   occ::getMass(3, lumen.at(0).second, y.volume);
   gmsh::vectorpair faces;
   gmsh::model::getBoundary(lumen, faces, false, false, false);
@@ -53,6 +68,12 @@ inline OpenY open_y(double h)
     double area;
     occ::getMass(2, std::abs(face), area);
     y.wall_area += area;
+    double c[3];
+    occ::getCenterOfMass(2, std::abs(face), c[0], c[1], c[2]);
+    if (bulge_area && type == "Sphere" &&
+        std::hypot(c[0] - bulge.centre[0], c[1] - bulge.centre[1],
+                   c[2] - bulge.centre[2]) < bulge.radius)
+      *bulge_area += area;
   }
   gmsh::option::setNumber("Mesh.MeshSizeMin", h);
   gmsh::option::setNumber("Mesh.MeshSizeMax", h);

@@ -65,6 +65,12 @@ std::string cache_key(const config::MeshSection& m)
       << "|";
     point(o.inlet_near);
     point(o.aneurysm_centre);
+    // New keys only when set: the cache keys of existing cases stay.
+    if (o.wall_thickness_aneurysm > 0 || o.wall_thickness_radius_fraction > 0)
+      s << "walls|" << o.wall_thickness_aneurysm << "|"
+        << o.wall_thickness_radius_fraction << "|";
+    if (o.aneurysm_auto)
+      s << "auto|" << o.aneurysm_ratio << "|" << o.aneurysm_grow_ratio << "|";
   }
   if (!m.dome.empty() && fs::exists(m.dome))
     s << "|" << fs::last_write_time(m.dome).time_since_epoch().count();
@@ -163,8 +169,13 @@ TetMesh mesh_surface_family(const config::MeshSection& m,
   spec.flow_extension = o.flow_extension;
   spec.wall_thickness = o.wall_thickness;
   spec.wall_layers = o.wall_layers;
+  spec.wall_thickness_aneurysm = o.wall_thickness_aneurysm;
+  spec.wall_thickness_radius_fraction = o.wall_thickness_radius_fraction;
   if (o.aneurysm_centre)
     spec.aneurysm = meshing::Ball{*o.aneurysm_centre, o.aneurysm_radius};
+  spec.aneurysm_auto = o.aneurysm_auto;
+  spec.aneurysm_ratio = o.aneurysm_ratio;
+  spec.aneurysm_grow_ratio = o.aneurysm_grow_ratio;
   meshing::VesselSurfaceReport report;
   TetMesh mesh = meshing::mesh_vessel_surface(spec, report);
   meshing::print_report(std::cout, report, m.length_unit);

@@ -291,6 +291,17 @@ void read_surface(TableReader& r, const fs::path& base, MeshSection& m)
   o.wall_thickness = s.number("wall_thickness", o.wall_thickness);
   if (!(o.wall_thickness >= 0))
     s.fail("wall_thickness", "must be >= 0 (0: no wall)");
+  for (auto [key, value] :
+       {std::pair{"wall_thickness_aneurysm", &o.wall_thickness_aneurysm},
+        std::pair{"wall_thickness_radius_fraction",
+                  &o.wall_thickness_radius_fraction}})
+  {
+    *value = s.number(key, *value);
+    if (!(*value >= 0))
+      s.fail(key, "must be >= 0 (0: wall_thickness)");
+    if (*value > 0 && !(o.wall_thickness > 0))
+      s.fail(key, "needs a wall: wall_thickness > 0");
+  }
   o.wall_layers = s.integer("wall_layers", o.wall_layers);
   if (o.wall_layers < 1)
     s.fail("wall_layers", "must be >= 1");
@@ -301,6 +312,16 @@ void read_surface(TableReader& r, const fs::path& base, MeshSection& m)
            "aneurysm_centre and aneurysm_radius go together");
   if (o.aneurysm_radius < 0)
     s.fail("aneurysm_radius", "must be > 0");
+  o.aneurysm_auto = s.choice("aneurysm", "ball", {"ball", "auto"}) == "auto";
+  if (o.aneurysm_auto && o.aneurysm_centre)
+    s.fail("aneurysm", "\"auto\" finds the region: give no "
+                       "aneurysm_centre and aneurysm_radius with it");
+  o.aneurysm_ratio = s.number("aneurysm_ratio", o.aneurysm_ratio);
+  o.aneurysm_grow_ratio =
+      s.number("aneurysm_grow_ratio", o.aneurysm_grow_ratio);
+  if (!(o.aneurysm_grow_ratio >= 1 &&
+        o.aneurysm_ratio >= o.aneurysm_grow_ratio))
+    s.fail("aneurysm_ratio", "must be >= aneurysm_grow_ratio >= 1");
   if (s.present())
     s.finish();
 }

@@ -53,12 +53,17 @@ struct MeshSection
   struct Surface
   {
     std::optional<std::array<double, 3>> inlet_near; ///< else the largest
-    double flow_extension = 1.0; ///< straight extension, opening radii
-    bool boundary_layer = false; ///< fails on the basilar tip (docs)
-    double wall_thickness = 0;   ///< 0: fluid only
+    double flow_extension = 1.0;        ///< straight extension, opening radii
+    bool boundary_layer = false;        ///< fails on the basilar tip (docs)
+    double wall_thickness = 0;          ///< 0: fluid only
+    double wall_thickness_aneurysm = 0; ///< > 0: on the aneurysm
+    double wall_thickness_radius_fraction = 0; ///< > 0: artery, x radius
     int wall_layers = 2;
     std::optional<std::array<double, 3>> aneurysm_centre;
-    double aneurysm_radius = 0; ///< with aneurysm_centre
+    double aneurysm_radius = 0;       ///< with aneurysm_centre
+    bool aneurysm_auto = false;       ///< aneurysm = "auto": found, no ball
+    double aneurysm_ratio = 1.5;      ///< seed: sphere / vessel radius
+    double aneurysm_grow_ratio = 1.2; ///< grown through
   } surface;
 };
 
