@@ -456,6 +456,7 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
       match_openings(lumen, ends, where + " (remeshed)");
   report.lumen_triangles =
       static_cast<std::int64_t>(lumen.triangles.size() / 3);
+  clock.done("remesh lumen");
   report.aneurysm_wall_area =
       mark_aneurysm(lumen, spec, openings, report, where);
   // Sac cells: inside the ball, or nearer to the aneurysm's lumen than to
@@ -466,7 +467,7 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
                                [ball = spec.aneurysm](const Point& p)
                                { return inside(ball, p); });
   report.lumen = lumen;
-  clock.done("remesh lumen");
+  clock.done("aneurysm");
 
   LayerSpec layers;
   layers.core_size = h_max;
