@@ -360,63 +360,59 @@ InscribedSpheres inscribed_spheres(const LumenSurface& surface, double r_max)
   return out;
 }
 
-AneurysmRegion find_aneurysm(const LumenSurface& lumen,
-                             const std::vector<Opening>& openings, double ratio,
-                             double grow_ratio, const std::string& where)
+namespace
 {
-  AneurysmRegion region;
-  for (const Opening& o : openings)
-    region.vessel_radius = std::max(region.vessel_radius, o.radius);
-  const double r_ref = region.vessel_radius;
-  // Spheres are capped at 4 vessel radii: larger is as clearly a dilation.
-  const InscribedSpheres spheres = inscribed_spheres(lumen, 4 * r_ref);
-  const std::size_t n = lumen.triangles.size() / 3;
-  const std::vector<double> rho = smoothed_by_triangle(lumen, spheres.radius);
-  const auto nb = triangle_neighbours(lumen);
-  std::vector<bool> in(n);
-  for (std::size_t t = 0; t < n; ++t)
-    in[t] = rho[t] > ratio * r_ref;
-  if (std::none_of(in.begin(), in.end(), [](bool b) { return b; }))
-  {
-    const std::size_t v =
-        std::max_element(spheres.radius.begin(), spheres.radius.end()) -
-        spheres.radius.begin();
-    const Point p = node(lumen.x, v);
-    std::ostringstream s;
-    s << std::setprecision(4) << where
-      << ": no aneurysm found (no dilation): the largest sphere inside the "
-         "lumen, of radius "
-      << spheres.radius[v] << " touching it at (" << p[0] << ", " << p[1]
-      << ", " << p[2] << "), is not above " << ratio
-      << " x the largest opening's radius " << r_ref
-      << " (give the aneurysm ball instead)";
-    throw std::runtime_error(s.str());
-  }
-  keep_largest(lumen, nb, in);
-  // Grow through neighbours above grow_ratio (down the dome to the neck).
-  for (std::vector<std::size_t> front =
-           [&]
-       {
-         std::vector<std::size_t> f;
-         for (std::size_t t = 0; t < n; ++t)
-           if (in[t])
-             f.push_back(t);
-         return f;
-       }();
-       !front.empty();)
+/// Refuse a lumen without a dilation, naming its largest sphere.
+[[noreturn]] void refuse_no_dilation(const LumenSurface& lumen,
+                                     const InscribedSpheres& spheres,
+                                     double ratio, double r_ref,
+                                     const std::string& where)
+{
+  const std::size_t v =
+      std::max_element(spheres.radius.begin(), spheres.radius.end()) -
+      spheres.radius.begin();
+  const Point p = node(lumen.x, v);
+  std::ostringstream s;
+  s << std::setprecision(4) << where
+    << ": no aneurysm found (no dilation): the largest sphere inside the "
+       "lumen, of radius "
+    << spheres.radius[v] << " touching it at (" << p[0] << ", " << p[1] << ", "
+    << p[2] << "), is not above " << ratio << " x the largest opening's radius "
+    << r_ref << " (give the aneurysm ball instead)";
+  throw std::runtime_error(s.str());
+}
+
+/// Add to `in` the triangles reached through neighbours whose value is
+/// above `threshold`.
+void grow(const std::vector<std::array<std::int64_t, 3>>& nb,
+          const std::vector<double>& rho, double threshold,
+          std::vector<bool>& in)
+{
+  std::vector<std::size_t> front;
+  for (std::size_t t = 0; t < in.size(); ++t)
+    if (in[t])
+      front.push_back(t);
+  while (!front.empty())
   {
     std::vector<std::size_t> next;
     for (auto t : front)
       for (auto u : nb[t])
-        if (u >= 0 && !in[u] && rho[u] > grow_ratio * r_ref)
+        if (u >= 0 && !in[u] && rho[u] > threshold)
         {
           in[u] = true;
           next.push_back(static_cast<std::size_t>(u));
         }
     front.swap(next);
   }
-  close_patch(lumen, nb, in);
+}
 
+/// The patch's measures: area, centroid, equivalent ball, largest sphere
+/// outside, necks.
+void measure(const LumenSurface& lumen, const InscribedSpheres& spheres,
+             const std::vector<std::array<std::int64_t, 3>>& nb,
+             const std::vector<bool>& in, AneurysmRegion& region)
+{
+  const std::size_t n = in.size();
   region.patch.assign(n, 0);
   std::vector<bool> on_patch(spheres.radius.size(), false);
   for (std::size_t t = 0; t < n; ++t)
@@ -450,6 +446,30 @@ AneurysmRegion find_aneurysm(const LumenSurface& lumen,
   for (double& c : region.centroid)
     c /= region.area;
   region.necks = necks_of(lumen, nb, in);
+}
+} // namespace
+
+AneurysmRegion find_aneurysm(const LumenSurface& lumen,
+                             const std::vector<Opening>& openings, double ratio,
+                             double grow_ratio, const std::string& where)
+{
+  AneurysmRegion region;
+  for (const Opening& o : openings)
+    region.vessel_radius = std::max(region.vessel_radius, o.radius);
+  const double r_ref = region.vessel_radius;
+  // Spheres are capped at 4 vessel radii: larger is as clearly a dilation.
+  const InscribedSpheres spheres = inscribed_spheres(lumen, 4 * r_ref);
+  const std::vector<double> rho = smoothed_by_triangle(lumen, spheres.radius);
+  const auto nb = triangle_neighbours(lumen);
+  std::vector<bool> in(rho.size());
+  for (std::size_t t = 0; t < rho.size(); ++t)
+    in[t] = rho[t] > ratio * r_ref;
+  if (std::none_of(in.begin(), in.end(), [](bool b) { return b; }))
+    refuse_no_dilation(lumen, spheres, ratio, r_ref, where);
+  keep_largest(lumen, nb, in);
+  grow(nb, rho, grow_ratio * r_ref, in); // down the dome to the neck
+  close_patch(lumen, nb, in);
+  measure(lumen, spheres, nb, in, region);
   return region;
 }
 
