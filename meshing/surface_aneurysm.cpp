@@ -55,7 +55,10 @@ public:
     std::array<std::int64_t, 3> c = cell_of(p);
     std::size_t best = 0;
     double d_best = 1e300;
-    const std::int64_t rings = std::max({_dims[0], _dims[1], _dims[2]}) + 1;
+    // Enough shells to cover the grid from p, also from outside it.
+    std::int64_t rings = std::max({_dims[0], _dims[1], _dims[2]}) + 1;
+    for (int k = 0; k < 3; ++k)
+      rings += std::max<std::int64_t>({0, -c[k], c[k] - _dims[k] + 1});
     for (std::int64_t ring = 0; ring <= rings; ++ring)
     {
       for (std::int64_t i = c[0] - ring; i <= c[0] + ring; ++i)
