@@ -183,6 +183,16 @@ TetMesh mesh_surface_family(const config::MeshSection& m,
   meta["level"] = m.level;
   meta["source"] = m.file.string();
   meta["size_factor"] = std::to_string(meshing::surface_size_factor(m.level));
+  if (report.aneurysm)
+  {
+    const auto& a = *report.aneurysm;
+    meta["aneurysm_found"] = "area " + std::to_string(a.area) +
+                             ", ball centre " +
+                             std::to_string(a.ball_centre[0]) + " " +
+                             std::to_string(a.ball_centre[1]) + " " +
+                             std::to_string(a.ball_centre[2]) + ", radius " +
+                             std::to_string(a.ball_radius);
+  }
   for (const auto& op : report.openings)
     meta["opening_" + op.name] = "centre " + std::to_string(op.centre[0]) +
                                  " " + std::to_string(op.centre[1]) + " " +
