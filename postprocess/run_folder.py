@@ -76,6 +76,10 @@ class RunFolder:
         if mesh.get("family") != "surface":
             return None
         ball = mesh.get("surface", {})
+        if ball.get("aneurysm") == "auto":
+            raise ValueError(f"{self.name}: [mesh.surface] aneurysm = \"auto\": the region "
+                             "found is not in the run's output files; give the case's "
+                             "aneurysm_centre and aneurysm_radius to pick spots")
         if "aneurysm_centre" not in ball:
             raise ValueError(f"{self.name}: a surface mesh without [mesh.surface] "
                              "aneurysm_centre and aneurysm_radius has no aneurysm region")
