@@ -63,6 +63,22 @@ std::int64_t count_cells(const TetMesh& m, std::int32_t tag)
 {
   return std::count(m.cell_tags.begin(), m.cell_tags.end(), tag);
 }
+
+/// The message of the refusal meshing `spec` ends in ("" if it meshes).
+std::string meshing_error(const VesselSurfaceSpec& spec)
+{
+  try
+  {
+    VesselSurfaceReport report;
+    mesh_vessel_surface(spec, report);
+  }
+  catch (const std::runtime_error& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+
 } // namespace
 
 TEST(SurfaceAneurysm, BulgeOnTheYAgainstTheSphereCap)
@@ -112,16 +128,7 @@ TEST(SurfaceAneurysm, RefusedWithoutADilation)
   VesselSurfaceSpec spec;
   spec.file = scratch() / "plain_y.stl";
   spec.aneurysm_auto = true;
-  std::string error;
-  try
-  {
-    VesselSurfaceReport report;
-    mesh_vessel_surface(spec, report);
-  }
-  catch (const std::runtime_error& e)
-  {
-    error = e.what();
-  }
+  const std::string error = meshing_error(spec);
   std::cout << error << "\n";
   EXPECT_NE(error.find("no aneurysm found (no dilation)"), std::string::npos)
       << error;
@@ -248,16 +255,7 @@ TEST(SurfaceAneurysm, WallFoldingAtASharpNeckRefused)
   spec.aneurysm_auto = true;
   spec.wall_thickness = 0.1;
   spec.wall_thickness_aneurysm = 0.05;
-  std::string error;
-  try
-  {
-    VesselSurfaceReport report;
-    mesh_vessel_surface(spec, report);
-  }
-  catch (const std::runtime_error& e)
-  {
-    error = e.what();
-  }
+  const std::string error = meshing_error(spec);
   std::cout << error << "\n";
   EXPECT_NE(error.find("cannot be extruded"), std::string::npos) << error;
 }
