@@ -460,8 +460,11 @@ void NavierStokes::configure_krylov_solver()
     ANXFSI_PETSC_CHECK(KSPSetPCSide(_ksp, PC_RIGHT));
     ANXFSI_PETSC_CHECK(PCSetType(pc, PCFIELDSPLIT));
     ANXFSI_PETSC_CHECK(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
+    // Upper: 4 % fewer Krylov iterations than lower on R2 coarse at
+    // systole for the same cost per iteration (docs/results/fluid_speed,
+    // 2026-12-24 evening).
     ANXFSI_PETSC_CHECK(
-        PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER));
+        PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_UPPER));
     // The pressure-space approximations build their own operators: A11
     // (unused) saves the B diag(A)^-1 B^T product.
     ANXFSI_PETSC_CHECK(PCFieldSplitSetSchurPre(

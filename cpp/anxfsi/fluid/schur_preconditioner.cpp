@@ -1,14 +1,60 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
 #include "anxfsi/core/petsc_check.h"
 #include <algorithm>
+#include <array>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/Mesh.h>
 #include <stdexcept>
+#include <string>
 
 namespace anxfsi::fluid
 {
+namespace
+{
+/// BoomerAMG for the 3-D pressure Laplacian: HMIS coarsening, ext+i
+/// interpolation (at most 4 weights per row), one level of aggressive
+/// coarsening and strong threshold 0.5, instead of hypre's Falgout and
+/// classical interpolation at 0.25, whose denser coarse levels made its
+/// V-cycle most of a Krylov iteration. R2 coarse, systole, with the upper
+/// factorisation: the fluid 0.65x, Krylov iterations 0.96x
+/// (docs/results/fluid_speed, 2026-12-24 evening).
+constexpr std::array<std::array<const char*, 2>, 5> laplacian_amg_defaults{{
+    {"pc_hypre_boomeramg_coarsen_type", "HMIS"},
+    {"pc_hypre_boomeramg_interp_type", "ext+i"},
+    {"pc_hypre_boomeramg_P_max", "4"},
+    {"pc_hypre_boomeramg_agg_nl", "1"},
+    {"pc_hypre_boomeramg_strong_threshold", "0.5"},
+}};
+
+/// `pc`'s options with laplacian_amg_defaults for those the user did not
+/// set; the database is as before once they are read.
+void set_from_options_with_amg_defaults(PC pc)
+{
+  const char* prefix = nullptr;
+  ANXFSI_PETSC_CHECK(PCGetOptionsPrefix(pc, &prefix));
+  std::vector<std::string> added;
+  for (const auto& [key, value] : laplacian_amg_defaults)
+  {
+    const std::string name = std::string("-") + (prefix ? prefix : "") + key;
+    PetscBool set = PETSC_FALSE;
+    ANXFSI_PETSC_CHECK(
+        PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
+    if (set)
+      continue;
+    ANXFSI_PETSC_CHECK(PetscOptionsSetValue(nullptr, name.c_str(), value));
+    added.push_back(name);
+  }
+  const PetscErrorCode error = PCSetFromOptions(pc);
+  // Cleared even when unused (another pc_type): not the user's options.
+  for (const std::string& name : added)
+    ANXFSI_PETSC_CHECK(PetscOptionsClearValue(nullptr, name.c_str()));
+  petsc::check_options(error, "PCSetFromOptions(pc)",
+                       reinterpret_cast<PetscObject>(pc), __FILE__, __LINE__);
+}
+} // namespace
+
 PressureSchurPreconditioner::PressureSchurPreconditioner(
     std::shared_ptr<const dolfinx::fem::FunctionSpace> Q,
     std::shared_ptr<const dolfinx::fem::Form<T>> laplacian,
@@ -70,7 +116,7 @@ void PressureSchurPreconditioner::attach(PC pc)
     ANXFSI_PETSC_CHECK(PCSetOptionsPrefix(_amg, prefix));
     ANXFSI_PETSC_CHECK(PCAppendOptionsPrefix(_amg, "laplacian_"));
     ANXFSI_PETSC_CHECK(PCSetType(_amg, PCHYPRE));
-    ANXFSI_PETSC_CHECK_OPTIONS(PCSetFromOptions(_amg), _amg);
+    set_from_options_with_amg_defaults(_amg);
   }
 }
 
