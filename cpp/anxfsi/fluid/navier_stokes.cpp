@@ -460,11 +460,13 @@ void NavierStokes::configure_krylov_solver()
     ANXFSI_PETSC_CHECK(KSPSetPCSide(_ksp, PC_RIGHT));
     ANXFSI_PETSC_CHECK(PCSetType(pc, PCFIELDSPLIT));
     ANXFSI_PETSC_CHECK(PCFieldSplitSetType(pc, PC_COMPOSITE_SCHUR));
-    // Upper: 4 % fewer Krylov iterations than lower on R2 coarse at
-    // systole for the same cost per iteration (docs/results/fluid_speed,
-    // 2026-12-24 evening).
+    // Lower, although upper takes 12 % fewer Krylov iterations on R2
+    // coarse at systole (26 % on the tiny tube): with upper the P1 tube's
+    // 1- and 2-rank solves end 7e-8 apart at the same tolerance
+    // (test_fluid_parallel_np2 allows 1e-8; docs/results/fluid_speed,
+    // 2026-12-24 evening). Experiments: pc_fieldsplit_schur_fact_type.
     ANXFSI_PETSC_CHECK(
-        PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_UPPER));
+        PCFieldSplitSetSchurFactType(pc, PC_FIELDSPLIT_SCHUR_FACT_LOWER));
     // The pressure-space approximations build their own operators: A11
     // (unused) saves the B diag(A)^-1 B^T product.
     ANXFSI_PETSC_CHECK(PCFieldSplitSetSchurPre(

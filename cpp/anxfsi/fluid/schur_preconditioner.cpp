@@ -17,8 +17,8 @@ namespace
 /// interpolation (at most 4 weights per row), one level of aggressive
 /// coarsening and strong threshold 0.5, instead of hypre's Falgout and
 /// classical interpolation at 0.25, whose denser coarse levels made its
-/// V-cycle most of a Krylov iteration. R2 coarse, systole, with the upper
-/// factorisation: the fluid 0.65x, Krylov iterations 0.96x
+/// V-cycle most of a Krylov iteration. R2 coarse, systole: 7 % more Krylov
+/// iterations at 0.66x the cost each, the fluid 0.74x
 /// (docs/results/fluid_speed, 2026-12-24 evening).
 constexpr std::array<std::array<const char*, 2>, 5> laplacian_amg_defaults{{
     {"pc_hypre_boomeramg_coarsen_type", "HMIS"},
