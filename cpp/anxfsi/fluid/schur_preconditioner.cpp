@@ -6,6 +6,7 @@
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/Mesh.h>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,22 @@ constexpr std::array<std::array<const char*, 2>, 5> laplacian_amg_defaults{{
     {"pc_hypre_boomeramg_strong_threshold", "0.5"},
 }};
 
+/// Whether the options database holds `name` ("-prefix_key"), without
+/// marking it used: PetscOptionsHasName would, and the options check would
+/// then miss a user's option that no solver reads (another pc_type).
+bool option_is_set(const std::string& name)
+{
+  char* all = nullptr;
+  ANXFSI_PETSC_CHECK(PetscOptionsGetAll(nullptr, &all));
+  std::istringstream words(all ? all : "");
+  ANXFSI_PETSC_CHECK(PetscFree(all));
+  std::string word;
+  while (words >> word)
+    if (word == name)
+      return true;
+  return false;
+}
+
 /// `pc`'s options with laplacian_amg_defaults for those the user did not
 /// set; the database is as before once they are read.
 void set_from_options_with_amg_defaults(PC pc)
@@ -38,10 +55,7 @@ void set_from_options_with_amg_defaults(PC pc)
   for (const auto& [key, value] : laplacian_amg_defaults)
   {
     const std::string name = std::string("-") + (prefix ? prefix : "") + key;
-    PetscBool set = PETSC_FALSE;
-    ANXFSI_PETSC_CHECK(
-        PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
-    if (set)
+    if (option_is_set(name))
       continue;
     ANXFSI_PETSC_CHECK(PetscOptionsSetValue(nullptr, name.c_str(), value));
     added.push_back(name);
