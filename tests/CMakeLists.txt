@@ -404,6 +404,21 @@ add_test(NAME cli_petsc_valid_rigid COMMAND ${expect} 0
          --set "petsc.fluid_.fieldsplit_u_ksp_converged_reason=\"\""
          --set "petsc.fluid_.fieldsplit_u_sub_pc_factor_levels=\"1\""
          --set "petsc.fluid_.fieldsplit_p_laplacian_pc_hypre_boomeramg_strong_threshold=\"0.5\"")
+# The Laplacian's own AMG defaults (HMIS, ...) are not the user's options:
+# another pc_type there leaves none of them unread.
+add_test(NAME cli_petsc_laplacian_gamg COMMAND ${expect} 0
+         "Linear fluid_ solve converged"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/laplacian_gamg
+         --set "petsc.fluid_.ksp_converged_reason=\"\""
+         --set "petsc.fluid_fieldsplit_p_laplacian_.pc_type=\"gamg\"")
+# ... while the user's own BoomerAMG option there, which gamg does not
+# read, is refused as any unread option is (looking for it must not mark
+# it used).
+add_test(NAME cli_petsc_laplacian_unread_amg_option COMMAND ${expect} 2
+         "pc_hypre_boomeramg_P_max: no solver reads"
+         ${cli} run ${tiny_rigid} -o ${petsc_out}/laplacian_unread
+         --set "petsc.fluid_fieldsplit_p_laplacian_.pc_type=\"gamg\""
+         --set "petsc.fluid_fieldsplit_p_laplacian_.pc_hypre_boomeramg_P_max=\"4\"")
 add_test(NAME cli_petsc_valid_rigid_np2 COMMAND ${expect} 0
          "KSP Residual norm"
          ${mpirun2} ${cli} run ${tiny_rigid} -o ${petsc_out}/valid_rigid_np2

@@ -12,10 +12,10 @@
 #   fsi_p2_velocity  fsi_serial with the P2 fluid (fluid.velocity_degree
 #               = 2: the fluid's edge dofs in the checkpoint, the wall's
 #               velocity interpolated to them): bit for bit
-#   fsi_np2     the same as fsi_serial on 2 ranks: fields to 1e-10 of their scale (the
-#               parallel direct solver is not bitwise reproducible; the
-#               IQN-ILS difference columns, round-off-level differences of
-#               converged iterates, are left out)
+#   fsi_np2     the same as fsi_serial on 2 ranks, the fluid's Krylov
+#               tolerance at 1e-12 (np2 below): fields to 1e-10 of their
+#               scale (the IQN-ILS difference columns, round-off-level
+#               differences of converged iterates, are left out)
 #   fsi_ranks   a serial checkpoint continued on 2 ranks: within the
 #               coupling tolerance (1e-6 of the field scale)
 #   kill        a 2-rank run killed with SIGKILL right after its third
@@ -51,10 +51,10 @@
 #               --signal=USR1@...): all ranks stop after the same step
 #               (exit code 8 through mpirun), and the restart on 2 ranks
 #               matches the uninterrupted run to 1e-9 of the field scale
-#               (measured on 2026-12-22: two uninterrupted 2-rank runs of 10
-#               steps differ by 4e-11, the run stopped after step 3 and
-#               continued by 1.8e-10, in the wall velocity, a difference
-#               quotient of the displacement)
+#               (np2 below; its 10 steps end in chord iterations, which stop
+#               at the fluid's Newton tolerance 1e-8 |F_0|, not the Krylov
+#               one: 1.1e-10 in the fluid's last level on 2026-12-25, the
+#               other fields within 1e-11)
 set -euo pipefail
 cli=$1 src=$2 work=$3 test=$4
 py=/usr/bin/python3
@@ -71,6 +71,14 @@ pw=("$src/cases/pressure_wave_C.toml" --set mesh.level=tiny
     --set checkpoint.interval=2 --set output.interval=1
     --set coupling.method=iqn_ils --set coupling.iqn_reuse=2
     --set solid.displacement_degree=1)
+# The 2-rank comparisons (fsi_np2, kill, stop_np2) solve the fluid to a
+# Krylov tolerance of 1e-12: at the default 1e-8 two uninterrupted 2-rank
+# runs end up to 2.1e-10 apart (the parallel MUMPS wall is not bitwise
+# reproducible, and GMRES stopped at 1e-8 passes that round-off on at the
+# size of its tolerance), so a restart that lost state could hide in
+# that; at 1e-12 runs and restarts agree to 2e-12 (2026-12-25,
+# docs/results/fluid_speed).
+np2=(--set 'petsc.fluid_.ksp_rtol="1e-12"')
 dt=5e-5
 t() { awk -v n="$1" -v dt="$dt" 'BEGIN { printf "%.10g", n * dt }'; } # time of step N
 ck() { printf '%s/checkpoints/checkpoint_%08d.h5' "$1" "$2"; }
@@ -180,6 +188,7 @@ fsi_p2_velocity)
   "${outputs[@]}" same full part 0
   ;;
 fsi_np2)
+  pw+=("${np2[@]}")
   "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 6)" >full.log 2>&1
   run_and_restart "${mpi[*]} -n 2" "${mpi[*]} -n 2" part
   "${compare[@]}" "$(ck full 6)" "$(ck part 6)" --rtol 1e-10 --skip coupling/ \
@@ -194,6 +203,7 @@ fsi_ranks)
   "${outputs[@]}" readable part 6
   ;;
 kill)
+  pw+=("${np2[@]}")
   "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o full --set time.t_end="$(t 8)" \
     --set checkpoint.interval=1 >full.log 2>&1
   setsid "${mpi[@]}" -n 2 "$cli" run "${pw[@]}" -o killed \
@@ -338,7 +348,7 @@ stop_serial)
   "${outputs[@]}" same full part 0
   ;;
 stop_np2)
-  stop_and_continue "${mpi[*]} -n 2" USR1 "${pw[@]}"
+  stop_and_continue "${mpi[*]} -n 2" USR1 "${pw[@]}" "${np2[@]}"
   "${compare[@]}" "$(ck full 10)" "$(ck part 10)" --rtol 1e-9 --skip coupling/ \
     "${contraction[@]}"
   "${outputs[@]}" readable part 10

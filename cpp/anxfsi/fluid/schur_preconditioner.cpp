@@ -1,14 +1,74 @@
 #include "anxfsi/fluid/schur_preconditioner.h"
 #include "anxfsi/core/petsc_check.h"
 #include <algorithm>
+#include <array>
 #include <dolfinx/fem/assembler.h>
 #include <dolfinx/fem/petsc.h>
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/Mesh.h>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace anxfsi::fluid
 {
+namespace
+{
+/// BoomerAMG for the 3-D pressure Laplacian: HMIS coarsening, ext+i
+/// interpolation (at most 4 weights per row), one level of aggressive
+/// coarsening and strong threshold 0.5, instead of hypre's Falgout and
+/// classical interpolation at 0.25, whose denser coarse levels made its
+/// V-cycle most of a Krylov iteration. R2 coarse, systole: 7 % more Krylov
+/// iterations at 0.66x the cost each, the fluid 0.74x
+/// (docs/results/fluid_speed, 2026-12-24 evening).
+constexpr std::array<std::array<const char*, 2>, 5> laplacian_amg_defaults{{
+    {"pc_hypre_boomeramg_coarsen_type", "HMIS"},
+    {"pc_hypre_boomeramg_interp_type", "ext+i"},
+    {"pc_hypre_boomeramg_P_max", "4"},
+    {"pc_hypre_boomeramg_agg_nl", "1"},
+    {"pc_hypre_boomeramg_strong_threshold", "0.5"},
+}};
+
+/// Whether the options database holds `name` ("-prefix_key"), without
+/// marking it used: PetscOptionsHasName would, and the options check would
+/// then miss a user's option that no solver reads (another pc_type).
+bool option_is_set(const std::string& name)
+{
+  char* all = nullptr;
+  ANXFSI_PETSC_CHECK(PetscOptionsGetAll(nullptr, &all));
+  std::istringstream words(all ? all : "");
+  ANXFSI_PETSC_CHECK(PetscFree(all));
+  std::string word;
+  while (words >> word)
+    if (word == name)
+      return true;
+  return false;
+}
+
+/// `pc`'s options with laplacian_amg_defaults for those the user did not
+/// set; the database is as before once they are read.
+void set_from_options_with_amg_defaults(PC pc)
+{
+  const char* prefix = nullptr;
+  ANXFSI_PETSC_CHECK(PCGetOptionsPrefix(pc, &prefix));
+  std::vector<std::string> added;
+  for (const auto& [key, value] : laplacian_amg_defaults)
+  {
+    const std::string name = std::string("-") + (prefix ? prefix : "") + key;
+    if (option_is_set(name))
+      continue;
+    ANXFSI_PETSC_CHECK(PetscOptionsSetValue(nullptr, name.c_str(), value));
+    added.push_back(name);
+  }
+  const PetscErrorCode error = PCSetFromOptions(pc);
+  // Cleared even when unused (another pc_type): not the user's options.
+  for (const std::string& name : added)
+    ANXFSI_PETSC_CHECK(PetscOptionsClearValue(nullptr, name.c_str()));
+  petsc::check_options(error, "PCSetFromOptions(pc)",
+                       reinterpret_cast<PetscObject>(pc), __FILE__, __LINE__);
+}
+} // namespace
+
 PressureSchurPreconditioner::PressureSchurPreconditioner(
     std::shared_ptr<const dolfinx::fem::FunctionSpace> Q,
     std::shared_ptr<const dolfinx::fem::Form<T>> laplacian,
@@ -70,7 +130,7 @@ void PressureSchurPreconditioner::attach(PC pc)
     ANXFSI_PETSC_CHECK(PCSetOptionsPrefix(_amg, prefix));
     ANXFSI_PETSC_CHECK(PCAppendOptionsPrefix(_amg, "laplacian_"));
     ANXFSI_PETSC_CHECK(PCSetType(_amg, PCHYPRE));
-    ANXFSI_PETSC_CHECK_OPTIONS(PCSetFromOptions(_amg), _amg);
+    set_from_options_with_amg_defaults(_amg);
   }
 }
 
