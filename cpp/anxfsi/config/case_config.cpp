@@ -1070,9 +1070,11 @@ std::string restart_identity(const Case& c)
       motion->erase("stiffening");
   if (toml::table* fluid = solution["fluid"].as_table())
   {
-    // Neither changes the solution: a restart may choose them anew.
+    // None changes the solution beyond the solvers' tolerances: a restart
+    // may choose them anew.
     fluid->erase("schur_preconditioner");
     fluid->erase("wss_recovery");
+    fluid->erase("mass_balance_rtol");
   }
   std::ostringstream s;
   s << toml::toml_formatter(solution,

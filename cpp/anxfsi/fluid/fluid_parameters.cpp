@@ -47,6 +47,7 @@ FluidParameters FluidParameters::read(config::TableReader& r)
   p.schur_preconditioner =
       r.choice("schur_preconditioner", p.schur_preconditioner, schurs);
   p.wss_recovery = r.choice("wss_recovery", p.wss_recovery, wss_recoveries);
+  p.mass_balance_rtol = r.number("mass_balance_rtol", p.mass_balance_rtol);
   r.check(p);
   return p;
 }
@@ -63,6 +64,7 @@ void FluidParameters::validate() const
                 "2 (Taylor-Hood) needs scheme = \"semi_implicit\" (there "
                 "are no P2 Newton forms)");
   check.non_negative("stabilisation_dt", stabilisation_dt);
+  check.non_negative("mass_balance_rtol", mass_balance_rtol);
   outlet.validate(); // [boundary.outlet]'s keys
   for (const OutletLaw& law : further_outlets)
     law.validate();

@@ -155,6 +155,12 @@ struct FluidParameters
   double newton_atol = 1e-14;
   double newton_stol = 1e-12;
   int newton_max_iterations = 20;
+  /// Key `mass_balance_rtol`: the semi-implicit step conserves mass to
+  /// |int div u| <= mass_balance_rtol max(|Q_in|, |Q_out|) (int div u =
+  /// Q_out + Q_wall - Q_in: the residual's pressure rows summed); a solve
+  /// that leaves more is continued (NavierStokes). 0: off.
+  double mass_balance_rtol = 1e-6;
+  int mass_balance_max_solves = 3; ///< continued solves per step, at most
   /// A warm-started re-solve of the same step (a coupling sub-iteration)
   /// keeps the Jacobian (semi_implicit: the system matrix) and
   /// preconditioner of the step's previous solve (chord iterations), as

@@ -8,6 +8,7 @@
 #include "anxfsi/fluid/parabolic_inlet.h"
 #include "anxfsi/fluid/schur_preconditioner.h"
 #include "anxfsi/fluid/section_poisson_inlet.h"
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <dolfinx/common/Timer.h>
@@ -17,10 +18,12 @@
 #include <dolfinx/fem/utils.h>
 #include <dolfinx/la/petsc.h>
 #include <dolfinx/mesh/Mesh.h>
+#include <functional>
 #include <iostream>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace anxfsi::fluid
 {
@@ -75,21 +78,27 @@ void for_each_split_solver(KSP ksp, F f)
   ANXFSI_PETSC_CHECK(PetscFree(sub));
 }
 
-/// A coupling sub-iteration's Krylov solves stop at the step's absolute
-/// accuracy: the Krylov solver's true residual is |F| of the update (F is
-/// affine), and rtol of its own, already small, first residual would
-/// over-solve. The solver's own tolerances come back with the guard.
-class SubIterationTolerance
+/// Krylov tolerances for a scope, e.g. a coupling sub-iteration's solves
+/// stopping at the step's absolute accuracy (the Krylov solver's true
+/// residual is |F| of the update, F being affine, and rtol of its own,
+/// already small, first residual would over-solve). The solver's own
+/// tolerances come back with the guard.
+class ScopedKrylovTolerances
 {
 public:
-  SubIterationTolerance(KSP ksp, double step_residual) : _ksp(ksp)
+  /// rtol and atol of `ksp` (none: nullptr) for this scope: the given
+  /// function of the solver's own (rtol, atol).
+  ScopedKrylovTolerances(
+      KSP ksp,
+      const std::function<std::pair<double, double>(double, double)>& set)
+      : _ksp(ksp)
   {
     if (!_ksp)
       return;
     ANXFSI_PETSC_CHECK(
         KSPGetTolerances(_ksp, &_rtol, &_atol, &_dtol, &_max_it));
-    ANXFSI_PETSC_CHECK(KSPSetTolerances(
-        _ksp, _rtol, std::max(_atol, _rtol * step_residual), _dtol, _max_it));
+    const auto [rtol, atol] = set(_rtol, _atol);
+    ANXFSI_PETSC_CHECK(KSPSetTolerances(_ksp, rtol, atol, _dtol, _max_it));
   }
   /// Back to the solver's own tolerances (checked).
   void restore()
@@ -100,15 +109,15 @@ public:
   }
   /// On an exception: restored too; a destructor must not throw, so a
   /// PETSc error here is only reported.
-  ~SubIterationTolerance()
+  ~ScopedKrylovTolerances()
   {
     if (_ksp && KSPSetTolerances(_ksp, _rtol, _atol, _dtol, _max_it) != 0)
       std::cerr << "NavierStokes: the Krylov tolerances of the step were not "
                    "restored"
                 << std::endl;
   }
-  SubIterationTolerance(const SubIterationTolerance&) = delete;
-  SubIterationTolerance& operator=(const SubIterationTolerance&) = delete;
+  ScopedKrylovTolerances(const ScopedKrylovTolerances&) = delete;
+  ScopedKrylovTolerances& operator=(const ScopedKrylovTolerances&) = delete;
 
 private:
   KSP _ksp;
@@ -182,7 +191,7 @@ NavierStokes::~NavierStokes()
       ANXFSI_PETSC_WARN(MatDestroy(m));
   if (_outlet_slopes)
     ANXFSI_PETSC_WARN(VecDestroy(&_outlet_slopes));
-  for (Vec* v : {&_b_petsc, &_x_petsc, &_dx_petsc})
+  for (Vec* v : {&_b_petsc, &_x_petsc, &_dx_petsc, &_r_petsc})
     if (*v)
       ANXFSI_PETSC_WARN(VecDestroy(v));
 }
@@ -400,6 +409,7 @@ void NavierStokes::create_newton_system()
   _b_petsc = dolfinx::la::petsc::create_vector_wrap(*_b);
   _x_petsc = dolfinx::la::petsc::create_vector_wrap(*_up->x());
   _dx_petsc = dolfinx::la::petsc::create_vector(*map, bs);
+  _r_petsc = dolfinx::la::petsc::create_vector(*map, bs);
   _A = dolfinx::fem::petsc::create_matrix(*_J, "aij");
   if (coupled_outlets())
     create_outlet_coupling();
@@ -1159,8 +1169,11 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
       keep_reference && _parameters.reuse_jacobian && _jacobian_of_step;
   if (!chord)
     timed_jacobian(report);
-  SubIterationTolerance tolerance(keep_reference && _ksp_ready ? _ksp : nullptr,
-                                  _step_residual);
+  // A sub-iteration's solve stops at rtol times the step's first |F| too.
+  ScopedKrylovTolerances tolerance(
+      keep_reference && _ksp_ready ? _ksp : nullptr,
+      [&](double rtol, double atol)
+      { return std::pair(rtol, std::max(atol, rtol * _step_residual)); });
   apply_update(report, !chord);
   // Iterate on the true residual when the matrix is not the operator of
   // this geometry (chord) or misses the outlet law's dP/dQ (pressure
@@ -1169,6 +1182,7 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
       chord || (single_flow_dependent_outlet() && _parameters.pressure_inlet);
   if (iterated)
     r = iterate_on_residual(report, chord);
+  r = meet_mass_balance(report, iterated, r);
   tolerance.restore();
   if (single_flow_dependent_outlet() && !_parameters.pressure_inlet)
     shift_to_outlet_law_pressure();
@@ -1186,6 +1200,66 @@ StepReport NavierStokes::solve_semi_implicit(double t, bool keep_reference)
   return report;
 }
 
+double NavierStokes::meet_mass_balance(StepReport& report, bool assembled,
+                                       double residual)
+{
+  // The residual's pressure rows sum to int div u (the pressure basis sums
+  // to 1, its gradient to 0: PSPG drops out), the discrete mass defect
+  // Q_out + Q_wall - Q_in, linear in u. A Krylov tolerance relative to |b|
+  // leaves a defect that grows with the mesh (the basilar tip at medium:
+  // 4.8e-7 of Q_in, median, at rtol 1e-8; docs/results/surface). Above
+  // mass_balance_rtol the residual left is solved for again with the
+  // same operator and preconditioner, to the reduction the defect needs.
+  const double rtol = _parameters.mass_balance_rtol;
+  if (!(rtol > 0))
+    return residual;
+  const double flow =
+      std::max(std::abs(inlet_flow_rate()), std::abs(outlet_flow_rate()));
+  Vec r = assembled ? _b_petsc : _r_petsc;
+  for (int k = 0;; ++k)
+  {
+    if (!assembled) // the step is affine: F(x - dx) = b - A dx
+    {
+      Mat op = nullptr;
+      ANXFSI_PETSC_CHECK(KSPGetOperators(_ksp, &op, nullptr));
+      ANXFSI_PETSC_CHECK(MatMult(op, _dx_petsc, _r_petsc));
+      ANXFSI_PETSC_CHECK(VecAYPX(_r_petsc, -1.0, _b_petsc));
+    }
+    const double defect = std::abs(mass_defect(r));
+    report.mass_defect = flow > 0 ? defect / flow : 0;
+    if (!(defect > rtol * flow) || k == _parameters.mass_balance_max_solves)
+      break;
+    // The Krylov tolerance is relative to the residual left; the defect
+    // falls with it, about as fast (a margin of 10, clamped).
+    const double reduction = std::clamp(0.1 * rtol * flow / defect, 1e-3, 0.1);
+    ScopedKrylovTolerances tolerance(_ksp, [&](double, double)
+                                     { return std::pair(reduction, 0.0); });
+    if (!assembled)
+      ANXFSI_PETSC_CHECK(VecCopy(_r_petsc, _b_petsc));
+    apply_update(report, false);
+    ++report.mass_balance_solves;
+    if (assembled)
+      residual = timed_residual(report, !residual_keeps_outlet_pressure());
+  }
+  return residual;
+}
+
+double NavierStokes::mass_defect(Vec r) const
+{
+  PetscInt owned = 0;
+  ANXFSI_PETSC_CHECK(VecGetLocalSize(r, &owned));
+  const PetscScalar* values = nullptr;
+  ANXFSI_PETSC_CHECK(VecGetArrayRead(r, &values));
+  double local = 0;
+  for (std::int32_t d : _pressure_dofs)
+    if (d < owned)
+      local += values[d];
+  ANXFSI_PETSC_CHECK(VecRestoreArrayRead(r, &values));
+  double defect = 0;
+  MPI_Allreduce(&local, &defect, 1, MPI_DOUBLE, MPI_SUM, _domain.mesh->comm());
+  return defect;
+}
+
 double NavierStokes::iterate_on_residual(StepReport& report, bool chord)
 {
   // Same matrix and preconditioner, a fresh matrix once an iteration
@@ -1194,8 +1268,7 @@ double NavierStokes::iterate_on_residual(StepReport& report, bool chord)
   // it would feed the round-off of each update's Q_out, times R, back into
   // the outlet traction, and that loop does not contract for a resistance
   // of the benchmark's size.
-  const bool outlet_law =
-      !(single_flow_dependent_outlet() && !_parameters.pressure_inlet);
+  const bool outlet_law = !residual_keeps_outlet_pressure();
   const double r_tol = step_tolerance();
   bool matrix_of_geometry = !chord;
   double r_previous = report.residual_initial;

@@ -38,8 +38,11 @@ struct StepReport
   int preconditioner_setups = 0; ///< velocity-block (field-split) set-ups
   int laplacian_setups = 0;      ///< pressure Laplacian + AMG rebuilds
   int krylov_iterations = 0;     ///< summed over the Newton iterations
-  double residual_initial = 0;   ///< |F| at the first iterate
-  double residual_final = 0;     ///< |F| at the accepted iterate
+  int mass_balance_solves = 0;   ///< of the linear solves: for mass balance
+  /// |int div u| / max(|Q_in|, |Q_out|) of the solution (semi-implicit).
+  double mass_defect = 0;
+  double residual_initial = 0; ///< |F| at the first iterate
+  double residual_final = 0;   ///< |F| at the accepted iterate
   bool converged = false;
   double q_in = 0;  ///< inlet flow rate [m^3/s], positive inwards
   double q_out = 0; ///< outflow [m^3/s] of all outlets, positive outwards
@@ -303,6 +306,21 @@ private:
   /// Semi-implicit, velocity inlet: the pressure shifted to the outlet
   /// law's P(Q_out) of the solution.
   void shift_to_outlet_law_pressure();
+  /// The chord with a velocity inlet and one flow-dependent outlet keeps
+  /// the outlet pressure of the shift in its residuals.
+  bool residual_keeps_outlet_pressure() const
+  {
+    return single_flow_dependent_outlet() && !_parameters.pressure_inlet;
+  }
+  /// Semi-implicit: the solution's mass defect into report.mass_defect
+  /// and, above mass_balance_rtol, solves for the residual left until it
+  /// is met (at most mass_balance_max_solves). `assembled`: _b holds the
+  /// solution's residual, |F| = `residual` (the iterated path); else the
+  /// last solve's b - A dx is it. Returns |F| after (the iterated path).
+  double meet_mass_balance(StepReport& report, bool assembled, double residual);
+  /// int div u of the iterate whose residual is r: the sum of r's owned
+  /// pressure rows (collective).
+  double mass_defect(Vec r) const;
   bool is_root() const;
   /// One Krylov solve of _A dx = _b (set-up reuse policy above); adds its
   /// iterations and times to `report`.
@@ -430,6 +448,7 @@ private:
   // PETSc views of the solution vector.
   std::unique_ptr<dolfinx::la::Vector<T>> _b;
   Vec _b_petsc = nullptr, _x_petsc = nullptr, _dx_petsc = nullptr;
+  Vec _r_petsc = nullptr; // b - A dx of the last solve (mass balance)
   Mat _A = nullptr;
   KSP _ksp = nullptr;
   // Schur-block preconditioner (all but SchurPreconditioner::selfp).
