@@ -8,7 +8,9 @@ A run folder holds what `anxfsi run` wrote (see docs/reproducing.md):
                         then Q_out_k,P_out_k per outlet at the end);
                         FSI: step,t,sub_iterations,...,sac_volume_change,...
   wall.xdmf (+ .h5)     DOLFINx XDMF data: /Mesh/<m>/geometry and
-                        /Function/<name>/<time> (WSS, WSS_systole, TAWSS, OSI)
+                        /Function/<name>/<time> (WSS, WSS_systole, TAWSS, OSI;
+                        since 2026-12-25 also `aneurysm`, 1 on the aneurysm
+                        wall's nodes, written once at the first level)
                         on the reference mesh (point data, one row per node);
                         after a restart the later levels are on a copy of
                         the mesh, /Mesh/<m>_restart<k>, nodes in another
@@ -30,6 +32,7 @@ import numpy as np
 TORUS_RADIUS_MM = 4.3
 LUMEN_RADIUS_MM = 1.4
 UNIT_SCALE = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
+MARKER = "aneurysm"  # the wall field of the aneurysm region (app/aneurysm_marker.h)
 
 
 class RunFolder:
@@ -56,7 +59,7 @@ class RunFolder:
         snapshots = qoi.get("snapshot_times", [1.08])
         self.systole = snapshots[0] if snapshots else self.window[0]
         self.complete = os.path.exists(os.path.join(path, "run_complete"))
-        self._series = self._wall = None
+        self._series = self._wall = self._region = None
 
     def mesh_key(self):
         """What makes two runs share a mesh (twins must). Where a mesh is
@@ -69,17 +72,34 @@ class RunFolder:
         scale = UNIT_SCALE.get(mesh.get("length_unit", "mm"), 1e-3)
         return mesh.get("geometry", {}).get(key, default_mm) * scale
 
-    def aneurysm_ball(self):
-        """(centre (3,) [m], radius [m]) of a surface mesh's aneurysm ball
-        ([mesh.surface]), or None for the benchmark's own geometries."""
+    def aneurysm_region(self):
+        """A surface mesh's AneurysmRegion ([mesh.surface]): the run's own
+        `aneurysm` wall field if wall.h5 has one, else the case's aneurysm
+        ball; None for the benchmark's own geometries (their dome rules are
+        geometric, postprocess/spots.py).
+        Raises ValueError naming the case if there is neither."""
         mesh = self.case.get("mesh", {})
         if mesh.get("family") != "surface":
             return None
+        if self._region is None:
+            wall = self.wall()
+            marker = wall.fields.get(MARKER) if wall is not None else None
+            if marker is not None and (marker.values > 0.5).any():
+                self._region = AneurysmRegion.of_field(marker)
+            else:
+                self._region = AneurysmRegion.of_ball(*self._case_ball())
+        return self._region
+
+    def _case_ball(self):
+        """(centre (3,) [m], radius [m]) of [mesh.surface]'s aneurysm ball."""
+        mesh = self.case.get("mesh", {})
         ball = mesh.get("surface", {})
         if ball.get("aneurysm") == "auto":
             raise ValueError(f"{self.name}: [mesh.surface] aneurysm = \"auto\": the region "
-                             "found is not in the run's output files; give the case's "
-                             "aneurysm_centre and aneurysm_radius to pick spots")
+                             f"found is not in the run's output files (no `{MARKER}` field "
+                             "in wall.h5: a run from before 2026-12-25, or no wall "
+                             "output); rerun it, or give the case's aneurysm_centre and "
+                             "aneurysm_radius to pick spots")
         if "aneurysm_centre" not in ball:
             raise ValueError(f"{self.name}: a surface mesh without [mesh.surface] "
                              "aneurysm_centre and aneurysm_radius has no aneurysm region")
@@ -466,6 +486,52 @@ def magnitude(v):
     return np.linalg.norm(v, axis=1) if v.ndim == 2 and v.shape[1] > 1 else v.reshape(len(v))
 
 
+class AneurysmRegion:
+    """A segmented vessel's aneurysm region on its wall: contains(x), the
+    mask of wall points x (N, 3) [m] in it; centre (3,) [m], the point
+    distances are measured from, and centre_name, what it is; describe().
+
+    of_field: the run's `aneurysm` field (the mesh's aneurysm wall tag): the
+    wall nodes where it is 1, matched to other meshes' nodes by
+    coordinates; the centre is the area-weighted centroid of the wall
+    triangles with all three nodes marked (it lies inside the sac, as a
+    ball's centre does; no ball is fitted). of_ball: the case's ball, the
+    wall nodes inside it and its centre."""
+
+    def __init__(self, contains, centre, centre_name, description):
+        self.contains, self.centre = contains, np.asarray(centre, dtype=float)
+        self.centre_name, self._description = centre_name, description
+
+    def describe(self):
+        return self._description
+
+    @classmethod
+    def of_ball(cls, centre, radius):
+        mm = lambda v: f"{1e3 * v:g}"
+        return cls(lambda x: np.linalg.norm(x - centre, axis=1) < radius, centre,
+                   "the aneurysm ball's centre",
+                   "the aneurysm ball of the surface mesh (centre ("
+                   + ", ".join(mm(c) for c in centre) + f") mm, radius {mm(radius)} mm)")
+
+    @classmethod
+    def of_field(cls, marker):
+        on = marker.values > 0.5
+        nodes = marker.x[on]
+        area, centre = 0.0, nodes.mean(axis=0)
+        if marker.triangles is not None and len(marker.triangles):
+            t = marker.triangles[on[marker.triangles].all(axis=1)]
+            a, b, c = (marker.x[t[:, i]] for i in range(3))
+            w = np.linalg.norm(np.cross(b - a, c - a), axis=1) / 2
+            if w.sum() > 0:
+                area, centre = w.sum(), ((a + b + c) / 3 * w[:, None]).sum(axis=0) / w.sum()
+        size = max(np.linalg.norm(marker.x.max(axis=0) - marker.x.min(axis=0)), 1e-300)
+        mm = lambda v: "(" + ", ".join(f"{1e3 * c:.2f}" for c in v) + ") mm"
+        return cls(lambda x: match_nodes(np.asarray(x, float), nodes, 1e-6 * size) >= 0,
+                   centre, "the aneurysm region's centroid",
+                   f"the aneurysm region of the mesh (the `{MARKER}` field of wall.xdmf: "
+                   f"{on.sum()} wall nodes, {1e6 * area:.3g} mm2, centroid {mm(centre)})")
+
+
 class WallField:
     """One wall quantity at its last write, on the wall nodes of the mesh it
     was written on: x (N, 3) [m], values (N,) (|v| of a vector field), bulge
@@ -475,20 +541,29 @@ class WallField:
     def __init__(self, name, x, values, mesh, time, triangles, run):
         self.name, self.x, self.values, self.mesh, self.time = name, x, values, mesh, time
         self.triangles = triangles
-        ball = run.aneurysm_ball()
-        if ball is not None:  # a segmented vessel: the case's aneurysm ball
-            self.bulge = np.linalg.norm(x - ball[0], axis=1) < ball[1]
-            return
-        rho = np.hypot(np.hypot(x[:, 0], x[:, 1])
-                       - run.geometry_m("torus_radius", TORUS_RADIUS_MM), x[:, 2])
-        # The bulge: wall nodes outside the torus lumen, on the dome side.
-        self.bulge = (rho > run.geometry_m("lumen_radius", LUMEN_RADIUS_MM) * 1.0001) \
-            & (x[:, 1] > 0)
+        self._run, self._bulge = run, None
+
+    @property
+    def bulge(self):
+        """A segmented vessel: its aneurysm region (RunFolder.aneurysm_region);
+        the benchmark: the wall nodes outside the torus lumen, on the dome
+        side. On first use: the region may need the run's other fields."""
+        if self._bulge is None:
+            x, run = self.x, self._run
+            region = run.aneurysm_region()
+            if region is not None:
+                self._bulge = region.contains(x)
+            else:
+                rho = np.hypot(np.hypot(x[:, 0], x[:, 1])
+                               - run.geometry_m("torus_radius", TORUS_RADIUS_MM), x[:, 2])
+                self._bulge = (rho > run.geometry_m("lumen_radius", LUMEN_RADIUS_MM)
+                               * 1.0001) & (x[:, 1] > 0)
+        return self._bulge
 
 
 class WallData:
     """The wall quantities of wall.xdmf/wall.h5: fields {name: WallField}
-    (WSS, WSS_systole, TAWSS, OSI), times {name: sorted times written}.
+    (WSS, WSS_systole, TAWSS, OSI, aneurysm), times {name: sorted times written}.
 
     Each field carries the coordinates of its own mesh: a restarted run
     writes the time levels after the restart (and TAWSS/OSI at the end) on

@@ -6,8 +6,9 @@ z = 0 seen from +z (dome up) and the sac seen from the dome (+y); the
 inlet and outlet caps lie on y = 0 and are cut away from the wall maps.
 
 A segmented vessel (mesh.family "surface"): no axis means anything, so
-the scene comes from the lumen wall's nodes and the case's aneurysm ball
-(centre c): the vessel's plane is the one through c normal to the wall
+the scene comes from the lumen wall's nodes and the aneurysm region's
+centre c (the centroid of the run's `aneurysm` wall field, or the case's
+aneurysm ball's centre: run_folder.AneurysmRegion): the vessel's plane is the one through c normal to the wall
 nodes' least principal axis n (a bifurcation and its dome lie about in
 one plane); the front camera looks along n with the dome up (the
 direction from the wall nodes' centroid to c, made normal to n), the
@@ -45,9 +46,10 @@ def benchmark_scene():
                  "from the dome (+y: x right, z down)")
 
 
-def vessel_scene(x, centre):
+def vessel_scene(x, centre, centre_name="the aneurysm ball's centre"):
     """The scene of a segmented vessel from its wall nodes x (N, 3) and the
-    aneurysm ball's centre (3,), both in m (module docstring)."""
+    aneurysm region's centre (3,), both in m, named centre_name (module
+    docstring)."""
     x, centre = np.asarray(x, float), np.asarray(centre, float)
     mean = x.mean(axis=0)
     axes = np.linalg.svd(x - mean, full_matrices=False)[2]  # rows: principal axes
@@ -61,7 +63,7 @@ def vessel_scene(x, centre):
     dome_up = along / np.linalg.norm(along) if np.linalg.norm(along) > 1e-9 else n
     vec = lambda v: "(" + ", ".join(f"{c:.2f}" for c in v) + ")"
     return Scene((tuple(n), tuple(up)), (tuple(up), tuple(dome_up)), centre, n, None,
-                 f"the vessel's plane through the aneurysm ball's centre (normal {vec(n)})",
+                 f"the vessel's plane through {centre_name} (normal {vec(n)})",
                  "along the plane's normal, the dome up",
                  f"from the dome (along {vec(up)})")
 
@@ -69,13 +71,14 @@ def vessel_scene(x, centre):
 def scene_of(run):
     """The Scene of a RunFolder (None if a surface run has no wall file to
     take the vessel's shape from)."""
-    ball = run.aneurysm_ball()
-    if ball is None:
+    if run.family != "surface":
         return benchmark_scene()
     wall = run.wall()
     if wall is None or not wall.fields:
         return None
-    return vessel_scene(next(iter(wall.fields.values())).x, ball[0])
+    region = run.aneurysm_region()
+    return vessel_scene(next(iter(wall.fields.values())).x, region.centre,
+                        region.centre_name)
 
 
 def text_orientation(camera):

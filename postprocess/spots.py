@@ -32,13 +32,19 @@ Dome (the sac wall the spots are picked on), lengths in mm:
   coarse and the bleb at medium, nodes off both the STL and the torus
   (by 4-52 um) reach 1.924 mm, and beyond 2.0 mm every node is on the STL.
   Dome = d > r_t + 1.2 rho (2.0 mm), y > 0.
-  Surface meshes (mesh.family "surface", a segmented vessel): the case's
-  aneurysm ball ([mesh.surface] aneurysm_centre, aneurysm_radius), which
-  also makes the sac cells and the `aneurysm` wall: the wall nodes inside
-  it. The mesh takes the lumen triangles whose centroid is inside, so the
-  two differ on the ball's rim only (and there edge_of marks the nodes).
-  No centreline and no mirror symmetry: distances are from the ball's
-  centre, the fields are not mirror-averaged.
+  Surface meshes (mesh.family "surface", a segmented vessel): the mesh's
+  `aneurysm` wall, as the run wrote it into wall.xdmf (the field
+  `aneurysm`, 1 at the nodes of the aneurysm wall's lumen facets; since
+  2026-12-25): the wall nodes where it is 1, so found regions ([mesh.surface]
+  aneurysm = "auto") and balls alike. Run folders without the field fall
+  back to the case's aneurysm ball ([mesh.surface] aneurysm_centre,
+  aneurysm_radius): the wall nodes inside it (the mesh takes the lumen
+  triangles whose centroid is inside, so the two differ on the ball's rim
+  only, and there edge_of marks the nodes); an "auto" case without the
+  field is refused. No centreline and no mirror symmetry: distances are
+  from the region's centroid (area-weighted, of the marked wall
+  triangles) or the ball's centre, the fields are not mirror-averaged
+  (run_folder.AneurysmRegion).
 Impingement: the jet footprint's centre. The footprint is the dome around
   its largest systolic WSS (mirror-averaged where symmetric, below) where
   WSS is at least FOOTPRINT_LEVEL (1/2) of it, connected through wall
@@ -118,29 +124,28 @@ class Geometry:
         self.fillet = g("neck_fillet", 0.5)
         mesh = run.case.get("mesh", {})
         self.dome = mesh.get("dome", "")
-        self.ball = run.aneurysm_ball()
-        self.symmetric = self.ball is None and self.dome in SYMMETRIC_DOMES
+        self.region = run.aneurysm_region()
+        self.symmetric = self.region is None and self.dome in SYMMETRIC_DOMES
 
     def centreline_distance(self, x):
         """Distance from the torus centreline (NaN on a surface mesh: it has
         none; see reference_distance)."""
-        if self.ball is not None:
+        if self.region is not None:
             return np.full(len(x), np.nan)
         return np.hypot(np.hypot(x[:, 0], x[:, 1]) - self.torus_radius, x[:, 2])
 
     def reference_distance(self, x):
         """(distance [m] of each point from the geometry's reference, its
-        name): the torus centreline, or a surface mesh's aneurysm ball centre."""
-        if self.ball is not None:
-            return np.linalg.norm(x - self.ball[0], axis=1), "the aneurysm ball's centre"
+        name): the torus centreline, or a surface mesh's aneurysm region's
+        centroid (its ball's centre without the region field)."""
+        if self.region is not None:
+            return np.linalg.norm(x - self.region.centre, axis=1), self.region.centre_name
         return self.centreline_distance(x), "the centreline"
 
     def describe(self):
         mm = lambda v: f"{1e3 * v:g}"
-        if self.ball is not None:
-            return ("the aneurysm ball of the surface mesh (centre ("
-                    + ", ".join(mm(c) for c in self.ball[0]) + f") mm, radius "
-                    f"{mm(self.ball[1])} mm)")
+        if self.region is not None:
+            return self.region.describe()
         if not self.dome:
             return (f"sphere dome (centre (0, {mm(self.sphere_centre[1])}, 0) mm, radius "
                     f"{mm(self.sphere_radius)} mm) beyond the {mm(self.fillet)} mm neck "
@@ -153,8 +158,8 @@ class Geometry:
 def dome_mask(x, geometry):
     """The dome nodes of wall nodes x (N, 3) [m] (module docstring)."""
     g = geometry
-    if g.ball is not None:
-        return np.linalg.norm(x - g.ball[0], axis=1) < g.ball[1]
+    if g.region is not None:
+        return g.region.contains(x)
     if g.dome:
         d = g.centreline_distance(x)
         return (d > g.lumen_radius + STL_BAND * g.fillet) & (x[:, 1] > 0)
@@ -393,7 +398,7 @@ def fundus(field, geometry, usable=None, radius=FUNDUS_PATCH_RADIUS):
                 f"{what} on the dome" + (", of the mirror pair the point with z >= 0"
                                          if geometry.symmetric else
                                          " (a segmented vessel: no symmetry)"
-                                         if geometry.ball is not None else
+                                         if geometry.region is not None else
                                          f" (the dome is not symmetric in z: "
                                          f"'{geometry.dome}')"),
                 geometry, mirror=x[i] * MIRROR if geometry.symmetric else None,

@@ -455,6 +455,13 @@ add_test(NAME cli_output_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out
 set_tests_properties(cli_output_fields PROPERTIES TIMEOUT 300
   ENVIRONMENT "ANXFSI_MESH_CACHE=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 
+# The aneurysm region as the field `aneurysm` of wall.xdmf and fluid.xdmf:
+# the mesh's tag, serial, restarted, 2 ranks, coupled; none on the tube.
+# Its own mesh cache: a cache may hold one mesh tagged two ways.
+add_test(NAME cli_aneurysm_field COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/aneurysm_field.sh
+         ${cli} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/aneurysm_field)
+set_tests_properties(cli_aneurysm_field PROPERTIES TIMEOUT 300 PROCESSORS 2)
+
 # `anxfsi study` on real short runs: runs, resumes, reruns, lists, --emit slurm.
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study.sh ${cli}
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli/study)

@@ -29,7 +29,14 @@ fillet, a 1 mm mesh) with synthetic fields:
     are said;
   - a segmented vessel's mesh (family "surface"): the dome is the case's
     aneurysm ball, distances are from its centre (no centreline), no
-    mirror; a surface case without a ball is refused.
+    mirror; a surface case without a ball is refused;
+  - a found aneurysm (aneurysm = "auto"): the dome is the run's `aneurysm`
+    wall field (added here to a copy of the stored wall files: 1 at the
+    wall nodes within 2.5 mm of the sphere's centre), the spots lie in it,
+    distances are from its area-weighted centroid, through which the
+    views' slice goes (scene.py); the field wins over a
+    ball the case also gives; a folder without the field is refused by
+    name.
 
 Usage: test_spots.py [WORK_DIR]   (ctest passes a folder in the build tree)
 """
@@ -45,6 +52,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(SOURCE, "postprocess"))
+import scene  # noqa: E402
 import spots  # noqa: E402
 from run_folder import RunFolder, WallField  # noqa: E402
 
@@ -125,6 +133,56 @@ def surface_run(ball=True):
                             f"[0.0, {H}, 0.0]\n    aneurysm_radius = 2.5\n\n    [mesh.geometry]")
     with open(os.path.join(folder, "effective_case.toml"), "w") as f:
         f.write(text)
+    return RunFolder(folder)
+
+
+def add_marker(folder, marked):
+    """Write the field `aneurysm` (1 at the mesh nodes where marked, a
+    function of x [m]) into the copied wall files, as the run does: one
+    level at t = 0 on the file's mesh."""
+    import h5py
+
+    with h5py.File(os.path.join(folder, "wall.h5"), "a") as h5:
+        x = np.asarray(h5["Mesh/fluid/geometry"])
+        h5["Function/aneurysm/0"] = marked(x).astype(float)[:, None]
+    grid = (f'<Grid Name="aneurysm" GridType="Collection" CollectionType="Temporal">'
+            '<Grid Name="aneurysm" GridType="Uniform"><xi:include xpointer="xpointer('
+            "/Xdmf/Domain/Grid[@GridType='Uniform'][1]/*[self::Topology or self::Geometry])\" />"
+            '<Time Value="0" /><Attribute Name="aneurysm" AttributeType="Scalar" '
+            f'Center="Node"><DataItem Dimensions="{len(x)} 1" Format="HDF">'
+            'wall.h5:/Function/aneurysm/0</DataItem></Attribute></Grid></Grid>')
+    path = os.path.join(folder, "wall.xdmf")
+    with open(path) as f:
+        text = f.read()
+    with open(path, "w") as f:
+        f.write(text.replace("  </Domain>", grid + "\n  </Domain>"))
+
+
+def auto_run(with_field=True, ball=False):
+    """The stored run read as a segmented vessel's whose aneurysm was found
+    (aneurysm = "auto"; ball: a case ball of radius 1 mm about the sphere's
+    centre besides), its wall files with the `aneurysm` field on the wall
+    nodes within 2.5 mm of the sphere's centre, or without it."""
+    folder = os.path.join(WORK, f"surface_auto_{int(with_field)}{int(ball)}")
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    with open(os.path.join(RIGID, "effective_case.toml")) as f:
+        text = f.read()
+    text = text.replace("family = 'aneurysm'", "family = 'surface'")
+    extra = f"aneurysm_centre = [0.0, {H}, 0.0]\n    aneurysm_radius = 1.0\n" if ball \
+        else "aneurysm = 'auto'\n"
+    text = text.replace("    [mesh.geometry]", f"    [mesh.surface]\n    {extra}\n"
+                        "    [mesh.geometry]")
+    with open(os.path.join(folder, "effective_case.toml"), "w") as f:
+        f.write(text)
+    for name in ("wall.xdmf", "wall.h5"):
+        shutil.copy(os.path.join(RIGID, name), folder)
+    if with_field:
+        wall = Wall.x / MM
+        on_wall = lambda x: np.array([np.linalg.norm(wall - p, axis=1).min() < 1e-9
+                                      for p in x / MM])
+        add_marker(folder, lambda x: on_wall(x)
+                   & (np.linalg.norm(x / MM - [0, H, 0], axis=1) < 2.5))
     return RunFolder(folder)
 
 
@@ -210,6 +268,47 @@ class Dome(unittest.TestCase):
     def test_surface_mesh_without_a_ball_is_refused(self):
         with self.assertRaisesRegex(ValueError, "aneurysm_centre and aneurysm_radius"):
             spots.Geometry(surface_run(ball=False))
+
+
+    def test_found_aneurysm_dome_is_the_region_field(self):
+        run = auto_run()
+        g = spots.Geometry(run)
+        self.assertFalse(g.symmetric)
+        inside = np.linalg.norm(Wall.x / MM - [0, H, 0], axis=1) < 2.5
+        np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), inside)
+        np.testing.assert_array_equal(run.wall().fields["TAWSS"].bulge, inside)
+        self.assertIn("the `aneurysm` field of wall.xdmf", g.describe())
+        # the centre: the marked wall triangles' area-weighted centroid
+        t = Wall.triangles[inside[Wall.triangles].all(axis=1)]
+        a, b, c = (Wall.x[t[:, i]] for i in range(3))
+        w = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+        centroid = ((a + b + c) / 3 * w[:, None]).sum(axis=0) / w.sum()
+        np.testing.assert_allclose(g.region.centre, centroid, rtol=0, atol=1e-12)
+        print(f"found aneurysm: {inside.sum()} dome nodes, centroid "
+              f"{np.round(centroid / MM, 3)} mm")
+        found = spots.pick(run)
+        self.assertEqual(sorted(s.kind for s in found), ["fundus", "impingement"])
+        for spot in found:  # the stored run's own fields, in the region
+            self.assertTrue(inside[spot.index], spot.where())
+            self.assertAlmostEqual(spot.reference_distance,
+                                   np.linalg.norm(spot.x - centroid), places=12)
+            self.assertIn("the aneurysm region's centroid", spot.where())
+            print(f"  {spot.kind}: {spot.where()}")
+        # the views' slice goes through the same centre (scene.py)
+        view = scene.scene_of(run)
+        np.testing.assert_allclose(view.slice_origin, centroid, rtol=0, atol=1e-12)
+        self.assertIn("the aneurysm region's centroid", view.plane)
+
+    def test_region_field_wins_over_the_case_ball(self):
+        g = spots.Geometry(auto_run(ball=True))  # ball r 1 mm, field 2.5 mm
+        inside = np.linalg.norm(Wall.x / MM - [0, H, 0], axis=1) < 2.5
+        np.testing.assert_array_equal(spots.dome_mask(Wall.x, g), inside)
+
+    def test_found_aneurysm_without_the_field_is_refused(self):
+        run = auto_run(with_field=False)
+        with self.assertRaisesRegex(ValueError, f"{run.name}: .*aneurysm = \"auto\".*no "
+                                    "`aneurysm` field"):
+            spots.Geometry(run)
 
 
 class Interpolation(unittest.TestCase):

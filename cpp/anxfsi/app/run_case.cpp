@@ -1,5 +1,6 @@
 // Running a case from its file.
 #include "anxfsi/app/run_case.h"
+#include "anxfsi/app/aneurysm_marker.h"
 #include "anxfsi/app/domain_source.h"
 #include "anxfsi/app/exit_codes.h"
 #include "anxfsi/app/output_folder.h"
@@ -7,6 +8,7 @@
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
 #include "anxfsi/checkpoint/checkpoint.h"
+#include "anxfsi/output/field_series.h"
 #include <chrono>
 #include <ctime>
 #include <exception>
@@ -192,6 +194,8 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   Domain domain = load_domain(comm, c);
   print_domain_summary(std::cout, domain, c.solid.displacement_degree,
                        c.fluid.velocity_degree);
+  // The region the mesh tagged, written once into the run's field files.
+  const output::MeshMarkers markers({aneurysm_marker(domain, std::cout)});
 
   // The solvers check their [petsc.PREFIX] options once they are set up.
   name_petsc_option_errors(c, [&] { run_solvers(domain, c, flags); });

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
+#include <tuple>
 #include <unistd.h>
 
 namespace anxfsi
@@ -184,6 +185,16 @@ public:
     return nodes;
   }
 
+  /// The connectivity (row after row) and the tag values of a tag grid.
+  std::pair<std::vector<std::int64_t>, std::vector<std::int64_t>>
+  tagged_entities(const std::string& name)
+  {
+    pugi::xml_node grid = find_grid(name);
+    const std::string where = "grid '" + name + "'";
+    return {read<std::int64_t>(item(grid.child("Topology"), where), where),
+            read<std::int64_t>(item(grid.child("Attribute"), where), where)};
+  }
+
 private:
   [[noreturn]] void fail(const std::string& what) const
   {
@@ -339,6 +350,54 @@ private:
   std::map<std::string, std::unique_ptr<H5Closer>> _files;
 };
 
+/// The aneurysm wall's Γ_FSI facets and their nodes (Domain) of a checked
+/// domain file with a solid. Serial.
+std::pair<std::vector<std::int64_t>, std::int64_t>
+read_aneurysm_wall(const fs::path& xdmf, std::int64_t interface_nodes)
+{
+  DomainChecker file(xdmf);
+  const auto [cells, cell_tags] = file.tagged_entities("solid_cells");
+  const auto [facets, facet_tags] = file.tagged_entities("solid_facets");
+  using Face = std::array<std::int64_t, 3>;
+  auto sorted = [](Face f)
+  {
+    std::sort(f.begin(), f.end());
+    return f;
+  };
+  std::vector<Face> faces; // of the aneurysm cells
+  for (std::size_t c = 0; c < cell_tags.size(); ++c)
+    if (cell_tags[c] == tags::aneurysm)
+      for (int skip = 0; skip < 4; ++skip)
+      {
+        Face f{};
+        for (int i = 0, k = 0; i < 4; ++i)
+          if (i != skip)
+            f[k++] = cells[4 * c + i];
+        faces.push_back(sorted(f));
+      }
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::int64_t> nodes;
+  std::int64_t count = 0;
+  for (std::size_t f = 0; f < facet_tags.size(); ++f)
+  {
+    const Face face{facets[3 * f], facets[3 * f + 1], facets[3 * f + 2]};
+    if (facet_tags[f] != tags::fsi ||
+        !std::binary_search(faces.begin(), faces.end(), sorted(face)))
+      continue;
+    ++count;
+    for (std::int64_t n : face)
+    {
+      if (n >= interface_nodes)
+        throw InputError(xdmf.string() + ": solid fsi facet " +
+                         std::to_string(f) + " has a node off the interface");
+      nodes.push_back(n);
+    }
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return {nodes, count};
+}
+
 /// Check the parts of a domain on rank 0; every rank throws the same
 /// InputError if the file is unfit.
 void check_domain_file(MPI_Comm comm, const fs::path& xdmf,
@@ -358,6 +417,29 @@ void check_domain_file(MPI_Comm comm, const fs::path& xdmf,
       });
   if (!error.empty())
     throw InputError(error);
+}
+
+/// read_aneurysm_wall on rank 0, broadcast into `domain` (collective).
+void read_aneurysm_wall_on_root(MPI_Comm comm, const fs::path& xdmf,
+                                Domain& domain)
+{
+  std::vector<std::int64_t>& nodes = domain.aneurysm_wall_nodes;
+  std::int64_t sizes[2] = {0, 0};
+  const std::string error = failure_on_root(
+      comm,
+      [&]
+      {
+        std::tie(nodes, domain.aneurysm_wall_facets) =
+            read_aneurysm_wall(xdmf, domain.num_interface_nodes);
+        sizes[0] = static_cast<std::int64_t>(nodes.size());
+        sizes[1] = domain.aneurysm_wall_facets;
+      });
+  if (!error.empty())
+    throw InputError(error);
+  MPI_Bcast(sizes, 2, MPI_INT64_T, 0, comm);
+  nodes.resize(sizes[0]);
+  domain.aneurysm_wall_facets = sizes[1];
+  MPI_Bcast(nodes.data(), static_cast<int>(sizes[0]), MPI_INT64_T, 0, comm);
 }
 } // namespace
 
@@ -441,6 +523,8 @@ Domain read_domain(MPI_Comm comm, const fs::path& stem, DomainParts parts,
   if (parts.solid && domain.num_interface_nodes == 0)
     throw InputError(xdmf.string() + " has no solid mesh");
   check_domain_file(comm, xdmf, domain.num_interface_nodes, parts);
+  if (domain.num_interface_nodes > 0)
+    read_aneurysm_wall_on_root(comm, xdmf, domain);
 
   std::unique_ptr<dolfinx::io::XDMFFile> opened;
   try

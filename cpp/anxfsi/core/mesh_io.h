@@ -6,6 +6,7 @@
 #include "anxfsi/core/tet_mesh.h"
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 namespace anxfsi
 {
@@ -16,6 +17,12 @@ struct Domain
   std::optional<TaggedMesh> fluid;
   std::optional<TaggedMesh> solid;
   std::int64_t num_interface_nodes = 0; ///< see DomainMeshes
+  /// The aneurysm wall's lumen side: the Γ_FSI nodes of the solid's fsi
+  /// facets whose cell is tagged `aneurysm`, by input index (the same in
+  /// both meshes, DomainMeshes), sorted; and the number of those facets.
+  /// Read whether or not the solid is loaded; empty without an aneurysm.
+  std::vector<std::int64_t> aneurysm_wall_nodes;
+  std::int64_t aneurysm_wall_facets = 0;
   std::map<std::string, std::string> metadata;
 };
 

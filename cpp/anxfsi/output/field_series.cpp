@@ -106,6 +106,10 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
                          const std::vector<std::string>& rewritten)
     : _comm(comm), _path(std::move(file))
 {
+  const std::vector<std::shared_ptr<const Function>> markers =
+      MeshMarkers::on(mesh);
+  // Per marker: 1 if the continued file holds a level of it already.
+  std::vector<int> kept(markers.size(), 0);
   int resumed = 0, meshes = 0;
   if (resume_after && rank_of(comm) == 0)
   {
@@ -113,8 +117,16 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
               truncate_xdmf_series(_path, *resume_after, rewritten);
     pugi::xml_document xml;
     if (resumed && xml.load_file(_path.c_str()))
+    {
       meshes = static_cast<int>(
           xml.select_nodes("/Xdmf/Domain/Grid[@GridType='Uniform']").size());
+      for (std::size_t i = 0; i < markers.size(); ++i)
+        kept[i] = !xml.select_nodes(("/Xdmf/Domain/Grid[@GridType="
+                                     "'Collection'][@Name='" +
+                                     markers[i]->name + "']/Grid")
+                                        .c_str())
+                       .empty();
+    }
     if (!resumed)
       std::cerr << "anxfsi: warning: " << _path.string()
                 << (fs::exists(_path) ? " cannot be read (a kill during a "
@@ -124,6 +136,7 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
   }
   MPI_Bcast(&resumed, 1, MPI_INT, 0, comm);
   MPI_Bcast(&meshes, 1, MPI_INT, 0, comm);
+  MPI_Bcast(kept.data(), static_cast<int>(kept.size()), MPI_INT, 0, comm);
   dolfinx::mesh::Mesh named = mesh; // shares the topology
   if (resumed)
     named.name = mesh.name + "_restart" + std::to_string(meshes);
@@ -132,6 +145,10 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
   _file->write_mesh(named);
   _mesh_xpath =
       "/Xdmf/Domain/Grid[@GridType='Uniform'][@Name='" + named.name + "']";
+  const double t_first = resumed ? *resume_after : 0.0;
+  for (std::size_t i = 0; i < markers.size(); ++i)
+    if (!resumed || !kept[i])
+      _file->write_function(*markers[i], t_first, _mesh_xpath);
   _dirty = true;
   flush();
 }
@@ -164,6 +181,37 @@ void FieldSeries::flush()
   _file->close();
   _file = std::make_unique<dolfinx::io::XDMFFile>(_comm, _path, "a");
   _dirty = false;
+}
+
+namespace
+{
+/// The live MeshMarkers (created and destroyed on the main thread).
+std::vector<const MeshMarkers*>& live_markers()
+{
+  static std::vector<const MeshMarkers*> live;
+  return live;
+}
+} // namespace
+
+MeshMarkers::MeshMarkers(std::vector<std::shared_ptr<const Function>> markers)
+{
+  for (auto& m : markers)
+    if (m)
+      _markers.push_back(std::move(m));
+  live_markers().push_back(this);
+}
+
+MeshMarkers::~MeshMarkers() { std::erase(live_markers(), this); }
+
+std::vector<std::shared_ptr<const MeshMarkers::Function>>
+MeshMarkers::on(const dolfinx::mesh::Mesh& mesh)
+{
+  std::vector<std::shared_ptr<const Function>> out;
+  for (const MeshMarkers* registered : live_markers())
+    for (const auto& m : registered->_markers)
+      if (m->function_space()->mesh().get() == &mesh)
+        out.push_back(m);
+  return out;
 }
 
 void FieldSeries::close()

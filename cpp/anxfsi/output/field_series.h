@@ -30,6 +30,10 @@ namespace anxfsi::output
 /// appends to the same file, so ParaView sees one series. The mesh is
 /// written again (as <name>_restart<k>) and the new levels refer to it:
 /// the restarted run may have another partition, hence another node order.
+///
+/// Markers (MeshMarkers): a new file gets the markers of its mesh as its
+/// first level (t = 0); a continued file keeps theirs, or gets them at the
+/// resume time if it has none (a run folder older than the markers).
 class FieldSeries
 {
 public:
@@ -65,6 +69,30 @@ private:
   std::unique_ptr<dolfinx::io::XDMFFile> _file;
   std::string _mesh_xpath; ///< the mesh grid the levels written refer to
   bool _dirty = false;
+};
+
+/// Fields that describe a mesh rather than a time level, e.g. the aneurysm
+/// region's marker: while a MeshMarkers lives, every FieldSeries opened on
+/// the mesh of one of its Functions writes that Function once (see
+/// FieldSeries), so the run's files carry the region without a writer of
+/// their own. Functions on other meshes are ignored there.
+class MeshMarkers
+{
+public:
+  using Function = FieldSeries::Function;
+
+  /// Register `markers` (null entries are skipped) until destruction.
+  explicit MeshMarkers(std::vector<std::shared_ptr<const Function>> markers);
+  ~MeshMarkers();
+  MeshMarkers(const MeshMarkers&) = delete;
+  MeshMarkers& operator=(const MeshMarkers&) = delete;
+
+  /// The registered markers on `mesh` (the same Mesh object).
+  static std::vector<std::shared_ptr<const Function>>
+  on(const dolfinx::mesh::Mesh& mesh);
+
+private:
+  std::vector<std::shared_ptr<const Function>> _markers;
 };
 
 /// Rank 0's part of resuming: drop from the XDMF file `file` every
