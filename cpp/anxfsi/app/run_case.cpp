@@ -8,7 +8,6 @@
 #include "anxfsi/app/solver_settings.h"
 #include "anxfsi/app/summary.h"
 #include "anxfsi/checkpoint/checkpoint.h"
-#include "anxfsi/output/field_series.h"
 #include <chrono>
 #include <ctime>
 #include <exception>
@@ -110,23 +109,29 @@ void check_run_settings(const config::Case& c)
   }
 }
 
-/// The run the case describes, on its loaded domain (collective).
+/// The run the case describes, on its loaded domain, its field files
+/// carrying the aneurysm region (null: none; collective).
 void run_solvers(const Domain& domain, const config::Case& c,
-                 const RunFlags& flags)
+                 const RunFlags& flags,
+                 const std::shared_ptr<const dolfinx::fem::Function<double>>&
+                     aneurysm_region)
 {
   switch (run_kind(c))
   {
   case RunKind::rigid:
+  {
+    fluid::FluidRunSettings settings = rigid_run_settings(c);
+    settings.aneurysm_region = aneurysm_region;
     fluid::RigidFlowRun(*domain.fluid, fluid_parameters(c, *domain.fluid),
-                        rigid_run_settings(c),
-                        inflow_rate(*c.boundary("inlet")), flags)
+                        settings, inflow_rate(*c.boundary("inlet")), flags)
         .run();
     break;
+  }
   case RunKind::solid_only:
     solid::SolidRun(*domain.solid, solid_run_settings(c), flags).run();
     break;
   case RunKind::coupled:
-    run_coupled(domain, c, flags);
+    run_coupled(domain, c, flags, aneurysm_region);
     break;
   }
 }
@@ -195,10 +200,11 @@ int run_case(MPI_Comm comm, const RunOptions& options)
   print_domain_summary(std::cout, domain, c.solid.displacement_degree,
                        c.fluid.velocity_degree);
   // The region the mesh tagged, written once into the run's field files.
-  const output::MeshMarkers markers({aneurysm_marker(domain, std::cout)});
+  const auto aneurysm_region = aneurysm_marker(domain, std::cout);
 
   // The solvers check their [petsc.PREFIX] options once they are set up.
-  name_petsc_option_errors(c, [&] { run_solvers(domain, c, flags); });
+  name_petsc_option_errors(c, [&]
+                           { run_solvers(domain, c, flags, aneurysm_region); });
   if (rank == 0)
     report_results(c.output.directory);
   return 0;
@@ -215,12 +221,16 @@ RunKind run_kind(const config::Case& c)
 }
 
 std::vector<fsi::FsiStepRecord>
-run_coupled(const Domain& domain, const config::Case& c, const RunFlags& flags)
+run_coupled(const Domain& domain, const config::Case& c, const RunFlags& flags,
+            const std::shared_ptr<const dolfinx::fem::Function<double>>&
+                aneurysm_region)
 {
+  fsi::FsiSettings settings = fsi_settings(c);
+  settings.aneurysm_region = aneurysm_region;
   fsi::FsiRun run(*domain.fluid, *domain.solid, domain.num_interface_nodes,
                   fluid_parameters(c), solid_parameters(c),
-                  mesh_motion_parameters(c), coupling_parameters(c),
-                  fsi_settings(c), flags);
+                  mesh_motion_parameters(c), coupling_parameters(c), settings,
+                  flags);
   return run.run();
 }
 } // namespace anxfsi::app

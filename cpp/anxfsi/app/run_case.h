@@ -6,7 +6,9 @@
 #include "anxfsi/core/mesh_io.h"
 #include "anxfsi/fsi/fsi_run.h"
 #include "anxfsi/run/run_loop.h"
+#include <dolfinx/fem/Function.h>
 #include <filesystem>
+#include <memory>
 #include <mpi.h>
 #include <stdexcept>
 #include <string>
@@ -56,9 +58,12 @@ int run_case(MPI_Comm comm, const RunOptions& options);
 
 /// The coupled run a case describes, on its loaded domain, from rest or
 /// from the checkpoint flags.restart; flags.verbose turns on the monitors
-/// of the coupling loop and of every solver. Collective.
+/// of the coupling loop and of every solver; its field files carry
+/// aneurysm_region (aneurysm_marker; null: none). Collective.
 /// @return one record per step
-std::vector<fsi::FsiStepRecord> run_coupled(const Domain& domain,
-                                            const config::Case& c,
-                                            const RunFlags& flags = {});
+std::vector<fsi::FsiStepRecord>
+run_coupled(const Domain& domain, const config::Case& c,
+            const RunFlags& flags = {},
+            const std::shared_ptr<const dolfinx::fem::Function<double>>&
+                aneurysm_region = nullptr);
 } // namespace anxfsi::app

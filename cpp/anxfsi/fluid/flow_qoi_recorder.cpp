@@ -39,7 +39,8 @@ FlowQoiRecorder::FlowQoiRecorder(const NavierStokes& fluid,
   _wall = std::make_unique<output::FieldSeries>(
       mesh.comm(), folder / "wall.xdmf", mesh, resume_after,
       std::vector<std::string>{"TAWSS", "OSI",
-                               "RRT"}); // finish() writes them anew
+                               "RRT"}, // finish() writes them anew
+      std::vector{_settings.aneurysm_region});
 }
 
 void FlowQoiRecorder::record(double t, double dt, bool snapshot)

@@ -33,6 +33,10 @@ struct FlowQoiSettings
   /// WSS at every field output (output.fields has "wss"); without it
   /// wall.xdmf holds only the systolic WSS, TAWSS and OSI.
   bool wss_snapshots = true;
+  /// The aneurysm region, the field `aneurysm` on the fluid mesh
+  /// (app::aneurysm_marker; null: the mesh has none): written once into
+  /// wall.xdmf and the run's fluid.xdmf (output::FieldSeries markers).
+  std::shared_ptr<const dolfinx::fem::Function<double>> aneurysm_region;
 
   /// @throws std::runtime_error naming the first invalid setting
   void validate() const;

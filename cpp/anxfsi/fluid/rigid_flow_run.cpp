@@ -56,7 +56,8 @@ public:
     if (s.output_interval > 0 && (s.write_velocity || s.write_pressure))
       _fields = std::make_unique<output::FieldSeries>(
           _comm, s.output_folder / "fluid.xdmf", *ns.domain().mesh,
-          loop.resume_time());
+          loop.resume_time(), std::vector<std::string>{},
+          std::vector{s.aneurysm_region});
   }
 
   /// The columns: with several outlets Q_out is their sum and P_out

@@ -454,7 +454,8 @@ void FsiRun::Impl::open_outputs()
   if (settings.write_velocity || settings.write_pressure ||
       settings.write_mesh_displacement)
     fluid_file = std::make_unique<output::FieldSeries>(
-        comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh, resume);
+        comm, settings.output_folder / "fluid.xdmf", *fluid_mesh.mesh, resume,
+        std::vector<std::string>{}, std::vector{settings.aneurysm_region});
   if (settings.write_displacement)
     solid_file = std::make_unique<output::FieldSeries>(
         comm, settings.output_folder / "solid.xdmf", *solid_mesh.mesh, resume);

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <iostream>
 #include <pugixml.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -100,16 +101,25 @@ bool truncate_xdmf_series(const fs::path& file, double t_keep,
   return true;
 }
 
-FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
-                         const dolfinx::mesh::Mesh& mesh,
-                         std::optional<double> resume_after,
-                         const std::vector<std::string>& rewritten)
+FieldSeries::FieldSeries(
+    MPI_Comm comm, fs::path file, const dolfinx::mesh::Mesh& mesh,
+    std::optional<double> resume_after,
+    const std::vector<std::string>& rewritten,
+    const std::vector<std::shared_ptr<const Function>>& markers)
     : _comm(comm), _path(std::move(file))
 {
-  const std::vector<std::shared_ptr<const Function>> markers =
-      MeshMarkers::on(mesh);
+  std::vector<std::shared_ptr<const Function>> on_mesh; // the non-null markers
+  for (const auto& m : markers)
+  {
+    if (!m)
+      continue;
+    if (m->function_space()->mesh().get() != &mesh)
+      throw std::invalid_argument(_path.string() + ": the marker '" + m->name +
+                                  "' is not on the file's mesh");
+    on_mesh.push_back(m);
+  }
   // Per marker: 1 if the continued file holds a level of it already.
-  std::vector<int> kept(markers.size(), 0);
+  std::vector<int> kept(on_mesh.size(), 0);
   int resumed = 0, meshes = 0;
   if (resume_after && rank_of(comm) == 0)
   {
@@ -120,10 +130,10 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
     {
       meshes = static_cast<int>(
           xml.select_nodes("/Xdmf/Domain/Grid[@GridType='Uniform']").size());
-      for (std::size_t i = 0; i < markers.size(); ++i)
+      for (std::size_t i = 0; i < on_mesh.size(); ++i)
         kept[i] = !xml.select_nodes(("/Xdmf/Domain/Grid[@GridType="
                                      "'Collection'][@Name='" +
-                                     markers[i]->name + "']/Grid")
+                                     on_mesh[i]->name + "']/Grid")
                                         .c_str())
                        .empty();
     }
@@ -146,9 +156,9 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
   _mesh_xpath =
       "/Xdmf/Domain/Grid[@GridType='Uniform'][@Name='" + named.name + "']";
   const double t_first = resumed ? *resume_after : 0.0;
-  for (std::size_t i = 0; i < markers.size(); ++i)
+  for (std::size_t i = 0; i < on_mesh.size(); ++i)
     if (!resumed || !kept[i])
-      _file->write_function(*markers[i], t_first, _mesh_xpath);
+      _file->write_function(*on_mesh[i], t_first, _mesh_xpath);
   _dirty = true;
   flush();
 }
@@ -181,37 +191,6 @@ void FieldSeries::flush()
   _file->close();
   _file = std::make_unique<dolfinx::io::XDMFFile>(_comm, _path, "a");
   _dirty = false;
-}
-
-namespace
-{
-/// The live MeshMarkers (created and destroyed on the main thread).
-std::vector<const MeshMarkers*>& live_markers()
-{
-  static std::vector<const MeshMarkers*> live;
-  return live;
-}
-} // namespace
-
-MeshMarkers::MeshMarkers(std::vector<std::shared_ptr<const Function>> markers)
-{
-  for (auto& m : markers)
-    if (m)
-      _markers.push_back(std::move(m));
-  live_markers().push_back(this);
-}
-
-MeshMarkers::~MeshMarkers() { std::erase(live_markers(), this); }
-
-std::vector<std::shared_ptr<const MeshMarkers::Function>>
-MeshMarkers::on(const dolfinx::mesh::Mesh& mesh)
-{
-  std::vector<std::shared_ptr<const Function>> out;
-  for (const MeshMarkers* registered : live_markers())
-    for (const auto& m : registered->_markers)
-      if (m->function_space()->mesh().get() == &mesh)
-        out.push_back(m);
-  return out;
 }
 
 void FieldSeries::close()

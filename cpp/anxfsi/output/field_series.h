@@ -31,9 +31,10 @@ namespace anxfsi::output
 /// written again (as <name>_restart<k>) and the new levels refer to it:
 /// the restarted run may have another partition, hence another node order.
 ///
-/// Markers (MeshMarkers): a new file gets the markers of its mesh as its
-/// first level (t = 0); a continued file keeps theirs, or gets them at the
-/// resume time if it has none (a run folder older than the markers).
+/// Markers: fields that describe the mesh rather than a time level (e.g.
+/// the aneurysm region), written once: a new file gets them as its first
+/// level (t = 0); a continued file keeps its level of each, or gets it at
+/// the resume time if it has none (a run folder older than the markers).
 class FieldSeries
 {
 public:
@@ -44,10 +45,14 @@ public:
   /// on stderr). Collective.
   /// @param[in] rewritten series (Function names) the run writes anew
   /// at its end, e.g. time averages: dropped whole when resuming
+  /// @param[in] markers the markers, Functions on `mesh` (null entries are
+  /// skipped)
+  /// @throws std::invalid_argument for a marker on another mesh
   FieldSeries(MPI_Comm comm, std::filesystem::path file,
               const dolfinx::mesh::Mesh& mesh,
               std::optional<double> resume_after = std::nullopt,
-              const std::vector<std::string>& rewritten = {});
+              const std::vector<std::string>& rewritten = {},
+              const std::vector<std::shared_ptr<const Function>>& markers = {});
   ~FieldSeries();
   FieldSeries(const FieldSeries&) = delete;
   FieldSeries& operator=(const FieldSeries&) = delete;
@@ -69,30 +74,6 @@ private:
   std::unique_ptr<dolfinx::io::XDMFFile> _file;
   std::string _mesh_xpath; ///< the mesh grid the levels written refer to
   bool _dirty = false;
-};
-
-/// Fields that describe a mesh rather than a time level, e.g. the aneurysm
-/// region's marker: while a MeshMarkers lives, every FieldSeries opened on
-/// the mesh of one of its Functions writes that Function once (see
-/// FieldSeries), so the run's files carry the region without a writer of
-/// their own. Functions on other meshes are ignored there.
-class MeshMarkers
-{
-public:
-  using Function = FieldSeries::Function;
-
-  /// Register `markers` (null entries are skipped) until destruction.
-  explicit MeshMarkers(std::vector<std::shared_ptr<const Function>> markers);
-  ~MeshMarkers();
-  MeshMarkers(const MeshMarkers&) = delete;
-  MeshMarkers& operator=(const MeshMarkers&) = delete;
-
-  /// The registered markers on `mesh` (the same Mesh object).
-  static std::vector<std::shared_ptr<const Function>>
-  on(const dolfinx::mesh::Mesh& mesh);
-
-private:
-  std::vector<std::shared_ptr<const Function>> _markers;
 };
 
 /// Rank 0's part of resuming: drop from the XDMF file `file` every
