@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <iostream>
 #include <pugixml.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -100,12 +101,25 @@ bool truncate_xdmf_series(const fs::path& file, double t_keep,
   return true;
 }
 
-FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
-                         const dolfinx::mesh::Mesh& mesh,
-                         std::optional<double> resume_after,
-                         const std::vector<std::string>& rewritten)
+FieldSeries::FieldSeries(
+    MPI_Comm comm, fs::path file, const dolfinx::mesh::Mesh& mesh,
+    std::optional<double> resume_after,
+    const std::vector<std::string>& rewritten,
+    const std::vector<std::shared_ptr<const Function>>& markers)
     : _comm(comm), _path(std::move(file))
 {
+  std::vector<std::shared_ptr<const Function>> on_mesh; // the non-null markers
+  for (const auto& m : markers)
+  {
+    if (!m)
+      continue;
+    if (m->function_space()->mesh().get() != &mesh)
+      throw std::invalid_argument(_path.string() + ": the marker '" + m->name +
+                                  "' is not on the file's mesh");
+    on_mesh.push_back(m);
+  }
+  // Per marker: 1 if the continued file holds a level of it already.
+  std::vector<int> kept(on_mesh.size(), 0);
   int resumed = 0, meshes = 0;
   if (resume_after && rank_of(comm) == 0)
   {
@@ -113,8 +127,16 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
               truncate_xdmf_series(_path, *resume_after, rewritten);
     pugi::xml_document xml;
     if (resumed && xml.load_file(_path.c_str()))
+    {
       meshes = static_cast<int>(
           xml.select_nodes("/Xdmf/Domain/Grid[@GridType='Uniform']").size());
+      for (std::size_t i = 0; i < on_mesh.size(); ++i)
+        kept[i] = !xml.select_nodes(("/Xdmf/Domain/Grid[@GridType="
+                                     "'Collection'][@Name='" +
+                                     on_mesh[i]->name + "']/Grid")
+                                        .c_str())
+                       .empty();
+    }
     if (!resumed)
       std::cerr << "anxfsi: warning: " << _path.string()
                 << (fs::exists(_path) ? " cannot be read (a kill during a "
@@ -124,6 +146,7 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
   }
   MPI_Bcast(&resumed, 1, MPI_INT, 0, comm);
   MPI_Bcast(&meshes, 1, MPI_INT, 0, comm);
+  MPI_Bcast(kept.data(), static_cast<int>(kept.size()), MPI_INT, 0, comm);
   dolfinx::mesh::Mesh named = mesh; // shares the topology
   if (resumed)
     named.name = mesh.name + "_restart" + std::to_string(meshes);
@@ -132,6 +155,10 @@ FieldSeries::FieldSeries(MPI_Comm comm, fs::path file,
   _file->write_mesh(named);
   _mesh_xpath =
       "/Xdmf/Domain/Grid[@GridType='Uniform'][@Name='" + named.name + "']";
+  const double t_first = resumed ? *resume_after : 0.0;
+  for (std::size_t i = 0; i < on_mesh.size(); ++i)
+    if (!resumed || !kept[i])
+      _file->write_function(*on_mesh[i], t_first, _mesh_xpath);
   _dirty = true;
   flush();
 }

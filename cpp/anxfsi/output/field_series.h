@@ -30,6 +30,11 @@ namespace anxfsi::output
 /// appends to the same file, so ParaView sees one series. The mesh is
 /// written again (as <name>_restart<k>) and the new levels refer to it:
 /// the restarted run may have another partition, hence another node order.
+///
+/// Markers: fields that describe the mesh rather than a time level (e.g.
+/// the aneurysm region), written once: a new file gets them as its first
+/// level (t = 0); a continued file keeps its level of each, or gets it at
+/// the resume time if it has none (a run folder older than the markers).
 class FieldSeries
 {
 public:
@@ -40,10 +45,14 @@ public:
   /// on stderr). Collective.
   /// @param[in] rewritten series (Function names) the run writes anew
   /// at its end, e.g. time averages: dropped whole when resuming
+  /// @param[in] markers the markers, Functions on `mesh` (null entries are
+  /// skipped)
+  /// @throws std::invalid_argument for a marker on another mesh
   FieldSeries(MPI_Comm comm, std::filesystem::path file,
               const dolfinx::mesh::Mesh& mesh,
               std::optional<double> resume_after = std::nullopt,
-              const std::vector<std::string>& rewritten = {});
+              const std::vector<std::string>& rewritten = {},
+              const std::vector<std::shared_ptr<const Function>>& markers = {});
   ~FieldSeries();
   FieldSeries(const FieldSeries&) = delete;
   FieldSeries& operator=(const FieldSeries&) = delete;
