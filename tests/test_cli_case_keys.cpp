@@ -138,6 +138,7 @@ const std::vector<Bad>& bad_values()
       {"fluid.schur_preconditioner", "rigid", "fluid.schur_preconditioner=lsc"},
       {"fluid.wss_recovery", "rigid", "fluid.wss_recovery=lumped"},
       {"fluid.velocity_degree", "rigid", "fluid.velocity_degree=3"},
+      {"fluid.mass_balance_rtol", "rigid", "fluid.mass_balance_rtol=-1e-6"},
       // [solid]: SolidParameters::read, SolidAnalysis::read
       {"solid.density", "wall", "solid.density=0"},
       {"solid.poisson_ratio", "wall", "solid.poisson_ratio=0.5"},
