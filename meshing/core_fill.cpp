@@ -1,9 +1,11 @@
 // Closed-surface tetrahedralisation with TetGen.
 #include "meshing/core_fill.h"
+#include "anxfsi/core/tet_geometry.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <dlfcn.h>
+#include <map>
 #include <stdexcept>
 #include <string>
 #define TETLIBRARY
@@ -63,7 +65,108 @@ bool too_big(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL)
       6;
   return volume > volume_bound((*active_field)(centroid));
 }
+using geometry::cross;
+using geometry::dot;
+using geometry::sub;
+using Vec = geometry::Point;
+
+/// Where segment p-q passes through the interior of triangle (a, b, c)
+/// (Moeller-Trumbore, strictly inside both), or nothing.
+std::optional<Vec> segment_crosses(const Vec& p, const Vec& q, const Vec& a,
+                                   const Vec& b, const Vec& c)
+{
+  constexpr double margin = 1e-9; // barycentric: touching is not crossing
+  const Vec d = sub(q, p), e1 = sub(b, a), e2 = sub(c, a);
+  const Vec h = cross(d, e2);
+  const double det = dot(e1, h);
+  if (std::abs(det) < 1e-14 * std::sqrt(dot(d, d) * dot(e1, e1) * dot(e2, e2)))
+    return std::nullopt; // parallel
+  const Vec s = sub(p, a);
+  const double u = dot(s, h) / det;
+  const Vec w = cross(s, e1);
+  const double v = dot(d, w) / det, t = dot(e2, w) / det;
+  if (u > margin && v > margin && u + v < 1 - margin && t > margin &&
+      t < 1 - margin)
+    return Vec{p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2]};
+  return std::nullopt;
+}
 } // namespace
+
+std::vector<Crossing>
+surface_crossings(const std::vector<double>& x,
+                  const std::vector<std::int64_t>& triangles, std::size_t limit)
+{
+  std::vector<Crossing> crossings;
+  const std::size_t n = triangles.size() / 3;
+  auto corner = [&](std::size_t t, int k)
+  {
+    const std::int64_t v = triangles[3 * t + k];
+    return Vec{x[3 * v], x[3 * v + 1], x[3 * v + 2]};
+  };
+  double h = 0;
+  std::vector<Vec> lo(n), hi(n);
+  for (std::size_t t = 0; t < n; ++t)
+  {
+    lo[t] = hi[t] = corner(t, 0);
+    for (int k = 0; k < 3; ++k)
+    {
+      const Vec p = corner(t, k), e = sub(corner(t, (k + 1) % 3), p);
+      h = std::max(h, std::sqrt(dot(e, e)));
+      for (int j = 0; j < 3; ++j)
+      {
+        lo[t][j] = std::min(lo[t][j], p[j]);
+        hi[t][j] = std::max(hi[t][j], p[j]);
+      }
+    }
+  }
+  if (!(h > 0))
+    return crossings;
+  // Each triangle in every cell its box touches (boxes are at most one
+  // cell wide, so at most 8 cells).
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> grid;
+  auto cell = [h](double c)
+  { return static_cast<std::int64_t>(std::floor(c / h)); };
+  for (std::size_t t = 0; t < n; ++t)
+    for (std::int64_t i = cell(lo[t][0]); i <= cell(hi[t][0]); ++i)
+      for (std::int64_t j = cell(lo[t][1]); j <= cell(hi[t][1]); ++j)
+        for (std::int64_t k = cell(lo[t][2]); k <= cell(hi[t][2]); ++k)
+          grid[{i, j, k}].push_back(t);
+  for (const auto& [key, members] : grid)
+    for (std::size_t a = 0; a < members.size(); ++a)
+      for (std::size_t b = a + 1; b < members.size(); ++b)
+      {
+        const std::size_t s = members[a], t = members[b];
+        bool overlap = true;
+        for (int j = 0; j < 3; ++j)
+          overlap = overlap && lo[s][j] <= hi[t][j] && lo[t][j] <= hi[s][j];
+        bool shared = false;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            shared = shared || triangles[3 * s + i] == triangles[3 * t + j];
+        if (!overlap || shared)
+          continue;
+        // A pair in several cells is tested in one only: the cell of the
+        // lowest corner of their boxes' overlap, which both touch.
+        if (key !=
+            std::array<std::int64_t, 3>{cell(std::max(lo[s][0], lo[t][0])),
+                                        cell(std::max(lo[s][1], lo[t][1])),
+                                        cell(std::max(lo[s][2], lo[t][2]))})
+          continue;
+        std::optional<Vec> p;
+        for (auto [one, other] : {std::pair{s, t}, std::pair{t, s}})
+          for (int k = 0; k < 3 && !p; ++k)
+            p = segment_crosses(corner(one, k), corner(one, (k + 1) % 3),
+                                corner(other, 0), corner(other, 1),
+                                corner(other, 2));
+        if (p)
+        {
+          crossings.push_back({s, t, *p});
+          if (crossings.size() == limit)
+            return crossings;
+        }
+      }
+  return crossings;
+}
 
 CoreFill fill_closed_surface(const std::vector<double>& x,
                              const std::vector<std::int64_t>& triangles,
@@ -71,6 +174,16 @@ CoreFill fill_closed_surface(const std::vector<double>& x,
 {
   if (!(size > 0))
     throw std::runtime_error("core fill: size must be positive");
+  if (const auto c = surface_crossings(x, triangles, 1); !c.empty())
+  {
+    const auto& p = c.front().at;
+    char where[96];
+    std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", p[0], p[1], p[2]);
+    throw SelfIntersection(
+        p, std::string("core fill: the surface to fill intersects itself "
+                       "at ") +
+               where);
+  }
   const std::size_t num_nodes = x.size() / 3;
   const std::size_t num_triangles = triangles.size() / 3;
 

@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <gmsh.h>
 #include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -123,20 +125,56 @@ void canonical_order(LumenSurface& surface)
   const std::size_t num_nodes = surface.x.size() / 3;
   for (double& c : surface.x)
     c += 0.0; // -0 -> +0, so that equal coordinates compare and hash equal
-  std::vector<std::int64_t> order(num_nodes);
+  std::vector<std::int64_t> by_position(num_nodes);
   for (std::size_t i = 0; i < num_nodes; ++i)
-    order[i] = i;
-  std::sort(order.begin(), order.end(),
+    by_position[i] = i;
+  std::sort(by_position.begin(), by_position.end(),
             [&](std::int64_t a, std::int64_t b)
             { return node(surface.x, a) < node(surface.x, b); });
+  for (std::size_t i = 1; i < num_nodes; ++i)
+    if (node(surface.x, by_position[i]) == node(surface.x, by_position[i - 1]))
+      throw std::runtime_error("surface has two nodes at one point");
+  std::vector<std::int64_t> rank(num_nodes);
+  for (std::size_t i = 0; i < num_nodes; ++i)
+    rank[by_position[i]] = i;
+
+  // The open boundaries come first, each loop in sequence along its
+  // triangles from its first node by position, the loops in the order of
+  // those nodes; then the other nodes by position. gmsh's boundary-layer
+  // extrusion copies a rim's nodes in their numbering order and joins them
+  // in that order, so a rim numbered out of sequence folds (its inner copy
+  // crosses itself: "Unable to recover the edge" on a section).
+  std::set<std::pair<std::int64_t, std::int64_t>> edges;
+  for (std::size_t t = 0; t < surface.triangles.size() / 3; ++t)
+    for (int k = 0; k < 3; ++k)
+      edges.insert({rank[surface.triangles[3 * t + k]],
+                    rank[surface.triangles[3 * t + (k + 1) % 3]]});
+  std::map<std::int64_t, std::int64_t> next; // along the open boundaries
+  for (auto [a, b] : edges)
+    if (!edges.count({b, a}) && !next.emplace(a, b).second)
+      throw std::runtime_error("surface boundary is not a set of simple "
+                               "loops (two open edges leave one node)");
+  std::vector<std::int64_t> order; // ranks, in their new numbering order
+  std::vector<char> placed(num_nodes, 0);
+  for (auto [start, unused] : next) // by rank: each loop from its first node
+  {
+    for (std::int64_t v = start; !placed[v]; v = next.at(v))
+    {
+      placed[v] = 1;
+      order.push_back(v);
+    }
+  }
+  for (std::size_t r = 0; r < num_nodes; ++r)
+    if (!placed[r])
+      order.push_back(r);
+
   std::vector<std::int64_t> new_index(num_nodes);
   std::vector<double> x(surface.x.size());
   for (std::size_t i = 0; i < num_nodes; ++i)
   {
-    if (i > 0 && node(surface.x, order[i]) == node(surface.x, order[i - 1]))
-      throw std::runtime_error("surface has two nodes at one point");
-    new_index[order[i]] = i;
-    std::copy_n(surface.x.begin() + 3 * order[i], 3, x.begin() + 3 * i);
+    const std::int64_t old = by_position[order[i]];
+    new_index[old] = i;
+    std::copy_n(surface.x.begin() + 3 * old, 3, x.begin() + 3 * i);
   }
   // Each triangle with its patch as a fourth entry (0 without patches).
   std::vector<std::array<std::int64_t, 4>> triangles(surface.triangles.size() /
@@ -558,6 +596,120 @@ std::int64_t round_sharp_edges(LumenSurface& surface, double feature_angle_deg,
   return sharp_nodes.size();
 }
 
+std::vector<Point> extrusion_normals(const LumenSurface& wall)
+{
+  std::vector<Point> normal(wall.x.size() / 3, Point{0, 0, 0});
+  for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
+  {
+    const std::int64_t* v = &wall.triangles[3 * t];
+    const Point p0 = node(wall.x, v[0]);
+    Point n = cross(sub(node(wall.x, v[1]), p0), sub(node(wall.x, v[2]), p0));
+    const double l = std::sqrt(dot(n, n));
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        normal[v[k]][j] += n[j] / l;
+  }
+  for (Point& n : normal)
+  {
+    const double l = std::sqrt(dot(n, n));
+    for (double& c : n)
+      c /= l;
+  }
+  return normal;
+}
+
+BoundaryLayerThinning thin_boundary_layer(const LumenSurface& wall,
+                                          const std::vector<double>& heights)
+{
+  constexpr double loss = 0.7;      // a round's factor on offending nodes
+  constexpr double least = 0.1;     // thinner than this is no layer
+  constexpr double collapsed = 0.2; // of a triangle's area, across its normal
+  const std::size_t num_nodes = wall.x.size() / 3;
+  const std::size_t num_triangles = wall.triangles.size() / 3;
+  const std::vector<Point> normal = extrusion_normals(wall);
+  std::vector<std::vector<std::int64_t>> neighbours(num_nodes);
+  for (std::size_t t = 0; t < num_triangles; ++t)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int64_t a = wall.triangles[3 * t + k],
+                         b = wall.triangles[3 * t + (k + 1) % 3];
+      neighbours[a].push_back(b);
+      neighbours[b].push_back(a);
+    }
+  BoundaryLayerThinning out;
+  std::vector<double>& scale = out.scale;
+  scale.assign(num_nodes, 1.0);
+  auto layer = [&](double h)
+  {
+    std::vector<double> y = wall.x;
+    for (std::size_t v = 0; v < num_nodes; ++v)
+      for (int k = 0; k < 3; ++k)
+        y[3 * v + k] -= h * scale[v] * normal[v][k];
+    return y;
+  };
+  auto area_vector = [&](const std::vector<double>& x, std::size_t t)
+  {
+    const std::int64_t* v = &wall.triangles[3 * t];
+    const Point p0 = node(x, v[0]);
+    return cross(sub(node(x, v[1]), p0), sub(node(x, v[2]), p0));
+  };
+  while (true)
+  {
+    std::vector<char> offending(num_nodes, 0);
+    bool any = false;
+    auto offend = [&](std::size_t t)
+    {
+      for (int k = 0; k < 3; ++k)
+        offending[wall.triangles[3 * t + k]] = 1;
+      any = true;
+    };
+    for (double h : heights)
+    {
+      const std::vector<double> y = layer(h);
+      for (std::size_t t = 0; t < num_triangles; ++t)
+      {
+        const Point base = area_vector(wall.x, t);
+        if (dot(area_vector(y, t), base) < collapsed * dot(base, base))
+          offend(t);
+      }
+    }
+    for (const Crossing& c :
+         surface_crossings(layer(heights.back()), wall.triangles))
+    {
+      offend(c.first);
+      offend(c.second);
+    }
+    if (!any)
+      break;
+    if (*std::min_element(scale.begin(), scale.end()) < least)
+    {
+      out.folds = true;
+      break;
+    }
+    for (std::size_t v = 0; v < num_nodes; ++v)
+      if (offending[v])
+        scale[v] *= loss;
+    // Graded: no factor above a neighbour's / loss (to a fixed point).
+    for (bool changed = true; changed;)
+    {
+      changed = false;
+      for (std::size_t v = 0; v < num_nodes; ++v)
+        for (std::int64_t w : neighbours[v])
+          if (scale[v] > scale[w] / loss * (1 + 1e-12))
+          {
+            scale[v] = scale[w] / loss;
+            changed = true;
+          }
+    }
+  }
+  const auto thinnest = std::min_element(scale.begin(), scale.end());
+  out.thinnest = *thinnest;
+  out.where = node(wall.x, thinnest - scale.begin());
+  out.thinned =
+      std::count_if(scale.begin(), scale.end(), [](double f) { return f < 1; });
+  return out;
+}
+
 namespace
 {
 /// The extruded layers (their gmsh entities; the volumes are those of
@@ -566,22 +718,21 @@ struct Layers
 {
   gmsh::vectorpair solid, fluid;
   std::vector<int> core_surfaces; ///< the core's lumen side and sections
-  int scale_view = -1;            ///< gmsh view of the wall's scale (-1: none)
+  std::vector<int> views;         ///< gmsh views of extrusion vectors
 };
 
-/// A scalar gmsh view of layers.wall_scale on the lumen triangles (gmsh
-/// scales the unit extrusion normals by it at each node): its tag, or -1
-/// without a scale.
-int wall_scale_view(const LumenSurface& wall, const LayerSpec& layers)
+/// A vector gmsh view of each lumen node's extrusion vector, its normal
+/// times its factor (none: 1), on the lumen triangles: its tag.
+int extrusion_view(const LumenSurface& wall, const std::vector<Point>& normal,
+                   const std::vector<double>& factor, const char* name)
 {
-  if (layers.wall_scale.empty())
-    return -1;
-  if (layers.wall_scale.size() != wall.x.size() / 3)
-    throw std::runtime_error("layered_mesh: wall_scale needs one value per "
-                             "lumen node");
-  // List data "ST": per triangle x1 x2 x3 y1 y2 y3 z1 z2 z3 v1 v2 v3.
+  if (!factor.empty() && factor.size() != wall.x.size() / 3)
+    throw std::runtime_error("layered_mesh: a layer's scale needs one value "
+                             "per lumen node");
+  // List data "VT": per triangle x1 x2 x3 y1 y2 y3 z1 z2 z3, then the
+  // three components of each node's vector.
   std::vector<double> data;
-  data.reserve(4 * wall.triangles.size());
+  data.reserve(6 * wall.triangles.size());
   for (std::size_t t = 0; t < wall.triangles.size() / 3; ++t)
   {
     const std::int64_t* v = &wall.triangles[3 * t];
@@ -589,10 +740,11 @@ int wall_scale_view(const LumenSurface& wall, const LayerSpec& layers)
       for (int j = 0; j < 3; ++j)
         data.push_back(wall.x[3 * v[j] + k]);
     for (int j = 0; j < 3; ++j)
-      data.push_back(layers.wall_scale[v[j]]);
+      for (int k = 0; k < 3; ++k)
+        data.push_back(normal[v[j]][k] * (factor.empty() ? 1.0 : factor[v[j]]));
   }
-  const int view = gmsh::view::add("anxfsi_wall_scale");
-  gmsh::view::addListData(view, "ST",
+  const int view = gmsh::view::add(name);
+  gmsh::view::addListData(view, "VT",
                           static_cast<int>(wall.triangles.size() / 3), data);
   return view;
 }
@@ -612,14 +764,27 @@ Layers mesh_layers(const LumenSurface& wall, const LayerSpec& layers)
   gmsh::vectorpair source;
   gmsh::model::getEntities(source, 2);
 
+  // gmsh's own directions are extrusion_normals. A layer whose thickness
+  // varies gets vectors of its own; then so must the other one: gmsh
+  // normalises its directions only if no extrusion of the model has a
+  // vector view, and would apply a scalar view to both extrusions.
   Layers out;
+  std::vector<Point> normal;
+  if (!layers.wall_scale.empty() || !layers.boundary_layer_scale.empty())
+    normal = extrusion_normals(wall);
+  auto view_index = [&](const std::vector<double>& factor, const char* name)
+  {
+    if (normal.empty())
+      return -1;
+    out.views.push_back(extrusion_view(wall, normal, factor, name));
+    return gmsh::view::getIndex(out.views.back());
+  };
   if (!layers.wall_heights.empty())
   {
     std::vector<int> ones(layers.wall_heights.size(), 1);
-    out.scale_view = wall_scale_view(wall, layers);
     gmsh::model::geo::extrudeBoundaryLayer(
         source, out.solid, ones, layers.wall_heights, false, false,
-        out.scale_view < 0 ? -1 : gmsh::view::getIndex(out.scale_view));
+        view_index(layers.wall_scale, "anxfsi_wall_vectors"));
   }
   gmsh::vectorpair core_boundary = source;
   if (!layers.boundary_layer_heights.empty())
@@ -628,8 +793,9 @@ Layers mesh_layers(const LumenSurface& wall, const LayerSpec& layers)
     std::vector<double> inwards;
     for (double h : layers.boundary_layer_heights)
       inwards.push_back(-h);
-    gmsh::model::geo::extrudeBoundaryLayer(source, out.fluid, ones, inwards,
-                                           false, !layers.wall_heights.empty());
+    gmsh::model::geo::extrudeBoundaryLayer(
+        source, out.fluid, ones, inwards, false, !layers.wall_heights.empty(),
+        view_index(layers.boundary_layer_scale, "anxfsi_layer_vectors"));
     core_boundary.clear();
     for (auto dt : out.fluid)
       if (dt.first == 2)
@@ -803,8 +969,25 @@ void fill_core(const CoreBoundary& core, const LayerSpec& layers,
   for (std::size_t t : core.tags)
     for (int k = 0; k < 3; ++k)
       core_x.push_back(m.gmsh_nodes.x(t, k));
-  const CoreFill fill = fill_closed_surface(
-      core_x, core.triangles, layers.core_size, layers.core_size_field);
+  CoreFill fill;
+  try
+  {
+    fill = fill_closed_surface(core_x, core.triangles, layers.core_size,
+                               layers.core_size_field);
+  }
+  catch (const SelfIntersection& e)
+  {
+    if (layers.boundary_layer_heights.empty())
+      throw;
+    char where[96];
+    std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", e.where[0],
+                  e.where[1], e.where[2]);
+    throw std::runtime_error(
+        std::string("the fluid boundary layer folds at ") + where +
+        " (its inner surface crosses itself: a crease of the lumen sharper "
+        "than the layer is thick); a coarser level or boundary_layer = "
+        "false meshes it");
+  }
   for (std::size_t t : core.tags)
     m.node(t);
   TetMesh& mesh = m.mesh;
@@ -1011,8 +1194,8 @@ TetMesh layered_mesh(const LumenSurface& wall, const LayerSpec& layers,
       read_core_boundary(extruded.core_surfaces, nodes.max_tag);
   gmsh::model::remove();
   fill_core(core, layers, assembly);
-  if (extruded.scale_view >= 0)
-    gmsh::view::remove(extruded.scale_view);
+  for (int view : extruded.views)
+    gmsh::view::remove(view);
 
   TetMesh& mesh = assembly.mesh;
   const std::vector<char>& solid = assembly.solid;

@@ -47,12 +47,42 @@ struct LayerSpec
   std::vector<double> wall_scale;
   /// Cumulative heights of the fluid boundary layers, inwards (empty: none).
   std::vector<double> boundary_layer_heights;
+  /// Optional factor on boundary_layer_heights at each lumen node (a layer
+  /// thinned locally, thin_boundary_layer); empty: 1 everywhere.
+  std::vector<double> boundary_layer_scale;
   /// Target edge length of the isotropic fluid core and of the section discs.
   double core_size = 0;
   /// Optional graded edge length of the fluid core (values <= core_size);
   /// empty: core_size everywhere.
   SizeField core_size_field;
 };
+
+/// The directions gmsh extrudes the layers along: at each lumen node the
+/// normalised mean of the unit normals of its triangles (out of the lumen
+/// for an outward surface).
+std::vector<Point> extrusion_normals(const LumenSurface& wall);
+
+/// A fluid boundary layer thinned where it would fold: a factor per lumen
+/// node on the layer's heights.
+struct BoundaryLayerThinning
+{
+  std::vector<double> scale; ///< per lumen node, in (0, 1]
+  std::int64_t thinned = 0;  ///< nodes with a factor below 1
+  double thinnest = 1;       ///< the smallest factor
+  Point where{};             ///< its node
+  bool folds = false;        ///< still folds at a tenth of the thickness
+};
+
+/// Thin the boundary layer of total height `total` (extruded inwards along
+/// extrusion_normals) until no triangle of any of its layers (`heights`,
+/// cumulative, the last = total) turns over or collapses to a fifth of its
+/// area across the normal, and its inner surface crosses nowhere: the
+/// nodes of offending triangles lose 30 % per round, and no node's factor
+/// exceeds its neighbours' by more than 1 / 0.7 (a graded thinning). At a
+/// crease sharper than the layer, or where the lumen is narrower than twice
+/// the layer, the columns would cross.
+BoundaryLayerThinning thin_boundary_layer(const LumenSurface& wall,
+                                          const std::vector<double>& heights);
 
 /// Tag of a cell from its centroid, whether it is a wall (solid) cell and,
 /// for a wall cell of a surface with patches, the patch of the lumen

@@ -474,13 +474,33 @@ TetMesh mesh_vessel_surface(const VesselSurfaceSpec& spec,
   layers.core_size_field = field;
   if (spec.boundary_layer)
   {
-    // A thin layer, a tenth of the smallest opening's radius, in layers
-    // growing by 1.3 from a first one of a quarter of it.
+    // The graded benchmark levels' rule in the smallest opening's radius r
+    // (docs/meshing.md): 0.15 r thick at every level, the first layer
+    // 0.06 f r and the growth 1 + f with the level's size factor f, so the
+    // layer refines with the lumen by the levels' ratio.
     double r_min = report.openings[0].radius;
     for (const Opening& o : report.openings)
       r_min = std::min(r_min, o.radius);
     layers.boundary_layer_heights =
-        geometric_layers(0.025 * r_min, 0.1 * r_min, 1.3);
+        geometric_layers(0.06 * factor * r_min, 0.15 * r_min, 1 + factor);
+    report.boundary_layer = layers.boundary_layer_heights;
+    // Thinner where its columns would cross (sharp creases of a segmented
+    // surface); refused where even a tenth of it folds.
+    const BoundaryLayerThinning thinning =
+        thin_boundary_layer(lumen, layers.boundary_layer_heights);
+    if (thinning.folds)
+      throw std::runtime_error(
+          where + ": the fluid boundary layer folds at " +
+          point_text(thinning.where) +
+          " even at a tenth of its thickness (a crease of the lumen, or a "
+          "passage narrower than the layer); boundary_layer = false meshes "
+          "without it");
+    if (thinning.thinned > 0)
+      layers.boundary_layer_scale = thinning.scale;
+    report.boundary_layer_thinned = thinning.thinned;
+    report.boundary_layer_thinnest = thinning.thinnest;
+    report.boundary_layer_thinnest_at = thinning.where;
+    clock.done("layer thinning");
   }
   if (spec.wall_thickness > 0)
   {
@@ -563,6 +583,16 @@ void print_report(std::ostream& out, const VesselSurfaceReport& r,
   {
     out << "local radius " << r.radius_min << " ... " << r.radius_max << " "
         << unit << "; remeshed lumen " << r.lumen_triangles << " triangles\n";
+    if (const auto& bl = r.boundary_layer; !bl.empty())
+      out << "fluid boundary layer " << bl.back() << " " << unit << " in "
+          << bl.size() << " layers, the first " << bl.front() << " " << unit
+          << ", growth " << (bl.size() > 1 ? (bl[1] - bl[0]) / bl[0] : 1.0)
+          << "\n";
+    if (r.boundary_layer_thinned > 0)
+      out << "fluid boundary layer thinned at " << r.boundary_layer_thinned
+          << " lumen nodes (its columns would cross), to "
+          << r.boundary_layer_thinnest << " of its thickness at "
+          << point_text(r.boundary_layer_thinnest_at) << "\n";
     if (r.wall_max > r.wall_min)
       out << "wall thickness " << r.wall_min << " ... " << r.wall_max << " "
           << unit << "\n";

@@ -30,7 +30,7 @@ struct VesselSurfaceSpec
   /// times the local vessel radius.
   std::string level = "coarse";
   std::optional<Point> inlet_near; ///< the opening nearest this is the inlet
-  bool boundary_layer = false;     ///< fluid boundary layer (see docs)
+  bool boundary_layer = true;      ///< fluid boundary layer (see docs)
   /// Straight extension of every opening, in opening radii (> 0: the
   /// layered mesh needs the wall normal to the sections at their rims).
   double flow_extension = 1.0;
@@ -65,15 +65,19 @@ std::vector<std::string> surface_levels();
 struct VesselSurfaceReport
 {
   CleaningReport cleaning;
-  std::vector<Opening> openings;          ///< as found on the input, named
-  double input_volume = 0;                ///< capped input surface
-  double input_wall_area = 0;             ///< input wall
-  double radius_min = 0, radius_max = 0;  ///< of the size field
-  std::int64_t lumen_triangles = 0;       ///< remeshed wall
-  double aneurysm_wall_area = 0;          ///< lumen inside the ball
-  double wall_min = 0, wall_max = 0;      ///< thickness extruded
-  std::optional<AneurysmRegion> aneurysm; ///< the region found (auto)
-  LumenSurface lumen;                     ///< remeshed, patch 1 on the aneurysm
+  std::vector<Opening> openings;           ///< as found on the input, named
+  double input_volume = 0;                 ///< capped input surface
+  double input_wall_area = 0;              ///< input wall
+  double radius_min = 0, radius_max = 0;   ///< of the size field
+  std::int64_t lumen_triangles = 0;        ///< remeshed wall
+  double aneurysm_wall_area = 0;           ///< lumen inside the ball
+  double wall_min = 0, wall_max = 0;       ///< thickness extruded
+  std::vector<double> boundary_layer;      ///< cumulative heights (none: empty)
+  std::int64_t boundary_layer_thinned = 0; ///< lumen nodes where thinner
+  double boundary_layer_thinnest = 1;      ///< its smallest factor
+  Point boundary_layer_thinnest_at{};      ///< and where
+  std::optional<AneurysmRegion> aneurysm;  ///< the region found (auto)
+  LumenSurface lumen; ///< remeshed, patch 1 on the aneurysm
   /// Step name and wall time [s].
   std::vector<std::pair<std::string, double>> step_times;
 };

@@ -19,14 +19,6 @@ using geometry::node;
 using geometry::norm;
 using geometry::sub;
 
-std::string point_text(const Point& p, int precision = 2)
-{
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(precision) << "(" << p[0] << ", " << p[1]
-    << ", " << p[2] << ")";
-  return s.str();
-}
-
 /// Centre, normal and area of the fan cap of `rim` (wall edge direction:
 /// the cap runs the other way, so its normal points out of the lumen when
 /// the wall's does).
@@ -107,6 +99,14 @@ void name_openings(std::vector<Opening>& openings,
     openings[i].name = "outlet_" + std::to_string(i);
 }
 } // namespace
+
+std::string point_text(const Point& p, int precision)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << "(" << p[0] << ", " << p[1]
+    << ", " << p[2] << ")";
+  return s.str();
+}
 
 std::vector<std::vector<std::int64_t>> boundary_loops(const LumenSurface& wall,
                                                       const std::string& where)

@@ -10,6 +10,9 @@
 
 namespace anxfsi::meshing
 {
+/// "(x, y, z)" with `precision` decimals, for messages.
+std::string point_text(const Point& p, int precision = 2);
+
 /// One opening: its rim and the disc fitted to it.
 struct Opening
 {

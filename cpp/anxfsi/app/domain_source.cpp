@@ -22,7 +22,7 @@ namespace
 {
 /// Bumped whenever the generators change their output for equal input, so
 /// stale cache entries are not reused.
-constexpr const char* generator_version = "anxfsi-meshing-2";
+constexpr const char* generator_version = "anxfsi-meshing-3";
 
 /// FNV-1a: a hash that is the same in every build (std::hash is not).
 std::uint64_t fnv1a(const std::string& s)

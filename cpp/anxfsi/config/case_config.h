@@ -54,7 +54,7 @@ struct MeshSection
   {
     std::optional<std::array<double, 3>> inlet_near; ///< else the largest
     double flow_extension = 1.0;        ///< straight extension, opening radii
-    bool boundary_layer = false;        ///< fails on the basilar tip (docs)
+    bool boundary_layer = true;         ///< fluid boundary layer (docs)
     double wall_thickness = 0;          ///< 0: fluid only
     double wall_thickness_aneurysm = 0; ///< > 0: on the aneurysm
     double wall_thickness_radius_fraction = 0; ///< > 0: artery, x radius
