@@ -410,11 +410,9 @@ LumenSurface aneurysm_lumen_wall(const AneurysmGeometry& g,
   if (stl_dome)
   {
     wall = remesh_surface(wall, sizes.core_size, 30);
-    // Not reproducible: gmsh returns the remeshed nodes in an order that
-    // changes from run to run (and a second remeshing in one process moves
-    // some by ~1e-12); putting them in canonical_order makes the boundary
-    // layer extrusion fail at the section rims, so STL-dome meshes still
-    // vary between runs.
+    // gmsh returns the remeshed nodes in an order that can change from run
+    // to run.
+    canonical_order(wall);
     if (g.neck_fillet > 0)
       round_sharp_edges(wall, 30, g.neck_fillet);
   }
