@@ -5,6 +5,7 @@
 #include "meshing/gmsh_model.h"
 #include "meshing/surface_aneurysm.h"
 #include "meshing/surface_io.h"
+#include "meshing/triangle_tree.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,26 +46,6 @@ private:
       std::chrono::steady_clock::now();
 };
 
-/// Distance along the ray from `o` in direction `d` to triangle (a, b, c),
-/// or a negative number (Moeller-Trumbore).
-double ray_hit(const Point& o, const Point& d, const Point& a, const Point& b,
-               const Point& c)
-{
-  const Point e1 = sub(b, a), e2 = sub(c, a), p = cross(d, e2);
-  const double det = dot(e1, p);
-  if (std::abs(det) < 1e-300)
-    return -1;
-  const Point s = sub(o, a);
-  const double u = dot(s, p) / det;
-  if (u < 0 || u > 1)
-    return -1;
-  const Point q = cross(s, e1);
-  const double v = dot(d, q) / det;
-  if (v < 0 || u + v > 1)
-    return -1;
-  return dot(e2, q) / det;
-}
-
 /// The local vessel radius at each wall node: half the distance to the
 /// opposite side of the capped lumen along the inward normal, smoothed
 /// over neighbours and kept within [r_min/2, r_inlet] of the openings'
@@ -75,6 +56,7 @@ std::vector<double> local_radius(const LumenSurface& wall,
                                  const std::vector<Opening>& openings)
 {
   const LumenSurface closed = capped_surface(wall, openings);
+  const TriangleTree tree(closed);
   const std::vector<Point> normal = vertex_normals(wall);
   double r_min = openings[0].radius;
   for (const Opening& o : openings)
@@ -86,19 +68,9 @@ std::vector<double> local_radius(const LumenSurface& wall,
   {
     const Point o = node(wall.x, v);
     const Point d{-normal[v][0], -normal[v][1], -normal[v][2]};
-    double t_min = 1e300;
-    for (std::size_t t = 0; t < closed.triangles.size() / 3; ++t)
-    {
-      const std::int64_t* c = &closed.triangles[3 * t];
-      if (c[0] == std::int64_t(v) || c[1] == std::int64_t(v) ||
-          c[2] == std::int64_t(v))
-        continue;
-      const double h = ray_hit(o, d, node(closed.x, c[0]), node(closed.x, c[1]),
-                               node(closed.x, c[2]));
-      if (h > 1e-9 * r_max)
-        t_min = std::min(t_min, h);
-    }
-    r[v] = std::clamp(0.5 * t_min, 0.5 * r_min, r_max);
+    const double t =
+        tree.first_hit(o, d, static_cast<std::int64_t>(v), 1e-9 * r_max);
+    r[v] = t > 0 ? std::clamp(0.5 * t, 0.5 * r_min, r_max) : r_max;
   }
   // Smooth: a few Jacobi passes over the edge neighbours.
   std::vector<std::vector<std::int64_t>> nb(n);
@@ -261,11 +233,34 @@ void check_wall_clearance(const TetMesh& mesh, double thickness,
   std::sort(outer.begin(), outer.end());
   outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
   const double reach = thickest + 2 * cell_size;
+  // The lumen triangles by the cell (of edge `reach`) of their first
+  // corner: those within reach of a point are in its cell's 27.
+  auto cell_of = [reach](const Point& p)
+  {
+    return std::array<std::int64_t, 3>{
+        static_cast<std::int64_t>(std::floor(p[0] / reach)),
+        static_cast<std::int64_t>(std::floor(p[1] / reach)),
+        static_cast<std::int64_t>(std::floor(p[2] / reach))};
+  };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i < lumen.size(); ++i)
+    grid[cell_of(lumen[i][0])].push_back(i);
+  std::vector<std::size_t> near;
   for (auto v : outer)
   {
     const Point p = node(mesh.x, v);
-    for (const auto& t : lumen)
+    const auto c = cell_of(p);
+    near.clear();
+    for (std::int64_t i = -1; i <= 1; ++i)
+      for (std::int64_t j = -1; j <= 1; ++j)
+        for (std::int64_t k = -1; k <= 1; ++k)
+          if (auto it = grid.find({c[0] + i, c[1] + j, c[2] + k});
+              it != grid.end())
+            near.insert(near.end(), it->second.begin(), it->second.end());
+    std::sort(near.begin(), near.end()); // the order of the full loop
+    for (std::size_t i : near)
     {
+      const auto& t = lumen[i];
       if (norm(sub(p, t[0])) > reach)
         continue;
       const double d = point_triangle_distance(p, t[0], t[1], t[2]);
